@@ -1,0 +1,465 @@
+//! CSV reader with errors that name the line and column.
+
+use core::fmt;
+
+use crate::model::MAX_RECORD_VALUES;
+use crate::record::{default_names, Record};
+
+/// Largest relative deviation of one time step from the mean period before the time
+/// column is called irregular.
+pub const TIME_STEP_TOLERANCE: f64 = 0.01;
+
+/// The field separator found in the file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Delimiter {
+    /// `,`
+    Comma,
+    /// `;`
+    Semicolon,
+    /// a tab
+    Tab,
+    /// one or more spaces
+    Whitespace,
+}
+
+/// Whether the first column holds time stamps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum TimeColumn {
+    /// A time column exactly when the header's first name is `time_s`, `time`, `t`,
+    /// `t_s` or `timestamp` (case-insensitive); a file without a header has none.
+    #[default]
+    Auto,
+    /// The first column is time (s), header or not.
+    First,
+    /// Every column is a rate channel.
+    Absent,
+}
+
+/// How to read a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReadOptions {
+    /// The sample rate, required when there is no time column; when there is one, it must
+    /// agree with it within [`TIME_STEP_TOLERANCE`].
+    pub sample_rate_hz: Option<f64>,
+    /// Time column detection.
+    pub time_column: TimeColumn,
+    /// Largest channels × samples accepted, checked before the samples are stored.
+    pub max_values: usize,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        ReadOptions {
+            sample_rate_hz: None,
+            time_column: TimeColumn::Auto,
+            max_values: MAX_RECORD_VALUES,
+        }
+    }
+}
+
+/// A parsed file: the record and what the reader saw.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CsvData {
+    /// The record (rates in °/s).
+    pub record: Record,
+    /// The delimiter detected.
+    pub delimiter: Delimiter,
+    /// Whether a header line was present.
+    pub has_header: bool,
+    /// Whether the sample rate came from a time column.
+    pub has_time: bool,
+}
+
+/// Why a CSV text was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CsvError {
+    /// No data lines at all.
+    Empty,
+    /// A field is not a number.
+    NotANumber {
+        /// 1-based line number in the text.
+        line: usize,
+        /// 1-based column (field) number.
+        column: usize,
+        /// The text found.
+        text: String,
+    },
+    /// A field is NaN or infinite.
+    NotFinite {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+    },
+    /// A row has a different number of fields from the first row.
+    FieldCount {
+        /// 1-based line.
+        line: usize,
+        /// Fields in the first row.
+        expected: usize,
+        /// Fields in this row.
+        got: usize,
+    },
+    /// No time column and no sample rate given.
+    NoRate,
+    /// The given sample rate is not a positive finite number.
+    BadRate(f64),
+    /// Fewer than two samples.
+    TooFewRows(usize),
+    /// The header names only a time column (and perhaps `true_rate`).
+    NoChannels,
+    /// The time column decreases, repeats, jumps or disagrees with the given rate.
+    Time {
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// More values than the limit.
+    TooLarge {
+        /// channels × rows in the file.
+        values: usize,
+        /// The limit.
+        limit: usize,
+    },
+}
+
+impl fmt::Display for CsvError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CsvError::Empty => write!(f, "the file has no data rows"),
+            CsvError::NotANumber { line, column, text } => {
+                write!(f, "line {line}, column {column}: '{text}' is not a number")
+            }
+            CsvError::NotFinite { line, column } => write!(
+                f,
+                "line {line}, column {column}: NaN or infinity is not a rate; remove or repair the row"
+            ),
+            CsvError::FieldCount {
+                line,
+                expected,
+                got,
+            } => write!(
+                f,
+                "line {line}: has {got} fields but the first row has {expected} (missing values or mixed delimiters)"
+            ),
+            CsvError::NoRate => write!(
+                f,
+                "sample rate: the file has no time column; give the sample rate in Hz"
+            ),
+            CsvError::BadRate(r) => {
+                write!(f, "sample rate: {r} is not allowed; it must be a positive number of Hz")
+            }
+            CsvError::TooFewRows(n) => {
+                write!(f, "the file has {n} data row(s); a record needs at least 2")
+            }
+            CsvError::NoChannels => write!(f, "the header has no gyro column besides time"),
+            CsvError::Time { line, message } => write!(f, "line {line}: {message}"),
+            CsvError::TooLarge { values, limit } => write!(
+                f,
+                "the file holds {values} values, above the limit of {limit}; split the log or decimate it"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CsvError {}
+
+fn detect(first: &str) -> Delimiter {
+    if first.contains('\t') {
+        Delimiter::Tab
+    } else if first.contains(';') {
+        Delimiter::Semicolon
+    } else if first.contains(',') {
+        Delimiter::Comma
+    } else {
+        Delimiter::Whitespace
+    }
+}
+
+fn split(line: &str, d: Delimiter) -> Vec<&str> {
+    match d {
+        Delimiter::Comma => line.split(',').map(str::trim).collect(),
+        Delimiter::Semicolon => line.split(';').map(str::trim).collect(),
+        Delimiter::Tab => line.split('\t').map(str::trim).collect(),
+        Delimiter::Whitespace => line.split_whitespace().collect(),
+    }
+}
+
+fn unquote(s: &str) -> &str {
+    s.strip_prefix('"')
+        .and_then(|x| x.strip_suffix('"'))
+        .unwrap_or(s)
+}
+
+fn number(text: &str, line: usize, column: usize) -> Result<f64, CsvError> {
+    match unquote(text).parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(CsvError::NotFinite { line, column }),
+        Err(_) => Err(CsvError::NotANumber {
+            line,
+            column,
+            text: text.chars().take(40).collect(),
+        }),
+    }
+}
+
+const TIME_NAMES: [&str; 5] = ["time_s", "time", "t", "t_s", "timestamp"];
+
+/// Content lines with their 1-based line numbers: BOM, CR, blank and `#` lines removed.
+fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.split('\n')
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+}
+
+/// Reads a record from CSV text.
+///
+/// ```
+/// use gyroarray::csv::{read, ReadOptions};
+/// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &ReadOptions::default()).unwrap();
+/// assert_eq!(data.record.sample_rate_hz, 2.0);
+/// assert_eq!(data.record.names, vec!["gyro_a".to_string()]);
+/// assert_eq!(data.record.channels[0], vec![0.5, 0.25, 1.0]);
+/// ```
+pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
+    if let Some(r) = opts.sample_rate_hz {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CsvError::BadRate(r));
+        }
+    }
+    let mut lines = content_lines(text).peekable();
+    let &(_, first) = lines.peek().ok_or(CsvError::Empty)?;
+    let delimiter = detect(first);
+    let first_fields = split(first, delimiter);
+    let has_header = first_fields
+        .iter()
+        .any(|f| unquote(f).parse::<f64>().is_err());
+    let width = first_fields.len();
+    let names: Vec<String> = if has_header {
+        lines.next();
+        first_fields
+            .iter()
+            .map(|f| unquote(f).to_string())
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let has_time = match opts.time_column {
+        TimeColumn::First => true,
+        TimeColumn::Absent => false,
+        TimeColumn::Auto => names
+            .first()
+            .is_some_and(|n| TIME_NAMES.contains(&n.to_ascii_lowercase().as_str())),
+    };
+    let truth_col = names
+        .iter()
+        .position(|n| n.eq_ignore_ascii_case("true_rate"));
+    let rate_cols: Vec<usize> = (usize::from(has_time)..width)
+        .filter(|&c| Some(c) != truth_col)
+        .collect();
+    if rate_cols.is_empty() {
+        return Err(CsvError::NoChannels);
+    }
+    let rows = content_lines(text).count() - usize::from(has_header);
+    let values = rows.saturating_mul(width);
+    if values > opts.max_values {
+        return Err(CsvError::TooLarge {
+            values,
+            limit: opts.max_values,
+        });
+    }
+    let mut channels: Vec<Vec<f64>> = rate_cols.iter().map(|_| Vec::with_capacity(rows)).collect();
+    let mut truth = truth_col.map(|_| Vec::with_capacity(rows));
+    let mut times = Vec::with_capacity(if has_time { rows } else { 0 });
+    let mut time_lines = Vec::with_capacity(if has_time { rows } else { 0 });
+    for (line_no, line) in lines {
+        let fields = split(line, delimiter);
+        if fields.len() != width {
+            return Err(CsvError::FieldCount {
+                line: line_no,
+                expected: width,
+                got: fields.len(),
+            });
+        }
+        if has_time {
+            times.push(number(fields[0], line_no, 1)?);
+            time_lines.push(line_no);
+        }
+        for (ch, &c) in channels.iter_mut().zip(&rate_cols) {
+            ch.push(number(fields[c], line_no, c + 1)?);
+        }
+        if let (Some(tr), Some(c)) = (truth.as_mut(), truth_col) {
+            tr.push(number(fields[c], line_no, c + 1)?);
+        }
+    }
+    let n = channels[0].len();
+    if n < 2 {
+        return Err(CsvError::TooFewRows(n));
+    }
+    let (sample_rate_hz, t0_s) = if has_time {
+        time_rate(&times, &time_lines, opts.sample_rate_hz)?
+    } else {
+        (opts.sample_rate_hz.ok_or(CsvError::NoRate)?, 0.0)
+    };
+    let names = if has_header {
+        rate_cols.iter().map(|&c| names[c].clone()).collect()
+    } else {
+        default_names(rate_cols.len())
+    };
+    Ok(CsvData {
+        record: Record {
+            sample_rate_hz,
+            t0_s,
+            names,
+            channels,
+            true_rate: truth,
+        },
+        delimiter,
+        has_header,
+        has_time,
+    })
+}
+
+/// The sample rate from a time column: every step within tolerance of the median step
+/// (so a gap is reported at its own line), the rate from the mean step.
+fn time_rate(times: &[f64], lines: &[usize], given: Option<f64>) -> Result<(f64, f64), CsvError> {
+    let n = times.len();
+    let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    let mid = steps.len() / 2;
+    let median = *steps.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
+    for k in 1..n {
+        let step = times[k] - times[k - 1];
+        if step <= 0.0 {
+            return Err(CsvError::Time {
+                line: lines[k],
+                message: format!(
+                    "time {} s does not come after the previous {} s (time must increase)",
+                    times[k],
+                    times[k - 1]
+                ),
+            });
+        }
+        if (step - median).abs() > TIME_STEP_TOLERANCE * median {
+            return Err(CsvError::Time {
+                line: lines[k],
+                message: format!(
+                    "time step {step} s differs from the typical step {median} s by more than {} % (a gap or jitter); resample the log, or drop the time column and give the rate",
+                    TIME_STEP_TOLERANCE * 100.0
+                ),
+            });
+        }
+    }
+    let rate = (n - 1) as f64 / (times[n - 1] - times[0]);
+    if let Some(g) = given {
+        if (g - rate).abs() > TIME_STEP_TOLERANCE * rate {
+            return Err(CsvError::Time {
+                line: lines[0],
+                message: format!(
+                    "the time column gives {rate} Hz but the sample rate given is {g} Hz"
+                ),
+            });
+        }
+        return Ok((g, times[0]));
+    }
+    Ok((rate, times[0]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::csv::to_csv;
+
+    fn opts(rate: Option<f64>) -> ReadOptions {
+        ReadOptions {
+            sample_rate_hz: rate,
+            ..ReadOptions::default()
+        }
+    }
+
+    #[test]
+    fn round_trip_of_written_csv() {
+        let rec = Record::simulated(
+            200.0,
+            vec![vec![0.1, -2.5e-7, 3.0], vec![1e10, 0.0, -0.0]],
+            vec![0.0, 1.5, 2.0],
+        );
+        let back = read(&to_csv(&rec), &opts(None)).unwrap();
+        assert_eq!(back.record, rec);
+        assert!(back.has_time && back.has_header);
+    }
+
+    #[test]
+    fn delimiters_bom_crlf_comments_and_no_time_column() {
+        for text in [
+            "\u{feff}a;b\r\n1;2\r\n3;4\r\n",
+            "# logged by hand\na\tb\n1\t2\n\n3\t4\n",
+            "a   b\n 1  2\n3 4\n",
+            "1,2\n3,4\n",
+        ] {
+            let d = read(text, &opts(Some(5.0))).unwrap();
+            assert_eq!(
+                d.record.channels,
+                vec![vec![1.0, 3.0], vec![2.0, 4.0]],
+                "{text:?}"
+            );
+            assert_eq!(d.record.sample_rate_hz, 5.0);
+        }
+    }
+
+    #[test]
+    fn errors_name_line_and_column() {
+        let e = read("time_s,g\n0,1\n0.1,x1\n", &opts(None)).unwrap_err();
+        assert_eq!(
+            e,
+            CsvError::NotANumber {
+                line: 3,
+                column: 2,
+                text: "x1".into()
+            }
+        );
+        assert!(e.to_string().starts_with("line 3, column 2:"));
+        assert_eq!(
+            read("time_s,g\n0,1\n0.1,NaN\n", &opts(None)).unwrap_err(),
+            CsvError::NotFinite { line: 3, column: 2 }
+        );
+        assert_eq!(
+            read("a,b\n1,2\n3\n", &opts(Some(1.0))).unwrap_err(),
+            CsvError::FieldCount {
+                line: 3,
+                expected: 2,
+                got: 1
+            }
+        );
+        assert_eq!(
+            read("a,b\n1,2\n3,4\n", &opts(None)).unwrap_err(),
+            CsvError::NoRate
+        );
+        assert_eq!(read("\n\n", &opts(None)).unwrap_err(), CsvError::Empty);
+        assert_eq!(
+            read("a\n1\n", &opts(Some(1.0))).unwrap_err(),
+            CsvError::TooFewRows(1)
+        );
+        assert!(matches!(
+            read("t,g\n0,1\n0.1,1\n0.3,1\n0.4,1\n", &opts(None)).unwrap_err(),
+            CsvError::Time { line: 4, .. }
+        ));
+        assert!(matches!(
+            read("t,g\n0,1\n0.1,1\n0.1,1\n", &opts(None)).unwrap_err(),
+            CsvError::Time { line: 4, .. }
+        ));
+        let big = ReadOptions {
+            max_values: 3,
+            ..opts(Some(1.0))
+        };
+        assert!(matches!(
+            read("1,2\n3,4\n", &big).unwrap_err(),
+            CsvError::TooLarge {
+                values: 4,
+                limit: 3
+            }
+        ));
+    }
+}

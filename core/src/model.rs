@@ -1,0 +1,617 @@
+//! The validated gyro-array model (eqs. 1–2, 6 and 26).
+//!
+//! [`ArrayModel::new`] checks an [`ArrayConfig`] once: every value finite and in range,
+//! per-gyro lists of length N, correlation matrices symmetric, unit-diagonal and positive
+//! definite, the record size within a limit (checked before any memory is taken). Everything
+//! downstream takes the validated model, in internal units (s, °/s).
+
+use core::fmt;
+
+use nalgebra::DMatrix;
+
+use crate::config::{ArrayConfig, Correlation, InputProfile, PerGyro};
+use crate::units;
+
+/// Largest array the model accepts.
+pub const MAX_GYROS: usize = 64;
+/// Largest sample rate the model accepts (Hz).
+pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
+/// Default limit on a record's size, channels × samples (CLI and core): 2.5·10⁸ values,
+/// 2 GB of `f64`.
+pub const MAX_RECORD_VALUES: usize = 250_000_000;
+/// Limit on a record's size in the web page, channels × samples: 5·10⁷ values, 400 MB.
+pub const PAGE_MAX_RECORD_VALUES: usize = 50_000_000;
+/// Tolerance for symmetry and unit diagonal of a given correlation matrix.
+pub const MATRIX_TOLERANCE: f64 = 1e-12;
+
+/// Why a configuration was refused. Each message names the field and what is allowed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// The JSON could not be read into a config (syntax, unknown key, wrong type).
+    Json {
+        /// Key path such as `input.frequency_hz`; empty for the top level.
+        path: String,
+        /// What the JSON reader said, with line and column.
+        message: String,
+    },
+    /// A value is NaN or infinite.
+    NotFinite {
+        /// The field.
+        field: String,
+    },
+    /// A value is outside its allowed range.
+    OutOfRange {
+        /// The field.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// What is allowed, in words.
+        allowed: String,
+    },
+    /// A per-gyro list or a matrix has the wrong size.
+    WrongLength {
+        /// The field.
+        field: String,
+        /// The length required (N).
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A constant correlation outside the positive-definite range −1/(N−1) < ρ < 1.
+    RhoOutOfRange {
+        /// The field.
+        field: String,
+        /// ρ given.
+        rho: f64,
+        /// The number of gyros.
+        gyros: usize,
+    },
+    /// A correlation matrix that is not symmetric.
+    NotSymmetric {
+        /// The field.
+        field: String,
+        /// Row (1-based).
+        i: usize,
+        /// Column (1-based).
+        j: usize,
+    },
+    /// A correlation matrix whose diagonal is not 1.
+    NotUnitDiagonal {
+        /// The field.
+        field: String,
+        /// Row (1-based).
+        i: usize,
+        /// The diagonal value given.
+        value: f64,
+    },
+    /// A correlation matrix that is symmetric but not positive definite.
+    NotPositiveDefinite {
+        /// The field.
+        field: String,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// `duration_s × sample_rate_hz` is not a whole number of samples.
+    NotWholeSamples {
+        /// duration × rate.
+        samples: f64,
+    },
+    /// The record would be larger than the limit.
+    TooLarge {
+        /// channels × samples requested.
+        values: f64,
+        /// The limit.
+        limit: usize,
+    },
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::Json { path, message } if path.is_empty() => {
+                write!(f, "config: {message}")
+            }
+            ModelError::Json { path, message } => write!(f, "{path}: {message}"),
+            ModelError::NotFinite { field } => {
+                write!(f, "{field}: must be a finite number (got NaN or infinity)")
+            }
+            ModelError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => write!(f, "{field}: {value} is not allowed; {allowed}"),
+            ModelError::WrongLength {
+                field,
+                expected,
+                got,
+            } => write!(
+                f,
+                "{field}: has {got} entries but the array has {expected} gyros; give one number for all or exactly {expected}"
+            ),
+            ModelError::RhoOutOfRange { field, rho, gyros } => write!(
+                f,
+                "{field}: ρ = {rho} makes the correlation matrix of {gyros} gyros not positive definite; a constant ρ must satisfy {:.6} < ρ < 1 (−1/(N−1) for N = {gyros})",
+                rho_lower_bound(*gyros)
+            ),
+            ModelError::NotSymmetric { field, i, j } => write!(
+                f,
+                "{field}: the matrix is not symmetric: entry ({i}, {j}) differs from ({j}, {i})"
+            ),
+            ModelError::NotUnitDiagonal { field, i, value } => write!(
+                f,
+                "{field}: a correlation matrix has 1 on its diagonal, but entry ({i}, {i}) is {value}"
+            ),
+            ModelError::NotPositiveDefinite {
+                field,
+                min_eigenvalue,
+            } => write!(
+                f,
+                "{field}: the matrix is not positive definite (smallest eigenvalue {min_eigenvalue:.3e}); no set of gyros can have these correlations"
+            ),
+            ModelError::NotWholeSamples { samples } => write!(
+                f,
+                "duration_s: duration_s × sample_rate_hz = {samples} is not a whole number of samples"
+            ),
+            ModelError::TooLarge { values, limit } => write!(
+                f,
+                "duration_s: gyros × samples = {values:.0} values is above the limit of {limit} values; shorten the record, lower the rate or use fewer gyros"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Lower bound of the positive-definite range of a constant correlation for `n` gyros:
+/// −1/(N−1) (−∞ for a single gyro).
+pub fn rho_lower_bound(n: usize) -> f64 {
+    if n <= 1 {
+        f64::NEG_INFINITY
+    } else {
+        -1.0 / (n as f64 - 1.0)
+    }
+}
+
+/// A validated array and run, in internal units (s, °/s).
+#[derive(Clone, Debug)]
+pub struct ArrayModel {
+    config: ArrayConfig,
+    samples: usize,
+    arw: Vec<f64>,
+    rrw: Vec<f64>,
+    bias_instability: Vec<f64>,
+    bias_corr_time_s: Vec<f64>,
+    constant_bias: Vec<f64>,
+    quantization: Vec<f64>,
+    range: Option<Vec<f64>>,
+    rrw_corr: DMatrix<f64>,
+    arw_corr: DMatrix<f64>,
+    rrw_chol: DMatrix<f64>,
+    arw_chol: DMatrix<f64>,
+    q_omega: f64,
+}
+
+impl ArrayModel {
+    /// Validates `config`; `max_values` bounds gyros × samples.
+    pub fn new(config: &ArrayConfig, max_values: usize) -> Result<ArrayModel, ModelError> {
+        let n = config.gyros;
+        if n == 0 || n > MAX_GYROS {
+            return Err(out_of_range(
+                "gyros",
+                n as f64,
+                format!("the array has 1 to {MAX_GYROS} gyros"),
+            ));
+        }
+        let rate = positive("sample_rate_hz", config.sample_rate_hz)?;
+        if rate > MAX_SAMPLE_RATE_HZ {
+            return Err(out_of_range(
+                "sample_rate_hz",
+                rate,
+                format!("at most {MAX_SAMPLE_RATE_HZ} Hz"),
+            ));
+        }
+        let duration = positive("duration_s", config.duration_s)?;
+        let samples = whole_samples(duration, rate)?;
+        let values = samples as f64 * n as f64;
+        if values > max_values as f64 {
+            return Err(ModelError::TooLarge {
+                values,
+                limit: max_values,
+            });
+        }
+        let arw = per_gyro(
+            "arw_deg_rt_h",
+            &config.arw_deg_rt_h,
+            n,
+            units::arw_to_internal,
+        )?;
+        let rrw = per_gyro(
+            "rrw_deg_h_rt_h",
+            &config.rrw_deg_h_rt_h,
+            n,
+            units::rrw_to_internal,
+        )?;
+        let bias_instability = per_gyro(
+            "bias_instability_deg_h",
+            &config.bias_instability_deg_h,
+            n,
+            units::bias_to_internal,
+        )?;
+        let bias_corr_time_s = per_gyro("bias_corr_time_s", &config.bias_corr_time_s, n, |v| v)?;
+        for (i, (&tc, &bi)) in bias_corr_time_s.iter().zip(&bias_instability).enumerate() {
+            if bi > 0.0 && tc <= 0.0 {
+                return Err(out_of_range(
+                    &indexed("bias_corr_time_s", i, n, &config.bias_corr_time_s),
+                    tc,
+                    "a correlation time is positive (s)".into(),
+                ));
+            }
+        }
+        let constant_bias = signed_per_gyro(
+            "constant_bias_deg_h",
+            &config.constant_bias_deg_h,
+            n,
+            units::bias_to_internal,
+        )?;
+        let quantization = per_gyro("quantization_deg_s", &config.quantization_deg_s, n, |v| v)?;
+        let range = match &config.range_deg_s {
+            None => None,
+            Some(r) => {
+                let r = per_gyro("range_deg_s", r, n, |v| v)?;
+                if let Some(i) = r.iter().position(|&v| v <= 0.0) {
+                    return Err(out_of_range(
+                        "range_deg_s",
+                        r[i],
+                        "a measurement range is positive (°/s), or null for none".into(),
+                    ));
+                }
+                Some(r)
+            }
+        };
+        let rrw_corr = correlation_matrix("rrw_correlation", &config.rrw_correlation, n)?;
+        let arw_corr = correlation_matrix("arw_correlation", &config.arw_correlation, n)?;
+        let rrw_chol = cholesky_lower("rrw_correlation", &rrw_corr)?;
+        let arw_chol = cholesky_lower("arw_correlation", &arw_corr)?;
+        validate_input(&config.input, rate)?;
+        let sqrt_q = positive(
+            "filter.sqrt_q_omega_deg_h_rt_s",
+            config.filter.sqrt_q_omega_deg_h_rt_s,
+        )?;
+        Ok(ArrayModel {
+            config: config.clone(),
+            samples,
+            arw,
+            rrw,
+            bias_instability,
+            bias_corr_time_s,
+            constant_bias,
+            quantization,
+            range,
+            rrw_corr,
+            arw_corr,
+            rrw_chol,
+            arw_chol,
+            q_omega: units::q_omega_to_internal(sqrt_q),
+        })
+    }
+
+    /// The config this model was validated from.
+    pub fn config(&self) -> &ArrayConfig {
+        &self.config
+    }
+    /// Number of gyros N.
+    pub fn gyros(&self) -> usize {
+        self.config.gyros
+    }
+    /// Number of samples per gyro.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+    /// Sample rate (Hz).
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.config.sample_rate_hz
+    }
+    /// Sample period T (s).
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.config.sample_rate_hz
+    }
+    /// Seed of the random generator.
+    pub fn seed(&self) -> u64 {
+        self.config.seed
+    }
+    /// ARW N_i of each gyro (°/√s).
+    pub fn arw(&self) -> &[f64] {
+        &self.arw
+    }
+    /// RRW K_i of each gyro (°/s/√s).
+    pub fn rrw(&self) -> &[f64] {
+        &self.rrw
+    }
+    /// Stationary σ of each gyro's Gauss–Markov bias (°/s).
+    pub fn bias_instability(&self) -> &[f64] {
+        &self.bias_instability
+    }
+    /// Correlation time of each gyro's Gauss–Markov bias (s).
+    pub fn bias_corr_time_s(&self) -> &[f64] {
+        &self.bias_corr_time_s
+    }
+    /// Constant bias of each gyro (°/s).
+    pub fn constant_bias(&self) -> &[f64] {
+        &self.constant_bias
+    }
+    /// Quantization step of each gyro (°/s; 0 for none).
+    pub fn quantization(&self) -> &[f64] {
+        &self.quantization
+    }
+    /// Measurement range of each gyro (±°/s), if any.
+    pub fn range(&self) -> Option<&[f64]> {
+        self.range.as_deref()
+    }
+    /// Correlation matrix ρ of the RRW noises.
+    pub fn rrw_correlation(&self) -> &DMatrix<f64> {
+        &self.rrw_corr
+    }
+    /// Correlation matrix C^n of the ARW noises.
+    pub fn arw_correlation(&self) -> &DMatrix<f64> {
+        &self.arw_corr
+    }
+    /// Lower Cholesky factor L of the RRW correlation (ρ = L Lᵀ).
+    pub fn rrw_cholesky(&self) -> &DMatrix<f64> {
+        &self.rrw_chol
+    }
+    /// Lower Cholesky factor of the ARW correlation.
+    pub fn arw_cholesky(&self) -> &DMatrix<f64> {
+        &self.arw_chol
+    }
+    /// Continuous RRW covariance Q_b, entries K_i K_j ρ_ij in (°/s)²/s (eq. 6).
+    pub fn rrw_covariance(&self) -> DMatrix<f64> {
+        scaled_covariance(&self.rrw, &self.rrw_corr)
+    }
+    /// Continuous ARW covariance R, entries N_i N_j C^n_ij in °²/s.
+    pub fn arw_covariance(&self) -> DMatrix<f64> {
+        scaled_covariance(&self.arw, &self.arw_corr)
+    }
+    /// q_ω of the filter's rate model, (°/s)²/s.
+    pub fn q_omega(&self) -> f64 {
+        self.q_omega
+    }
+    /// The true input rate profile.
+    pub fn input(&self) -> &InputProfile {
+        &self.config.input
+    }
+    /// The true input rate ω at time `t_s` (°/s).
+    pub fn true_rate(&self, t_s: f64) -> f64 {
+        crate::sim::input_rate(&self.config.input, t_s, self.config.duration_s)
+    }
+}
+
+fn scaled_covariance(sigma: &[f64], corr: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = sigma.len();
+    DMatrix::from_fn(n, n, |i, j| sigma[i] * sigma[j] * corr[(i, j)])
+}
+
+fn out_of_range(field: &str, value: f64, allowed: String) -> ModelError {
+    ModelError::OutOfRange {
+        field: field.to_string(),
+        value,
+        allowed,
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<f64, ModelError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ModelError::NotFinite {
+            field: field.to_string(),
+        })
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, ModelError> {
+    let v = finite(field, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(out_of_range(field, v, "it must be greater than 0".into()))
+    }
+}
+
+fn whole_samples(duration: f64, rate: f64) -> Result<usize, ModelError> {
+    let exact = duration * rate;
+    let rounded = libm::round(exact);
+    if (exact - rounded).abs() > 1e-9 * rounded.max(1.0) {
+        return Err(ModelError::NotWholeSamples { samples: exact });
+    }
+    if rounded < 2.0 {
+        return Err(out_of_range(
+            "duration_s",
+            duration,
+            "a record has at least 2 samples (duration_s × sample_rate_hz ≥ 2)".into(),
+        ));
+    }
+    Ok(rounded as usize)
+}
+
+fn indexed(field: &str, i: usize, _n: usize, v: &PerGyro) -> String {
+    match v {
+        PerGyro::Shared(_) => field.to_string(),
+        PerGyro::Each(_) => format!("{field}[{}]", i + 1),
+    }
+}
+
+fn expand(field: &str, v: &PerGyro, n: usize) -> Result<Vec<f64>, ModelError> {
+    let values = match v {
+        PerGyro::Shared(x) => vec![*x; n],
+        PerGyro::Each(list) if list.len() == n => list.clone(),
+        PerGyro::Each(list) => {
+            return Err(ModelError::WrongLength {
+                field: field.to_string(),
+                expected: n,
+                got: list.len(),
+            })
+        }
+    };
+    for (i, &x) in values.iter().enumerate() {
+        finite(&indexed(field, i, n, v), x)?;
+    }
+    Ok(values)
+}
+
+/// A non-negative per-gyro value, converted to internal units.
+fn per_gyro(
+    field: &str,
+    v: &PerGyro,
+    n: usize,
+    convert: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, ModelError> {
+    let values = expand(field, v, n)?;
+    if let Some(i) = values.iter().position(|&x| x < 0.0) {
+        return Err(out_of_range(
+            &indexed(field, i, n, v),
+            values[i],
+            "it must be 0 (absent) or positive".into(),
+        ));
+    }
+    Ok(values.into_iter().map(convert).collect())
+}
+
+/// A per-gyro value of either sign, converted to internal units.
+fn signed_per_gyro(
+    field: &str,
+    v: &PerGyro,
+    n: usize,
+    convert: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, ModelError> {
+    Ok(expand(field, v, n)?.into_iter().map(convert).collect())
+}
+
+fn correlation_matrix(field: &str, c: &Correlation, n: usize) -> Result<DMatrix<f64>, ModelError> {
+    match c {
+        Correlation::Constant(rho) => {
+            let rho = finite(field, *rho)?;
+            if n > 1 && !(rho > rho_lower_bound(n) && rho < 1.0) {
+                return Err(ModelError::RhoOutOfRange {
+                    field: field.to_string(),
+                    rho,
+                    gyros: n,
+                });
+            }
+            Ok(DMatrix::from_fn(
+                n,
+                n,
+                |i, j| if i == j { 1.0 } else { rho },
+            ))
+        }
+        Correlation::Matrix(rows) => {
+            if rows.len() != n {
+                return Err(ModelError::WrongLength {
+                    field: field.to_string(),
+                    expected: n,
+                    got: rows.len(),
+                });
+            }
+            for (i, row) in rows.iter().enumerate() {
+                if row.len() != n {
+                    return Err(ModelError::WrongLength {
+                        field: format!("{field}[{}]", i + 1),
+                        expected: n,
+                        got: row.len(),
+                    });
+                }
+                for (j, &v) in row.iter().enumerate() {
+                    finite(&format!("{field}[{}][{}]", i + 1, j + 1), v)?;
+                }
+            }
+            check_correlation_entries(field, rows)?;
+            // Symmetric to MATRIX_TOLERANCE: the lower triangle is used.
+            Ok(DMatrix::from_fn(n, n, |i, j| rows[i.max(j)][i.min(j)]))
+        }
+    }
+}
+
+fn check_correlation_entries(field: &str, rows: &[Vec<f64>]) -> Result<(), ModelError> {
+    let n = rows.len();
+    for i in 0..n {
+        if (rows[i][i] - 1.0).abs() > MATRIX_TOLERANCE {
+            return Err(ModelError::NotUnitDiagonal {
+                field: field.to_string(),
+                i: i + 1,
+                value: rows[i][i],
+            });
+        }
+        for j in 0..i {
+            if (rows[i][j] - rows[j][i]).abs() > MATRIX_TOLERANCE {
+                return Err(ModelError::NotSymmetric {
+                    field: field.to_string(),
+                    i: i + 1,
+                    j: j + 1,
+                });
+            }
+            if rows[i][j].abs() > 1.0 {
+                return Err(out_of_range(
+                    &format!("{field}[{}][{}]", i + 1, j + 1),
+                    rows[i][j],
+                    "a correlation factor lies in [−1, 1]".into(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn cholesky_lower(field: &str, corr: &DMatrix<f64>) -> Result<DMatrix<f64>, ModelError> {
+    match corr.clone().cholesky() {
+        Some(ch) => Ok(ch.l()),
+        None => {
+            let eig = corr.clone().symmetric_eigenvalues();
+            Err(ModelError::NotPositiveDefinite {
+                field: field.to_string(),
+                min_eigenvalue: eig.iter().cloned().fold(f64::INFINITY, f64::min),
+            })
+        }
+    }
+}
+
+fn validate_input(input: &InputProfile, rate_hz: f64) -> Result<(), ModelError> {
+    let nyquist = rate_hz / 2.0;
+    let freq = |field: &str, f: f64| -> Result<(), ModelError> {
+        let f = finite(field, f)?;
+        if !(0.0..=nyquist).contains(&f) {
+            return Err(out_of_range(
+                field,
+                f,
+                format!("a frequency lies between 0 and the Nyquist frequency {nyquist} Hz"),
+            ));
+        }
+        Ok(())
+    };
+    match *input {
+        InputProfile::Zero => Ok(()),
+        InputProfile::Constant { rate_deg_s } => finite("input.rate_deg_s", rate_deg_s).map(|_| ()),
+        InputProfile::Sine {
+            amplitude_deg_s,
+            frequency_hz,
+            phase_deg,
+            offset_deg_s,
+        } => {
+            finite("input.amplitude_deg_s", amplitude_deg_s)?;
+            finite("input.phase_deg", phase_deg)?;
+            finite("input.offset_deg_s", offset_deg_s)?;
+            freq("input.frequency_hz", frequency_hz)
+        }
+        InputProfile::Step { rate_deg_s, at_s } => {
+            finite("input.rate_deg_s", rate_deg_s)?;
+            finite("input.at_s", at_s).map(|_| ())
+        }
+        InputProfile::Chirp {
+            amplitude_deg_s,
+            f0_hz,
+            f1_hz,
+        } => {
+            finite("input.amplitude_deg_s", amplitude_deg_s)?;
+            freq("input.f0_hz", f0_hz)?;
+            freq("input.f1_hz", f1_hz)
+        }
+    }
+}
