@@ -20,6 +20,7 @@
 pub mod config;
 pub mod csv;
 pub mod model;
+pub mod presets;
 pub mod record;
 pub mod sim;
 pub mod units;

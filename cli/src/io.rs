@@ -1,0 +1,47 @@
+//! File input and output for the subcommands.
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+use gyroarray::config::ArrayConfig;
+use gyroarray::presets;
+
+/// Reads a text file, with an error that names it.
+pub fn read_text(path: &Path) -> Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The config from `--config FILE` or `--preset NAME` (exactly one is given, clap checks).
+pub fn load_config(config: Option<&Path>, preset: Option<&str>) -> Result<ArrayConfig, String> {
+    match (config, preset) {
+        (Some(path), _) => ArrayConfig::from_json(&read_text(path)?)
+            .map_err(|e| format!("{}: {e}", path.display())),
+        (None, Some(name)) => presets::preset(name).ok_or_else(|| {
+            format!(
+                "--preset: '{name}' is not a preset; choose one of {}",
+                presets::PRESET_NAMES.join(", ")
+            )
+        }),
+        (None, None) => Err("give --config FILE or --preset NAME".into()),
+    }
+}
+
+/// A buffered writer to `path`, or to stdout when `path` is `None` or `-`.
+pub fn output(path: Option<&Path>) -> Result<Box<dyn Write>, String> {
+    match path {
+        Some(p) if p != Path::new("-") => {
+            let f = File::create(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            Ok(Box::new(BufWriter::with_capacity(1 << 20, f)))
+        }
+        _ => Ok(Box::new(BufWriter::with_capacity(
+            1 << 20,
+            io::stdout().lock(),
+        ))),
+    }
+}
+
+/// Maps a write error to a message; a closed pipe (`| head`) is not an error.
+pub fn write_err(e: io::Error) -> String {
+    format!("writing output: {e}")
+}
