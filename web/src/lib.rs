@@ -1,1 +1,13 @@
-//! wasm glue (in progress)
+//! # gyroarray-web
+//!
+//! The page's WebAssembly module: a thin wasm-bindgen layer over the `gyroarray` core
+//! ([`charts`] are plain plotters functions, tested natively with the SVG backend and drawn
+//! in the page with the canvas backend). Errors cross to JavaScript as `JsError` carrying
+//! the core's message; a panic hook reports anything unexpected to the page's console.
+
+pub mod charts;
+
+#[cfg(target_arch = "wasm32")]
+mod draw;
+#[cfg(target_arch = "wasm32")]
+mod session;

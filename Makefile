@@ -1,0 +1,37 @@
+# gyroarray: `make serve` and `make test` install what they need on a fresh machine.
+SHELL := /bin/bash
+PORT ?= 8000
+WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.toml)
+WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+
+.PHONY: serve test wasm deps deps-browser deps-node clean bench
+
+## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
+serve: wasm
+	@echo "Serving http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
+	python3 -m http.server $(PORT) --bind 127.0.0.1 --directory www
+
+## Everything: native tests, wasm tests in Chromium, browser e2e; ends with "N passed, M failed"
+test: deps deps-browser deps-node
+	bash tests/run-all.sh
+
+deps:
+	@rustup target list --installed | grep -qx wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
+	@wasm-bindgen --version 2>/dev/null | grep -qF "$(WASM_BINDGEN_VERSION)" || \
+		cargo install wasm-bindgen-cli --version "$(WASM_BINDGEN_VERSION)"
+
+deps-browser:
+	@if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then \
+		apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y chromium chromium-driver; fi
+
+deps-node:
+	@[ -d tests/e2e/node_modules/playwright-core ] || (cd tests/e2e && npm ci --no-audit --no-fund)
+
+wasm: deps
+	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web
+	wasm-bindgen --target web --no-typescript --out-dir www/pkg $(WASM)
+
+clean:
+	cargo clean
+	rm -rf www/pkg tests/e2e/artifacts

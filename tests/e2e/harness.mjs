@@ -1,0 +1,81 @@
+// Shared set-up for the browser tests: a static server on a free loopback port, and
+// Debian's Chromium driven by playwright-core (it never downloads a browser).
+import { spawn } from 'node:child_process';
+import { mkdtempSync, mkdirSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const ARTIFACTS = join(ROOT, 'tests', 'e2e', 'artifacts');
+
+/** Serves www/ on 127.0.0.1 at a free port; resolves to { url, stop }. */
+export function serve() {
+  return new Promise((resolve, reject) => {
+    const proc = spawn('python3', ['-u', '-m', 'http.server', '0', '--bind', '127.0.0.1', '--directory', join(ROOT, 'www')],
+      { stdio: ['ignore', 'pipe', 'pipe'] });
+    const timer = setTimeout(() => reject(new Error('server did not start')), 10000);
+    proc.stdout.on('data', (chunk) => {
+      const m = /port (\d+)/.exec(chunk.toString());
+      if (m) {
+        clearTimeout(timer);
+        resolve({ url: `http://127.0.0.1:${m[1]}/`, stop: () => proc.kill() });
+      }
+    });
+    proc.stderr.on('data', () => {});
+    proc.on('error', reject);
+  });
+}
+
+/** Launches headless Chromium with a fresh profile; resolves to { browser, close }. */
+export async function launch() {
+  const profile = mkdtempSync(join(tmpdir(), 'gyroarray-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1200, height: 900 },
+    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  return {
+    context,
+    close: async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); },
+  };
+}
+
+/**
+ * Opens the page and records console errors, page errors and any request that leaves
+ * the page's origin. Waits until the page says it is ready.
+ */
+export async function openPage(context, url) {
+  const page = await context.newPage();
+  const problems = [];
+  page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
+  page.on('pageerror', (e) => problems.push('pageerror: ' + e.message));
+  page.on('request', (r) => {
+    const u = r.url();
+    if (!u.startsWith(url) && !u.startsWith('blob:') && !u.startsWith('data:')) problems.push('request left the page: ' + u);
+  });
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+  return { page, problems };
+}
+
+/** Saves a screenshot of `locator` (or the page) under tests/e2e/artifacts/. */
+export async function screenshot(target, name) {
+  mkdirSync(ARTIFACTS, { recursive: true });
+  const full = typeof target.goto === 'function' ? { fullPage: true } : {};
+  await target.screenshot({ path: join(ARTIFACTS, name + '.png'), ...full });
+}
+
+/** Number of canvas pixels that are not plain white (a chart draws some). */
+export function inkedPixels(page, selector) {
+  return page.$eval(selector, (c) => {
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) n++;
+    return n;
+  });
+}

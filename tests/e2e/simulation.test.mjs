@@ -1,0 +1,74 @@
+// Issue 2: the page loads cleanly, simulates, draws, validates, and its CSV is
+// byte-identical to the native CLI's for the same config and seed.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+
+let server, browser;
+before(async () => { server = await serve(); browser = await launch(); });
+after(async () => { await browser?.close(); server?.stop(); });
+
+test('page loads without console errors and the first simulation draws Figure 5(a)', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  assert.match(await page.textContent('#sim-status'), /Simulated 8 gyros × 36,000 samples/);
+  const inked = await inkedPixels(page, '#fig5a');
+  assert.ok(inked > 5000, `only ${inked} non-white pixels on the canvas`);
+  await screenshot(page, 'simulation-default');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('an invalid ρ shows the bound beside its field, keeps the text and the chart', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  const before = await inkedPixels(page, '#fig5a');
+  await page.fill('#f-rrw-rho', '-0.143');
+  await page.click('#simulate');
+  const msg = await page.textContent('[data-err="rrw_correlation"]');
+  assert.match(msg, /-0\.142857 < ρ < 1/);
+  assert.equal(await page.inputValue('#f-rrw-rho'), '-0.143');
+  assert.equal(await page.getAttribute('#f-rrw-rho', 'aria-invalid'), 'true');
+  assert.equal(await inkedPixels(page, '#fig5a'), before);
+  await page.fill('#f-arw', '0.1, x');
+  await page.fill('#f-rrw-rho', '0');
+  await page.click('#simulate');
+  assert.match(await page.textContent('[data-err="arw_deg_rt_h"]'), /arw_deg_rt_h/);
+  assert.equal(await page.inputValue('#f-arw'), '0.1, x');
+  await screenshot(page.locator('#sim-form'), 'simulation-invalid');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('same seed gives a byte-identical CSV in the page and natively', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await page.fill('#f-gyros', '3');
+  await page.fill('#f-duration', '120');
+  await page.fill('#f-seed', '20261212');
+  await page.fill('#f-rrw-rho', '[[1, 0.3, -0.2], [0.3, 1, 0.1], [-0.2, 0.1, 1]]');
+  await page.fill('#f-bi', '5');
+  await page.fill('#f-q', '1e-4');
+  await page.selectOption('#f-input', 'sine');
+  await page.click('#simulate');
+  await page.waitForFunction(() => /Simulated 3 gyros/.test(document.querySelector('#sim-status').textContent));
+  const [configDownload] = await Promise.all([page.waitForEvent('download'), page.click('#export-config')]);
+  const dir = mkdtempSync(join(tmpdir(), 'gyroarray-e2e-'));
+  const configPath = join(dir, 'config.json');
+  await configDownload.saveAs(configPath);
+  await page.click('#export-csv');
+  await page.waitForFunction(() => /^[0-9a-f]{64}$/.test(document.querySelector('#csv-sha256').textContent));
+  const pageHash = await page.textContent('#csv-sha256');
+  const csv = execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'simulate', '--config', configPath],
+    { cwd: ROOT, maxBuffer: 1 << 28 });
+  const nativeHash = createHash('sha256').update(csv).digest('hex');
+  assert.equal(csv.toString().split('\n')[0], 'time_s,gyro_1,gyro_2,gyro_3,true_rate');
+  assert.equal(pageHash, nativeHash);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -1,0 +1,332 @@
+//! The frame every chart panel shares: title, a legend strip above the plot, axes with
+//! labelled ticks and grid, lines split at skipped points, annotations, and the "no data"
+//! caption.
+//!
+//! The legend is drawn outside the plotting area, as a row (or rows) of swatches and labels
+//! between the title and the plot, so it never hides data.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axis::Axis;
+use super::style::{self, font, LineLook, Role};
+use super::ChartError;
+
+/// A chart panel's plotting context.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
+
+/// One legend entry: a line swatch (with a dot when the series has markers) and its label.
+#[derive(Debug, Clone)]
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub look: LineLook,
+    pub marker: bool,
+}
+
+impl LegendEntry {
+    pub(crate) fn new(label: &str, look: LineLook) -> Self {
+        LegendEntry {
+            label: label.to_string(),
+            look,
+            marker: false,
+        }
+    }
+}
+
+/// What a panel shows around its data.
+pub(crate) struct Panel {
+    pub title: String,
+    pub title_px: f64,
+    pub legend: Vec<LegendEntry>,
+    pub x: Axis,
+    pub y: Axis,
+    pub x_desc: String,
+    pub y_desc: String,
+    /// Nothing drawable: write "no data" in the plotting area.
+    pub empty: bool,
+    /// Width of the y label area; `None` fits the y tick labels. Stacked panels pass the
+    /// same width so their plotting areas line up.
+    pub y_label_px: Option<u32>,
+}
+
+const MARGIN: u32 = 8;
+const MARGIN_RIGHT: u32 = 22;
+const LEGEND_ROW_PX: u32 = 20;
+const SWATCH_PX: i32 = 24;
+
+/// Draws the panel's title, legend and axes on `area`, then calls `plot` to draw the data.
+pub(crate) fn draw_panel<DB, F>(
+    area: &DrawingArea<DB, Shift>,
+    panel: Panel,
+    plot: F,
+) -> Result<(), ChartError>
+where
+    DB: DrawingBackend,
+    F: FnOnce(&mut Chart<'_, DB>) -> Result<(), ChartError>,
+{
+    let y_label_px = panel
+        .y_label_px
+        .unwrap_or_else(|| y_label_area_px(&panel.y));
+    // Without an x description (a panel stacked above another) only tick labels need room.
+    let x_label_px = if panel.x_desc.is_empty() {
+        style::TICK_PX + 12.0
+    } else {
+        style::TICK_PX + style::AXIS_LABEL_PX + 20.0
+    };
+    let mut rest = area.clone();
+    if !panel.title.is_empty() {
+        let title_h = (panel.title_px * 1.6).round() as u32;
+        let (top, below) = rest.split_vertically(title_h);
+        let (w, _) = top.dim_in_pixel();
+        top.draw(&Text::new(
+            panel.title.clone(),
+            (w as i32 / 2, title_h as i32 / 2 + 2),
+            font(panel.title_px).pos(Pos::new(HPos::Center, VPos::Center)),
+        ))?;
+        rest = below;
+    }
+    if !panel.legend.is_empty() {
+        let left = (MARGIN + y_label_px) as i32;
+        let rows = legend_rows(&rest, &panel.legend, left)?;
+        let h = LEGEND_ROW_PX * rows.len() as u32 + 4;
+        let (top, below) = rest.split_vertically(h);
+        draw_legend(&top, &panel.legend, &rows)?;
+        rest = below;
+    }
+    let mut chart = ChartBuilder::on(&rest)
+        .margin(MARGIN)
+        .margin_right(MARGIN_RIGHT)
+        .x_label_area_size(x_label_px as u32)
+        .y_label_area_size(y_label_px)
+        .build_cartesian_2d(panel.x, panel.y)?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_desc)
+        .y_desc(panel.y_desc)
+        .axis_desc_style(font(style::AXIS_LABEL_PX))
+        .label_style(font(style::TICK_PX))
+        .bold_line_style(style::GRID_BOLD)
+        .light_line_style(style::GRID_LIGHT)
+        .axis_style(style::INK)
+        .draw()?;
+    if panel.empty {
+        let pa = chart.plotting_area().strip_coord_spec();
+        let (w, h) = pa.dim_in_pixel();
+        pa.draw(&Text::new(
+            "no data",
+            (w as i32 / 2, h as i32 / 2),
+            font(style::AXIS_LABEL_PX)
+                .color(&style::GYRO_COLORS[7])
+                .pos(Pos::new(HPos::Center, VPos::Center)),
+        ))?;
+    }
+    plot(&mut chart)
+}
+
+/// Width of the y label area: the widest tick label plus the rotated axis description.
+pub(crate) fn y_label_area_px(y: &Axis) -> u32 {
+    let widest = [y.lo(), y.hi()]
+        .into_iter()
+        .chain(plotters::coord::ranged1d::Ranged::key_points(y, 100usize))
+        .map(|v| y.label(v).chars().count())
+        .max()
+        .unwrap_or(1);
+    (widest as f64 * 0.6 * style::TICK_PX + style::AXIS_LABEL_PX + 22.0).round() as u32
+}
+
+/// Places legend entries in rows that fit the area's width, starting at `left` pixels.
+/// Returns, for each row, the entries' x positions and indices.
+fn legend_rows<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    left: i32,
+) -> Result<Vec<Vec<(i32, usize)>>, ChartError> {
+    let (w, _) = area.dim_in_pixel();
+    let right = w as i32 - MARGIN_RIGHT as i32;
+    let style = font(style::LEGEND_PX);
+    let mut rows: Vec<Vec<(i32, usize)>> = vec![Vec::new()];
+    let mut x = left;
+    for (i, e) in entries.iter().enumerate() {
+        let (tw, _) = area.estimate_text_size(&e.label, &style)?;
+        let width = SWATCH_PX + 6 + tw as i32;
+        let row_is_empty = rows.last().is_none_or(|r| r.is_empty());
+        if x + width > right && !row_is_empty {
+            rows.push(Vec::new());
+            x = left;
+        }
+        if let Some(row) = rows.last_mut() {
+            row.push((x, i));
+        }
+        x += width + 18;
+    }
+    Ok(rows)
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    rows: &[Vec<(i32, usize)>],
+) -> Result<(), ChartError> {
+    for (r, row) in rows.iter().enumerate() {
+        let y = LEGEND_ROW_PX as i32 * r as i32 + LEGEND_ROW_PX as i32 / 2 + 2;
+        for &(x, i) in row {
+            let e = &entries[i];
+            draw_swatch(area, (x, y), e)?;
+            area.draw(&Text::new(
+                e.label.clone(),
+                (x + SWATCH_PX + 6, y),
+                font(style::LEGEND_PX).pos(Pos::new(HPos::Left, VPos::Center)),
+            ))?;
+        }
+    }
+    Ok(())
+}
+
+/// A legend swatch drawn with rectangles (never polylines, so data paths stay countable).
+fn draw_swatch<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    e: &LegendEntry,
+) -> Result<(), ChartError> {
+    let half = (e.look.width as i32 + 1) / 2;
+    let fill = e.look.color.filled();
+    let pieces: &[(i32, i32)] = if e.look.dashed {
+        &[(0, 6), (9, 15), (18, 24)]
+    } else {
+        &[(0, SWATCH_PX)]
+    };
+    for &(a, b) in pieces {
+        area.draw(&Rectangle::new(
+            [(x + a, y - half), (x + b, y + half)],
+            fill,
+        ))?;
+    }
+    if e.marker {
+        area.draw(&Circle::new((x + SWATCH_PX / 2, y), 3, fill))?;
+    }
+    Ok(())
+}
+
+/// The panel's axes.
+pub(crate) fn axes<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> (Axis, Axis) {
+    let cs = chart.as_coord_spec();
+    (cs.x_spec().clone(), cs.y_spec().clone())
+}
+
+/// Splits points into runs of consecutive points that both axes can show.
+pub(crate) fn runs<I>(points: I, x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>>
+where
+    I: IntoIterator<Item = (f64, f64)>,
+{
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for (px, py) in points {
+        if x.scale().accepts(px) && y.scale().accepts(py) {
+            current.push((px, py));
+        } else if !current.is_empty() {
+            out.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
+
+/// Draws one polyline (solid or dashed per `look`); a run of one point is drawn as a dot.
+pub(crate) fn draw_run<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    run: &[(f64, f64)],
+    look: LineLook,
+) -> Result<(), ChartError> {
+    match run {
+        [] => {}
+        [p] => {
+            chart.draw_series(std::iter::once(Circle::new(*p, 2, look.color.filled())))?;
+        }
+        _ if look.dashed => {
+            chart.draw_series(DashedLineSeries::new(
+                run.iter().copied(),
+                7,
+                5,
+                look.stroke(),
+            ))?;
+        }
+        _ => {
+            chart.draw_series(LineSeries::new(run.iter().copied(), look.stroke()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws dots of `look`'s colour at every point.
+pub(crate) fn draw_markers<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[(f64, f64)],
+    look: LineLook,
+) -> Result<(), ChartError> {
+    chart.draw_series(
+        points
+            .iter()
+            .map(|&p| Circle::new(p, 3, look.color.filled())),
+    )?;
+    Ok(())
+}
+
+/// Writes `text` at data point `at`, shifted by `offset` pixels, with the given anchor.
+pub(crate) fn draw_note<DB: DrawingBackend>(
+    chart: &Chart<'_, DB>,
+    text: &str,
+    at: (f64, f64),
+    offset: (i32, i32),
+    anchor: Pos,
+    color: RGBColor,
+) -> Result<(), ChartError> {
+    let pa = chart.plotting_area();
+    let (bx, by) = pa.get_base_pixel();
+    let (px, py) = chart.backend_coord(&at);
+    pa.strip_coord_spec().draw(&Text::new(
+        text.to_string(),
+        (px - bx + offset.0, py - by + offset.1),
+        font(style::NOTE_PX).color(&color).pos(anchor),
+    ))?;
+    Ok(())
+}
+
+/// Indices of `items` sorted by drawing order of their roles (stable).
+pub(crate) fn draw_order<T>(items: &[T], role: impl Fn(&T) -> Role) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..items.len()).collect();
+    idx.sort_by_key(|&i| style::z_order(role(&items[i])));
+    idx
+}
+
+/// The part of the straight line through `a` and `b` (in axis fractions) inside the unit
+/// square, as values; `None` if it misses the plotting area.
+pub(crate) fn clip_line(
+    x: &Axis,
+    y: &Axis,
+    a: (f64, f64),
+    b: (f64, f64),
+) -> Option<((f64, f64), (f64, f64))> {
+    let (ax, ay) = (x.fraction(a.0), y.fraction(a.1));
+    let (bx, by) = (x.fraction(b.0), y.fraction(b.1));
+    let (dx, dy) = (bx - ax, by - ay);
+    let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+    for (p, d) in [(ax, dx), (ay, dy)] {
+        if d.abs() < 1e-15 {
+            if !(0.0..=1.0).contains(&p) {
+                return None;
+            }
+        } else {
+            let (u, v) = ((0.0 - p) / d, (1.0 - p) / d);
+            t0 = t0.max(u.min(v));
+            t1 = t1.min(u.max(v));
+        }
+    }
+    if !(t0.is_finite() && t1.is_finite()) || t0 >= t1 {
+        return None;
+    }
+    let at = |t: f64| (x.at_fraction(ax + t * dx), y.at_fraction(ay + t * dy));
+    Some((at(t0), at(t1)))
+}

@@ -1,0 +1,260 @@
+//! Noise density √PSD against frequency, log–log (paper, Figure 12), with optional
+//! horizontal read-out levels (e.g. the white-noise level of each signal).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axis::{Axis, Bounds, Scale};
+use super::frame::{self, LegendEntry, Panel};
+use super::style::{self, LineLook, Role};
+use super::{check_same_len, ChartError};
+
+/// One noise-density curve.
+#[derive(Debug, Clone, Copy)]
+pub struct PsdCurve<'a> {
+    /// Legend text (empty: no legend entry).
+    pub label: &'a str,
+    pub role: Role,
+    /// Frequencies in Hz (a DC bin at 0 Hz is skipped on the log axis).
+    pub freq_hz: &'a [f64],
+    /// √PSD (one-sided) at each frequency, in the chart's unit.
+    pub density: &'a [f64],
+}
+
+/// A horizontal dashed read-out line with a label at its right end.
+#[derive(Debug, Clone, Copy)]
+pub struct Level<'a> {
+    pub value: f64,
+    pub label: &'a str,
+    /// Colour of the line and label (the role's colour; dashed in any case).
+    pub role: Role,
+}
+
+/// Everything the noise-density chart shows.
+#[derive(Debug, Clone, Copy)]
+pub struct PsdChart<'a> {
+    pub title: &'a str,
+    /// Unit of the density, shown in the y label, e.g. "°/s/√Hz".
+    pub unit: &'a str,
+    pub curves: &'a [PsdCurve<'a>],
+    pub levels: &'a [Level<'a>],
+}
+
+/// Draws the noise-density chart.
+///
+/// Points with a non-positive or non-finite frequency or density are skipped (a line breaks
+/// there); levels that are not positive and finite are skipped. With no drawable curve point
+/// the frame and "no data" are drawn.
+///
+/// # Errors
+/// [`ChartError::InvalidInput`] if a curve's `freq_hz` and `density` differ in length;
+/// [`ChartError::Backend`] if drawing fails.
+pub fn draw_psd<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &PsdChart<'_>,
+) -> Result<(), ChartError> {
+    for c in chart.curves {
+        check_same_len(
+            "noise-density curve",
+            c.label,
+            c.freq_hz.len(),
+            c.density.len(),
+        )?;
+    }
+    let order = frame::draw_order(chart.curves, |c| c.role);
+    let (mut xb, mut yb) = (Bounds::new(Scale::Log), Bounds::new(Scale::Log));
+    let mut legend = Vec::new();
+    for &i in &order {
+        let c = &chart.curves[i];
+        let mut any = false;
+        for (&f, &d) in c.freq_hz.iter().zip(c.density) {
+            if Scale::Log.accepts(f) && Scale::Log.accepts(d) {
+                any = true;
+                xb.add(f);
+                yb.add(d);
+            }
+        }
+        if any && !c.label.is_empty() {
+            legend.push(LegendEntry::new(c.label, style::look(c.role)));
+        }
+    }
+    let empty = xb.get().is_none();
+    chart.levels.iter().for_each(|l| yb.add(l.value));
+    let panel = Panel {
+        title: chart.title.to_string(),
+        title_px: style::TITLE_PX,
+        legend,
+        x: Axis::fit(&xb, 10),
+        y: Axis::fit(&yb, 7),
+        x_desc: "frequency (Hz)".into(),
+        y_desc: format!("noise density ({})", chart.unit),
+        empty,
+        y_label_px: None,
+    };
+    frame::draw_panel(area, panel, |ctx| {
+        let (x, y) = frame::axes(ctx);
+        for &i in &order {
+            let c = &chart.curves[i];
+            let pts = c.freq_hz.iter().copied().zip(c.density.iter().copied());
+            for run in frame::runs(pts, &x, &y) {
+                frame::draw_run(ctx, &run, style::look(c.role))?;
+            }
+        }
+        for l in chart.levels.iter().filter(|l| y.shows(l.value)) {
+            let look = LineLook {
+                width: 1,
+                dashed: true,
+                ..style::look(l.role)
+            };
+            frame::draw_run(ctx, &[(x.lo(), l.value), (x.hi(), l.value)], look)?;
+            let anchor = Pos::new(HPos::Right, VPos::Bottom);
+            frame::draw_note(
+                ctx,
+                l.label,
+                (x.hi(), l.value),
+                (-6, -3),
+                anchor,
+                look.color,
+            )?;
+        }
+        Ok(())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+
+    /// A white level plus a 1/f rise: density(f) = w·√(1 + (f_c/f)²).
+    fn curve(w: f64, fc: f64) -> (Vec<f64>, Vec<f64>) {
+        let f: Vec<f64> = (0..=500).map(|k| k as f64 * 0.2).collect();
+        let d = f
+            .iter()
+            .map(|&f| w * (1.0 + (fc / f).powi(2)).sqrt())
+            .collect();
+        (f, d)
+    }
+
+    #[test]
+    fn draws_curves_levels_and_labels() {
+        let (f, g) = curve(0.040, 0.5);
+        let (_, v) = curve(0.009, 0.2);
+        let curves = [
+            PsdCurve {
+                label: "virtual gyro (Kalman)",
+                role: Role::Kalman,
+                freq_hz: &f,
+                density: &v,
+            },
+            PsdCurve {
+                label: "gyro 1",
+                role: Role::Gyro(0),
+                freq_hz: &f,
+                density: &g,
+            },
+        ];
+        let levels = [
+            Level {
+                value: 0.040,
+                label: "0.040 °/s/√Hz",
+                role: Role::Gyro(0),
+            },
+            Level {
+                value: 0.009,
+                label: "0.009 °/s/√Hz",
+                role: Role::Kalman,
+            },
+        ];
+        let chart = PsdChart {
+            title: "Noise density",
+            unit: "°/s/√Hz",
+            curves: &curves,
+            levels: &levels,
+        };
+        let svg = render_ok(|a| draw_psd(a, &chart));
+        write_preview("psd", &svg);
+        assert_texts(
+            &svg,
+            &[
+                "Noise density",
+                "frequency (Hz)",
+                "noise density (°/s/√Hz)",
+                "gyro 1",
+                "virtual gyro (Kalman)",
+                "0.040 °/s/√Hz",
+                "0.009 °/s/√Hz",
+            ],
+        );
+        // One curve (the DC bin is skipped, not a break) plus several dashes of its level.
+        assert!(count(&svg, "polyline", style::KALMAN_COLOR) > 5);
+        let solid = |svg: &str, c: RGBColor| {
+            svg.split("<polyline")
+                .filter(|p| {
+                    p.contains(&format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2))
+                        && p.contains("stroke-width=\"2\"")
+                })
+                .count()
+        };
+        assert_eq!(solid(&svg, style::KALMAN_COLOR), 1);
+        assert_eq!(count(&svg, "polyline", style::GYRO_COLORS[0]) > 5, true);
+    }
+
+    #[test]
+    fn edge_cases() {
+        let empty = PsdChart {
+            title: "",
+            unit: "°/s/√Hz",
+            curves: &[],
+            levels: &[],
+        };
+        assert_texts(&render_ok(|a| draw_psd(a, &empty)), &["no data"]);
+        let f = [0.0, 1.0, 2.0];
+        let d = [1.0, 1.0, 1.0];
+        let curves = [PsdCurve {
+            label: "flat",
+            role: Role::Mean,
+            freq_hz: &f,
+            density: &d,
+        }];
+        let svg = render_ok(|a| {
+            draw_psd(
+                a,
+                &PsdChart {
+                    curves: &curves,
+                    ..empty
+                },
+            )
+        });
+        assert_eq!(count(&svg, "polyline", style::MEAN_COLOR), 1);
+        let levels = [Level {
+            value: -1.0,
+            label: "neg",
+            role: Role::Theory,
+        }];
+        render_ok(|a| {
+            draw_psd(
+                a,
+                &PsdChart {
+                    levels: &levels,
+                    ..empty
+                },
+            )
+        });
+        let bad = [PsdCurve {
+            freq_hz: &f[..2],
+            ..curves[0]
+        }];
+        let err = render((900, 420), |a| {
+            draw_psd(
+                a,
+                &PsdChart {
+                    curves: &bad,
+                    ..empty
+                },
+            )
+        });
+        assert!(matches!(err, Err(ChartError::InvalidInput(_))));
+    }
+}

@@ -1,0 +1,109 @@
+//! The simulation handle the page's worker owns, and config checks for the form.
+
+use gyroarray::config::ArrayConfig;
+use gyroarray::model::{ModelError, PAGE_MAX_RECORD_VALUES};
+use gyroarray::presets;
+use gyroarray::record::Record;
+use gyroarray::{csv, sim};
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(start)]
+fn start() {
+    console_error_panic_hook::set_once();
+}
+
+fn model_error(e: &ModelError) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// Checks a config for the page's form. Returns `""` when it is valid, otherwise JSON
+/// `{"field": "...", "message": "..."}` naming the key so the page can show the message
+/// beside that field.
+#[wasm_bindgen(js_name = checkConfig)]
+pub fn check_config(json: &str) -> String {
+    match ArrayConfig::from_json(json).and_then(|c| c.validate_with_limit(PAGE_MAX_RECORD_VALUES)) {
+        Ok(_) => String::new(),
+        Err(e) => serde_json::json!({"field": e.field(), "message": e.to_string()}).to_string(),
+    }
+}
+
+/// The names of the built-in presets.
+#[wasm_bindgen(js_name = presetNames)]
+pub fn preset_names() -> Vec<String> {
+    presets::PRESET_NAMES
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
+/// The config JSON of a preset.
+#[wasm_bindgen(js_name = presetConfig)]
+pub fn preset_config(name: &str) -> Result<String, JsError> {
+    presets::preset(name)
+        .map(|c| c.to_json())
+        .ok_or_else(|| JsError::new(&format!("'{name}' is not a preset")))
+}
+
+/// Largest gyros × samples the page simulates.
+#[wasm_bindgen(js_name = pageMaxRecordValues)]
+pub fn page_max_record_values() -> f64 {
+    PAGE_MAX_RECORD_VALUES as f64
+}
+
+/// A simulated record, owned by the worker that computed it.
+#[wasm_bindgen]
+pub struct Simulation {
+    record: Record,
+}
+
+#[wasm_bindgen]
+impl Simulation {
+    /// Validates `json` (page record limit) and simulates it.
+    #[wasm_bindgen(constructor)]
+    pub fn new(json: &str) -> Result<Simulation, JsError> {
+        let cfg = ArrayConfig::from_json(json).map_err(|e| model_error(&e))?;
+        let model = cfg
+            .validate_with_limit(PAGE_MAX_RECORD_VALUES)
+            .map_err(|e| model_error(&e))?;
+        Ok(Simulation {
+            record: sim::simulate(&model),
+        })
+    }
+
+    /// Number of gyros.
+    pub fn gyros(&self) -> usize {
+        self.record.channels.len()
+    }
+
+    /// Samples per gyro.
+    pub fn samples(&self) -> usize {
+        self.record.len()
+    }
+
+    /// Sample rate (Hz).
+    #[wasm_bindgen(js_name = sampleRateHz)]
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.record.sample_rate_hz
+    }
+
+    /// Rate samples of gyro `i` (0-based), °/s.
+    pub fn channel(&self, i: usize) -> Result<Vec<f64>, JsError> {
+        self.record.channels.get(i).cloned().ok_or_else(|| {
+            JsError::new(&format!(
+                "gyro index {i}: the array has {} gyros",
+                self.gyros()
+            ))
+        })
+    }
+
+    /// The true input rate, °/s.
+    #[wasm_bindgen(js_name = trueRate)]
+    pub fn true_rate(&self) -> Vec<f64> {
+        self.record.true_rate.clone().unwrap_or_default()
+    }
+
+    /// The record as CSV, byte-identical to `gyroarray simulate` for the same config.
+    pub fn csv(&self) -> String {
+        csv::to_csv(&self.record)
+    }
+}

@@ -1,0 +1,14 @@
+// Page setup: load the wasm module, then wire each section.
+import init from '../pkg/gyroarray_web.js';
+import { setup as setupSimulation } from './sim-section.js';
+
+const status = document.getElementById('load-status');
+try {
+  await init();
+  setupSimulation();
+  status.textContent = '';
+  document.body.dataset.ready = 'true';
+} catch (e) {
+  status.textContent = 'The page could not start: ' + (e instanceof Error ? e.message : String(e));
+  status.classList.add('error');
+}
