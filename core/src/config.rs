@@ -23,7 +23,10 @@ pub const DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S: f64 = 11_500.0;
 
 /// A value shared by every gyro, or one value per gyro.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged, expecting = "a number or a list of numbers, one per gyro")]
+#[serde(
+    untagged,
+    expecting = "expected a number or a list of numbers, one per gyro"
+)]
 pub enum PerGyro {
     /// The same value for every gyro.
     Shared(f64),
@@ -42,7 +45,7 @@ impl Default for PerGyro {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(
     untagged,
-    expecting = "a number (constant correlation) or an N×N list of lists"
+    expecting = "expected a number (constant correlation) or an N×N list of lists"
 )]
 pub enum Correlation {
     /// The same correlation factor ρ between every pair of gyros.

@@ -34,7 +34,7 @@ pub struct MinMax {
 /// sample. `columns == 0` or an empty slice gives an empty vector.
 ///
 /// ```
-/// # use charts::charts::timeseries::decimate_minmax;
+/// # use gyroarray_web::charts::timeseries::decimate_minmax;
 /// let bins = decimate_minmax(&[1.0, 5.0, -2.0, 0.0], 2);
 /// assert_eq!((bins[0].min, bins[0].max), (1.0, 5.0));
 /// assert_eq!((bins[1].min, bins[1].max), (-2.0, 0.0));

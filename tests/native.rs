@@ -1,0 +1,40 @@
+//! Runs every shared check of `gyroarray-tests` natively.
+
+fn run(name: &str) {
+    let (_, check) = gyroarray_tests::ALL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("check exists");
+    if let Err(e) = check() {
+        panic!("{name}: {e}");
+    }
+}
+
+#[test]
+fn bad_configs() {
+    run("bad configs give their messages");
+}
+
+#[test]
+fn rrw_increment_covariance() {
+    run("RRW increments have the requested covariance");
+}
+
+#[test]
+fn arw_covariance() {
+    run("ARW noise has the requested covariance");
+}
+
+#[test]
+fn gauss_markov_bias() {
+    run("Gauss–Markov bias has its variance and correlation");
+}
+
+#[test]
+fn every_check_has_a_test() {
+    assert_eq!(
+        gyroarray_tests::ALL.len(),
+        4,
+        "add a #[test] for the new check"
+    );
+}

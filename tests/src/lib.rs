@@ -1,0 +1,25 @@
+//! Checks of the gyroarray core that run on both targets: `tests/native.rs` calls each one
+//! under `cargo test`, and `web/tests/wasm.rs` calls the same functions under
+//! wasm-bindgen-test in headless Chromium, so a difference between the two builds fails.
+//!
+//! Each check returns `Err(description)` on failure, so the caller's harness reports it.
+
+pub mod bad_configs;
+pub mod statistics;
+
+/// Every check, by name.
+pub const ALL: &[(&str, fn() -> Result<(), String>)] = &[
+    ("bad configs give their messages", bad_configs::check_all),
+    (
+        "RRW increments have the requested covariance",
+        statistics::rrw_increment_covariance,
+    ),
+    (
+        "ARW noise has the requested covariance",
+        statistics::arw_covariance,
+    ),
+    (
+        "Gauss–Markov bias has its variance and correlation",
+        statistics::gauss_markov_bias,
+    ),
+];

@@ -1,0 +1,45 @@
+//! The shared core checks and the wasm API, run in headless Chromium by wasm-bindgen-test.
+#![cfg(target_arch = "wasm32")]
+
+use wasm_bindgen_test::*;
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn run(name: &str) {
+    let (_, check) = gyroarray_tests::ALL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("check exists");
+    if let Err(e) = check() {
+        panic!("{name}: {e}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn bad_configs() {
+    run("bad configs give their messages");
+}
+
+#[wasm_bindgen_test]
+fn rrw_increment_covariance() {
+    run("RRW increments have the requested covariance");
+}
+
+#[wasm_bindgen_test]
+fn arw_covariance() {
+    run("ARW noise has the requested covariance");
+}
+
+#[wasm_bindgen_test]
+fn gauss_markov_bias() {
+    run("Gauss–Markov bias has its variance and correlation");
+}
+
+#[wasm_bindgen_test]
+fn every_check_has_a_wasm_test() {
+    assert_eq!(
+        gyroarray_tests::ALL.len(),
+        4,
+        "add a #[wasm_bindgen_test] for the new check"
+    );
+}
