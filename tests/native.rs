@@ -31,10 +31,15 @@ fn gauss_markov_bias() {
 }
 
 #[test]
+fn npy_files() {
+    run(".npy files written by NumPy");
+}
+
+#[test]
 fn every_check_has_a_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        4,
+        5,
         "add a #[test] for the new check"
     );
 }

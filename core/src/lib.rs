@@ -20,6 +20,7 @@
 pub mod config;
 pub mod csv;
 pub mod model;
+pub mod npy;
 pub mod presets;
 pub mod record;
 pub mod sim;

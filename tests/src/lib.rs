@@ -5,10 +5,14 @@
 //! Each check returns `Err(description)` on failure, so the caller's harness reports it.
 
 pub mod bad_configs;
+pub mod npy_files;
 pub mod statistics;
 
+/// A check: `Ok` or what went wrong.
+pub type Check = fn() -> Result<(), String>;
+
 /// Every check, by name.
-pub const ALL: &[(&str, fn() -> Result<(), String>)] = &[
+pub const ALL: &[(&str, Check)] = &[
     ("bad configs give their messages", bad_configs::check_all),
     (
         "RRW increments have the requested covariance",
@@ -22,4 +26,5 @@ pub const ALL: &[(&str, fn() -> Result<(), String>)] = &[
         "Gauss–Markov bias has its variance and correlation",
         statistics::gauss_markov_bias,
     ),
+    (".npy files written by NumPy", npy_files::check_all),
 ];

@@ -36,10 +36,15 @@ fn gauss_markov_bias() {
 }
 
 #[wasm_bindgen_test]
+fn npy_files() {
+    run(".npy files written by NumPy");
+}
+
+#[wasm_bindgen_test]
 fn every_check_has_a_wasm_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        4,
+        5,
         "add a #[wasm_bindgen_test] for the new check"
     );
 }

@@ -394,6 +394,8 @@ fn correlation_matrix(field: &str, c: &Correlation, n: usize) -> Result<DMatrix<
     }
 }
 
+// Index loops read as the matrix entries (i, j) they check.
+#[allow(clippy::needless_range_loop)]
 fn check_correlation_entries(field: &str, rows: &[Vec<f64>]) -> Result<(), ModelError> {
     let n = rows.len();
     for i in 0..n {
