@@ -52,11 +52,12 @@ export async function launch() {
 export async function openPage(context, url) {
   const page = await context.newPage();
   const problems = [];
+  const origin = new URL(url).origin + '/';
   page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
   page.on('pageerror', (e) => problems.push('pageerror: ' + e.message));
   page.on('request', (r) => {
     const u = r.url();
-    if (!u.startsWith(url) && !u.startsWith('blob:') && !u.startsWith('data:')) problems.push('request left the page: ' + u);
+    if (!u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:')) problems.push('request left the page: ' + u);
   });
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });

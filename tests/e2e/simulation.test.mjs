@@ -72,3 +72,30 @@ test('same seed gives a byte-identical CSV in the page and natively', async () =
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('a shared URL reopens the same run (same CSV bytes)', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await page.fill('#f-gyros', '4');
+  await page.fill('#f-duration', '30');
+  await page.fill('#f-seed', '99');
+  await page.selectOption('#f-input', 'step');
+  await page.fill('#f-in-at', '12.5');
+  await page.click('#simulate');
+  await page.waitForFunction(() => /Simulated 4 gyros/.test(document.querySelector('#sim-status').textContent));
+  const hashOf = async (p) => {
+    await p.click('#export-csv');
+    await p.waitForFunction(() => /^[0-9a-f]{64}$/.test(document.querySelector('#csv-sha256').textContent));
+    return p.textContent('#csv-sha256');
+  };
+  const first = await hashOf(page);
+  const shared = page.url();
+  assert.match(shared, /seed=99/);
+  const again = await openPage(browser.context, shared);
+  await again.page.waitForFunction(() => /Simulated 4 gyros/.test(document.querySelector('#sim-status').textContent));
+  assert.equal(await again.page.inputValue('#f-in-at'), '12.5');
+  assert.equal(await hashOf(again.page), first);
+  assert.deepEqual([...problems, ...again.problems], []);
+  await page.close();
+  await again.page.close();
+});

@@ -1,6 +1,6 @@
 // Section 1: the model form, the simulation and Figure 5(a).
 import { checkConfig, drawTimeseries, presetConfig, presetNames } from '../pkg/gyroarray_web.js';
-import { clearErrors, readConfig, showError, showInputFields, writeForm } from './state.js';
+import { clearErrors, formToParams, paramsToForm, readConfig, showError, showInputFields, writeForm } from './state.js';
 import { run } from './compute.js';
 
 const PRESET_LABELS = {
@@ -43,7 +43,7 @@ export function setup() {
     form.requestSubmit();
   });
   form.querySelector('[data-key="input.kind"]').addEventListener('change', () => showInputFields(form));
-  showInputFields(form);
+  paramsToForm(form, new URLSearchParams(location.search));
 
   // Returns the config JSON when valid; otherwise shows the message by its field.
   const validated = () => {
@@ -71,6 +71,8 @@ export function setup() {
       const gyros = Array.from({ length: r.gyros }, (_, i) => `gyro ${i + 1}`);
       drawTimeseries(canvas, 'Component gyro outputs', 0, 1 / r.rate, r.data, gyros, gyros.map(() => 'gyro'));
       lastConfig = json;
+      // The link to this exact run (same seed, same numbers).
+      history.replaceState(null, '', '?' + formToParams(form).toString() + location.hash);
       csvButton.disabled = false;
       document.getElementById('csv-sha256').textContent = '—';
       say(`Simulated ${r.gyros} gyros × ${r.samples.toLocaleString('en')} samples at ${r.rate} Hz in ${ms.toFixed(0)} ms.`);

@@ -99,3 +99,25 @@ export function showError(form, key, message) {
     slot.id = input.id + '-err';
   }
 }
+
+/** The form as URL query parameters: one per non-empty field, keyed by its config key. */
+export function formToParams(form) {
+  const params = new URLSearchParams();
+  for (const el of form.querySelectorAll('[data-key]')) {
+    if (el.value.trim() !== '') params.set(el.dataset.key, el.value);
+  }
+  return params;
+}
+
+/** Fills the form from URL query parameters; returns whether any field was set. */
+export function paramsToForm(form, params) {
+  let any = false;
+  for (const el of form.querySelectorAll('[data-key]')) {
+    if (params.has(el.dataset.key)) {
+      el.value = params.get(el.dataset.key);
+      any = true;
+    }
+  }
+  showInputFields(form);
+  return any;
+}
