@@ -17,11 +17,15 @@
 //!   same seed gives the same numbers natively and in WebAssembly.
 //! - **Rates in records** are stored channel-major: one `Vec<f64>` per gyro.
 
+pub mod combine;
 pub mod config;
 pub mod csv;
+pub mod freq;
+pub mod kf;
 pub mod model;
 pub mod npy;
 pub mod presets;
 pub mod record;
 pub mod sim;
+pub mod theory;
 pub mod units;

@@ -1,0 +1,293 @@
+//! Frequency response of the steady-state fusion filter from a common input rate ω to the
+//! virtual-gyro output ω̂ (model.md §3; the paper's Figure 11).
+//!
+//! With A = (I − K_sH)Φ (Φ = I):
+//! G(z) = e_ωᵀ (I − A z⁻¹)⁻¹ K_s 1_N, evaluated at z = e^{j2πfT}.
+//!
+//! A has the eigenvalue 1 (eigenvector: the unobservable mode [1 … 1, −1]), so I − A z⁻¹ is
+//! singular at z = 1. The pole cancels (the left eigenvector w of that eigenvalue has
+//! wᵀK_s = 0), and by the push-through identity (I − (I − KH)z⁻¹)⁻¹K = K(I − (I − HK)z⁻¹)⁻¹
+//! the same response is the N×N form
+//! G(z) = k_ω (I − (I − HK_s) z⁻¹)⁻¹ 1_N  (k_ω: ω-row of K_s),
+//! which is regular at z = 1. [`response`] uses it; [`response_full`] is the literal
+//! (N+1)-dimensional formula, kept as a cross-check (tests compare them).
+#![allow(non_snake_case)]
+
+use core::fmt;
+use nalgebra::{Complex, DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+/// 1/√2: the half-power magnitude.
+const HALF_POWER: f64 = core::f64::consts::FRAC_1_SQRT_2;
+
+/// Errors of the frequency-response functions.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FreqError {
+    /// `gain` is not (N+1)×N or has non-finite entries.
+    BadGain { rows: usize, cols: usize },
+    /// `period_s` is not finite and positive.
+    BadPeriod { period_s: f64 },
+    /// A frequency is negative, non-finite or above Nyquist.
+    BadFrequency { f_hz: f64, nyquist_hz: f64 },
+    /// The linear system at a frequency is singular.
+    Singular { f_hz: f64 },
+    /// `n_points` of a grid below 2.
+    BadGrid { n_points: usize },
+    /// |G(0)| is already ≤ 1/√2: no −3 dB point above DC.
+    DcGainBelowHalfPower { dc_gain: f64 },
+    /// |G| stays above 1/√2 up to Nyquist.
+    NotReachedBelowNyquist {
+        nyquist_hz: f64,
+        magnitude_at_nyquist: f64,
+    },
+}
+
+impl fmt::Display for FreqError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use FreqError::*;
+        match self {
+            BadGain { rows, cols } => write!(
+                f,
+                "gain is {rows}×{cols} or has non-finite entries: it must be a finite (N+1)×N \
+                 steady-state gain"
+            ),
+            BadPeriod { period_s } => write!(f, "period_s = {period_s}: it must be finite and > 0"),
+            BadFrequency { f_hz, nyquist_hz } => write!(
+                f,
+                "frequency {f_hz} Hz: it must be in [0, {nyquist_hz}] Hz (0 to Nyquist)"
+            ),
+            Singular { f_hz } => write!(f, "I − (I − HK)z⁻¹ is singular at {f_hz} Hz"),
+            BadGrid { n_points } => write!(f, "n_points = {n_points}: a grid needs at least 2"),
+            DcGainBelowHalfPower { dc_gain } => write!(
+                f,
+                "DC gain |G(0)| = {dc_gain} ≤ 1/√2: no −3 dB bandwidth (raise q_omega)"
+            ),
+            NotReachedBelowNyquist {
+                nyquist_hz,
+                magnitude_at_nyquist,
+            } => write!(
+                f,
+                "|G| = {magnitude_at_nyquist} > 1/√2 at Nyquist ({nyquist_hz} Hz): the −3 dB \
+                 bandwidth is not reached below Nyquist"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for FreqError {}
+
+/// Frequency response sampled on a grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrequencyResponse {
+    /// Frequencies (Hz).
+    pub freq_hz: Vec<f64>,
+    /// |G|.
+    pub magnitude: Vec<f64>,
+    /// 20·log10|G| (dB).
+    pub magnitude_db: Vec<f64>,
+    /// arg G (rad, in (−π, π]).
+    pub phase_rad: Vec<f64>,
+}
+
+fn check(gain: &DMatrix<f64>, period_s: f64) -> Result<usize, FreqError> {
+    let n = gain.ncols();
+    if n == 0 || gain.nrows() != n + 1 || gain.iter().any(|v| !v.is_finite()) {
+        return Err(FreqError::BadGain {
+            rows: gain.nrows(),
+            cols: n,
+        });
+    }
+    if !(period_s.is_finite() && period_s > 0.0) {
+        return Err(FreqError::BadPeriod { period_s });
+    }
+    Ok(n)
+}
+
+fn z_inverse(f_hz: f64, period_s: f64) -> Result<Complex<f64>, FreqError> {
+    let nyquist_hz = 0.5 / period_s;
+    if !(f_hz.is_finite() && (0.0..=nyquist_hz).contains(&f_hz)) {
+        return Err(FreqError::BadFrequency { f_hz, nyquist_hz });
+    }
+    let theta = 2.0 * core::f64::consts::PI * f_hz * period_s;
+    Ok(Complex::new(libm::cos(theta), -libm::sin(theta)))
+}
+
+/// G(e^{j2πfT}) by the N×N form k_ω (I − (I − HK_s)z⁻¹)⁻¹ 1_N (module docs), LU solve.
+///
+/// # Errors
+/// Bad gain, period or frequency (0 ≤ f ≤ 1/(2T)); a singular system.
+pub fn response(gain: &DMatrix<f64>, period_s: f64, f_hz: f64) -> Result<Complex<f64>, FreqError> {
+    let n = check(gain, period_s)?;
+    let zi = z_inverse(f_hz, period_s)?;
+    // HK = K_b + 1 k_ω (rows 0..N plus the ω-row).
+    let M = DMatrix::from_fn(n, n, |i, j| {
+        let hk = gain[(i, j)] + gain[(n, j)];
+        let delta = if i == j { 1.0 } else { 0.0 };
+        Complex::new(delta, 0.0) - zi * (delta - hk)
+    });
+    let ones = DVector::from_element(n, Complex::new(1.0, 0.0));
+    let y = M.lu().solve(&ones).ok_or(FreqError::Singular { f_hz })?;
+    Ok((0..n).fold(Complex::new(0.0, 0.0), |acc, i| acc + y[i] * gain[(n, i)]))
+}
+
+/// G(e^{j2πfT}) by the literal formula e_ωᵀ(I − Az⁻¹)⁻¹K_s1_N with A = I − K_sH
+/// ((N+1)-dimensional). Singular at f = 0 (see module docs); use [`response`] there.
+///
+/// # Errors
+/// As [`response`]; [`FreqError::Singular`] at f = 0.
+pub fn response_full(
+    gain: &DMatrix<f64>,
+    period_s: f64,
+    f_hz: f64,
+) -> Result<Complex<f64>, FreqError> {
+    let n = check(gain, period_s)?;
+    let zi = z_inverse(f_hz, period_s)?;
+    // (KH)_ij = K_ij for j < N, Σ_l K_il for j = N.
+    let kh = |i: usize, j: usize| {
+        if j < n {
+            gain[(i, j)]
+        } else {
+            gain.row(i).sum()
+        }
+    };
+    let M = DMatrix::from_fn(n + 1, n + 1, |i, j| {
+        let delta = if i == j { 1.0 } else { 0.0 };
+        Complex::new(delta, 0.0) - zi * (delta - kh(i, j))
+    });
+    let rhs = DVector::from_fn(n + 1, |i, _| Complex::new(gain.row(i).sum(), 0.0));
+    if f_hz == 0.0 {
+        return Err(FreqError::Singular { f_hz });
+    }
+    let y = M.lu().solve(&rhs).ok_or(FreqError::Singular { f_hz })?;
+    Ok(y[n])
+}
+
+/// G on `freqs_hz`: magnitude (linear and dB) and phase.
+///
+/// # Errors
+/// As [`response`].
+pub fn frequency_response(
+    gain: &DMatrix<f64>,
+    period_s: f64,
+    freqs_hz: &[f64],
+) -> Result<FrequencyResponse, FreqError> {
+    let mut out = FrequencyResponse {
+        freq_hz: freqs_hz.to_vec(),
+        magnitude: Vec::with_capacity(freqs_hz.len()),
+        magnitude_db: Vec::with_capacity(freqs_hz.len()),
+        phase_rad: Vec::with_capacity(freqs_hz.len()),
+    };
+    for &f in freqs_hz {
+        let g = response(gain, period_s, f)?;
+        let mag = libm::hypot(g.re, g.im);
+        out.magnitude.push(mag);
+        out.magnitude_db.push(20.0 * libm::log10(mag));
+        out.phase_rad.push(libm::atan2(g.im, g.re));
+    }
+    Ok(out)
+}
+
+/// `n_points` frequencies evenly spaced from 0 to Nyquist 1/(2T), both included.
+///
+/// # Errors
+/// `n_points` < 2, bad period.
+pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
+    if !(period_s.is_finite() && period_s > 0.0) {
+        return Err(FreqError::BadPeriod { period_s });
+    }
+    if n_points < 2 {
+        return Err(FreqError::BadGrid { n_points });
+    }
+    let nyq = 0.5 / period_s;
+    let last = (n_points - 1) as f64;
+    Ok((0..n_points)
+        .map(|i| {
+            if i + 1 == n_points {
+                nyq
+            } else {
+                nyq * i as f64 / last
+            }
+        })
+        .collect())
+}
+
+/// `n_points` frequencies log-spaced from Nyquist·10^(−`decades`) to Nyquist, both included.
+///
+/// # Errors
+/// `n_points` < 2, bad period, `decades` not finite and positive.
+pub fn log_grid(period_s: f64, decades: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
+    if !(period_s.is_finite() && period_s > 0.0) {
+        return Err(FreqError::BadPeriod { period_s });
+    }
+    if n_points < 2 || !(decades.is_finite() && decades > 0.0) {
+        return Err(FreqError::BadGrid { n_points });
+    }
+    let nyq = 0.5 / period_s;
+    let last = (n_points - 1) as f64;
+    Ok((0..n_points)
+        .map(|i| {
+            if i + 1 == n_points {
+                nyq
+            } else {
+                nyq * libm::pow(10.0, -decades * (1.0 - i as f64 / last))
+            }
+        })
+        .collect())
+}
+
+/// Decades below Nyquist covered by the bandwidth search grid.
+pub const BANDWIDTH_GRID_DECADES: f64 = 9.0;
+/// Points of the bandwidth search grid.
+pub const BANDWIDTH_GRID_POINTS: usize = 1800;
+
+/// −3 dB bandwidth: the lowest f with |G(e^{j2πfT})| ≤ 1/√2 (model.md §3).
+///
+/// The first crossing is bracketed on a log grid of [`BANDWIDTH_GRID_POINTS`] points over
+/// [`BANDWIDTH_GRID_DECADES`] decades below Nyquist (200 points per decade: a dip narrower
+/// than ~1.2 % in frequency between two grid points could be missed), then refined by
+/// bisection to a relative width of 1e-13.
+///
+/// # Errors
+/// [`FreqError::DcGainBelowHalfPower`] if |G(0)| ≤ 1/√2;
+/// [`FreqError::NotReachedBelowNyquist`] if |G| > 1/√2 at every grid point;
+/// bad gain or period.
+pub fn bandwidth_3db(gain: &DMatrix<f64>, period_s: f64) -> Result<f64, FreqError> {
+    let mag = |f: f64| response(gain, period_s, f).map(|g| libm::hypot(g.re, g.im));
+    let dc = mag(0.0)?;
+    if dc <= HALF_POWER {
+        return Err(FreqError::DcGainBelowHalfPower { dc_gain: dc });
+    }
+    let grid = log_grid(period_s, BANDWIDTH_GRID_DECADES, BANDWIDTH_GRID_POINTS)?;
+    let mut lo = 0.0;
+    let mut hi = None;
+    for &f in &grid {
+        if mag(f)? <= HALF_POWER {
+            hi = Some(f);
+            break;
+        }
+        lo = f;
+    }
+    let Some(mut hi) = hi else {
+        let nyquist_hz = 0.5 / period_s;
+        return Err(FreqError::NotReachedBelowNyquist {
+            nyquist_hz,
+            magnitude_at_nyquist: mag(nyquist_hz)?,
+        });
+    };
+    // Invariant: |G(lo)| > 1/√2 ≥ |G(hi)|.
+    for _ in 0..200 {
+        if hi - lo <= 1e-13 * hi {
+            break;
+        }
+        let mid = 0.5 * (lo + hi);
+        if mag(mid)? <= HALF_POWER {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(hi)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,218 @@
+//! Running the fusion filter over a record: state update eq (10) with Φ = I,
+//! X̂_k = X̂_(k−1) + K (Z_k − H X̂_(k−1)), with the steady gain K_s or the time-varying K_k.
+//!
+//! The steady run is the fast path: no allocation per sample, no nalgebra temporaries, and
+//! for N ≤ 16 a kernel specialised on N (fixed-size arrays the compiler unrolls). It uses the
+//! innovation form above, which is algebraically the same as X̂_k = A X̂_(k−1) + K_s Z_k with
+//! A = I − K_s H but costs (N+1)·N multiply-adds per sample instead of (N+1)(2N+1).
+//! Summation order is fixed and Rust does not contract to FMA, so results are bit-identical
+//! natively and in WebAssembly.
+#![allow(non_snake_case)]
+
+use super::{check_gain, FusionFilter, KfError};
+use nalgebra::{DMatrix, DVector};
+
+/// Output of a steady-gain run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilterOutput {
+    /// Virtual-gyro rate ω̂_k (°/s), one per sample.
+    pub omega: Vec<f64>,
+    /// Bias estimates b̂_i,k (°/s), channel-major; empty unless requested.
+    pub biases: Vec<Vec<f64>>,
+}
+
+/// Output of a time-varying run (gain K_k from eqs (7)–(9) at every sample).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeVaryingOutput {
+    /// Virtual-gyro rate ω̂_k (°/s).
+    pub omega: Vec<f64>,
+    /// Bias estimates b̂_i,k (°/s), channel-major.
+    pub biases: Vec<Vec<f64>>,
+    /// Gain K_k at the last sample (P₀ if the record is empty: then the zero matrix).
+    pub final_gain: DMatrix<f64>,
+    /// Covariance P_k at the last sample.
+    pub final_covariance: DMatrix<f64>,
+}
+
+impl FusionFilter {
+    /// Virtual-gyro rate ω̂_k from eq (10) with the steady gain `gain` = K_s ((N+1)×N),
+    /// starting from x̂₀. `channels` is channel-major (N slices of equal length, °/s).
+    ///
+    /// # Errors
+    /// Gain of the wrong shape or non-finite; record with the wrong channel count, unequal
+    /// lengths or non-finite samples.
+    pub fn run_steady(
+        &self,
+        gain: &DMatrix<f64>,
+        channels: &[Vec<f64>],
+    ) -> Result<Vec<f64>, KfError> {
+        Ok(self.run_steady_inner(gain, channels, false)?.omega)
+    }
+
+    /// As [`FusionFilter::run_steady`], also returning the bias estimates b̂_k.
+    ///
+    /// # Errors
+    /// As [`FusionFilter::run_steady`].
+    pub fn run_steady_with_biases(
+        &self,
+        gain: &DMatrix<f64>,
+        channels: &[Vec<f64>],
+    ) -> Result<FilterOutput, KfError> {
+        self.run_steady_inner(gain, channels, true)
+    }
+
+    fn run_steady_inner(
+        &self,
+        gain: &DMatrix<f64>,
+        channels: &[Vec<f64>],
+        with_biases: bool,
+    ) -> Result<FilterOutput, KfError> {
+        let n = self.n_gyros();
+        check_gain(gain, n)?;
+        let len = self.check_record(channels)?;
+        let mut omega = vec![0.0; len];
+        let mut biases = if with_biases {
+            vec![vec![0.0; len]; n]
+        } else {
+            Vec::new()
+        };
+        let mut xb: Vec<f64> = self.x0.rows(0, n).iter().copied().collect();
+        let mut xw = self.x0[n];
+        macro_rules! dispatch {
+            ($($m:literal)*) => {
+                match n {
+                    $($m => fixed::<$m>(gain, &mut xb, &mut xw, channels, &mut omega, &mut biases),)*
+                    _ => dynamic(gain, &mut xb, &mut xw, channels, &mut omega, &mut biases),
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
+        Ok(FilterOutput { omega, biases })
+    }
+
+    /// Virtual-gyro rate with the time-varying gain K_k: eqs (7)–(10) at every sample from
+    /// x̂₀, P₀.
+    ///
+    /// # Errors
+    /// As [`FusionFilter::run_time_varying_full`].
+    pub fn run_time_varying(&self, channels: &[Vec<f64>]) -> Result<Vec<f64>, KfError> {
+        Ok(self.run_time_varying_full(channels)?.omega)
+    }
+
+    /// Time-varying run returning ω̂, b̂, and the final K_k and P_k. Slow path: allocates per
+    /// sample (eqs 7–9 on (N+1)×(N+1) matrices).
+    ///
+    /// # Errors
+    /// Record with the wrong channel count, unequal lengths or non-finite samples;
+    /// [`KfError::InnovationNotPositiveDefinite`].
+    pub fn run_time_varying_full(
+        &self,
+        channels: &[Vec<f64>],
+    ) -> Result<TimeVaryingOutput, KfError> {
+        let n = self.n_gyros();
+        let len = self.check_record(channels)?;
+        let mut x = self.x0.clone();
+        let mut P = self.P0.clone();
+        let mut K = DMatrix::zeros(n + 1, n);
+        let mut omega = Vec::with_capacity(len);
+        let mut biases = vec![Vec::with_capacity(len); n];
+        let mut z = DVector::zeros(n);
+        for k in 0..len {
+            let step = self.covariance_step(&P, k + 1)?;
+            for (i, c) in channels.iter().enumerate() {
+                z[i] = c[k];
+            }
+            let innovation = &z - &self.H * &x;
+            x += &step.K * innovation;
+            omega.push(x[n]);
+            for (i, b) in biases.iter_mut().enumerate() {
+                b.push(x[i]);
+            }
+            K = step.K;
+            P = step.P;
+        }
+        Ok(TimeVaryingOutput {
+            omega,
+            biases,
+            final_gain: K,
+            final_covariance: P,
+        })
+    }
+}
+
+/// Steady kernel specialised on N: K_b (N×N) and the ω-row k_ω as fixed arrays.
+pub(super) fn fixed<const N: usize>(
+    gain: &DMatrix<f64>,
+    xb_v: &mut [f64],
+    xw: &mut f64,
+    channels: &[Vec<f64>],
+    omega: &mut [f64],
+    biases: &mut [Vec<f64>],
+) {
+    let kb: [[f64; N]; N] = core::array::from_fn(|j| core::array::from_fn(|i| gain[(j, i)]));
+    let kw: [f64; N] = core::array::from_fn(|i| gain[(N, i)]);
+    let mut xb: [f64; N] = core::array::from_fn(|i| xb_v[i]);
+    let len = omega.len();
+    let cols: [&[f64]; N] = core::array::from_fn(|i| &channels[i][..len]);
+    let mut w = *xw;
+    for k in 0..len {
+        let mut e = [0.0; N];
+        for i in 0..N {
+            e[i] = cols[i][k] - xb[i] - w;
+        }
+        let mut dw = 0.0;
+        for i in 0..N {
+            dw += kw[i] * e[i];
+        }
+        for j in 0..N {
+            let mut acc = 0.0;
+            for i in 0..N {
+                acc += kb[j][i] * e[i];
+            }
+            xb[j] += acc;
+        }
+        w += dw;
+        omega[k] = w;
+        if !biases.is_empty() {
+            for j in 0..N {
+                biases[j][k] = xb[j];
+            }
+        }
+    }
+    xb_v.copy_from_slice(&xb);
+    *xw = w;
+}
+
+/// Steady kernel for any N (plain slices, one scratch buffer).
+pub(super) fn dynamic(
+    gain: &DMatrix<f64>,
+    xb: &mut [f64],
+    xw: &mut f64,
+    channels: &[Vec<f64>],
+    omega: &mut [f64],
+    biases: &mut [Vec<f64>],
+) {
+    let n = xb.len();
+    // Row-major copy: kb[j·n + i] = K[j, i] for j < n; kw[i] = K[n, i].
+    let kb: Vec<f64> = (0..n * n).map(|t| gain[(t / n, t % n)]).collect();
+    let kw: Vec<f64> = (0..n).map(|i| gain[(n, i)]).collect();
+    let mut e = vec![0.0; n];
+    let mut w = *xw;
+    for k in 0..omega.len() {
+        for ((ei, c), b) in e.iter_mut().zip(channels).zip(xb.iter()) {
+            *ei = c[k] - b - w;
+        }
+        let dw: f64 = kw.iter().zip(&e).fold(0.0, |a, (g, v)| a + g * v);
+        for (xj, row) in xb.iter_mut().zip(kb.chunks_exact(n)) {
+            *xj += row.iter().zip(&e).fold(0.0, |a, (g, v)| a + g * v);
+        }
+        w += dw;
+        omega[k] = w;
+        if !biases.is_empty() {
+            for (b, x) in biases.iter_mut().zip(xb.iter()) {
+                b[k] = *x;
+            }
+        }
+    }
+    *xw = w;
+}
