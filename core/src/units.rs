@@ -57,6 +57,26 @@ pub fn bias_from_internal(bias_deg_s: f64) -> f64 {
     bias_deg_s * SECONDS_PER_HOUR
 }
 
+/// Rate ramp: °/h² → °/s².
+///
+/// ```
+/// assert_eq!(gyroarray::units::rate_ramp_to_internal(3600.0 * 3600.0), 1.0);
+/// ```
+pub fn rate_ramp_to_internal(ramp_deg_h2: f64) -> f64 {
+    ramp_deg_h2 / (SECONDS_PER_HOUR * SECONDS_PER_HOUR)
+}
+
+/// Rate ramp: °/s² → °/h².
+///
+/// ```
+/// use gyroarray::units::{rate_ramp_from_internal, rate_ramp_to_internal};
+/// assert_eq!(rate_ramp_from_internal(1.0), 12_960_000.0);
+/// assert_eq!(rate_ramp_from_internal(rate_ramp_to_internal(0.25)), 0.25);
+/// ```
+pub fn rate_ramp_from_internal(ramp_deg_s2: f64) -> f64 {
+    ramp_deg_s2 * (SECONDS_PER_HOUR * SECONDS_PER_HOUR)
+}
+
 /// Noise density (square root of the one-sided PSD, °/s/√Hz) of white rate noise
 /// with angle random walk `arw_deg_rt_s` (°/√s): ND = √2 · N.
 pub fn noise_density_from_arw(arw_deg_rt_s: f64) -> f64 {

@@ -1,0 +1,131 @@
+//! Errors of the Allan analysis.
+
+use core::fmt;
+
+/// Why an Allan deviation or covariance could not be computed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AllanError {
+    /// Fewer rate samples than the estimator needs.
+    TooFewSamples {
+        /// Samples given.
+        len: usize,
+        /// Samples needed.
+        min: usize,
+    },
+    /// A rate sample is NaN or infinite.
+    NonFiniteSample {
+        /// Name of the input series (`y`, `y1`, `y2`).
+        series: &'static str,
+        /// Index of the first bad sample.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The sample period is not a finite positive number.
+    InvalidSamplePeriod {
+        /// The value given, s.
+        tau0_s: f64,
+    },
+    /// The confidence level is not strictly between 0 and 1.
+    InvalidConfidence {
+        /// The value given.
+        confidence: f64,
+    },
+    /// `TauGrid::Explicit` with no τ.
+    EmptyTauGrid,
+    /// A τ in `TauGrid::Explicit` is NaN, infinite or not positive.
+    InvalidTau {
+        /// The value given, s.
+        tau_s: f64,
+    },
+    /// A τ in `TauGrid::Explicit` is shorter than the sample period.
+    TauBelowSamplePeriod {
+        /// The value given, s.
+        tau_s: f64,
+        /// The sample period, s.
+        tau0_s: f64,
+    },
+    /// A τ in `TauGrid::Explicit` needs more samples than the record has.
+    TauAboveMaximum {
+        /// The value given, s.
+        tau_s: f64,
+        /// Cluster size it rounds to.
+        m: usize,
+        /// Largest allowed cluster size.
+        m_max: usize,
+        /// Largest allowed τ, s.
+        max_tau_s: f64,
+        /// Number of rate samples.
+        len: usize,
+    },
+    /// A τ in `TauGrid::Explicit` rounds to a cluster size not above the previous one.
+    TauNotIncreasing {
+        /// The value given, s.
+        tau_s: f64,
+        /// Cluster size it rounds to.
+        m: usize,
+        /// Cluster size of the previous τ.
+        previous_m: usize,
+    },
+    /// `TauGrid::PerDecade(k)` with k outside 1..=1000.
+    InvalidPerDecade {
+        /// The value given.
+        per_decade: u32,
+    },
+    /// The two channels of an Allan covariance differ in length.
+    LengthMismatch {
+        /// Length of `y1`.
+        len1: usize,
+        /// Length of `y2`.
+        len2: usize,
+    },
+}
+
+impl fmt::Display for AllanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use AllanError::*;
+        match self {
+            TooFewSamples { len, min } => write!(
+                f,
+                "rate samples: {len} given, at least {min} are needed (two Allan differences at τ = τ0)"
+            ),
+            NonFiniteSample { series, index, value } => write!(
+                f,
+                "rate samples: {series}[{index}] = {value}; samples must be finite (remove or fill the gap first)"
+            ),
+            InvalidSamplePeriod { tau0_s } => {
+                write!(f, "sample period: tau0 = {tau0_s} s; it must be finite and > 0 s")
+            }
+            InvalidConfidence { confidence } => write!(
+                f,
+                "confidence: {confidence}; it must be strictly between 0 and 1 (e.g. 0.683)"
+            ),
+            EmptyTauGrid => write!(f, "tau grid: the explicit list is empty; give at least one τ in s"),
+            InvalidTau { tau_s } => {
+                write!(f, "tau grid: {tau_s} s is not a finite positive time")
+            }
+            TauBelowSamplePeriod { tau_s, tau0_s } => {
+                write!(f, "tau grid: {tau_s} s is below the sample period {tau0_s} s")
+            }
+            TauAboveMaximum { tau_s, m, m_max, max_tau_s, len } => write!(
+                f,
+                "tau grid: {tau_s} s needs m = {m} samples per cluster, but {len} samples allow at most m = {m_max} (τ ≤ {max_tau_s} s)"
+            ),
+            TauNotIncreasing { tau_s, m, previous_m } => write!(
+                f,
+                "tau grid: {tau_s} s rounds to m = {m} samples per cluster, not above the previous m = {previous_m}; give strictly increasing τ at least one sample period apart"
+            ),
+            InvalidPerDecade { per_decade } => write!(
+                f,
+                "tau grid: PerDecade({per_decade}); points per decade must be 1 to {}",
+                super::grid::MAX_PER_DECADE
+            ),
+            LengthMismatch { len1, len2 } => write!(
+                f,
+                "allan covariance: y1 has {len1} samples and y2 has {len2}; both channels must cover the same samples"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for AllanError {}

@@ -1,0 +1,302 @@
+//! Tests of the Allan estimators against published vectors, a slow reference
+//! implementation straight from the definitions, and closed forms for simulated noise.
+
+use super::testdata::{random_walk, white};
+use super::*;
+use proptest::prelude::*;
+
+/// NBS14 rate data (9 frequency samples = 10 phase points), τ₀ = 1 s.
+const NBS14: [f64; 9] = [
+    892.0, 809.0, 823.0, 798.0, 671.0, 644.0, 883.0, 903.0, 677.0,
+];
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn nbs14_published_values() {
+    // Published to 7 significant digits: rounding error ≤ 5e-7 relative.
+    let o = oadev(&NBS14, 1.0, &TauGrid::Octave).unwrap();
+    let n = adev(&NBS14, 1.0, &TauGrid::Octave).unwrap();
+    assert_eq!(o.m, [1, 2, 4]);
+    assert_eq!(n.m, [1, 2]);
+    assert!(rel(o.adev[0], 91.22945) < 1e-6, "{}", o.adev[0]);
+    assert!(rel(n.adev[0], 91.22945) < 1e-6, "{}", n.adev[0]);
+    assert!(rel(o.adev[1], 85.95287) < 1e-6, "{}", o.adev[1]);
+    assert!(rel(n.adev[1], 115.8082) < 1e-6, "{}", n.adev[1]);
+}
+
+/// Cluster means ȳ_k(m) for every start k (slow: O(M·m)).
+fn cluster_means(y: &[f64], m: usize) -> Vec<f64> {
+    (0..=y.len() - m)
+        .map(|k| y[k..k + m].iter().sum::<f64>() / m as f64)
+        .collect()
+}
+
+/// ½⟨(ȳ₁(k+m) − ȳ₁(k))(ȳ₂(k+m) − ȳ₂(k))⟩ over starts k = 0, step, 2·step, …
+fn reference(y1: &[f64], y2: &[f64], m: usize, step: usize) -> (f64, usize) {
+    let (c1, c2) = (cluster_means(y1, m), cluster_means(y2, m));
+    let starts: Vec<usize> = (0..)
+        .map(|j| j * step)
+        .take_while(|&k| k + m < c1.len())
+        .collect();
+    let sum: f64 = starts
+        .iter()
+        .map(|&k| (c1[k + m] - c1[k]) * (c2[k + m] - c2[k]))
+        .sum();
+    (sum / (2.0 * starts.len() as f64), starts.len())
+}
+
+fn all_m(tau0: f64, m_max: usize) -> TauGrid {
+    TauGrid::Explicit((1..=m_max).map(|m| m as f64 * tau0).collect())
+}
+
+/// Fast against slow for one record: every allowed m, both estimators, covariance.
+fn check_against_reference(y1: &[f64], y2: &[f64]) {
+    let (len, tau0) = (y1.len(), 0.1);
+    let o = oadev(y1, tau0, &all_m(tau0, (len - 1) / 2)).unwrap();
+    let c = allan_covariance(y1, y2, tau0, &all_m(tau0, (len - 1) / 2)).unwrap();
+    for (i, &m) in o.m.iter().enumerate() {
+        let (want, terms) = reference(y1, y1, m, 1);
+        assert!(rel(o.adev[i] * o.adev[i], want) <= 1e-9, "len {len} m {m}");
+        assert_eq!(o.n_terms[i], terms);
+        assert!(rel(o.tau_s[i], m as f64 * tau0) < 1e-15);
+        let (want, _) = reference(y1, y2, m, 1);
+        let scale = reference(y1, y1, m, 1).0.max(reference(y2, y2, m, 1).0);
+        assert!(
+            (c.value[i] - want).abs() <= 1e-9 * scale,
+            "cov len {len} m {m}"
+        );
+    }
+    let n = adev(y1, tau0, &all_m(tau0, len / 3)).unwrap();
+    for (i, &m) in n.m.iter().enumerate() {
+        let (want, terms) = reference(y1, y1, m, m);
+        assert!(rel(n.adev[i] * n.adev[i], want) <= 1e-9, "len {len} m {m}");
+        assert_eq!(n.n_terms[i], terms);
+    }
+}
+
+#[test]
+fn fast_matches_definition_for_many_lengths() {
+    // Offset and ramp make the cumulative sum large, as in real biased records.
+    for len in (3..=200).chain([997, 1500]) {
+        let ramp = |v: Vec<f64>| -> Vec<f64> {
+            v.iter()
+                .enumerate()
+                .map(|(k, x)| x + 5.0 + 1e-3 * k as f64)
+                .collect()
+        };
+        let y1 = ramp(white(len, 1.0, len as u64));
+        let y2: Vec<f64> = y1
+            .iter()
+            .zip(white(len, 1.0, 10_000 + len as u64))
+            .map(|(a, b)| 0.6 * a + b)
+            .collect();
+        check_against_reference(&y1, &y2);
+    }
+}
+
+#[test]
+fn covariance_with_itself_is_the_allan_variance() {
+    let y = white(5000, 0.3, 7);
+    let neg: Vec<f64> = y.iter().map(|v| -v).collect();
+    let o = oadev(&y, 0.01, &TauGrid::Octave).unwrap();
+    let c = allan_covariance(&y, &y, 0.01, &TauGrid::Octave).unwrap();
+    let cn = allan_covariance(&y, &neg, 0.01, &TauGrid::Octave).unwrap();
+    assert_eq!(c.m, o.m);
+    assert_eq!(c.n_terms, o.n_terms);
+    for i in 0..o.len() {
+        let avar = o.adev[i] * o.adev[i];
+        assert!(rel(c.value[i], avar) < 1e-12, "m {}", o.m[i]);
+        assert!(rel(-cn.value[i], avar) < 1e-12, "m {}", o.m[i]);
+    }
+}
+
+#[test]
+fn covariance_polarization_identity() {
+    // AVAR(y1 + y2) = AVAR(y1) + AVAR(y2) + 2 AC(y1, y2): bilinearity of the definition.
+    let y1 = white(3000, 1.0, 11);
+    let y2: Vec<f64> = random_walk(3000, 0.05, 12)
+        .iter()
+        .zip(&y1)
+        .map(|(a, b)| a - 0.4 * b)
+        .collect();
+    let sum: Vec<f64> = y1.iter().zip(&y2).map(|(a, b)| a + b).collect();
+    let g = TauGrid::PerDecade(5);
+    let (a1, a2, a12) = (
+        allan_covariance(&y1, &y1, 1.0, &g).unwrap(),
+        allan_covariance(&y2, &y2, 1.0, &g).unwrap(),
+        allan_covariance(&y1, &y2, 1.0, &g).unwrap(),
+    );
+    let s = oadev(&sum, 1.0, &g).unwrap();
+    for i in 0..s.len() {
+        let want = a1.value[i] + a2.value[i] + 2.0 * a12.value[i];
+        let scale = a1.value[i] + a2.value[i];
+        assert!(
+            (s.adev[i] * s.adev[i] - want).abs() < 1e-10 * scale,
+            "m {}",
+            s.m[i]
+        );
+    }
+}
+
+/// Number of τ where `truth(τ)` falls outside [lo, hi].
+fn misses(curve: &AllanCurve, truth: impl Fn(f64, usize) -> f64) -> usize {
+    (0..curve.len())
+        .filter(|&i| {
+            let t = truth(curve.tau_s[i], curve.m[i]);
+            t < curve.lo[i] || t > curve.hi[i]
+        })
+        .count()
+}
+
+#[test]
+fn white_noise_follows_arw_line() {
+    // Rate white noise of ARW N: sample std N/√T, exact σ(τ) = N/√τ for every m.
+    // 2^15 samples, octave grid: 14 τ. At 95 % a miss has probability 0.05, so
+    // P(≥ 4 misses) = 0.4 % (binomial, 14 trials); at 68.3 %, P(≥ 9 misses) = 1.2 %.
+    let (n_arw, t) = (0.01, 0.1);
+    let y = white(1 << 15, n_arw / libm::sqrt(t), 2024);
+    let truth = |tau: f64, _m: usize| n_arw / libm::sqrt(tau);
+    let opts = AllanOptions {
+        confidence: 0.95,
+        noise: NoiseType::WhiteFm,
+    };
+    let c95 = oadev_with(&y, t, &TauGrid::Octave, &opts).unwrap();
+    assert_eq!(c95.len(), 14);
+    assert!(misses(&c95, truth) <= 3, "{:?}", c95);
+    let c68 = oadev(&y, t, &TauGrid::Octave).unwrap();
+    assert!(misses(&c68, truth) <= 8, "{:?}", c68);
+}
+
+/// Over 200 seeds, the fraction of 68.3 % intervals missing the truth at one m is
+/// binomial(200, 0.317) if the EDF and χ² quantiles are right: mean 63.4, sd 6.6;
+/// [37, 90] (±4 sd) fails by chance with probability 4e-5.
+fn coverage(noise: NoiseType, gen: impl Fn(u64) -> Vec<f64>, truth: impl Fn(usize) -> f64) {
+    let ms = [1usize, 8, 64];
+    let grid = TauGrid::Explicit(ms.iter().map(|&m| m as f64).collect());
+    let opts = AllanOptions {
+        confidence: ONE_SIGMA_CONFIDENCE,
+        noise,
+    };
+    let mut count = [0usize; 3];
+    for seed in 0..200 {
+        let c = oadev_with(&gen(seed), 1.0, &grid, &opts).unwrap();
+        for (i, &m) in ms.iter().enumerate() {
+            let t = libm::sqrt(truth(m));
+            count[i] += usize::from(t < c.lo[i] || t > c.hi[i]);
+        }
+    }
+    for (i, &k) in count.iter().enumerate() {
+        assert!(
+            (37..=90).contains(&k),
+            "{noise:?} m {}: {k} misses of 200",
+            ms[i]
+        );
+    }
+}
+
+#[test]
+fn white_fm_intervals_have_nominal_coverage() {
+    // σ² = s²/m exactly for white noise of variance s² (τ₀ = 1).
+    coverage(
+        NoiseType::WhiteFm,
+        |seed| white(1000, 1.0, seed),
+        |m| 1.0 / m as f64,
+    );
+}
+
+#[test]
+fn random_walk_fm_intervals_have_nominal_coverage() {
+    // Discrete random walk with step variance q: the Allan difference is a triangular
+    // sum of steps, σ² = q(2m² + 1)/(6m) = K²τ/3 · (1 + 1/(2m²)) with q = K²T, which
+    // tends to the continuous K√(τ/3).
+    let q = 0.04;
+    coverage(
+        NoiseType::RandomWalkFm,
+        |seed| random_walk(1000, libm::sqrt(q), 500 + seed),
+        |m| q * (2.0 * (m * m) as f64 + 1.0) / (6.0 * m as f64),
+    );
+}
+
+#[test]
+fn errors_name_the_problem() {
+    let mut y = white(50, 1.0, 1);
+    y[17] = f64::NAN;
+    let msg = oadev(&y, 0.1, &TauGrid::Octave).unwrap_err().to_string();
+    assert!(msg.contains("y[17] = NaN"), "{msg}");
+    let msg = oadev(&[1.0, 2.0], 0.1, &TauGrid::Octave)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("2 given, at least 3"), "{msg}");
+    let msg = adev(&NBS14, 0.0, &TauGrid::Octave).unwrap_err().to_string();
+    assert!(msg.contains("tau0 = 0 s"), "{msg}");
+    let opts = AllanOptions {
+        confidence: 1.0,
+        noise: NoiseType::WhiteFm,
+    };
+    let msg = oadev_with(&NBS14, 1.0, &TauGrid::Octave, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("confidence: 1"), "{msg}");
+    let msg = allan_covariance(&NBS14, &NBS14[1..], 1.0, &TauGrid::Octave)
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("y1 has 9 samples and y2 has 8"), "{msg}");
+    // Non-overlapping allows m ≤ ⌊9/3⌋ = 3 only; overlapping m ≤ 4.
+    assert!(adev(&NBS14, 1.0, &TauGrid::Explicit(vec![4.0])).is_err());
+    assert!(oadev(&NBS14, 1.0, &TauGrid::Explicit(vec![4.0])).is_ok());
+    assert!(oadev(&NBS14, 1.0, &TauGrid::Explicit(vec![5.0])).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn offset_and_scale_invariance(
+        seed in 0u64..1000, len in 3usize..400, offset in -1e3f64..1e3, scale in 0.01f64..100.0,
+    ) {
+        // σ(a·y + c) = |a|·σ(y): the Allan variance ignores constants and scales as y².
+        let y = white(len, 1.0, seed);
+        let z: Vec<f64> = y.iter().map(|v| -scale * v + offset).collect();
+        let (a, b) = (oadev(&y, 0.5, &TauGrid::Octave).unwrap(), oadev(&z, 0.5, &TauGrid::Octave).unwrap());
+        for i in 0..a.len() {
+            // Removing a mean of size |c| costs ~|c|·ε per sample in the cumulative sum.
+            prop_assert!(rel(b.adev[i], scale * a.adev[i]) < 1e-9 * (1.0 + offset.abs() / scale));
+        }
+    }
+
+    #[test]
+    fn interval_brackets_estimate(
+        seed in 0u64..1000, len in 3usize..400, confidence in 0.01f64..0.99, noise_i in 0usize..5,
+    ) {
+        let noise = [NoiseType::WhitePm, NoiseType::FlickerPm, NoiseType::WhiteFm,
+                     NoiseType::FlickerFm, NoiseType::RandomWalkFm][noise_i];
+        let y = random_walk(len, 1.0, seed);
+        let opts = AllanOptions { confidence, noise };
+        for c in [oadev_with(&y, 1.0, &TauGrid::Octave, &opts).unwrap(),
+                  adev_with(&y, 1.0, &TauGrid::Octave, &opts).unwrap()] {
+            for i in 0..c.len() {
+                // χ² has median below its mean ν, so σ̂ ≤ hi always, while σ̂ ≥ lo
+                // exactly when the upper quantile reaches ν: confidence ≥ 2F_ν(ν) − 1.
+                let nu = c.edf[i];
+                prop_assert!(nu > 0.0 && c.lo[i] < c.hi[i] && c.adev[i] <= c.hi[i]);
+                let need = 2.0 * chi2::gamma_p(0.5 * nu, 0.5 * nu) - 1.0;
+                if (confidence - need).abs() > 1e-9 {
+                    prop_assert_eq!(c.lo[i] <= c.adev[i], confidence > need, "{:?}", c);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn white_noise_falls_as_inverse_sqrt_tau(seed in 0u64..10_000) {
+        // σ(τ₀)/σ(16τ₀) = 4 for white noise; each σ̂ has relative sd ≈ 1/√(2ν), so a
+        // 6-sd band fails by chance with probability ~2e-9 per case.
+        let y = white(4096, 1.0, seed);
+        let c = oadev(&y, 1.0, &TauGrid::Explicit(vec![1.0, 16.0])).unwrap();
+        let sd = libm::sqrt(0.5 / c.edf[0] + 0.5 / c.edf[1]);
+        prop_assert!((c.adev[0] / c.adev[1] / 4.0 - 1.0).abs() < 6.0 * sd);
+    }
+}

@@ -1,0 +1,239 @@
+//! Correlation between overlapping Allan variance estimates at different τ, for the
+//! generalized least-squares fit.
+//!
+//! For Gaussian noise and records much longer than τ, Isserlis' theorem gives
+//! Cov(σ̂²(m_a), σ̂²(m_b)) ∝ ∫₀^{π/2} P(x)² g(m_a, x) g(m_b, x) dx, with x = ω/2,
+//! g(m, x) = sin⁴(m x)/(m² sin² x) the Allan filter of rate samples and P the rate
+//! spectrum of the model: P = Q²·4 sin²x/τ₀² + N²/τ₀ + B²/(2x) + K²τ₀/(4 sin²x)
+//! (white angle, white rate, flicker rate, random-walk rate; the normalization makes
+//! each term give its σ² term of the model). The common factor cancels in the
+//! correlation ρ_ab = I_ab/√(I_aa I_bb). The rate ramp is deterministic and adds none.
+//!
+//! Quadrature: where sin⁴(m x) oscillates fast compared with everything else
+//! (m x > Wπ) it is replaced by its low-pass part (integration limits at multiples
+//! of π/m keep the error second order); elsewhere Gauss–Legendre on geometric
+//! pieces, each short compared with the fastest remaining oscillation.
+
+use nalgebra::DMatrix;
+
+/// Oscillation periods kept exact before low-pass averaging.
+const W: f64 = 16.0;
+/// Ratio of consecutive geometric pieces.
+const GROWTH: f64 = 1.1;
+/// Pairs with m_b/m_a up to this ratio are integrated without averaging m_b alone.
+const EXACT_RATIO: f64 = 16.0;
+/// Number of source products (s ≤ t over the 4 noise sources).
+const PRODUCTS: usize = 10;
+
+type Acc = [f64; PRODUCTS];
+
+/// Spectral shapes p_s(x) of quantization, ARW, bias instability and RRW.
+fn sources(x: f64, tau0: f64) -> [f64; 4] {
+    let s2 = libm::sin(x) * libm::sin(x);
+    [
+        4.0 * s2 / (tau0 * tau0),
+        1.0 / tau0,
+        0.5 / x,
+        tau0 / (4.0 * s2),
+    ]
+}
+
+/// All products p_s p_t (s ≤ t) times `w`.
+fn products(p: [f64; 4], w: f64) -> Acc {
+    let mut out = [0.0; PRODUCTS];
+    let mut k = 0;
+    for s in 0..4 {
+        for t in s..4 {
+            out[k] = w * p[s] * p[t];
+            k += 1;
+        }
+    }
+    out
+}
+
+fn allan_filter(m: f64, x: f64) -> f64 {
+    let (s, sm) = (libm::sin(x), libm::sin(m * x));
+    let sm2 = sm * sm;
+    sm2 * sm2 / (m * m * s * s)
+}
+
+/// 3-point Gauss–Legendre on [a, b], accumulated into `acc`.
+fn gauss3(f: &impl Fn(f64) -> Acc, a: f64, b: f64, acc: &mut Acc) {
+    const NODE: f64 = 0.774_596_669_241_483_4; // √(3/5)
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    for (x, w) in [
+        (c - h * NODE, 5.0 / 9.0),
+        (c, 8.0 / 9.0),
+        (c + h * NODE, 5.0 / 9.0),
+    ] {
+        for (a, v) in acc.iter_mut().zip(f(x)) {
+            *a += h * w * v;
+        }
+    }
+}
+
+/// ∫_a^b f on geometric pieces (ratio ≤ `GROWTH`), each cut to width ≤ `max_width`.
+/// For a = 0 the first piece is [0, 1e-6·b], where the integrand has a finite limit.
+fn integrate(f: &impl Fn(f64) -> Acc, a: f64, b: f64, max_width: f64, acc: &mut Acc) {
+    if b <= a {
+        return;
+    }
+    let mut lo = a;
+    if a == 0.0 {
+        lo = 1e-6 * b;
+        gauss3(f, 0.0, lo, acc);
+    }
+    while lo < b {
+        let hi = (lo * GROWTH).min(b);
+        let pieces = libm::ceil((hi - lo) / max_width).max(1.0);
+        let h = (hi - lo) / pieces;
+        for i in 0..pieces as usize {
+            let x0 = lo + i as f64 * h;
+            gauss3(
+                f,
+                x0,
+                if i + 1 == pieces as usize { hi } else { x0 + h },
+                acc,
+            );
+        }
+        lo = hi;
+    }
+}
+
+/// Low-pass part of sin⁴(m_a x) sin⁴(m_b x) (both fast): 9/64 plus the difference-
+/// frequency terms slow enough to matter (frequency below m_a), and the fastest one kept.
+fn lowpass_product(ma: f64, mb: f64) -> (Vec<(f64, f64)>, f64) {
+    let terms = [
+        (0.0, 9.0 / 64.0),
+        (mb - ma, 1.0 / 8.0),
+        (mb - ma, 1.0 / 128.0),
+        (mb - 2.0 * ma, -1.0 / 32.0),
+    ];
+    let freq = [0.0, 2.0, 4.0, 2.0];
+    let kept: Vec<(f64, f64)> = terms
+        .iter()
+        .zip(freq)
+        .map(|(&(d, c), f)| (f * d.abs(), c))
+        .filter(|&(w, _)| w < 2.0 * ma)
+        .collect();
+    let fastest = kept.iter().map(|k| k.0).fold(0.0, f64::max);
+    (kept, fastest)
+}
+
+/// The ten source-product integrals J_ab for cluster sizes m_a ≤ m_b.
+fn pair_integrals(ma: f64, mb: f64, tau0: f64) -> Acc {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let mut acc = [0.0; PRODUCTS];
+    let exact = |x: f64| products(sources(x, tau0), allan_filter(ma, x) * allan_filter(mb, x));
+    let xa = (W * PI / mb).min(FRAC_PI_2);
+    let xb = (W * PI / ma).min(FRAC_PI_2);
+    integrate(&exact, 0.0, xa, PI / (16.0 * mb), &mut acc);
+    if mb <= EXACT_RATIO * ma {
+        integrate(&exact, xa, xb, PI / (16.0 * mb), &mut acc);
+    } else {
+        let half = |x: f64| {
+            let s = libm::sin(x);
+            products(
+                sources(x, tau0),
+                allan_filter(ma, x) * 0.375 / (mb * mb * s * s),
+            )
+        };
+        integrate(&half, xa, xb, PI / (16.0 * ma), &mut acc);
+    }
+    let (kept, fastest) = lowpass_product(ma, mb);
+    let both = |x: f64| {
+        let s2 = libm::sin(x) * libm::sin(x);
+        let lp: f64 = kept.iter().map(|&(w, c)| c * libm::cos(w * x)).sum();
+        products(sources(x, tau0), lp / (ma * ma * mb * mb * s2 * s2))
+    };
+    let width = if fastest > 0.0 {
+        PI / (4.0 * fastest)
+    } else {
+        f64::INFINITY
+    };
+    integrate(&both, xb, FRAC_PI_2, width, &mut acc);
+    acc
+}
+
+/// Source-product integrals for all pairs of cluster sizes `m`, row-major n × n.
+pub(crate) fn spectral_integrals(m: &[usize], tau0: f64) -> Vec<Acc> {
+    let n = m.len();
+    let mut out = vec![[0.0; PRODUCTS]; n * n];
+    for a in 0..n {
+        for b in a..n {
+            let (lo, hi) = (m[a].min(m[b]) as f64, m[a].max(m[b]) as f64);
+            let j = pair_integrals(lo, hi, tau0);
+            out[a * n + b] = j;
+            out[b * n + a] = j;
+        }
+    }
+    out
+}
+
+/// Correlation matrix of the Allan variance estimates for σ² coefficients `coef`
+/// ([Q², N², B², K², R²]); `None` if the model has no noise term.
+pub(crate) fn correlation(j: &[Acc], n: usize, coef: &[f64; 5]) -> Option<DMatrix<f64>> {
+    let mut weights = [0.0; PRODUCTS];
+    let mut k = 0;
+    for s in 0..4 {
+        for t in s..4 {
+            weights[k] = coef[s] * coef[t] * if s == t { 1.0 } else { 2.0 };
+            k += 1;
+        }
+    }
+    let cov =
+        |a: usize, b: usize| -> f64 { j[a * n + b].iter().zip(&weights).map(|(x, w)| x * w).sum() };
+    let diag: Vec<f64> = (0..n).map(|a| cov(a, a)).collect();
+    if diag.iter().any(|&d| !(d > 0.0 && d.is_finite())) {
+        return None;
+    }
+    Some(DMatrix::from_fn(n, n, |a, b| {
+        if a == b {
+            1.0
+        } else {
+            cov(a, b) / libm::sqrt(diag[a] * diag[b])
+        }
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// (4/π)∫ p g dx is the source's Allan variance: checks the normalization of the
+    /// spectral shapes against the model's closed forms (and the quadrature).
+    fn avar(source: usize, m: f64, tau0: f64) -> f64 {
+        let mut acc = [0.0; PRODUCTS];
+        let f = |x: f64| {
+            let mut out = [0.0; PRODUCTS];
+            out[0] = sources(x, tau0)[source] * allan_filter(m, x);
+            out
+        };
+        integrate(
+            &f,
+            0.0,
+            core::f64::consts::FRAC_PI_2,
+            core::f64::consts::PI / (16.0 * m),
+            &mut acc,
+        );
+        4.0 / core::f64::consts::PI * acc[0]
+    }
+
+    #[test]
+    fn spectral_shapes_give_the_model_terms() {
+        let tau0 = 0.1;
+        for &m in &[1.0, 3.0, 16.0, 200.0] {
+            let tau = m * tau0;
+            // White angle: 3Q²/τ² exactly; white rate: N²/τ exactly; discrete random
+            // walk: K²τ/3·(1 + 1/(2m²)); flicker: → (2 ln 2/π)B² for m ≫ 1.
+            // The quadrature is good to ~1e-9 here; correlations need only ~1e-3.
+            let q = avar(0, m, tau0) / (3.0 / (tau * tau));
+            assert!((q - 1.0).abs() < 1e-6, "m {m}: {q}");
+            assert!((avar(1, m, tau0) / (1.0 / tau) - 1.0).abs() < 1e-6, "m {m}");
+            let rw = tau / 3.0 * (1.0 + 0.5 / (m * m));
+            assert!((avar(3, m, tau0) / rw - 1.0).abs() < 1e-6, "m {m}");
+        }
+        let fl = avar(2, 1000.0, tau0) / (2.0 * core::f64::consts::LN_2 / core::f64::consts::PI);
+        assert!((fl - 1.0).abs() < 1e-3, "{fl}");
+    }
+}
