@@ -5,8 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod data;
+mod fuse;
+mod gain;
 mod io;
 mod simulate;
+mod theory;
 
 /// Simulate, fuse and analyse correlated MEMS gyroscope arrays (Xue et al., 2018).
 #[derive(Parser)]
@@ -20,12 +24,29 @@ struct Cli {
 enum Command {
     /// Simulate an array and write its outputs as CSV (time_s, gyro_1..N, true_rate; °/s).
     Simulate(simulate::Args),
+    /// Print a preset's config as JSON (a starting point for --config files).
+    Preset {
+        /// table1-rho0, table1-rho0.2, table1-rho-0.13, table1-rho-0.142 or experiment.
+        name: String,
+    },
+    /// Fuse an array's record into one virtual gyro (CSV time_s, virtual_gyro; °/s).
+    Fuse(fuse::Args),
+    /// Steady-state Kalman gain, iteration count, bandwidth and combination weights.
+    Gain(gain::Args),
+    /// Drift of the combined gyro in theory (eq. 27, or 1/(1ᵀQ_b⁻¹1) for a full matrix).
+    Theory(theory::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
+        Command::Preset { name } => {
+            io::load_config(None, Some(&name)).map(|c| println!("{}", c.to_json()))
+        }
+        Command::Fuse(args) => fuse::run(&args),
+        Command::Gain(args) => gain::run(&args),
+        Command::Theory(args) => theory::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,14 +17,19 @@
 //!   same seed gives the same numbers natively and in WebAssembly.
 //! - **Rates in records** are stored channel-major: one `Vec<f64>` per gyro.
 
+pub mod allan;
 pub mod combine;
 pub mod config;
+pub mod correlation;
 pub mod csv;
 pub mod freq;
+pub mod fusion;
+pub mod identify;
 pub mod kf;
 pub mod model;
 pub mod npy;
 pub mod presets;
+pub mod psd;
 pub mod record;
 pub mod sim;
 pub mod theory;

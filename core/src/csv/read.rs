@@ -263,6 +263,9 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
     if rate_cols.is_empty() {
         return Err(CsvError::NoChannels);
     }
+    if !has_time && opts.sample_rate_hz.is_none() {
+        return Err(CsvError::NoRate);
+    }
     let rows = content_lines(text).count() - usize::from(has_header);
     let values = rows.saturating_mul(width);
     if values > opts.max_values {

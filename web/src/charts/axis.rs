@@ -147,11 +147,6 @@ impl Axis {
         }
     }
 
-    /// The value halfway along the axis.
-    pub(crate) fn middle(&self) -> f64 {
-        self.at_fraction(0.5)
-    }
-
     /// Whether `v` can be drawn on this axis and lies within its range.
     pub(crate) fn shows(&self, v: f64) -> bool {
         self.scale.accepts(v) && v >= self.lo && v <= self.hi
@@ -430,7 +425,7 @@ mod tests {
         for a in [Axis::linear(-2.0, 5.0, 7, 0.0), Axis::log(0.1, 100.0)] {
             assert_eq!(a.map(&a.lo(), (0, 500)), 0);
             assert_eq!(a.map(&a.hi(), (0, 500)), 500);
-            assert!(a.map(&a.middle(), (0, 500)) == 250);
+            assert_eq!(a.map(&a.at_fraction(0.5), (0, 500)), 250);
         }
     }
 }

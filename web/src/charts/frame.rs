@@ -78,12 +78,7 @@ where
     if !panel.title.is_empty() {
         let title_h = (panel.title_px * 1.6).round() as u32;
         let (top, below) = rest.split_vertically(title_h);
-        let (w, _) = top.dim_in_pixel();
-        top.draw(&Text::new(
-            panel.title.clone(),
-            (w as i32 / 2, title_h as i32 / 2 + 2),
-            font(panel.title_px).pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
+        draw_title(&top, &panel.title, panel.title_px)?;
         rest = below;
     }
     if !panel.legend.is_empty() {
@@ -122,6 +117,21 @@ where
         ))?;
     }
     plot(&mut chart)
+}
+
+/// Writes `title` centred in `area` (a strip above a panel).
+pub(crate) fn draw_title<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    px: f64,
+) -> Result<(), ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        title.to_string(),
+        (w as i32 / 2, h as i32 / 2 + 2),
+        font(px).pos(Pos::new(HPos::Center, VPos::Center)),
+    ))?;
+    Ok(())
 }
 
 /// Width of the y label area: the widest tick label plus the rotated axis description.

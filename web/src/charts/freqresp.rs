@@ -155,12 +155,12 @@ pub fn draw_freqresp<DB: DrawingBackend>(
             };
             frame::draw_run(ctx, &[(bw, y.lo()), (bw, y.hi())], look)?;
             let (dx, h) = if x.fraction(bw) > 0.7 {
-                (-6, HPos::Right)
+                (-8, HPos::Right)
             } else {
                 (6, HPos::Left)
             };
             let text = format!("−3 dB at {} Hz", three_significant(bw));
-            let dy = 5 + 18 * k as i32;
+            let dy = 8 + 18 * k as i32;
             frame::draw_note(
                 ctx,
                 &text,
@@ -207,7 +207,9 @@ fn three_significant(v: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::svg_probe::{
+        assert_texts, count, count_long, render, render_ok, write_preview,
+    };
 
     /// First-order low-pass at `fc`: magnitude in dB and phase in degrees.
     fn low_pass(fc: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -259,11 +261,11 @@ mod tests {
                 "virtual gyro (Kalman)",
             ],
         );
-        let solid = svg
-            .split("<polyline")
-            .filter(|p| p.contains("stroke=\"#D62728\"") && p.contains("stroke-width=\"2\""))
-            .count();
-        assert_eq!(solid, 2, "magnitude and phase");
+        assert_eq!(
+            count_long(&svg, style::KALMAN_COLOR, 3),
+            2,
+            "magnitude and phase"
+        );
         assert!(
             count(&svg, "polyline", style::KALMAN_COLOR) > 4,
             "dashed bandwidth line"

@@ -36,11 +36,11 @@ mod frame;
 pub mod style;
 
 pub mod allan;
-// pub mod covtrace;
+pub mod covtrace;
 pub mod freqresp;
-// pub mod heatmap;
+pub mod heatmap;
 pub mod psd;
-// pub mod theory;
+pub mod theory;
 pub mod timeseries;
 
 #[cfg(test)]
@@ -91,5 +91,44 @@ pub(crate) fn check_same_len(
         Err(ChartError::InvalidInput(format!(
             "{what} \"{label}\": {a} x values but {b} y values (they must pair up)"
         )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::style::{self, font};
+    use super::svg_probe::render;
+    use super::ChartError;
+
+    /// Natively, with no font feature, plotters measures text with its naive fallback: a
+    /// width per UTF-8 byte, never an error. The legend layout relies on it.
+    #[test]
+    fn text_is_measured_without_a_font_feature() {
+        render((200, 100), |area| {
+            let (w, h) = area.estimate_text_size("τ (s)", &font(style::AXIS_LABEL_PX))?;
+            assert!(w > 20 && h > 5, "{w}×{h}");
+            let (w_ascii, _) = area.estimate_text_size("t (s)", &font(style::AXIS_LABEL_PX))?;
+            assert!(w > w_ascii, "counts bytes: τ is two");
+            Ok(())
+        })
+        .expect("measures");
+    }
+
+    #[test]
+    fn fonts_are_large_enough_for_a_projector() {
+        const { assert!(style::AXIS_LABEL_PX >= 14.0) };
+        const { assert!(style::TICK_PX >= 12.0) };
+        const { assert!(style::LEGEND_PX >= 12.0) };
+    }
+
+    #[test]
+    fn errors_read_well() {
+        let e = ChartError::InvalidInput("heatmap: 3 values for a 2×2 matrix".into());
+        assert_eq!(
+            e.to_string(),
+            "chart input is invalid: heatmap: 3 values for a 2×2 matrix"
+        );
+        let e = ChartError::Backend("disk full".into());
+        assert_eq!(e.to_string(), "chart drawing failed: disk full");
     }
 }

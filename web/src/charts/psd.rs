@@ -125,7 +125,9 @@ pub fn draw_psd<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::svg_probe::{
+        assert_texts, count, count_long, render, render_ok, write_preview,
+    };
 
     /// A white level plus a 1/f rise: density(f) = w·√(1 + (f_c/f)²).
     fn curve(w: f64, fc: f64) -> (Vec<f64>, Vec<f64>) {
@@ -187,18 +189,11 @@ mod tests {
                 "0.009 °/s/√Hz",
             ],
         );
-        // One curve (the DC bin is skipped, not a break) plus several dashes of its level.
+        // One curve each (the DC bin is skipped, not a break), plus the dashes of the levels.
+        assert_eq!(count_long(&svg, style::KALMAN_COLOR, 3), 1);
+        assert_eq!(count_long(&svg, style::GYRO_COLORS[0], 3), 1);
         assert!(count(&svg, "polyline", style::KALMAN_COLOR) > 5);
-        let solid = |svg: &str, c: RGBColor| {
-            svg.split("<polyline")
-                .filter(|p| {
-                    p.contains(&format!("stroke=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2))
-                        && p.contains("stroke-width=\"2\"")
-                })
-                .count()
-        };
-        assert_eq!(solid(&svg, style::KALMAN_COLOR), 1);
-        assert_eq!(count(&svg, "polyline", style::GYRO_COLORS[0]) > 5, true);
+        assert!(count(&svg, "polyline", style::GYRO_COLORS[0]) > 5);
     }
 
     #[test]

@@ -73,10 +73,18 @@ pub(crate) fn count(svg: &str, tag: &str, color: RGBColor) -> usize {
         .count()
 }
 
-/// Number of `<tag` elements of any colour.
-pub(crate) fn count_any(svg: &str, tag: &str) -> usize {
-    svg.split('<')
-        .filter(|el| el.starts_with(tag) && el[tag.len()..].starts_with(' '))
+/// Number of polylines of `color` with at least `min_points` points (tells curves from the
+/// two-point dashes of straight dashed lines).
+pub(crate) fn count_long(svg: &str, color: RGBColor, min_points: usize) -> usize {
+    let hex = format!("stroke=\"#{:02X}{:02X}{:02X}\"", color.0, color.1, color.2);
+    svg.split("<polyline ")
+        .skip(1)
+        .filter(|el| el.contains(&hex))
+        .filter(|el| {
+            let points = el.split("points=\"").nth(1).unwrap_or("");
+            let points = points.split('"').next().unwrap_or("");
+            points.split_whitespace().count() >= min_points
+        })
         .count()
 }
 

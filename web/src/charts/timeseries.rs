@@ -129,7 +129,7 @@ pub fn draw_timeseries<DB: DrawingBackend>(
         }
     }
     let empty = yb.get().is_none();
-    let x = time_axis(t0_s, dt_s, longest);
+    let x = time_axis(t0_s, dt_s, longest, 10);
     let panel = Panel {
         title: title.to_string(),
         title_px: style::TITLE_PX,
@@ -155,15 +155,18 @@ pub fn draw_timeseries<DB: DrawingBackend>(
     })
 }
 
-/// The time axis of `len` samples; one sample (or none) gets a padded range.
-pub(crate) fn time_axis(t0_s: f64, dt_s: f64, len: usize) -> Axis {
+/// The time axis of `len` samples with at most `max_ticks` labels; one sample gets a padded
+/// range, none a unit range from `t0_s`.
+pub(crate) fn time_axis(t0_s: f64, dt_s: f64, len: usize, max_ticks: usize) -> Axis {
     let t1 = t0_s + dt_s * len.saturating_sub(1) as f64;
     if len >= 2 && t1 > t0_s {
-        Axis::linear(t0_s, t1, 10, 0.0)
+        Axis::linear(t0_s, t1, max_ticks, 0.0)
+    } else if len == 0 {
+        Axis::linear(t0_s, t0_s + 1.0, max_ticks, 0.0)
     } else {
         let mut b = Bounds::new(Scale::Linear);
         b.add(t0_s);
-        Axis::fit(&b, 10)
+        Axis::fit(&b, max_ticks)
     }
 }
 
@@ -301,6 +304,7 @@ mod tests {
     fn edge_cases_draw_without_error() {
         let empty: [(&str, &[f64], Role); 0] = [];
         let svg = render_ok(|a| draw_timeseries(a, "", 0.0, 0.1, &empty));
+        write_preview("timeseries_empty", &svg);
         assert_texts(&svg, &["no data", "rate (°/s)"]);
         let nan = [f64::NAN; 10];
         let one = [2.5];

@@ -1,0 +1,69 @@
+//! `gyroarray fuse`: one virtual-gyro series from an array's record.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use gyroarray::fusion;
+
+use crate::{data, io};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The array's record: CSV (time_s, gyro columns) or .npy (needs --rate).
+    data: PathBuf,
+    /// Config giving the array's noise model and filter tuning.
+    #[arg(long)]
+    config: PathBuf,
+    /// kalman (steady-state gain), kalman-tv (time-varying gain), olc (optimal linear
+    /// combination) or mean.
+    #[arg(long, default_value = "kalman")]
+    method: String,
+    /// Sample rate (Hz) of a file without a time column (default: the config's).
+    #[arg(long)]
+    rate: Option<f64>,
+    /// Output CSV (stdout when omitted or '-').
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: &Args) -> Result<(), String> {
+    let method = fusion::method(&args.method).ok_or_else(|| {
+        let names: Vec<&str> = fusion::METHODS.iter().map(|(n, _)| *n).collect();
+        format!(
+            "--method: '{}' is not a method; choose one of {}",
+            args.method,
+            names.join(", ")
+        )
+    })?;
+    let cfg = io::load_config(Some(&args.config), None)?;
+    let model = cfg
+        .validate()
+        .map_err(|e| format!("{}: {e}", args.config.display()))?;
+    // A file without time stamps is taken at --rate, else at the config's rate.
+    let rec = data::load_record(&args.data, args.rate, Some(model.sample_rate_hz()))?;
+    if rec.channels.len() != model.gyros() {
+        return Err(format!(
+            "{}: has {} gyro columns but the config describes {} gyros",
+            args.data.display(),
+            rec.channels.len(),
+            model.gyros()
+        ));
+    }
+    let (got, want) = (rec.sample_rate_hz, model.sample_rate_hz());
+    if (got - want).abs() > 1e-6 * want {
+        return Err(format!(
+            "{}: sampled at {got} Hz but the config's filter is for {want} Hz",
+            args.data.display()
+        ));
+    }
+    let omega = fusion::fuse(&model, method, &rec.channels).map_err(|e| e.to_string())?;
+    let mut text = String::with_capacity(omega.len() * 48);
+    text.push_str("time_s,virtual_gyro\n");
+    for (k, w) in omega.iter().enumerate() {
+        text.push_str(&format!("{},{w}\n", rec.time_s(k)));
+    }
+    let mut out = io::output(args.out.as_deref())?;
+    out.write_all(text.as_bytes())
+        .and_then(|_| out.flush())
+        .map_err(io::write_err)
+}

@@ -1,0 +1,74 @@
+//! `gyroarray gain`: the steady-state gain, its bandwidth and the combination weights.
+
+use std::path::PathBuf;
+
+use gyroarray::fusion;
+
+use crate::io;
+
+#[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["config", "preset"])))]
+pub struct Args {
+    /// Config file (JSON).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// A named preset.
+    #[arg(long)]
+    preset: Option<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Include P(t) and K(t) for the first N iterations (Figure 2).
+    #[arg(long, default_value_t = 0)]
+    trace: usize,
+}
+
+pub fn run(args: &Args) -> Result<(), String> {
+    let cfg = io::load_config(args.config.as_deref(), args.preset.as_deref())?;
+    let model = cfg.validate().map_err(|e| e.to_string())?;
+    let r = fusion::gain_report(&model, args.trace).map_err(|e| e.to_string())?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&r).expect("report serializes")
+        );
+        return Ok(());
+    }
+    let n = model.gyros();
+    println!(
+        "Steady-state gain K_s ({} × {n}, row {} is ω):",
+        n + 1,
+        n + 1
+    );
+    for row in &r.gain {
+        println!(
+            "  {}",
+            row.iter()
+                .map(|v| format!("{v:>12.6e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    }
+    println!(
+        "iterations to converge (relative change < {:e}): {}",
+        r.tolerance, r.iterations
+    );
+    match r.bandwidth_hz {
+        Some(f) => println!("-3 dB bandwidth: {f:.3} Hz"),
+        None => println!("-3 dB bandwidth: not reached below Nyquist"),
+    }
+    println!("DC gain: {:.9}", r.dc_gain);
+    println!(
+        "optimal weights: {}",
+        r.weights
+            .iter()
+            .map(|w| format!("{w:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "virtual gyro RRW (theory): {:.4} °/h^1.5, RF {:.4}",
+        r.rrw_vg_deg_h_rt_h, r.rf
+    );
+    Ok(())
+}

@@ -1,0 +1,518 @@
+//! N×N correlation matrix as a heatmap with each value written in its cell (the paper's
+//! Tables 2–4 drawn), on a diverging scale: −1 blue, 0 white, +1 red, with a colour bar.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axis::typographic_minus;
+use super::frame;
+use super::style::{self, font};
+use super::ChartError;
+
+/// The matrix to draw.
+#[derive(Debug, Clone, Copy)]
+pub struct HeatmapChart<'a> {
+    pub title: &'a str,
+    /// Matrix size N (rows = columns = gyros).
+    pub n: usize,
+    /// Row-major N×N values, normally correlations in [−1, 1].
+    pub values: &'a [f64],
+    /// Decimal places written in the cells (at most 6; 2–4 suit correlations).
+    pub decimals: usize,
+}
+
+/// Colours of the diverging scale at −1, −0.5, 0, 0.5, 1 (ColorBrewer RdBu).
+const SCALE: [(f64, (u8, u8, u8)); 5] = [
+    (-1.0, (0x21, 0x66, 0xAC)),
+    (-0.5, (0x92, 0xC5, 0xDE)),
+    (0.0, (0xF7, 0xF7, 0xF7)),
+    (0.5, (0xF4, 0xA5, 0x82)),
+    (1.0, (0xB2, 0x18, 0x2B)),
+];
+
+/// Fill of a cell whose value is not finite.
+const MISSING: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
+
+/// Text smaller than this is not written in the cells (the colours still show the values).
+const MIN_CELL_TEXT_PX: f64 = 7.0;
+
+/// Colour of `v` on the diverging scale; values outside [−1, 1] take the end colours.
+pub fn diverging_color(v: f64) -> RGBColor {
+    if !v.is_finite() {
+        return MISSING;
+    }
+    let v = v.clamp(-1.0, 1.0);
+    let k = SCALE
+        .windows(2)
+        .position(|w| v <= w[1].0)
+        .unwrap_or(SCALE.len() - 2);
+    let ((a, ca), (b, cb)) = (SCALE[k], SCALE[k + 1]);
+    let t = (v - a) / (b - a);
+    let mix = |x: u8, y: u8| (f64::from(x) + t * (f64::from(y) - f64::from(x))).round() as u8;
+    RGBColor(mix(ca.0, cb.0), mix(ca.1, cb.1), mix(ca.2, cb.2))
+}
+
+/// White or dark text, whichever contrasts more with `bg` (WCAG relative luminance).
+fn text_color(bg: RGBColor) -> RGBColor {
+    let lin = |c: u8| {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let l = 0.2126 * lin(bg.0) + 0.7152 * lin(bg.1) + 0.0722 * lin(bg.2);
+    // Contrast with white (1.05 / (l + 0.05)) beats contrast with black above l ≈ 0.18.
+    if l < 0.18 {
+        WHITE
+    } else {
+        style::INK
+    }
+}
+
+/// How cell values are written: decimals, and whether "0.25" keeps its leading zero
+/// (correlation tables often write ".25" when space is short).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct CellFormat {
+    decimals: usize,
+    leading_zero: bool,
+}
+
+/// The text of a cell.
+fn cell_text(v: f64, f: CellFormat) -> String {
+    if !v.is_finite() {
+        return "–".to_string();
+    }
+    let d = f.decimals;
+    let mut s = format!("{v:.d$}");
+    if !f.leading_zero && d > 0 {
+        if let Some(rest) = s.strip_prefix("0.") {
+            s = format!(".{rest}");
+        } else if let Some(rest) = s.strip_prefix("-0.") {
+            s = format!("-.{rest}");
+        }
+    }
+    typographic_minus(s)
+}
+
+/// Comfortable cell text size; smaller text first sheds decimals.
+const COMFORTABLE_CELL_TEXT_PX: f64 = 10.0;
+
+/// Cell text size for `chars` characters in a `cell_w`×`cell_h` cell.
+fn text_px(chars: usize, cell_w: i32, cell_h: i32) -> f64 {
+    let by_width = f64::from(cell_w) * 0.92 / (chars.max(1) as f64 * 0.58);
+    (f64::from(cell_h) * 0.55).min(by_width).min(15.0)
+}
+
+/// The cell format, font size and cell width for cells `cell_h` tall that may widen up to
+/// twice their height (and `max_w`) to fit their text. Prefers the requested decimals at a
+/// comfortable size, then fewer decimals (down to 2), then no leading zero; failing all,
+/// takes the format that gets the largest text.
+fn cell_format(chart: &HeatmapChart<'_>, cell_h: i32, max_w: i32) -> (CellFormat, f64, i32) {
+    let lowest = chart.decimals.min(2);
+    let mut candidates: Vec<CellFormat> = (lowest..=chart.decimals)
+        .rev()
+        .map(|decimals| CellFormat {
+            decimals,
+            leading_zero: true,
+        })
+        .collect();
+    candidates.push(CellFormat {
+        decimals: lowest,
+        leading_zero: false,
+    });
+    let sized: Vec<(CellFormat, f64, i32)> = candidates
+        .into_iter()
+        .map(|f| {
+            let chars = chart
+                .values
+                .iter()
+                .map(|&v| cell_text(v, f).chars().count())
+                .max()
+                .unwrap_or(1);
+            let want = (chars as f64 * 0.58 * COMFORTABLE_CELL_TEXT_PX / 0.92).ceil() as i32;
+            let cell_w = want.clamp(cell_h, 2 * cell_h).min(max_w.max(cell_h));
+            (f, text_px(chars, cell_w, cell_h), cell_w)
+        })
+        .collect();
+    sized
+        .iter()
+        .copied()
+        .find(|&(_, px, _)| px >= COMFORTABLE_CELL_TEXT_PX)
+        .unwrap_or_else(|| {
+            sized
+                .iter()
+                .copied()
+                .fold(sized[0], |best, c| if c.1 > best.1 { c } else { best })
+        })
+}
+
+/// Draws the heatmap in the largest grid that fits beside the colour bar (square cells, or
+/// up to twice as wide as tall when the numbers need the room).
+///
+/// Cell font size shrinks with N; when the cells are too small for the requested decimals at
+/// 10 px, fewer are written (down to 2), then without the leading zero (".25"), and when even
+/// that would be under 7 px the numbers are left out. For N above 10, a canvas at least
+/// 600 px tall keeps the numbers legible. Non-finite
+/// values are drawn grey with "–". `n == 0` draws "no data".
+///
+/// # Errors
+/// [`ChartError::InvalidInput`] if `values.len() != n·n` or `decimals > 6`;
+/// [`ChartError::Backend`] if drawing fails.
+pub fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &HeatmapChart<'_>,
+) -> Result<(), ChartError> {
+    let n = chart.n;
+    if chart.values.len() != n * n {
+        return Err(ChartError::InvalidInput(format!(
+            "heatmap \"{}\": {} values for a {n}×{n} matrix (need {})",
+            chart.title,
+            chart.values.len(),
+            n * n
+        )));
+    }
+    if chart.decimals > 6 {
+        return Err(ChartError::InvalidInput(format!(
+            "heatmap \"{}\": {} decimals asked, at most 6 are written",
+            chart.title, chart.decimals
+        )));
+    }
+    let mut area = area.clone();
+    if !chart.title.is_empty() {
+        let h = (style::TITLE_PX * 1.6).round() as u32;
+        let (top, below) = area.split_vertically(h);
+        frame::draw_title(&top, chart.title, style::TITLE_PX)?;
+        area = below;
+    }
+    let (w, h) = area.dim_in_pixel();
+    if n == 0 {
+        area.draw(&Text::new(
+            "no data",
+            (w as i32 / 2, h as i32 / 2),
+            font(style::AXIS_LABEL_PX).pos(Pos::new(HPos::Center, VPos::Center)),
+        ))?;
+        return Ok(());
+    }
+    let layout = Layout::new(w as i32, h as i32, chart);
+    draw_cells(&area, chart, &layout)?;
+    draw_labels(&area, n, &layout)?;
+    draw_color_bar(&area, &layout, n)
+}
+
+/// Pixel geometry of the grid, and how its cells are written.
+struct Layout {
+    /// Top-left corner of the grid.
+    x0: i32,
+    y0: i32,
+    cell_w: i32,
+    cell_h: i32,
+    format: CellFormat,
+    /// Cell text size; below [`MIN_CELL_TEXT_PX`] no text is written.
+    px: f64,
+    /// Labels read "gyro i" (small N) or just "i" with an axis caption "gyro" (large N).
+    long_labels: bool,
+}
+
+const BAR_RESERVE: i32 = 90;
+const MARGIN: i32 = 8;
+
+impl Layout {
+    fn new(w: i32, h: i32, chart: &HeatmapChart<'_>) -> Self {
+        let n = chart.n as i32;
+        let long_labels = chart.n <= 8;
+        let left = if long_labels { 64 } else { 48 };
+        let bottom = if long_labels { 24 } else { 44 };
+        let avail_w = w - left - BAR_RESERVE - 2 * MARGIN;
+        let avail_h = h - bottom - 2 * MARGIN;
+        let cell_h = (avail_w.min(avail_h) / n).max(1);
+        let (format, px, cell_w) = cell_format(chart, cell_h, avail_w / n);
+        let x0 = left + MARGIN + ((avail_w - cell_w * n) / 2).max(0);
+        Layout {
+            x0,
+            y0: MARGIN,
+            cell_w,
+            cell_h,
+            format,
+            px,
+            long_labels,
+        }
+    }
+
+    fn width(&self, n: usize) -> i32 {
+        self.cell_w * n as i32
+    }
+
+    fn height(&self, n: usize) -> i32 {
+        self.cell_h * n as i32
+    }
+}
+
+fn draw_cells<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &HeatmapChart<'_>,
+    l: &Layout,
+) -> Result<(), ChartError> {
+    let n = chart.n;
+    for r in 0..n {
+        for c in 0..n {
+            let v = chart.values[r * n + c];
+            let (x, y) = (l.x0 + c as i32 * l.cell_w, l.y0 + r as i32 * l.cell_h);
+            let corners = [(x, y), (x + l.cell_w, y + l.cell_h)];
+            let fill = diverging_color(v);
+            area.draw(&Rectangle::new(corners, fill.filled()))?;
+            area.draw(&Rectangle::new(corners, style::GRID_BOLD.stroke_width(1)))?;
+            if l.px >= MIN_CELL_TEXT_PX {
+                area.draw(&Text::new(
+                    cell_text(v, l.format),
+                    (x + l.cell_w / 2, y + l.cell_h / 2),
+                    font(l.px)
+                        .color(&text_color(fill))
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
+                ))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn draw_labels<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    n: usize,
+    l: &Layout,
+) -> Result<(), ChartError> {
+    let px = style::TICK_PX.min(f64::from(l.cell_h) * 0.8).max(8.0);
+    let (width, height) = (l.width(n), l.height(n));
+    for i in 0..n {
+        let text = if l.long_labels {
+            format!("gyro {}", i + 1)
+        } else {
+            format!("{}", i + 1)
+        };
+        area.draw(&Text::new(
+            text.clone(),
+            (l.x0 - 6, l.y0 + l.cell_h * i as i32 + l.cell_h / 2),
+            font(px).pos(Pos::new(HPos::Right, VPos::Center)),
+        ))?;
+        area.draw(&Text::new(
+            text,
+            (l.x0 + l.cell_w * i as i32 + l.cell_w / 2, l.y0 + height + 5),
+            font(px).pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+    }
+    if !l.long_labels {
+        area.draw(&Text::new(
+            "gyro",
+            (l.x0 + width / 2, l.y0 + height + 24),
+            font(style::AXIS_LABEL_PX).pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+        area.draw(&Text::new(
+            "gyro",
+            (l.x0 - 30, l.y0 + height / 2),
+            font(style::AXIS_LABEL_PX)
+                .transform(FontTransform::Rotate270)
+                .pos(Pos::new(HPos::Center, VPos::Bottom)),
+        ))?;
+    }
+    Ok(())
+}
+
+/// A vertical bar from +1 (top) to −1 (bottom) right of the grid, with ticks.
+fn draw_color_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    l: &Layout,
+    n: usize,
+) -> Result<(), ChartError> {
+    const STEPS: i32 = 64;
+    let (_, h) = area.dim_in_pixel();
+    let top = l.y0 + 22;
+    let height = (l.height(n) - 22)
+        .min(h as i32 - 2 * MARGIN - 60)
+        .clamp(40, 320);
+    let x = l.x0 + l.width(n) + 24;
+    let width = 16;
+    area.draw(&Text::new(
+        "ρ",
+        (x + width / 2, top - 6),
+        font(style::AXIS_LABEL_PX).pos(Pos::new(HPos::Center, VPos::Bottom)),
+    ))?;
+    for s in 0..STEPS {
+        let y_a = top + height * s / STEPS;
+        let y_b = top + height * (s + 1) / STEPS;
+        let v = 1.0 - 2.0 * (f64::from(s) + 0.5) / f64::from(STEPS);
+        area.draw(&Rectangle::new(
+            [(x, y_a), (x + width, y_b)],
+            diverging_color(v).filled(),
+        ))?;
+    }
+    area.draw(&Rectangle::new(
+        [(x, top), (x + width, top + height)],
+        style::INK.stroke_width(1),
+    ))?;
+    for (v, label) in [
+        (1.0, "1"),
+        (0.5, "0.5"),
+        (0.0, "0"),
+        (-0.5, "−0.5"),
+        (-1.0, "−1"),
+    ] {
+        let y = top + ((1.0 - v) / 2.0 * f64::from(height)).round() as i32;
+        area.draw(&PathElement::new(
+            vec![(x + width, y), (x + width + 4, y)],
+            style::INK.stroke_width(1),
+        ))?;
+        area.draw(&Text::new(
+            label,
+            (x + width + 7, y),
+            font(style::TICK_PX).pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, texts, write_preview};
+
+    /// The paper's Table 2 (measured RRW correlations of the four-gyro array, test 1).
+    const TABLE2: [f64; 16] = [
+        1.0, 0.2761, -0.4165, -0.0209, //
+        0.2761, 1.0, -0.0800, 0.0295, //
+        -0.4165, -0.0800, 1.0, 0.0864, //
+        -0.0209, 0.0295, 0.0864, 1.0,
+    ];
+
+    #[test]
+    fn cell_texts() {
+        let f = |decimals, leading_zero| CellFormat {
+            decimals,
+            leading_zero,
+        };
+        assert_eq!(cell_text(-0.4165, f(4, true)), "−0.4165");
+        assert_eq!(cell_text(-0.4165, f(2, false)), "−.42");
+        assert_eq!(cell_text(0.0295, f(2, false)), ".03");
+        assert_eq!(cell_text(1.0, f(2, false)), "1.00");
+        assert_eq!(cell_text(f64::NAN, f(2, true)), "–");
+    }
+
+    #[test]
+    fn scale_ends_and_middle() {
+        assert_eq!(diverging_color(-1.0), RGBColor(0x21, 0x66, 0xAC));
+        assert_eq!(diverging_color(0.0), RGBColor(0xF7, 0xF7, 0xF7));
+        assert_eq!(diverging_color(1.0), RGBColor(0xB2, 0x18, 0x2B));
+        assert_eq!(diverging_color(7.0), diverging_color(1.0));
+        assert_eq!(diverging_color(f64::NAN), MISSING);
+        assert_eq!(text_color(diverging_color(1.0)), WHITE);
+        assert_eq!(text_color(diverging_color(-1.0)), WHITE);
+        assert_eq!(text_color(diverging_color(0.1)), style::INK);
+    }
+
+    #[test]
+    fn draws_table_2_with_numbers_and_labels() {
+        let chart = HeatmapChart {
+            title: "RRW correlation, test 1",
+            n: 4,
+            values: &TABLE2,
+            decimals: 4,
+        };
+        let svg = render_ok(|a| draw_heatmap(a, &chart));
+        write_preview("heatmap", &svg);
+        assert_texts(
+            &svg,
+            &[
+                "RRW correlation, test 1",
+                "gyro 1",
+                "gyro 4",
+                "1.0000",
+                "0.2761",
+                "−0.4165",
+                "−0.0209",
+                "0.0864",
+                "ρ",
+                "−1",
+                "1",
+            ],
+        );
+        let diag = diverging_color(1.0);
+        assert_eq!(count(&svg, "rect", diag), 4, "four diagonal cells");
+        assert_eq!(
+            texts(&svg).iter().filter(|t| *t == "gyro 2").count(),
+            2,
+            "row and column"
+        );
+    }
+
+    #[test]
+    fn sixteen_gyros_shorter_labels_and_fewer_decimals() {
+        let n = 16;
+        let values: Vec<f64> = (0..n * n)
+            .map(|k| {
+                if k / n == k % n {
+                    1.0
+                } else {
+                    -0.06 + 0.001 * (k % 7) as f64
+                }
+            })
+            .collect();
+        let chart = HeatmapChart {
+            title: "16 gyros",
+            n,
+            values: &values,
+            decimals: 4,
+        };
+        let svg = render(SIZE_TALL, |a| draw_heatmap(a, &chart)).expect("renders");
+        write_preview("heatmap16", &svg);
+        assert_texts(&svg, &["16", "gyro", "1.0000", "−0.0590"]);
+        let small = render_ok(|a| draw_heatmap(a, &chart));
+        write_preview("heatmap16_small", &small);
+        assert_texts(&small, &["16", "gyro", "1.000", "−0.059"]);
+        assert!(!texts(&svg).iter().any(|t| t == "gyro 1"));
+    }
+
+    const SIZE_TALL: (u32, u32) = (900, 640);
+
+    #[test]
+    fn edge_cases() {
+        let none = HeatmapChart {
+            title: "",
+            n: 0,
+            values: &[],
+            decimals: 2,
+        };
+        assert_texts(&render_ok(|a| draw_heatmap(a, &none)), &["no data"]);
+        let one = HeatmapChart {
+            n: 1,
+            values: &[1.0],
+            ..none
+        };
+        assert_texts(&render_ok(|a| draw_heatmap(a, &one)), &["1.00", "gyro 1"]);
+        let nan = HeatmapChart {
+            n: 2,
+            values: &[1.0, f64::NAN, f64::INFINITY, 1.0],
+            ..none
+        };
+        assert_texts(&render_ok(|a| draw_heatmap(a, &nan)), &["–"]);
+        let bad = HeatmapChart {
+            n: 3,
+            values: &TABLE2,
+            ..none
+        };
+        assert!(matches!(
+            render((900, 420), |a| draw_heatmap(a, &bad)),
+            Err(ChartError::InvalidInput(_))
+        ));
+        let too_fine = HeatmapChart {
+            n: 4,
+            values: &TABLE2,
+            decimals: 9,
+            ..none
+        };
+        assert!(matches!(
+            render((900, 420), |a| draw_heatmap(a, &too_fine)),
+            Err(ChartError::InvalidInput(_))
+        ));
+    }
+}
