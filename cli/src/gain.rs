@@ -28,20 +28,20 @@ pub fn run(args: &Args) -> Result<(), String> {
     let model = cfg.validate().map_err(|e| e.to_string())?;
     let r = fusion::gain_report(&model, args.trace).map_err(|e| e.to_string())?;
     if args.json {
-        println!(
+        say!(
             "{}",
             serde_json::to_string_pretty(&r).expect("report serializes")
         );
         return Ok(());
     }
     let n = model.gyros();
-    println!(
+    say!(
         "Steady-state gain K_s ({} × {n}, row {} is ω):",
         n + 1,
         n + 1
     );
     for row in &r.gain {
-        println!(
+        say!(
             "  {}",
             row.iter()
                 .map(|v| format!("{v:>12.6e}"))
@@ -49,16 +49,17 @@ pub fn run(args: &Args) -> Result<(), String> {
                 .join(" ")
         );
     }
-    println!(
+    say!(
         "iterations to converge (relative change < {:e}): {}",
-        r.tolerance, r.iterations
+        r.tolerance,
+        r.iterations
     );
     match r.bandwidth_hz {
-        Some(f) => println!("-3 dB bandwidth: {f:.3} Hz"),
-        None => println!("-3 dB bandwidth: not reached below Nyquist"),
+        Some(f) => say!("-3 dB bandwidth: {f:.3} Hz"),
+        None => say!("-3 dB bandwidth: not reached below Nyquist"),
     }
-    println!("DC gain: {:.9}", r.dc_gain);
-    println!(
+    say!("DC gain: {:.9}", r.dc_gain);
+    say!(
         "optimal weights: {}",
         r.weights
             .iter()
@@ -66,9 +67,10 @@ pub fn run(args: &Args) -> Result<(), String> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!(
+    say!(
         "virtual gyro RRW (theory): {:.4} °/h^1.5, RF {:.4}",
-        r.rrw_vg_deg_h_rt_h, r.rf
+        r.rrw_vg_deg_h_rt_h,
+        r.rf
     );
     Ok(())
 }

@@ -45,3 +45,16 @@ pub fn output(path: Option<&Path>) -> Result<Box<dyn Write>, String> {
 pub fn write_err(e: io::Error) -> String {
     format!("writing output: {e}")
 }
+
+/// Writes one line to stdout. A closed pipe (`gyroarray … | head`) ends the program
+/// quietly with success; any other write error ends it with exit code 2.
+pub fn say(args: std::fmt::Arguments<'_>) {
+    let mut out = io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|_| out.write_all(b"\n")) {
+        if e.kind() == io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("gyroarray: {}", write_err(e));
+        std::process::exit(2);
+    }
+}

@@ -5,6 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+/// `println!` that survives a closed pipe: see [`io::say`].
+macro_rules! say {
+    ($($t:tt)*) => { $crate::io::say(format_args!($($t)*)) };
+}
+
+mod analyse;
 mod data;
 mod fuse;
 mod gain;
@@ -33,6 +39,14 @@ enum Command {
     Fuse(fuse::Args),
     /// Steady-state Kalman gain, iteration count, bandwidth and combination weights.
     Gain(gain::Args),
+    /// Allan deviation per column, with confidence intervals.
+    Allan(analyse::AllanArgs),
+    /// Noise terms per column: ARW, bias instability, RRW, quantization, rate ramp.
+    Identify(analyse::Input),
+    /// Welch one-sided PSD and noise density per column.
+    Psd(analyse::PsdArgs),
+    /// RRW correlation matrix of the columns (paper or Allan-covariance method).
+    Correlate(analyse::CorrelateArgs),
     /// Drift of the combined gyro in theory (eq. 27, or 1/(1ᵀQ_b⁻¹1) for a full matrix).
     Theory(theory::Args),
 }
@@ -42,11 +56,15 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(&args),
         Command::Preset { name } => {
-            io::load_config(None, Some(&name)).map(|c| println!("{}", c.to_json()))
+            io::load_config(None, Some(&name)).map(|c| say!("{}", c.to_json()))
         }
         Command::Fuse(args) => fuse::run(&args),
         Command::Gain(args) => gain::run(&args),
         Command::Theory(args) => theory::run(&args),
+        Command::Allan(args) => analyse::allan(&args),
+        Command::Identify(args) => analyse::identify(&args),
+        Command::Psd(args) => analyse::psd(&args),
+        Command::Correlate(args) => analyse::correlate(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -70,19 +70,20 @@ pub fn run(args: &Args) -> Result<(), String> {
         "rho_max": range.upper,
     });
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("json"));
+        say!("{}", serde_json::to_string_pretty(&report).expect("json"));
     } else {
-        println!("gyros: {n}");
-        println!(
+        say!("gyros: {n}");
+        say!(
             "D_vg: {:.6e} (°/h^1.5)², virtual gyro RRW {:.6} °/h^1.5",
             to_paper(rf.d_vg),
             units::rrw_from_internal(libm::sqrt(rf.d_vg))
         );
-        println!(
+        say!(
             "drift reduction factor RF: {:.4} (against the best gyro: {:.4})",
-            rf.rf_vs_mean, rf.rf_vs_best
+            rf.rf_vs_mean,
+            rf.rf_vs_best
         );
-        println!(
+        say!(
             "optimal weights: {}",
             weights
                 .iter()
@@ -90,7 +91,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        println!(
+        say!(
             "positive-definite range of a constant ρ: {:.6} < ρ < 1",
             range.lower
         );

@@ -32,5 +32,6 @@ pub mod presets;
 pub mod psd;
 pub mod record;
 pub mod sim;
+pub mod summary;
 pub mod theory;
 pub mod units;

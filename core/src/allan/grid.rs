@@ -41,6 +41,47 @@ impl TauGrid {
     }
 }
 
+impl core::str::FromStr for TauGrid {
+    type Err = String;
+
+    /// Reads a grid as a user writes it: `octave`, `decade`, `K-per-decade` (e.g.
+    /// `10-per-decade`), or a comma-separated list of τ in s (`0.1,1,10`).
+    ///
+    /// ```
+    /// use gyroarray::allan::TauGrid;
+    /// assert_eq!("10-per-decade".parse::<TauGrid>(), Ok(TauGrid::PerDecade(10)));
+    /// assert_eq!("0.5, 2".parse::<TauGrid>(), Ok(TauGrid::Explicit(vec![0.5, 2.0])));
+    /// ```
+    fn from_str(text: &str) -> Result<Self, String> {
+        let t = text.trim();
+        match t {
+            "octave" => return Ok(TauGrid::Octave),
+            "decade" => return Ok(TauGrid::Decade),
+            _ => {}
+        }
+        if let Some(k) = t.strip_suffix("-per-decade") {
+            return k
+                .parse::<u32>()
+                .ok()
+                .filter(|k| (1..=MAX_PER_DECADE).contains(k))
+                .map(TauGrid::PerDecade)
+                .ok_or_else(|| {
+                    format!(
+                        "tau grid: '{t}': K-per-decade takes a whole K from 1 to {MAX_PER_DECADE}"
+                    )
+                });
+        }
+        t.split(',')
+            .map(|v| {
+                v.trim().parse::<f64>().map_err(|_| {
+                    format!("tau grid: '{}' is not a τ in seconds; use octave, decade, K-per-decade or a list like 0.1,1,10", v.trim())
+                })
+            })
+            .collect::<Result<Vec<f64>, String>>()
+            .map(TauGrid::Explicit)
+    }
+}
+
 /// 1, r, r², … up to `m_max`.
 fn geometric(m_max: usize, ratio: usize) -> Vec<usize> {
     let mut out = Vec::new();

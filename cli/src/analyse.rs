@@ -1,0 +1,224 @@
+//! `gyroarray allan | identify | psd | correlate`: analyses of a record, one JSON object
+//! per column (keyed by the column's name) or a readable table.
+
+use std::path::PathBuf;
+
+use gyroarray::allan::{adev, oadev, TauGrid};
+use gyroarray::correlation;
+use gyroarray::identify::{Estimate, NoiseTerms};
+use gyroarray::psd;
+use gyroarray::record::Record;
+use gyroarray::summary::summarize;
+use gyroarray::units;
+use serde_json::{json, Map, Value};
+
+use crate::data;
+
+/// The data file and how to read it, shared by the analysis commands.
+#[derive(clap::Args)]
+pub struct Input {
+    /// CSV (time_s and gyro columns, any delimiter) or .npy (1-D or 2-D float64).
+    data: PathBuf,
+    /// Sample rate (Hz) of a file without a time column (always needed for .npy).
+    #[arg(long)]
+    rate: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+impl Input {
+    fn load(&self) -> Result<Record, String> {
+        data::load_record(&self.data, self.rate, None)
+    }
+}
+
+#[derive(clap::Args)]
+pub struct AllanArgs {
+    #[command(flatten)]
+    input: Input,
+    /// τ grid: octave, decade, K-per-decade, or a list of τ in s (0.1,1,10).
+    #[arg(long, default_value = "octave")]
+    taus: String,
+    /// Non-overlapping estimator instead of the overlapping one.
+    #[arg(long)]
+    non_overlapping: bool,
+}
+
+fn print(value: &Value) {
+    say!("{}", serde_json::to_string_pretty(value).expect("json"));
+}
+
+pub fn allan(args: &AllanArgs) -> Result<(), String> {
+    let grid: TauGrid = args.taus.parse()?;
+    let rec = args.input.load()?;
+    let mut out = Map::new();
+    for (name, y) in rec.names.iter().zip(&rec.channels) {
+        let estimator = if args.non_overlapping { adev } else { oadev };
+        let c = estimator(y, rec.period_s(), &grid).map_err(|e| format!("{name}: {e}"))?;
+        if !args.input.json {
+            say!("{name}: τ (s), Allan deviation (°/h) [68.3 % interval], terms");
+            for k in 0..c.tau_s.len() {
+                let h = units::bias_from_internal;
+                say!(
+                    "  {:>10.4}  {:>12.6} [{:.6}, {:.6}]  {}",
+                    c.tau_s[k],
+                    h(c.adev[k]),
+                    h(c.lo[k]),
+                    h(c.hi[k]),
+                    c.n_terms[k]
+                );
+            }
+        }
+        out.insert(
+            name.clone(),
+            json!({"tau": c.tau_s, "adev": c.adev, "lo": c.lo, "hi": c.hi, "n": c.n_terms,
+                   "edf": c.edf, "unit": "°/s"}),
+        );
+    }
+    if args.input.json {
+        print(&Value::Object(out));
+    }
+    Ok(())
+}
+
+fn estimate_json(e: &Option<Estimate>) -> Value {
+    match e {
+        None => Value::Null,
+        Some(e) => json!({"value": e.value, "std_err": e.std_err, "lo": e.lo, "hi": e.hi,
+                          "method": format!("{:?}", e.method)}),
+    }
+}
+
+fn terms_json(t: &NoiseTerms) -> Value {
+    json!({
+        "quantization_deg": estimate_json(&t.quantization_deg),
+        "arw_deg_rt_h": estimate_json(&t.arw_deg_rt_h),
+        "bias_instability_deg_h": estimate_json(&t.bias_instability_deg_h),
+        "rrw_deg_h_rt_h": estimate_json(&t.rrw_deg_h_rt_h),
+        "rate_ramp_deg_h2": estimate_json(&t.rate_ramp_deg_h2),
+        "unresolved": t.unresolved.iter().map(|u| u.to_string()).collect::<Vec<_>>(),
+    })
+}
+
+fn show(label: &str, e: &Option<Estimate>, unit: &str) {
+    match e {
+        Some(e) => say!(
+            "  {label:<18} {:>12.6} ± {:<10.3e} {unit}  ({:?})",
+            e.value,
+            e.std_err,
+            e.method
+        ),
+        None => say!("  {label:<18} {:>12}", "not resolved"),
+    }
+}
+
+pub fn identify(args: &Input) -> Result<(), String> {
+    let rec = args.load()?;
+    let mut out = Map::new();
+    for (name, y) in rec.names.iter().zip(&rec.channels) {
+        let s =
+            summarize(y, rec.period_s(), &TauGrid::Octave).map_err(|e| format!("{name}: {e}"))?;
+        if !args.json {
+            say!("{name} (fit where resolved, else the paper's read-out):");
+            show("ARW", &s.best.arw_deg_rt_h, "°/√h");
+            show("bias instability", &s.best.bias_instability_deg_h, "°/h");
+            show("RRW", &s.best.rrw_deg_h_rt_h, "°/h^1.5");
+            show("quantization", &s.best.quantization_deg, "°");
+            show("rate ramp", &s.best.rate_ramp_deg_h2, "°/h²");
+            say!(
+                "  bias drift (Allan minimum) {:.6} °/h at τ = {} s",
+                s.bias_drift_deg_h,
+                s.bias_drift_tau_s
+            );
+            for u in &s.best.unresolved {
+                say!("  note: {u}");
+            }
+        }
+        let mut v = terms_json(&s.best);
+        v["bias_drift_deg_h"] = json!(s.bias_drift_deg_h);
+        v["bias_drift_tau_s"] = json!(s.bias_drift_tau_s);
+        v["readout"] = terms_json(&s.noise.readout);
+        v["fit"] = terms_json(&s.noise.fit);
+        out.insert(name.clone(), v);
+    }
+    if args.json {
+        print(&Value::Object(out));
+    }
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct PsdArgs {
+    #[command(flatten)]
+    input: Input,
+    /// Welch segment length (samples); default 256 or the record length if shorter.
+    #[arg(long)]
+    nperseg: Option<usize>,
+}
+
+pub fn psd(args: &PsdArgs) -> Result<(), String> {
+    let rec = args.input.load()?;
+    let mut spectra = Map::new();
+    let mut densities = Map::new();
+    let mut freq = Vec::new();
+    for (name, y) in rec.names.iter().zip(&rec.channels) {
+        let p =
+            psd::welch(y, rec.sample_rate_hz, args.nperseg).map_err(|e| format!("{name}: {e}"))?;
+        let nd = psd::noise_density(&p, None).map_err(|e| format!("{name}: {e}"))?;
+        if !args.input.json {
+            say!("{name}: noise density {nd:.6} °/s/√Hz (mean PSD over 10–40 % of Nyquist; {} segments of {})", p.segments, p.nperseg);
+        }
+        freq = p.freq_hz;
+        spectra.insert(name.clone(), json!(p.psd));
+        densities.insert(name.clone(), json!(nd));
+    }
+    if args.input.json {
+        print(
+            &json!({"freq_hz": freq, "psd": spectra, "psd_unit": "(°/s)²/Hz",
+                      "noise_density": densities, "noise_density_unit": "°/s/√Hz"}),
+        );
+    }
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct CorrelateArgs {
+    #[command(flatten)]
+    input: Input,
+    /// paper (Section 3, eqs 12–17) or allan (Allan covariance, Vaccaro & Zaki 2017).
+    #[arg(long, default_value = "allan")]
+    method: String,
+}
+
+pub fn correlate(args: &CorrelateArgs) -> Result<(), String> {
+    let rec = args.input.load()?;
+    let est = match args.method.as_str() {
+        "paper" => correlation::paper_method(&rec.channels, rec.period_s()),
+        "allan" => correlation::allan_method(&rec.channels, rec.period_s()),
+        other => {
+            return Err(format!(
+                "--method: '{other}' is not a method; choose paper or allan"
+            ))
+        }
+    }
+    .map_err(|e| e.to_string())?;
+    if args.input.json {
+        print(
+            &json!({"method": args.method, "names": rec.names, "rrw_correlation": est.rrw_correlation,
+                      "arw_covariance": est.arw_covariance, "rrw_covariance": est.rrw_covariance}),
+        );
+    } else {
+        say!("RRW correlation ({} method):", args.method);
+        for row in &est.rrw_correlation {
+            say!(
+                "  {}",
+                row.iter()
+                    .map(|v| format!("{v:>8.4}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+        }
+    }
+    Ok(())
+}
