@@ -1,0 +1,172 @@
+//! The `gyroarray` binary: contracts of its JSON output, exit codes, and published values.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn gyroarray(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gyroarray"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn temp(name: &str, contents: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("gyroarray-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::File::create(&path)
+        .unwrap()
+        .write_all(contents.as_bytes())
+        .unwrap();
+    path
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+#[test]
+fn bad_input_exits_2_with_the_field_named() {
+    let cfg = temp(
+        "bad.json",
+        r#"{"sample_rate_hz": 10, "duration_s": 1, "gyros": 8, "rrw_correlation": -0.2}"#,
+    );
+    let out = gyroarray(&["simulate", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("rrw_correlation") && err.contains("-0.142857 < ρ < 1"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+    let csv = temp("bad.csv", "time_s,g\n0,1\n0.1,oops\n");
+    let out = gyroarray(&["allan", csv.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("line 3, column 2"));
+    for args in [
+        &["simulate"][..],
+        &["simulate", "--preset", "nope"],
+        &["frobnicate"],
+        &["theory", "--gyros", "8", "--rho", "-0.2"],
+    ] {
+        assert_eq!(gyroarray(args).status.code(), Some(2), "{args:?}");
+    }
+}
+
+#[test]
+fn a_closed_pipe_is_not_a_crash() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gyroarray"))
+        .args(["simulate", "--preset", "experiment"])
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    std::io::Read::read_exact(child.stdout.as_mut().unwrap(), &mut first).unwrap();
+    drop(child.stdout.take());
+    assert_eq!(child.wait().unwrap().code(), Some(0));
+    assert_eq!(&first, b"time_s,gyro_1,gy");
+}
+
+#[test]
+fn allan_json_reproduces_the_nbs14_vectors() {
+    // NBS14 rate data, τ0 = 1 s (model.md §5): ADEV(1) = 91.22945, OADEV(2) = 85.95287,
+    // non-overlapping ADEV(2) = 115.8082.
+    let csv = temp("nbs14.csv", "892\n809\n823\n798\n671\n644\n883\n903\n677\n");
+    let path = csv.to_str().unwrap();
+    let over = json(&gyroarray(&[
+        "allan", path, "--rate", "1", "--taus", "1,2", "--json",
+    ]));
+    let adev = &over["gyro_1"]["adev"];
+    assert!((adev[0].as_f64().unwrap() - 91.22945).abs() < 1e-5);
+    assert!((adev[1].as_f64().unwrap() - 85.95287).abs() < 1e-5);
+    for key in ["tau", "lo", "hi", "n"] {
+        assert_eq!(over["gyro_1"][key].as_array().unwrap().len(), 2, "{key}");
+    }
+    let non = json(&gyroarray(&[
+        "allan",
+        path,
+        "--rate",
+        "1",
+        "--taus",
+        "1,2",
+        "--non-overlapping",
+        "--json",
+    ]));
+    assert!((non["gyro_1"]["adev"][1].as_f64().unwrap() - 115.8082).abs() < 1e-4);
+}
+
+#[test]
+fn theory_and_gain_json_contracts() {
+    let t = json(&gyroarray(&[
+        "theory", "--gyros", "8", "--rho", "-0.13", "--json",
+    ]));
+    // eq. (27): RF = √(8/(1 + 7ρ)).
+    assert!((t["rf"].as_f64().unwrap() - (8.0f64 / (1.0 - 0.91)).sqrt()).abs() < 1e-12);
+    assert!((t["rho_min"].as_f64().unwrap() + 1.0 / 7.0).abs() < 1e-15);
+    assert_eq!(t["weights"].as_array().unwrap().len(), 8);
+    assert!(t["d_vg"].is_f64());
+    let g = json(&gyroarray(&["gain", "--preset", "experiment", "--json"]));
+    let gain = g["gain"].as_array().unwrap();
+    assert_eq!((gain.len(), gain[0].as_array().unwrap().len()), (5, 4));
+    assert!(g["iterations"].as_u64().unwrap() > 1);
+    let bw = g["bandwidth_hz"].as_f64().unwrap();
+    assert!((30.0..50.0).contains(&bw), "{bw}");
+    let w: f64 = g["weights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .sum();
+    assert!((w - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn simulate_then_fuse_identify_psd_correlate() {
+    let cfg = temp(
+        "small.json",
+        r#"{"sample_rate_hz": 10, "duration_s": 600, "seed": 3, "gyros": 3,
+            "arw_deg_rt_h": 0.5, "rrw_deg_h_rt_h": 600, "rrw_correlation": 0.2}"#,
+    );
+    let data = temp("small.csv", "");
+    let c = cfg.to_str().unwrap();
+    let d = data.to_str().unwrap();
+    assert!(gyroarray(&["simulate", "--config", c, "--out", d])
+        .status
+        .success());
+    for method in ["kalman", "kalman-tv", "olc", "mean"] {
+        let out = gyroarray(&["fuse", d, "--config", c, "--method", method]);
+        assert!(
+            out.status.success(),
+            "{method}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.starts_with("time_s,virtual_gyro\n0,"), "{method}");
+        assert_eq!(text.lines().count(), 6001, "{method}");
+    }
+    let id = json(&gyroarray(&["identify", d, "--json"]));
+    for g in ["gyro_1", "gyro_2", "gyro_3"] {
+        assert!(id[g]["arw_deg_rt_h"]["value"].is_f64(), "{g}");
+        assert!(id[g]["rrw_deg_h_rt_h"]["std_err"].is_f64(), "{g}");
+        assert!(
+            id[g]["bias_instability_deg_h"].is_object()
+                || id[g]["bias_instability_deg_h"].is_null()
+        );
+    }
+    let p = json(&gyroarray(&["psd", d, "--json"]));
+    assert_eq!(
+        p["psd"]["gyro_1"].as_array().unwrap().len(),
+        p["freq_hz"].as_array().unwrap().len()
+    );
+    for method in ["paper", "allan"] {
+        let r = json(&gyroarray(&["correlate", d, "--method", method, "--json"]));
+        let m = r["rrw_correlation"].as_array().unwrap();
+        assert_eq!(m.len(), 3);
+        assert_eq!(m[1][1].as_f64(), Some(1.0));
+    }
+}
