@@ -148,8 +148,12 @@ pub struct Trace {
     pub time_s: Vec<f64>,
     /// Diagonal of P_k, one row per iteration ((°/s)²).
     pub p_diag: Vec<Vec<f64>>,
+    /// P_k's entry between b_1 and ω, one per iteration ((°/s)²).
+    pub p_b1_omega: Vec<f64>,
     /// ω-row of K_k, one row per iteration.
     pub k_omega: Vec<Vec<f64>>,
+    /// b_1-row of K_k, one row per iteration.
+    pub k_b1: Vec<Vec<f64>>,
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -194,6 +198,12 @@ pub fn gain_report(model: &ArrayModel, trace_len: usize) -> Result<GainReport, F
             .k_trace
             .iter()
             .map(|k| k.row(n).iter().copied().collect())
+            .collect(),
+        p_b1_omega: iterated.p_trace.iter().map(|p| p[(0, n)]).collect(),
+        k_b1: iterated
+            .k_trace
+            .iter()
+            .map(|k| k.row(0).iter().copied().collect())
             .collect(),
     });
     Ok(GainReport {

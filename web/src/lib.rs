@@ -6,6 +6,8 @@
 //! the core's message; a panic hook reports anything unexpected to the page's console.
 
 pub mod charts;
+pub mod spec;
+pub mod views;
 
 #[cfg(target_arch = "wasm32")]
 mod draw;

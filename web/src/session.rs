@@ -4,7 +4,9 @@ use gyroarray::config::ArrayConfig;
 use gyroarray::model::{ModelError, PAGE_MAX_RECORD_VALUES};
 use gyroarray::presets;
 use gyroarray::record::Record;
-use gyroarray::{csv, sim};
+use gyroarray::{correlation, csv, sim};
+
+use crate::views;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen(start)]
@@ -48,6 +50,48 @@ pub fn preset_config(name: &str) -> Result<String, JsError> {
 #[wasm_bindgen(js_name = pageMaxRecordValues)]
 pub fn page_max_record_values() -> f64 {
     PAGE_MAX_RECORD_VALUES as f64
+}
+
+fn validated(json: &str) -> Result<gyroarray::model::ArrayModel, JsError> {
+    ArrayConfig::from_json(json)
+        .and_then(|c| c.validate_with_limit(PAGE_MAX_RECORD_VALUES))
+        .map_err(|e| model_error(&e))
+}
+
+/// Simulates `json` and analyses the run: every chart spec and table of the page, as JSON
+/// (see `views::Analysis`).
+#[wasm_bindgen]
+pub fn analyse(json: &str) -> Result<String, JsError> {
+    let model = validated(json)?;
+    let record = sim::simulate(&model);
+    let analysis = views::analyse(&model, &record).map_err(|e| JsError::new(&e))?;
+    Ok(serde_json::to_string(&analysis).expect("analysis serializes"))
+}
+
+/// Figures 2 and 11 and the gain table for `json`'s filter, without simulating.
+#[wasm_bindgen(js_name = gainViews)]
+pub fn gain_views(json: &str) -> Result<String, JsError> {
+    let model = validated(json)?;
+    views::gain_views(&model)
+        .map(|v| v.to_string())
+        .map_err(|e| JsError::new(&e))
+}
+
+/// Figure 4 for `rhos` and N up to `n_max`.
+#[wasm_bindgen(js_name = figure4)]
+pub fn figure4(rhos: Vec<f64>, n_max: usize) -> Result<String, JsError> {
+    views::figure4(&rhos, n_max)
+        .map(|v| v.to_string())
+        .map_err(|e| JsError::new(&e))
+}
+
+/// Both correlation estimators over `runs` seeds of `json`'s array: mean and spread.
+#[wasm_bindgen(js_name = monteCarlo)]
+pub fn monte_carlo(json: &str, runs: usize) -> Result<String, JsError> {
+    let cfg = ArrayConfig::from_json(json).map_err(|e| model_error(&e))?;
+    validated(json)?;
+    let mc = correlation::monte_carlo(&cfg, runs).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(serde_json::to_string(&mc).expect("monte carlo serializes"))
 }
 
 /// A simulated record, owned by the worker that computed it.

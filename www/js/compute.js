@@ -1,42 +1,67 @@
-// Runs jobs in a module worker. A new job supersedes the running one: the worker is
-// terminated and restarted, so the page never waits for a stale result.
+// Runs jobs in module workers, one per lane ('main' for analyses, 'live' for the quick
+// filter updates), so a live update never cancels an analysis. Within a lane a new job
+// supersedes the running one: its worker is terminated and restarted, and the old job's
+// promise rejects with `cancelled`.
 
-let worker = null;
-let pending = null;
+const lanes = new Map();
+const listeners = new Set();
 let nextId = 1;
 
-function start() {
-  worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
-  worker.onmessage = (ev) => {
+function lane(name) {
+  if (!lanes.has(name)) lanes.set(name, { worker: null, pending: null });
+  return lanes.get(name);
+}
+
+function notify() {
+  const busy = [...lanes.entries()].filter(([, l]) => l.pending).map(([n]) => n);
+  for (const f of listeners) f(busy);
+}
+
+/** Calls `f(busyLaneNames)` whenever a job starts or ends. */
+export function onBusy(f) {
+  listeners.add(f);
+}
+
+function start(l) {
+  l.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+  l.worker.onmessage = (ev) => {
     const msg = ev.data;
-    if (!pending || msg.id !== pending.id) return;
-    const { resolve, reject } = pending;
-    pending = null;
+    if (!l.pending || msg.id !== l.pending.id) return;
+    const { resolve, reject } = l.pending;
+    l.pending = null;
+    notify();
     if (msg.ok) resolve(msg.result); else reject(new Error(msg.error));
   };
-  worker.onerror = (ev) => {
-    if (pending) { pending.reject(new Error(ev.message || 'the worker failed')); pending = null; }
-    worker.terminate();
-    worker = null;
+  l.worker.onerror = (ev) => {
+    ev.preventDefault();
+    const p = l.pending;
+    l.pending = null;
+    l.worker.terminate();
+    l.worker = null;
+    notify();
+    if (p) p.reject(new Error(ev.message || 'the computation stopped unexpectedly'));
   };
 }
 
-/** Cancels the running job, if any; its promise rejects with `cancelled`. */
-export function cancel() {
-  if (!pending) return;
-  pending.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
-  pending = null;
-  worker.terminate();
-  worker = null;
+/** Cancels the running job of `name`, if any. */
+export function cancel(name = 'main') {
+  const l = lane(name);
+  if (!l.pending) return;
+  l.pending.reject(Object.assign(new Error('cancelled'), { cancelled: true }));
+  l.pending = null;
+  l.worker.terminate();
+  l.worker = null;
+  notify();
 }
 
-/** Runs `job` (`{kind, ...}`) in the worker; resolves with its result. */
-export function run(job) {
-  cancel();
-  if (!worker) start();
+/** Runs `job` (`{kind, ...}`) in lane `name`; resolves with its result. */
+export function run(job, name = 'main') {
+  cancel(name);
+  const l = lane(name);
+  if (!l.worker) start(l);
   const id = nextId++;
-  return new Promise((resolve, reject) => {
-    pending = { id, resolve, reject };
-    worker.postMessage({ id, job });
-  });
+  const promise = new Promise((resolve, reject) => { l.pending = { id, resolve, reject }; });
+  notify();
+  l.worker.postMessage({ id, job });
+  return promise;
 }

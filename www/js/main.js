@@ -1,13 +1,17 @@
 // Page setup: load the wasm module, then wire each section.
 import init from '../pkg/gyroarray_web.js';
 import { setup as setupSimulation } from './sim-section.js';
+import { setup as setupTheory } from './theory-section.js';
+import { setup as setupCorrelation } from './correlation-section.js';
 
 const status = document.getElementById('load-status');
 try {
   await init();
-  setupSimulation();
+  setupTheory();
+  setupCorrelation();
   status.textContent = '';
   document.body.dataset.ready = 'true';
+  await setupSimulation();
 } catch (e) {
   status.textContent = 'The page could not start: ' + (e instanceof Error ? e.message : String(e));
   status.classList.add('error');

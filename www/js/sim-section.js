@@ -1,7 +1,9 @@
-// Section 1: the model form, the simulation and Figure 5(a).
-import { checkConfig, drawTimeseries, presetConfig, presetNames } from '../pkg/gyroarray_web.js';
+// Section 1 (the model form) drives every analysis section: a run simulates, fuses and
+// analyses in the worker, then each figure and table is drawn here.
+import { checkConfig, presetConfig, presetNames } from '../pkg/gyroarray_web.js';
 import { clearErrors, formToParams, paramsToForm, readConfig, showError, showInputFields, writeForm } from './state.js';
-import { run } from './compute.js';
+import { cancel, onBusy, run } from './compute.js';
+import { download, draw, table } from './render.js';
 
 const PRESET_LABELS = {
   'table1-rho0': 'Table 1, ρ = 0',
@@ -11,77 +13,114 @@ const PRESET_LABELS = {
   experiment: 'Experiment: 4 gyros, Table 2 correlations',
 };
 
-function download(name, text, type) {
-  const url = URL.createObjectURL(new Blob([text], { type }));
-  const a = Object.assign(document.createElement('a'), { href: url, download: name });
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(url), 1000);
+const form = document.getElementById('sim-form');
+const status = document.getElementById('sim-status');
+let lastConfig = null;
+const runListeners = new Set();
+
+function say(text, isError = false) {
+  status.textContent = text;
+  status.classList.toggle('error', isError);
+}
+
+/** The config JSON of the form when it is valid; otherwise shows the message by its field. */
+export function validatedConfig() {
+  clearErrors(form);
+  const json = JSON.stringify(readConfig(form));
+  const problem = checkConfig(json);
+  if (problem) {
+    const { field, message } = JSON.parse(problem);
+    showError(form, field, message);
+    say('Not run: ' + message, true);
+    return null;
+  }
+  return json;
+}
+
+/** The config of the last successful run. */
+export function currentConfig() {
+  return lastConfig;
+}
+
+/** Calls `f(config, analysis)` after each successful run. */
+export function onRun(f) {
+  runListeners.add(f);
+}
+
+function show(a) {
+  for (const [id, spec] of Object.entries(a.charts)) draw(id, spec);
+  for (const [name, t] of Object.entries(a.tables)) if (t.head) table(name, t);
+  const notes = document.getElementById('analysis-notes');
+  notes.replaceChildren(...a.notes.map((n) => Object.assign(document.createElement('li'), { textContent: n })));
+}
+
+/** Runs the form's config; resolves once everything is drawn. */
+export async function runForm() {
+  const json = validatedConfig();
+  if (!json) return;
+  say('Simulating and analysing…');
+  const t0 = performance.now();
+  try {
+    const a = await run({ kind: 'analyse', config: json });
+    show(a);
+    lastConfig = json;
+    document.getElementById('export-csv').disabled = false;
+    document.getElementById('csv-sha256').textContent = '—';
+    history.replaceState(null, '', '?' + formToParams(form).toString() + location.hash);
+    const s = a.summary;
+    say(`Simulated ${s.gyros} gyros × ${s.samples.toLocaleString('en')} samples at ${s.sample_rate_hz} Hz and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`);
+    for (const f of runListeners) f(json, a);
+  } catch (e) {
+    if (!e.cancelled) say('Run failed: ' + e.message, true);
+    else say('Cancelled.');
+  }
+}
+
+/** Fills the form with a preset and runs it. */
+export async function runPreset(name) {
+  writeForm(form, JSON.parse(presetConfig(name)));
+  clearErrors(form);
+  await runForm();
+}
+
+// Figures 2 and 11 follow q_ω and ρ as they are typed, without a new simulation.
+let liveTimer = null;
+function liveUpdate() {
+  clearTimeout(liveTimer);
+  liveTimer = setTimeout(async () => {
+    const json = JSON.stringify(readConfig(form));
+    if (checkConfig(json)) return;
+    try {
+      const v = await run({ kind: 'gain', config: json }, 'live');
+      for (const [id, spec] of Object.entries(v.charts)) draw(id, spec);
+      table('gain', v.tables.gain);
+    } catch (e) {
+      if (!e.cancelled) say('Filter update failed: ' + e.message, true);
+    }
+  }, 150);
 }
 
 export function setup() {
-  const form = document.getElementById('sim-form');
-  const status = document.getElementById('sim-status');
-  const canvas = document.getElementById('fig5a');
-  const csvButton = document.getElementById('export-csv');
   const presetSelect = document.getElementById('preset');
-  let lastConfig = null;
-
-  const say = (text, isError = false) => {
-    status.textContent = text;
-    status.classList.toggle('error', isError);
-  };
-
-  for (const name of presetNames()) {
-    presetSelect.append(new Option(PRESET_LABELS[name] ?? name, name));
-  }
-  presetSelect.addEventListener('change', () => {
-    if (!presetSelect.value) return;
-    writeForm(form, JSON.parse(presetConfig(presetSelect.value)));
-    clearErrors(form);
-    form.requestSubmit();
-  });
+  for (const name of presetNames()) presetSelect.append(new Option(PRESET_LABELS[name] ?? name, name));
+  presetSelect.addEventListener('change', () => { if (presetSelect.value) runPreset(presetSelect.value); });
   form.querySelector('[data-key="input.kind"]').addEventListener('change', () => showInputFields(form));
+  for (const key of ['filter.sqrt_q_omega_deg_h_rt_s', 'rrw_correlation', 'rrw_deg_h_rt_h', 'arw_deg_rt_h']) {
+    form.querySelector(`[data-key="${key}"]`).addEventListener('input', liveUpdate);
+  }
   paramsToForm(form, new URLSearchParams(location.search));
+  form.addEventListener('submit', (ev) => { ev.preventDefault(); runForm(); });
 
-  // Returns the config JSON when valid; otherwise shows the message by its field.
-  const validated = () => {
-    clearErrors(form);
-    const json = JSON.stringify(readConfig(form));
-    const problem = checkConfig(json);
-    if (problem) {
-      const { field, message } = JSON.parse(problem);
-      showError(form, field, message);
-      say('Not simulated: ' + message, true);
-      return null;
-    }
-    return json;
-  };
-
-  form.addEventListener('submit', async (ev) => {
-    ev.preventDefault();
-    const json = validated();
-    if (!json) return;
-    say('Simulating…');
-    const t0 = performance.now();
-    try {
-      const r = await run({ kind: 'simulate', config: json });
-      const ms = performance.now() - t0;
-      const gyros = Array.from({ length: r.gyros }, (_, i) => `gyro ${i + 1}`);
-      drawTimeseries(canvas, 'Component gyro outputs', 0, 1 / r.rate, r.data, gyros, gyros.map(() => 'gyro'));
-      lastConfig = json;
-      // The link to this exact run (same seed, same numbers).
-      history.replaceState(null, '', '?' + formToParams(form).toString() + location.hash);
-      csvButton.disabled = false;
-      document.getElementById('csv-sha256').textContent = '—';
-      say(`Simulated ${r.gyros} gyros × ${r.samples.toLocaleString('en')} samples at ${r.rate} Hz in ${ms.toFixed(0)} ms.`);
-      canvas.dataset.drawn = 'true';
-    } catch (e) {
-      if (!e.cancelled) say('Simulation failed: ' + e.message, true);
-    }
+  const cancelButton = document.getElementById('cancel');
+  const progress = document.getElementById('progress');
+  cancelButton.addEventListener('click', () => cancel('main'));
+  onBusy((busy) => {
+    const on = busy.includes('main');
+    cancelButton.hidden = !on;
+    progress.hidden = !on;
   });
 
+  const csvButton = document.getElementById('export-csv');
   csvButton.addEventListener('click', async () => {
     if (!lastConfig) return;
     say('Writing CSV…');
@@ -94,11 +133,9 @@ export function setup() {
       if (!e.cancelled) say('CSV export failed: ' + e.message, true);
     }
   });
-
   document.getElementById('export-config').addEventListener('click', () => {
-    const json = validated();
+    const json = validatedConfig();
     if (json) download('gyroarray-config.json', JSON.stringify(JSON.parse(json), null, 2) + '\n', 'application/json');
   });
-
-  form.requestSubmit();
+  return runForm();
 }

@@ -1,6 +1,6 @@
-// Module worker: computes with its own instance of the wasm module and transfers typed
-// arrays back. It never draws (plotters-canvas needs the main thread's canvas).
-import init, { Simulation } from '../pkg/gyroarray_web.js';
+// Module worker: computes with its own instance of the wasm module. It never draws
+// (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
+import init, { Simulation, analyse, gainViews, monteCarlo } from '../pkg/gyroarray_web.js';
 
 const ready = init();
 
@@ -10,23 +10,14 @@ async function sha256Hex(text) {
 }
 
 const jobs = {
-  async simulate({ config }) {
-    const sim = new Simulation(config);
-    try {
-      const n = sim.gyros();
-      const len = sim.samples();
-      const data = new Float64Array(n * len);
-      for (let i = 0; i < n; i++) data.set(sim.channel(i), i * len);
-      return { value: { gyros: n, samples: len, rate: sim.sampleRateHz(), data }, transfer: [data.buffer] };
-    } finally {
-      sim.free();
-    }
-  },
+  analyse: ({ config }) => JSON.parse(analyse(config)),
+  gain: ({ config }) => JSON.parse(gainViews(config)),
+  montecarlo: ({ config, runs }) => JSON.parse(monteCarlo(config, runs)),
   async csv({ config }) {
     const sim = new Simulation(config);
     try {
       const text = sim.csv();
-      return { value: { text, sha256: await sha256Hex(text) }, transfer: [] };
+      return { text, sha256: await sha256Hex(text) };
     } finally {
       sim.free();
     }
@@ -39,8 +30,7 @@ self.onmessage = async (ev) => {
     await ready;
     const handler = jobs[job.kind];
     if (!handler) throw new Error(`unknown job '${job.kind}'`);
-    const { value, transfer } = await handler(job);
-    self.postMessage({ id, ok: true, result: value }, transfer);
+    self.postMessage({ id, ok: true, result: await handler(job) });
   } catch (e) {
     self.postMessage({ id, ok: false, error: e instanceof Error ? e.message : String(e) });
   }

@@ -209,12 +209,13 @@ pub(crate) fn nice_step(raw: f64) -> f64 {
         .unwrap_or(10.0 * decade)
 }
 
-/// Pads a linear range by 5 % on each side; an empty range (one value) gets ±5 % of the
-/// value, or ±1 around zero.
+/// Pads a linear range by 5 % on each side. A range narrower than a millionth of its values
+/// (one value, or a converged quantity whose last digits wobble with rounding) gets ±5 % of
+/// the value, or ±1 around zero, so rounding noise is not blown up to fill the plot.
 pub(crate) fn pad_linear(lo: f64, hi: f64) -> (f64, f64) {
     let span = hi - lo;
     let scale = lo.abs().max(hi.abs());
-    if span <= scale * 1e-12 {
+    if span <= scale * 1e-6 {
         let half = if scale > 0.0 { 0.05 * scale } else { 1.0 };
         (lo - half, hi + half)
     } else {

@@ -1,0 +1,45 @@
+// Section 6: the Monte Carlo of both correlation estimators over many seeds.
+import { currentConfig } from './sim-section.js';
+import { run } from './compute.js';
+import { table } from './render.js';
+
+export function setup() {
+  const form = document.getElementById('mc-form');
+  const status = document.getElementById('mc-status');
+  form.addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    const err = form.querySelector('[data-err="runs"]');
+    err.textContent = '';
+    const text = form.querySelector('#mc-runs').value.trim();
+    const runs = Number(text);
+    if (!/^\d+$/.test(text) || runs < 2 || runs > 1000) {
+      err.textContent = 'runs: a whole number from 2 to 1000';
+      return;
+    }
+    const config = currentConfig();
+    if (!config) {
+      status.textContent = 'Run a simulation first: the Monte Carlo repeats it with other seeds.';
+      return;
+    }
+    status.textContent = `Running ${runs} simulations…`;
+    const t0 = performance.now();
+    try {
+      const mc = await run({ kind: 'montecarlo', config, runs });
+      const n = mc.truth.length;
+      const rows = [];
+      for (let i = 0; i < n; i++) {
+        for (let j = 0; j < i; j++) {
+          rows.push([`ρ${j + 1}${i + 1}`, mc.truth[i][j], mc.paper.mean[i][j], mc.paper.std[i][j], mc.allan.mean[i][j], mc.allan.std[i][j]]);
+        }
+      }
+      table('monte-carlo', {
+        caption: `Over ${runs} seeds (paper method: ${mc.paper.runs} gave an estimate; Allan covariance: ${mc.allan.runs})`,
+        head: ['pair', 'truth', 'paper: mean', 'paper: spread', 'Allan cov.: mean', 'Allan cov.: spread'],
+        rows,
+      });
+      status.textContent = `Done in ${((performance.now() - t0) / 1000).toFixed(1)} s.`;
+    } catch (e) {
+      status.textContent = e.cancelled ? 'Cancelled.' : 'Monte Carlo failed: ' + e.message;
+    }
+  });
+}

@@ -1,0 +1,126 @@
+// Drawing chart specs, filling result tables, and the export buttons under each figure.
+// Text from data (labels, column names) is always set with textContent, never as HTML.
+import { chartSvg, drawChart } from '../pkg/gyroarray_web.js';
+
+const specs = new Map(); // canvas id -> spec JSON text, for exports
+
+/** Draws `spec` (object or JSON text) on the canvas with id `id`. */
+export function draw(id, spec) {
+  const canvas = document.getElementById(id);
+  if (!canvas || !spec) return;
+  const json = typeof spec === 'string' ? spec : JSON.stringify(spec);
+  drawChart(canvas, json);
+  specs.set(id, json);
+  canvas.dataset.drawn = 'true';
+  const fig = canvas.closest('figure');
+  if (fig && !fig.querySelector('.exports')) addExports(fig, id);
+}
+
+/** A number as the tables show it: 4 significant digits, or as given for integers. */
+export function fmt(v) {
+  if (v === null || v === undefined) return '—';
+  if (typeof v !== 'number') return String(v);
+  if (!Number.isFinite(v)) return String(v);
+  if (Number.isInteger(v) && Math.abs(v) < 1e7) return v.toLocaleString('en');
+  const a = Math.abs(v);
+  return a !== 0 && (a < 1e-3 || a >= 1e6) ? v.toExponential(3) : v.toPrecision(4);
+}
+
+/** Fills `<table data-result=name>` from `{head: [...], rows: [[...]], caption?}`. */
+export function table(name, data) {
+  const el = document.querySelector(`table[data-result="${name}"]`);
+  if (!el) return;
+  el.replaceChildren();
+  if (!data) return;
+  if (data.caption) el.createCaption().textContent = data.caption;
+  const head = el.createTHead().insertRow();
+  for (const h of data.head) {
+    const th = document.createElement('th');
+    th.textContent = h;
+    th.scope = 'col';
+    head.append(th);
+  }
+  const body = el.createTBody();
+  for (const row of data.rows) {
+    const tr = body.insertRow();
+    row.forEach((v, i) => {
+      const cell = i === 0 ? document.createElement('th') : document.createElement('td');
+      if (i === 0) cell.scope = 'row';
+      cell.textContent = fmt(v);
+      if (typeof v === 'number') cell.dataset.value = String(v);
+      tr.append(cell);
+    });
+  }
+  addTableExport(el, name, data);
+}
+
+export function download(name, content, type) {
+  const url = URL.createObjectURL(content instanceof Blob ? content : new Blob([content], { type }));
+  const a = Object.assign(document.createElement('a'), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+function csvRow(values) {
+  return values.map((v) => {
+    const s = v === null || v === undefined ? '' : String(v);
+    return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+  }).join(',') + '\n';
+}
+
+/** The data a chart spec plots, as CSV text. */
+export function specCsv(spec) {
+  switch (spec.kind) {
+    case 'timeseries': {
+      let out = csvRow(['time_s', ...spec.series.map((s) => s.label)]);
+      const len = Math.max(...spec.series.map((s) => s.values.length));
+      for (let k = 0; k < len; k++) out += csvRow([spec.t0_s + k * spec.dt_s, ...spec.series.map((s) => s.values[k])]);
+      return out;
+    }
+    case 'allan': return spec.curves.map((c) => csvRow(['tau_s', `${c.label} (${spec.unit})`, 'lo', 'hi'])
+      + c.tau_s.map((t, k) => csvRow([t, c.adev[k], c.lo[k], c.hi[k]])).join('')).join('\n');
+    case 'psd': return csvRow(['freq_hz', ...spec.curves.map((c) => `${c.label} (${spec.unit})`)])
+      + spec.curves[0].freq_hz.map((f, k) => csvRow([f, ...spec.curves.map((c) => c.density[k])])).join('');
+    case 'freqresp': return spec.curves.map((c) => csvRow(['freq_hz', 'magnitude_db', 'phase_deg'])
+      + c.freq_hz.map((f, k) => csvRow([f, c.magnitude_db[k], c.phase_deg?.[k]])).join('')).join('\n');
+    case 'covtrace': return csvRow(['time_s', ...spec.p.map((s) => s.label), ...spec.k.map((s) => s.label)])
+      + spec.p[0].values.map((_, k) => csvRow([(k + 1) * spec.dt_s, ...spec.p.map((s) => s.values[k]), ...spec.k.map((s) => s.values[k])])).join('');
+    case 'theory': return csvRow(['rho', 'N', 'RF']) + spec.curves.flatMap((c) => c.n.map((n, k) => csvRow([c.rho, n, c.rf[k]]))).join('');
+    case 'heatmap': {
+      let out = '';
+      for (let i = 0; i < spec.n; i++) out += csvRow(spec.values.slice(i * spec.n, (i + 1) * spec.n));
+      return out;
+    }
+    default: return '';
+  }
+}
+
+function button(label, onClick) {
+  const b = Object.assign(document.createElement('button'), { type: 'button', textContent: label });
+  b.addEventListener('click', onClick);
+  return b;
+}
+
+function addExports(fig, id) {
+  const bar = document.createElement('div');
+  bar.className = 'exports';
+  const canvas = document.getElementById(id);
+  bar.append(
+    button('PNG', () => canvas.toBlob((blob) => download(`${id}.png`, blob), 'image/png')),
+    button('SVG', () => download(`${id}.svg`, chartSvg(specs.get(id), canvas.width, canvas.height), 'image/svg+xml')),
+    button('CSV', () => download(`${id}.csv`, specCsv(JSON.parse(specs.get(id))), 'text/csv')),
+  );
+  fig.append(bar);
+}
+
+function addTableExport(el, name, data) {
+  let bar = el.nextElementSibling;
+  if (!bar || !bar.classList.contains('exports')) {
+    bar = document.createElement('div');
+    bar.className = 'exports';
+    el.after(bar);
+  }
+  bar.replaceChildren(button('Table CSV', () => download(`${name}.csv`, csvRow(data.head) + data.rows.map(csvRow).join(''), 'text/csv')));
+}
