@@ -2,45 +2,36 @@
 
 use std::path::Path;
 
-use gyroarray::csv::{self, ReadOptions};
-use gyroarray::npy;
+use gyroarray::input::{load, LoadError, LoadOptions};
 use gyroarray::record::Record;
 
-use crate::io;
-
-/// Reads `path` as `.npy` (by its extension) or as CSV text. The rate is the CSV's time
-/// column, else `rate`, else `fallback` (e.g. the config's rate). Errors name the file.
+/// Reads `path` (`.npy` by its magic number, else CSV). The rate is the CSV's time column,
+/// else `rate`, else `fallback` (e.g. the config's rate). Errors name the file.
 pub fn load_record(
     path: &Path,
     rate: Option<f64>,
     fallback: Option<f64>,
 ) -> Result<Record, String> {
     let name = path.display();
-    let is_npy = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("npy"));
-    if is_npy {
-        let rate = rate
-            .or(fallback)
-            .ok_or_else(|| format!("{name}: an .npy file stores no time; give --rate HZ"))?;
-        let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
-        return npy::read(&bytes, rate, gyroarray::model::MAX_RECORD_VALUES)
-            .map_err(|e| format!("{name}: {e}"));
-    }
-    let text = io::read_text(path)?;
-    let opts = ReadOptions {
+    let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
+    let mut opts = LoadOptions {
         sample_rate_hz: rate,
-        ..ReadOptions::default()
+        non_finite: Default::default(),
+        max_values: gyroarray::model::MAX_RECORD_VALUES,
     };
-    let result = match csv::read(&text, &opts) {
-        Err(csv::CsvError::NoRate) if fallback.is_some() => {
-            let opts = ReadOptions {
-                sample_rate_hz: fallback,
-                ..opts
-            };
-            csv::read(&text, &opts)
+    let result = match load(&bytes, &opts) {
+        Err(LoadError::NoRate | LoadError::Csv(gyroarray::csv::CsvError::NoRate))
+            if rate.is_none() && fallback.is_some() =>
+        {
+            opts.sample_rate_hz = fallback;
+            load(&bytes, &opts)
         }
         other => other,
     };
-    result.map(|d| d.record).map_err(|e| format!("{name}: {e}"))
+    result.map(|l| l.record).map_err(|e| match e {
+        LoadError::NoRate | LoadError::Csv(gyroarray::csv::CsvError::NoRate) => {
+            format!("{name}: the file stores no time; give --rate HZ")
+        }
+        e => format!("{name}: {e}"),
+    })
 }

@@ -18,6 +18,7 @@
 //! - **Rates in records** are stored channel-major: one `Vec<f64>` per gyro.
 
 pub mod allan;
+pub mod array_fit;
 pub mod combine;
 pub mod config;
 pub mod correlation;
@@ -25,6 +26,7 @@ pub mod csv;
 pub mod freq;
 pub mod fusion;
 pub mod identify;
+pub mod input;
 pub mod kf;
 pub mod model;
 pub mod npy;

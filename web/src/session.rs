@@ -64,8 +64,58 @@ fn validated(json: &str) -> Result<gyroarray::model::ArrayModel, JsError> {
 pub fn analyse(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
     let record = sim::simulate(&model);
-    let analysis = views::analyse(&model, &record).map_err(|e| JsError::new(&e))?;
+    let analysis =
+        views::analyse(&record, views::Known::Simulated(&model)).map_err(|e| JsError::new(&e))?;
     Ok(serde_json::to_string(&analysis).expect("analysis serializes"))
+}
+
+/// Reads a user's file (CSV or `.npy`), then analyses it like a simulated run. The filter
+/// runs on a model identified from the record itself (each gyro's ARW and RRW from its Allan
+/// curve, ρ from the Allan covariance) with `sqrt_q_omega` °/h/√s. Returns JSON
+/// `{"data": {...what was read...}, "analysis": {...}}`; a file that cannot be read is an
+/// error, and the page keeps what it had.
+#[wasm_bindgen(js_name = analyseData)]
+pub fn analyse_data(
+    bytes: &[u8],
+    rate_hz: Option<f64>,
+    drop_non_finite: bool,
+    sqrt_q_omega: f64,
+) -> Result<String, JsError> {
+    use gyroarray::array_fit;
+    use gyroarray::csv::NonFinite;
+    use gyroarray::input::{load, LoadOptions};
+    let opts = LoadOptions {
+        sample_rate_hz: rate_hz,
+        non_finite: if drop_non_finite {
+            NonFinite::DropRows
+        } else {
+            NonFinite::Reject
+        },
+        max_values: PAGE_MAX_RECORD_VALUES,
+    };
+    let loaded = load(bytes, &opts).map_err(|e| JsError::new(&e.to_string()))?;
+    let record = &loaded.record;
+    let (model, fit_note) = match array_fit::identified_model(record, sqrt_q_omega) {
+        Ok(m) => (Some(m), None),
+        Err(e) => (None, Some(format!("No fusion: {e}"))),
+    };
+    let mut analysis =
+        views::analyse(record, views::Known::Data(model.as_ref())).map_err(|e| JsError::new(&e))?;
+    analysis.notes.extend(fit_note);
+    let data = serde_json::json!({
+        "format": loaded.format,
+        "delimiter": loaded.delimiter.map(|d| format!("{d:?}")),
+        "has_header": loaded.has_header,
+        "rate_from_time": loaded.rate_from_time,
+        "dropped_lines": loaded.dropped_lines,
+        "names": record.names,
+        "samples": record.len(),
+        "sample_rate_hz": record.sample_rate_hz,
+        "duration_s": record.duration_s(),
+        "fused": model.is_some(),
+        "identified": model.as_ref().map(|m| serde_json::from_str::<serde_json::Value>(&m.config().to_json()).expect("json")),
+    });
+    Ok(serde_json::json!({"data": data, "analysis": analysis}).to_string())
 }
 
 /// Figures 2 and 11 and the gain table for `json`'s filter, without simulating.

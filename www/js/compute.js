@@ -54,14 +54,14 @@ export function cancel(name = 'main') {
   notify();
 }
 
-/** Runs `job` (`{kind, ...}`) in lane `name`; resolves with its result. */
-export function run(job, name = 'main') {
+/** Runs `job` (`{kind, ...}`) in lane `name`, transferring `transfer`; resolves with its result. */
+export function run(job, name = 'main', transfer = []) {
   cancel(name);
   const l = lane(name);
   if (!l.worker) start(l);
   const id = nextId++;
   const promise = new Promise((resolve, reject) => { l.pending = { id, resolve, reject }; });
   notify();
-  l.worker.postMessage({ id, job });
+  l.worker.postMessage({ id, job }, transfer);
   return promise;
 }

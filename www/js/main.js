@@ -3,12 +3,14 @@ import init from '../pkg/gyroarray_web.js';
 import { setup as setupSimulation } from './sim-section.js';
 import { setup as setupTheory } from './theory-section.js';
 import { setup as setupCorrelation } from './correlation-section.js';
+import { setup as setupData } from './data-section.js';
 
 const status = document.getElementById('load-status');
 try {
   await init();
   setupTheory();
   setupCorrelation();
+  setupData();
   status.textContent = '';
   document.body.dataset.ready = 'true';
   await setupSimulation();

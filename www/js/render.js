@@ -31,7 +31,10 @@ export function table(name, data) {
   const el = document.querySelector(`table[data-result="${name}"]`);
   if (!el) return;
   el.replaceChildren();
-  if (!data) return;
+  if (!data) {
+    if (el.nextElementSibling?.classList.contains('exports')) el.nextElementSibling.remove();
+    return;
+  }
   if (data.caption) el.createCaption().textContent = data.caption;
   const head = el.createTHead().insertRow();
   for (const h of data.head) {

@@ -47,11 +47,24 @@ export function onRun(f) {
   runListeners.add(f);
 }
 
-function show(a) {
+const FIGURES = ['fig5a', 'fig5b', 'fig2', 'fig11', 'fig9', 'fig12', 'corr-truth', 'corr-paper', 'corr-allan'];
+const TABLES = ['noise-terms', 'gain', 'monte-carlo'];
+
+/** Draws an analysis (of a simulation or of the user's file) in every section; figures and
+ * tables the analysis does not have are cleared so nothing stale is shown. */
+export function showAnalysis(a, source) {
+  for (const id of FIGURES) {
+    const canvas = document.getElementById(id);
+    if (a.charts[id]) continue;
+    canvas.getContext('2d').clearRect(0, 0, canvas.width, canvas.height);
+    delete canvas.dataset.drawn;
+  }
+  for (const name of TABLES) if (!a.tables[name]) table(name, null);
   for (const [id, spec] of Object.entries(a.charts)) draw(id, spec);
   for (const [name, t] of Object.entries(a.tables)) if (t.head) table(name, t);
   const notes = document.getElementById('analysis-notes');
   notes.replaceChildren(...a.notes.map((n) => Object.assign(document.createElement('li'), { textContent: n })));
+  document.getElementById('source').textContent = `Results below are for ${source}.`;
 }
 
 /** Runs the form's config; resolves once everything is drawn. */
@@ -62,7 +75,7 @@ export async function runForm() {
   const t0 = performance.now();
   try {
     const a = await run({ kind: 'analyse', config: json });
-    show(a);
+    showAnalysis(a, 'the simulated array (section 1)');
     lastConfig = json;
     document.getElementById('export-csv').disabled = false;
     document.getElementById('csv-sha256').textContent = '—';

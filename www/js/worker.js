@@ -1,6 +1,6 @@
 // Module worker: computes with its own instance of the wasm module. It never draws
 // (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { Simulation, analyse, gainViews, monteCarlo } from '../pkg/gyroarray_web.js';
+import init, { Simulation, analyse, analyseData, gainViews, monteCarlo } from '../pkg/gyroarray_web.js';
 
 const ready = init();
 
@@ -12,6 +12,7 @@ async function sha256Hex(text) {
 const jobs = {
   analyse: ({ config }) => JSON.parse(analyse(config)),
   gain: ({ config }) => JSON.parse(gainViews(config)),
+  data: ({ bytes, rate, drop, sqrtQ }) => JSON.parse(analyseData(bytes, rate ?? undefined, drop, sqrtQ)),
   montecarlo: ({ config, runs }) => JSON.parse(monteCarlo(config, runs)),
   async csv({ config }) {
     const sim = new Simulation(config);

@@ -35,6 +35,17 @@ pub enum TimeColumn {
     Absent,
 }
 
+/// What to do with a row that holds NaN or infinity.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NonFinite {
+    /// Refuse the file, naming the line and column (the default).
+    #[default]
+    Reject,
+    /// Leave such rows out and list their lines in [`CsvData::dropped_lines`] (only on the
+    /// user's request: later samples move up by one period each).
+    DropRows,
+}
+
 /// How to read a file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReadOptions {
@@ -45,6 +56,8 @@ pub struct ReadOptions {
     pub time_column: TimeColumn,
     /// Largest channels × samples accepted, checked before the samples are stored.
     pub max_values: usize,
+    /// Rows with NaN or infinity.
+    pub non_finite: NonFinite,
 }
 
 impl Default for ReadOptions {
@@ -53,6 +66,7 @@ impl Default for ReadOptions {
             sample_rate_hz: None,
             time_column: TimeColumn::Auto,
             max_values: MAX_RECORD_VALUES,
+            non_finite: NonFinite::Reject,
         }
     }
 }
@@ -68,6 +82,8 @@ pub struct CsvData {
     pub has_header: bool,
     /// Whether the sample rate came from a time column.
     pub has_time: bool,
+    /// Lines left out because they held NaN or infinity ([`NonFinite::DropRows`]).
+    pub dropped_lines: Vec<usize>,
 }
 
 /// Why a CSV text was refused.
@@ -278,6 +294,8 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
     let mut truth = truth_col.map(|_| Vec::with_capacity(rows));
     let mut times = Vec::with_capacity(if has_time { rows } else { 0 });
     let mut time_lines = Vec::with_capacity(if has_time { rows } else { 0 });
+    let mut dropped_lines = Vec::new();
+    let mut row = Vec::with_capacity(width);
     for (line_no, line) in lines {
         let fields = split(line, delimiter);
         if fields.len() != width {
@@ -287,15 +305,31 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
                 got: fields.len(),
             });
         }
+        row.clear();
+        let mut finite = true;
+        for (c, f) in fields.iter().enumerate() {
+            match number(f, line_no, c + 1) {
+                Ok(v) => row.push(v),
+                Err(CsvError::NotFinite { .. }) if opts.non_finite == NonFinite::DropRows => {
+                    finite = false;
+                    row.push(f64::NAN);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        if !finite {
+            dropped_lines.push(line_no);
+            continue;
+        }
         if has_time {
-            times.push(number(fields[0], line_no, 1)?);
+            times.push(row[0]);
             time_lines.push(line_no);
         }
         for (ch, &c) in channels.iter_mut().zip(&rate_cols) {
-            ch.push(number(fields[c], line_no, c + 1)?);
+            ch.push(row[c]);
         }
         if let (Some(tr), Some(c)) = (truth.as_mut(), truth_col) {
-            tr.push(number(fields[c], line_no, c + 1)?);
+            tr.push(row[c]);
         }
     }
     let n = channels[0].len();
@@ -323,6 +357,7 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
         delimiter,
         has_header,
         has_time,
+        dropped_lines,
     })
 }
 
@@ -410,6 +445,27 @@ mod tests {
             );
             assert_eq!(d.record.sample_rate_hz, 5.0);
         }
+    }
+
+    #[test]
+    fn non_finite_rows_are_dropped_only_on_request_and_listed() {
+        let text = "a,b\n1,2\nnan,4\n5,inf\n7,8\n";
+        assert_eq!(
+            read(text, &opts(Some(1.0))).unwrap_err(),
+            CsvError::NotFinite { line: 3, column: 1 }
+        );
+        let drop = ReadOptions {
+            non_finite: NonFinite::DropRows,
+            ..opts(Some(1.0))
+        };
+        let d = read(text, &drop).unwrap();
+        assert_eq!(d.dropped_lines, vec![3, 4]);
+        assert_eq!(d.record.channels, vec![vec![1.0, 7.0], vec![2.0, 8.0]]);
+        // A text that is not a number is still refused.
+        assert!(matches!(
+            read("a\n1\nx\n2\n", &drop),
+            Err(CsvError::NotANumber { line: 3, .. })
+        ));
     }
 
     #[test]

@@ -62,6 +62,9 @@ pub fn timeseries(charts: &mut Map<String, Value>, record: &Record, outputs: &[O
             series: gyros,
         },
     );
+    if outputs.is_empty() {
+        return;
+    }
     put(
         charts,
         "fig5b",
@@ -176,12 +179,13 @@ pub fn noise_density(
             role: "gyro:0".into(),
         });
     }
-    let k = &combined[0];
-    levels.push(LevelSpec {
-        value: k.noise_density,
-        label: format!("virtual gyro: {:.4}", k.noise_density),
-        role: "kalman".into(),
-    });
+    if let Some(k) = combined.first() {
+        levels.push(LevelSpec {
+            value: k.noise_density,
+            label: format!("virtual gyro: {:.4}", k.noise_density),
+            role: "kalman".into(),
+        });
+    }
     put(
         charts,
         "fig12",
@@ -295,24 +299,31 @@ fn heatmap(title: &str, m: &[Vec<f64>]) -> ChartSpec {
     }
 }
 
-/// The true RRW correlation and both estimates from the record, as heatmaps and a table.
+/// The true RRW correlation (for a simulation) and both estimates from the record, as
+/// heatmaps and a table.
 pub fn correlation(
     charts: &mut Map<String, Value>,
     tables: &mut Map<String, Value>,
     notes: &mut Vec<String>,
-    model: &ArrayModel,
+    truth: Option<&ArrayModel>,
     record: &Record,
 ) {
-    let n = model.gyros();
-    let truth: Vec<Vec<f64>> = (0..n)
-        .map(|i| (0..n).map(|j| model.rrw_correlation()[(i, j)]).collect())
-        .collect();
-    put(
-        charts,
-        "corr-truth",
-        heatmap("Simulated RRW correlation (truth)", &truth),
-    );
-    let mut table = json!({"truth": truth});
+    if record.channels.len() < 2 {
+        return;
+    }
+    let mut table = json!({});
+    if let Some(model) = truth {
+        let n = model.gyros();
+        let m: Vec<Vec<f64>> = (0..n)
+            .map(|i| (0..n).map(|j| model.rrw_correlation()[(i, j)]).collect())
+            .collect();
+        put(
+            charts,
+            "corr-truth",
+            heatmap("Simulated RRW correlation (truth)", &m),
+        );
+        table["truth"] = json!(m);
+    }
     for (key, title, method) in [
         (
             "corr-paper",

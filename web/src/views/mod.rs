@@ -9,7 +9,7 @@ mod tests;
 
 use gyroarray::allan::TauGrid;
 use gyroarray::combine::Combiner;
-use gyroarray::fusion::{self, GainReport};
+use gyroarray::fusion;
 use gyroarray::kf::SteadyStateMethod;
 use gyroarray::model::ArrayModel;
 use gyroarray::psd;
@@ -90,9 +90,17 @@ pub fn outputs(model: &ArrayModel, record: &Record) -> Result<Vec<Output>, Strin
     ])
 }
 
-/// Analyses `record` as an array described by `model`: fusion, Allan, noise terms, noise
-/// density, correlation estimates, and every chart and table of the page.
-pub fn analyse(model: &ArrayModel, record: &Record) -> Result<Analysis, String> {
+/// What is known about the array behind a record.
+pub enum Known<'a> {
+    /// A simulation of this model: the filter uses it, and its correlation is the truth.
+    Simulated(&'a ArrayModel),
+    /// A user's record; the filter uses a model identified from it, if one could be.
+    Data(Option<&'a ArrayModel>),
+}
+
+/// Analyses `record`: Allan, noise terms and noise density of every channel, the correlation
+/// estimates, and, when there is a model, the three combiners and the filter's figures.
+pub fn analyse(record: &Record, known: Known<'_>) -> Result<Analysis, String> {
     let rate = record.sample_rate_hz;
     let gyros: Vec<Analysed> = record
         .channels
@@ -100,18 +108,32 @@ pub fn analyse(model: &ArrayModel, record: &Record) -> Result<Analysis, String> 
         .zip(&record.names)
         .map(|(y, name)| analyse_channel(y, rate, name))
         .collect::<Result<_, _>>()?;
-    let outputs = outputs(model, record)?;
-    let combined: Vec<Analysed> = outputs
-        .iter()
-        .map(|o| analyse_channel(&o.series, rate, o.label))
-        .collect::<Result<_, _>>()?;
-    let gain: GainReport = fusion::gain_report(model, 100).map_err(|e| e.to_string())?;
+    let (model, truth) = match known {
+        Known::Simulated(m) => (Some(m), Some(m)),
+        Known::Data(m) => (m, None),
+    };
     let mut notes = Vec::new();
+    let mut charts = Map::new();
+    let mut tables = Map::new();
+    let (outputs, combined, gain) = match model {
+        Some(m) => {
+            let outputs = outputs(m, record)?;
+            let combined: Vec<Analysed> = outputs
+                .iter()
+                .map(|o| analyse_channel(&o.series, rate, o.label))
+                .collect::<Result<_, _>>()?;
+            let gain = fusion::gain_report(m, 100).map_err(|e| e.to_string())?;
+            figures::gain(&mut charts, m, &gain)?;
+            tables::gain(&mut tables, &gain);
+            (outputs, combined, Some(gain))
+        }
+        None => (Vec::new(), Vec::new(), None),
+    };
     let watched = gyros
         .first()
         .map(|g| ("gyro 1", g))
         .into_iter()
-        .chain([("virtual gyro", &combined[0])]);
+        .chain(combined.first().map(|k| ("virtual gyro", k)));
     for (name, a) in watched {
         notes.extend(
             a.summary
@@ -121,18 +143,23 @@ pub fn analyse(model: &ArrayModel, record: &Record) -> Result<Analysis, String> 
                 .map(|u| format!("{name}: {u}")),
         );
     }
-    let mut charts = Map::new();
     figures::timeseries(&mut charts, record, &outputs);
     figures::allan(&mut charts, &gyros, &combined, &outputs);
     figures::noise_density(&mut charts, &gyros, &combined, &outputs);
-    figures::gain(&mut charts, model, &gain)?;
-    let mut tables = Map::new();
-    tables::noise_terms(&mut tables, model, &gyros, &combined, &outputs, &gain);
-    tables::gain(&mut tables, &gain);
-    figures::correlation(&mut charts, &mut tables, &mut notes, model, record);
+    tables::noise_terms(
+        &mut tables,
+        model,
+        record,
+        &gyros,
+        &combined,
+        &outputs,
+        gain.as_ref(),
+    );
+    figures::correlation(&mut charts, &mut tables, &mut notes, truth, record);
     Ok(Analysis {
         summary: serde_json::json!({
             "gyros": record.channels.len(),
+            "names": record.names,
             "samples": record.len(),
             "sample_rate_hz": rate,
             "duration_s": record.duration_s(),

@@ -3,6 +3,7 @@
 use gyroarray::fusion::GainReport;
 use gyroarray::identify::Estimate;
 use gyroarray::model::ArrayModel;
+use gyroarray::record::Record;
 use serde_json::{json, Map, Value};
 
 use super::{Analysed, Output};
@@ -28,29 +29,19 @@ fn mean_rf(model: &ArrayModel) -> f64 {
 /// (eq. 28) and the theory's RF.
 pub fn noise_terms(
     tables: &mut Map<String, Value>,
-    model: &ArrayModel,
+    model: Option<&ArrayModel>,
+    record: &Record,
     gyros: &[Analysed],
     combined: &[Analysed],
     outputs: &[Output],
-    gain: &GainReport,
+    gain: Option<&GainReport>,
 ) {
-    let single_rrw = mean(
-        gyros
-            .iter()
-            .map(|g| g.summary.best.rrw_deg_h_rt_h.map(|e| e.value)),
-    );
-    let single_arw = mean(
-        gyros
-            .iter()
-            .map(|g| g.summary.best.arw_deg_rt_h.map(|e| e.value)),
-    );
-    let single_bi = mean(
-        gyros
-            .iter()
-            .map(|g| g.summary.best.bias_instability_deg_h.map(|e| e.value)),
-    );
-    let single_drift = mean(gyros.iter().map(|g| Some(g.summary.bias_drift_deg_h)));
-    let single_nd = mean(gyros.iter().map(|g| Some(g.noise_density)));
+    let avg = |f: &dyn Fn(&Analysed) -> Option<f64>| mean(gyros.iter().map(f));
+    let single_rrw = avg(&|g| g.summary.best.rrw_deg_h_rt_h.map(|e| e.value));
+    let single_arw = avg(&|g| g.summary.best.arw_deg_rt_h.map(|e| e.value));
+    let single_bi = avg(&|g| g.summary.best.bias_instability_deg_h.map(|e| e.value));
+    let single_drift = avg(&|g| Some(g.summary.bias_drift_deg_h));
+    let single_nd = avg(&|g| Some(g.noise_density));
     let mut rows = vec![json!([
         format!("single gyro (mean of {})", gyros.len()),
         single_arw,
@@ -61,27 +52,32 @@ pub fn noise_terms(
         1.0,
         1.0
     ])];
-    for (a, o) in combined.iter().zip(outputs) {
-        let rrw = a.summary.best.rrw_deg_h_rt_h.map(|e| e.value);
-        let rf = match (single_rrw, rrw) {
-            (Some(s), Some(r)) if r > 0.0 => json!(s / r),
-            _ => Value::Null,
-        };
-        let theory = if o.key == "mean" {
-            mean_rf(model)
-        } else {
-            gain.rf
-        };
-        rows.push(json!([
-            o.label,
+    let rf_of = |a: &Analysed| match (single_rrw, a.summary.best.rrw_deg_h_rt_h) {
+        (Some(s), Some(r)) if r.value > 0.0 => json!(s / r.value),
+        _ => Value::Null,
+    };
+    let row = |label: &str, a: &Analysed, theory: Value| {
+        json!([
+            label,
             value(&a.summary.best.arw_deg_rt_h),
             a.summary.bias_drift_deg_h,
             value(&a.summary.best.rrw_deg_h_rt_h),
             value(&a.summary.best.bias_instability_deg_h),
             a.noise_density,
-            rf,
+            rf_of(a),
             theory
-        ]));
+        ])
+    };
+    for (a, o) in combined.iter().zip(outputs) {
+        let theory = match (o.key, model, gain) {
+            ("mean", Some(m), _) => json!(mean_rf(m)),
+            (_, _, Some(g)) => json!(g.rf),
+            _ => Value::Null,
+        };
+        rows.push(row(o.label, a, theory));
+    }
+    for (g, name) in gyros.iter().zip(&record.names) {
+        rows.push(row(name, g, Value::Null));
     }
     tables.insert(
         "noise-terms".into(),

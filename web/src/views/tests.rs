@@ -29,7 +29,7 @@ fn svg_of(spec: &Value) -> String {
 fn every_figure_is_built_and_renders() {
     let model = small();
     let rec = simulate(&model);
-    let a = analyse(&model, &rec).unwrap();
+    let a = analyse(&rec, Known::Simulated(&model)).unwrap();
     for id in [
         "fig5a",
         "fig5b",
@@ -62,9 +62,13 @@ fn every_figure_is_built_and_renders() {
 fn the_noise_table_recovers_the_simulated_single_gyro() {
     let model = small();
     let rec = simulate(&model);
-    let a = analyse(&model, &rec).unwrap();
+    let a = analyse(&rec, Known::Simulated(&model)).unwrap();
     let rows = a.tables["noise-terms"]["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 4, "single gyro + kalman + optimal + mean");
+    assert_eq!(
+        rows.len(),
+        8,
+        "single gyro + kalman + optimal + mean + 4 gyros"
+    );
     // Mean of 4 ARW estimates, each with ~0.4 % standard error here: within 5 % of 0.5 °/√h.
     let arw = rows[0][1].as_f64().unwrap();
     assert!((arw - 0.5).abs() < 0.025, "ARW {arw}");

@@ -1,0 +1,125 @@
+// Issues 5 and 7: the user's own files (CSV and .npy) are read and analysed in the page; a
+// malformed file gives a clear message and leaves what was shown; text from a file is
+// shown as text, never run as HTML.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+
+let server, browser, dir;
+before(async () => {
+  server = await serve();
+  browser = await launch();
+  dir = mkdtempSync(join(tmpdir(), 'gyroarray-data-'));
+});
+after(async () => { await browser?.close(); server?.stop(); });
+
+// A small simulated log from the native CLI: 3 gyros, 10 Hz, 20 min.
+function simulatedCsv() {
+  const cfg = join(dir, 'cfg.json');
+  writeFileSync(cfg, JSON.stringify({ sample_rate_hz: 10, duration_s: 1200, seed: 5, gyros: 3, arw_deg_rt_h: 0.5, rrw_deg_h_rt_h: 600, rrw_correlation: -0.2 }));
+  const out = join(dir, 'log.csv');
+  execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'simulate', '--config', cfg, '--out', out], { cwd: ROOT });
+  return out;
+}
+
+async function ready(page) {
+  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+}
+
+const clearStatus = (page) => page.evaluate(() => { document.querySelector('#data-status').textContent = ''; });
+
+async function upload(page, path) {
+  await clearStatus(page);
+  await page.setInputFiles('#data-file', path);
+  await page.waitForFunction(() => /Read \d+ channel|: .*\(the results shown before are kept\)/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
+  return page.textContent('#data-status');
+}
+
+test('a CSV log is read, summarized, fused and analysed', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  const status = await upload(page, simulatedCsv());
+  assert.match(status, /Read 3 channel\(s\) × 12,000 samples/);
+  const summary = await page.textContent('table[data-result="data-summary"]');
+  assert.match(summary, /gyro_1, gyro_2, gyro_3/);
+  assert.match(summary, /from the time column/);
+  assert.match(await page.textContent('#source'), /your file log\.csv/);
+  // The identified single-gyro ARW lands near the simulated 0.5 °/√h.
+  const arw = Number(await page.getAttribute('table[data-result="noise-terms"] tbody tr:first-child td:nth-child(2)', 'data-value'));
+  assert.ok(Math.abs(arw - 0.5) < 0.05, `ARW ${arw}`);
+  assert.ok(await inkedPixels(page, '#fig5b') > 5000, 'the fused output is drawn');
+  await screenshot(page, 'data-csv');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('an .npy file needs a rate and is then analysed', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  const npy = join(ROOT, 'tests/fixtures/npy/c_order_5x3.npy');
+  // Five samples are too few for an Allan analysis: the message says so and the page keeps
+  // the simulation's results; then a longer array analyses.
+  let status = await upload(page, npy);
+  assert.match(status, /sample rate/);
+  assert.match(await page.textContent('[data-err="rate"]'), /sample rate/);
+  await page.fill('#data-rate', '100');
+  await clearStatus(page);
+  await page.click('#data-analyse');
+  await page.waitForFunction(() => /kept|Read/.test(document.querySelector('#data-status').textContent));
+  status = await page.textContent('#data-status');
+  assert.match(status, /kept|Read 3/);
+  // A 2-channel random-walk + white-noise array written as .npy by hand.
+  const n = 20000, ch = 2;
+  const header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + n + ', ' + ch + '), }';
+  const pad = 64 - ((10 + header.length + 1) % 64);
+  const head = header + ' '.repeat(pad % 64) + '\n';
+  const buf = Buffer.alloc(10 + head.length + 8 * n * ch);
+  buf.write('\x93NUMPY', 0, 'latin1'); buf[6] = 1; buf[7] = 0; buf.writeUInt16LE(head.length, 8); buf.write(head, 10, 'latin1');
+  let seed = 1; const rnd = () => { seed = (seed * 48271) % 2147483647; return seed / 2147483647 - 0.5; };
+  const b = [0, 0];
+  for (let k = 0; k < n; k++) for (let c = 0; c < ch; c++) { b[c] += 0.001 * rnd(); buf.writeDoubleLE(b[c] + 0.01 * rnd(), 10 + head.length + 8 * (k * ch + c)); }
+  const file = join(dir, 'walk.npy');
+  writeFileSync(file, buf);
+  status = await upload(page, file);
+  assert.match(status, /Read 2 channel\(s\) × 20,000 samples/);
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /\.npy/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a malformed file gives a clear message and the previous results stay', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  const before = await page.textContent('table[data-result="noise-terms"]');
+  const pixels = await inkedPixels(page, '#fig9');
+  const bad = join(dir, 'bad.csv');
+  writeFileSync(bad, 'time_s,a,b\n0,1,2\n0.1,1,x2\n0.2,1,2\n');
+  const status = await upload(page, bad);
+  assert.match(status, /line 3, column 3: 'x2' is not a number/);
+  assert.equal(await page.textContent('table[data-result="noise-terms"]'), before);
+  assert.equal(await inkedPixels(page, '#fig9'), pixels);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a header with an HTML/script payload is shown as text and nothing runs', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  await page.evaluate(() => { window.__pwned = false; });
+  const src = readFileSync(simulatedCsv(), 'utf8').split('\n');
+  const payload = '<img src=x onerror="window.__pwned=true">';
+  src[0] = `time_s,${payload},<script>window.__pwned=true</script>,gyro_3,true_rate`;
+  const file = join(dir, 'evil.csv');
+  writeFileSync(file, src.join('\n'));
+  const status = await upload(page, file);
+  assert.match(status, /Read 3 channel/);
+  assert.equal(await page.evaluate(() => window.__pwned), false);
+  assert.equal(await page.locator('img[src="x"]').count(), 0);
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /<img src=x onerror/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
