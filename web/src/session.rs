@@ -29,6 +29,14 @@ pub fn check_config(json: &str) -> String {
     }
 }
 
+/// Panics on purpose, so the browser tests can check that the page survives a bug in the
+/// module (the worker reports it and the next job gets a fresh instance). Never called by
+/// the page itself.
+#[wasm_bindgen(js_name = panicForTests)]
+pub fn panic_for_tests() {
+    panic!("deliberate panic (panicForTests)");
+}
+
 /// The names of the built-in presets.
 #[wasm_bindgen(js_name = presetNames)]
 pub fn preset_names() -> Vec<String> {

@@ -29,6 +29,10 @@ function start(l) {
     if (!l.pending || msg.id !== l.pending.id) return;
     const { resolve, reject } = l.pending;
     l.pending = null;
+    if (msg.fatal) {
+      l.worker.terminate();
+      l.worker = null;
+    }
     notify();
     if (msg.ok) resolve(msg.result); else reject(new Error(msg.error));
   };

@@ -1,6 +1,6 @@
 // Module worker: computes with its own instance of the wasm module. It never draws
 // (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { Simulation, analyse, analyseData, gainViews, monteCarlo } from '../pkg/gyroarray_web.js';
+import init, { Simulation, analyse, analyseData, gainViews, monteCarlo, panicForTests } from '../pkg/gyroarray_web.js';
 
 const ready = init();
 
@@ -14,6 +14,7 @@ const jobs = {
   gain: ({ config }) => JSON.parse(gainViews(config)),
   data: ({ bytes, rate, drop, sqrtQ }) => JSON.parse(analyseData(bytes, rate ?? undefined, drop, sqrtQ)),
   montecarlo: ({ config, runs }) => JSON.parse(monteCarlo(config, runs)),
+  panic: () => panicForTests(),
   async csv({ config }) {
     const sim = new Simulation(config);
     try {
@@ -33,6 +34,10 @@ self.onmessage = async (ev) => {
     if (!handler) throw new Error(`unknown job '${job.kind}'`);
     self.postMessage({ id, ok: true, result: await handler(job) });
   } catch (e) {
-    self.postMessage({ id, ok: false, error: e instanceof Error ? e.message : String(e) });
+    // A RuntimeError is a trap (a panic inside the module): this instance may be broken,
+    // so the page replaces the worker before the next job.
+    const fatal = e instanceof WebAssembly.RuntimeError;
+    const message = e instanceof Error ? e.message : String(e);
+    self.postMessage({ id, ok: false, fatal, error: fatal ? `internal error in the module (${message}); please report it` : message });
   }
 };
