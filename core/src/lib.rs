@@ -23,6 +23,7 @@ pub mod combine;
 pub mod config;
 pub mod correlation;
 pub mod csv;
+pub mod export;
 pub mod freq;
 pub mod fusion;
 pub mod identify;

@@ -65,6 +65,12 @@ export function showAnalysis(a, source) {
   const notes = document.getElementById('analysis-notes');
   notes.replaceChildren(...a.notes.map((n) => Object.assign(document.createElement('li'), { textContent: n })));
   document.getElementById('source').textContent = `Results below are for ${source}.`;
+  const bar = document.getElementById('noise-exports');
+  bar.replaceChildren(...Object.entries(a.exports ?? {}).map(([file, text]) => {
+    const b = Object.assign(document.createElement('button'), { type: 'button', textContent: file });
+    b.addEventListener('click', () => download(file, text, 'text/yaml'));
+    return b;
+  }));
 }
 
 /** Runs the form's config; resolves once everything is drawn. */

@@ -54,6 +54,9 @@ pub struct Analysis {
     pub tables: Map<String, Value>,
     /// Things the user should know (terms not resolved, estimates that failed).
     pub notes: Vec<String>,
+    /// Text files offered for download, by file name (Kalibr `imu.yaml` of gyro 1 and of the
+    /// virtual gyro, where their ARW and RRW are resolved).
+    pub exports: Map<String, Value>,
 }
 
 fn analyse_channel(y: &[f64], rate_hz: f64, name: &str) -> Result<Analysed, String> {
@@ -156,6 +159,22 @@ pub fn analyse(record: &Record, known: Known<'_>) -> Result<Analysis, String> {
         gain.as_ref(),
     );
     figures::correlation(&mut charts, &mut tables, &mut notes, truth, record);
+    let mut exports = Map::new();
+    let named = gyros.first().map(|g| ("imu-gyro1.yaml", "gyro 1", g));
+    for (file, what, a) in named.into_iter().chain(
+        combined
+            .first()
+            .map(|k| ("imu-virtual-gyro.yaml", "the virtual gyro (Kalman)", k)),
+    ) {
+        if let (Some(n), Some(k)) = (a.summary.best.arw_deg_rt_h, a.summary.best.rrw_deg_h_rt_h) {
+            exports.insert(
+                file.into(),
+                Value::String(gyroarray::export::kalibr_imu_yaml(
+                    n.value, k.value, rate, what,
+                )),
+            );
+        }
+    }
     Ok(Analysis {
         summary: serde_json::json!({
             "gyros": record.channels.len(),
@@ -167,5 +186,6 @@ pub fn analyse(record: &Record, known: Known<'_>) -> Result<Analysis, String> {
         charts,
         tables,
         notes,
+        exports,
     })
 }

@@ -75,6 +75,20 @@ fn the_noise_table_recovers_the_simulated_single_gyro() {
     // RRW: the fit's standard error on a 1200 s record is a few percent; 15 % covers 4 of them.
     let rrw = rows[0][3].as_f64().unwrap();
     assert!((rrw - 600.0).abs() < 90.0, "RRW {rrw}");
+    // The Kalibr export carries gyro 1's ARW in rad/s/√Hz: N = 0.5/60 °/√s in rad, ±5 %.
+    let yaml = a.exports["imu-gyro1.yaml"].as_str().unwrap();
+    let nd: f64 = yaml
+        .lines()
+        .find_map(|l| l.strip_prefix("gyroscope_noise_density: "))
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let want = (0.5f64 / 60.0).to_radians();
+    assert!((nd / want - 1.0).abs() < 0.05, "{nd} vs {want}");
+    assert!(a.exports.contains_key("imu-virtual-gyro.yaml"));
     // Optimal combination's theory RF for ρ = −0.1, N = 4: √(4/(1 − 0.3)).
     let theory = rows[2][7].as_f64().unwrap();
     assert!((theory - (4.0f64 / 0.7).sqrt()).abs() < 1e-9, "{theory}");
