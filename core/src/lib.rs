@@ -34,6 +34,7 @@ pub mod npy;
 pub mod presets;
 pub mod psd;
 pub mod record;
+pub mod reproduce;
 pub mod sim;
 pub mod summary;
 pub mod theory;

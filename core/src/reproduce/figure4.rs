@@ -1,0 +1,85 @@
+//! Figure 4: drift reduction factor against the number of gyros (eq 27).
+
+use crate::theory::{figure4_curves, RfCurve, FIGURE4_RHOS};
+
+use super::text::{sig, TextTable};
+
+/// Figure 4 for N = 1 … `n_max`: one curve per ρ of [`FIGURE4_RHOS`], each stopping at the
+/// last N for which the constant-ρ matrix is positive definite (ρ = −0.1 ends at N = 10).
+/// A thin wrapper of [`figure4_curves`].
+///
+/// ```
+/// let curves = gyroarray::reproduce::figure4(12);
+/// assert_eq!(curves[0].points.last().unwrap().0, 10); // ρ = −0.1
+/// ```
+///
+/// # Panics
+/// Never: every ρ of [`FIGURE4_RHOS`] is below 1.
+pub fn figure4(n_max: usize) -> Vec<RfCurve> {
+    figure4_curves(&FIGURE4_RHOS, n_max).expect("FIGURE4_RHOS are all below 1")
+}
+
+/// The curves as a table: one row per N, one column per ρ, "—" past the positive-definite
+/// range.
+pub fn figure4_text(curves: &[RfCurve]) -> String {
+    let n_max = curves
+        .iter()
+        .filter_map(|c| c.points.last().map(|p| p.0))
+        .max()
+        .unwrap_or(0);
+    let mut header = vec!["N".to_string()];
+    header.extend(curves.iter().map(|c| format!("ρ = {}", c.rho)));
+    let mut tab = TextTable::new(&header);
+    for n in 1..=n_max {
+        let mut row = vec![n.to_string()];
+        for c in curves {
+            let rf = c.points.iter().find(|p| p.0 == n).map(|p| p.1);
+            row.push(rf.map_or("—".into(), |v| sig(v, 4)));
+        }
+        tab.row(row);
+    }
+    let mut out = String::from(
+        "Figure 4 — drift reduction factor RF = √(N/(1 + (N−1)ρ)) against the number of gyros N\n\
+         source: theory, eq (27); — = ρ ≤ −1/(N−1), the correlation matrix is not positive definite\n",
+    );
+    out.push_str(&tab.render());
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::rho_range;
+
+    #[test]
+    fn curves_stop_where_the_matrix_stops_being_positive_definite() {
+        let curves = figure4(30);
+        let last: Vec<usize> = curves.iter().map(|c| c.points.last().unwrap().0).collect();
+        // ρ = −0.1: −1/(N−1) < −0.1 ⇔ N < 11; ρ = −0.05: N < 21; the others reach 30.
+        assert_eq!(last, vec![10, 20, 30, 30, 30]);
+        for c in &curves {
+            let n_last = c.points.last().unwrap().0;
+            assert!(rho_range(n_last).unwrap().contains(c.rho));
+            if n_last < 30 {
+                assert!(!rho_range(n_last + 1).unwrap().contains(c.rho));
+            }
+            for &(n, rf) in &c.points {
+                let eq27 = (n as f64 / (1.0 + (n as f64 - 1.0) * c.rho)).sqrt();
+                assert!((rf - eq27).abs() < 1e-12 * eq27);
+            }
+        }
+    }
+
+    #[test]
+    fn text_has_one_row_per_n_and_dashes_past_the_bound() {
+        let s = figure4_text(&figure4(12));
+        let row11 = s.lines().find(|l| l.starts_with("11 ")).unwrap();
+        assert!(row11.contains('—'), "{row11}");
+        assert_eq!(
+            s.lines()
+                .filter(|l| l.starts_with(char::is_numeric))
+                .count(),
+            12
+        );
+    }
+}

@@ -1,0 +1,362 @@
+//! One output measured the paper's way (Allan deviation, noise terms, Allan minimum), the
+//! mean over an array's gyros, ratios, and the two-term theory of an output.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use super::ReproduceError;
+use crate::allan::{edf_overlapping, AllanCurve, NoiseType, TauGrid};
+use crate::combine::Combiner;
+use crate::config::{ArrayConfig, PerGyro};
+use crate::identify::{Estimate, Method};
+use crate::model::ArrayModel;
+use crate::summary::{summarize, ChannelSummary};
+use crate::units;
+
+/// Which estimate a reported number is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// The weighted least-squares fit of the Allan variance model ([`crate::identify::fit`]).
+    Fit,
+    /// The paper's slope read-out ([`crate::identify::read_out`]), used where the fit does
+    /// not resolve the term.
+    Readout,
+    /// The minimum of the Allan deviation curve (the paper's "bias drift").
+    AllanMinimum,
+    /// Welch PSD averaged over a flat band (noise density).
+    Welch,
+    /// A mean or ratio of numbers with different bases.
+    Mixed,
+}
+
+impl Basis {
+    fn of(e: &Estimate) -> Basis {
+        match e.method {
+            Method::WeightedFit => Basis::Fit,
+            Method::SlopeReadout { .. } => Basis::Readout,
+            Method::AllanMinimum { .. } => Basis::AllanMinimum,
+        }
+    }
+
+    fn combine(self, other: Basis) -> Basis {
+        if self == other {
+            self
+        } else {
+            Basis::Mixed
+        }
+    }
+}
+
+/// A reported number, its standard error and how it was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Value {
+    /// The number, in the unit of the field that holds it.
+    pub value: f64,
+    /// One standard error, same unit.
+    pub std_err: f64,
+    /// How it was obtained.
+    pub basis: Basis,
+}
+
+impl Value {
+    /// `self / other`, with first-order relative errors added in quadrature (the two taken
+    /// as uncorrelated).
+    pub fn ratio(&self, other: &Value) -> Value {
+        let r = self.value / other.value;
+        let rel = libm::hypot(self.std_err / self.value, other.std_err / other.value);
+        Value {
+            value: r,
+            std_err: r * rel,
+            basis: self.basis.combine(other.basis),
+        }
+    }
+}
+
+/// One output (a gyro or a combined signal) analysed as in the paper.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Output {
+    /// ARW, °/√h: the fit where resolved, else the read-out.
+    pub arw_deg_rt_h: Option<Value>,
+    /// The paper's "bias drift": the Allan minimum, °/h. Its standard error is σ_min/√(2ν)
+    /// with ν the smaller of the white-FM and random-walk-FM EDFs at that τ (both terms are
+    /// equal at the minimum of N²/τ + K²τ/3; the smaller ν is the conservative one).
+    pub bias_drift_deg_h: Value,
+    /// τ of the Allan minimum, s.
+    pub bias_drift_tau_s: f64,
+    /// RRW, °/h^1.5: the fit where resolved, else the read-out (its standard error from the
+    /// random-walk-FM EDF at the τ read).
+    pub rrw_deg_h_rt_h: Option<Value>,
+    /// The Allan curve and both identifications.
+    pub summary: ChannelSummary,
+}
+
+fn value(e: &Estimate) -> Value {
+    Value {
+        value: e.value,
+        std_err: e.std_err,
+        basis: Basis::of(e),
+    }
+}
+
+/// Relative standard error 1/√(2ν) of an Allan deviation at curve point `k` with `noise`
+/// dominant (first order from var(σ̂²)/σ⁴ = 2/ν).
+fn rel_se(curve: &AllanCurve, k: usize, noise: NoiseType) -> f64 {
+    let (m, len) = (curve.m[k], curve.n_terms[k] + 2 * curve.m[k] - 1);
+    1.0 / libm::sqrt(2.0 * edf_overlapping(noise, len + 1, m))
+}
+
+/// An RRW read off the +½ line: the curve's interval assumes white-FM EDFs, which overstate
+/// ν where the RRW dominates, so the standard error is recomputed with the random-walk-FM
+/// EDF at the τ used (the larger of the two is kept).
+fn rrw_readout_se(v: Value, e: &Estimate, curve: &AllanCurve) -> Value {
+    let Method::SlopeReadout { tau_s, .. } = e.method else {
+        return v;
+    };
+    match curve.tau_s.iter().position(|&t| t == tau_s) {
+        Some(k) => Value {
+            std_err: v
+                .std_err
+                .max(v.value * rel_se(curve, k, NoiseType::RandomWalkFm)),
+            ..v
+        },
+        None => v,
+    }
+}
+
+/// Allan deviation (octave grid), both identifications and the Allan minimum of `y`.
+pub(crate) fn analyse(y: &[f64], period_s: f64) -> Result<Output, ReproduceError> {
+    let summary = summarize(y, period_s, &TauGrid::Octave)?;
+    let curve = &summary.allan;
+    let k = curve
+        .tau_s
+        .iter()
+        .position(|&t| t == summary.bias_drift_tau_s)
+        .unwrap_or(0);
+    let rel = rel_se(curve, k, NoiseType::WhiteFm).max(rel_se(curve, k, NoiseType::RandomWalkFm));
+    let drift = summary.bias_drift_deg_h;
+    let rrw = summary
+        .best
+        .rrw_deg_h_rt_h
+        .as_ref()
+        .map(|e| rrw_readout_se(value(e), e, curve));
+    Ok(Output {
+        arw_deg_rt_h: summary.best.arw_deg_rt_h.as_ref().map(value),
+        bias_drift_deg_h: Value {
+            value: drift,
+            std_err: drift * rel,
+            basis: Basis::AllanMinimum,
+        },
+        bias_drift_tau_s: summary.bias_drift_tau_s,
+        rrw_deg_h_rt_h: rrw,
+        summary,
+    })
+}
+
+/// The single gyro: each term averaged over the array's gyros.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GyroMean {
+    /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
+    pub arw_deg_rt_h: Option<Value>,
+    /// Mean Allan minimum, °/h.
+    pub bias_drift_deg_h: Value,
+    /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
+    pub rrw_deg_h_rt_h: Option<Value>,
+    /// Each gyro's analysis.
+    pub gyros: Vec<Output>,
+}
+
+/// Mean of per-gyro values. Standard error √(Σ_ij s_i s_j c_ij²)/n: for jointly Gaussian
+/// records with correlation c_ij, quadratic (Allan-variance) estimates are correlated by
+/// c_ij², carried to first order to the deviations.
+fn mean_value(values: &[Option<Value>], corr: &DMatrix<f64>) -> Option<Value> {
+    let v: Vec<Value> = values.iter().copied().collect::<Option<_>>()?;
+    let first = v.first()?.basis;
+    let n = v.len() as f64;
+    let mut var = 0.0;
+    for (i, a) in v.iter().enumerate() {
+        for (j, b) in v.iter().enumerate() {
+            let c = corr[(i, j)];
+            var += a.std_err * b.std_err * c * c;
+        }
+    }
+    Some(Value {
+        value: v.iter().map(|x| x.value).sum::<f64>() / n,
+        std_err: libm::sqrt(var) / n,
+        basis: v.iter().fold(first, |b, x| b.combine(x.basis)),
+    })
+}
+
+impl GyroMean {
+    /// Analyses each of `channels` and averages; `model` supplies the ARW and RRW
+    /// correlations used for the standard errors of the means (for the Allan minimum, where
+    /// both terms are equal, the larger of the two in each entry).
+    pub(crate) fn measure(
+        channels: &[Vec<f64>],
+        model: &ArrayModel,
+    ) -> Result<GyroMean, ReproduceError> {
+        let gyros = channels
+            .iter()
+            .map(|y| analyse(y, model.period_s()))
+            .collect::<Result<Vec<_>, _>>()?;
+        let pick = |f: fn(&Output) -> Option<Value>| gyros.iter().map(f).collect::<Vec<_>>();
+        let (arw_corr, rrw_corr) = (model.arw_correlation(), model.rrw_correlation());
+        let both = arw_corr.zip_map(rrw_corr, |a, r| a.abs().max(r.abs()));
+        Ok(GyroMean {
+            arw_deg_rt_h: mean_value(&pick(|o| o.arw_deg_rt_h), arw_corr),
+            bias_drift_deg_h: mean_value(&pick(|o| Some(o.bias_drift_deg_h)), &both)
+                .expect("every output has an Allan minimum"),
+            rrw_deg_h_rt_h: mean_value(&pick(|o| o.rrw_deg_h_rt_h), rrw_corr),
+            gyros,
+        })
+    }
+}
+
+/// A combined output: the virtual gyro of one combiner.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Combined {
+    /// The combiner's name in [`crate::fusion::METHODS`] (`kalman`, `olc`, `mean`).
+    pub name: &'static str,
+    /// The combiner.
+    pub combiner: Combiner,
+    /// Its output analysed.
+    pub output: Output,
+    /// RF = RRW_single / RRW_vg (eq 28), `None` if either RRW is unresolved.
+    pub rf: Option<Value>,
+}
+
+impl Combined {
+    /// Fuses `channels` with the combiner `name` and analyses the output against `single`.
+    ///
+    /// # Panics
+    /// If `name` is not one of [`crate::fusion::METHODS`] (an internal contract).
+    pub(crate) fn measure(
+        name: &'static str,
+        model: &ArrayModel,
+        channels: &[Vec<f64>],
+        single: &GyroMean,
+    ) -> Result<(Combined, Vec<f64>), ReproduceError> {
+        let combiner = crate::fusion::method(name).expect("a known combiner name");
+        let y = crate::fusion::fuse(model, combiner, channels)?;
+        let output = analyse(&y, model.period_s())?;
+        let rf = match (&single.rrw_deg_h_rt_h, &output.rrw_deg_h_rt_h) {
+            (Some(s), Some(v)) => Some(s.ratio(v)),
+            _ => None,
+        };
+        Ok((
+            Combined {
+                name,
+                combiner,
+                output,
+                rf,
+            },
+            y,
+        ))
+    }
+}
+
+/// The run a reproduction used (paper units).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Setup {
+    /// Gyros in the array.
+    pub gyros: usize,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Record length, s.
+    pub duration_s: f64,
+    /// Single-gyro ARW, °/√h.
+    pub arw_deg_rt_h: f64,
+    /// Single-gyro RRW, °/h^1.5.
+    pub rrw_deg_h_rt_h: f64,
+    /// √q_ω of the fusion filter, °/h/√s.
+    pub sqrt_q_omega_deg_h_rt_s: f64,
+    /// Seed of the (first) simulation.
+    pub seed: u64,
+    /// The full configuration (of the first row, for Table 1).
+    pub config: ArrayConfig,
+}
+
+fn shared(p: &PerGyro, message: &'static str) -> Result<f64, ReproduceError> {
+    match p {
+        PerGyro::Shared(v) => Ok(*v),
+        PerGyro::Each(v) if !v.is_empty() && v.windows(2).all(|w| w[0] == w[1]) => Ok(v[0]),
+        PerGyro::Each(_) => Err(ReproduceError::Unsupported(message)),
+    }
+}
+
+impl Setup {
+    /// The setup of `config` (equal gyros required).
+    pub(crate) fn of(config: &ArrayConfig) -> Result<Setup, ReproduceError> {
+        Ok(Setup {
+            gyros: config.gyros,
+            sample_rate_hz: config.sample_rate_hz,
+            duration_s: config.duration_s,
+            arw_deg_rt_h: shared(
+                &config.arw_deg_rt_h,
+                "arw_deg_rt_h differs between gyros: the paper's tables assume equal gyros",
+            )?,
+            rrw_deg_h_rt_h: shared(
+                &config.rrw_deg_h_rt_h,
+                "rrw_deg_h_rt_h differs between gyros: the paper's tables assume equal gyros",
+            )?,
+            sqrt_q_omega_deg_h_rt_s: config.filter.sqrt_q_omega_deg_h_rt_s,
+            seed: config.seed,
+            config: config.clone(),
+        })
+    }
+
+    /// One line: "N = 8 gyros, 10 Hz, 3600 s, ARW …, RRW …, √q_ω …, seed 1".
+    pub(crate) fn line(&self) -> String {
+        format!(
+            "N = {} gyros, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, seed {}",
+            self.gyros,
+            self.sample_rate_hz,
+            self.duration_s,
+            self.arw_deg_rt_h,
+            self.rrw_deg_h_rt_h,
+            self.sqrt_q_omega_deg_h_rt_s,
+            self.seed
+        )
+    }
+}
+
+/// What the two-term model σ²(τ) = N²/τ + K²τ/3 gives for an output with ARW N and RRW K.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TheoryTerms {
+    /// N, °/√h.
+    pub arw_deg_rt_h: f64,
+    /// Allan minimum √(2NK/√3), at τ = √3·N/K, °/h.
+    pub bias_drift_deg_h: f64,
+    /// K, °/h^1.5.
+    pub rrw_deg_h_rt_h: f64,
+}
+
+impl TheoryTerms {
+    /// From N (°/√s) and K (°/s/√s), internal units.
+    pub(crate) fn two_term(n: f64, k: f64) -> TheoryTerms {
+        TheoryTerms {
+            arw_deg_rt_h: units::arw_from_internal(n),
+            bias_drift_deg_h: units::bias_from_internal(libm::sqrt(2.0 * n * k / libm::sqrt(3.0))),
+            rrw_deg_h_rt_h: units::rrw_from_internal(k),
+        }
+    }
+
+    /// Single gyro (mean variances) and the best virtual gyro of `model` as q_ω → ∞: RRW
+    /// √D_vg = 1/√(1ᵀQ_b⁻¹1) (eq 27 in general form) and ARW 1/√(1ᵀR⁻¹1), the least white
+    /// noise any combination with weights summing to 1 can have.
+    pub(crate) fn single_and_best(
+        model: &ArrayModel,
+    ) -> Result<(TheoryTerms, TheoryTerms), ReproduceError> {
+        let qb = model.rrw_covariance();
+        let r = model.arw_covariance();
+        let n = model.gyros() as f64;
+        let k_single = libm::sqrt(qb.trace() / n);
+        let n_single = libm::sqrt(r.trace() / n);
+        let k_vg = libm::sqrt(crate::theory::d_vg(&qb)?);
+        let n_vg = libm::sqrt(crate::theory::d_vg(&r)?);
+        Ok((
+            TheoryTerms::two_term(n_single, k_single),
+            TheoryTerms::two_term(n_vg, k_vg),
+        ))
+    }
+}

@@ -1,0 +1,106 @@
+//! The paper's results as data: Table 1, Figure 4, Tables 2–4 and Table 5, each with the
+//! paper's numbers, ours (simulated with the presets of [`crate::presets`] and analysed with
+//! this crate) and the theory of Section 4, side by side (model.md §7).
+//!
+//! - [`table1`]: the eight-gyro simulation of Section 5.1, fused by the Kalman virtual gyro
+//!   (steady gain, eq 10), the optimal linear combination and the plain mean; RF = RRW ratio
+//!   (eq 28) against eq (27).
+//! - [`figure4`]: RF against N for the correlations of Figure 4 (eq 27).
+//! - [`tables2_4`]: the four-gyro experiment simulated with Table 2 as the truth, three seeds
+//!   standing for the paper's three tests, the RRW correlation estimated back by the paper's
+//!   method (eqs 12–17) and by the Allan covariance.
+//! - [`table5`]: the four-gyro experiment in silico, single gyro against virtual gyro, with what
+//!   the model predicts for the reduction factors next to what the paper measured.
+//!
+//! How each number is obtained: every output (a gyro or a combined signal) gets an overlapping
+//! Allan deviation on the octave grid and both identifications of [`crate::identify`]; a
+//! reported ARW or RRW is the weighted fit where it resolves the term, else the paper's
+//! read-out, and says which ([`Basis`]); the "bias drift" is the Allan minimum in °/h, as in
+//! the paper. The "single gyro" is the mean over the array's gyros of each term.
+//!
+//! Nothing here does I/O; every result is `serde::Serialize` and has a plain-text rendering
+//! (`Display`) for the CLI.
+
+mod figure4;
+mod measure;
+mod table1;
+mod table5;
+mod tables2_4;
+mod text;
+
+pub use figure4::{figure4, figure4_text};
+pub use measure::{Basis, Combined, GyroMean, Output, Setup, TheoryTerms, Value};
+pub use table1::{
+    table1, table1_with, PaperTable1Row, Table1, Table1Row, Table1Theory, PAPER_TABLE1,
+};
+pub use table5::{
+    table5, table5_with, Claim, PaperTable5Row, Table5, Table5Row, Table5Term, PAPER_TABLE5,
+    TABLE5_ND_BAND_HZ,
+};
+pub use tables2_4::{tables2_4, tables2_4_with, PairRow, Tables24, PAPER_TABLE3, PAPER_TABLE4};
+
+use core::fmt;
+
+use crate::correlation::CorrelationError;
+use crate::fusion::FusionError;
+use crate::model::ModelError;
+use crate::psd::PsdError;
+use crate::summary::SummaryError;
+use crate::theory::TheoryError;
+
+/// Why a reproduction could not be computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReproduceError {
+    /// The configuration was refused (e.g. a ρ outside −1/(N−1) < ρ < 1).
+    Model(ModelError),
+    /// The fusion filter or a combiner refused the model or the record.
+    Fusion(FusionError),
+    /// The Allan analysis of an output failed.
+    Summary(SummaryError),
+    /// The noise density could not be computed.
+    Psd(PsdError),
+    /// The correlation estimate failed.
+    Correlation(CorrelationError),
+    /// The theory could not be evaluated.
+    Theory(TheoryError),
+    /// The configuration has a shape this reproduction cannot use.
+    Unsupported(&'static str),
+}
+
+impl fmt::Display for ReproduceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReproduceError::Model(e) => write!(f, "reproduce: {e}"),
+            ReproduceError::Fusion(e) => write!(f, "reproduce: {e}"),
+            ReproduceError::Summary(e) => write!(f, "reproduce: {e}"),
+            ReproduceError::Psd(e) => write!(f, "reproduce: noise density: {e}"),
+            ReproduceError::Correlation(e) => write!(f, "reproduce: {e}"),
+            ReproduceError::Theory(e) => write!(f, "reproduce: theory: {e}"),
+            ReproduceError::Unsupported(what) => write!(f, "reproduce: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for ReproduceError {}
+
+macro_rules! from_error {
+    ($($variant:ident($ty:ty)),*) => {$(
+        impl From<$ty> for ReproduceError {
+            fn from(e: $ty) -> Self {
+                ReproduceError::$variant(e)
+            }
+        }
+    )*};
+}
+
+from_error!(
+    Model(ModelError),
+    Fusion(FusionError),
+    Summary(SummaryError),
+    Psd(PsdError),
+    Correlation(CorrelationError),
+    Theory(TheoryError)
+);
+
+#[cfg(test)]
+mod testutil;

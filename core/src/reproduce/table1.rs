@@ -1,0 +1,417 @@
+//! Table 1: the eight-gyro simulation of Section 5.1 (model.md §7).
+
+use core::fmt;
+
+use serde::Serialize;
+
+use super::measure::{Combined, GyroMean, Setup, TheoryTerms};
+use super::text::{opt_pm, sig, value_pm, wrap, TextTable, LEGEND};
+use super::ReproduceError;
+use crate::freq::{self, FreqError};
+use crate::fusion::filter_for;
+use crate::presets::{self, TABLE1_RHOS};
+use crate::sim::simulate;
+use crate::theory;
+
+/// One row of the paper's Table 1 (the KF virtual gyro).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PaperTable1Row {
+    /// Constant correlation ρ.
+    pub rho: f64,
+    /// ARW, °/√h.
+    pub arw_deg_rt_h: f64,
+    /// Bias drift (Allan minimum), °/h.
+    pub bias_drift_deg_h: f64,
+    /// RRW, °/h^1.5.
+    pub rrw_deg_h_rt_h: f64,
+    /// RF = 600/RRW (eq 28).
+    pub rf: f64,
+}
+
+/// The paper's Table 1, in its row order.
+pub const PAPER_TABLE1: [PaperTable1Row; 4] = [
+    PaperTable1Row {
+        rho: 0.0,
+        arw_deg_rt_h: 0.0117,
+        bias_drift_deg_h: 1.8401,
+        rrw_deg_h_rt_h: 195.2674,
+        rf: 3.0727,
+    },
+    PaperTable1Row {
+        rho: 0.2,
+        arw_deg_rt_h: 0.0112,
+        bias_drift_deg_h: 1.7349,
+        rrw_deg_h_rt_h: 260.4219,
+        rf: 2.3039,
+    },
+    PaperTable1Row {
+        rho: -0.130,
+        arw_deg_rt_h: 0.0283,
+        bias_drift_deg_h: 1.4410,
+        rrw_deg_h_rt_h: 68.6507,
+        rf: 8.7398,
+    },
+    PaperTable1Row {
+        rho: -0.142,
+        arw_deg_rt_h: 0.0301,
+        bias_drift_deg_h: 0.7666,
+        rrw_deg_h_rt_h: 18.6092,
+        rf: 32.2421,
+    },
+];
+
+/// The theory for one ρ (Section 4, q_ω → ∞), and how close the Kalman filter is to it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table1Theory {
+    /// RF = √(N/(1 + (N−1)ρ)) (eq 27).
+    pub rf: f64,
+    /// Single gyro: the simulation's inputs and their two-term Allan minimum.
+    pub single: TheoryTerms,
+    /// Best virtual gyro: RRW σ_b/RF, ARW of the best combination (N_single/√N here, the
+    /// gyros' white noise being independent), and their Allan minimum.
+    pub virtual_gyro: TheoryTerms,
+    /// DC gain G(1) = q_ω/(q_ω + D_vg) of the steady Kalman filter
+    /// ([`theory::kalman_dc_gain`]); eq 27 assumes G(1) = 1.
+    pub kalman_dc_gain: f64,
+    /// max_i |g_i − c_i| between the Kalman filter's DC weights g = G(1)·c
+    /// ([`theory::kalman_dc_weights`]) and the optimal weights c.
+    pub kalman_dc_weight_error: f64,
+    /// −3 dB bandwidth of the Kalman filter, Hz; `None` if above Nyquist.
+    pub kalman_bandwidth_hz: Option<f64>,
+}
+
+/// One ρ of Table 1: the paper, ours, the theory.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table1Row {
+    /// Constant correlation ρ of the RRW (eq 26).
+    pub rho: f64,
+    /// The paper's row, if the paper has this ρ.
+    pub paper: Option<PaperTable1Row>,
+    /// Ours: the single gyro (mean over the 8 gyros of each term).
+    pub single: GyroMean,
+    /// Ours: Kalman virtual gyro, steady gain (eq 10) — the paper's method.
+    pub kalman: Combined,
+    /// Ours: optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
+    pub optimal: Combined,
+    /// Ours: plain mean.
+    pub mean: Combined,
+    /// The theory.
+    pub theory: Table1Theory,
+}
+
+/// Table 1 reproduced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table1 {
+    /// The simulation (of the first row; rows differ only in ρ).
+    pub setup: Setup,
+    /// One row per ρ.
+    pub rows: Vec<Table1Row>,
+}
+
+/// Table 1 for the paper's ρ ∈ {0, 0.2, −0.130, −0.142} with the presets' seed 1
+/// ([`presets::table1`]: 3600 s at 10 Hz, √q_ω = 11 500 °/h/√s).
+///
+/// # Panics
+/// Only if the presets stop validating (an internal contract).
+pub fn table1() -> Table1 {
+    table1_with(&TABLE1_RHOS, presets::table1(0.0).seed).expect("the Table 1 presets are valid")
+}
+
+/// Table 1 for the correlations `rhos` (each in −1/7 < ρ < 1) and `seed`: for each ρ,
+/// simulates [`presets::table1`], fuses it with the Kalman virtual gyro, the optimal
+/// combination and the mean, and analyses every gyro and every output.
+///
+/// # Errors
+/// A ρ outside the positive-definite range ([`ReproduceError::Model`]); analysis failures.
+pub fn table1_with(rhos: &[f64], seed: u64) -> Result<Table1, ReproduceError> {
+    let mut cfg0 = presets::table1(rhos.first().copied().unwrap_or(0.0));
+    cfg0.seed = seed;
+    let setup = Setup::of(&cfg0)?;
+    let rows = rhos
+        .iter()
+        .map(|&rho| row(rho, seed))
+        .collect::<Result<_, _>>()?;
+    Ok(Table1 { setup, rows })
+}
+
+fn row(rho: f64, seed: u64) -> Result<Table1Row, ReproduceError> {
+    let mut cfg = presets::table1(rho);
+    cfg.seed = seed;
+    let model = cfg.validate()?;
+    let rec = simulate(&model);
+    let single = GyroMean::measure(&rec.channels, &model)?;
+    let measure = |name| Combined::measure(name, &model, &rec.channels, &single).map(|r| r.0);
+    let (kalman, optimal, mean) = (measure("kalman")?, measure("olc")?, measure("mean")?);
+    Ok(Table1Row {
+        rho,
+        paper: PAPER_TABLE1.iter().find(|p| p.rho == rho).copied(),
+        theory: theory_row(&model, rho)?,
+        single,
+        kalman,
+        optimal,
+        mean,
+    })
+}
+
+fn theory_row(model: &crate::model::ArrayModel, rho: f64) -> Result<Table1Theory, ReproduceError> {
+    let qb = model.rrw_covariance();
+    let (single, virtual_gyro) = TheoryTerms::single_and_best(model)?;
+    let c = theory::optimal_weights(&qb)?;
+    let g = theory::kalman_dc_weights(&qb, model.q_omega())?;
+    let gain = filter_for(model)?
+        .steady_gain_doubling()
+        .map_err(crate::fusion::FusionError::from)?;
+    let kalman_bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
+        Ok(f) => Some(f),
+        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
+        Err(e) => return Err(crate::fusion::FusionError::from(e).into()),
+    };
+    Ok(Table1Theory {
+        rf: theory::reduction_factor_constant_rho(model.gyros(), rho)?,
+        single,
+        virtual_gyro,
+        kalman_dc_gain: theory::kalman_dc_gain(&qb, model.q_omega())?,
+        kalman_dc_weight_error: (&g - &c).amax(),
+        kalman_bandwidth_hz,
+    })
+}
+
+impl fmt::Display for Table1 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "Table 1 — filtering results against the correlation factor ρ"
+        )?;
+        writeln!(f, "simulation: {}", self.setup.line())?;
+        f.write_str(&wrap(
+            "source: paper = Xue et al. 2018 Table 1 (KF virtual gyro); ours = this \
+             simulation; theory = eq (27) and the two-term Allan model, q_ω → ∞",
+        ))?;
+        f.write_str(&wrap(&format!(
+            "{LEGEND}; RF = RRW_single / RRW_vg (eq 28)"
+        )))?;
+        for r in &self.rows {
+            writeln!(f)?;
+            let t = &r.theory;
+            let bw = t
+                .kalman_bandwidth_hz
+                .map_or("above Nyquist".to_string(), |b| format!("{b:.1} Hz"));
+            writeln!(
+                f,
+                "ρ = {}   (Kalman: DC gain 1 − {:.1e}, max |g − c| = {:.1e}, −3 dB bandwidth {bw})",
+                r.rho,
+                1.0 - t.kalman_dc_gain,
+                t.kalman_dc_weight_error
+            )?;
+            let mut tab = TextTable::new(&[
+                "source",
+                "ARW °/√h",
+                "bias drift °/h",
+                "τ_min s",
+                "RRW °/h^1.5",
+                "RF",
+            ]);
+            if let Some(p) = &r.paper {
+                tab.row(vec![
+                    "paper  KF virtual gyro".into(),
+                    p.arw_deg_rt_h.to_string(),
+                    p.bias_drift_deg_h.to_string(),
+                    String::new(),
+                    p.rrw_deg_h_rt_h.to_string(),
+                    p.rf.to_string(),
+                ]);
+            }
+            let s = &r.single;
+            tab.row(vec![
+                format!("ours   single (mean of {})", s.gyros.len()),
+                opt_pm(s.arw_deg_rt_h.as_ref(), 3),
+                value_pm(&s.bias_drift_deg_h, 3),
+                String::new(),
+                opt_pm(s.rrw_deg_h_rt_h.as_ref(), 3),
+                String::new(),
+            ]);
+            for (label, c) in [
+                ("ours   Kalman (steady K_s)", &r.kalman),
+                ("ours   optimal combination", &r.optimal),
+                ("ours   mean", &r.mean),
+            ] {
+                let o = &c.output;
+                tab.row(vec![
+                    label.into(),
+                    opt_pm(o.arw_deg_rt_h.as_ref(), 3),
+                    value_pm(&o.bias_drift_deg_h, 3),
+                    sig(o.bias_drift_tau_s, 2),
+                    opt_pm(o.rrw_deg_h_rt_h.as_ref(), 3),
+                    opt_pm(c.rf.as_ref(), 3),
+                ]);
+            }
+            for (label, th, rf) in [
+                ("theory single", &t.single, String::new()),
+                ("theory virtual gyro", &t.virtual_gyro, sig(t.rf, 4)),
+            ] {
+                tab.row(vec![
+                    label.into(),
+                    sig(th.arw_deg_rt_h, 3),
+                    sig(th.bias_drift_deg_h, 4),
+                    String::new(),
+                    sig(th.rrw_deg_h_rt_h, 4),
+                    rf,
+                ]);
+            }
+            f.write_str(&tab.render())?;
+        }
+        writeln!(f)?;
+        f.write_str(&wrap(&self.notes()))
+    }
+}
+
+impl Table1 {
+    /// What the rows say, in words: whether the Kalman filter is the q_ω → ∞ filter of
+    /// eq (27) at these settings, and where the paper's ARW lies below what any combination
+    /// of the gyros can reach.
+    pub fn notes(&self) -> String {
+        let mut out = String::new();
+        let tight = self.rows.iter().all(|r| {
+            1.0 - r.theory.kalman_dc_gain < 1e-6 && r.theory.kalman_bandwidth_hz.is_none()
+        });
+        if tight {
+            out.push_str(
+                "At these settings the Kalman filter is the q_ω → ∞ filter of eq (27): its DC \
+                 weights equal the optimal weights, its bandwidth is above Nyquist, and its \
+                 output matches the optimal combination (the mean, for constant ρ). ",
+            );
+        }
+        let below: Vec<String> = self
+            .rows
+            .iter()
+            .filter_map(|r| {
+                let p = r.paper?;
+                let bound = r.theory.virtual_gyro.arw_deg_rt_h;
+                (p.arw_deg_rt_h < bound).then(|| format!("{} (ρ = {})", p.arw_deg_rt_h, r.rho))
+            })
+            .collect();
+        if let Some(r) = self.rows.first() {
+            if !below.is_empty() {
+                out.push_str(&format!(
+                    "The paper's ARW {} is below {:.4} °/√h, the least white noise any \
+                     combination of these gyros with unit DC gain can have (their white noise \
+                     is independent); its bias drifts are correspondingly low. The paper does \
+                     not give its q_ω or record length.",
+                    below.join(", "),
+                    r.theory.virtual_gyro.arw_deg_rt_h
+                ));
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::testutil::{self, TOLERANCE_SIGMAS};
+    use super::*;
+
+    /// RF of the Kalman and the optimal combination against eq (27).
+    ///
+    /// Tolerance: 3 standard errors of our RF, se(RF)/RF = √((se_s/K_s)² + (se_vg/K_vg)²),
+    /// with se_vg the fit's standard error of the virtual gyro's RRW and se_s that of the mean
+    /// of the 8 gyros' RRW (ρ²-correlated, [`GyroMean`]); the positive correlation between the
+    /// two is ignored, which only widens the band. Calibrated over 30 seeds per ρ
+    /// (`rf_standard_error_is_calibrated`, ignored): the mean square z-score is 0.35–1.13
+    /// (1 if calibrated), so the band is not too narrow. Kalman: at 10 Hz with √q_ω = 11 500 °/h/√s the DC gain is
+    /// 1 − 9.5·10⁻⁸ and the DC weights equal c to < 10⁻⁶, so eq (27) (q_ω → ∞) applies to it
+    /// as well (checked here, not assumed).
+    #[test]
+    fn rf_matches_eq27_within_its_standard_error() {
+        let t = testutil::table1();
+        for r in &t.rows {
+            assert!(
+                1.0 - r.theory.kalman_dc_gain < 1e-6,
+                "{}",
+                r.theory.kalman_dc_gain
+            );
+            assert!(r.theory.kalman_dc_weight_error < 1e-6);
+            // The Kalman output is the optimal combination up to O(1 − G(1)) ≈ 10⁻⁷.
+            let (k, o) = (
+                r.kalman.output.rrw_deg_h_rt_h,
+                r.optimal.output.rrw_deg_h_rt_h,
+            );
+            assert!((k.unwrap().value / o.unwrap().value - 1.0).abs() < 1e-4);
+            for c in [&r.kalman, &r.optimal] {
+                let rf = c.rf.expect("RRW resolved");
+                let z = (rf.value - r.theory.rf) / rf.std_err;
+                assert!(
+                    z.abs() < TOLERANCE_SIGMAS,
+                    "ρ = {} {}: RF {} ± {} vs eq 27 {} (z = {z:.2})",
+                    r.rho,
+                    c.name,
+                    rf.value,
+                    rf.std_err,
+                    r.theory.rf
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn single_gyro_recovers_the_simulated_terms() {
+        // The inputs: ARW 0.0833 °/√h, RRW 600 °/h^1.5, 3 standard errors of the mean.
+        for r in &testutil::table1().rows {
+            let s = &r.single;
+            for (v, truth) in [
+                (s.arw_deg_rt_h.unwrap(), 0.0833),
+                (s.rrw_deg_h_rt_h.unwrap(), 600.0),
+            ] {
+                assert!(
+                    (v.value - truth).abs() < TOLERANCE_SIGMAS * v.std_err,
+                    "ρ = {}: {v:?} vs {truth}",
+                    r.rho
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn rows_follow_the_paper_and_print() {
+        let t = testutil::table1();
+        assert_eq!(t.rows.len(), 4);
+        assert!(t.rows.iter().all(|r| r.paper.is_some()));
+        let text = t.to_string();
+        for needle in [
+            "ρ = -0.142",
+            "paper  KF virtual gyro",
+            "32.242",
+            "theory virtual gyro",
+        ] {
+            assert!(text.contains(needle), "{needle} missing from\n{text}");
+        }
+    }
+
+    #[test]
+    fn a_rho_outside_the_bound_is_refused() {
+        let e = table1_with(&[-0.143], 1).unwrap_err();
+        assert!(matches!(e, ReproduceError::Model(_)), "{e}");
+    }
+
+    /// Over 30 seeds per ρ, the z-scores (RF − eq 27)/se(RF) of the optimal combination have
+    /// a standard deviation below the 99.9 % χ² bound for 1: the standard error is not too
+    /// small. Slow (≈ 27 s in release): run with `--ignored`.
+    #[test]
+    #[ignore = "calibration over 120 simulations; run with --release -- --ignored"]
+    fn rf_standard_error_is_calibrated() {
+        let runs = 30u64;
+        for rho in TABLE1_RHOS {
+            let z: Vec<f64> = (0..runs)
+                .map(|k| {
+                    let r = &table1_with(&[rho], 1000 + k).unwrap().rows[0];
+                    let rf = r.optimal.rf.unwrap();
+                    (rf.value - r.theory.rf) / rf.std_err
+                })
+                .collect();
+            let var = z.iter().map(|v| v * v).sum::<f64>() / runs as f64;
+            let bound = crate::allan::chi2::chi2_quantile(0.999, runs as f64) / runs as f64;
+            println!("ρ = {rho}: mean square z = {var:.2} (bound {bound:.2})");
+            assert!(var < bound, "ρ = {rho}: z² mean {var} ≥ {bound}");
+        }
+    }
+}

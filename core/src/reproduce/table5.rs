@@ -1,0 +1,465 @@
+//! Table 5: the four-gyro experiment of Section 5.2.2 in silico, and what the model
+//! predicts for the paper's claim that its reduction factors above √4 = 2 come from the
+//! negative correlations (model.md §7).
+
+use core::fmt;
+
+use serde::Serialize;
+
+use super::measure::{Basis, Combined, GyroMean, Setup, TheoryTerms, Value};
+use super::text::{opt_pm, sig, wrap, TextTable, LEGEND};
+use super::ReproduceError;
+use crate::config::ArrayConfig;
+use crate::freq::{self, FreqError};
+use crate::fusion::{filter_for, FusionError};
+use crate::model::ArrayModel;
+use crate::presets;
+use crate::sim::simulate;
+use crate::theory;
+use spectrum::{band_bins, nd, theory_noise_density};
+
+/// Band (Hz) over which the noise density is averaged: above the single gyro's RRW corner
+/// (K/(2πN) ≈ 0.8 Hz for the experiment preset; at 5 Hz the RRW adds < 3 % to the PSD) and
+/// below a quarter of the Kalman filter's ≈ 40 Hz bandwidth.
+pub const TABLE5_ND_BAND_HZ: (f64, f64) = (5.0, 10.0);
+
+/// The rows of Table 5, and the RRW row added here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Table5Term {
+    /// Noise density, °/s/√Hz (Welch, [`TABLE5_ND_BAND_HZ`]).
+    NoiseDensity,
+    /// Angle random walk, °/√h.
+    Arw,
+    /// Bias drift = Allan minimum, °/h.
+    BiasDrift,
+    /// Rate random walk, °/h^1.5 (not in the paper's Table 5; eq 28's RF).
+    Rrw,
+}
+
+impl Table5Term {
+    /// The four terms in table order.
+    pub const ALL: [Table5Term; 4] = [
+        Table5Term::NoiseDensity,
+        Table5Term::Arw,
+        Table5Term::BiasDrift,
+        Table5Term::Rrw,
+    ];
+
+    /// Row label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Table5Term::NoiseDensity => "noise density",
+            Table5Term::Arw => "ARW",
+            Table5Term::BiasDrift => "bias drift (Allan min)",
+            Table5Term::Rrw => "RRW",
+        }
+    }
+
+    /// Unit of the single- and virtual-gyro values.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Table5Term::NoiseDensity => "°/s/√Hz",
+            Table5Term::Arw => "°/√h",
+            Table5Term::BiasDrift => "°/h",
+            Table5Term::Rrw => "°/h^1.5",
+        }
+    }
+}
+
+/// One row of the paper's Table 5.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PaperTable5Row {
+    /// Which term.
+    pub term: Table5Term,
+    /// Single gyro.
+    pub single: f64,
+    /// Virtual gyro (KF).
+    pub virtual_gyro: f64,
+    /// RF as printed.
+    pub rf: f64,
+}
+
+/// The paper's Table 5.
+pub const PAPER_TABLE5: [PaperTable5Row; 3] = [
+    PaperTable5Row {
+        term: Table5Term::NoiseDensity,
+        single: 0.040,
+        virtual_gyro: 0.009,
+        rf: 4.44,
+    },
+    PaperTable5Row {
+        term: Table5Term::Arw,
+        single: 1.57,
+        virtual_gyro: 0.33,
+        rf: 4.76,
+    },
+    PaperTable5Row {
+        term: Table5Term::BiasDrift,
+        single: 224.2,
+        virtual_gyro: 47.76,
+        rf: 4.69,
+    },
+];
+
+/// One term: the paper, ours, the theory.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table5Row {
+    /// Which term.
+    pub term: Table5Term,
+    /// Its unit.
+    pub unit: &'static str,
+    /// The paper's values (none for RRW).
+    pub paper: Option<PaperTable5Row>,
+    /// Ours: single gyro, mean over the four.
+    pub single: Option<Value>,
+    /// Ours: Kalman virtual gyro.
+    pub virtual_gyro: Option<Value>,
+    /// Ours: single / virtual gyro.
+    pub rf: Option<Value>,
+    /// Ours: RF of the optimal linear combination.
+    pub optimal_rf: Option<Value>,
+    /// Ours: RF of the plain mean.
+    pub mean_rf: Option<Value>,
+    /// The theory's single-gyro value.
+    pub theory_single: f64,
+    /// The theory's virtual-gyro value.
+    pub theory_virtual_gyro: f64,
+    /// The theory's RF.
+    pub theory_rf: f64,
+    /// What the theory value is.
+    pub theory_basis: &'static str,
+}
+
+/// What the model says about the paper's reading of its gain above √N.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Claim {
+    /// √N: every RF for N uncorrelated equal gyros.
+    pub uncorrelated_rf: f64,
+    /// RRW RF of the measured correlations, √(mean σ_b²/D_vg) (eq 27/28 with Table 2).
+    pub theory_rrw_rf: f64,
+    /// Largest white-noise (ARW, noise density) RF any combination can reach with the
+    /// model's independent white noise: √(mean N² · 1ᵀR⁻¹1).
+    pub white_noise_rf_bound: f64,
+    /// Largest bias-drift RF of the two-term model: √(white bound · RRW RF).
+    pub bias_drift_rf_bound: f64,
+    /// Constant ρ that would make eq (27) give the paper's bias-drift RF as an RRW RF.
+    pub rho_for_paper_rf_as_rrw: Option<f64>,
+    /// Constant ρ that would give the paper's bias-drift RF through the two-term model
+    /// (RRW RF = RF_B²/white bound).
+    pub rho_for_paper_bias_drift_rf: Option<f64>,
+    /// Mean off-diagonal entry of the measured correlation matrix.
+    pub mean_offdiagonal_rho: f64,
+    /// The conclusion, in words, with the numbers.
+    pub summary: String,
+}
+
+/// Table 5 reproduced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Table5 {
+    /// The simulated array.
+    pub setup: Setup,
+    /// Noise-density band, Hz.
+    pub band_hz: (f64, f64),
+    /// −3 dB bandwidth of the Kalman filter, Hz.
+    pub kalman_bandwidth_hz: Option<f64>,
+    /// DC gain G(1) of the Kalman filter.
+    pub kalman_dc_gain: f64,
+    /// Noise density, ARW, bias drift, RRW.
+    pub rows: Vec<Table5Row>,
+    /// The model against the paper's claim.
+    pub claim: Claim,
+    /// Ours: each gyro and the means.
+    pub single: GyroMean,
+    /// Ours: noise density of each gyro, °/s/√Hz.
+    pub single_noise_density: Vec<Value>,
+    /// Ours: the Kalman virtual gyro, the optimal combination, the mean.
+    pub combined: Vec<Combined>,
+    /// Ours: their noise densities, °/s/√Hz.
+    pub combined_noise_density: Vec<Value>,
+}
+
+/// Table 5 from the experiment preset ([`presets::experiment`]) with `seed`.
+///
+/// # Panics
+/// Only if the experiment preset stops validating or its record stops being analysable
+/// (internal contracts).
+pub fn table5(seed: u64) -> Table5 {
+    let mut cfg = presets::experiment();
+    cfg.seed = seed;
+    table5_with(&cfg).expect("the experiment preset is analysable")
+}
+
+/// Table 5 from `config` (equal gyros): simulate, analyse each gyro and the Kalman
+/// virtual gyro (also the optimal combination and the mean), and set the model's
+/// predictions beside the paper's values.
+///
+/// # Errors
+/// An invalid config, unequal gyros, analysis failures.
+pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
+    let setup = Setup::of(config)?;
+    let model = config.validate()?;
+    let rec = simulate(&model);
+    let fs = model.sample_rate_hz();
+    let single = GyroMean::measure(&rec.channels, &model)?;
+    let mut single_nd = Vec::new();
+    let mut bins = Vec::new();
+    for y in &rec.channels {
+        let (v, psd) = nd(y, fs)?;
+        single_nd.push(v);
+        bins = band_bins(&psd);
+    }
+    let mut combined = Vec::new();
+    let mut combined_nd = Vec::new();
+    for name in ["kalman", "olc", "mean"] {
+        let (c, y) = Combined::measure(name, &model, &rec.channels, &single)?;
+        combined.push(c);
+        combined_nd.push(nd(&y, fs)?.0);
+    }
+    let gain = filter_for(&model)?
+        .steady_gain_doubling()
+        .map_err(FusionError::from)?;
+    let kalman_bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
+        Ok(f) => Some(f),
+        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
+        Err(e) => return Err(FusionError::from(e).into()),
+    };
+    let nd_theory = theory_noise_density(&model, &gain, &bins);
+    let (th_single, th_vg) = TheoryTerms::single_and_best(&model)?;
+    let mean_nd = |v: &[Value]| {
+        let n = v.len() as f64;
+        Value {
+            value: v.iter().map(|x| x.value).sum::<f64>() / n,
+            std_err: libm::sqrt(v.iter().map(|x| x.std_err * x.std_err).sum::<f64>()) / n,
+            basis: Basis::Welch,
+        }
+    };
+    let single_nd_mean = mean_nd(&single_nd);
+    let rows = Table5Term::ALL
+        .iter()
+        .map(|&term| {
+            let pick = |o: &super::measure::Output| match term {
+                Table5Term::NoiseDensity => None,
+                Table5Term::Arw => o.arw_deg_rt_h,
+                Table5Term::BiasDrift => Some(o.bias_drift_deg_h),
+                Table5Term::Rrw => o.rrw_deg_h_rt_h,
+            };
+            let (s, vals): (Option<Value>, Vec<Option<Value>>) = match term {
+                Table5Term::NoiseDensity => (
+                    Some(single_nd_mean),
+                    combined_nd.iter().copied().map(Some).collect(),
+                ),
+                Table5Term::Arw => (
+                    single.arw_deg_rt_h,
+                    combined.iter().map(|c| pick(&c.output)).collect(),
+                ),
+                Table5Term::BiasDrift => (
+                    Some(single.bias_drift_deg_h),
+                    combined.iter().map(|c| pick(&c.output)).collect(),
+                ),
+                Table5Term::Rrw => (
+                    single.rrw_deg_h_rt_h,
+                    combined.iter().map(|c| pick(&c.output)).collect(),
+                ),
+            };
+            let rf = |v: &Option<Value>| match (&s, v) {
+                (Some(a), Some(b)) => Some(a.ratio(b)),
+                _ => None,
+            };
+            let (ts, tv, basis) = match term {
+                Table5Term::NoiseDensity => (
+                    nd_theory.0,
+                    nd_theory.1,
+                    "steady Kalman filter's output PSD, same band",
+                ),
+                Table5Term::Arw => (
+                    th_single.arw_deg_rt_h,
+                    th_vg.arw_deg_rt_h,
+                    "bound: best linear combination, 1/√(1ᵀR⁻¹1)",
+                ),
+                Table5Term::BiasDrift => (
+                    th_single.bias_drift_deg_h,
+                    th_vg.bias_drift_deg_h,
+                    "two-term model √(2NK/√3) with the ARW bound and √D_vg",
+                ),
+                Table5Term::Rrw => (
+                    th_single.rrw_deg_h_rt_h,
+                    th_vg.rrw_deg_h_rt_h,
+                    "eq (27)/(28) with Q_b of Table 2: √D_vg",
+                ),
+            };
+            Table5Row {
+                term,
+                unit: term.unit(),
+                paper: PAPER_TABLE5.iter().find(|p| p.term == term).copied(),
+                single: s,
+                virtual_gyro: vals[0],
+                rf: rf(&vals[0]),
+                optimal_rf: rf(&vals[1]),
+                mean_rf: rf(&vals[2]),
+                theory_single: ts,
+                theory_virtual_gyro: tv,
+                theory_rf: ts / tv,
+                theory_basis: basis,
+            }
+        })
+        .collect::<Vec<_>>();
+    let claim = claim(&model, &rows)?;
+    Ok(Table5 {
+        setup,
+        band_hz: TABLE5_ND_BAND_HZ,
+        kalman_bandwidth_hz,
+        kalman_dc_gain: theory::kalman_dc_gain(&model.rrw_covariance(), model.q_omega())?,
+        rows,
+        claim,
+        single,
+        single_noise_density: single_nd,
+        combined,
+        combined_noise_density: combined_nd,
+    })
+}
+
+fn claim(model: &ArrayModel, rows: &[Table5Row]) -> Result<Claim, ReproduceError> {
+    let n = model.gyros();
+    let nf = n as f64;
+    let row = |t: Table5Term| rows.iter().find(|r| r.term == t).expect("all rows");
+    let theory_rrw_rf = row(Table5Term::Rrw).theory_rf;
+    let white = row(Table5Term::Arw).theory_rf;
+    let bias_bound = row(Table5Term::BiasDrift).theory_rf;
+    let paper_b = PAPER_TABLE5[2].rf;
+    let rho_for = |rf: f64| theory::rho_for_equivalent_uncorrelated(n, rf * rf).ok();
+    let c = model.rrw_correlation();
+    let off = (n * n - n) as f64;
+    let mean_off = (c.sum() - c.trace()) / off;
+    let ours = |t: Table5Term| row(t).rf.map_or(f64::NAN, |v| v.value);
+    let rho_b = rho_for(paper_b * paper_b / white);
+    let rho_text = rho_b.map_or("no constant ρ can".into(), |r| {
+        format!("it would take a constant ρ = {r:.3}")
+    });
+    let nd_theory = row(Table5Term::NoiseDensity).theory_rf;
+    let mut notes = String::new();
+    if ours(Table5Term::Arw) > white {
+        notes.push_str(
+            " The simulated ARW RF exceeds the bound because the Kalman output's Allan curve has \
+             no clean −½ region (its low-pass lowers σ at short τ and the RRW takes over near \
+             the minimum), so the −½ line is drawn low.",
+        );
+    }
+    if nd_theory > white {
+        notes.push_str(&format!(
+            " The noise-density RF above {white:.2} ({nd_theory:.2} in the model, same band) is \
+             the filter's low-pass, not the correlations."
+        ));
+    }
+    let summary = format!(
+        "The model does not reproduce the paper's reduction factors. With the Table 2 \
+         correlations the drift (RRW) RF is {theory_rrw_rf:.2} against √{n} = {:.2} for \
+         uncorrelated gyros (eq 27/28): the negative correlations gain {:.0} %. White noise \
+         (noise density, ARW) cannot gain more than {white:.2} with the gyros' white noise \
+         independent, as in the paper's model, so the paper's {} and {} are out of its reach, \
+         and the bias drift (Allan minimum √(2NK/√3)) gains about √({white:.2}·{theory_rrw_rf:.2}) \
+         = {bias_bound:.2}. Simulated \
+         (Kalman virtual gyro): RF {:.2} (noise density), {:.2} (ARW), {:.2} (bias drift), \
+         {:.2} (RRW).{notes} For the paper's bias-drift RF of {paper_b} {rho_text} (bound \
+         {:.3}), against a mean off-diagonal ρ of {mean_off:.3} in Table 2.",
+        nf.sqrt(),
+        100.0 * (theory_rrw_rf / nf.sqrt() - 1.0),
+        PAPER_TABLE5[0].rf,
+        PAPER_TABLE5[1].rf,
+        ours(Table5Term::NoiseDensity),
+        ours(Table5Term::Arw),
+        ours(Table5Term::BiasDrift),
+        ours(Table5Term::Rrw),
+        -1.0 / (nf - 1.0),
+    );
+    Ok(Claim {
+        uncorrelated_rf: nf.sqrt(),
+        theory_rrw_rf,
+        white_noise_rf_bound: white,
+        bias_drift_rf_bound: bias_bound,
+        rho_for_paper_rf_as_rrw: rho_for(paper_b),
+        rho_for_paper_bias_drift_rf: rho_b,
+        mean_offdiagonal_rho: mean_off,
+        summary,
+    })
+}
+
+/// Row labels of the text table, one per [`cell`] line.
+const LINES: [&str; 11] = [
+    "paper  single gyro",
+    "paper  virtual gyro (KF)",
+    "paper  RF",
+    "ours   single (mean of the gyros)",
+    "ours   Kalman virtual gyro",
+    "ours   RF Kalman",
+    "ours   RF optimal combination",
+    "ours   RF mean",
+    "theory single",
+    "theory virtual gyro",
+    "theory RF",
+];
+
+/// The text-table cell of term row `r` on line `line` of [`LINES`].
+fn cell(r: &Table5Row, line: usize) -> String {
+    let paper =
+        |g: fn(&PaperTable5Row) -> f64| r.paper.as_ref().map_or("—".into(), |p| g(p).to_string());
+    match line {
+        0 => paper(|p| p.single),
+        1 => paper(|p| p.virtual_gyro),
+        2 => paper(|p| p.rf),
+        3 => opt_pm(r.single.as_ref(), 3),
+        4 => opt_pm(r.virtual_gyro.as_ref(), 3),
+        5 => opt_pm(r.rf.as_ref(), 3),
+        6 => opt_pm(r.optimal_rf.as_ref(), 3),
+        7 => opt_pm(r.mean_rf.as_ref(), 3),
+        8 => sig(r.theory_single, 4),
+        9 => sig(r.theory_virtual_gyro, 4),
+        _ => sig(r.theory_rf, 3),
+    }
+}
+
+impl fmt::Display for Table5 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "Table 5 — drift test of the four-gyro array, in silico")?;
+        writeln!(f, "simulation: {}", self.setup.line())?;
+        let bw = self
+            .kalman_bandwidth_hz
+            .map_or("above Nyquist".into(), |b| format!("{b:.1} Hz"));
+        writeln!(
+            f,
+            "Kalman virtual gyro: −3 dB bandwidth {bw}, DC gain 1 − {:.1e}; noise density = \
+             Welch √PSD averaged over {}–{} Hz",
+            1.0 - self.kalman_dc_gain,
+            self.band_hz.0,
+            self.band_hz.1
+        )?;
+        f.write_str(&wrap(
+            "source: paper = Xue et al. 2018 Table 5 (real array); ours = simulated with the \
+             Table 2 correlations; theory = the model's prediction (basis per row below)",
+        ))?;
+        f.write_str(&wrap(&format!("{LEGEND}; RF = single / virtual gyro")))?;
+        let mut header = vec!["source".to_string()];
+        header.extend(
+            self.rows
+                .iter()
+                .map(|r| format!("{} {}", r.term.label(), r.unit)),
+        );
+        let mut tab = TextTable::new(&header);
+        for (line, label) in LINES.iter().enumerate() {
+            let mut row = vec![label.to_string()];
+            row.extend(self.rows.iter().map(|r| cell(r, line)));
+            tab.row(row);
+        }
+        f.write_str(&tab.render())?;
+        writeln!(f, "theory basis:")?;
+        for r in &self.rows {
+            writeln!(f, "  {}: {}", r.term.label(), r.theory_basis)?;
+        }
+        writeln!(f)?;
+        f.write_str(&wrap(&self.claim.summary))
+    }
+}
+
+mod spectrum;
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,141 @@
+//! The noise-density side of Table 5: Welch estimates with their standard errors, and the
+//! model's PSD of a gyro and of the steady Kalman filter's output.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+use super::TABLE5_ND_BAND_HZ;
+use crate::model::ArrayModel;
+use crate::psd::{noise_density, welch, Psd};
+use crate::reproduce::measure::{Basis, Value};
+use crate::reproduce::ReproduceError;
+
+/// Noise density over [`TABLE5_ND_BAND_HZ`] (default Welch segments) and its standard
+/// error. Each bin of a K-segment Welch average has var = PSD²/K; averaged over B bins,
+/// var(mean)/PSD² = F/(K·B) with F the inflation from correlated segments and bins
+/// ([`welch_variance_factor`]); the noise density √PSD has half that relative error.
+pub(super) fn nd(y: &[f64], fs_hz: f64) -> Result<(Value, Psd), ReproduceError> {
+    let psd = welch(y, fs_hz, None)?;
+    let v = noise_density(&psd, Some(TABLE5_ND_BAND_HZ))?;
+    let bins = band_bins(&psd).len();
+    let factor = welch_variance_factor(psd.nperseg, psd.segments, bins);
+    let value = Value {
+        value: v,
+        std_err: 0.5 * v * libm::sqrt(factor / (psd.segments * bins) as f64),
+        basis: Basis::Welch,
+    };
+    Ok((value, psd))
+}
+
+/// Variance inflation of a Welch PSD averaged over `bins` adjacent bins, relative to
+/// independent segments and bins (Welch 1967; Percival & Walden 1993 §6.17): segments
+/// overlapping by L − step correlate by c(s)² with c(s) = Σw_n w_(n+s·step)/Σw², and bins k
+/// apart by |Σw_n² e^(−j2πkn/L)|²/(Σw²)² (2/3 squared for Hann at k = 1, 1/6 squared at 2).
+pub(super) fn welch_variance_factor(nperseg: usize, segments: usize, bins: usize) -> f64 {
+    let w = crate::psd::hann_periodic(nperseg);
+    let step = nperseg - nperseg / 2;
+    let w2: f64 = w.iter().map(|x| x * x).sum();
+    let mut seg = 1.0;
+    for s in 1..segments.min(nperseg.div_ceil(step)) {
+        let shift = s * step;
+        let c: f64 = (0..nperseg - shift)
+            .map(|n| w[n] * w[n + shift])
+            .sum::<f64>()
+            / w2;
+        seg += 2.0 * (1.0 - s as f64 / segments as f64) * c * c;
+    }
+    let mut bin = 1.0;
+    for k in 1..bins {
+        let phase = 2.0 * core::f64::consts::PI * k as f64 / nperseg as f64;
+        let (re, im) = w.iter().enumerate().fold((0.0, 0.0), |(re, im), (n, x)| {
+            let a = phase * n as f64;
+            (re + x * x * libm::cos(a), im - x * x * libm::sin(a))
+        });
+        bin += 2.0 * (1.0 - k as f64 / bins as f64) * (re * re + im * im) / (w2 * w2);
+    }
+    seg * bin
+}
+
+pub(super) fn band_bins(psd: &Psd) -> Vec<f64> {
+    let (lo, hi) = TABLE5_ND_BAND_HZ;
+    psd.freq_hz
+        .iter()
+        .copied()
+        .filter(|f| *f >= lo && *f <= hi)
+        .collect()
+}
+
+/// Transfer h(z) from each gyro's output to the steady filter's ω̂,
+/// h = k_ω (I − (I − HK_s) z⁻¹)⁻¹ (the N×N form of [`crate::freq`], per gyro instead of
+/// summed over gyros).
+pub(super) fn kalman_transfer(gain: &DMatrix<f64>, period_s: f64, f_hz: f64) -> Vec<Complex<f64>> {
+    let n = gain.ncols();
+    let theta = 2.0 * core::f64::consts::PI * f_hz * period_s;
+    let zi = Complex::new(libm::cos(theta), -libm::sin(theta));
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        let delta = if i == j { 1.0 } else { 0.0 };
+        let hk = gain[(i, j)] + gain[(n, j)];
+        Complex::new(delta, 0.0) - zi * (delta - hk)
+    });
+    let k_omega = DVector::from_fn(n, |j, _| Complex::new(gain[(n, j)], 0.0));
+    let x = m
+        .transpose()
+        .lu()
+        .solve(&k_omega)
+        .expect("I − (I − HK)z⁻¹ is regular for f > 0 below Nyquist");
+    x.iter().copied().collect()
+}
+
+/// One-sided PSD ((°/s)²/Hz) at `f_hz` of Σ_i h_i (n_i + b_i): white noise of covariance
+/// R (PSD 2R) plus discrete random walks with step covariance Q_b·T
+/// (PSD 2Q_b T²/|1 − z⁻¹|²).
+pub(super) fn output_psd(
+    h: &[Complex<f64>],
+    r: &DMatrix<f64>,
+    qb: &DMatrix<f64>,
+    period_s: f64,
+    f_hz: f64,
+) -> f64 {
+    let quad = |m: &DMatrix<f64>| {
+        let mut acc = Complex::new(0.0, 0.0);
+        for (i, hi) in h.iter().enumerate() {
+            for (j, hj) in h.iter().enumerate() {
+                acc += hi.conj() * m[(i, j)] * hj;
+            }
+        }
+        acc.re
+    };
+    let s = libm::sin(core::f64::consts::PI * f_hz * period_s);
+    let one_minus_z2 = 4.0 * s * s;
+    2.0 * quad(r) + 2.0 * period_s * period_s * quad(qb) / one_minus_z2
+}
+
+/// The model's noise density over `bins` (Hz): single gyro (mean over gyros) and the
+/// steady Kalman filter's output.
+pub(super) fn theory_noise_density(
+    model: &ArrayModel,
+    gain: &DMatrix<f64>,
+    bins: &[f64],
+) -> (f64, f64) {
+    let (r, qb, t) = (
+        model.arw_covariance(),
+        model.rrw_covariance(),
+        model.period_s(),
+    );
+    let n = model.gyros();
+    let band_mean = |h: &dyn Fn(f64) -> Vec<Complex<f64>>| {
+        let sum: f64 = bins.iter().map(|&f| output_psd(&h(f), &r, &qb, t, f)).sum();
+        libm::sqrt(sum / bins.len() as f64)
+    };
+    let single = (0..n)
+        .map(|i| {
+            band_mean(&|_| {
+                (0..n)
+                    .map(|j| Complex::new(if i == j { 1.0 } else { 0.0 }, 0.0))
+                    .collect()
+            })
+        })
+        .sum::<f64>()
+        / n as f64;
+    let vg = band_mean(&|f| kalman_transfer(gain, t, f));
+    (single, vg)
+}

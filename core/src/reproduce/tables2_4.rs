@@ -1,0 +1,278 @@
+//! Tables 2–4: the RRW correlation of the four-gyro array, measured by the paper in three
+//! tests, estimated back here from three simulated records with Table 2 as the truth.
+
+use core::fmt;
+
+use serde::Serialize;
+
+use super::measure::Setup;
+use super::text::{sig, wrap, TextTable};
+use super::ReproduceError;
+use crate::config::ArrayConfig;
+use crate::correlation::{allan_method, paper_method, Estimate};
+use crate::presets::{self, TABLE2_CORRELATION};
+use crate::sim::simulate;
+
+/// Table 3 (Test 2): measured RRW correlation matrix of the four-gyro array.
+pub const PAPER_TABLE3: [[f64; 4]; 4] = [
+    [1.0, 0.2821, -0.4021, -0.0817],
+    [0.2821, 1.0, -0.0919, -0.0612],
+    [-0.4021, -0.0919, 1.0, 0.1033],
+    [-0.0817, -0.0612, 0.1033, 1.0],
+];
+
+/// Table 4 (Test 3): measured RRW correlation matrix of the four-gyro array.
+pub const PAPER_TABLE4: [[f64; 4]; 4] = [
+    [1.0, 0.2638, -0.4271, 0.0037],
+    [0.2638, 1.0, -0.0897, 0.0229],
+    [-0.4271, -0.0897, 1.0, 0.0923],
+    [0.0037, 0.0229, 0.0923, 1.0],
+];
+
+/// One pair of gyros across the three tests.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PairRow {
+    /// First gyro, 1-based.
+    pub i: usize,
+    /// Second gyro, 1-based (> `i`).
+    pub j: usize,
+    /// ρ_ij the array was simulated with (Table 2).
+    pub truth: f64,
+    /// The paper's Tables 2, 3, 4.
+    pub paper: [f64; 3],
+    /// Ours, Allan-covariance method, one per seed.
+    pub allan: [f64; 3],
+    /// Ours, the paper's method (eqs 12–17), one per seed.
+    pub paper_method: [f64; 3],
+    /// Sample standard deviation (n − 1) of `paper`.
+    pub paper_std: f64,
+    /// Sample standard deviation of `allan`.
+    pub allan_std: f64,
+    /// Sample standard deviation of `paper_method`.
+    pub paper_method_std: f64,
+}
+
+/// Tables 2–4 reproduced.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Tables24 {
+    /// The simulated array (seed of the first test).
+    pub setup: Setup,
+    /// The seeds standing for the three tests.
+    pub seeds: [u64; 3],
+    /// The RRW correlation the records were simulated with.
+    pub truth: Vec<Vec<f64>>,
+    /// The paper's Tables 2, 3 and 4.
+    pub paper: Vec<Vec<Vec<f64>>>,
+    /// Ours, Allan-covariance method (with the R and Q_b it fits), one per seed.
+    pub allan: Vec<Estimate>,
+    /// Ours, the paper's method, one per seed.
+    pub paper_method: Vec<Estimate>,
+    /// The off-diagonal entries side by side.
+    pub pairs: Vec<PairRow>,
+}
+
+fn rows(m: &[[f64; 4]; 4]) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.to_vec()).collect()
+}
+
+fn std3(v: &[f64; 3]) -> f64 {
+    let mean = v.iter().sum::<f64>() / 3.0;
+    libm::sqrt(v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / 2.0)
+}
+
+/// Tables 2–4 from the experiment preset ([`presets::experiment`]: 200 Hz, 1800 s, Table 2
+/// as the truth), one simulated record per seed.
+///
+/// # Panics
+/// Only if the experiment preset stops validating or its records stop being analysable
+/// (internal contracts).
+pub fn tables2_4(seeds: [u64; 3]) -> Tables24 {
+    tables2_4_with(&presets::experiment(), seeds).expect("the experiment preset is analysable")
+}
+
+/// Tables 2–4 from `config` (four gyros; its `seed` is replaced by each of `seeds`):
+/// simulates one record per seed and estimates the RRW correlation with
+/// [`allan_method`] and [`paper_method`].
+///
+/// # Errors
+/// An invalid config, a config without four gyros, or an estimate that fails.
+pub fn tables2_4_with(config: &ArrayConfig, seeds: [u64; 3]) -> Result<Tables24, ReproduceError> {
+    if config.gyros != 4 {
+        return Err(ReproduceError::Unsupported(
+            "Tables 2–4 are for the four-gyro array: gyros must be 4",
+        ));
+    }
+    let mut allan = Vec::with_capacity(3);
+    let mut paper_m = Vec::with_capacity(3);
+    let mut truth: Vec<Vec<f64>> = Vec::new();
+    for &seed in &seeds {
+        let mut cfg = config.clone();
+        cfg.seed = seed;
+        let model = cfg.validate()?;
+        let rec = simulate(&model);
+        allan.push(allan_method(&rec.channels, model.period_s())?);
+        paper_m.push(paper_method(&rec.channels, model.period_s())?);
+        let c = model.rrw_correlation();
+        truth = (0..4)
+            .map(|i| (0..4).map(|j| c[(i, j)]).collect())
+            .collect();
+    }
+    let mut first = config.clone();
+    first.seed = seeds[0];
+    let paper = [TABLE2_CORRELATION, PAPER_TABLE3, PAPER_TABLE4];
+    let mut pairs = Vec::new();
+    for i in 0..4 {
+        for j in i + 1..4 {
+            let pick = |e: &[Estimate]| [0, 1, 2].map(|t| e[t].rrw_correlation[i][j]);
+            let (p, a, m) = (paper.map(|t| t[i][j]), pick(&allan), pick(&paper_m));
+            pairs.push(PairRow {
+                i: i + 1,
+                j: j + 1,
+                truth: truth[i][j],
+                paper_std: std3(&p),
+                allan_std: std3(&a),
+                paper_method_std: std3(&m),
+                paper: p,
+                allan: a,
+                paper_method: m,
+            });
+        }
+    }
+    Ok(Tables24 {
+        setup: Setup::of(&first)?,
+        seeds,
+        truth,
+        paper: paper.iter().map(rows).collect(),
+        allan,
+        paper_method: paper_m,
+        pairs,
+    })
+}
+
+impl fmt::Display for Tables24 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "Tables 2–4 — RRW correlation factors of the four-gyro array, three tests"
+        )?;
+        writeln!(f, "simulation: {}", self.setup.line())?;
+        f.write_str(&wrap(&format!(
+            "source: paper = Xue et al. 2018 Tables 2, 3, 4 (tests 1–3, real array); truth = \
+             Table 2, used to simulate; ours = estimated from simulated records with seeds {:?} \
+             (Allan = Allan-covariance fit, Vaccaro & Zaki 2017; eq17 = the paper's eqs 12–17)",
+            self.seeds
+        )))?;
+        writeln!(f, "sd = sample standard deviation over the three tests")?;
+        let mut tab = TextTable::new(&[
+            "pair", "truth", "paper 1", "paper 2", "paper 3", "sd", "Allan 1", "Allan 2",
+            "Allan 3", "sd", "eq17 1", "eq17 2", "eq17 3", "sd",
+        ]);
+        let three = |v: &[f64; 3], row: &mut Vec<String>| row.extend(v.iter().map(|x| sig4(*x)));
+        for p in &self.pairs {
+            let mut row = vec![format!("{}–{}", p.i, p.j), sig4(p.truth)];
+            three(&p.paper, &mut row);
+            row.push(sig(p.paper_std, 2));
+            three(&p.allan, &mut row);
+            row.push(sig(p.allan_std, 2));
+            three(&p.paper_method, &mut row);
+            row.push(sig(p.paper_method_std, 2));
+            tab.row(row);
+        }
+        f.write_str(&tab.render())?;
+        let max = |g: fn(&PairRow) -> f64| self.pairs.iter().map(g).fold(0.0, f64::max);
+        let min = |g: fn(&PairRow) -> f64| self.pairs.iter().map(g).fold(f64::INFINITY, f64::min);
+        writeln!(f)?;
+        f.write_str(&wrap(&format!(
+            "Spread over the three tests: the paper's tables up to sd {:.3}; the Allan-covariance \
+             estimates up to {:.3} (estimation noise alone, {} s records); the paper's method (eqs 12–17) on the same simulated records {:.2} to {:.2}: \
+             the sample correlation of random walks does not settle (model.md §6), so in the \
+             model it gives far less consistent tables than the paper's.",
+            max(|p| p.paper_std),
+            max(|p| p.allan_std),
+            self.setup.duration_s,
+            min(|p| p.paper_method_std),
+            max(|p| p.paper_method_std),
+        )))
+    }
+}
+
+fn sig4(x: f64) -> String {
+    format!("{x:.4}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::correlation::monte_carlo;
+
+    /// Student-t quantile by the Cornish–Fisher expansion about the normal quantile `z`
+    /// (Abramowitz & Stegun 26.7.5), accurate to < 10⁻³ for ν ≥ 20.
+    fn t_quantile(z: f64, nu: f64) -> f64 {
+        let (z3, z5, z7) = (z.powi(3), z.powi(5), z.powi(7));
+        z + (z3 + z) / (4.0 * nu)
+            + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * nu * nu)
+            + (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * nu.powi(3))
+    }
+
+    /// The Allan-covariance estimate of each of the 18 off-diagonal entries (6 pairs × 3
+    /// seeds) lies within the Monte Carlo spread of the truth.
+    ///
+    /// Tolerance: in Fisher's z = atanh ρ, whose sampling variance does not depend on ρ, the
+    /// spread s_z is pooled over the 6 pairs of 6 independent runs (seeds 100–105, the same
+    /// 1800 s record), ν = 6·5 = 30 degrees of freedom (the pairs share gyros, so ν is
+    /// nominal). A new estimate differs from the truth by s_z·t_ν; with a 1 % family-wise
+    /// error over the 18 checks (Bonferroni), the bound is t_30 at 1 − 0.01/36 (≈ 4.0).
+    /// The paper's method is also checked to scatter more than the Allan method on every
+    /// pair (its spurious-correlation weakness, model.md §6).
+    #[test]
+    fn allan_estimate_recovers_table2_within_monte_carlo_spread() {
+        let cfg = presets::experiment();
+        let t = tables2_4([1, 2, 3]);
+        let mut mc_cfg = cfg.clone();
+        mc_cfg.seed = 100;
+        let runs = 6;
+        let mc = monte_carlo(&mc_cfg, runs).unwrap();
+        assert_eq!(mc.allan.runs, runs);
+        let mut ss = 0.0;
+        let mut dof = 0.0;
+        for i in 0..4 {
+            for j in i + 1..4 {
+                let s = mc.allan.std[i][j] / (1.0 - mc.allan.mean[i][j].powi(2));
+                ss += s * s * (runs - 1) as f64;
+                dof += (runs - 1) as f64;
+                assert!(mc.paper.std[i][j] > mc.allan.std[i][j], "pair {i}{j}");
+            }
+        }
+        let s_z = (ss / dof).sqrt();
+        let z = crate::allan::chi2::chi2_quantile(1.0 - 0.01 / 18.0, 1.0).sqrt();
+        let bound = t_quantile(z, dof) * s_z;
+        for p in &t.pairs {
+            for (k, &est) in p.allan.iter().enumerate() {
+                let d = est.atanh() - p.truth.atanh();
+                assert!(
+                    d.abs() < bound,
+                    "pair {}–{} test {k}: {est} vs truth {} (|Δz| = {:.3} ≥ {bound:.3})",
+                    p.i,
+                    p.j,
+                    p.truth,
+                    d.abs()
+                );
+            }
+        }
+        assert_eq!(t.truth, rows(&TABLE2_CORRELATION));
+        assert!(t.to_string().contains("1–3"));
+    }
+
+    #[test]
+    fn cornish_fisher_matches_tabulated_t() {
+        // t_30 at 0.995 = 2.7500, at 0.9995 = 3.6460 (standard tables).
+        assert!((t_quantile(2.575_829, 30.0) - 2.7500).abs() < 2e-3);
+        assert!((t_quantile(3.290_527, 30.0) - 3.6460).abs() < 2e-3);
+    }
+
+    #[test]
+    fn only_four_gyros() {
+        let e = tables2_4_with(&presets::table1(0.0), [1, 2, 3]).unwrap_err();
+        assert!(matches!(e, ReproduceError::Unsupported(_)));
+    }
+}
