@@ -232,7 +232,52 @@ pub(crate) fn second_difference(s: &[f64], k: usize, m: usize) -> f64 {
     s[k + 2 * m] - 2.0 * s[k + m] + s[k]
 }
 
-/// Allan variance from the cumulative sum for cluster size m.
+/// Cluster sizes whose overlapping sums share one sweep over the cumulative sum.
+pub(crate) const LANES: usize = 4;
+
+/// Σ_k d_k(m)² over k = 0 … M − 2m (d the [`second_difference`] of `s`, M = len(s) − 1)
+/// for each m of `ms` (ascending), [`LANES`] cluster sizes per sweep over `s`. Each sum
+/// is still accumulated in index order, so every value is bit-identical to summing one m
+/// at a time; the [`LANES`] independent sums side by side hide the latency of the
+/// floating-point add that bounds a single sum, and share the reads of S_k.
+fn overlapping_sums(s: &[f64], ms: &[usize]) -> Vec<f64> {
+    let len = s.len() - 1;
+    let mut out = Vec::with_capacity(ms.len());
+    for group in ms.chunks(LANES) {
+        // −0.0 is where `Iterator::sum` starts for f64.
+        let mut acc = [-0.0; LANES];
+        // Terms every m of the group has; the larger m has the fewest.
+        let common = len - 2 * group[group.len() - 1] + 1;
+        if let Ok(m) = <[usize; LANES]>::try_from(group) {
+            let s0 = &s[..common];
+            let s1: [&[f64]; LANES] = core::array::from_fn(|i| &s[m[i]..][..common]);
+            let s2: [&[f64]; LANES] = core::array::from_fn(|i| &s[2 * m[i]..][..common]);
+            for k in 0..common {
+                for i in 0..LANES {
+                    let d = s2[i][k] - 2.0 * s1[i][k] + s0[k];
+                    acc[i] += d * d;
+                }
+            }
+        } else {
+            for k in 0..common {
+                for (a, &m) in acc.iter_mut().zip(group) {
+                    let d = second_difference(s, k, m);
+                    *a += d * d;
+                }
+            }
+        }
+        for (a, &m) in acc.iter_mut().zip(group) {
+            for k in common..len - 2 * m + 1 {
+                let d = second_difference(s, k, m);
+                *a += d * d;
+            }
+        }
+        out.extend_from_slice(&acc[..group.len()]);
+    }
+    out
+}
+
+/// Non-overlapping Allan variance from the cumulative sum for cluster size m.
 fn allan_variance(s: &[f64], m: usize, stride: usize, n_terms: usize) -> f64 {
     let sum: f64 = (0..n_terms)
         .map(|j| {
@@ -258,10 +303,18 @@ fn allan_curve(
     let len = y.len();
     let ms = grid.cluster_sizes(tau0_s, len, estimator.max_m(len))?;
     let s = centred_cumsum(y);
+    let sums = match estimator {
+        Estimator::Overlapping => overlapping_sums(&s, &ms),
+        Estimator::NonOverlapping => Vec::new(),
+    };
     let mut curve = AllanCurve::with_capacity(ms.len());
-    for m in ms {
+    for (i, m) in ms.into_iter().enumerate() {
         let n_terms = estimator.n_terms(len, m);
-        let dev = libm::sqrt(allan_variance(&s, m, estimator.stride(m), n_terms));
+        let var = match estimator {
+            Estimator::Overlapping => sums[i] / (2.0 * (m * m) as f64 * n_terms as f64),
+            Estimator::NonOverlapping => allan_variance(&s, m, estimator.stride(m), n_terms),
+        };
+        let dev = libm::sqrt(var);
         let edf = estimator.edf(options.noise, len, m);
         let (lo, hi) = confidence_interval(dev, edf, confidence);
         curve.tau_s.push(m as f64 * tau0_s);

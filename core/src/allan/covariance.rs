@@ -1,7 +1,7 @@
 //! Allan covariance of two rate channels (Vaccaro & Zaki, Sensors 2017, 17(2), 352;
 //! model.md §6).
 
-use super::{centred_cumsum, check_input, second_difference, AllanError, TauGrid};
+use super::{centred_cumsum, check_input, second_difference, AllanError, TauGrid, LANES};
 use serde::{Deserialize, Serialize};
 
 /// Allan covariance against τ. All vectors have one entry per τ.
@@ -56,11 +56,9 @@ pub fn allan_covariance(
         value: Vec::with_capacity(ms.len()),
         n_terms: Vec::with_capacity(ms.len()),
     };
-    for m in ms {
+    let sums = cross_sums(&s1, &s2, &ms);
+    for (m, sum) in ms.into_iter().zip(sums) {
         let n_terms = len - 2 * m + 1;
-        let sum: f64 = (0..n_terms)
-            .map(|k| second_difference(&s1, k, m) * second_difference(&s2, k, m))
-            .sum();
         out.tau_s.push(m as f64 * tau0_s);
         out.m.push(m);
         out.value
@@ -68,4 +66,45 @@ pub fn allan_covariance(
         out.n_terms.push(n_terms);
     }
     Ok(out)
+}
+
+/// Σ_k d¹_k(m)·d²_k(m) over k = 0 … M − 2m (d the second differences of `s1`, `s2`, of
+/// equal length M + 1) for each m of `ms` (ascending), [`LANES`] cluster sizes per sweep
+/// as in `overlapping_sums`: each sum in index order (bit-identical to one m at a time).
+fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
+    let len = s1.len() - 1;
+    let term = |k: usize, m: usize| second_difference(s1, k, m) * second_difference(s2, k, m);
+    let mut out = Vec::with_capacity(ms.len());
+    for group in ms.chunks(LANES) {
+        // −0.0 is where `Iterator::sum` starts for f64.
+        let mut acc = [-0.0; LANES];
+        let common = len - 2 * group[group.len() - 1] + 1;
+        if let Ok(m) = <[usize; LANES]>::try_from(group) {
+            let (a0, b0) = (&s1[..common], &s2[..common]);
+            let a1: [&[f64]; LANES] = core::array::from_fn(|i| &s1[m[i]..][..common]);
+            let a2: [&[f64]; LANES] = core::array::from_fn(|i| &s1[2 * m[i]..][..common]);
+            let b1: [&[f64]; LANES] = core::array::from_fn(|i| &s2[m[i]..][..common]);
+            let b2: [&[f64]; LANES] = core::array::from_fn(|i| &s2[2 * m[i]..][..common]);
+            for k in 0..common {
+                for i in 0..LANES {
+                    let da = a2[i][k] - 2.0 * a1[i][k] + a0[k];
+                    let db = b2[i][k] - 2.0 * b1[i][k] + b0[k];
+                    acc[i] += da * db;
+                }
+            }
+        } else {
+            for k in 0..common {
+                for (a, &m) in acc.iter_mut().zip(group) {
+                    *a += term(k, m);
+                }
+            }
+        }
+        for (a, &m) in acc.iter_mut().zip(group) {
+            for k in common..len - 2 * m + 1 {
+                *a += term(k, m);
+            }
+        }
+        out.extend_from_slice(&acc[..group.len()]);
+    }
+    out
 }

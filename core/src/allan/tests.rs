@@ -300,3 +300,43 @@ proptest! {
         prop_assert!((c.adev[0] / c.adev[1] / 4.0 - 1.0).abs() < 6.0 * sd);
     }
 }
+
+/// Σ_k d_k(m)·e_k(m) one m at a time, in index order: what the sweeps of `LANES` cluster
+/// sizes must reproduce bit for bit.
+fn one_m_at_a_time(s1: &[f64], s2: &[f64], m: usize) -> f64 {
+    (0..s1.len() - 2 * m)
+        .map(|k| second_difference(s1, k, m) * second_difference(s2, k, m))
+        .sum()
+}
+
+#[test]
+fn sweeps_over_several_m_are_bit_identical_to_one_m_at_a_time() {
+    for len in (3..=80).chain([1000, 4099]) {
+        let y1 = white(len, 1.0, len as u64);
+        let y2 = random_walk(len, 1.0, 3 * len as u64);
+        let constant = vec![2.5; len];
+        let (s1, s2, s0) = (
+            centred_cumsum(&y1),
+            centred_cumsum(&y2),
+            centred_cumsum(&constant),
+        );
+        for grid in [
+            TauGrid::Octave,
+            TauGrid::PerDecade(10),
+            all_m(1.0, (len - 1) / 2),
+        ] {
+            let o = oadev(&y1, 1.0, &grid).unwrap();
+            let c = allan_covariance(&y1, &y2, 1.0, &grid).unwrap();
+            let z = allan_covariance(&constant, &y2, 1.0, &grid).unwrap();
+            for (i, &m) in o.m.iter().enumerate() {
+                let norm = 2.0 * (m * m) as f64 * o.n_terms[i] as f64;
+                let var = one_m_at_a_time(&s1, &s1, m) / norm;
+                assert_eq!(o.adev[i].to_bits(), libm::sqrt(var).to_bits(), "{len} {m}");
+                let cov = one_m_at_a_time(&s1, &s2, m) / norm;
+                assert_eq!(c.value[i].to_bits(), cov.to_bits(), "{len} {m}");
+                let zero = one_m_at_a_time(&s0, &s2, m) / norm;
+                assert_eq!(z.value[i].to_bits(), zero.to_bits(), "{len} {m}");
+            }
+        }
+    }
+}
