@@ -285,7 +285,7 @@ fn allan_variance(s: &[f64], m: usize, stride: usize, n_terms: usize) -> f64 {
             d * d
         })
         .sum();
-    sum / (2.0 * (m * m) as f64 * n_terms as f64)
+    sum / (2.0 * (m as f64 * m as f64) * n_terms as f64)
 }
 
 fn allan_curve(
@@ -310,8 +310,9 @@ fn allan_curve(
     let mut curve = AllanCurve::with_capacity(ms.len());
     for (i, m) in ms.into_iter().enumerate() {
         let n_terms = estimator.n_terms(len, m);
+        // m² in f64: m·m overflows a 32-bit usize (wasm) from m = 65 536 on.
         let var = match estimator {
-            Estimator::Overlapping => sums[i] / (2.0 * (m * m) as f64 * n_terms as f64),
+            Estimator::Overlapping => sums[i] / (2.0 * (m as f64 * m as f64) * n_terms as f64),
             Estimator::NonOverlapping => allan_variance(&s, m, estimator.stride(m), n_terms),
         };
         let dev = libm::sqrt(var);

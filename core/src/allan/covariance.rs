@@ -62,7 +62,7 @@ pub fn allan_covariance(
         out.tau_s.push(m as f64 * tau0_s);
         out.m.push(m);
         out.value
-            .push(sum / (2.0 * (m * m) as f64 * n_terms as f64));
+            .push(sum / (2.0 * (m as f64 * m as f64) * n_terms as f64));
         out.n_terms.push(n_terms);
     }
     Ok(out)

@@ -329,7 +329,7 @@ fn sweeps_over_several_m_are_bit_identical_to_one_m_at_a_time() {
             let c = allan_covariance(&y1, &y2, 1.0, &grid).unwrap();
             let z = allan_covariance(&constant, &y2, 1.0, &grid).unwrap();
             for (i, &m) in o.m.iter().enumerate() {
-                let norm = 2.0 * (m * m) as f64 * o.n_terms[i] as f64;
+                let norm = 2.0 * (m as f64 * m as f64) * o.n_terms[i] as f64;
                 let var = one_m_at_a_time(&s1, &s1, m) / norm;
                 assert_eq!(o.adev[i].to_bits(), libm::sqrt(var).to_bits(), "{len} {m}");
                 let cov = one_m_at_a_time(&s1, &s2, m) / norm;
