@@ -14,12 +14,13 @@
 use crate::config::{ArrayConfig, Correlation, FilterConfig, InputProfile, PerGyro};
 
 /// The names accepted by [`preset`].
-pub const PRESET_NAMES: [&str; 5] = [
+pub const PRESET_NAMES: [&str; 6] = [
     "table1-rho0",
     "table1-rho0.2",
     "table1-rho-0.13",
     "table1-rho-0.142",
     "experiment",
+    "figure2",
 ];
 
 /// Table 1's correlation factors, in the paper's row order.
@@ -77,10 +78,23 @@ pub fn experiment() -> ArrayConfig {
     }
 }
 
+/// Figure 2's filter (Section 2): ARW 0.1667 °/√h, RRW 600 °/h^1.5, T = 0.01 s, shown over 100
+/// steps. The paper does not give N or q_ω; this uses N = 8 (its simulation's array, constant
+/// ρ = 0) and the default √q_ω, over a 10 s record.
+pub fn figure2() -> ArrayConfig {
+    ArrayConfig {
+        sample_rate_hz: 100.0,
+        duration_s: 10.0,
+        arw_deg_rt_h: PerGyro::Shared(0.1667),
+        ..table1(0.0)
+    }
+}
+
 /// The configuration named `name` (one of [`PRESET_NAMES`]).
 pub fn preset(name: &str) -> Option<ArrayConfig> {
     match name {
         "experiment" => Some(experiment()),
+        "figure2" => Some(figure2()),
         _ => PRESET_NAMES[..4]
             .iter()
             .position(|&n| n == name)

@@ -126,6 +126,26 @@ pub fn analyse_data(
     Ok(serde_json::json!({"data": data, "analysis": analysis}).to_string())
 }
 
+/// One of the paper's results reproduced: `table1`, `table5`, `tables2-4` (a table), or
+/// `fig2`, `fig11` (charts and a table), as JSON.
+#[wasm_bindgen]
+pub fn reproduce(name: &str) -> Result<String, JsError> {
+    use views::reproduce as r;
+    let v = match name {
+        "table1" => serde_json::json!({"table": r::table1()}),
+        "table5" => serde_json::json!({"table": r::table5()}),
+        "tables2-4" => serde_json::json!({"table": r::tables2_4()}),
+        "fig2" => r::figure2().map_err(|e| JsError::new(&e))?,
+        "fig11" => r::figure11().map_err(|e| JsError::new(&e))?,
+        other => {
+            return Err(JsError::new(&format!(
+                "'{other}' is not a reproduction; use table1, table5, tables2-4, fig2 or fig11"
+            )))
+        }
+    };
+    Ok(v.to_string())
+}
+
 /// Figures 2 and 11 and the gain table for `json`'s filter, without simulating.
 #[wasm_bindgen(js_name = gainViews)]
 pub fn gain_views(json: &str) -> Result<String, JsError> {

@@ -4,6 +4,7 @@ import { setup as setupSimulation } from './sim-section.js';
 import { setup as setupTheory } from './theory-section.js';
 import { setup as setupCorrelation } from './correlation-section.js';
 import { setup as setupData } from './data-section.js';
+import { setup as setupReproduce } from './reproduce-section.js';
 
 const status = document.getElementById('load-status');
 try {
@@ -11,6 +12,7 @@ try {
   setupTheory();
   setupCorrelation();
   setupData();
+  setupReproduce();
   status.textContent = '';
   document.body.dataset.ready = 'true';
   await setupSimulation();

@@ -49,8 +49,11 @@ export function table(name, data) {
     row.forEach((v, i) => {
       const cell = i === 0 ? document.createElement('th') : document.createElement('td');
       if (i === 0) cell.scope = 'row';
-      cell.textContent = fmt(v);
-      if (typeof v === 'number') cell.dataset.value = String(v);
+      // A measured value arrives as {v, se}: shown as "v ± se", its value in data-value.
+      const measured = v !== null && typeof v === 'object';
+      cell.textContent = measured ? `${fmt(v.v)} ± ${fmt(v.se)}` : fmt(v);
+      const num = measured ? v.v : v;
+      if (typeof num === 'number') cell.dataset.value = String(num);
       tr.append(cell);
     });
   }
@@ -125,5 +128,7 @@ function addTableExport(el, name, data) {
     bar.className = 'exports';
     el.after(bar);
   }
-  bar.replaceChildren(button('Table CSV', () => download(`${name}.csv`, csvRow(data.head) + data.rows.map(csvRow).join(''), 'text/csv')));
+  const flat = (row) => row.flatMap((v) => (v !== null && typeof v === 'object' ? [v.v, v.se] : [v]));
+  const head = data.head.flatMap((h, i) => (data.rows.some((r) => r[i] !== null && typeof r[i] === 'object') ? [h, `${h} std. error`] : [h]));
+  bar.replaceChildren(button('Table CSV', () => download(`${name}.csv`, csvRow(head) + data.rows.map((r) => csvRow(flat(r))).join(''), 'text/csv')));
 }

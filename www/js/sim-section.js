@@ -11,6 +11,7 @@ const PRESET_LABELS = {
   'table1-rho-0.13': 'Table 1, ρ = −0.130',
   'table1-rho-0.142': 'Table 1, ρ = −0.142',
   experiment: 'Experiment: 4 gyros, Table 2 correlations',
+  figure2: 'Figure 2: ARW 0.1667, RRW 600, 100 Hz',
 };
 
 const form = document.getElementById('sim-form');

@@ -1,6 +1,6 @@
 // Module worker: computes with its own instance of the wasm module. It never draws
 // (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { Simulation, analyse, analyseData, gainViews, monteCarlo, panicForTests } from '../pkg/gyroarray_web.js';
+import init, { Simulation, analyse, analyseData, gainViews, monteCarlo, panicForTests, reproduce } from '../pkg/gyroarray_web.js';
 
 const ready = init();
 
@@ -15,6 +15,7 @@ const jobs = {
   data: ({ bytes, rate, drop, sqrtQ }) => JSON.parse(analyseData(bytes, rate ?? undefined, drop, sqrtQ)),
   montecarlo: ({ config, runs }) => JSON.parse(monteCarlo(config, runs)),
   panic: () => panicForTests(),
+  reproduce: ({ name }) => JSON.parse(reproduce(name)),
   async csv({ config }) {
     const sim = new Simulation(config);
     try {

@@ -3,6 +3,7 @@
 //! check it without a browser.
 
 mod figures;
+pub mod reproduce;
 mod tables;
 #[cfg(test)]
 mod tests;
