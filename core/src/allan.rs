@@ -246,24 +246,17 @@ fn overlapping_sums(s: &[f64], ms: &[usize]) -> Vec<f64> {
     for group in ms.chunks(LANES) {
         // −0.0 is where `Iterator::sum` starts for f64.
         let mut acc = [-0.0; LANES];
-        // Terms every m of the group has; the larger m has the fewest.
-        let common = len - 2 * group[group.len() - 1] + 1;
-        if let Ok(m) = <[usize; LANES]>::try_from(group) {
-            let s0 = &s[..common];
-            let s1: [&[f64]; LANES] = core::array::from_fn(|i| &s[m[i]..][..common]);
-            let s2: [&[f64]; LANES] = core::array::from_fn(|i| &s[2 * m[i]..][..common]);
-            for k in 0..common {
-                for i in 0..LANES {
-                    let d = s2[i][k] - 2.0 * s1[i][k] + s0[k];
-                    acc[i] += d * d;
-                }
-            }
-        } else {
-            for k in 0..common {
-                for (a, &m) in acc.iter_mut().zip(group) {
-                    let d = second_difference(s, k, m);
-                    *a += d * d;
-                }
+        // A short last group repeats its largest m; the extra sums are dropped.
+        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
+        // Terms every m of the group has; the largest m has the fewest.
+        let common = len - 2 * m[LANES - 1] + 1;
+        let s0 = &s[..common];
+        let s1: [&[f64]; LANES] = core::array::from_fn(|i| &s[m[i]..][..common]);
+        let s2: [&[f64]; LANES] = core::array::from_fn(|i| &s[2 * m[i]..][..common]);
+        for k in 0..common {
+            for i in 0..LANES {
+                let d = s2[i][k] - 2.0 * s1[i][k] + s0[k];
+                acc[i] += d * d;
             }
         }
         for (a, &m) in acc.iter_mut().zip(group) {

@@ -78,25 +78,19 @@ fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
     for group in ms.chunks(LANES) {
         // −0.0 is where `Iterator::sum` starts for f64.
         let mut acc = [-0.0; LANES];
-        let common = len - 2 * group[group.len() - 1] + 1;
-        if let Ok(m) = <[usize; LANES]>::try_from(group) {
-            let (a0, b0) = (&s1[..common], &s2[..common]);
-            let a1: [&[f64]; LANES] = core::array::from_fn(|i| &s1[m[i]..][..common]);
-            let a2: [&[f64]; LANES] = core::array::from_fn(|i| &s1[2 * m[i]..][..common]);
-            let b1: [&[f64]; LANES] = core::array::from_fn(|i| &s2[m[i]..][..common]);
-            let b2: [&[f64]; LANES] = core::array::from_fn(|i| &s2[2 * m[i]..][..common]);
-            for k in 0..common {
-                for i in 0..LANES {
-                    let da = a2[i][k] - 2.0 * a1[i][k] + a0[k];
-                    let db = b2[i][k] - 2.0 * b1[i][k] + b0[k];
-                    acc[i] += da * db;
-                }
-            }
-        } else {
-            for k in 0..common {
-                for (a, &m) in acc.iter_mut().zip(group) {
-                    *a += term(k, m);
-                }
+        // A short last group repeats its largest m; the extra sums are dropped.
+        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
+        let common = len - 2 * m[LANES - 1] + 1;
+        let (a0, b0) = (&s1[..common], &s2[..common]);
+        let a1: [&[f64]; LANES] = core::array::from_fn(|i| &s1[m[i]..][..common]);
+        let a2: [&[f64]; LANES] = core::array::from_fn(|i| &s1[2 * m[i]..][..common]);
+        let b1: [&[f64]; LANES] = core::array::from_fn(|i| &s2[m[i]..][..common]);
+        let b2: [&[f64]; LANES] = core::array::from_fn(|i| &s2[2 * m[i]..][..common]);
+        for k in 0..common {
+            for i in 0..LANES {
+                let da = a2[i][k] - 2.0 * a1[i][k] + a0[k];
+                let db = b2[i][k] - 2.0 * b1[i][k] + b0[k];
+                acc[i] += da * db;
             }
         }
         for (a, &m) in acc.iter_mut().zip(group) {
