@@ -5,7 +5,7 @@ WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.
 WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test wasm deps deps-browser deps-node clean bench
+.PHONY: serve test wasm deps deps-browser deps-node clean bench fuzz
 
 ## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
 serve: wasm
@@ -35,3 +35,20 @@ wasm: deps
 clean:
 	cargo clean
 	rm -rf www/pkg tests/e2e/artifacts
+
+## Fuzz each target for FUZZ_SECONDS (nightly + cargo-fuzz). New inputs go to tests/fuzz/corpus-new/;
+## a crash stops that target, is saved in tests/fuzz/artifacts/<target>/ and fails the run at the end.
+## Not part of `make test` (the saved corpora are replayed there by tests/fuzz_replay.rs).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := fuzz_csv fuzz_npy fuzz_config fuzz_allan
+fuzz:
+	@rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
+	@command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz
+	@failed=; for t in $(FUZZ_TARGETS); do \
+		echo "=== $$t: $(FUZZ_SECONDS) s"; \
+		mkdir -p tests/fuzz/corpus-new/$$t tests/fuzz/corpus/$$t; \
+		dict=; [ -f tests/fuzz/dict/$$t.dict ] && dict=-dict=tests/fuzz/dict/$$t.dict; \
+		cargo +nightly fuzz run --fuzz-dir tests/fuzz $$t tests/fuzz/corpus-new/$$t tests/fuzz/corpus/$$t -- \
+			-max_total_time=$(FUZZ_SECONDS) -timeout=10 -print_final_stats=1 $$dict || failed="$$failed $$t"; \
+	done; \
+	if [ -n "$$failed" ]; then echo "fuzz: crashes in$$failed (see tests/fuzz/artifacts/)"; exit 1; fi

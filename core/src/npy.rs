@@ -233,9 +233,9 @@ pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Reco
         });
     }
     let size = h.dtype.size();
-    if data.len() != values * size {
+    if data.len() != values.saturating_mul(size) {
         return Err(NpyError::Length {
-            expected: values * size,
+            expected: values.saturating_mul(size),
             got: data.len(),
         });
     }
