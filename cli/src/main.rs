@@ -15,6 +15,7 @@ mod data;
 mod fuse;
 mod gain;
 mod io;
+mod reproduce;
 mod simulate;
 mod theory;
 
@@ -47,6 +48,8 @@ enum Command {
     Psd(analyse::PsdArgs),
     /// RRW correlation matrix of the columns (paper or Allan-covariance method).
     Correlate(analyse::CorrelateArgs),
+    /// The paper's Table 1, Table 5, Figure 4 or Tables 2–4 recomputed beside its numbers.
+    Reproduce(reproduce::Args),
     /// Drift of the combined gyro in theory (eq. 27, or 1/(1ᵀQ_b⁻¹1) for a full matrix).
     Theory(theory::Args),
 }
@@ -61,6 +64,7 @@ fn main() -> ExitCode {
         Command::Fuse(args) => fuse::run(&args),
         Command::Gain(args) => gain::run(&args),
         Command::Theory(args) => theory::run(&args),
+        Command::Reproduce(args) => reproduce::run(&args),
         Command::Allan(args) => analyse::allan(&args),
         Command::Identify(args) => analyse::identify(&args),
         Command::Psd(args) => analyse::psd(&args),

@@ -170,3 +170,17 @@ fn simulate_then_fuse_identify_psd_correlate() {
         assert_eq!(m[1][1].as_f64(), Some(1.0));
     }
 }
+
+#[test]
+fn reproduce_fig4_and_a_bad_name() {
+    let v = json(&gyroarray(&["reproduce", "fig4", "--json"]));
+    let curves = v.as_array().unwrap();
+    assert_eq!(curves.len(), 5);
+    // ρ = −0.1 stops at N = 10, where eq. (27) gives RF = √(10/(1 − 0.9)) = 10.
+    let first = &curves[0];
+    assert_eq!(first["rho"].as_f64(), Some(-0.1));
+    let last = first["points"].as_array().unwrap().last().unwrap();
+    assert_eq!(last[0].as_u64(), Some(10));
+    assert!((last[1].as_f64().unwrap() - 10.0).abs() < 1e-9);
+    assert_eq!(gyroarray(&["reproduce", "table9"]).status.code(), Some(2));
+}
