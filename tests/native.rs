@@ -36,10 +36,15 @@ fn npy_files() {
 }
 
 #[test]
+fn bad_inputs() {
+    run("bad input files give their errors");
+}
+
+#[test]
 fn every_check_has_a_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        5,
+        6,
         "add a #[test] for the new check"
     );
 }

@@ -321,3 +321,82 @@ pub fn monte_carlo(config: &ArrayConfig, runs: usize) -> Result<MonteCarlo, Corr
         allan: spread(&allan, n),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{Correlation, PerGyro};
+
+    const RHO: [[f64; 3]; 3] = [[1.0, 0.5, -0.3], [0.5, 1.0, 0.1], [-0.3, 0.1, 1.0]];
+
+    fn array(duration_s: f64, seed: u64) -> ArrayConfig {
+        let mut c = crate::presets::table1(0.0);
+        c.gyros = 3;
+        c.duration_s = duration_s;
+        c.seed = seed;
+        c.arw_deg_rt_h = PerGyro::Shared(0.2);
+        c.rrw_correlation = Correlation::Matrix(RHO.iter().map(|r| r.to_vec()).collect());
+        c
+    }
+
+    #[test]
+    fn both_methods_give_a_unit_diagonal_symmetric_matrix() {
+        let m = array(3600.0, 1).validate().unwrap();
+        let rec = simulate(&m);
+        for est in [
+            paper_method(&rec.channels, m.period_s()).unwrap(),
+            allan_method(&rec.channels, m.period_s()).unwrap(),
+        ] {
+            for i in 0..3 {
+                assert_eq!(est.rrw_correlation[i][i], 1.0);
+                for j in 0..3 {
+                    assert_eq!(est.rrw_correlation[i][j], est.rrw_correlation[j][i]);
+                }
+            }
+        }
+    }
+
+    /// Over 8 seeds each, the Allan-covariance estimate's mean lands within 4 standard errors
+    /// of the mean (spread/√runs, plus a 0.02 allowance for the fit's small bias), and its
+    /// spread at 4× the record length is smaller: the estimator is consistent. The paper's
+    /// method is only required to run; its spread is what the page's Monte Carlo shows.
+    #[test]
+    fn allan_covariance_recovers_the_matrix_and_its_spread_shrinks_with_the_record() {
+        let short = monte_carlo(&array(1800.0, 10), 8).unwrap();
+        let long = monte_carlo(&array(7200.0, 20), 8).unwrap();
+        assert_eq!((short.allan.runs, long.allan.runs), (8, 8));
+        let mut spread_short = 0.0;
+        let mut spread_long = 0.0;
+        for i in 0..3 {
+            for j in 0..i {
+                let (m, s) = (long.allan.mean[i][j], long.allan.std[i][j]);
+                assert!(
+                    (m - RHO[i][j]).abs() <= 4.0 * s / 8f64.sqrt() + 0.02,
+                    "ρ{i}{j}: {m} ± {s} vs {}",
+                    RHO[i][j]
+                );
+                spread_short += short.allan.std[i][j];
+                spread_long += long.allan.std[i][j];
+            }
+        }
+        // Expected ratio ≈ 1/2 (√4); require < 0.8 so that 8 runs cannot pass by chance alone
+        // when the estimator is not consistent.
+        assert!(
+            spread_long < 0.8 * spread_short,
+            "spread {spread_short} → {spread_long}"
+        );
+        assert!(short.paper.runs > 0);
+    }
+
+    #[test]
+    fn too_few_channels_and_runs_are_refused() {
+        assert_eq!(
+            allan_method(&[vec![0.0; 100]], 0.1).unwrap_err(),
+            CorrelationError::TooFewChannels(1)
+        );
+        assert_eq!(
+            monte_carlo(&array(100.0, 1), 1).unwrap_err(),
+            CorrelationError::Runs(1)
+        );
+    }
+}

@@ -5,6 +5,7 @@
 //! Each check returns `Err(description)` on failure, so the caller's harness reports it.
 
 pub mod bad_configs;
+pub mod bad_inputs;
 pub mod npy_files;
 pub mod statistics;
 
@@ -27,4 +28,5 @@ pub const ALL: &[(&str, Check)] = &[
         statistics::gauss_markov_bias,
     ),
     (".npy files written by NumPy", npy_files::check_all),
+    ("bad input files give their errors", bad_inputs::check_all),
 ];

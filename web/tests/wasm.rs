@@ -41,10 +41,15 @@ fn npy_files() {
 }
 
 #[wasm_bindgen_test]
+fn bad_inputs() {
+    run("bad input files give their errors");
+}
+
+#[wasm_bindgen_test]
 fn every_check_has_a_wasm_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        5,
+        6,
         "add a #[wasm_bindgen_test] for the new check"
     );
 }

@@ -6,6 +6,10 @@ import { showAnalysis } from './sim-section.js';
 
 let file = null;
 
+// Refused before reading: a larger file cannot hold a record within the page's limit of
+// 5·10⁷ values without being mostly padding, and reading it would take the tab's memory.
+export const MAX_FILE_BYTES = 1024 * 1024 * 1024;
+
 function summaryRows(name, d) {
   const rows = [
     ['file', name],
@@ -64,6 +68,11 @@ export function setup() {
   const button = document.getElementById('data-analyse');
   const take = (f) => {
     if (!f) return;
+    if (f.size > MAX_FILE_BYTES) {
+      status.classList.add('error');
+      status.textContent = `${f.name}: ${(f.size / 2 ** 30).toFixed(2)} GiB is above the page's limit of 1 GiB per file (and 5·10⁷ values per record); split or decimate the log, or use the gyroarray CLI (limit 2.5·10⁸ values). The results shown before are kept.`;
+      return;
+    }
     file = f;
     button.disabled = false;
     analyse(form, status);
