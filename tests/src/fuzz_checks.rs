@@ -10,7 +10,8 @@
 //! - on `Err`, the message (`Display`) is not empty.
 //!
 //! Input layout (the first bytes choose the options, the rest is the file):
-//! - `fuzz_csv`: `[time column, sample rate, limit]` then the CSV text (lossy UTF-8);
+//! - `fuzz_csv`: `[time column and non-finite rows, sample rate, limit]` then the CSV text
+//!   (lossy UTF-8);
 //! - `fuzz_npy`: `[sample rate, limit]` then the `.npy` bytes;
 //! - `fuzz_allan`: `[τ₀, grid, sample form]`, then grid parameters and samples as
 //!   [`Reader`] reads them (see [`check_allan`]);
@@ -23,7 +24,7 @@
 
 use gyroarray::allan::TauGrid;
 use gyroarray::config::{ArrayConfig, Correlation, FilterConfig, InputProfile, PerGyro};
-use gyroarray::csv::{ReadOptions, TimeColumn};
+use gyroarray::csv::{NonFinite, ReadOptions, TimeColumn};
 use gyroarray::model::{rho_lower_bound, MAX_GYROS, MAX_RECORD_VALUES, PAGE_MAX_RECORD_VALUES};
 use gyroarray::record::Record;
 
@@ -43,6 +44,9 @@ pub const TARGETS: [(&str, Check); 4] = [
 
 /// The `TimeColumn` choices of `fuzz_csv`'s first byte.
 pub const TIME_COLUMNS: [TimeColumn; 3] = [TimeColumn::Auto, TimeColumn::First, TimeColumn::Absent];
+
+/// The `NonFinite` choices, from `fuzz_csv`'s first byte divided by 3.
+pub const NON_FINITE: [NonFinite; 2] = [NonFinite::Reject, NonFinite::DropRows];
 
 /// Sample rates given by the caller (`None`: from the time column), for `fuzz_csv`'s second
 /// byte and `fuzz_npy`'s first byte; the bad ones must be refused.
@@ -125,6 +129,11 @@ pub fn check_csv(data: &[u8]) {
             if let (Some(given), true) = (opts.sample_rate_hz, !d.has_time) {
                 assert_eq!(d.record.sample_rate_hz, given, "rate given");
             }
+            if opts.non_finite == NonFinite::Reject {
+                assert!(d.dropped_lines.is_empty(), "rows dropped without DropRows");
+            }
+            let lines = d.dropped_lines.windows(2).all(|w| w[0] < w[1]);
+            assert!(lines, "dropped lines not increasing: {:?}", d.dropped_lines);
         }
         Err(e) => check_message(&e),
     }
@@ -139,7 +148,7 @@ pub fn decode_csv(data: &[u8]) -> Option<(ReadOptions, String)> {
         sample_rate_hz: pick(&RATES_HZ, *r),
         time_column: pick(&TIME_COLUMNS, *t),
         max_values: pick(&LIMITS, *l),
-        ..ReadOptions::default()
+        non_finite: pick(&NON_FINITE, *t / 3),
     };
     Some((opts, String::from_utf8_lossy(rest).into_owned()))
 }
