@@ -11,6 +11,7 @@ macro_rules! say {
 }
 
 mod analyse;
+mod bench;
 mod data;
 mod fuse;
 mod gain;
@@ -52,6 +53,8 @@ enum Command {
     Reproduce(reproduce::Args),
     /// Drift of the combined gyro in theory (eq. 27, or 1/(1ᵀQ_b⁻¹1) for a full matrix).
     Theory(theory::Args),
+    /// Time, throughput and peak memory of simulate, fuse, Allan, PSD and identify.
+    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Identify(args) => analyse::identify(&args),
         Command::Psd(args) => analyse::psd(&args),
         Command::Correlate(args) => analyse::correlate(&args),
+        Command::Bench(args) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
