@@ -41,6 +41,10 @@ pub use grid::{TauGrid, MAX_PER_DECADE};
 
 use serde::{Deserialize, Serialize};
 
+/// Largest |sample| accepted: squared differences of larger values overflow f64. No gyro
+/// rate comes near it (10¹⁰⁰ °/s).
+pub const MAX_ABS_SAMPLE: f64 = 1e100;
+
 /// Probability content of ±1 standard deviation of a normal distribution, erf(1/√2):
 /// the default confidence level (68.3 %).
 pub const ONE_SIGMA_CONFIDENCE: f64 = 0.682_689_492_137_086;
@@ -196,7 +200,11 @@ pub(crate) fn check_input(y: &[f64], series: &'static str, tau0_s: f64) -> Resul
     if !(tau0_s.is_finite() && tau0_s > 0.0) {
         return Err(AllanError::InvalidSamplePeriod { tau0_s });
     }
-    if let Some((index, &value)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+    if let Some((index, &value)) = y
+        .iter()
+        .enumerate()
+        .find(|(_, v)| !(v.abs() <= MAX_ABS_SAMPLE))
+    {
         return Err(AllanError::NonFiniteSample {
             series,
             index,

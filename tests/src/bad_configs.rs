@@ -22,7 +22,31 @@ pub const CASES: &[(&str, &str, &str)] = &[
     (r#""gyros": 65"#, "gyros", "1 to 64 gyros"),
     (r#""gyros": -1"#, "gyros", "invalid value"),
     (r#""sample_rate_hz": 0"#, "sample_rate_hz", "greater than 0"),
-    (r#""sample_rate_hz": 2e6"#, "sample_rate_hz", "at most"),
+    (
+        r#""sample_rate_hz": 2e6"#,
+        "sample_rate_hz",
+        "between 1e-6 and 1000000 Hz",
+    ),
+    (
+        r#""sample_rate_hz": 1e-300, "duration_s": 2e300"#,
+        "sample_rate_hz",
+        "between 1e-6",
+    ),
+    (
+        r#""arw_deg_rt_h": 1e308"#,
+        "arw_deg_rt_h",
+        "outside any gyro's range",
+    ),
+    (
+        r#""quantization_deg_s": 5e-324"#,
+        "quantization_deg_s",
+        "at least 1e-12",
+    ),
+    (
+        r#""input": {"kind": "sine", "amplitude_deg_s": 1e308, "frequency_hz": 1}"#,
+        "input.amplitude_deg_s",
+        "outside any gyro's range",
+    ),
     (r#""duration_s": -5"#, "duration_s", "greater than 0"),
     (
         r#""duration_s": 1.05"#,

@@ -199,7 +199,7 @@ pub fn check_config(data: &[u8]) {
 /// few ulps away (fuzz_config found `11.45634438465544`; serde-rs/json#707), with no stated
 /// bound, so until that feature is on only "reads back and validates to the same shape" is
 /// checked.
-pub const EXACT_JSON_ROUND_TRIP: bool = false;
+pub const EXACT_JSON_ROUND_TRIP: bool = true;
 
 /// Validates `cfg`; a validated config must round-trip through JSON, keep its size within
 /// `limit`, and (when small) simulate to a finite record of the right shape.

@@ -91,7 +91,7 @@ impl fmt::Display for AllanError {
             ),
             NonFiniteSample { series, index, value } => write!(
                 f,
-                "rate samples: {series}[{index}] = {value}; samples must be finite (remove or fill the gap first)"
+                "rate samples: {series}[{index}] = {value}; samples must be finite and within ±1e100 (remove or fill the gap first)"
             ),
             InvalidSamplePeriod { tau0_s } => {
                 write!(f, "sample period: tau0 = {tau0_s} s; it must be finite and > 0 s")

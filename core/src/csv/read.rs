@@ -368,9 +368,18 @@ fn time_rate(times: &[f64], lines: &[usize], given: Option<f64>) -> Result<(f64,
     let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     let mid = steps.len() / 2;
     let median = *steps.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
+    let rate = (n - 1) as f64 / (times[n - 1] - times[0]);
+    if !(median.is_finite() && median > 0.0 && rate.is_finite() && rate > 0.0) {
+        return Err(CsvError::Time {
+            line: lines[0],
+            message: format!(
+                "the time column gives a sample rate of {rate} Hz (typical step {median} s); time stamps must be finite seconds that increase by a positive step"
+            ),
+        });
+    }
     for k in 1..n {
         let step = times[k] - times[k - 1];
-        if step <= 0.0 {
+        if !(step > 0.0 && step.is_finite()) {
             return Err(CsvError::Time {
                 line: lines[k],
                 message: format!(
@@ -390,7 +399,6 @@ fn time_rate(times: &[f64], lines: &[usize], given: Option<f64>) -> Result<(f64,
             });
         }
     }
-    let rate = (n - 1) as f64 / (times[n - 1] - times[0]);
     if let Some(g) = given {
         if (g - rate).abs() > TIME_STEP_TOLERANCE * rate {
             return Err(CsvError::Time {

@@ -19,6 +19,13 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
 pub const MAX_RECORD_VALUES: usize = 250_000_000;
 /// Limit on a record's size in the web page, channels × samples: 5·10⁷ values, 400 MB.
 pub const PAGE_MAX_RECORD_VALUES: usize = 50_000_000;
+/// Largest magnitude of any number in a config, in its key's unit: beyond it the simulation
+/// would overflow, and no gyro comes near it.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+/// Smallest sample rate accepted (Hz).
+pub const MIN_SAMPLE_RATE_HZ: f64 = 1e-6;
+/// Smallest non-zero quantization step (°/s): finer steps overflow y/q.
+pub const MIN_QUANTIZATION_DEG_S: f64 = 1e-12;
 /// Tolerance for symmetry and unit diagonal of a given correlation matrix.
 pub const MATRIX_TOLERANCE: f64 = 1e-12;
 
@@ -67,11 +74,13 @@ impl ArrayModel {
             ));
         }
         let rate = positive("sample_rate_hz", config.sample_rate_hz)?;
-        if rate > MAX_SAMPLE_RATE_HZ {
+        if !(MIN_SAMPLE_RATE_HZ..=MAX_SAMPLE_RATE_HZ).contains(&rate) {
             return Err(out_of_range(
                 "sample_rate_hz",
                 rate,
-                format!("at most {MAX_SAMPLE_RATE_HZ} Hz"),
+                format!(
+                    "a sample rate lies between {MIN_SAMPLE_RATE_HZ:e} and {MAX_SAMPLE_RATE_HZ} Hz"
+                ),
             ));
         }
         let duration = positive("duration_s", config.duration_s)?;
@@ -118,6 +127,18 @@ impl ArrayModel {
             units::bias_to_internal,
         )?;
         let quantization = per_gyro("quantization_deg_s", &config.quantization_deg_s, n, |v| v)?;
+        if let Some(i) = quantization
+            .iter()
+            .position(|&q| q > 0.0 && q < MIN_QUANTIZATION_DEG_S)
+        {
+            return Err(out_of_range(
+                &indexed("quantization_deg_s", i, n, &config.quantization_deg_s),
+                quantization[i],
+                format!(
+                    "a quantization step is 0 (none) or at least {MIN_QUANTIZATION_DEG_S:e} °/s"
+                ),
+            ));
+        }
         let range = match &config.range_deg_s {
             None => None,
             Some(r) => {
@@ -262,14 +283,21 @@ fn out_of_range(field: &str, value: f64, allowed: String) -> ModelError {
     }
 }
 
+/// A finite number within ±[`MAX_MAGNITUDE`].
 fn finite(field: &str, v: f64) -> Result<f64, ModelError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ModelError::NotFinite {
+    if !v.is_finite() {
+        return Err(ModelError::NotFinite {
             field: field.to_string(),
-        })
+        });
     }
+    if v.abs() > MAX_MAGNITUDE {
+        return Err(out_of_range(
+            field,
+            v,
+            format!("magnitudes above {MAX_MAGNITUDE:e} in this key's unit are outside any gyro's range"),
+        ));
+    }
+    Ok(v)
 }
 
 fn positive(field: &str, v: f64) -> Result<f64, ModelError> {
