@@ -16,7 +16,10 @@ pub struct Args {
 
 fn emit<T: serde::Serialize + std::fmt::Display>(value: &T, json: bool) {
     if json {
-        say!("{}", serde_json::to_string_pretty(value).expect("serializes"));
+        say!(
+            "{}",
+            serde_json::to_string_pretty(value).expect("serializes")
+        );
     } else {
         say!("{value}");
     }
@@ -25,29 +28,41 @@ fn emit<T: serde::Serialize + std::fmt::Display>(value: &T, json: bool) {
 pub fn run(args: &Args) -> Result<(), String> {
     match args.what.as_str() {
         "table1" => {
-            let t = reproduce::table1_with(&gyroarray::presets::TABLE1_RHOS, args.seed).map_err(|e| e.to_string())?;
+            let t = reproduce::table1_with(&gyroarray::presets::TABLE1_RHOS, args.seed)
+                .map_err(|e| e.to_string())?;
             emit(&t, args.json);
         }
         "table5" => {
             let mut cfg = gyroarray::presets::experiment();
             cfg.seed = args.seed;
-            emit(&reproduce::table5_with(&cfg).map_err(|e| e.to_string())?, args.json);
+            emit(
+                &reproduce::table5_with(&cfg).map_err(|e| e.to_string())?,
+                args.json,
+            );
         }
         "tables2-4" => {
             let s = args.seed;
             let cfg = gyroarray::presets::experiment();
-            let t = reproduce::tables2_4_with(&cfg, [s, s + 1, s + 2]).map_err(|e| e.to_string())?;
+            let t =
+                reproduce::tables2_4_with(&cfg, [s, s + 1, s + 2]).map_err(|e| e.to_string())?;
             emit(&t, args.json);
         }
         "fig4" => {
             let curves = reproduce::figure4(20);
             if args.json {
-                say!("{}", serde_json::to_string_pretty(&curves).expect("serializes"));
+                say!(
+                    "{}",
+                    serde_json::to_string_pretty(&curves).expect("serializes")
+                );
             } else {
                 say!("{}", reproduce::figure4_text(&curves));
             }
         }
-        other => return Err(format!("reproduce: '{other}' is not a result; choose table1, table5, fig4 or tables2-4")),
+        other => {
+            return Err(format!(
+                "reproduce: '{other}' is not a result; choose table1, table5, fig4 or tables2-4"
+            ))
+        }
     }
     Ok(())
 }
