@@ -34,7 +34,9 @@ pub struct ChannelSummary {
     pub allan: AllanCurve,
     /// Both identifications.
     pub noise: Identification,
-    /// Preferred estimates: the fit where it resolves a term, else the paper's read-out.
+    /// Preferred estimates: the fit where it resolves a term, else the paper's read-out;
+    /// bias instability from the fit only, because the read-out B = σ_min/0.664 is the
+    /// bias drift rescaled whether or not the curve has a flat floor (it stays in `noise`).
     pub best: NoiseTerms,
     /// The paper's "bias drift": the Allan minimum in °/h, and its τ (s).
     pub bias_drift_deg_h: f64,
@@ -51,19 +53,21 @@ pub fn summarize(y: &[f64], tau0_s: f64, grid: &TauGrid) -> Result<ChannelSummar
     let allan = oadev(y, tau0_s, grid).map_err(SummaryError::Allan)?;
     let noise = identify(&allan).map_err(SummaryError::Identify)?;
     let (f, r) = (&noise.fit, &noise.readout);
-    let best = NoiseTerms {
+    let mut best = NoiseTerms {
         quantization_deg: prefer(f.quantization_deg, r.quantization_deg),
         arw_deg_rt_h: prefer(f.arw_deg_rt_h, r.arw_deg_rt_h),
-        bias_instability_deg_h: prefer(f.bias_instability_deg_h, r.bias_instability_deg_h),
+        bias_instability_deg_h: f.bias_instability_deg_h,
         rrw_deg_h_rt_h: prefer(f.rrw_deg_h_rt_h, r.rrw_deg_h_rt_h),
         rate_ramp_deg_h2: prefer(f.rate_ramp_deg_h2, r.rate_ramp_deg_h2),
-        unresolved: f
-            .unresolved
-            .iter()
-            .filter(|u| r.get(u.term).is_none())
-            .cloned()
-            .collect(),
+        unresolved: Vec::new(),
     };
+    // Why each term left out is missing: the fit's reason.
+    best.unresolved = f
+        .unresolved
+        .iter()
+        .filter(|u| best.get(u.term).is_none())
+        .cloned()
+        .collect();
     let (k, min) = allan
         .adev
         .iter()

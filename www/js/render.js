@@ -26,6 +26,16 @@ export function fmt(v) {
   return a !== 0 && (a < 1e-3 || a >= 1e6) ? v.toExponential(3) : v.toPrecision(4);
 }
 
+/** A value with its standard error, both rounded to the error's second significant digit
+ * (0.08344 ± 0.00019, 601.1 ± 5.1); exponential form outside 1e-6..1e6. */
+export function fmtPair(v, se) {
+  if (!(Number.isFinite(v) && Number.isFinite(se) && se > 0)) return `${fmt(v)} ± ${fmt(se)}`;
+  const digits = 1 - Math.floor(Math.log10(se));
+  if (digits > 8 || Math.abs(v) >= 1e6 || se >= 1e6) return `${v.toExponential(3)} ± ${se.toExponential(1)}`;
+  const d = Math.max(0, digits);
+  return `${v.toFixed(d)} ± ${se.toFixed(d)}`;
+}
+
 /** Fills `<table data-result=name>` from `{head: [...], rows: [[...]], caption?}`. */
 export function table(name, data) {
   const el = document.querySelector(`table[data-result="${name}"]`);
@@ -51,7 +61,7 @@ export function table(name, data) {
       if (i === 0) cell.scope = 'row';
       // A measured value arrives as {v, se}: shown as "v ± se", its value in data-value.
       const measured = v !== null && typeof v === 'object';
-      cell.textContent = measured ? `${fmt(v.v)} ± ${fmt(v.se)}` : fmt(v);
+      cell.textContent = measured ? fmtPair(v.v, v.se) : fmt(v);
       const num = measured ? v.v : v;
       if (typeof num === 'number') cell.dataset.value = String(num);
       tr.append(cell);
