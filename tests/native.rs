@@ -1,14 +1,6 @@
 //! Runs every shared check of `gyroarray-tests` natively.
 
-fn run(name: &str) {
-    let (_, check) = gyroarray_tests::ALL
-        .iter()
-        .find(|(n, _)| *n == name)
-        .expect("check exists");
-    if let Err(e) = check() {
-        panic!("{name}: {e}");
-    }
-}
+use gyroarray_tests::run;
 
 #[test]
 fn bad_configs() {

@@ -1,20 +1,13 @@
 //! `gyroarray gain`: the steady-state gain, its bandwidth and the combination weights.
 
-use std::path::PathBuf;
-
 use gyroarray::fusion;
 
 use crate::io;
 
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("source").required(true).args(["config", "preset"])))]
 pub struct Args {
-    /// Config file (JSON).
-    #[arg(long)]
-    config: Option<PathBuf>,
-    /// A named preset.
-    #[arg(long)]
-    preset: Option<String>,
+    #[command(flatten)]
+    source: io::Source,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -24,7 +17,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), String> {
-    let cfg = io::load_config(args.config.as_deref(), args.preset.as_deref())?;
+    let cfg = args.source.load()?;
     let model = cfg.validate().map_err(|e| e.to_string())?;
     let r = fusion::gain_report(&model, args.trace).map_err(|e| e.to_string())?;
     if args.json {

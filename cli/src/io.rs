@@ -12,7 +12,28 @@ pub fn read_text(path: &Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The config from `--config FILE` or `--preset NAME` (exactly one is given, clap checks).
+/// `--config FILE | --preset NAME`, exactly one (clap checks), for the commands that take a
+/// whole array.
+#[derive(clap::Args)]
+#[group(required = true, multiple = false)]
+pub struct Source {
+    /// Config file (JSON, see README).
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    /// A named preset (see `gyroarray preset --help`): table1-rho0, table1-rho0.2,
+    /// table1-rho-0.13, table1-rho-0.142, experiment, figure2.
+    #[arg(long)]
+    pub preset: Option<String>,
+}
+
+impl Source {
+    /// The config it names.
+    pub fn load(&self) -> Result<ArrayConfig, String> {
+        load_config(self.config.as_deref(), self.preset.as_deref())
+    }
+}
+
+/// The config from `--config FILE` or `--preset NAME`.
 pub fn load_config(config: Option<&Path>, preset: Option<&str>) -> Result<ArrayConfig, String> {
     match (config, preset) {
         (Some(path), _) => ArrayConfig::from_json(&read_text(path)?)

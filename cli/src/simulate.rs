@@ -12,14 +12,9 @@ use crate::io;
 const CHUNK: usize = 1 << 14;
 
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("source").required(true).args(["config", "preset"])))]
 pub struct Args {
-    /// Config file (JSON, see README).
-    #[arg(long)]
-    config: Option<PathBuf>,
-    /// A named preset: table1-rho0, table1-rho0.2, table1-rho-0.13, table1-rho-0.142, experiment.
-    #[arg(long)]
-    preset: Option<String>,
+    #[command(flatten)]
+    source: io::Source,
     /// Override the config's seed.
     #[arg(long)]
     seed: Option<u64>,
@@ -29,7 +24,7 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> Result<(), String> {
-    let mut cfg = io::load_config(args.config.as_deref(), args.preset.as_deref())?;
+    let mut cfg = args.source.load()?;
     if let Some(seed) = args.seed {
         cfg.seed = seed;
     }

@@ -203,7 +203,7 @@ pub(crate) fn check_input(y: &[f64], series: &'static str, tau0_s: f64) -> Resul
     if let Some((index, &value)) = y
         .iter()
         .enumerate()
-        .find(|(_, v)| !(v.abs() <= MAX_ABS_SAMPLE))
+        .find(|(_, v)| !v.is_finite() || v.abs() > MAX_ABS_SAMPLE)
     {
         return Err(AllanError::NonFiniteSample {
             series,

@@ -361,6 +361,7 @@ mod tests {
     /// spread at 4× the record length is smaller: the estimator is consistent. The paper's
     /// method is only required to run; its spread is what the page's Monte Carlo shows.
     #[test]
+    #[allow(clippy::needless_range_loop)] // (i, j) index three matrices at once
     fn allan_covariance_recovers_the_matrix_and_its_spread_shrinks_with_the_record() {
         let short = monte_carlo(&array(1800.0, 10), 8).unwrap();
         let long = monte_carlo(&array(7200.0, 20), 8).unwrap();

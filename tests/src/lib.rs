@@ -30,3 +30,17 @@ pub const ALL: &[(&str, Check)] = &[
     (".npy files written by NumPy", npy_files::check_all),
     ("bad input files give their errors", bad_inputs::check_all),
 ];
+
+/// Runs the check named `name`, panicking with its failure (for the test harnesses).
+///
+/// # Panics
+/// If the check fails or no check has that name.
+pub fn run(name: &str) {
+    let (_, check) = ALL
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no check named {name}"));
+    if let Err(e) = check() {
+        panic!("{name}: {e}");
+    }
+}

@@ -5,15 +5,7 @@ use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-fn run(name: &str) {
-    let (_, check) = gyroarray_tests::ALL
-        .iter()
-        .find(|(n, _)| *n == name)
-        .expect("check exists");
-    if let Err(e) = check() {
-        panic!("{name}: {e}");
-    }
-}
+use gyroarray_tests::run;
 
 #[wasm_bindgen_test]
 fn bad_configs() {
