@@ -4,7 +4,7 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
-import { readFileSync, writeFileSync, mkdtempSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
@@ -98,4 +98,25 @@ test('a shared URL reopens the same run (same CSV bytes)', async () => {
   assert.deepEqual([...problems, ...again.problems], []);
   await page.close();
   await again.page.close();
+});
+
+test('after a run every chart canvas of the analysis has ink', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  const ids = await page.$$eval('canvas', (cs) => cs.map((c) => c.id));
+  assert.deepEqual(ids.sort(), ['corr-allan', 'corr-paper', 'corr-truth', 'fig11', 'fig12', 'fig2', 'fig4', 'fig5a', 'fig5b', 'fig9']);
+  for (const id of ids) {
+    const inked = await inkedPixels(page, `#${id}`);
+    assert.ok(inked > 2000, `${id}: only ${inked} non-white pixels`);
+  }
+  await screenshot(page, 'all-sections');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('no module of the page inserts HTML from strings', () => {
+  for (const f of readdirSync(join(ROOT, 'www/js'))) {
+    const text = readFileSync(join(ROOT, 'www/js', f), 'utf8');
+    assert.doesNotMatch(text, /innerHTML|outerHTML|insertAdjacentHTML|document\.write/, f);
+  }
 });
