@@ -25,7 +25,7 @@ const EXACT_RATIO: f64 = 16.0;
 /// Number of source products (s ≤ t over the 4 noise sources).
 const PRODUCTS: usize = 10;
 
-type Acc = [f64; PRODUCTS];
+pub(crate) type Acc = [f64; PRODUCTS];
 
 /// Spectral shapes p_s(x) of quantization, ARW, bias instability and RRW.
 fn sources(x: f64, tau0: f64) -> [f64; 4] {

@@ -218,6 +218,28 @@ fn to_terms(sol: &Solution, se: &[f64], dropped: &[Option<Reason>; 5]) -> NoiseT
     out
 }
 
+/// [`spectral_integrals`] with a one-entry memo: the integrals depend only on the cluster
+/// sizes and τ₀, and a page run fits many curves on the same grid (the gyros, the combined
+/// outputs), so all but the first reuse them. Same values, computed once.
+fn integrals_for(m: &[usize], tau0: f64) -> Vec<super::correlation::Acc> {
+    use std::cell::RefCell;
+    type Entry = (Vec<usize>, u64, Vec<super::correlation::Acc>);
+    thread_local! {
+        static LAST: RefCell<Option<Entry>> = const { RefCell::new(None) };
+    }
+    LAST.with(|last| {
+        let mut last = last.borrow_mut();
+        if let Some((cm, ct, v)) = last.as_ref() {
+            if cm.as_slice() == m && *ct == tau0.to_bits() {
+                return v.clone();
+            }
+        }
+        let v = spectral_integrals(m, tau0);
+        *last = Some((m.to_vec(), tau0.to_bits(), v.clone()));
+        v
+    })
+}
+
 /// Generalized least-squares fit of
 /// σ²(τ) = 3Q²/τ² + N²/τ + (2 ln 2/π)B² + K²τ/3 + R²τ²/2
 /// (IEEE Std 952 Annex C, model.md §5) to the Allan variance σ̂² of every curve point.
@@ -242,7 +264,7 @@ pub fn fit(curve: &AllanCurve) -> Result<(NoiseTerms, FitSummary), IdentifyError
         tau: &curve.tau_s,
         avar: curve.adev.iter().map(|a| a * a).collect(),
         edf: &curve.edf,
-        integrals: spectral_integrals(&curve.m, tau0),
+        integrals: integrals_for(&curve.m, tau0),
     };
     let mut allowed = 0b11111u32;
     let mut dropped: [Option<Reason>; 5] = [None; 5];
