@@ -187,11 +187,13 @@ pub fn frequency_response(
     Ok(out)
 }
 
-/// `n_points` frequencies evenly spaced from 0 to Nyquist 1/(2T), both included.
-///
-/// # Errors
-/// `n_points` < 2, bad period.
-pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
+/// `n_points` frequencies f(i/(n_points − 1)) for i = 0 … n_points − 1, the last exactly at
+/// Nyquist 1/(2T); `at(x)` maps x ∈ [0, 1) to a fraction of Nyquist.
+fn nyquist_grid(
+    period_s: f64,
+    n_points: usize,
+    at: impl Fn(f64) -> f64,
+) -> Result<Vec<f64>, FreqError> {
     if !(period_s.is_finite() && period_s > 0.0) {
         return Err(FreqError::BadPeriod { period_s });
     }
@@ -205,10 +207,18 @@ pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError
             if i + 1 == n_points {
                 nyq
             } else {
-                nyq * i as f64 / last
+                nyq * at(i as f64 / last)
             }
         })
         .collect())
+}
+
+/// `n_points` frequencies evenly spaced from 0 to Nyquist 1/(2T), both included.
+///
+/// # Errors
+/// `n_points` < 2, bad period.
+pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
+    nyquist_grid(period_s, n_points, |x| x)
 }
 
 /// `n_points` frequencies log-spaced from Nyquist·10^(−`decades`) to Nyquist, both included.
@@ -216,23 +226,13 @@ pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError
 /// # Errors
 /// `n_points` < 2, bad period, `decades` not finite and positive.
 pub fn log_grid(period_s: f64, decades: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
-    if !(period_s.is_finite() && period_s > 0.0) {
-        return Err(FreqError::BadPeriod { period_s });
-    }
-    if n_points < 2 || !(decades.is_finite() && decades > 0.0) {
+    // The period is checked first, as before the grids shared `nyquist_grid`.
+    if period_s.is_finite() && period_s > 0.0 && !(decades.is_finite() && decades > 0.0) {
         return Err(FreqError::BadGrid { n_points });
     }
-    let nyq = 0.5 / period_s;
-    let last = (n_points - 1) as f64;
-    Ok((0..n_points)
-        .map(|i| {
-            if i + 1 == n_points {
-                nyq
-            } else {
-                nyq * libm::pow(10.0, -decades * (1.0 - i as f64 / last))
-            }
-        })
-        .collect())
+    nyquist_grid(period_s, n_points, |x| {
+        libm::pow(10.0, -decades * (1.0 - x))
+    })
 }
 
 /// Decades below Nyquist covered by the bandwidth search grid.

@@ -3,7 +3,6 @@
 use gyroarray::config::ArrayConfig;
 use gyroarray::model::{ModelError, PAGE_MAX_RECORD_VALUES};
 use gyroarray::presets;
-use gyroarray::record::Record;
 use gyroarray::{correlation, csv, sim};
 
 use crate::views;
@@ -52,12 +51,6 @@ pub fn preset_config(name: &str) -> Result<String, JsError> {
     presets::preset(name)
         .map(|c| c.to_json())
         .ok_or_else(|| JsError::new(&format!("'{name}' is not a preset")))
-}
-
-/// Largest gyros × samples the page simulates.
-#[wasm_bindgen(js_name = pageMaxRecordValues)]
-pub fn page_max_record_values() -> f64 {
-    PAGE_MAX_RECORD_VALUES as f64
 }
 
 fn validated(json: &str) -> Result<gyroarray::model::ArrayModel, JsError> {
@@ -166,66 +159,15 @@ pub fn figure4(rhos: Vec<f64>, n_max: usize) -> Result<String, JsError> {
 /// Both correlation estimators over `runs` seeds of `json`'s array: mean and spread.
 #[wasm_bindgen(js_name = monteCarlo)]
 pub fn monte_carlo(json: &str, runs: usize) -> Result<String, JsError> {
-    let cfg = ArrayConfig::from_json(json).map_err(|e| model_error(&e))?;
-    validated(json)?;
-    let mc = correlation::monte_carlo(&cfg, runs).map_err(|e| JsError::new(&e.to_string()))?;
+    let model = validated(json)?;
+    let mc =
+        correlation::monte_carlo(model.config(), runs).map_err(|e| JsError::new(&e.to_string()))?;
     Ok(serde_json::to_string(&mc).expect("monte carlo serializes"))
 }
 
-/// A simulated record, owned by the worker that computed it.
-#[wasm_bindgen]
-pub struct Simulation {
-    record: Record,
-}
-
-#[wasm_bindgen]
-impl Simulation {
-    /// Validates `json` (page record limit) and simulates it.
-    #[wasm_bindgen(constructor)]
-    pub fn new(json: &str) -> Result<Simulation, JsError> {
-        let cfg = ArrayConfig::from_json(json).map_err(|e| model_error(&e))?;
-        let model = cfg
-            .validate_with_limit(PAGE_MAX_RECORD_VALUES)
-            .map_err(|e| model_error(&e))?;
-        Ok(Simulation {
-            record: sim::simulate(&model),
-        })
-    }
-
-    /// Number of gyros.
-    pub fn gyros(&self) -> usize {
-        self.record.channels.len()
-    }
-
-    /// Samples per gyro.
-    pub fn samples(&self) -> usize {
-        self.record.len()
-    }
-
-    /// Sample rate (Hz).
-    #[wasm_bindgen(js_name = sampleRateHz)]
-    pub fn sample_rate_hz(&self) -> f64 {
-        self.record.sample_rate_hz
-    }
-
-    /// Rate samples of gyro `i` (0-based), °/s.
-    pub fn channel(&self, i: usize) -> Result<Vec<f64>, JsError> {
-        self.record.channels.get(i).cloned().ok_or_else(|| {
-            JsError::new(&format!(
-                "gyro index {i}: the array has {} gyros",
-                self.gyros()
-            ))
-        })
-    }
-
-    /// The true input rate, °/s.
-    #[wasm_bindgen(js_name = trueRate)]
-    pub fn true_rate(&self) -> Vec<f64> {
-        self.record.true_rate.clone().unwrap_or_default()
-    }
-
-    /// The record as CSV, byte-identical to `gyroarray simulate` for the same config.
-    pub fn csv(&self) -> String {
-        csv::to_csv(&self.record)
-    }
+/// Simulates `json` (page record limit) and returns the record as CSV, byte-identical to
+/// `gyroarray simulate` for the same config.
+#[wasm_bindgen(js_name = simulateCsv)]
+pub fn simulate_csv(json: &str) -> Result<String, JsError> {
+    Ok(csv::to_csv(&sim::simulate(&validated(json)?)))
 }

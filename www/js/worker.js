@@ -1,6 +1,6 @@
 // Module worker: computes with its own instance of the wasm module. It never draws
 // (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { Simulation, analyse, analyseData, gainViews, monteCarlo, panicForTests, reproduce } from '../pkg/gyroarray_web.js';
+import init, { analyse, analyseData, gainViews, monteCarlo, panicForTests, reproduce, simulateCsv } from '../pkg/gyroarray_web.js';
 
 const ready = init();
 
@@ -17,13 +17,8 @@ const jobs = {
   panic: () => panicForTests(),
   reproduce: ({ name }) => JSON.parse(reproduce(name)),
   async csv({ config }) {
-    const sim = new Simulation(config);
-    try {
-      const text = sim.csv();
-      return { text, sha256: await sha256Hex(text) };
-    } finally {
-      sim.free();
-    }
+    const text = simulateCsv(config);
+    return { text, sha256: await sha256Hex(text) };
   },
 };
 

@@ -114,7 +114,7 @@ impl ArrayModel {
         for (i, (&tc, &bi)) in bias_corr_time_s.iter().zip(&bias_instability).enumerate() {
             if bi > 0.0 && tc <= 0.0 {
                 return Err(out_of_range(
-                    &indexed("bias_corr_time_s", i, n, &config.bias_corr_time_s),
+                    &indexed("bias_corr_time_s", i, &config.bias_corr_time_s),
                     tc,
                     "a correlation time is positive (s)".into(),
                 ));
@@ -132,7 +132,7 @@ impl ArrayModel {
             .position(|&q| q > 0.0 && q < MIN_QUANTIZATION_DEG_S)
         {
             return Err(out_of_range(
-                &indexed("quantization_deg_s", i, n, &config.quantization_deg_s),
+                &indexed("quantization_deg_s", i, &config.quantization_deg_s),
                 quantization[i],
                 format!(
                     "a quantization step is 0 (none) or at least {MIN_QUANTIZATION_DEG_S:e} °/s"
@@ -325,7 +325,7 @@ fn whole_samples(duration: f64, rate: f64) -> Result<usize, ModelError> {
     Ok(rounded as usize)
 }
 
-fn indexed(field: &str, i: usize, _n: usize, v: &PerGyro) -> String {
+fn indexed(field: &str, i: usize, v: &PerGyro) -> String {
     match v {
         PerGyro::Shared(_) => field.to_string(),
         PerGyro::Each(_) => format!("{field}[{}]", i + 1),
@@ -345,7 +345,7 @@ fn expand(field: &str, v: &PerGyro, n: usize) -> Result<Vec<f64>, ModelError> {
         }
     };
     for (i, &x) in values.iter().enumerate() {
-        finite(&indexed(field, i, n, v), x)?;
+        finite(&indexed(field, i, v), x)?;
     }
     Ok(values)
 }
@@ -360,7 +360,7 @@ fn per_gyro(
     let values = expand(field, v, n)?;
     if let Some(i) = values.iter().position(|&x| x < 0.0) {
         return Err(out_of_range(
-            &indexed(field, i, n, v),
+            &indexed(field, i, v),
             values[i],
             "it must be 0 (absent) or positive".into(),
         ));
