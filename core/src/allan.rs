@@ -29,15 +29,17 @@ mod covariance;
 mod edf;
 mod error;
 mod grid;
+mod sums;
 #[cfg(test)]
 pub(crate) mod testdata;
 #[cfg(test)]
 mod tests;
 
-pub use covariance::{allan_covariance, AllanCovCurve};
+pub use covariance::{allan_covariance, allan_covariance_matrix, AllanCovCurve};
 pub use edf::{edf_overlapping, NoiseType};
 pub use error::AllanError;
 pub use grid::{TauGrid, MAX_PER_DECADE};
+use sums::{centred_cumsum, second_difference};
 
 use serde::{Deserialize, Serialize};
 
@@ -195,18 +197,21 @@ pub fn confidence_interval(dev: f64, edf: f64, confidence: f64) -> (f64, f64) {
     )
 }
 
-/// Checks τ₀ and the samples; `series` names the input in messages.
-pub(crate) fn check_input(y: &[f64], series: &'static str, tau0_s: f64) -> Result<(), AllanError> {
+/// Checks τ₀ and the samples (`series` names the input in messages) and returns their
+/// mean, from the same pass over the samples.
+pub(crate) fn check_input(y: &[f64], series: &str, tau0_s: f64) -> Result<f64, AllanError> {
     if !(tau0_s.is_finite() && tau0_s > 0.0) {
         return Err(AllanError::InvalidSamplePeriod { tau0_s });
     }
-    if let Some((index, &value)) = y
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !v.is_finite() || v.abs() > MAX_ABS_SAMPLE)
-    {
+    let (sum, bounded) = sums::sum_and_bounded(y, MAX_ABS_SAMPLE);
+    if !bounded {
+        let (index, &value) = y
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.abs() <= MAX_ABS_SAMPLE))
+            .expect("a sample out of bounds");
         return Err(AllanError::NonFiniteSample {
-            series,
+            series: series.to_string(),
             index,
             value,
         });
@@ -217,75 +222,15 @@ pub(crate) fn check_input(y: &[f64], series: &'static str, tau0_s: f64) -> Resul
             min: 3,
         });
     }
-    Ok(())
-}
-
-/// Cumulative sum S_0 = 0, S_{k+1} = S_k + (y_k − ȳ): the angle θ_k/τ₀ without the
-/// mean rate.
-pub(crate) fn centred_cumsum(y: &[f64]) -> Vec<f64> {
-    let mean = y.iter().sum::<f64>() / y.len() as f64;
-    let mut s = Vec::with_capacity(y.len() + 1);
-    let mut acc = 0.0;
-    s.push(acc);
-    for &v in y {
-        acc += v - mean;
-        s.push(acc);
-    }
-    s
-}
-
-/// Second difference S_{k+2m} − 2S_{k+m} + S_k = m·(ȳ_{k+m} − ȳ_k) of the cumulative sum.
-#[inline]
-pub(crate) fn second_difference(s: &[f64], k: usize, m: usize) -> f64 {
-    s[k + 2 * m] - 2.0 * s[k + m] + s[k]
-}
-
-/// Cluster sizes whose overlapping sums share one sweep over the cumulative sum.
-pub(crate) const LANES: usize = 4;
-
-/// Σ_k d_k(m)² over k = 0 … M − 2m (d the [`second_difference`] of `s`, M = len(s) − 1)
-/// for each m of `ms` (ascending), [`LANES`] cluster sizes per sweep over `s`. Each sum
-/// is still accumulated in index order, so every value is bit-identical to summing one m
-/// at a time; the [`LANES`] independent sums side by side hide the latency of the
-/// floating-point add that bounds a single sum, and share the reads of S_k.
-fn overlapping_sums(s: &[f64], ms: &[usize]) -> Vec<f64> {
-    let len = s.len() - 1;
-    let mut out = Vec::with_capacity(ms.len());
-    for group in ms.chunks(LANES) {
-        // −0.0 is where `Iterator::sum` starts for f64.
-        let mut acc = [-0.0; LANES];
-        // A short last group repeats its largest m; the extra sums are dropped.
-        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
-        // Terms every m of the group has; the largest m has the fewest.
-        let common = len - 2 * m[LANES - 1] + 1;
-        let s0 = &s[..common];
-        let s1: [&[f64]; LANES] = core::array::from_fn(|i| &s[m[i]..][..common]);
-        let s2: [&[f64]; LANES] = core::array::from_fn(|i| &s[2 * m[i]..][..common]);
-        for k in 0..common {
-            for i in 0..LANES {
-                let d = s2[i][k] - 2.0 * s1[i][k] + s0[k];
-                acc[i] += d * d;
-            }
-        }
-        for (a, &m) in acc.iter_mut().zip(group) {
-            for k in common..len - 2 * m + 1 {
-                let d = second_difference(s, k, m);
-                *a += d * d;
-            }
-        }
-        out.extend_from_slice(&acc[..group.len()]);
-    }
-    out
+    Ok(sum / y.len() as f64)
 }
 
 /// Non-overlapping Allan variance from the cumulative sum for cluster size m.
 fn allan_variance(s: &[f64], m: usize, stride: usize, n_terms: usize) -> f64 {
-    let sum: f64 = (0..n_terms)
-        .map(|j| {
-            let d = second_difference(s, j * stride, m);
-            d * d
-        })
-        .sum();
+    let sum = sums::lane_sum_of(n_terms, |j| {
+        let d = second_difference(s, j * stride, m);
+        d * d
+    });
     sum / (2.0 * (m as f64 * m as f64) * n_terms as f64)
 }
 
@@ -296,16 +241,16 @@ fn allan_curve(
     grid: &TauGrid,
     options: &AllanOptions,
 ) -> Result<AllanCurve, AllanError> {
-    check_input(y, "y", tau0_s)?;
+    let mean = check_input(y, "y", tau0_s)?;
     let confidence = options.confidence;
     if !(confidence > 0.0 && confidence < 1.0) {
         return Err(AllanError::InvalidConfidence { confidence });
     }
     let len = y.len();
     let ms = grid.cluster_sizes(tau0_s, len, estimator.max_m(len))?;
-    let s = centred_cumsum(y);
+    let s = centred_cumsum(y, mean);
     let sums = match estimator {
-        Estimator::Overlapping => overlapping_sums(&s, &ms),
+        Estimator::Overlapping => sums::overlapping_sums(&s, &ms),
         Estimator::NonOverlapping => Vec::new(),
     };
     let mut curve = AllanCurve::with_capacity(ms.len());

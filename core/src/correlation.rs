@@ -21,7 +21,7 @@ use core::fmt;
 use nalgebra::{Matrix2, Vector2};
 use serde::Serialize;
 
-use crate::allan::{allan_covariance, oadev, AllanError, TauGrid};
+use crate::allan::{allan_covariance_matrix, oadev, AllanError, TauGrid};
 use crate::config::ArrayConfig;
 use crate::identify::{identify, IdentifyError};
 use crate::model::ModelError;
@@ -200,18 +200,8 @@ fn fit_r_q(tau: &[f64], ac: &[f64], var_scale: &[f64]) -> (f64, f64) {
 pub fn allan_method(channels: &[Vec<f64>], period_s: f64) -> Result<Estimate, CorrelationError> {
     let n = check(channels)?;
     let len = channels[0].len() as f64;
-    let mut curves = vec![vec![None; n]; n];
-    for i in 0..n {
-        for j in 0..=i {
-            curves[i][j] = Some(allan_covariance(
-                &channels[i],
-                &channels[j],
-                period_s,
-                &TauGrid::Octave,
-            )?);
-        }
-    }
-    let get = |i: usize, j: usize| curves[i.max(j)][i.min(j)].as_ref().expect("computed");
+    let curves = allan_covariance_matrix(channels, period_s, &TauGrid::Octave)?;
+    let get = |i: usize, j: usize| &curves[i.max(j)][i.min(j)];
     let mut r = vec![vec![0.0; n]; n];
     let mut q = vec![vec![0.0; n]; n];
     for i in 0..n {

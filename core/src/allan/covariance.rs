@@ -1,7 +1,8 @@
 //! Allan covariance of two rate channels (Vaccaro & Zaki, Sensors 2017, 17(2), 352;
 //! model.md §6).
 
-use super::{centred_cumsum, check_input, second_difference, AllanError, TauGrid, LANES};
+use super::sums::{centred_cumsum, cross_sums, overlapping_sums};
+use super::{check_input, AllanError, TauGrid};
 use serde::{Deserialize, Serialize};
 
 /// Allan covariance against τ. All vectors have one entry per τ.
@@ -39,66 +40,92 @@ pub fn allan_covariance(
     tau0_s: f64,
     grid: &TauGrid,
 ) -> Result<AllanCovCurve, AllanError> {
-    check_input(y1, "y1", tau0_s)?;
-    check_input(y2, "y2", tau0_s)?;
-    if y1.len() != y2.len() {
-        return Err(AllanError::LengthMismatch {
-            len1: y1.len(),
-            len2: y2.len(),
-        });
-    }
-    let len = y1.len();
-    let ms = grid.cluster_sizes(tau0_s, len, (len - 1) / 2)?;
-    let (s1, s2) = (centred_cumsum(y1), centred_cumsum(y2));
-    let mut out = AllanCovCurve {
-        tau_s: Vec::with_capacity(ms.len()),
-        m: Vec::with_capacity(ms.len()),
-        value: Vec::with_capacity(ms.len()),
-        n_terms: Vec::with_capacity(ms.len()),
-    };
-    let sums = cross_sums(&s1, &s2, &ms);
-    for (m, sum) in ms.into_iter().zip(sums) {
-        let n_terms = len - 2 * m + 1;
-        out.tau_s.push(m as f64 * tau0_s);
-        out.m.push(m);
-        out.value
-            .push(sum / (2.0 * (m as f64 * m as f64) * n_terms as f64));
-        out.n_terms.push(n_terms);
-    }
-    Ok(out)
+    let cumsums = Cumsums::new(&[("y1", y1), ("y2", y2)], tau0_s)?;
+    let ms = cumsums.cluster_sizes(tau0_s, grid)?;
+    Ok(cumsums.curve(0, 1, tau0_s, &ms))
 }
 
-/// Σ_k d¹_k(m)·d²_k(m) over k = 0 … M − 2m (d the second differences of `s1`, `s2`, of
-/// equal length M + 1) for each m of `ms` (ascending), [`LANES`] cluster sizes per sweep
-/// as in `overlapping_sums`: each sum in index order (bit-identical to one m at a time).
-fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
-    let len = s1.len() - 1;
-    let term = |k: usize, m: usize| second_difference(s1, k, m) * second_difference(s2, k, m);
-    let mut out = Vec::with_capacity(ms.len());
-    for group in ms.chunks(LANES) {
-        // −0.0 is where `Iterator::sum` starts for f64.
-        let mut acc = [-0.0; LANES];
-        // A short last group repeats its largest m; the extra sums are dropped.
-        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
-        let common = len - 2 * m[LANES - 1] + 1;
-        let (a0, b0) = (&s1[..common], &s2[..common]);
-        let a1: [&[f64]; LANES] = core::array::from_fn(|i| &s1[m[i]..][..common]);
-        let a2: [&[f64]; LANES] = core::array::from_fn(|i| &s1[2 * m[i]..][..common]);
-        let b1: [&[f64]; LANES] = core::array::from_fn(|i| &s2[m[i]..][..common]);
-        let b2: [&[f64]; LANES] = core::array::from_fn(|i| &s2[2 * m[i]..][..common]);
-        for k in 0..common {
-            for i in 0..LANES {
-                let da = a2[i][k] - 2.0 * a1[i][k] + a0[k];
-                let db = b2[i][k] - 2.0 * b1[i][k] + b0[k];
-                acc[i] += da * db;
-            }
+/// Allan covariances of every pair of `channels` (equal lengths, the same samples), as in
+/// [`allan_covariance`] but with each channel's cumulative sum built once: entry `[i][j]`,
+/// j ≤ i, is AC_ij (so `[i][i]` is channel i's Allan variance). Channels are named
+/// `y1`, `y2`, … in errors.
+///
+/// # Errors
+/// As [`allan_covariance`], for any channel; no channel at all is too few samples.
+pub fn allan_covariance_matrix(
+    channels: &[Vec<f64>],
+    tau0_s: f64,
+    grid: &TauGrid,
+) -> Result<Vec<Vec<AllanCovCurve>>, AllanError> {
+    let names: Vec<String> = (1..=channels.len()).map(|c| format!("y{c}")).collect();
+    let named: Vec<(&str, &[f64])> = names
+        .iter()
+        .zip(channels)
+        .map(|(name, y)| (name.as_str(), y.as_slice()))
+        .collect();
+    let cumsums = Cumsums::new(&named, tau0_s)?;
+    let ms = cumsums.cluster_sizes(tau0_s, grid)?;
+    Ok((0..channels.len())
+        .map(|i| (0..=i).map(|j| cumsums.curve(i, j, tau0_s, &ms)).collect())
+        .collect())
+}
+
+/// Checked channels of one length and their centred cumulative sums.
+struct Cumsums {
+    len: usize,
+    s: Vec<Vec<f64>>,
+}
+
+impl Cumsums {
+    fn new(channels: &[(&str, &[f64])], tau0_s: f64) -> Result<Self, AllanError> {
+        let mut means = Vec::with_capacity(channels.len());
+        for &(name, y) in channels {
+            means.push(check_input(y, name, tau0_s)?);
         }
-        for (a, &m) in acc.iter_mut().zip(group) {
-            for k in common..len - 2 * m + 1 {
-                *a += term(k, m);
-            }
+        let Some(&(_, first)) = channels.first() else {
+            return Err(AllanError::TooFewSamples { len: 0, min: 3 });
+        };
+        if let Some(&(_, other)) = channels.iter().find(|(_, y)| y.len() != first.len()) {
+            return Err(AllanError::LengthMismatch {
+                len1: first.len(),
+                len2: other.len(),
+            });
         }
-        out.extend_from_slice(&acc[..group.len()]);
+        Ok(Cumsums {
+            len: first.len(),
+            s: channels
+                .iter()
+                .zip(means)
+                .map(|(&(_, y), mean)| centred_cumsum(y, mean))
+                .collect(),
+        })
     }
-    out
+
+    fn cluster_sizes(&self, tau0_s: f64, grid: &TauGrid) -> Result<Vec<usize>, AllanError> {
+        grid.cluster_sizes(tau0_s, self.len, (self.len - 1) / 2)
+    }
+
+    fn curve(&self, i: usize, j: usize, tau0_s: f64, ms: &[usize]) -> AllanCovCurve {
+        let sums = if i == j {
+            overlapping_sums(&self.s[i], ms)
+        } else {
+            cross_sums(&self.s[i], &self.s[j], ms)
+        };
+        let mut out = AllanCovCurve {
+            tau_s: Vec::with_capacity(ms.len()),
+            m: Vec::with_capacity(ms.len()),
+            value: Vec::with_capacity(ms.len()),
+            n_terms: Vec::with_capacity(ms.len()),
+        };
+        for (&m, sum) in ms.iter().zip(sums) {
+            let n_terms = self.len - 2 * m + 1;
+            out.tau_s.push(m as f64 * tau0_s);
+            out.m.push(m);
+            // m² in f64: m·m overflows a 32-bit usize (wasm) from m = 65 536 on.
+            out.value
+                .push(sum / (2.0 * (m as f64 * m as f64) * n_terms as f64));
+            out.n_terms.push(n_terms);
+        }
+        out
+    }
 }

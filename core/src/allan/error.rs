@@ -14,8 +14,8 @@ pub enum AllanError {
     },
     /// A rate sample is NaN or infinite.
     NonFiniteSample {
-        /// Name of the input series (`y`, `y1`, `y2`).
-        series: &'static str,
+        /// Name of the input series (`y`, `y1`, `y2`, `channel 3`).
+        series: String,
         /// Index of the first bad sample.
         index: usize,
         /// Its value.

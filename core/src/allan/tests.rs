@@ -301,12 +301,17 @@ proptest! {
     }
 }
 
-/// Σ_k d_k(m)·e_k(m) one m at a time, in index order: what the sweeps of `LANES` cluster
-/// sizes must reproduce bit for bit.
+/// Σ_k d_k(m)·e_k(m) one m and one term at a time, in the fixed summation order: what
+/// the sweeps of `LANES` cluster sizes, `K_LANES` indices at a time, must reproduce bit
+/// for bit.
 fn one_m_at_a_time(s1: &[f64], s2: &[f64], m: usize) -> f64 {
-    (0..s1.len() - 2 * m)
-        .map(|k| second_difference(s1, k, m) * second_difference(s2, k, m))
-        .sum()
+    sums::lane_sum_of(s1.len() - 2 * m, |k| {
+        second_difference(s1, k, m) * second_difference(s2, k, m)
+    })
+}
+
+fn cumsum(y: &[f64]) -> Vec<f64> {
+    centred_cumsum(y, sums::lane_sum_of(y.len(), |k| y[k]) / y.len() as f64)
 }
 
 #[test]
@@ -315,11 +320,7 @@ fn sweeps_over_several_m_are_bit_identical_to_one_m_at_a_time() {
         let y1 = white(len, 1.0, len as u64);
         let y2 = random_walk(len, 1.0, 3 * len as u64);
         let constant = vec![2.5; len];
-        let (s1, s2, s0) = (
-            centred_cumsum(&y1),
-            centred_cumsum(&y2),
-            centred_cumsum(&constant),
-        );
+        let (s1, s2, s0) = (cumsum(&y1), cumsum(&y2), cumsum(&constant));
         for grid in [
             TauGrid::Octave,
             TauGrid::PerDecade(10),
@@ -339,4 +340,88 @@ fn sweeps_over_several_m_are_bit_identical_to_one_m_at_a_time() {
             }
         }
     }
+}
+
+#[test]
+fn the_dispatched_sweeps_match_the_portable_build_bit_for_bit() {
+    // On a CPU with AVX the dispatched sweeps run the AVX build; elsewhere this compares
+    // the portable build with itself.
+    for len in [5, 64, 1001, 20_003] {
+        let s1 = cumsum(&white(len, 1.0, 9 + len as u64));
+        let s2 = cumsum(&random_walk(len, 0.3, 19 + len as u64));
+        for grid in [TauGrid::Octave, TauGrid::PerDecade(10)] {
+            let ms = grid.cluster_sizes(1.0, len, (len - 1) / 2).unwrap();
+            let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(
+                bits(sums::overlapping_sums(&s1, &ms)),
+                bits(sums::sweeps_portable([&s1], &ms))
+            );
+            assert_eq!(
+                bits(sums::cross_sums(&s1, &s2, &ms)),
+                bits(sums::sweeps_portable([&s1, &s2], &ms))
+            );
+        }
+    }
+}
+
+#[test]
+fn the_fused_check_sums_in_the_fixed_order() {
+    for len in 0..40 {
+        let y = white(len, 3.0, 77 + len as u64);
+        let (sum, bounded) = sums::sum_and_bounded(&y, MAX_ABS_SAMPLE);
+        assert_eq!(sum.to_bits(), sums::lane_sum_of(len, |k| y[k]).to_bits());
+        assert!(bounded);
+        for bad in [f64::NAN, f64::INFINITY, -2e100] {
+            for at in 0..len {
+                let mut z = y.clone();
+                z[at] = bad;
+                assert!(!sums::sum_and_bounded(&z, MAX_ABS_SAMPLE).1, "{len} {at}");
+            }
+        }
+    }
+}
+
+#[test]
+fn covariance_matrix_is_the_pairwise_covariances() {
+    let len = 2001;
+    let base = white(len, 1.0, 5);
+    let channels: Vec<Vec<f64>> = (0..4u64)
+        .map(|c| {
+            let own = random_walk(len, 0.1, 100 + c);
+            base.iter()
+                .zip(own)
+                .map(|(a, b)| 0.5 * a + b + c as f64)
+                .collect()
+        })
+        .collect();
+    let grid = TauGrid::PerDecade(5);
+    let matrix = allan_covariance_matrix(&channels, 0.01, &grid).unwrap();
+    for i in 0..4 {
+        assert_eq!(matrix[i].len(), i + 1);
+        for j in 0..=i {
+            let pair = allan_covariance(&channels[i], &channels[j], 0.01, &grid).unwrap();
+            assert_eq!(matrix[i][j], pair, "{i} {j}");
+        }
+        let o = oadev(&channels[i], 0.01, &grid).unwrap();
+        for (k, v) in matrix[i][i].value.iter().enumerate() {
+            assert_eq!(libm::sqrt(*v).to_bits(), o.adev[k].to_bits());
+        }
+    }
+    let mut bad = channels.clone();
+    bad[2][7] = f64::NAN;
+    let err = allan_covariance_matrix(&bad, 0.01, &grid).unwrap_err();
+    assert!(err.to_string().contains("y3[7] = NaN"), "{err}");
+    bad[2].pop();
+    bad[2][7] = 0.0;
+    assert!(matches!(
+        allan_covariance_matrix(&bad, 0.01, &grid),
+        Err(AllanError::LengthMismatch {
+            len1: 2001,
+            len2: 2000
+        })
+    ));
+    assert!(matches!(
+        allan_covariance_matrix(&[], 0.01, &grid),
+        Err(AllanError::TooFewSamples { len: 0, .. })
+    ));
 }

@@ -1,0 +1,187 @@
+//! The summation kernels behind every Allan estimator: the mean, the centred cumulative
+//! sum, and the sums of second differences over many cluster sizes.
+//!
+//! Summation order (fixed, so native and wasm give the same bits): a sum over k is kept
+//! as [`K_LANES`] partial sums, partial j taking the terms with k ≡ j (mod [`K_LANES`]) in
+//! increasing k, and the partials are added as (p₀ + p₁) + (p₂ + p₃). That order lets the
+//! compiler keep the partials in SIMD registers, hides the latency of the add that bounds a
+//! single running sum, and has about half the rounding error of one running sum.
+//! [`lane_sum_of`] is the plain, one-term-at-a-time statement of the order; the fast sweeps
+//! are tested bit-identical to it.
+
+/// Interleaved partial sums per sum (see the module docs).
+pub(crate) const K_LANES: usize = 4;
+
+/// Cluster sizes whose sums share one sweep over the cumulative sums.
+pub(crate) const LANES: usize = 4;
+
+/// Partial sums of one sum, one per residue k mod [`K_LANES`].
+type Partials = [f64; K_LANES];
+
+/// −0.0 is where `Iterator::sum` starts for f64 (so an empty sum is −0.0).
+const EMPTY: Partials = [-0.0; K_LANES];
+
+/// Total of the partials, in the fixed order (p₀ + p₁) + (p₂ + p₃).
+#[inline]
+fn total(p: &Partials) -> f64 {
+    (p[0] + p[1]) + (p[2] + p[3])
+}
+
+/// Σ_k term(k) for k in 0..n in the fixed summation order, one term at a time: the
+/// reference the fast kernels must reproduce bit for bit.
+pub(crate) fn lane_sum_of(n: usize, term: impl Fn(usize) -> f64) -> f64 {
+    let mut p = EMPTY;
+    for k in 0..n {
+        p[k % K_LANES] += term(k);
+    }
+    total(&p)
+}
+
+/// Σ y in the fixed order, and whether every |y_k| ≤ `max_abs` (false for NaN and ±∞),
+/// in one pass. `max_abs` · len(y) must be finite: then a NaN or ±∞ sample, and only
+/// such a sample, makes the sum non-finite, and the running maxima of |y| catch the rest.
+pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
+    let mut p = EMPTY;
+    let mut largest = [0.0f64; K_LANES];
+    let mut chunks = y.chunks_exact(K_LANES);
+    for c in &mut chunks {
+        for j in 0..K_LANES {
+            p[j] += c[j];
+            // Not f64::max: this form compiles to one SIMD max; NaN is caught by the sum.
+            if c[j].abs() > largest[j] {
+                largest[j] = c[j].abs();
+            }
+        }
+    }
+    for (j, &v) in chunks.remainder().iter().enumerate() {
+        p[j] += v;
+        if v.abs() > largest[j] {
+            largest[j] = v.abs();
+        }
+    }
+    let sum = total(&p);
+    (
+        sum,
+        sum.is_finite() && largest.iter().all(|&a| a <= max_abs),
+    )
+}
+
+/// Cumulative sum S_0 = 0, S_{k+1} = S_k + (y_k − `mean`): the angle θ_k/τ₀ without the
+/// mean rate. A running sum, so S_k is the same however many cluster sizes read it.
+pub(crate) fn centred_cumsum(y: &[f64], mean: f64) -> Vec<f64> {
+    let mut s = Vec::with_capacity(y.len() + 1);
+    let mut acc = 0.0;
+    s.push(acc);
+    for &v in y {
+        acc += v - mean;
+        s.push(acc);
+    }
+    s
+}
+
+/// Second difference S_{k+2m} − 2S_{k+m} + S_k = m·(ȳ_{k+m} − ȳ_k) of the cumulative sum.
+#[inline]
+pub(crate) fn second_difference(s: &[f64], k: usize, m: usize) -> f64 {
+    s[k + 2 * m] - 2.0 * s[k + m] + s[k]
+}
+
+/// Σ_k d_k(m)² over k = 0 … M − 2m (d the [`second_difference`] of `s`, M = len(s) − 1)
+/// for each m of `ms` (ascending), in the fixed summation order.
+pub(super) fn overlapping_sums(s: &[f64], ms: &[usize]) -> Vec<f64> {
+    sweeps([s], ms)
+}
+
+/// Σ_k d¹_k(m)·d²_k(m) over k = 0 … M − 2m (d the second differences of `s1`, `s2`, of
+/// equal length M + 1) for each m of `ms` (ascending), in the fixed summation order.
+pub(super) fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
+    sweeps([s1, s2], ms)
+}
+
+/// Σ_k Π_c d^c_k(m) over the `C` (1 or 2) cumulative sums, for each m of `ms`, as
+/// [`sweeps_portable`]; on x86-64 CPUs with AVX the same code compiled for AVX (256-bit
+/// registers, the same operations in the same order, so the same bits: no FMA).
+fn sweeps<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: `sweeps_avx` only needs AVX, which the CPU has (checked just above).
+        return unsafe { sweeps_avx(s, ms) };
+    }
+    sweeps_portable(s, ms)
+}
+
+/// [`sweeps_portable`] compiled with AVX enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn sweeps_avx<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
+    sweeps_portable(s, ms)
+}
+
+/// [`LANES`] cluster sizes share one sweep over the sums (they share the reads of S_k,
+/// and octave neighbours share more: 2m = m′), [`K_LANES`] consecutive k at a time. The
+/// terms that only the smaller m of a group have are summed one m at a time, `tail`.
+#[inline(always)]
+pub(super) fn sweeps_portable<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
+    let len = s[0].len() - 1;
+    let mut out = Vec::with_capacity(ms.len());
+    for group in ms.chunks(LANES) {
+        // A short last group repeats its largest m; the extra sums are dropped.
+        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
+        // Terms every m of the group has, in whole blocks of K_LANES.
+        let common = len - 2 * m[LANES - 1] + 1;
+        let whole = common - common % K_LANES;
+        // Slices of exactly `whole` values, so the loop below needs no bounds checks.
+        let s0: [&[f64]; C] = core::array::from_fn(|c| &s[c][..whole]);
+        let s1: [[&[f64]; C]; LANES] =
+            core::array::from_fn(|i| core::array::from_fn(|c| &s[c][m[i]..][..whole]));
+        let s2: [[&[f64]; C]; LANES] =
+            core::array::from_fn(|i| core::array::from_fn(|c| &s[c][2 * m[i]..][..whole]));
+        let mut acc = [EMPTY; LANES];
+        for k0 in (0..whole).step_by(K_LANES) {
+            let x0: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s0[c], k0));
+            for i in 0..LANES {
+                let x1: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s1[i][c], k0));
+                let x2: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s2[i][c], k0));
+                for j in 0..K_LANES {
+                    let d: [f64; C] =
+                        core::array::from_fn(|c| x2[c][j] - 2.0 * x1[c][j] + x0[c][j]);
+                    acc[i][j] += d[0] * d[C - 1];
+                }
+            }
+        }
+        for (p, &m) in acc.iter_mut().zip(group) {
+            tail(p, s, m, whole, len - 2 * m + 1);
+        }
+        out.extend(acc[..group.len()].iter().map(total));
+    }
+    out
+}
+
+/// Adds the terms k = `from` … `to` − 1 of cluster size m to `p` (`from` a multiple of
+/// [`K_LANES`], so partial j still takes the k ≡ j).
+#[inline(always)]
+fn tail<const C: usize>(p: &mut Partials, s: [&[f64]; C], m: usize, from: usize, to: usize) {
+    let n = to - from;
+    let whole = n - n % K_LANES;
+    let at =
+        |offset: usize| -> [&[f64]; C] { core::array::from_fn(|c| &s[c][from + offset..][..n]) };
+    let (s0, s1, s2) = (at(0), at(m), at(2 * m));
+    for k0 in (0..whole).step_by(K_LANES) {
+        let x0: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s0[c], k0));
+        let x1: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s1[c], k0));
+        let x2: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s2[c], k0));
+        for j in 0..K_LANES {
+            let d: [f64; C] = core::array::from_fn(|c| x2[c][j] - 2.0 * x1[c][j] + x0[c][j]);
+            p[j] += d[0] * d[C - 1];
+        }
+    }
+    for k in whole..n {
+        let d: [f64; C] = core::array::from_fn(|c| s2[c][k] - 2.0 * s1[c][k] + s0[c][k]);
+        p[k % K_LANES] += d[0] * d[C - 1];
+    }
+}
+
+/// The [`K_LANES`] values of `s` from `k0` on.
+#[inline(always)]
+fn block(s: &[f64], k0: usize) -> &[f64; K_LANES] {
+    s[k0..k0 + K_LANES].try_into().expect("K_LANES values")
+}
