@@ -208,7 +208,7 @@ pub(crate) fn check_input(y: &[f64], series: &str, tau0_s: f64) -> Result<f64, A
         let (index, &value) = y
             .iter()
             .enumerate()
-            .find(|(_, v)| !(v.abs() <= MAX_ABS_SAMPLE))
+            .find(|(_, v)| !v.is_finite() || v.abs() > MAX_ABS_SAMPLE)
             .expect("a sample out of bounds");
         return Err(AllanError::NonFiniteSample {
             series: series.to_string(),
