@@ -96,7 +96,10 @@ impl FusionFilter {
     /// # Errors
     /// As [`FusionFilter::run_time_varying_full`].
     pub fn run_time_varying(&self, channels: &[Vec<f64>]) -> Result<Vec<f64>, KfError> {
-        Ok(self.run_time_varying_full(channels)?.omega)
+        let mut omega = Vec::with_capacity(channels.first().map_or(0, Vec::len));
+        let n = self.n_gyros();
+        self.time_varying(channels, |x| omega.push(x[n]))?;
+        Ok(omega)
     }
 
     /// Time-varying run returning ω̂, b̂, and the final K_k and P_k. Slow path: allocates per
@@ -110,12 +113,35 @@ impl FusionFilter {
         channels: &[Vec<f64>],
     ) -> Result<TimeVaryingOutput, KfError> {
         let n = self.n_gyros();
+        let len = channels.first().map_or(0, Vec::len);
+        let mut omega = Vec::with_capacity(len);
+        let mut biases: Vec<Vec<f64>> = (0..n).map(|_| Vec::with_capacity(len)).collect();
+        let (final_gain, final_covariance) = self.time_varying(channels, |x| {
+            omega.push(x[n]);
+            for (i, b) in biases.iter_mut().enumerate() {
+                b.push(x[i]);
+            }
+        })?;
+        Ok(TimeVaryingOutput {
+            omega,
+            biases,
+            final_gain,
+            final_covariance,
+        })
+    }
+
+    /// Eqs (7)–(10) at every sample from x̂₀, P₀, handing each state x̂_k = [b̂; ω̂] to
+    /// `sample`; returns the final K_k and P_k.
+    fn time_varying(
+        &self,
+        channels: &[Vec<f64>],
+        mut sample: impl FnMut(&DVector<f64>),
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), KfError> {
+        let n = self.n_gyros();
         let len = self.check_record(channels)?;
         let mut x = self.x0.clone();
         let mut P = self.P0.clone();
         let mut K = DMatrix::zeros(n + 1, n);
-        let mut omega = Vec::with_capacity(len);
-        let mut biases = vec![Vec::with_capacity(len); n];
         let mut z = DVector::zeros(n);
         for k in 0..len {
             let step = self.covariance_step(&P, k + 1)?;
@@ -124,19 +150,11 @@ impl FusionFilter {
             }
             let innovation = &z - &self.H * &x;
             x += &step.K * innovation;
-            omega.push(x[n]);
-            for (i, b) in biases.iter_mut().enumerate() {
-                b.push(x[i]);
-            }
+            sample(&x);
             K = step.K;
             P = step.P;
         }
-        Ok(TimeVaryingOutput {
-            omega,
-            biases,
-            final_gain: K,
-            final_covariance: P,
-        })
+        Ok((K, P))
     }
 }
 

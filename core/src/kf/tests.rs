@@ -467,3 +467,28 @@ fn slow_sinusoid_follows_the_frequency_response() {
     }
     assert!(one_minus_g < 2e-3 && one_minus_g > 1e-4, "{one_minus_g}");
 }
+
+#[test]
+fn the_first_non_finite_sample_is_found_in_every_position() {
+    for len in [0, 1, 3, 4, 5, 1023, 1024, 1025, 3000] {
+        let clean: Vec<f64> = (0..len).map(|k| (k as f64 - 700.0) * 1e300).collect();
+        assert_eq!(check_record(&[clean.clone()], 1), Ok(len));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for at in (0..len).step_by(37).chain(len.checked_sub(1)) {
+                let mut y = clean.clone();
+                y[at] = bad;
+                if at + 1 < len {
+                    y[len - 1] = f64::NAN;
+                }
+                assert_eq!(
+                    check_record(&[clean.clone(), y], 2),
+                    Err(KfError::NonFiniteSample {
+                        channel: 1,
+                        index: at
+                    }),
+                    "{len} {at}"
+                );
+            }
+        }
+    }
+}
