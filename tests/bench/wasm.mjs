@@ -17,6 +17,7 @@ import { ROOT, launch, serve } from '../e2e/harness.mjs';
 
 const PRESET_OPS = ['table1-4rho', 'experiment'];
 const PAGE_PRESETS = ['table1-rho0', 'table1-rho0.2', 'table1-rho-0.13', 'table1-rho-0.142', 'experiment'];
+const PAPER_BUTTONS = ['table1', 'table5'];
 
 function options(argv) {
   const o = { sizes: '1e5,1e6,1e7', repeat: '5', ops: '', native: '', out: '', 'page-runs': '3' };
@@ -88,8 +89,23 @@ async function pageTimings(context, url, runs) {
     }
     presets[name] = { median_ms: median(ms), runs_ms: ms };
   }
+  // Section 8's buttons: "Table 1 (all four ρ)" simulates, fuses, and runs Allan and
+  // identify for each ρ in the 'paper' worker, then fills the table; the first click also
+  // starts that worker.
+  const paper = {};
+  const computed = /computed in (\d+) ms/;
+  for (const name of PAPER_BUTTONS) {
+    const ms = [];
+    for (let r = 0; r < runs + 1; r++) {
+      await page.evaluate(() => { document.getElementById('paper-status').textContent = ''; });
+      await page.click(`[data-preset="${name}"]`);
+      await page.waitForFunction((re) => new RegExp(re).test(document.getElementById('paper-status').textContent), computed.source, { timeout: 120000 });
+      ms.push(Number(computed.exec(await page.textContent('#paper-status'))[1]));
+    }
+    paper[name] = { first_click_ms: ms[0], median_ms: median(ms.slice(1)), runs_ms: ms.slice(1) };
+  }
   await page.close();
-  return { ...nav, first_run_status: first?.text, first_run_done_ms: first?.t, presets };
+  return { ...nav, first_run_status: first?.text, first_run_done_ms: first?.t, presets, paper };
 }
 
 async function main() {
@@ -144,8 +160,8 @@ function print(report) {
   console.log(`\npage: interactive (body[data-ready]) ${p.ready_ms?.toFixed(0)} ms after navigation start (target < 1000 ms); load event ${p.load_ms?.toFixed(0)} ms`);
   console.log(`first run: "${p.first_run_status}"`);
   for (const [name, v] of Object.entries(p.presets)) console.log(`preset ${name.padEnd(18)} simulate + analyse + draw: median ${v.median_ms} ms (runs ${v.runs_ms.join(', ')})`);
-  const t1 = PAGE_PRESETS.slice(0, 4).reduce((s, n) => s + p.presets[n].median_ms, 0);
-  console.log(`Table 1, all four ρ: ${t1} ms (target < 300 ms); experiment: ${p.presets.experiment.median_ms} ms (target < 500 ms)`);
+  for (const [name, v] of Object.entries(p.paper)) console.log(`button ${name.padEnd(19)} computed and shown: first click ${v.first_click_ms} ms (worker start included), then median ${v.median_ms} ms (runs ${v.runs_ms.join(', ')})`);
+  console.log(`Table 1 (all four ρ) button: ${p.paper.table1.first_click_ms} ms first, ${p.paper.table1.median_ms} ms after (target < 300 ms); experiment preset: ${p.presets.experiment.median_ms} ms (target < 500 ms)`);
 }
 
 await main();
