@@ -21,7 +21,7 @@ mod readout;
 #[cfg(test)]
 mod tests;
 
-pub use fit::{fit, FitSummary, SIGNIFICANCE};
+pub use fit::{fit, forget_cached_integrals, FitSummary, SIGNIFICANCE};
 pub use readout::{read_out, SLOPE_TOLERANCE};
 
 use crate::allan::AllanCurve;

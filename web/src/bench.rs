@@ -89,6 +89,12 @@ fn chi2(curve: &AllanCurve) -> f64 {
     identify::identify(curve).map_or(f64::NAN, |i| i.fit_summary.chi2)
 }
 
+/// [`chi2`] without the integrals a previous fit on the same grid left behind.
+fn cold_chi2(curve: &AllanCurve) -> f64 {
+    identify::forget_cached_integrals();
+    chi2(curve)
+}
+
 fn chi2_of(curve: Result<AllanCurve, impl Sized>) -> f64 {
     curve.map_or(f64::NAN, |c| chi2(&c))
 }
@@ -153,8 +159,8 @@ fn run_op(name: &str, w: &Workload) -> f64 {
         "allan-cov" => allan_covariance(y, &w.record.channels[1], tau0, &TauGrid::Octave)
             .map_or(f64::NAN, |c| c.value[0]),
         "welch" => psd::welch(y, RATE_HZ, None).map_or(f64::NAN, |p| p.psd[1]),
-        "identify-octave" => chi2(&w.octave),
-        "identify-10pd" => chi2(&w.decade),
+        "identify-octave" => cold_chi2(&w.octave),
+        "identify-10pd" => cold_chi2(&w.decade),
         "pipeline" => pipeline(&w.model),
         _ => unreachable!("names are checked against OPS"),
     }

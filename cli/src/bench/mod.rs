@@ -207,8 +207,8 @@ impl Op {
                 c.value[c.value.len() - 1]
             }
             Op::Welch => psd::welch(y, RATE_HZ, None).expect("welch").psd[1],
-            Op::IdentifyOctave => chi2(&w.octave),
-            Op::IdentifyDecade => chi2(&w.decade),
+            Op::IdentifyOctave => cold_chi2(&w.octave),
+            Op::IdentifyDecade => cold_chi2(&w.decade),
             Op::Pipeline => pipeline(&w.model),
             Op::Table1 | Op::Experiment => self.run_fixed(),
         }
@@ -234,6 +234,12 @@ fn last(c: &AllanCurve) -> f64 {
 /// χ² of the identification fit (0 if the curve cannot be identified).
 fn chi2(curve: &AllanCurve) -> f64 {
     identify::identify(curve).map_or(0.0, |i| i.fit_summary.chi2)
+}
+
+/// [`chi2`] without the integrals a previous fit on the same grid left behind.
+fn cold_chi2(curve: &AllanCurve) -> f64 {
+    identify::forget_cached_integrals();
+    chi2(curve)
 }
 
 /// What the page does for a preset: simulate, fuse (steady Kalman), Allan deviation

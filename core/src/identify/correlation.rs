@@ -140,19 +140,94 @@ fn pair_integrals(ma: f64, mb: f64, tau0: f64) -> Acc {
         };
         integrate(&half, xa, xb, PI / (16.0 * ma), &mut acc);
     }
-    let (kept, fastest) = lowpass_product(ma, mb);
-    let both = |x: f64| {
+    let (kept, _) = lowpass_product(ma, mb);
+    let amplitude = |x: f64| {
         let s2 = libm::sin(x) * libm::sin(x);
-        let lp: f64 = kept.iter().map(|&(w, c)| c * libm::cos(w * x)).sum();
-        products(sources(x, tau0), lp / (ma * ma * mb * mb * s2 * s2))
+        products(sources(x, tau0), 1.0 / (ma * ma * mb * mb * s2 * s2))
     };
-    let width = if fastest > 0.0 {
-        PI / (4.0 * fastest)
-    } else {
-        f64::INFINITY
-    };
-    integrate(&both, xb, FRAC_PI_2, width, &mut acc);
+    for (w, c) in kept {
+        integrate_cosine(&amplitude, w, c, xb, FRAC_PI_2, &mut acc);
+    }
     acc
+}
+
+/// Filon panels per geometric piece.
+const FILON_PANELS: usize = 16;
+
+/// ∫_a^b c·A(x)·cos(w x) dx, added into `acc`, for an amplitude A that is smooth on the
+/// geometric pieces of [`integrate`] (ratio ≤ [`GROWTH`]). A piece over which cos(w x) turns
+/// less than 4 rad goes to Gauss–Legendre with ≤ π/4 rad per sub-piece; a longer one to
+/// Filon's rule (A quadratic on each of [`FILON_PANELS`] panels, times cos(w x) exactly), so
+/// the cost does not grow with w.
+fn integrate_cosine(
+    amplitude: &impl Fn(f64) -> Acc,
+    w: f64,
+    c: f64,
+    a: f64,
+    b: f64,
+    acc: &mut Acc,
+) {
+    use core::f64::consts::PI;
+    if b <= a {
+        return;
+    }
+    let mut lo = a;
+    while lo < b {
+        let hi = (lo * GROWTH).min(b);
+        let turn = w * (hi - lo);
+        if turn < 4.0 {
+            let f = |x: f64| {
+                let k = c * libm::cos(w * x);
+                amplitude(x).map(|v| k * v)
+            };
+            integrate(&f, lo, hi, PI / (4.0 * w), acc);
+        } else {
+            let width = (hi - lo) / FILON_PANELS as f64;
+            let mut left = amplitude(lo);
+            for i in 0..FILON_PANELS {
+                let x0 = lo + i as f64 * width;
+                let x2 = if i + 1 == FILON_PANELS {
+                    hi
+                } else {
+                    x0 + width
+                };
+                let (mid, right) = (amplitude(0.5 * (x0 + x2)), amplitude(x2));
+                filon_panel(&left, &mid, &right, w, c, x0, x2, acc);
+                left = right;
+            }
+        }
+        lo = hi;
+    }
+}
+
+/// ∫_{x0}^{x2} c·q(x)·cos(w x) dx for the quadratic q through the amplitudes at x0, the
+/// midpoint and x2, exactly; with x = m + h t: h[cos(wm)(q₀C₀ + q₂C₂) − sin(wm) q₁S₁], the
+/// moments C₀ = ∫cos θt, C₂ = ∫t² cos θt, S₁ = ∫t sin θt over t ∈ [−1, 1], θ = w h ≥ 1/8
+/// here (so the closed forms lose at most ~4 digits to cancellation).
+#[allow(clippy::too_many_arguments)]
+fn filon_panel(
+    left: &Acc,
+    mid: &Acc,
+    right: &Acc,
+    w: f64,
+    c: f64,
+    x0: f64,
+    x2: f64,
+    acc: &mut Acc,
+) {
+    let (m, h) = (0.5 * (x0 + x2), 0.5 * (x2 - x0));
+    let theta = w * h;
+    let (s, co) = (libm::sin(theta), libm::cos(theta));
+    let c0 = 2.0 * s / theta;
+    let c2 = 2.0 * ((theta * theta - 2.0) * s + 2.0 * theta * co) / (theta * theta * theta);
+    let s1 = 2.0 * (s - theta * co) / (theta * theta);
+    let (cm, sm) = (c * h * libm::cos(w * m), c * h * libm::sin(w * m));
+    for k in 0..PRODUCTS {
+        let q0 = mid[k];
+        let q1 = 0.5 * (right[k] - left[k]);
+        let q2 = 0.5 * (right[k] + left[k]) - mid[k];
+        acc[k] += cm * (q0 * c0 + q2 * c2) - sm * q1 * s1;
+    }
 }
 
 /// Source-product integrals for all pairs of cluster sizes `m`, row-major n × n.
@@ -217,6 +292,48 @@ mod tests {
             &mut acc,
         );
         4.0 / core::f64::consts::PI * acc[0]
+    }
+
+    #[test]
+    fn filon_matches_dense_quadrature_in_the_low_pass_region() {
+        use core::f64::consts::{FRAC_PI_2, PI};
+        let tau0 = 0.01;
+        for &ma in &[40.0, 300.0, 2000.0, 20000.0] {
+            for ratio in [1.0, 1.26, 1.58, 1.99, 2.5] {
+                let mb = libm::round(ma * ratio);
+                let (kept, fastest) = lowpass_product(ma, mb);
+                let amplitude = |x: f64| {
+                    let s2 = libm::sin(x) * libm::sin(x);
+                    products(sources(x, tau0), 1.0 / (ma * ma * mb * mb * s2 * s2))
+                };
+                let xb = (W * PI / ma).min(FRAC_PI_2);
+                let mut fast = [0.0; PRODUCTS];
+                for &(w, c) in &kept {
+                    integrate_cosine(&amplitude, w, c, xb, FRAC_PI_2, &mut fast);
+                }
+                // The obvious way: the whole low-pass sum on pieces ≤ π/64 rad of its
+                // fastest term, and the constant term alone for the scale. The bound is
+                // that of 3-point Gauss on the ratio-1.1 pieces for the steepest product
+                // (RRW², ∝ sin⁻⁸x): 4.5e-7 measured, with or without Filon.
+                let both = |x: f64| {
+                    let lp: f64 = kept.iter().map(|&(w, c)| c * libm::cos(w * x)).sum();
+                    amplitude(x).map(|v| lp * v)
+                };
+                let (mut dense, mut scale) = ([0.0; PRODUCTS], [0.0; PRODUCTS]);
+                integrate(
+                    &both,
+                    xb,
+                    FRAC_PI_2,
+                    PI / (64.0 * fastest.max(1.0)),
+                    &mut dense,
+                );
+                integrate(&amplitude, xb, FRAC_PI_2, f64::INFINITY, &mut scale);
+                for k in 0..PRODUCTS {
+                    let err = (fast[k] - dense[k]).abs() / (9.0 / 64.0 * scale[k]);
+                    assert!(err < 1e-6, "ma {ma} mb {mb} product {k}: {err:e}");
+                }
+            }
+        }
     }
 
     #[test]

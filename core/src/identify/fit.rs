@@ -218,15 +218,24 @@ fn to_terms(sol: &Solution, se: &[f64], dropped: &[Option<Reason>; 5]) -> NoiseT
     out
 }
 
+thread_local! {
+    /// The last τ grid's spectral integrals: cluster sizes, τ₀'s bits, integrals.
+    static LAST: std::cell::RefCell<Option<Memo>> = const { std::cell::RefCell::new(None) };
+}
+
+type Memo = (Vec<usize>, u64, Vec<super::correlation::Acc>);
+
+/// Forgets the integrals [`fit`] keeps from its last τ grid (one grid per thread), so the
+/// next fit computes them again: what a benchmark of the cold fit needs. Results do not
+/// change either way.
+pub fn forget_cached_integrals() {
+    LAST.with(|last| *last.borrow_mut() = None);
+}
+
 /// [`spectral_integrals`] with a one-entry memo: the integrals depend only on the cluster
 /// sizes and τ₀, and a page run fits many curves on the same grid (the gyros, the combined
 /// outputs), so all but the first reuse them. Same values, computed once.
 fn integrals_for(m: &[usize], tau0: f64) -> Vec<super::correlation::Acc> {
-    use std::cell::RefCell;
-    type Entry = (Vec<usize>, u64, Vec<super::correlation::Acc>);
-    thread_local! {
-        static LAST: RefCell<Option<Entry>> = const { RefCell::new(None) };
-    }
     LAST.with(|last| {
         let mut last = last.borrow_mut();
         if let Some((cm, ct, v)) = last.as_ref() {
