@@ -424,7 +424,7 @@ pub(crate) fn check_record(channels: &[Vec<f64>], n: usize) -> Result<usize, KfE
     Ok(len)
 }
 
-/// Index of the first NaN or ±∞ in `y`. Block by block: v − v is 0 for a finite v and NaN
+/// Index of the first NaN or ±∞ in `y`. Block by block: 0·v is ±0 for a finite v and NaN
 /// otherwise, so a block's sum of them is 0 exactly when the block is finite, and that sum
 /// (unlike a search that stops early) compiles to SIMD.
 fn first_non_finite(y: &[f64]) -> Option<usize> {
@@ -434,10 +434,10 @@ fn first_non_finite(y: &[f64]) -> Option<usize> {
         let mut quads = block.chunks_exact(4);
         for q in &mut quads {
             for j in 0..4 {
-                acc[j] += q[j] - q[j];
+                acc[j] += q[j] * 0.0;
             }
         }
-        let rest: f64 = quads.remainder().iter().map(|v| v - v).sum();
+        let rest: f64 = quads.remainder().iter().map(|v| v * 0.0).sum();
         if acc.iter().sum::<f64>() + rest == 0.0 {
             None
         } else {

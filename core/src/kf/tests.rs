@@ -472,7 +472,7 @@ fn slow_sinusoid_follows_the_frequency_response() {
 fn the_first_non_finite_sample_is_found_in_every_position() {
     for len in [0, 1, 3, 4, 5, 1023, 1024, 1025, 3000] {
         let clean: Vec<f64> = (0..len).map(|k| (k as f64 - 700.0) * 1e300).collect();
-        assert_eq!(check_record(&[clean.clone()], 1), Ok(len));
+        assert_eq!(check_record(std::slice::from_ref(&clean), 1), Ok(len));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             for at in (0..len).step_by(37).chain(len.checked_sub(1)) {
                 let mut y = clean.clone();
