@@ -164,6 +164,32 @@ fn accumulate_segment(
     }
 }
 
+/// Adds |FFT(w·(a − ā))|² + |FFT(w·(b − b̄))|² of two segments to `acc` with one
+/// complex FFT: for z = a′ + i·b′ (a′, b′ the windowed segments, real),
+/// A_k = (Z_k + Z̄_{n−k})/2 and B_k = (Z_k − Z̄_{n−k})/(2i), so
+/// |A_k|² + |B_k|² = (|Z_k|² + |Z_{n−k}|²)/2.
+fn accumulate_pair(
+    a: &[f64],
+    b: &[f64],
+    window: &[f64],
+    fft: &mut Fft,
+    buf: &mut [Complex],
+    acc: &mut [f64],
+) {
+    let (mean_a, mean_b) = (
+        a.iter().sum::<f64>() / a.len() as f64,
+        b.iter().sum::<f64>() / b.len() as f64,
+    );
+    for (((z, &u), &v), &w) in buf.iter_mut().zip(a).zip(b).zip(window) {
+        *z = Complex::new((u - mean_a) * w, (v - mean_b) * w);
+    }
+    fft.process(buf);
+    let n = buf.len();
+    for (k, s) in acc.iter_mut().enumerate() {
+        *s += 0.5 * (buf[k].norm_sqr() + buf[(n - k) % n].norm_sqr());
+    }
+}
+
 /// Welch one-sided PSD of rate samples `y` (°/s) at sample rate `fs_hz`, with the
 /// conventions of the module docs (periodic Hann, 50 % overlap, per-segment mean
 /// removal, scipy's density scaling). `nperseg = None` uses 256 or the record length
@@ -179,9 +205,19 @@ pub fn welch(y: &[f64], fs_hz: f64, nperseg: Option<usize>) -> Result<Psd, PsdEr
     let mut fft = Fft::new(n);
     let mut buf = vec![Complex::default(); n];
     let mut acc = vec![0.0; n / 2 + 1];
-    for s in 0..segments {
-        let x = &y[s * step..s * step + n];
-        accumulate_segment(x, &window, &mut fft, &mut buf, &mut acc);
+    let segment = |s: usize| &y[s * step..s * step + n];
+    for s in (0..segments - segments % 2).step_by(2) {
+        accumulate_pair(
+            segment(s),
+            segment(s + 1),
+            &window,
+            &mut fft,
+            &mut buf,
+            &mut acc,
+        );
+    }
+    if segments % 2 == 1 {
+        accumulate_segment(segment(segments - 1), &window, &mut fft, &mut buf, &mut acc);
     }
     let scale = 1.0 / (fs_hz * window.iter().map(|w| w * w).sum::<f64>() * segments as f64);
     // Bins 1 … ⌈L/2⌉−1 have a negative-frequency twin; for odd L that includes ⌊L/2⌋.

@@ -162,3 +162,58 @@ fn default_nperseg_and_errors() {
         "{msg}"
     );
 }
+
+/// Welch straight from the definition: each segment's windowed, de-meaned values through a
+/// naive DFT (O(L²)), |X_k|² averaged over the segments, one-sided, scipy's scaling.
+fn naive_welch(y: &[f64], fs: f64, n: usize) -> Vec<f64> {
+    let w = hann_periodic(n);
+    let step = n - n / 2;
+    let segments = (y.len() - n / 2) / step;
+    let mut acc = vec![0.0; n / 2 + 1];
+    for s in 0..segments {
+        let x = &y[s * step..s * step + n];
+        let mean = x.iter().sum::<f64>() / n as f64;
+        for (k, a) in acc.iter_mut().enumerate() {
+            let (mut re, mut im) = (0.0, 0.0);
+            for (j, (v, wj)) in x.iter().zip(&w).enumerate() {
+                let phi = -2.0 * core::f64::consts::PI * ((j * k) % n) as f64 / n as f64;
+                re += wj * (v - mean) * libm::cos(phi);
+                im += wj * (v - mean) * libm::sin(phi);
+            }
+            *a += re * re + im * im;
+        }
+    }
+    let scale = 1.0 / (fs * w.iter().map(|v| v * v).sum::<f64>() * segments as f64);
+    acc.iter()
+        .enumerate()
+        .map(|(k, a)| a * scale * if k > 0 && k < n.div_ceil(2) { 2.0 } else { 1.0 })
+        .collect()
+}
+
+#[test]
+fn every_bin_matches_the_definition_with_odd_and_even_segment_counts() {
+    for (len, n) in [
+        (6, 4),
+        (8, 4),
+        (300, 16),
+        (333, 17),
+        (1000, 100),
+        (1100, 256),
+        (777, 255),
+    ] {
+        let y: Vec<f64> = white(len, 1.3, len as u64)
+            .iter()
+            .enumerate()
+            .map(|(k, v)| v + 0.01 * k as f64 + 4.0)
+            .collect();
+        let p = welch(&y, 10.0, Some(n)).unwrap();
+        let want = naive_welch(&y, 10.0, n);
+        let top = want.iter().cloned().fold(0.0, f64::max);
+        for (k, (g, w)) in p.psd.iter().zip(&want).enumerate() {
+            assert!(
+                (g - w).abs() <= 1e-12 * top,
+                "len {len} L {n} bin {k}: {g} vs {w}"
+            );
+        }
+    }
+}
