@@ -1,0 +1,22 @@
+//! Throughput of the simulator's random numbers: ChaCha8 `next_u64` and standard normal
+//! draws (ziggurat), seed 1, exported for the native binary and for wasm.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// XOR of `n` ChaCha8 words.
+#[no_mangle]
+pub extern "C" fn u64s(n: u32) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    (0..n).fold(0u64, |a, _| a ^ rng.next_u64()) as f64
+}
+
+/// Sum of `n` standard normal draws.
+#[no_mangle]
+pub extern "C" fn normals(n: u32) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    (0..n)
+        .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
+        .sum()
+}
