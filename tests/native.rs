@@ -33,10 +33,15 @@ fn bad_inputs() {
 }
 
 #[test]
+fn allan_large_cluster_sizes() {
+    run("Allan deviation at m ≥ 65 536 matches its definition");
+}
+
+#[test]
 fn every_check_has_a_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        6,
+        7,
         "add a #[test] for the new check"
     );
 }

@@ -4,6 +4,7 @@
 //!
 //! Each check returns `Err(description)` on failure, so the caller's harness reports it.
 
+pub mod allan_checks;
 pub mod bad_configs;
 pub mod bad_inputs;
 pub mod npy_files;
@@ -29,6 +30,10 @@ pub const ALL: &[(&str, Check)] = &[
     ),
     (".npy files written by NumPy", npy_files::check_all),
     ("bad input files give their errors", bad_inputs::check_all),
+    (
+        "Allan deviation at m ≥ 65 536 matches its definition",
+        allan_checks::large_cluster_sizes,
+    ),
 ];
 
 /// Runs the check named `name`, panicking with its failure (for the test harnesses).

@@ -38,10 +38,15 @@ fn bad_inputs() {
 }
 
 #[wasm_bindgen_test]
+fn allan_large_cluster_sizes() {
+    run("Allan deviation at m ≥ 65 536 matches its definition");
+}
+
+#[wasm_bindgen_test]
 fn every_check_has_a_wasm_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        6,
+        7,
         "add a #[wasm_bindgen_test] for the new check"
     );
 }

@@ -12,7 +12,8 @@
 /// Interleaved partial sums per sum (see the module docs).
 pub(crate) const K_LANES: usize = 4;
 
-/// Cluster sizes whose sums share one sweep over the cumulative sums.
+/// Cluster sizes whose sums share one sweep over the cumulative sums (the sweep writes
+/// the four lanes out).
 pub(crate) const LANES: usize = 4;
 
 /// Partial sums of one sum, one per residue k mod [`K_LANES`].
@@ -137,16 +138,14 @@ pub(super) fn sweeps_portable<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> V
             core::array::from_fn(|i| core::array::from_fn(|c| &s[c][2 * m[i]..][..whole]));
         let mut acc = [EMPTY; LANES];
         for k0 in (0..whole).step_by(K_LANES) {
-            let x0: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s0[c], k0));
-            for i in 0..LANES {
-                let x1: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s1[i][c], k0));
-                let x2: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s2[i][c], k0));
-                for j in 0..K_LANES {
-                    let d: [f64; C] =
-                        core::array::from_fn(|c| x2[c][j] - 2.0 * x1[c][j] + x0[c][j]);
-                    acc[i][j] += d[0] * d[C - 1];
-                }
-            }
+            let x0 = blocks(&s0, k0);
+            // The lanes written out: as a loop over `LANES` the compiler keeps `acc` in
+            // memory for C = 2 (measured 2× slower).
+            let [p0, p1, p2, p3] = &mut acc;
+            add_terms(p0, &x0, &blocks(&s1[0], k0), &blocks(&s2[0], k0));
+            add_terms(p1, &x0, &blocks(&s1[1], k0), &blocks(&s2[1], k0));
+            add_terms(p2, &x0, &blocks(&s1[2], k0), &blocks(&s2[2], k0));
+            add_terms(p3, &x0, &blocks(&s1[3], k0), &blocks(&s2[3], k0));
         }
         for (p, &m) in acc.iter_mut().zip(group) {
             tail(p, s, m, whole, len - 2 * m + 1);
@@ -166,18 +165,35 @@ fn tail<const C: usize>(p: &mut Partials, s: [&[f64]; C], m: usize, from: usize,
         |offset: usize| -> [&[f64]; C] { core::array::from_fn(|c| &s[c][from + offset..][..n]) };
     let (s0, s1, s2) = (at(0), at(m), at(2 * m));
     for k0 in (0..whole).step_by(K_LANES) {
-        let x0: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s0[c], k0));
-        let x1: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s1[c], k0));
-        let x2: [&[f64; K_LANES]; C] = core::array::from_fn(|c| block(s2[c], k0));
-        for j in 0..K_LANES {
-            let d: [f64; C] = core::array::from_fn(|c| x2[c][j] - 2.0 * x1[c][j] + x0[c][j]);
-            p[j] += d[0] * d[C - 1];
-        }
+        add_terms(p, &blocks(&s0, k0), &blocks(&s1, k0), &blocks(&s2, k0));
     }
     for k in whole..n {
         let d: [f64; C] = core::array::from_fn(|c| s2[c][k] - 2.0 * s1[c][k] + s0[c][k]);
         p[k % K_LANES] += d[0] * d[C - 1];
     }
+}
+
+/// Adds the [`K_LANES`] terms Π_c (x2 − 2·x1 + x0)_c, one per partial.
+#[inline(always)]
+fn add_terms<const C: usize>(
+    p: &mut Partials,
+    x0: &[&[f64; K_LANES]; C],
+    x1: &[&[f64; K_LANES]; C],
+    x2: &[&[f64; K_LANES]; C],
+) {
+    // Second differences of each sum across the K_LANES indices first, so that they
+    // vectorise along the indices, not across the C sums.
+    let d: [[f64; K_LANES]; C] =
+        core::array::from_fn(|c| core::array::from_fn(|j| x2[c][j] - 2.0 * x1[c][j] + x0[c][j]));
+    for j in 0..K_LANES {
+        p[j] += d[0][j] * d[C - 1][j];
+    }
+}
+
+/// The [`K_LANES`] values from `k0` on of each of the `C` sums.
+#[inline(always)]
+fn blocks<'a, const C: usize>(s: &[&'a [f64]; C], k0: usize) -> [&'a [f64; K_LANES]; C] {
+    core::array::from_fn(|c| block(s[c], k0))
 }
 
 /// The [`K_LANES`] values of `s` from `k0` on.
