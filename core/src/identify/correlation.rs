@@ -28,8 +28,14 @@ const PRODUCTS: usize = 10;
 pub(crate) type Acc = [f64; PRODUCTS];
 
 /// Spectral shapes p_s(x) of quantization, ARW, bias instability and RRW.
+#[cfg(test)]
 fn sources(x: f64, tau0: f64) -> [f64; 4] {
-    let s2 = libm::sin(x) * libm::sin(x);
+    let s = libm::sin(x);
+    sources_with(x, s * s, tau0)
+}
+
+/// [`sources`] given s2 = sin²x (the integrands need sin x for more than this).
+fn sources_with(x: f64, s2: f64, tau0: f64) -> [f64; 4] {
     [
         4.0 * s2 / (tau0 * tau0),
         1.0 / tau0,
@@ -51,10 +57,17 @@ fn products(p: [f64; 4], w: f64) -> Acc {
     out
 }
 
+#[cfg(test)]
 fn allan_filter(m: f64, x: f64) -> f64 {
-    let (s, sm) = (libm::sin(x), libm::sin(m * x));
+    let s = libm::sin(x);
+    allan_filter_with(m, x, s * s)
+}
+
+/// [`allan_filter`] given s2 = sin²x.
+fn allan_filter_with(m: f64, x: f64, s2: f64) -> f64 {
+    let sm = libm::sin(m * x);
     let sm2 = sm * sm;
-    sm2 * sm2 / (m * m * s * s)
+    sm2 * sm2 / (m * m * s2)
 }
 
 /// 3-point Gauss–Legendre on [a, b], accumulated into `acc`.
@@ -124,7 +137,12 @@ fn lowpass_product(ma: f64, mb: f64) -> (Vec<(f64, f64)>, f64) {
 fn pair_integrals(ma: f64, mb: f64, tau0: f64) -> Acc {
     use core::f64::consts::{FRAC_PI_2, PI};
     let mut acc = [0.0; PRODUCTS];
-    let exact = |x: f64| products(sources(x, tau0), allan_filter(ma, x) * allan_filter(mb, x));
+    let exact = |x: f64| {
+        let s = libm::sin(x);
+        let s2 = s * s;
+        let g = allan_filter_with(ma, x, s2) * allan_filter_with(mb, x, s2);
+        products(sources_with(x, s2, tau0), g)
+    };
     let xa = (W * PI / mb).min(FRAC_PI_2);
     let xb = (W * PI / ma).min(FRAC_PI_2);
     integrate(&exact, 0.0, xa, PI / (16.0 * mb), &mut acc);
@@ -133,17 +151,22 @@ fn pair_integrals(ma: f64, mb: f64, tau0: f64) -> Acc {
     } else {
         let half = |x: f64| {
             let s = libm::sin(x);
+            let s2 = s * s;
             products(
-                sources(x, tau0),
-                allan_filter(ma, x) * 0.375 / (mb * mb * s * s),
+                sources_with(x, s2, tau0),
+                allan_filter_with(ma, x, s2) * 0.375 / (mb * mb * s2),
             )
         };
         integrate(&half, xa, xb, PI / (16.0 * ma), &mut acc);
     }
     let (kept, _) = lowpass_product(ma, mb);
     let amplitude = |x: f64| {
-        let s2 = libm::sin(x) * libm::sin(x);
-        products(sources(x, tau0), 1.0 / (ma * ma * mb * mb * s2 * s2))
+        let s = libm::sin(x);
+        let s2 = s * s;
+        products(
+            sources_with(x, s2, tau0),
+            1.0 / (ma * ma * mb * mb * s2 * s2),
+        )
     };
     for (w, c) in kept {
         integrate_cosine(&amplitude, w, c, xb, FRAC_PI_2, &mut acc);
