@@ -63,10 +63,11 @@ impl Mul for Complex {
     }
 }
 
-/// Radix-2 plan: twiddles e^(−2πik/n), k < n/2.
+/// Radix-2 plan: twiddles e^(−2πik/n), k < n/2, and the bit-reversal swaps.
 #[derive(Debug, Clone)]
 struct Radix2 {
     twiddles: Vec<Complex>,
+    swaps: Vec<(usize, usize)>,
 }
 
 impl Radix2 {
@@ -74,22 +75,29 @@ impl Radix2 {
         let twiddles = (0..n / 2)
             .map(|k| Complex::cis(-2.0 * PI * k as f64 / n as f64))
             .collect();
-        Radix2 { twiddles }
+        Radix2 {
+            twiddles,
+            swaps: bit_reversal_swaps(n),
+        }
     }
 
     /// In-place transform of `buf` (length n, a power of two).
     fn process(&self, buf: &mut [Complex]) {
         let n = buf.len();
-        bit_reverse(buf);
+        for &(i, j) in &self.swaps {
+            buf.swap(i, j);
+        }
         let mut half = 1;
         while half < n {
             let stride = n / (2 * half);
-            for start in (0..n).step_by(2 * half) {
-                for j in 0..half {
-                    let t = self.twiddles[j * stride] * buf[start + j + half];
-                    let u = buf[start + j];
-                    buf[start + j] = u + t;
-                    buf[start + j + half] = u - t;
+            for block in buf.chunks_exact_mut(2 * half) {
+                let (lo, hi) = block.split_at_mut(half);
+                let twiddles = self.twiddles.iter().step_by(stride);
+                for ((u, v), &w) in lo.iter_mut().zip(hi.iter_mut()).zip(twiddles) {
+                    let t = w * *v;
+                    let a = *u;
+                    *u = a + t;
+                    *v = a - t;
                 }
             }
             half *= 2;
@@ -97,8 +105,9 @@ impl Radix2 {
     }
 }
 
-fn bit_reverse(buf: &mut [Complex]) {
-    let n = buf.len();
+/// The pairs (i, j), i < j, that bit reversal of n indices exchanges.
+fn bit_reversal_swaps(n: usize) -> Vec<(usize, usize)> {
+    let mut swaps = Vec::new();
     let mut j = 0usize;
     for i in 1..n {
         let mut bit = n >> 1;
@@ -108,9 +117,10 @@ fn bit_reverse(buf: &mut [Complex]) {
         }
         j |= bit;
         if i < j {
-            buf.swap(i, j);
+            swaps.push((i, j));
         }
     }
+    swaps
 }
 
 /// Bluestein plan: chirp c_k = e^(−iπk²/n) and the transform of the conjugate chirp
