@@ -40,15 +40,17 @@ pub fn allan_covariance(
     tau0_s: f64,
     grid: &TauGrid,
 ) -> Result<AllanCovCurve, AllanError> {
-    let cumsums = Cumsums::new(&[("y1", y1), ("y2", y2)], tau0_s)?;
-    let ms = cumsums.cluster_sizes(tau0_s, grid)?;
-    Ok(cumsums.curve(0, 1, tau0_s, &ms))
+    let checked = Checked::new(&[("y1", y1), ("y2", y2)], tau0_s)?;
+    let ms = checked.cluster_sizes(tau0_s, grid)?;
+    let (s1, s2) = (checked.cumsum(0, y1), checked.cumsum(1, y2));
+    Ok(checked.curve(cross_sums(&s1, &s2, &ms), tau0_s, &ms))
 }
 
 /// Allan covariances of every pair of `channels` (equal lengths, the same samples), as in
-/// [`allan_covariance`] but with each channel's cumulative sum built once: entry `[i][j]`,
-/// j ≤ i, is AC_ij (so `[i][i]` is channel i's Allan variance). Channels are named
-/// `y1`, `y2`, … in errors.
+/// [`allan_covariance`] but with every channel checked once: entry `[i][j]`, j ≤ i, is AC_ij
+/// (so `[i][i]` is channel i's Allan variance). Row by row, so at most two cumulative sums
+/// (one channel's and another's) exist at a time: channel i's is built once for its row and
+/// each earlier channel's again within it. Channels are named `y1`, `y2`, … in errors.
 ///
 /// # Errors
 /// As [`allan_covariance`], for any channel; no channel at all is too few samples.
@@ -63,20 +65,29 @@ pub fn allan_covariance_matrix(
         .zip(channels)
         .map(|(name, y)| (name.as_str(), y.as_slice()))
         .collect();
-    let cumsums = Cumsums::new(&named, tau0_s)?;
-    let ms = cumsums.cluster_sizes(tau0_s, grid)?;
-    Ok((0..channels.len())
-        .map(|i| (0..=i).map(|j| cumsums.curve(i, j, tau0_s, &ms)).collect())
-        .collect())
+    let checked = Checked::new(&named, tau0_s)?;
+    let ms = checked.cluster_sizes(tau0_s, grid)?;
+    let mut rows = Vec::with_capacity(channels.len());
+    for (i, yi) in channels.iter().enumerate() {
+        let si = checked.cumsum(i, yi);
+        let mut row = Vec::with_capacity(i + 1);
+        for (j, yj) in channels[..i].iter().enumerate() {
+            let sj = checked.cumsum(j, yj);
+            row.push(checked.curve(cross_sums(&si, &sj, &ms), tau0_s, &ms));
+        }
+        row.push(checked.curve(overlapping_sums(&si, &ms), tau0_s, &ms));
+        rows.push(row);
+    }
+    Ok(rows)
 }
 
-/// Checked channels of one length and their centred cumulative sums.
-struct Cumsums {
+/// Channels of one length, checked, with their means.
+struct Checked {
     len: usize,
-    s: Vec<Vec<f64>>,
+    means: Vec<f64>,
 }
 
-impl Cumsums {
+impl Checked {
     fn new(channels: &[(&str, &[f64])], tau0_s: f64) -> Result<Self, AllanError> {
         let mut means = Vec::with_capacity(channels.len());
         for &(name, y) in channels {
@@ -91,13 +102,9 @@ impl Cumsums {
                 len2: other.len(),
             });
         }
-        Ok(Cumsums {
+        Ok(Checked {
             len: first.len(),
-            s: channels
-                .iter()
-                .zip(means)
-                .map(|(&(_, y), mean)| centred_cumsum(y, mean))
-                .collect(),
+            means,
         })
     }
 
@@ -105,12 +112,13 @@ impl Cumsums {
         grid.cluster_sizes(tau0_s, self.len, (self.len - 1) / 2)
     }
 
-    fn curve(&self, i: usize, j: usize, tau0_s: f64, ms: &[usize]) -> AllanCovCurve {
-        let sums = if i == j {
-            overlapping_sums(&self.s[i], ms)
-        } else {
-            cross_sums(&self.s[i], &self.s[j], ms)
-        };
+    /// The centred cumulative sum of channel `c` (`y`, as checked).
+    fn cumsum(&self, c: usize, y: &[f64]) -> Vec<f64> {
+        centred_cumsum(y, self.means[c])
+    }
+
+    /// The curve from the sums Σ_k d¹_k d²_k of each m of `ms`.
+    fn curve(&self, sums: Vec<f64>, tau0_s: f64, ms: &[usize]) -> AllanCovCurve {
         let mut out = AllanCovCurve {
             tau_s: Vec::with_capacity(ms.len()),
             m: Vec::with_capacity(ms.len()),
