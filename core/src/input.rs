@@ -84,21 +84,41 @@ pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
     let text = core::str::from_utf8(bytes).map_err(|e| LoadError::NotText {
         offset: e.valid_up_to(),
     })?;
-    let read = ReadOptions {
+    let d = csv::read(text, &csv_options(opts)).map_err(LoadError::Csv)?;
+    Ok(csv_loaded(d))
+}
+
+/// [`load`] of a CSV from a [`csv::LineSource`] (e.g. a file read a piece at a time, never
+/// whole): the same record and the same errors as `load` of the same bytes, with the
+/// source's own errors (I/O, invalid UTF-8) as [`csv::LinesError::Source`].
+///
+/// # Errors
+/// As [`load`] for CSV text, or the source's.
+pub fn load_csv_lines<S: csv::LineSource>(
+    source: &mut S,
+    opts: &LoadOptions,
+) -> Result<Loaded, csv::LinesError<S::Error>> {
+    csv::read_lines(source, &csv_options(opts)).map(csv_loaded)
+}
+
+fn csv_options(opts: &LoadOptions) -> ReadOptions {
+    ReadOptions {
         sample_rate_hz: opts.sample_rate_hz,
         time_column: TimeColumn::Auto,
         max_values: opts.max_values,
         non_finite: opts.non_finite,
-    };
-    let d = csv::read(text, &read).map_err(LoadError::Csv)?;
-    Ok(Loaded {
+    }
+}
+
+fn csv_loaded(d: csv::CsvData) -> Loaded {
+    Loaded {
         record: d.record,
         format: "csv",
         delimiter: Some(d.delimiter),
         has_header: d.has_header,
         rate_from_time: d.has_time,
         dropped_lines: d.dropped_lines,
-    })
+    }
 }
 
 #[cfg(test)]

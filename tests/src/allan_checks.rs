@@ -49,10 +49,11 @@ pub fn large_cluster_sizes() -> Result<(), String> {
         let want = avar_by_definition(&y, m);
         let got = o.adev[i] * o.adev[i];
         // The sliding sums drift by ~√M ulps of Σ: far below 1e-6 here.
-        if !((got - want).abs() <= 1e-6 * want) {
+        let close = |v: f64| (v - want).abs() <= 1e-6 * want; // false for NaN
+        if !close(got) {
             return Err(format!("m {m}: oadev² = {got:e}, definition {want:e}"));
         }
-        if !((c.value[i] - want).abs() <= 1e-6 * want) {
+        if !close(c.value[i]) {
             return Err(format!(
                 "m {m}: Allan covariance = {:e}, definition {want:e}",
                 c.value[i]

@@ -12,5 +12,8 @@
 mod read;
 mod write;
 
-pub use read::{read, CsvData, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn};
+pub use read::{
+    read, read_lines, CsvData, CsvError, Delimiter, LineSource, LinesError, NonFinite, ReadOptions,
+    TimeColumn,
+};
 pub use write::{to_csv, write_header, write_rows};

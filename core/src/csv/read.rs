@@ -222,13 +222,72 @@ fn number(text: &str, line: usize, column: usize) -> Result<f64, CsvError> {
 
 const TIME_NAMES: [&str; 5] = ["time_s", "time", "t", "t_s", "timestamp"];
 
-/// Content lines with their 1-based line numbers: BOM, CR, blank and `#` lines removed.
-fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    text.split('\n')
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+/// Lines of a CSV text, read from the start as often as asked: [`read_lines`] reads them
+/// twice, once to count the rows (so the size limit is checked and the channels sized
+/// before any sample is stored) and once to parse them. A file can be a source without
+/// being held in memory whole.
+pub trait LineSource {
+    /// What can go wrong reading the source itself (I/O, invalid UTF-8).
+    type Error;
+
+    /// Calls `line` on every line from the first, in order: the text between two `\n`
+    /// (without them; the last line need not end with one). Stops at the first error
+    /// `line` returns, as [`LinesError::Csv`].
+    ///
+    /// # Errors
+    /// The source's own ([`LinesError::Source`]) or the first of `line`'s.
+    fn each_line(
+        &mut self,
+        line: &mut dyn FnMut(&str) -> Result<(), CsvError>,
+    ) -> Result<(), LinesError<Self::Error>>;
+}
+
+/// Why [`read_lines`] failed: the CSV or its source.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LinesError<E> {
+    /// The text was read and refused.
+    Csv(CsvError),
+    /// The source could not be read.
+    Source(E),
+}
+
+/// A CSV text in memory as a [`LineSource`].
+struct Text<'a>(&'a str);
+
+impl LineSource for Text<'_> {
+    type Error = core::convert::Infallible;
+
+    fn each_line(
+        &mut self,
+        line: &mut dyn FnMut(&str) -> Result<(), CsvError>,
+    ) -> Result<(), LinesError<Self::Error>> {
+        self.0
+            .split('\n')
+            .try_for_each(line)
+            .map_err(LinesError::Csv)
+    }
+}
+
+/// Calls `f` on the content lines of `source` with their 1-based line numbers: BOM, CR,
+/// blank and `#` lines removed.
+fn each_content_line<S: LineSource>(
+    source: &mut S,
+    mut f: impl FnMut(usize, &str) -> Result<(), CsvError>,
+) -> Result<(), LinesError<S::Error>> {
+    let mut number = 0;
+    source.each_line(&mut |raw| {
+        number += 1;
+        let raw = if number == 1 {
+            raw.strip_prefix('\u{feff}').unwrap_or(raw)
+        } else {
+            raw
+        };
+        let l = raw.strip_suffix('\r').unwrap_or(raw);
+        if l.trim().is_empty() || l.trim_start().starts_with('#') {
+            return Ok(());
+        }
+        f(number, l)
+    })
 }
 
 /// Reads a record from CSV text.
@@ -241,124 +300,229 @@ fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
 /// assert_eq!(data.record.channels[0], vec![0.5, 0.25, 1.0]);
 /// ```
 pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
-    if let Some(r) = opts.sample_rate_hz {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(CsvError::BadRate(r));
+    read_lines(&mut Text(text), opts).map_err(|e| match e {
+        LinesError::Csv(e) => e,
+        LinesError::Source(never) => match never {},
+    })
+}
+
+/// [`read`] from any [`LineSource`], with the same results and the same errors in the same
+/// order; the source's own errors come first (the whole source is read once before any
+/// check of its content).
+///
+/// # Errors
+/// As [`read`], or the source's.
+pub fn read_lines<S: LineSource>(
+    source: &mut S,
+    opts: &ReadOptions,
+) -> Result<CsvData, LinesError<S::Error>> {
+    // First pass: the first content line and how many there are.
+    let (mut first, mut count) = (None::<String>, 0usize);
+    each_content_line(source, |_, l| {
+        if first.is_none() {
+            first = Some(l.to_string());
+        }
+        count += 1;
+        Ok(())
+    })?;
+    let layout = Layout::of(first.as_deref(), count, opts).map_err(LinesError::Csv)?;
+    // Second pass: the rows.
+    let mut rows = Rows::new(&layout, opts);
+    let mut skip_header = layout.has_header;
+    each_content_line(source, |line_no, line| {
+        if std::mem::take(&mut skip_header) {
+            return Ok(());
+        }
+        rows.push(line_no, line)
+    })?;
+    rows.finish(layout, opts).map_err(LinesError::Csv)
+}
+
+/// What the first line and the line count say about a file.
+struct Layout {
+    delimiter: Delimiter,
+    has_header: bool,
+    width: usize,
+    names: Vec<String>,
+    has_time: bool,
+    truth_col: Option<usize>,
+    rate_cols: Vec<usize>,
+    rows: usize,
+}
+
+impl Layout {
+    fn of(first: Option<&str>, content_lines: usize, opts: &ReadOptions) -> Result<Self, CsvError> {
+        if let Some(r) = opts.sample_rate_hz {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(CsvError::BadRate(r));
+            }
+        }
+        let first = first.ok_or(CsvError::Empty)?;
+        let delimiter = detect(first);
+        let first_fields = split(first, delimiter);
+        let has_header = first_fields
+            .iter()
+            .any(|f| unquote(f).parse::<f64>().is_err());
+        let width = first_fields.len();
+        let names: Vec<String> = if has_header {
+            first_fields
+                .iter()
+                .map(|f| unquote(f).to_string())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let has_time = match opts.time_column {
+            TimeColumn::First => true,
+            TimeColumn::Absent => false,
+            TimeColumn::Auto => names
+                .first()
+                .is_some_and(|n| TIME_NAMES.contains(&n.to_ascii_lowercase().as_str())),
+        };
+        let truth_col = names
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case("true_rate"));
+        let rate_cols: Vec<usize> = (usize::from(has_time)..width)
+            .filter(|&c| Some(c) != truth_col)
+            .collect();
+        if rate_cols.is_empty() {
+            return Err(CsvError::NoChannels);
+        }
+        if !has_time && opts.sample_rate_hz.is_none() {
+            return Err(CsvError::NoRate);
+        }
+        let rows = content_lines - usize::from(has_header);
+        let values = rows.saturating_mul(width);
+        if values > opts.max_values {
+            return Err(CsvError::TooLarge {
+                values,
+                limit: opts.max_values,
+            });
+        }
+        Ok(Layout {
+            delimiter,
+            has_header,
+            width,
+            names,
+            has_time,
+            truth_col,
+            rate_cols,
+            rows,
+        })
+    }
+}
+
+/// The samples as they are parsed.
+struct Rows {
+    delimiter: Delimiter,
+    width: usize,
+    has_time: bool,
+    truth_col: Option<usize>,
+    rate_cols: Vec<usize>,
+    drop_non_finite: bool,
+    channels: Vec<Vec<f64>>,
+    truth: Option<Vec<f64>>,
+    times: Vec<f64>,
+    time_lines: Vec<usize>,
+    dropped_lines: Vec<usize>,
+    row: Vec<f64>,
+}
+
+impl Rows {
+    fn new(layout: &Layout, opts: &ReadOptions) -> Self {
+        let rows = layout.rows;
+        let timed = if layout.has_time { rows } else { 0 };
+        Rows {
+            delimiter: layout.delimiter,
+            width: layout.width,
+            has_time: layout.has_time,
+            truth_col: layout.truth_col,
+            rate_cols: layout.rate_cols.clone(),
+            drop_non_finite: opts.non_finite == NonFinite::DropRows,
+            channels: layout
+                .rate_cols
+                .iter()
+                .map(|_| Vec::with_capacity(rows))
+                .collect(),
+            truth: layout.truth_col.map(|_| Vec::with_capacity(rows)),
+            times: Vec::with_capacity(timed),
+            time_lines: Vec::with_capacity(timed),
+            dropped_lines: Vec::new(),
+            row: Vec::with_capacity(layout.width),
         }
     }
-    let mut lines = content_lines(text).peekable();
-    let &(_, first) = lines.peek().ok_or(CsvError::Empty)?;
-    let delimiter = detect(first);
-    let first_fields = split(first, delimiter);
-    let has_header = first_fields
-        .iter()
-        .any(|f| unquote(f).parse::<f64>().is_err());
-    let width = first_fields.len();
-    let names: Vec<String> = if has_header {
-        lines.next();
-        first_fields
-            .iter()
-            .map(|f| unquote(f).to_string())
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let has_time = match opts.time_column {
-        TimeColumn::First => true,
-        TimeColumn::Absent => false,
-        TimeColumn::Auto => names
-            .first()
-            .is_some_and(|n| TIME_NAMES.contains(&n.to_ascii_lowercase().as_str())),
-    };
-    let truth_col = names
-        .iter()
-        .position(|n| n.eq_ignore_ascii_case("true_rate"));
-    let rate_cols: Vec<usize> = (usize::from(has_time)..width)
-        .filter(|&c| Some(c) != truth_col)
-        .collect();
-    if rate_cols.is_empty() {
-        return Err(CsvError::NoChannels);
-    }
-    if !has_time && opts.sample_rate_hz.is_none() {
-        return Err(CsvError::NoRate);
-    }
-    let rows = content_lines(text).count() - usize::from(has_header);
-    let values = rows.saturating_mul(width);
-    if values > opts.max_values {
-        return Err(CsvError::TooLarge {
-            values,
-            limit: opts.max_values,
-        });
-    }
-    let mut channels: Vec<Vec<f64>> = rate_cols.iter().map(|_| Vec::with_capacity(rows)).collect();
-    let mut truth = truth_col.map(|_| Vec::with_capacity(rows));
-    let mut times = Vec::with_capacity(if has_time { rows } else { 0 });
-    let mut time_lines = Vec::with_capacity(if has_time { rows } else { 0 });
-    let mut dropped_lines = Vec::new();
-    let mut row = Vec::with_capacity(width);
-    for (line_no, line) in lines {
-        let fields = split(line, delimiter);
-        if fields.len() != width {
+
+    fn push(&mut self, line_no: usize, line: &str) -> Result<(), CsvError> {
+        let fields = split(line, self.delimiter);
+        if fields.len() != self.width {
             return Err(CsvError::FieldCount {
                 line: line_no,
-                expected: width,
+                expected: self.width,
                 got: fields.len(),
             });
         }
-        row.clear();
+        self.row.clear();
         let mut finite = true;
         for (c, f) in fields.iter().enumerate() {
             match number(f, line_no, c + 1) {
-                Ok(v) => row.push(v),
-                Err(CsvError::NotFinite { .. }) if opts.non_finite == NonFinite::DropRows => {
+                Ok(v) => self.row.push(v),
+                Err(CsvError::NotFinite { .. }) if self.drop_non_finite => {
                     finite = false;
-                    row.push(f64::NAN);
+                    self.row.push(f64::NAN);
                 }
                 Err(e) => return Err(e),
             }
         }
         if !finite {
-            dropped_lines.push(line_no);
-            continue;
+            self.dropped_lines.push(line_no);
+            return Ok(());
         }
-        if has_time {
-            times.push(row[0]);
-            time_lines.push(line_no);
+        if self.has_time {
+            self.times.push(self.row[0]);
+            self.time_lines.push(line_no);
         }
-        for (ch, &c) in channels.iter_mut().zip(&rate_cols) {
-            ch.push(row[c]);
+        for (ch, &c) in self.channels.iter_mut().zip(&self.rate_cols) {
+            ch.push(self.row[c]);
         }
-        if let (Some(tr), Some(c)) = (truth.as_mut(), truth_col) {
-            tr.push(row[c]);
+        if let (Some(tr), Some(c)) = (self.truth.as_mut(), self.truth_col) {
+            tr.push(self.row[c]);
         }
+        Ok(())
     }
-    let n = channels[0].len();
-    if n < 2 {
-        return Err(CsvError::TooFewRows(n));
+
+    fn finish(self, layout: Layout, opts: &ReadOptions) -> Result<CsvData, CsvError> {
+        let n = self.channels[0].len();
+        if n < 2 {
+            return Err(CsvError::TooFewRows(n));
+        }
+        let (sample_rate_hz, t0_s) = if self.has_time {
+            time_rate(&self.times, &self.time_lines, opts.sample_rate_hz)?
+        } else {
+            (opts.sample_rate_hz.ok_or(CsvError::NoRate)?, 0.0)
+        };
+        let names = if layout.has_header {
+            layout
+                .rate_cols
+                .iter()
+                .map(|&c| layout.names[c].clone())
+                .collect()
+        } else {
+            default_names(layout.rate_cols.len())
+        };
+        Ok(CsvData {
+            record: Record {
+                sample_rate_hz,
+                t0_s,
+                names,
+                channels: self.channels,
+                true_rate: self.truth,
+            },
+            delimiter: layout.delimiter,
+            has_header: layout.has_header,
+            has_time: self.has_time,
+            dropped_lines: self.dropped_lines,
+        })
     }
-    let (sample_rate_hz, t0_s) = if has_time {
-        time_rate(&times, &time_lines, opts.sample_rate_hz)?
-    } else {
-        (opts.sample_rate_hz.ok_or(CsvError::NoRate)?, 0.0)
-    };
-    let names = if has_header {
-        rate_cols.iter().map(|&c| names[c].clone()).collect()
-    } else {
-        default_names(rate_cols.len())
-    };
-    Ok(CsvData {
-        record: Record {
-            sample_rate_hz,
-            t0_s,
-            names,
-            channels,
-            true_rate: truth,
-        },
-        delimiter,
-        has_header,
-        has_time,
-        dropped_lines,
-    })
 }
 
 /// The sample rate from a time column: every step within tolerance of the median step
