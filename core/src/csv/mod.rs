@@ -9,11 +9,12 @@
 //! optional `true_rate` column; blank lines and lines starting with `#` are skipped; a UTF-8
 //! byte-order mark and CRLF line ends are accepted.
 
+mod lines;
 mod read;
 mod write;
 
+pub use lines::{LineSource, LinesError};
 pub use read::{
-    read, read_lines, CsvData, CsvError, Delimiter, LineSource, LinesError, NonFinite, ReadOptions,
-    TimeColumn,
+    read, read_lines, CsvData, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn,
 };
 pub use write::{to_csv, write_header, write_rows};
