@@ -5,7 +5,7 @@
 //!   outputs (means removed); each output's variance σ_y² splits into a white part σ_n² = N²/T
 //!   (N, the ARW, from the Allan analysis) and a bias part σ_d² = σ_y² − σ_n² (eqs. 15–16);
 //!   eq. (17) gives ρ_b = ρ_y σ_y1 σ_y2 / (σ_d1 σ_d2). Step 2, lost from the paper's text
-//!   copy: for random-walk biases b = Σ w_b T, E[b₁b₂]/√(E[b₁²]E[b₂²]) = ρ_wb, so
+//!   copy: for random-walk biases b = Σ w_b T, E\[b₁b₂\]/√(E\[b₁²\]E\[b₂²\]) = ρ_wb, so
 //!   ρ_wb = ρ_b. Its weakness: two random walks from one record have a sample correlation that
 //!   does not settle as the record grows (spurious correlation), so this estimate stays noisy.
 //! - [`allan_method`]: the Allan covariance (Vaccaro & Zaki, Sensors 2017, 17(2), 352),

@@ -3,7 +3,7 @@
 
 use super::read::CsvError;
 
-/// Lines of a CSV text, read from the start as often as asked: [`read_lines`] reads them
+/// Lines of a CSV text, read from the start as often as asked: [`read_lines`](super::read_lines) reads them
 /// twice, once to count the rows (so the size limit is checked and the channels sized
 /// before any sample is stored) and once to parse them. A file can be a source without
 /// being held in memory whole.
@@ -23,7 +23,7 @@ pub trait LineSource {
     ) -> Result<(), LinesError<Self::Error>>;
 }
 
-/// Why [`read_lines`] failed: the CSV or its source.
+/// Why [`read_lines`](super::read_lines) failed: the CSV or its source.
 #[derive(Clone, Debug, PartialEq)]
 pub enum LinesError<E> {
     /// The text was read and refused.

@@ -16,5 +16,6 @@ mod write;
 pub use lines::{LineSource, LinesError};
 pub use read::{
     read, read_lines, CsvData, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn,
+    TIME_STEP_TOLERANCE,
 };
 pub use write::{to_csv, write_header, write_rows};
