@@ -29,7 +29,7 @@ deps-node:
 	@[ -d tests/e2e/node_modules/playwright-core ] || (cd tests/e2e && npm ci --no-audit --no-fund)
 
 ## The page's module, www/pkg/. Without the name section (function names for stack traces,
-## 25 KB gzipped): panics still reach the page with their message.
+## 31 KB gzipped, see BENCHMARKS.md): panics still reach the page with their message.
 wasm: deps
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web
 	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $(WASM)
