@@ -113,9 +113,10 @@ fn integrate(f: &impl Fn(f64) -> Acc, a: f64, b: f64, max_width: f64, acc: &mut 
     }
 }
 
-/// Low-pass part of sin⁴(m_a x) sin⁴(m_b x) (both fast): 9/64 plus the difference-
-/// frequency terms slow enough to matter (frequency below m_a), and the fastest one kept.
-fn lowpass_product(ma: f64, mb: f64) -> (Vec<(f64, f64)>, f64) {
+/// Low-pass part of sin⁴(m_a x) sin⁴(m_b x) (both fast) as (frequency, coefficient) cosine
+/// terms: 9/64 plus the difference-frequency terms slow enough to matter (frequency below
+/// 2 m_a).
+fn lowpass_product(ma: f64, mb: f64) -> Vec<(f64, f64)> {
     let terms = [
         (0.0, 9.0 / 64.0),
         (mb - ma, 1.0 / 8.0),
@@ -123,14 +124,12 @@ fn lowpass_product(ma: f64, mb: f64) -> (Vec<(f64, f64)>, f64) {
         (mb - 2.0 * ma, -1.0 / 32.0),
     ];
     let freq = [0.0, 2.0, 4.0, 2.0];
-    let kept: Vec<(f64, f64)> = terms
+    terms
         .iter()
         .zip(freq)
         .map(|(&(d, c), f)| (f * d.abs(), c))
         .filter(|&(w, _)| w < 2.0 * ma)
-        .collect();
-    let fastest = kept.iter().map(|k| k.0).fold(0.0, f64::max);
-    (kept, fastest)
+        .collect()
 }
 
 /// The ten source-product integrals J_ab for cluster sizes m_a ≤ m_b.
@@ -159,7 +158,7 @@ fn pair_integrals(ma: f64, mb: f64, tau0: f64) -> Acc {
         };
         integrate(&half, xa, xb, PI / (16.0 * ma), &mut acc);
     }
-    let (kept, _) = lowpass_product(ma, mb);
+    let kept = lowpass_product(ma, mb);
     let amplitude = |x: f64| {
         let s = libm::sin(x);
         let s2 = s * s;
@@ -324,7 +323,8 @@ mod tests {
         for &ma in &[40.0, 300.0, 2000.0, 20000.0] {
             for ratio in [1.0, 1.26, 1.58, 1.99, 2.5] {
                 let mb = libm::round(ma * ratio);
-                let (kept, fastest) = lowpass_product(ma, mb);
+                let kept = lowpass_product(ma, mb);
+                let fastest = kept.iter().map(|k| k.0).fold(0.0, f64::max);
                 let amplitude = |x: f64| {
                     let s2 = libm::sin(x) * libm::sin(x);
                     products(sources(x, tau0), 1.0 / (ma * ma * mb * mb * s2 * s2))
