@@ -97,13 +97,18 @@ pub fn weighted_sum(weights: &[f64], channels: &[Vec<f64>]) -> Result<Vec<f64>, 
         });
     }
     let len = check_record(channels, weights.len())?;
+    Ok(sum_of_checked(weights, channels, len))
+}
+
+/// Σ_i w_i y_i,k of a record already checked (one weight per channel, `len` samples each).
+fn sum_of_checked(weights: &[f64], channels: &[Vec<f64>], len: usize) -> Vec<f64> {
     let mut out = vec![0.0; len];
     for (w, c) in weights.iter().zip(channels) {
         for (o, y) in out.iter_mut().zip(c) {
             *o += w * y;
         }
     }
-    Ok(out)
+    out
 }
 
 /// Combines a channel-major record (N channels, °/s) into one rate series (°/s) with the
@@ -124,15 +129,17 @@ pub fn combine(
     filter: &FusionFilter,
     channels: &[Vec<f64>],
 ) -> Result<Vec<f64>, CombineError> {
-    filter.check_record(channels)?;
+    // The record is checked once, here, before anything else can fail; the combiners below
+    // take it as checked.
+    let len = filter.check_record(channels)?;
     match method {
         Combiner::Mean | Combiner::Optimal => {
             let w = linear_weights(method, filter)?.expect("linear combiner has weights");
-            weighted_sum(w.as_slice(), channels)
+            Ok(sum_of_checked(w.as_slice(), channels, len))
         }
         Combiner::Kalman(m) => {
             let gain = filter.steady_gain(m)?;
-            Ok(filter.run_steady(&gain, channels)?)
+            Ok(filter.run_steady_checked(&gain, channels, len)?)
         }
         Combiner::KalmanTimeVarying => Ok(filter.run_time_varying(channels)?),
     }

@@ -67,9 +67,36 @@ impl FusionFilter {
         channels: &[Vec<f64>],
         with_biases: bool,
     ) -> Result<FilterOutput, KfError> {
-        let n = self.n_gyros();
-        check_gain(gain, n)?;
+        check_gain(gain, self.n_gyros())?;
         let len = self.check_record(channels)?;
+        Ok(self.steady_kernel(gain, channels, len, with_biases))
+    }
+
+    /// [`FusionFilter::run_steady`] of a record the caller has checked with
+    /// [`FusionFilter::check_record`] (which gave `len`): the gain is still checked, the
+    /// record is not read twice.
+    ///
+    /// # Errors
+    /// Gain of the wrong shape or non-finite.
+    pub(crate) fn run_steady_checked(
+        &self,
+        gain: &DMatrix<f64>,
+        channels: &[Vec<f64>],
+        len: usize,
+    ) -> Result<Vec<f64>, KfError> {
+        check_gain(gain, self.n_gyros())?;
+        Ok(self.steady_kernel(gain, channels, len, false).omega)
+    }
+
+    /// Eq (10) with a constant gain over a checked record of `len` samples.
+    fn steady_kernel(
+        &self,
+        gain: &DMatrix<f64>,
+        channels: &[Vec<f64>],
+        len: usize,
+        with_biases: bool,
+    ) -> FilterOutput {
+        let n = self.n_gyros();
         let mut omega = vec![0.0; len];
         let mut biases = if with_biases {
             vec![vec![0.0; len]; n]
@@ -87,7 +114,7 @@ impl FusionFilter {
             };
         }
         dispatch!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16);
-        Ok(FilterOutput { omega, biases })
+        FilterOutput { omega, biases }
     }
 
     /// Virtual-gyro rate with the time-varying gain K_k: eqs (7)–(10) at every sample from
