@@ -38,10 +38,15 @@ fn allan_large_cluster_sizes() {
 }
 
 #[test]
+fn rng_streams() {
+    run("the simulator's generator draws rand_chacha's ChaCha8 stream");
+}
+
+#[test]
 fn every_check_has_a_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        7,
+        8,
         "add a #[test] for the new check"
     );
 }

@@ -12,7 +12,8 @@
 //! - **Spectra** are one-sided; noise density is √PSD in °/s/√Hz.
 //! - **Allan deviation** uses the overlapping estimator (IEEE Std 952, NIST SP 1065) with
 //!   τ = m·τ₀ in seconds.
-//! - **Random numbers** come from ChaCha8 (`rand_chacha::ChaCha8Rng`) seeded with a `u64`,
+//! - **Random numbers** come from ChaCha8 ([`rng::SimRng`], the stream of
+//!   `rand_chacha::ChaCha8Rng`) seeded with a `u64`,
 //!   normal draws from `rand_distr::StandardNormal` (ziggurat, computed with `libm`), so the
 //!   same seed gives the same numbers natively and in WebAssembly.
 //! - **Rates in records** are stored channel-major: one `Vec<f64>` per gyro.
@@ -35,6 +36,7 @@ pub mod presets;
 pub mod psd;
 pub mod record;
 pub mod reproduce;
+pub mod rng;
 pub mod sim;
 pub mod summary;
 pub mod theory;

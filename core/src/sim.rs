@@ -16,8 +16,8 @@
 //! block, each only when that term is present) from ChaCha8 seeded with the config's seed,
 //! so a seed gives the same record on every platform.
 
+use crate::rng::SimRng;
 use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::config::InputProfile;
@@ -105,7 +105,7 @@ impl Mixer {
 /// A running simulation: produces a record chunk by chunk with no per-sample allocation.
 pub struct Simulator<'a> {
     model: &'a ArrayModel,
-    rng: ChaCha8Rng,
+    rng: SimRng,
     next: usize,
     arw_mix: Mixer,
     rrw_mix: Mixer,
@@ -142,7 +142,7 @@ impl<'a> Simulator<'a> {
             .map(|(&s, &phi)| s * libm::sqrt(1.0 - phi * phi))
             .collect();
         let has_gm = model.bias_instability().iter().any(|&s| s > 0.0);
-        let mut rng = ChaCha8Rng::seed_from_u64(model.seed());
+        let mut rng = SimRng::seed_from_u64(model.seed());
         // Stationary start of the Gauss–Markov bias: drawn before sample 0.
         let bias_gm = if has_gm {
             model

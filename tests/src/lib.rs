@@ -8,6 +8,7 @@ pub mod allan_checks;
 pub mod bad_configs;
 pub mod bad_inputs;
 pub mod npy_files;
+pub mod rng_checks;
 pub mod statistics;
 
 /// A check: `Ok` or what went wrong.
@@ -33,6 +34,10 @@ pub const ALL: &[(&str, Check)] = &[
     (
         "Allan deviation at m ≥ 65 536 matches its definition",
         allan_checks::large_cluster_sizes,
+    ),
+    (
+        "the simulator's generator draws rand_chacha's ChaCha8 stream",
+        rng_checks::streams_match_rand_chacha,
     ),
 ];
 

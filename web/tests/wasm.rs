@@ -43,10 +43,22 @@ fn allan_large_cluster_sizes() {
 }
 
 #[wasm_bindgen_test]
+fn rng_streams() {
+    run("the simulator's generator draws rand_chacha's ChaCha8 stream");
+}
+
+#[wasm_bindgen_test]
+fn rng_simd_blocks() {
+    if let Err(e) = gyroarray_tests::rng_checks::blocks_match_rand_chacha() {
+        panic!("SIMD ChaCha8 blocks: {e}");
+    }
+}
+
+#[wasm_bindgen_test]
 fn every_check_has_a_wasm_test() {
     assert_eq!(
         gyroarray_tests::ALL.len(),
-        7,
+        8,
         "add a #[wasm_bindgen_test] for the new check"
     );
 }

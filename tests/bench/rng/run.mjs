@@ -4,8 +4,9 @@ import { readFileSync } from 'node:fs';
 for (const file of process.argv.slice(2)) {
   const { instance } = await WebAssembly.instantiate(readFileSync(file));
   const n = 16_000_000;
-  for (const name of ['u64s', 'normals']) {
+  for (const name of ['u64s', 'sim_u64s', 'normals', 'sim_normals']) {
     let best = Infinity;
+    console.log(`wasm ${name}: value ${instance.exports[name](n)}`);
     for (let i = 0; i < 5; i++) {
       const t = performance.now();
       instance.exports[name](n);

@@ -1,9 +1,12 @@
 //! Throughput of the simulator's random numbers: ChaCha8 `next_u64` and standard normal
-//! draws (ziggurat), seed 1, exported for the native binary and for wasm.
+//! draws (ziggurat), seed 1, from rand_chacha and from gyroarray's `SimRng`, exported for
+//! the native binary and for wasm. Each pair must return the same value.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+
+use gyroarray::rng::SimRng;
 
 /// XOR of `n` ChaCha8 words.
 #[no_mangle]
@@ -16,6 +19,22 @@ pub extern "C" fn u64s(n: u32) -> f64 {
 #[no_mangle]
 pub extern "C" fn normals(n: u32) -> f64 {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
+    (0..n)
+        .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
+        .sum()
+}
+
+/// XOR of `n` SimRng words (the same stream as `u64s`).
+#[no_mangle]
+pub extern "C" fn sim_u64s(n: u32) -> f64 {
+    let mut rng = SimRng::seed_from_u64(1);
+    (0..n).fold(0u64, |a, _| a ^ rng.next_u64()) as f64
+}
+
+/// Sum of `n` standard normal draws from SimRng (the same draws as `normals`).
+#[no_mangle]
+pub extern "C" fn sim_normals(n: u32) -> f64 {
+    let mut rng = SimRng::seed_from_u64(1);
     (0..n)
         .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
         .sum()
