@@ -6,6 +6,7 @@ use crate::model::MAX_RECORD_VALUES;
 use crate::record::{default_names, Record};
 
 use super::lines::{each_content_line, LineSource, LinesError, Text};
+use time::TimeStamps;
 
 /// Largest relative deviation of one time step from the mean period before the time
 /// column is called irregular.
@@ -356,8 +357,7 @@ struct Rows {
     drop_non_finite: bool,
     channels: Vec<Vec<f64>>,
     truth: Option<Vec<f64>>,
-    times: Vec<f64>,
-    time_lines: Vec<usize>,
+    time: TimeStamps,
     dropped_lines: Vec<usize>,
     row: Vec<f64>,
 }
@@ -379,8 +379,7 @@ impl Rows {
                 .map(|_| Vec::with_capacity(rows))
                 .collect(),
             truth: layout.truth_col.map(|_| Vec::with_capacity(rows)),
-            times: Vec::with_capacity(timed),
-            time_lines: Vec::with_capacity(timed),
+            time: TimeStamps::with_capacity(timed),
             dropped_lines: Vec::new(),
             row: Vec::with_capacity(layout.width),
         }
@@ -412,8 +411,7 @@ impl Rows {
             return Ok(());
         }
         if self.has_time {
-            self.times.push(self.row[0]);
-            self.time_lines.push(line_no);
+            self.time.push(self.row[0], line_no);
         }
         for (ch, &c) in self.channels.iter_mut().zip(&self.rate_cols) {
             ch.push(self.row[c]);
@@ -430,7 +428,7 @@ impl Rows {
             return Err(CsvError::TooFewRows(n));
         }
         let (sample_rate_hz, t0_s) = if self.has_time {
-            time_rate(&self.times, &self.time_lines, opts.sample_rate_hz)?
+            self.time.rate(opts.sample_rate_hz)?
         } else {
             (opts.sample_rate_hz.ok_or(CsvError::NoRate)?, 0.0)
         };
@@ -459,57 +457,6 @@ impl Rows {
     }
 }
 
-/// The sample rate from a time column: every step within tolerance of the median step
-/// (so a gap is reported at its own line), the rate from the mean step.
-fn time_rate(times: &[f64], lines: &[usize], given: Option<f64>) -> Result<(f64, f64), CsvError> {
-    let n = times.len();
-    let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
-    let mid = steps.len() / 2;
-    let median = *steps.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
-    let rate = (n - 1) as f64 / (times[n - 1] - times[0]);
-    if !(median.is_finite() && median > 0.0 && rate.is_finite() && rate > 0.0) {
-        return Err(CsvError::Time {
-            line: lines[0],
-            message: format!(
-                "the time column gives a sample rate of {rate} Hz (typical step {median} s); time stamps must be finite seconds that increase by a positive step"
-            ),
-        });
-    }
-    for k in 1..n {
-        let step = times[k] - times[k - 1];
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(CsvError::Time {
-                line: lines[k],
-                message: format!(
-                    "time {} s does not come after the previous {} s (time must increase)",
-                    times[k],
-                    times[k - 1]
-                ),
-            });
-        }
-        if (step - median).abs() > TIME_STEP_TOLERANCE * median {
-            return Err(CsvError::Time {
-                line: lines[k],
-                message: format!(
-                    "time step {step} s differs from the typical step {median} s by more than {} % (a gap or jitter); resample the log, or drop the time column and give the rate",
-                    TIME_STEP_TOLERANCE * 100.0
-                ),
-            });
-        }
-    }
-    if let Some(g) = given {
-        if (g - rate).abs() > TIME_STEP_TOLERANCE * rate {
-            return Err(CsvError::Time {
-                line: lines[0],
-                message: format!(
-                    "the time column gives {rate} Hz but the sample rate given is {g} Hz"
-                ),
-            });
-        }
-        return Ok((g, times[0]));
-    }
-    Ok((rate, times[0]))
-}
-
 #[cfg(test)]
 mod tests;
+mod time;

@@ -114,3 +114,38 @@ fn errors_name_line_and_column() {
         }
     ));
 }
+
+#[test]
+fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
+    let drop = ReadOptions {
+        non_finite: NonFinite::DropRows,
+        ..opts(None)
+    };
+    // Rows on lines 2, 5, 6, 8, 10 (comment, blank, dropped NaN row, comment between).
+    let text = "t,g\n0,1\n# note\n\n0.1,1\n0.2,1\n0.25,nan\n0.3,1\n# gap next\n0.5,1\n";
+    assert!(matches!(
+        read(text, &drop).unwrap_err(),
+        CsvError::Time { line: 10, .. }
+    ));
+    let repeat = "t,g\n# a\n0,1\n\n0.1,1\n0.1,1\n";
+    assert!(matches!(
+        read(repeat, &drop).unwrap_err(),
+        CsvError::Time { line: 6, .. }
+    ));
+    // The rate check names the first row's line.
+    let rate = ReadOptions {
+        sample_rate_hz: Some(20.0),
+        ..drop
+    };
+    assert!(matches!(
+        read("t,g\n\n# x\n0,1\n0.1,1\n0.2,1\n", &rate).unwrap_err(),
+        CsvError::Time { line: 4, .. }
+    ));
+    assert_eq!(
+        read("t,g\n0,1\n# x\n0.1,1\n0.2,1\n", &opts(None))
+            .unwrap()
+            .record
+            .sample_rate_hz,
+        10.0
+    );
+}

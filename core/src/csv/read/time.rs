@@ -1,0 +1,221 @@
+//! The time column: its stamps as they are read, the lines they came from (kept only where
+//! a row does not follow on the next line), and the sample rate they give.
+
+use super::{CsvError, TIME_STEP_TOLERANCE};
+
+/// Time stamps in row order and the 1-based line of each.
+///
+/// Lines are stored as runs: a run starts at a row whose line is not the previous row's
+/// line + 1 (after a comment, a blank line or a dropped row), so a file without such lines
+/// keeps one pair, not a line number per row.
+#[derive(Default)]
+pub(super) struct TimeStamps {
+    times: Vec<f64>,
+    /// (first row of the run, its line), rows ascending.
+    runs: Vec<(usize, usize)>,
+}
+
+impl TimeStamps {
+    pub(super) fn with_capacity(rows: usize) -> TimeStamps {
+        TimeStamps {
+            times: Vec::with_capacity(rows),
+            runs: Vec::new(),
+        }
+    }
+
+    pub(super) fn push(&mut self, time: f64, line: usize) {
+        let row = self.times.len();
+        let follows = self
+            .runs
+            .last()
+            .is_some_and(|&(r, l)| l + (row - r) == line);
+        if !follows {
+            self.runs.push((row, line));
+        }
+        self.times.push(time);
+    }
+
+    /// The line of row `row`.
+    fn line(&self, row: usize) -> usize {
+        let run = self.runs.partition_point(|&(r, _)| r <= row) - 1;
+        let (r, l) = self.runs[run];
+        l + (row - r)
+    }
+
+    /// The sample rate and the first time stamp: every step within tolerance of the median
+    /// step (so a gap is reported at its own line), the rate from the mean step.
+    pub(super) fn rate(&self, given: Option<f64>) -> Result<(f64, f64), CsvError> {
+        let times = &self.times;
+        let n = times.len();
+        let median = median_step(times);
+        let rate = (n - 1) as f64 / (times[n - 1] - times[0]);
+        if !(median.is_finite() && median > 0.0 && rate.is_finite() && rate > 0.0) {
+            return Err(CsvError::Time {
+                line: self.line(0),
+                message: format!(
+                    "the time column gives a sample rate of {rate} Hz (typical step {median} s); time stamps must be finite seconds that increase by a positive step"
+                ),
+            });
+        }
+        for k in 1..n {
+            let step = times[k] - times[k - 1];
+            if !(step > 0.0 && step.is_finite()) {
+                return Err(CsvError::Time {
+                    line: self.line(k),
+                    message: format!(
+                        "time {} s does not come after the previous {} s (time must increase)",
+                        times[k],
+                        times[k - 1]
+                    ),
+                });
+            }
+            if (step - median).abs() > TIME_STEP_TOLERANCE * median {
+                return Err(CsvError::Time {
+                    line: self.line(k),
+                    message: format!(
+                        "time step {step} s differs from the typical step {median} s by more than {} % (a gap or jitter); resample the log, or drop the time column and give the rate",
+                        TIME_STEP_TOLERANCE * 100.0
+                    ),
+                });
+            }
+        }
+        if let Some(g) = given {
+            if (g - rate).abs() > TIME_STEP_TOLERANCE * rate {
+                return Err(CsvError::Time {
+                    line: self.line(0),
+                    message: format!(
+                        "the time column gives {rate} Hz but the sample rate given is {g} Hz"
+                    ),
+                });
+            }
+            return Ok((g, times[0]));
+        }
+        Ok((rate, times[0]))
+    }
+}
+
+/// The key of `x` in [`f64::total_cmp`]'s order, as an unsigned number.
+fn order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
+}
+
+/// Digit width of the radix selection.
+const DIGIT_BITS: u32 = 16;
+
+/// The median step of `times` (at least 2 stamps): the ⌊(n−1)/2⌋-th smallest of the n − 1
+/// steps `times[k+1] − times[k]` in [`f64::total_cmp`]'s order, as a sort would give.
+///
+/// Found by radix selection on the steps' order keys, 16 bits at a time: each pass counts
+/// the steps whose key starts with the digits fixed so far, computing them again from the
+/// stamps, so no array of steps is made (at most four passes, 512 KiB of counts).
+fn median_step(times: &[f64]) -> f64 {
+    let steps = || times.windows(2).map(|w| w[1] - w[0]);
+    let mut rank = (times.len() - 1) / 2;
+    let (mut prefix, mut fixed) = (0u64, 0u32);
+    let mut counts = vec![0usize; 1 << DIGIT_BITS];
+    while fixed < 64 {
+        counts.fill(0);
+        let shift = 64 - fixed - DIGIT_BITS;
+        for s in steps() {
+            let key = order_key(s);
+            if fixed == 0 || key >> (64 - fixed) == prefix {
+                counts[((key >> shift) & 0xFFFF) as usize] += 1;
+            }
+        }
+        let mut digit = 0;
+        while rank >= counts[digit] {
+            rank -= counts[digit];
+            digit += 1;
+        }
+        prefix = prefix << DIGIT_BITS | digit as u64;
+        fixed += DIGIT_BITS;
+    }
+    steps()
+        .find(|&s| order_key(s) == prefix)
+        .expect("the selected key is a step's")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn sorted_median(times: &[f64]) -> f64 {
+        let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+        steps.sort_by(f64::total_cmp);
+        steps[(times.len() - 1) / 2]
+    }
+
+    #[test]
+    fn order_keys_sort_as_total_cmp() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -1.0,
+            -f64::MIN_POSITIVE,
+            -0.0,
+            0.0,
+            5e-324,
+            1.0,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for a in xs {
+            for b in xs {
+                assert_eq!(order_key(a).cmp(&order_key(b)), a.total_cmp(&b), "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn median_step_of_hand_cases() {
+        assert_eq!(median_step(&[0.0, 0.5]), 0.5);
+        assert_eq!(median_step(&[0.0, 1.0, 3.0, 3.5]), 1.0);
+        assert_eq!(
+            median_step(&[0.0, 0.1, 0.2, 0.3]).to_bits(),
+            sorted_median(&[0.0, 0.1, 0.2, 0.3]).to_bits()
+        );
+        // Equal steps, a repeat (0), a decrease and NaN.
+        let times = [1.0, 2.0, 3.0, 3.0, 2.5, f64::NAN, 4.0, 5.0];
+        assert_eq!(
+            median_step(&times).to_bits(),
+            sorted_median(&times).to_bits()
+        );
+    }
+
+    proptest! {
+        #[test]
+        fn median_step_is_the_sorted_median(
+            times in prop::collection::vec(
+                prop_oneof![
+                    -1e6f64..1e6,
+                    (0u32..50).prop_map(|k| f64::from(k) * 0.1),
+                    Just(f64::NAN),
+                    Just(f64::INFINITY),
+                    Just(-0.0),
+                ],
+                2..300,
+            )
+        ) {
+            prop_assert_eq!(median_step(&times).to_bits(), sorted_median(&times).to_bits());
+        }
+    }
+
+    #[test]
+    fn lines_come_back_from_their_runs() {
+        let lines = [2, 3, 4, 7, 8, 10, 11, 12, 20];
+        let mut col = TimeStamps::with_capacity(lines.len());
+        for (k, &l) in lines.iter().enumerate() {
+            col.push(k as f64, l);
+        }
+        assert_eq!(col.runs, vec![(0, 2), (3, 7), (5, 10), (8, 20)]);
+        for (k, &l) in lines.iter().enumerate() {
+            assert_eq!(col.line(k), l);
+        }
+    }
+}
