@@ -72,7 +72,12 @@ def max_rel(a, b):
     return max(abs(x - y) / abs(y) for x, y in zip(a, b))
 
 
-def timed(f, runs):
+def timed(f, runs, warm_up_s=1.0):
+    """Untimed runs for warm_up_s (at least one), as `gyroarray bench` does, then the runs."""
+    start = time.perf_counter()
+    f()
+    while time.perf_counter() - start < warm_up_s:
+        f()
     times = []
     for _ in range(runs):
         t = time.perf_counter()

@@ -1,8 +1,8 @@
 //! The operations of `gyroarray bench`, timed inside WebAssembly for `www/bench.html`.
 //!
 //! Same operations, names, data (Table 1's N = 8 array at 10 Hz with ρ = 0.2, seed 1) and
-//! timing rule as the native command, so the two can be divided: one untimed run, then
-//! `repeat` timed runs; a run shorter than [`MIN_BATCH_MS`] calls the operation several
+//! timing rule as the native command, so the two can be divided: untimed runs for 1 s (at
+//! least one), then `repeat` timed runs; a run shorter than [`MIN_BATCH_MS`] calls the operation several
 //! times (`performance.now()` is coarsened to 0.1 ms in a page that is not cross-origin
 //! isolated). Results cross to JavaScript as JSON. Memory: the size of the linear memory
 //! after the operation (it only grows), since a counting allocator would also count for
@@ -22,6 +22,9 @@ use wasm_bindgen::prelude::*;
 
 /// A run shorter than this calls the operation repeatedly (ms).
 const MIN_BATCH_MS: f64 = 20.0;
+/// Untimed runs go on until this much time has passed (ms; at least one run), so V8 has
+/// tiered the hot functions up from its baseline compiler (Liftoff) before the timing.
+const WARM_UP_MS: f64 = 1000.0;
 /// An operation whose untimed run takes longer than this (ms)…
 const SLOW_MS: f64 = 2000.0;
 /// …gets at most this many timed runs.
@@ -252,12 +255,15 @@ pub fn bench_op(name: &str, samples: usize, repeat: usize) -> Result<String, JsE
     ))
 }
 
-/// One untimed run, then timed runs of batches of calls: sorted times per call (s) and
-/// the calls per run.
+/// Untimed runs for [`WARM_UP_MS`], then timed runs of batches of calls: sorted times per
+/// call (s) and the calls per run.
 fn time(repeat: usize, mut f: impl FnMut() -> f64) -> (Vec<f64>, usize) {
     let t = now_ms();
     black_box(f());
     let first_ms = now_ms() - t;
+    while now_ms() - t < WARM_UP_MS {
+        black_box(f());
+    }
     let calls = (MIN_BATCH_MS / first_ms.max(1e-3)).ceil().clamp(1.0, 1e6) as usize;
     let runs = if first_ms > SLOW_MS {
         repeat.min(SLOW_REPEAT)

@@ -2,7 +2,9 @@
 //! several record lengths, and (`--compare FILE.npy`) Allan deviation and Welch PSD timed
 //! on a given file for `tests/bench/compare.py`.
 //!
-//! Timing: one untimed run first (it also measures memory), then `--repeat` timed runs
+//! Timing: untimed runs first, for [`WARM_UP_S`] (at least one; the first also measures
+//! memory; the page's harness does the same, where it lets V8 finish tiering up), then
+//! `--repeat` timed runs
 //! ([`SLOW_REPEAT`] for an operation slower than [`SLOW_S`]);
 //! an operation faster than [`MIN_BATCH_S`] is called several times per run and the time
 //! per call is reported. The median, minimum and maximum over the runs are reported.
@@ -30,6 +32,8 @@ use crate::data;
 
 /// A run shorter than this calls the operation repeatedly (s).
 const MIN_BATCH_S: f64 = 0.02;
+/// Untimed runs go on until this much time has passed (s; at least one run).
+const WARM_UP_S: f64 = 1.0;
 /// An operation whose untimed run takes longer than this (s)…
 const SLOW_S: f64 = 2.0;
 /// …gets at most this many timed runs.
@@ -45,7 +49,7 @@ pub struct Args {
     #[arg(long, value_delimiter = ',', value_parser = parse_size,
           default_value = "1e5,1e6,1e7")]
     sizes: Vec<usize>,
-    /// Timed runs per operation (after one untimed run); the median is reported.
+    /// Timed runs per operation (after 1 s of untimed runs); the median is reported.
     #[arg(long, default_value_t = 5)]
     repeat: usize,
     /// Only these operations, comma-separated (default: all; see the table for names).
@@ -334,7 +338,8 @@ struct Measurement {
     vm_hwm: Option<usize>,
 }
 
-/// One untimed run (memory), then `repeat` timed runs of batches of calls.
+/// Untimed runs for [`WARM_UP_S`] (the first measures memory), then `repeat` timed runs
+/// of batches of calls.
 fn measure(repeat: usize, input_bytes: usize, mut f: impl FnMut() -> f64) -> Measurement {
     let live = reset_peaks();
     let t = Instant::now();
@@ -342,6 +347,9 @@ fn measure(repeat: usize, input_bytes: usize, mut f: impl FnMut() -> f64) -> Mea
     let first_s = t.elapsed().as_secs_f64();
     let peak_heap = PEAK.load(Relaxed) - live + input_bytes;
     let vm_hwm = proc_status_bytes("VmHWM:");
+    while t.elapsed().as_secs_f64() < WARM_UP_S {
+        black_box(f());
+    }
     let calls = (MIN_BATCH_S / first_s.max(1e-9)).ceil().clamp(1.0, 1e6) as usize;
     let runs = if first_s > SLOW_S {
         repeat.min(SLOW_REPEAT)
