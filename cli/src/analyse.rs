@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use gyroarray::allan::{adev, oadev, TauGrid};
+use gyroarray::allan::{adev_owned, oadev_owned, AllanOptions, TauGrid};
 use gyroarray::correlation;
 use gyroarray::identify::{Estimate, NoiseTerms};
 use gyroarray::psd;
@@ -52,10 +52,14 @@ fn print(value: &Value) {
 pub fn allan(args: &AllanArgs) -> Result<(), String> {
     let grid: TauGrid = args.taus.parse()?;
     let rec = args.input.load()?;
+    let tau0 = rec.period_s();
     let mut out = Map::new();
-    for (name, y) in rec.names.iter().zip(&rec.channels) {
-        let estimator = if args.non_overlapping { adev } else { oadev };
-        let c = estimator(y, rec.period_s(), &grid).map_err(|e| format!("{name}: {e}"))?;
+    // Each channel is given up to its estimator, which turns it into its cumulative sum
+    // in place: the peak is the record, not the record plus a sum.
+    for (name, y) in rec.names.iter().zip(rec.channels) {
+        let estimator = if args.non_overlapping { adev_owned } else { oadev_owned };
+        let c = estimator(y, tau0, &grid, &AllanOptions::default())
+            .map_err(|e| format!("{name}: {e}"))?;
         if !args.input.json {
             say!("{name}: τ (s), Allan deviation (°/h) [68.3 % interval], terms");
             for k in 0..c.tau_s.len() {

@@ -152,6 +152,35 @@ pub fn oadev_with(
     allan_curve(Estimator::Overlapping, y, tau0_s, grid, options)
 }
 
+/// [`oadev_with`] of a record the caller gives up: `y` becomes its own cumulative sum
+/// instead of one being allocated beside it, so the peak is one copy of the samples, not
+/// two (none extra when `y` has room for one more value). The same curve, bit for bit, and
+/// the same errors.
+///
+/// # Errors
+/// As [`oadev_with`].
+pub fn oadev_owned(
+    y: Vec<f64>,
+    tau0_s: f64,
+    grid: &TauGrid,
+    options: &AllanOptions,
+) -> Result<AllanCurve, AllanError> {
+    allan_curve_owned(Estimator::Overlapping, y, tau0_s, grid, options)
+}
+
+/// [`adev_with`] of a record the caller gives up, as [`oadev_owned`].
+///
+/// # Errors
+/// As [`adev_with`].
+pub fn adev_owned(
+    y: Vec<f64>,
+    tau0_s: f64,
+    grid: &TauGrid,
+    options: &AllanOptions,
+) -> Result<AllanCurve, AllanError> {
+    allan_curve_owned(Estimator::NonOverlapping, y, tau0_s, grid, options)
+}
+
 /// Non-overlapping Allan deviation with the default options.
 ///
 /// σ²(τ) = Σ_j (ȳ_{j+1} − ȳ_j)² / (2(n − 1)) over the n = ⌊M/m⌋ consecutive cluster
@@ -241,6 +270,32 @@ fn allan_curve(
     grid: &TauGrid,
     options: &AllanOptions,
 ) -> Result<AllanCurve, AllanError> {
+    let (mean, ms) = prepare(estimator, y, tau0_s, grid, options)?;
+    let s = centred_cumsum(y, mean);
+    Ok(curve_of(estimator, &s, &ms, tau0_s, options))
+}
+
+/// [`allan_curve`] that turns `y` into its centred cumulative sum in place.
+fn allan_curve_owned(
+    estimator: Estimator,
+    mut y: Vec<f64>,
+    tau0_s: f64,
+    grid: &TauGrid,
+    options: &AllanOptions,
+) -> Result<AllanCurve, AllanError> {
+    let (mean, ms) = prepare(estimator, &y, tau0_s, grid, options)?;
+    sums::centred_cumsum_in_place(&mut y, mean);
+    Ok(curve_of(estimator, &y, &ms, tau0_s, options))
+}
+
+/// Checks the input and the options; returns the mean and the cluster sizes.
+fn prepare(
+    estimator: Estimator,
+    y: &[f64],
+    tau0_s: f64,
+    grid: &TauGrid,
+    options: &AllanOptions,
+) -> Result<(f64, Vec<usize>), AllanError> {
     let mean = check_input(y, "y", tau0_s)?;
     let confidence = options.confidence;
     if !(confidence > 0.0 && confidence < 1.0) {
@@ -248,22 +303,33 @@ fn allan_curve(
     }
     let len = y.len();
     let ms = grid.cluster_sizes(tau0_s, len, estimator.max_m(len))?;
-    let s = centred_cumsum(y, mean);
+    Ok((mean, ms))
+}
+
+/// The curve at cluster sizes `ms` from the centred cumulative sum `s` (M + 1 values).
+fn curve_of(
+    estimator: Estimator,
+    s: &[f64],
+    ms: &[usize],
+    tau0_s: f64,
+    options: &AllanOptions,
+) -> AllanCurve {
+    let len = s.len() - 1;
     let sums = match estimator {
-        Estimator::Overlapping => sums::overlapping_sums(&s, &ms),
+        Estimator::Overlapping => sums::overlapping_sums(s, ms),
         Estimator::NonOverlapping => Vec::new(),
     };
     let mut curve = AllanCurve::with_capacity(ms.len());
-    for (i, m) in ms.into_iter().enumerate() {
+    for (i, &m) in ms.iter().enumerate() {
         let n_terms = estimator.n_terms(len, m);
         // m² in f64: m·m overflows a 32-bit usize (wasm) from m = 65 536 on.
         let var = match estimator {
             Estimator::Overlapping => sums[i] / (2.0 * (m as f64 * m as f64) * n_terms as f64),
-            Estimator::NonOverlapping => allan_variance(&s, m, estimator.stride(m), n_terms),
+            Estimator::NonOverlapping => allan_variance(s, m, estimator.stride(m), n_terms),
         };
         let dev = libm::sqrt(var);
         let edf = estimator.edf(options.noise, len, m);
-        let (lo, hi) = confidence_interval(dev, edf, confidence);
+        let (lo, hi) = confidence_interval(dev, edf, options.confidence);
         curve.tau_s.push(m as f64 * tau0_s);
         curve.m.push(m);
         curve.adev.push(dev);
@@ -272,7 +338,7 @@ fn allan_curve(
         curve.n_terms.push(n_terms);
         curve.edf.push(edf);
     }
-    Ok(curve)
+    curve
 }
 
 impl AllanCurve {

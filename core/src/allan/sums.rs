@@ -80,6 +80,19 @@ pub(crate) fn centred_cumsum(y: &[f64], mean: f64) -> Vec<f64> {
     s
 }
 
+/// [`centred_cumsum`] written over `y` (the same additions in the same order, so the
+/// same bits): y_k becomes S_k, and S_M is pushed (no reallocation if `y` has room).
+pub(crate) fn centred_cumsum_in_place(y: &mut Vec<f64>, mean: f64) {
+    let mut acc = 0.0;
+    for v in y.iter_mut() {
+        let x = *v;
+        *v = acc;
+        acc += x - mean;
+    }
+    y.reserve_exact(1);
+    y.push(acc);
+}
+
 /// Second difference S_{k+2m} − 2S_{k+m} + S_k = m·(ȳ_{k+m} − ȳ_k) of the cumulative sum.
 #[inline]
 pub(crate) fn second_difference(s: &[f64], k: usize, m: usize) -> f64 {

@@ -425,3 +425,64 @@ fn covariance_matrix_is_the_pairwise_covariances() {
         Err(AllanError::TooFewSamples { len: 0, .. })
     ));
 }
+
+#[test]
+fn owned_estimators_give_the_same_curves_and_errors() {
+    let opts = AllanOptions::default();
+    let records = [
+        NBS14.to_vec(),
+        white(1_001, 0.3, 11),
+        random_walk(4_096, 1e-3, 12)
+            .iter()
+            .map(|v| v + 5.0)
+            .collect(),
+        vec![1.0, 2.0],
+        vec![1.0, f64::NAN, 3.0, 4.0],
+    ];
+    for y in &records {
+        for grid in [
+            TauGrid::Octave,
+            TauGrid::PerDecade(10),
+            TauGrid::Explicit(vec![0.1, 0.3, 1e6]),
+        ] {
+            let same =
+                |a: Result<AllanCurve, AllanError>, b: Result<AllanCurve, AllanError>| match (a, b)
+                {
+                    (Ok(a), Ok(b)) => {
+                        assert_eq!(a.m, b.m);
+                        assert_eq!(a.n_terms, b.n_terms);
+                        for (x, y) in [(&a.adev, &b.adev), (&a.lo, &b.lo), (&a.hi, &b.hi)] {
+                            let bits =
+                                |v: &Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                            assert_eq!(bits(x), bits(y));
+                        }
+                    }
+                    (Err(a), Err(b)) => assert_eq!(format!("{a:?}"), format!("{b:?}")), // NaN ≠ NaN
+                    (a, b) => panic!("{:?} vs {:?}", a.is_ok(), b.is_ok()),
+                };
+            same(
+                oadev_with(y, 0.1, &grid, &opts),
+                oadev_owned(y.clone(), 0.1, &grid, &opts),
+            );
+            same(
+                adev_with(y, 0.1, &grid, &opts),
+                adev_owned(y.clone(), 0.1, &grid, &opts),
+            );
+            // Exact capacity (the sum grows by one) and room for one more.
+            let mut roomy = Vec::with_capacity(y.len() + 1);
+            roomy.extend_from_slice(y);
+            same(
+                oadev_with(y, 0.1, &grid, &opts),
+                oadev_owned(roomy, 0.1, &grid, &opts),
+            );
+        }
+    }
+    let bad = AllanOptions {
+        confidence: 1.5,
+        ..opts
+    };
+    assert_eq!(
+        oadev_with(&NBS14, 1.0, &TauGrid::Octave, &bad).unwrap_err(),
+        oadev_owned(NBS14.to_vec(), 1.0, &TauGrid::Octave, &bad).unwrap_err()
+    );
+}

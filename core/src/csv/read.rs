@@ -373,10 +373,12 @@ impl Rows {
             truth_col: layout.truth_col,
             rate_cols: layout.rate_cols.clone(),
             drop_non_finite: opts.non_finite == NonFinite::DropRows,
+            // One value of room per channel, so an Allan estimator given the channel
+            // (`allan::oadev_owned`) turns it into its cumulative sum without reallocating.
             channels: layout
                 .rate_cols
                 .iter()
-                .map(|_| Vec::with_capacity(rows))
+                .map(|_| Vec::with_capacity(rows + 1))
                 .collect(),
             truth: layout.truth_col.map(|_| Vec::with_capacity(rows)),
             time: TimeStamps::with_capacity(timed),
