@@ -8,34 +8,42 @@ use rand_distr::{Distribution, StandardNormal};
 
 use gyroarray::rng::SimRng;
 
+/// XOR of `n` words of `R` seeded with 1.
+#[inline(always)]
+fn xor_words<R: Rng + SeedableRng>(n: u32) -> f64 {
+    let mut rng = R::seed_from_u64(1);
+    (0..n).fold(0u64, |a, _| a ^ rng.next_u64()) as f64
+}
+
+/// Sum of `n` standard normal draws from `R` seeded with 1.
+#[inline(always)]
+fn sum_normals<R: Rng + SeedableRng>(n: u32) -> f64 {
+    let mut rng = R::seed_from_u64(1);
+    (0..n)
+        .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
+        .sum()
+}
+
 /// XOR of `n` ChaCha8 words.
 #[no_mangle]
 pub extern "C" fn u64s(n: u32) -> f64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    (0..n).fold(0u64, |a, _| a ^ rng.next_u64()) as f64
+    xor_words::<ChaCha8Rng>(n)
 }
 
 /// Sum of `n` standard normal draws.
 #[no_mangle]
 pub extern "C" fn normals(n: u32) -> f64 {
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    (0..n)
-        .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
-        .sum()
+    sum_normals::<ChaCha8Rng>(n)
 }
 
 /// XOR of `n` SimRng words (the same stream as `u64s`).
 #[no_mangle]
 pub extern "C" fn sim_u64s(n: u32) -> f64 {
-    let mut rng = SimRng::seed_from_u64(1);
-    (0..n).fold(0u64, |a, _| a ^ rng.next_u64()) as f64
+    xor_words::<SimRng>(n)
 }
 
 /// Sum of `n` standard normal draws from SimRng (the same draws as `normals`).
 #[no_mangle]
 pub extern "C" fn sim_normals(n: u32) -> f64 {
-    let mut rng = SimRng::seed_from_u64(1);
-    (0..n)
-        .map(|_| -> f64 { StandardNormal.sample(&mut rng) })
-        .sum()
+    sum_normals::<SimRng>(n)
 }
