@@ -57,7 +57,11 @@ pub fn allan(args: &AllanArgs) -> Result<(), String> {
     // Each channel is given up to its estimator, which turns it into its cumulative sum
     // in place: the peak is the record, not the record plus a sum.
     for (name, y) in rec.names.iter().zip(rec.channels) {
-        let estimator = if args.non_overlapping { adev_owned } else { oadev_owned };
+        let estimator = if args.non_overlapping {
+            adev_owned
+        } else {
+            oadev_owned
+        };
         let c = estimator(y, tau0, &grid, &AllanOptions::default())
             .map_err(|e| format!("{name}: {e}"))?;
         if !args.input.json {
