@@ -5,14 +5,16 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use gyroarray::csv::{CsvError, LineSource, LinesError};
-use gyroarray::input::{load, load_csv_lines, LoadError, LoadOptions};
+use gyroarray::input::{load_csv_lines, load_npy_from, LoadError, LoadFromError, LoadOptions};
 use gyroarray::record::Record;
 
 /// Reads `path` (`.npy` by its magic number, else CSV). The rate is the CSV's time column,
 /// else `rate`, else `fallback` (e.g. the config's rate). Errors name the file.
 ///
-/// A CSV is read a line at a time, twice (rows counted, then parsed), so the text is never
-/// held whole; an `.npy` file is read whole.
+/// Neither kind of file is held whole: a CSV is read a line at a time, twice (rows counted,
+/// then parsed), an `.npy` file once, 64 KiB at a time, into the record's channels (its
+/// header checked before any sample is stored). Records and messages are those of the
+/// whole file through `gyroarray::input::load`.
 pub fn load_record(
     path: &Path,
     rate: Option<f64>,
@@ -28,9 +30,12 @@ pub fn load_record(
     };
     let load_once = |opts: &LoadOptions, file: &mut File| -> Result<Record, Failure> {
         if is_npy(file).map_err(Failure::Io)? {
-            let mut bytes = Vec::new();
-            file.read_to_end(&mut bytes).map_err(Failure::Io)?;
-            return load(&bytes, opts).map(|l| l.record).map_err(Failure::Load);
+            return load_npy_from(file, opts)
+                .map(|l| l.record)
+                .map_err(|e| match e {
+                    LoadFromError::Load(e) => Failure::Load(e),
+                    LoadFromError::Io(e) => Failure::Io(e),
+                });
         }
         let mut lines = FileLines(BufReader::with_capacity(1 << 20, file));
         load_csv_lines(&mut lines, opts)
@@ -119,6 +124,8 @@ impl LineSource for FileLines<'_> {
 mod tests {
     use super::*;
     use gyroarray::csv::{to_csv, NonFinite};
+    use gyroarray::input::load;
+    use gyroarray::model::MAX_RECORD_VALUES;
     use gyroarray::record::Record;
 
     /// What `load_record` gave before it streamed: the whole file through `input::load`.
@@ -204,6 +211,130 @@ mod tests {
                 load_record(&path, *rate, None),
                 whole(&path, bytes, *rate),
                 "{what}"
+            );
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An `.npy` file (version 1.0, dict padded as NumPy pads it) of `values` in file order.
+    fn npy(descr: &str, fortran: bool, shape: &str, values: &[f64]) -> Vec<u8> {
+        let order = if fortran { "True" } else { "False" };
+        let mut header =
+            format!("{{'descr': '{descr}', 'fortran_order': {order}, 'shape': {shape}, }}");
+        while (10 + header.len() + 1) % 64 != 0 {
+            header.push(' ');
+        }
+        header.push('\n');
+        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+        bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+        bytes.extend_from_slice(header.as_bytes());
+        for &v in values {
+            match descr {
+                "<f4" => bytes.extend_from_slice(&(v as f32).to_le_bytes()),
+                ">f8" => bytes.extend_from_slice(&v.to_be_bytes()),
+                _ => bytes.extend_from_slice(&v.to_le_bytes()),
+            }
+        }
+        bytes
+    }
+
+    /// The NumPy fixtures and generated files (many read buffers long, cut, too long, with
+    /// NaNs, too large, a header calling for far more than the file holds), at a given, a
+    /// missing, a fallback and a refused rate: the same record or the same message as the
+    /// whole file read at once.
+    #[test]
+    fn an_npy_file_read_a_piece_at_a_time_reads_as_the_whole_file() {
+        let dir = std::env::temp_dir().join(format!("gyroarray-npy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/npy");
+        let mut cases: Vec<(String, Vec<u8>)> = std::fs::read_dir(&fixtures)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "npy"))
+            .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+            .collect();
+        assert!(cases.len() >= 11, "{} fixtures", cases.len());
+        for (descr, fortran, rows, cols) in [
+            ("<f8", false, 100_003, 3),
+            ("<f4", true, 50_001, 2),
+            (">f8", false, 20_000, 5),
+        ] {
+            let what = format!("{descr} fortran {fortran} {rows}x{cols}");
+            let shape = format!("({rows}, {cols})");
+            let mut values: Vec<f64> = (0..rows * cols).map(|i| i as f64 * 0.01 - 7.0).collect();
+            // Independently of `gyroarray::npy`: the values as written, channel by channel.
+            let at = |c: usize, r: usize| if fortran { c * rows + r } else { r * cols + c };
+            let widen = |v: f64| {
+                if descr == "<f4" {
+                    f64::from(v as f32)
+                } else {
+                    v
+                }
+            };
+            let channels = |values: &[f64]| -> Vec<Vec<f64>> {
+                (0..cols)
+                    .map(|c| (0..rows).map(|r| widen(values[at(c, r)])).collect())
+                    .collect()
+            };
+            let good = npy(descr, fortran, &shape, &values);
+            let path = dir.join("known.npy");
+            std::fs::write(&path, &good).unwrap();
+            let rec = load_record(&path, Some(200.0), None).unwrap();
+            assert_eq!(rec.channels, channels(&values), "{what}");
+            let header = good.len() - values.len() * if descr == "<f4" { 4 } else { 8 };
+            cases.push((what.clone(), good.clone()));
+            cases.push((format!("{what} cut"), good[..good.len() - 1].to_vec()));
+            cases.push((format!("{what} header only"), good[..header].to_vec()));
+            cases.push((format!("{what} +1"), [good.as_slice(), &[0]].concat()));
+            cases.push((
+                format!("{what} +70000"),
+                [good.as_slice(), &[1; 70_000]].concat(),
+            ));
+            values[rows * cols - 1] = f64::NAN;
+            values[rows * cols / 2 + 777] = f64::INFINITY;
+            let bad = npy(descr, fortran, &shape, &values);
+            let split = channels(&values);
+            let (c, r) = (0..cols)
+                .flat_map(|c| (0..rows).map(move |r| (c, r)))
+                .find(|&(c, r)| !split[c][r].is_finite())
+                .unwrap();
+            std::fs::write(&path, &bad).unwrap();
+            assert_eq!(
+                load_record(&path, Some(200.0), None),
+                Err(format!(
+                    "{}: npy data: sample {} of channel {} is NaN or infinite; remove or repair it",
+                    path.display(),
+                    r + 1,
+                    c + 1
+                )),
+                "{what}"
+            );
+            cases.push((format!("{what} NaN"), bad.clone()));
+            cases.push((format!("{what} NaN cut"), bad[..bad.len() - 5].to_vec()));
+        }
+        let max = MAX_RECORD_VALUES;
+        cases.push((
+            "too large".into(),
+            npy("<f8", false, &format!("({}, 2)", max / 2 + 1), &[]),
+        ));
+        cases.push((
+            "a huge claim".into(),
+            npy("<f8", true, &format!("({}, 64)", max / 64), &[1.0; 9]),
+        ));
+        for (i, (what, bytes)) in cases.iter().enumerate() {
+            let path = dir.join(format!("npy{i}"));
+            std::fs::write(&path, bytes).unwrap();
+            for rate in [Some(200.0), None, Some(0.0), Some(-1.0)] {
+                assert_eq!(
+                    load_record(&path, rate, None),
+                    whole(&path, bytes, rate),
+                    "{what}, rate {rate:?}"
+                );
+            }
+            assert_eq!(
+                load_record(&path, None, Some(50.0)),
+                whole(&path, bytes, Some(50.0)),
+                "{what}, fallback rate"
             );
         }
         std::fs::remove_dir_all(&dir).unwrap();

@@ -1,10 +1,13 @@
 //! A record from the bytes of a file: NumPy `.npy` when it starts with the `.npy` magic
-//! number, CSV text (UTF-8) otherwise. Used by the CLI and the page alike.
+//! number, CSV text (UTF-8) otherwise. Used by the CLI and the page alike; the CLI reads
+//! files a piece at a time instead ([`load_csv_lines`], [`load_npy_from`]), to the same
+//! records and errors.
 
 use core::fmt;
+use std::io::{self, Read};
 
 use crate::csv::{self, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn};
-use crate::npy::{self, NpyError};
+use crate::npy::{self, NpyError, ReadFromError};
 use crate::record::Record;
 
 /// How to read the file.
@@ -67,19 +70,32 @@ impl fmt::Display for LoadError {
 
 impl std::error::Error for LoadError {}
 
+/// Why [`load_npy_from`] failed: the file or its reader.
+#[derive(Debug)]
+pub enum LoadFromError {
+    /// The file was read and refused (as [`load`] refuses its bytes).
+    Load(LoadError),
+    /// The reader failed.
+    Io(io::Error),
+}
+
+impl fmt::Display for LoadFromError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LoadFromError::Load(e) => e.fmt(f),
+            LoadFromError::Io(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for LoadFromError {}
+
 /// Reads `bytes` as `.npy` or CSV (see the module docs).
 pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
     if bytes.starts_with(b"\x93NUMPY") {
         let rate = opts.sample_rate_hz.ok_or(LoadError::NoRate)?;
         let record = npy::read(bytes, rate, opts.max_values).map_err(LoadError::Npy)?;
-        return Ok(Loaded {
-            record,
-            format: "npy",
-            delimiter: None,
-            has_header: false,
-            rate_from_time: false,
-            dropped_lines: Vec::new(),
-        });
+        return Ok(npy_loaded(record));
     }
     let text = core::str::from_utf8(bytes).map_err(|e| LoadError::NotText {
         offset: e.valid_up_to(),
@@ -99,6 +115,40 @@ pub fn load_csv_lines<S: csv::LineSource>(
     opts: &LoadOptions,
 ) -> Result<Loaded, csv::LinesError<S::Error>> {
     csv::read_lines(source, &csv_options(opts)).map(csv_loaded)
+}
+
+/// [`load`] of an `.npy` file from `reader` (e.g. a file read a piece at a time, never
+/// whole; see [`npy::read_from`]): the same record and the same errors as `load` of bytes
+/// that start with the `.npy` magic number, [`LoadError::NoRate`] before anything is read,
+/// and the reader's own failures as [`LoadFromError::Io`]. It does not fall back to CSV: a
+/// reader that is not `.npy` is refused as `load` refuses a cut `.npy` file.
+///
+/// # Errors
+/// As [`load`] for an `.npy` file, or the reader's.
+pub fn load_npy_from<R: Read + ?Sized>(
+    reader: &mut R,
+    opts: &LoadOptions,
+) -> Result<Loaded, LoadFromError> {
+    let rate = opts
+        .sample_rate_hz
+        .ok_or(LoadFromError::Load(LoadError::NoRate))?;
+    npy::read_from(reader, rate, opts.max_values)
+        .map(npy_loaded)
+        .map_err(|e| match e {
+            ReadFromError::Npy(e) => LoadFromError::Load(LoadError::Npy(e)),
+            ReadFromError::Io(e) => LoadFromError::Io(e),
+        })
+}
+
+fn npy_loaded(record: Record) -> Loaded {
+    Loaded {
+        record,
+        format: "npy",
+        delimiter: None,
+        has_header: false,
+        rate_from_time: false,
+        dropped_lines: Vec::new(),
+    }
 }
 
 fn csv_options(opts: &LoadOptions) -> ReadOptions {
@@ -153,6 +203,26 @@ mod tests {
         }
         assert_eq!(load(&npy, &opts(None)).unwrap_err(), LoadError::NoRate);
         assert_eq!(load(&npy, &opts(Some(5.0))).unwrap().format, "npy");
+        // From a reader, the same (and the rate is missed before anything is read).
+        let streamed = |bytes: &[u8], rate| match load_npy_from(&mut &bytes[..], &opts(rate)) {
+            Ok(l) => Ok(l),
+            Err(LoadFromError::Load(e)) => Err(e),
+            Err(LoadFromError::Io(e)) => panic!("{e}"),
+        };
+        assert_eq!(streamed(&npy, None), load(&npy, &opts(None)));
+        assert_eq!(streamed(b"", None), Err(LoadError::NoRate));
+        assert_eq!(streamed(&npy, Some(5.0)), load(&npy, &opts(Some(5.0))));
+        for cut in 0..npy.len() {
+            let bytes = &npy[..cut];
+            if bytes.starts_with(b"\x93NUMPY") {
+                assert_eq!(streamed(bytes, Some(5.0)), load(bytes, &opts(Some(5.0))));
+            } else {
+                assert!(matches!(
+                    streamed(bytes, Some(5.0)),
+                    Err(LoadError::Npy(NpyError::Header(_)))
+                ));
+            }
+        }
         assert_eq!(
             load(b"a\n\xff\xfe\n", &opts(Some(1.0))).unwrap_err(),
             LoadError::NotText { offset: 2 }

@@ -4,6 +4,9 @@
 //! of M samples, or `(M, N)`, M samples of N channels (rows are samples, as in a CSV file),
 //! in C or Fortran order. The sample rate is not stored in the file and must be given.
 //!
+//! [`read`] takes the file's bytes; [`read_from`] takes a reader and reads it a piece at a
+//! time, to the same record or the same error.
+//!
 //! ```
 //! // A 1-D float64 array [0.5, -1.0] as numpy.save writes it (version 1.0).
 //! let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
@@ -18,6 +21,7 @@
 //! ```
 
 use core::fmt;
+use std::io::{self, Read};
 
 use crate::model::MAX_GYROS;
 use crate::record::{default_names, Record};
@@ -167,37 +171,131 @@ fn parse_header(dict: &str) -> Result<Header, NpyError> {
     })
 }
 
-/// Splits the file into its header dict and its data bytes.
-fn split(bytes: &[u8]) -> Result<(&str, &[u8]), NpyError> {
-    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
-        return Err(NpyError::Header(
-            "not an .npy file (it does not start with \\x93NUMPY)".into(),
-        ));
-    }
-    let (len, start) = match bytes[6] {
-        1 => (u16::from_le_bytes([bytes[8], bytes[9]]) as usize, 10usize),
-        2 | 3 if bytes.len() >= 12 => (
-            u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize,
-            12,
-        ),
-        v => return Err(NpyError::Header(format!("format version {v} is not known"))),
-    };
-    let end = start
-        .checked_add(len)
-        .filter(|&e| e <= bytes.len())
-        .ok_or_else(|| NpyError::Header("the header is cut short".into()))?;
-    let dict = core::str::from_utf8(&bytes[start..end])
-        .map_err(|_| NpyError::Header("the header is not text".into()))?;
-    Ok((dict, &bytes[end..]))
+/// The first bytes of every `.npy` file.
+const MAGIC: &[u8] = b"\x93NUMPY";
+
+/// Bytes [`read_from`] takes from its reader at a time (a multiple of every element size).
+const CHUNK: usize = 1 << 16;
+
+/// Samples per channel [`read_from`] makes room for at first; it then doubles the room as
+/// the data arrives, up to the rows the header gives (see [`Fill::new`]).
+const FIRST_ROOM: usize = 1 << 12;
+
+/// Why [`read_from`] failed: the file or its reader.
+#[derive(Debug)]
+pub enum ReadFromError {
+    /// The bytes were read and refused (as [`read`] refuses them).
+    Npy(NpyError),
+    /// The reader failed.
+    Io(io::Error),
 }
 
-/// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
-/// `max_values` values before storing any.
-pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Record, NpyError> {
-    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-        return Err(NpyError::BadRate(sample_rate_hz));
+impl fmt::Display for ReadFromError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadFromError::Npy(e) => e.fmt(f),
+            ReadFromError::Io(e) => e.fmt(f),
+        }
     }
-    let (dict, data) = split(bytes)?;
+}
+
+impl std::error::Error for ReadFromError {}
+
+impl From<NpyError> for ReadFromError {
+    fn from(e: NpyError) -> Self {
+        ReadFromError::Npy(e)
+    }
+}
+
+impl From<io::Error> for ReadFromError {
+    fn from(e: io::Error) -> Self {
+        ReadFromError::Io(e)
+    }
+}
+
+fn check_rate(sample_rate_hz: f64) -> Result<(), NpyError> {
+    if sample_rate_hz.is_finite() && sample_rate_hz > 0.0 {
+        Ok(())
+    } else {
+        Err(NpyError::BadRate(sample_rate_hz))
+    }
+}
+
+/// One `read` call that is retried when interrupted, as `read_to_end` does.
+fn read_some<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usize> {
+    loop {
+        match reader.read(buf) {
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+            other => return other,
+        }
+    }
+}
+
+/// Fills `buf` from the start as far as the reader goes; the bytes read (fewer at the end).
+fn read_full<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usize> {
+    let mut n = 0;
+    while n < buf.len() {
+        match read_some(reader, &mut buf[n..])? {
+            0 => break,
+            k => n += k,
+        }
+    }
+    Ok(n)
+}
+
+/// Reads the magic number, version, header length and header dict, leaving the reader at
+/// the first data byte. The checks and messages are those of the file read whole: a file
+/// under 10 bytes or without the magic is "not an .npy file", version 2 or 3 needs 12 bytes
+/// before its version counts as known, and a header longer than the rest is "cut short"
+/// (read as it arrives, so a header length the file does not have is never allocated).
+fn read_header<R: Read + ?Sized>(reader: &mut R) -> Result<String, ReadFromError> {
+    let mut head = [0u8; 10];
+    if read_full(reader, &mut head)? < 10 || &head[..6] != MAGIC {
+        return Err(NpyError::Header(
+            "not an .npy file (it does not start with \\x93NUMPY)".into(),
+        )
+        .into());
+    }
+    let mut wide = [0u8; 2];
+    let (len, start) = match head[6] {
+        1 => (u16::from_le_bytes([head[8], head[9]]) as usize, 10usize),
+        2 | 3 if read_full(reader, &mut wide)? == 2 => (
+            u32::from_le_bytes([head[8], head[9], wide[0], wide[1]]) as usize,
+            12,
+        ),
+        // Also 2 or 3 with fewer than 12 bytes, as for the file read whole.
+        v => return Err(NpyError::Header(format!("format version {v} is not known")).into()),
+    };
+    let cut = || NpyError::Header("the header is cut short".into());
+    start.checked_add(len).ok_or_else(cut)?;
+    let mut dict = Vec::new();
+    let mut piece = [0u8; 4096];
+    while dict.len() < len {
+        let want = (len - dict.len()).min(piece.len());
+        match read_some(reader, &mut piece[..want])? {
+            0 => break,
+            n => dict.extend_from_slice(&piece[..n]),
+        }
+    }
+    if dict.len() < len {
+        return Err(cut().into());
+    }
+    String::from_utf8(dict).map_err(|_| NpyError::Header("the header is not text".into()).into())
+}
+
+/// What a valid header says about the data that follows it.
+struct Layout {
+    dtype: Dtype,
+    fortran: bool,
+    rows: usize,
+    cols: usize,
+    /// Bytes of data the header calls for (saturated).
+    data_bytes: usize,
+}
+
+/// Checks the header dict as [`read`] does, in its order: the dict, the dimensions, the
+/// channel count, at least 2 samples, then `max_values`.
+fn layout(dict: &str, max_values: usize) -> Result<Layout, NpyError> {
     let h = parse_header(dict)?;
     let (rows, cols) = match h.shape[..] {
         [m] => (m, 1),
@@ -232,36 +330,225 @@ pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Reco
             limit: max_values,
         });
     }
-    let size = h.dtype.size();
-    if data.len() != values.saturating_mul(size) {
+    Ok(Layout {
+        dtype: h.dtype,
+        fortran: h.fortran,
+        rows,
+        cols,
+        data_bytes: values.saturating_mul(h.dtype.size()),
+    })
+}
+
+/// The channels filled from the data bytes in file order (C order row by row, Fortran
+/// order channel by channel), with the first NaN or infinity of each channel noted rather
+/// than returned, so that [`Fill::finish`] can report the one [`read`] reports (the lowest
+/// channel, then the lowest sample in it) and a length error before it.
+struct Fill {
+    dtype: Dtype,
+    fortran: bool,
+    rows: usize,
+    cols: usize,
+    channels: Vec<Vec<f64>>,
+    /// The first non-finite row of each channel (0-based).
+    bad: Vec<Option<usize>>,
+    /// Row and channel of the next value.
+    row: usize,
+    col: usize,
+}
+
+impl Fill {
+    /// Room for every sample when `present` (the data is known to be all there); else
+    /// room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
+    /// header calling for more data than the file holds allocates no more than that or
+    /// twice what is there (not what the header claims, which could be terabytes).
+    fn new(l: &Layout, present: bool) -> Fill {
+        // One value more than the samples, as the CSV reader leaves, so that an Allan
+        // estimator given a channel (`allan::oadev_owned`) turns it into its cumulative
+        // sum without reallocating.
+        let room = if present {
+            l.rows.saturating_add(1)
+        } else {
+            l.rows.min(FIRST_ROOM)
+        };
+        Fill {
+            dtype: l.dtype,
+            fortran: l.fortran,
+            rows: l.rows,
+            cols: l.cols,
+            channels: (0..l.cols).map(|_| Vec::with_capacity(room)).collect(),
+            bad: vec![None; l.cols],
+            row: 0,
+            col: 0,
+        }
+    }
+
+    /// Takes whole values in file order; never more than the layout's rows × cols.
+    fn feed(&mut self, data: &[u8]) {
+        match self.dtype {
+            Dtype::F8Le => self.feed_as::<8>(data, |b| Dtype::F8Le.value(b)),
+            Dtype::F8Be => self.feed_as::<8>(data, |b| Dtype::F8Be.value(b)),
+            Dtype::F4Le => self.feed_as::<4>(data, |b| Dtype::F4Le.value(b)),
+        }
+    }
+
+    #[inline(always)]
+    fn feed_as<const N: usize>(&mut self, data: &[u8], value: impl Fn(&[u8]) -> f64) {
+        debug_assert_eq!(data.len() % N, 0);
+        let rows = self.rows;
+        if self.fortran {
+            let mut rest = data;
+            while !rest.is_empty() {
+                let take = (rows - self.row).min(rest.len() / N);
+                let (now, later) = rest.split_at(take * N);
+                let ch = &mut self.channels[self.col];
+                reserve(ch, take, rows);
+                for (i, b) in now.chunks_exact(N).enumerate() {
+                    let v = value(b);
+                    if !v.is_finite() && self.bad[self.col].is_none() {
+                        self.bad[self.col] = Some(self.row + i);
+                    }
+                    ch.push(v);
+                }
+                self.row += take;
+                if self.row == rows {
+                    self.row = 0;
+                    self.col += 1;
+                }
+                rest = later;
+            }
+        } else {
+            let cols = self.cols;
+            let mut col = self.col;
+            let mut row = self.row;
+            let ahead = (data.len() / N).div_ceil(cols);
+            for ch in &mut self.channels {
+                reserve(ch, ahead, rows);
+            }
+            for b in data.chunks_exact(N) {
+                let v = value(b);
+                if !v.is_finite() && self.bad[col].is_none() {
+                    self.bad[col] = Some(row);
+                }
+                self.channels[col].push(v);
+                col += 1;
+                if col == cols {
+                    col = 0;
+                    row += 1;
+                }
+            }
+            self.col = col;
+            self.row = row;
+        }
+    }
+
+    /// The record, or why not: a length other than the header's first, then the first
+    /// non-finite value in channel-major order.
+    fn finish(self, expected: usize, got: usize, sample_rate_hz: f64) -> Result<Record, NpyError> {
+        if got != expected {
+            return Err(NpyError::Length { expected, got });
+        }
+        if let Some((c, r)) = self
+            .bad
+            .iter()
+            .enumerate()
+            .find_map(|(c, b)| b.map(|r| (c, r)))
+        {
+            return Err(NpyError::NotFinite {
+                sample: r + 1,
+                channel: c + 1,
+            });
+        }
+        Ok(Record {
+            sample_rate_hz,
+            t0_s: 0.0,
+            names: default_names(self.cols),
+            channels: self.channels,
+            true_rate: None,
+        })
+    }
+}
+
+/// Room in `ch` for `more` samples (at most up to `rows`), doubling it when short, so a
+/// channel ends with capacity `rows + 1` exactly when all its samples come (see
+/// [`Fill::new`]).
+fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
+    let full = rows.saturating_add(1);
+    let need = ch.len() + more;
+    let need = if need >= rows { full } else { need };
+    if need > ch.capacity() {
+        let target = need.max(ch.capacity().saturating_mul(2)).min(full);
+        ch.reserve_exact(target - ch.len());
+    }
+}
+
+/// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
+/// `max_values` values before storing any.
+pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Record, NpyError> {
+    check_rate(sample_rate_hz)?;
+    let mut data = bytes;
+    let dict = read_header(&mut data).map_err(|e| match e {
+        ReadFromError::Npy(e) => e,
+        ReadFromError::Io(e) => unreachable!("a slice reads without I/O errors: {e}"),
+    })?;
+    let l = layout(&dict, max_values)?;
+    if data.len() != l.data_bytes {
         return Err(NpyError::Length {
-            expected: values.saturating_mul(size),
+            expected: l.data_bytes,
             got: data.len(),
         });
     }
-    let mut channels = vec![Vec::with_capacity(rows); cols];
-    for (c, ch) in channels.iter_mut().enumerate() {
-        for r in 0..rows {
-            let index = if h.fortran {
-                c * rows + r
-            } else {
-                r * cols + c
-            };
-            let v = h.dtype.value(&data[index * size..(index + 1) * size]);
-            if !v.is_finite() {
-                return Err(NpyError::NotFinite {
-                    sample: r + 1,
-                    channel: c + 1,
-                });
+    let mut fill = Fill::new(&l, true);
+    fill.feed(data);
+    fill.finish(l.data_bytes, data.len(), sample_rate_hz)
+}
+
+/// [`read`] of an `.npy` file from `reader`, a piece at a time (e.g. a file never held
+/// whole): the same record and the same errors as `read` of the same bytes, the reader's
+/// own failures as [`ReadFromError::Io`]. Besides the record it holds the header and a
+/// buffer of 64 KiB. The rate is checked before anything is read; the header is checked
+/// before any sample is stored; the rest is read to its end, past the data the header
+/// calls for, to count the bytes of a file too long (as `read` reports them).
+///
+/// # Errors
+/// As [`read`], or the reader's.
+pub fn read_from<R: Read + ?Sized>(
+    reader: &mut R,
+    sample_rate_hz: f64,
+    max_values: usize,
+) -> Result<Record, ReadFromError> {
+    check_rate(sample_rate_hz)?;
+    let dict = read_header(reader)?;
+    let l = layout(&dict, max_values)?;
+    drop(dict);
+    let size = l.dtype.size();
+    let mut fill = Fill::new(&l, false);
+    let mut buf = vec![0u8; CHUNK];
+    // Data bytes read (at most the header's), and those in `buf` not fed yet (part of a value).
+    let (mut taken, mut pending) = (0usize, 0usize);
+    while taken < l.data_bytes {
+        let room = (CHUNK - pending).min(l.data_bytes - taken);
+        let n = read_some(reader, &mut buf[pending..pending + room])?;
+        if n == 0 {
+            break;
+        }
+        taken += n;
+        pending += n;
+        let whole = pending - pending % size;
+        fill.feed(&buf[..whole]);
+        buf.copy_within(whole..pending, 0);
+        pending -= whole;
+    }
+    let mut got = taken;
+    if taken == l.data_bytes {
+        loop {
+            match read_some(reader, &mut buf)? {
+                0 => break,
+                n => got = got.saturating_add(n),
             }
-            ch.push(v);
         }
     }
-    Ok(Record {
-        sample_rate_hz,
-        t0_s: 0.0,
-        names: default_names(cols),
-        channels,
-        true_rate: None,
-    })
+    Ok(fill.finish(l.data_bytes, got, sample_rate_hz)?)
 }
+
+#[cfg(test)]
+mod tests;
