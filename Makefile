@@ -55,7 +55,7 @@ fuzz:
 	done; \
 	if [ -n "$$failed" ]; then echo "fuzz: crashes in$$failed (see tests/fuzz/artifacts/)"; exit 1; fi
 
-## Benchmarks, not part of `make test` (about 20 min): native `gyroarray bench`, the same
+## Benchmarks, not part of `make test` (about 13 min): native `gyroarray bench`, the same
 ## operations in the page's wasm in headless Chromium beside native, allantools/scipy on the
 ## same data. Tables on stdout, JSON in target/bench/; see BENCHMARKS.md.
 BENCH_SIZES ?= 1e5,1e6,1e7
