@@ -9,7 +9,7 @@
 //! an operation faster than [`MIN_BATCH_S`] is called several times per run and the time
 //! per call is reported. The median, minimum and maximum over the runs are reported.
 //!
-//! Memory: a counting global allocator around [`System`] tracks the live heap bytes and
+//! Memory: a counting global allocator around [`System`](std::alloc::System) tracks the live heap bytes and
 //! their peak, reset before each operation; the reported peak is the operation's own data
 //! (the input it reads plus everything it allocates), compared with the raw data it reads
 //! or produces (channels × samples × 8 bytes). The process's peak resident set (VmHWM in
