@@ -69,12 +69,11 @@ mod wasm {
     /// ChaCha8: four double rounds.
     const DOUBLE_ROUNDS: usize = 4;
 
-    /// Key, next block number and stream: rand_chacha's state, unpacked.
+    /// Key and next block number: rand_chacha's state, unpacked (the stream is 0).
     #[derive(Clone, Debug)]
     pub(super) struct Core {
         key: [u32; 8],
         block: u64,
-        stream: u64,
     }
 
     impl SeedableRng for Core {
@@ -85,11 +84,7 @@ mod wasm {
             for (k, b) in key.iter_mut().zip(seed.chunks_exact(4)) {
                 *k = u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
             }
-            Core {
-                key,
-                block: 0,
-                stream: 0,
-            }
+            Core { key, block: 0 }
         }
     }
 
@@ -98,7 +93,7 @@ mod wasm {
 
         #[inline]
         fn generate(&mut self, out: &mut [u32; 64]) {
-            *out = blocks(&self.key, self.block, self.stream);
+            *out = blocks(&self.key, self.block, 0);
             self.block = self.block.wrapping_add(4);
         }
     }
