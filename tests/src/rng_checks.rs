@@ -12,12 +12,14 @@ use rand_distr::{Distribution, StandardNormal};
 const SEEDS: [u64; 6] = [0, 1, 2, 42, 0xDEAD_BEEF_CAFE_F00D, u64::MAX];
 
 /// The same mixed sequence of draws from both generators, value for value: `u32`, `u64`,
-/// byte fills of 0 … 70 bytes and normal draws, in an order that lands `u64` reads on
-/// every buffer position, refills included.
+/// byte fills of 0 … 70 bytes and normal draws, in a pseudo-random order; it also checks
+/// that `u64` reads started at every one of the 64 positions of the buffer (position 63
+/// is the read that straddles a refill).
 pub fn streams_match_rand_chacha() -> Result<(), String> {
     for &seed in &SEEDS {
         let mut ours = SimRng::seed_from_u64(seed);
         let mut theirs = ChaCha8Rng::seed_from_u64(seed);
+        let mut u64_starts = 0u64;
         let mut pick = 0x9E37_79B9_7F4A_7C15_u64 ^ seed;
         for draw in 0..200_000 {
             pick = pick
@@ -26,7 +28,10 @@ pub fn streams_match_rand_chacha() -> Result<(), String> {
             let what = (pick >> 60) as u8;
             let same = match what {
                 0..=3 => ours.next_u32() == theirs.next_u32(),
-                4..=7 => ours.next_u64() == theirs.next_u64(),
+                4..=7 => {
+                    u64_starts |= 1 << (theirs.get_word_pos() % 64);
+                    ours.next_u64() == theirs.next_u64()
+                }
                 8..=9 => {
                     let len = ((pick >> 40) % 71) as usize;
                     let (mut a, mut b) = ([0u8; 70], [0u8; 70]);
@@ -45,6 +50,12 @@ pub fn streams_match_rand_chacha() -> Result<(), String> {
             if !same {
                 return Err(format!("seed {seed}: draw {draw} (kind {what}) differs"));
             }
+        }
+        if u64_starts != u64::MAX {
+            return Err(format!(
+                "seed {seed}: no u64 read started at buffer positions {:#x} (bit set = missed)",
+                !u64_starts
+            ));
         }
     }
     Ok(())
