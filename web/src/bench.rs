@@ -1,10 +1,10 @@
 //! The operations of `gyroarray bench`, timed inside WebAssembly for `www/bench.html`.
 //!
 //! Same operations, names, data (Table 1's N = 8 array at 10 Hz with ρ = 0.2, seed 1) and
-//! timing rule as the native command, so the two can be divided: untimed runs for 1 s (at
-//! least one), then `repeat` timed runs; a run shorter than [`MIN_BATCH_MS`] calls the operation several
-//! times (`performance.now()` is coarsened to 0.1 ms in a page that is not cross-origin
-//! isolated). Results cross to JavaScript as JSON. Memory: the size of the linear memory
+//! timing rule as the native command, so the two can be divided: untimed runs for
+//! [`WARM_UP_MS`] (at least one), then `repeat` timed runs; a run shorter than
+//! [`MIN_BATCH_MS`] calls the operation several times (`performance.now()` is coarsened to
+//! 0.1 ms in a page that is not cross-origin isolated). Results cross to JavaScript as JSON. Memory: the size of the linear memory
 //! after the operation (it only grows), since a counting allocator would also count for
 //! the page.
 

@@ -4,17 +4,17 @@
 //!
 //! Timing: untimed runs first, for [`WARM_UP_S`] (at least one; the first also measures
 //! memory; the page's harness does the same, where it lets V8 finish tiering up), then
-//! `--repeat` timed runs
-//! ([`SLOW_REPEAT`] for an operation slower than [`SLOW_S`]);
-//! an operation faster than [`MIN_BATCH_S`] is called several times per run and the time
-//! per call is reported. The median, minimum and maximum over the runs are reported.
+//! `--repeat` timed runs ([`SLOW_REPEAT`] for an operation slower than [`SLOW_S`]); an
+//! operation faster than [`MIN_BATCH_S`] is called several times per run and the time per
+//! call is reported. The median, minimum and maximum over the runs are reported.
 //!
-//! Memory: a counting global allocator around [`System`](std::alloc::System) tracks the live heap bytes and
-//! their peak, reset before each operation; the reported peak is the operation's own data
-//! (the input it reads plus everything it allocates), compared with the raw data it reads
-//! or produces (channels × samples × 8 bytes). The process's peak resident set (VmHWM in
-//! /proc/self/status, reset through /proc/self/clear_refs) is reported beside it; it also
-//! counts the inputs the benchmark holds for the other operations.
+//! Memory: a counting global allocator around [`System`](std::alloc::System) tracks the
+//! live heap bytes and their peak, reset before each operation; the reported peak is the
+//! operation's own data (the input it reads plus everything it allocates), compared with
+//! the raw data it reads or produces (channels × samples × 8 bytes). The process's peak
+//! resident set (VmHWM in /proc/self/status, reset through /proc/self/clear_refs) is
+//! reported beside it; it also counts the inputs the benchmark holds for the other
+//! operations.
 
 use std::hint::black_box;
 use std::path::PathBuf;
