@@ -8,8 +8,9 @@ use crate::record::{default_names, Record};
 use super::lines::{each_content_line, LineSource, LinesError, Text};
 use time::TimeStamps;
 
-/// Largest relative deviation of one time step from the mean period before the time
-/// column is called irregular.
+/// Largest relative deviation of one time step from the median step before the time
+/// column is called irregular (and of a given sample rate from the time column's mean
+/// rate).
 pub const TIME_STEP_TOLERANCE: f64 = 0.01;
 
 /// The field separator found in the file.

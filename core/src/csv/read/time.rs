@@ -104,6 +104,15 @@ fn order_key(x: f64) -> u64 {
     }
 }
 
+/// The `f64` whose [`order_key`] is `key`.
+fn from_order_key(key: u64) -> f64 {
+    f64::from_bits(if key >> 63 == 1 {
+        key & !(1 << 63)
+    } else {
+        !key
+    })
+}
+
 /// Digit width of the radix selection.
 const DIGIT_BITS: u32 = 16;
 
@@ -112,7 +121,8 @@ const DIGIT_BITS: u32 = 16;
 ///
 /// Found by radix selection on the steps' order keys, 16 bits at a time: each pass counts
 /// the steps whose key starts with the digits fixed so far, computing them again from the
-/// stamps, so no array of steps is made (at most four passes, 512 KiB of counts).
+/// stamps, so no array of steps is made: four passes over the stamps and 512 KiB of counts
+/// (more than an array of steps for files under 64 Ki rows, where either is small).
 fn median_step(times: &[f64]) -> f64 {
     let steps = || times.windows(2).map(|w| w[1] - w[0]);
     let mut rank = (times.len() - 1) / 2;
@@ -135,9 +145,7 @@ fn median_step(times: &[f64]) -> f64 {
         prefix = prefix << DIGIT_BITS | digit as u64;
         fixed += DIGIT_BITS;
     }
-    steps()
-        .find(|&s| order_key(s) == prefix)
-        .expect("the selected key is a step's")
+    from_order_key(prefix)
 }
 
 #[cfg(test)]
@@ -166,6 +174,13 @@ mod tests {
             f64::NAN,
         ];
         for a in xs {
+            assert_eq!(from_order_key(order_key(a)).to_bits(), a.to_bits(), "{a}");
+            assert_eq!(
+                from_order_key(order_key(-a)).to_bits(),
+                (-a).to_bits(),
+                "{}",
+                -a
+            );
             for b in xs {
                 assert_eq!(order_key(a).cmp(&order_key(b)), a.total_cmp(&b), "{a} {b}");
             }
