@@ -12,7 +12,8 @@ use gyroarray::record::Record;
 /// else `rate`, else `fallback` (e.g. the config's rate). Errors name the file.
 ///
 /// Neither kind of file is held whole: a CSV is read a line at a time, twice (rows counted,
-/// then parsed), an `.npy` file once, 64 KiB at a time, into the record's channels (its
+/// then parsed; three times when it has no time column and `fallback` is used, since the
+/// first count finds that out), an `.npy` file once, 64 KiB at a time, into the record's channels (its
 /// header checked before any sample is stored). Records and messages are those of the
 /// whole file through `gyroarray::input::load`.
 pub fn load_record(
@@ -28,27 +29,22 @@ pub fn load_record(
         non_finite: Default::default(),
         max_values: gyroarray::model::MAX_RECORD_VALUES,
     };
-    let load_once = |opts: &LoadOptions, file: &mut File| -> Result<Record, Failure> {
-        if is_npy(file).map_err(Failure::Io)? {
-            return load_npy_from(file, opts)
-                .map(|l| l.record)
-                .map_err(|e| match e {
-                    LoadFromError::Load(e) => Failure::Load(e),
-                    LoadFromError::Io(e) => Failure::Io(e),
-                });
+    let load_once = |opts: &LoadOptions, file: &mut File| -> Result<Record, LoadFromError> {
+        if is_npy(file).map_err(LoadFromError::Io)? {
+            return load_npy_from(file, opts).map(|l| l.record);
         }
         let mut lines = FileLines(BufReader::with_capacity(1 << 20, file));
         load_csv_lines(&mut lines, opts)
             .map(|l| l.record)
             .map_err(|e| match e {
-                LinesError::Csv(e) => Failure::Load(LoadError::Csv(e)),
+                LinesError::Csv(e) => LoadFromError::Load(LoadError::Csv(e)),
                 LinesError::Source(e) => e,
             })
     };
-    let no_rate = |e: &Failure| {
+    let no_rate = |e: &LoadFromError| {
         matches!(
             e,
-            Failure::Load(LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
+            LoadFromError::Load(LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
         )
     };
     let result = match load_once(&opts, &mut file) {
@@ -60,20 +56,14 @@ pub fn load_record(
     };
     result.map_err(|e| match e {
         e if no_rate(&e) => format!("{name}: the file stores no time; give --rate HZ"),
-        Failure::Io(e) => io(e),
-        Failure::Load(e) => format!("{name}: {e}"),
+        LoadFromError::Io(e) => io(e),
+        LoadFromError::Load(e) => format!("{name}: {e}"),
     })
-}
-
-/// Why a file could not be loaded.
-enum Failure {
-    Io(std::io::Error),
-    Load(LoadError),
 }
 
 /// Whether `file` starts with the `.npy` magic number; leaves it at its start.
 fn is_npy(file: &mut File) -> std::io::Result<bool> {
-    const MAGIC: &[u8] = b"\x93NUMPY";
+    use gyroarray::npy::MAGIC;
     file.seek(SeekFrom::Start(0))?;
     let mut head = Vec::with_capacity(MAGIC.len());
     file.by_ref()
@@ -88,13 +78,13 @@ fn is_npy(file: &mut File) -> std::io::Result<bool> {
 struct FileLines<'a>(BufReader<&'a mut File>);
 
 impl LineSource for FileLines<'_> {
-    type Error = Failure;
+    type Error = LoadFromError;
 
     fn each_line(
         &mut self,
         line: &mut dyn FnMut(&str) -> Result<(), CsvError>,
-    ) -> Result<(), LinesError<Failure>> {
-        let io = |e| LinesError::Source(Failure::Io(e));
+    ) -> Result<(), LinesError<LoadFromError>> {
+        let io = |e| LinesError::Source(LoadFromError::Io(e));
         self.0.seek(SeekFrom::Start(0)).map_err(io)?;
         let mut buf = Vec::new();
         let mut offset = 0usize;
@@ -107,7 +97,7 @@ impl LineSource for FileLines<'_> {
             let ends_line = buf.last() == Some(&b'\n');
             let text = &buf[..buf.len() - usize::from(ends_line)];
             let text = std::str::from_utf8(text).map_err(|e| {
-                LinesError::Source(Failure::Load(LoadError::NotText {
+                LinesError::Source(LoadFromError::Load(LoadError::NotText {
                     offset: offset + e.valid_up_to(),
                 }))
             })?;

@@ -92,7 +92,7 @@ impl std::error::Error for LoadFromError {}
 
 /// Reads `bytes` as `.npy` or CSV (see the module docs).
 pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    if bytes.starts_with(b"\x93NUMPY") {
+    if bytes.starts_with(npy::MAGIC) {
         let rate = opts.sample_rate_hz.ok_or(LoadError::NoRate)?;
         let record = npy::read(bytes, rate, opts.max_values).map_err(LoadError::Npy)?;
         return Ok(npy_loaded(record));

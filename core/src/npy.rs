@@ -172,7 +172,7 @@ fn parse_header(dict: &str) -> Result<Header, NpyError> {
 }
 
 /// The first bytes of every `.npy` file.
-const MAGIC: &[u8] = b"\x93NUMPY";
+pub const MAGIC: &[u8] = b"\x93NUMPY";
 
 /// Bytes [`read_from`] takes from its reader at a time (a multiple of every element size).
 const CHUNK: usize = 1 << 16;
