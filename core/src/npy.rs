@@ -269,14 +269,8 @@ fn read_header<R: Read + ?Sized>(reader: &mut R) -> Result<String, ReadFromError
     let cut = || NpyError::Header("the header is cut short".into());
     start.checked_add(len).ok_or_else(cut)?;
     let mut dict = Vec::new();
-    let mut piece = [0u8; 4096];
-    while dict.len() < len {
-        let want = (len - dict.len()).min(piece.len());
-        match read_some(reader, &mut piece[..want])? {
-            0 => break,
-            n => dict.extend_from_slice(&piece[..n]),
-        }
-    }
+    // Grows as bytes arrive, so a length the file does not have is never allocated.
+    Read::take(&mut *reader, len as u64).read_to_end(&mut dict)?;
     if dict.len() < len {
         return Err(cut().into());
     }
@@ -538,15 +532,13 @@ pub fn read_from<R: Read + ?Sized>(
         buf.copy_within(whole..pending, 0);
         pending -= whole;
     }
-    let mut got = taken;
-    if taken == l.data_bytes {
-        loop {
-            match read_some(reader, &mut buf)? {
-                0 => break,
-                n => got = got.saturating_add(n),
-            }
-        }
-    }
+    // A file longer than the header says: its extra bytes are counted, not kept.
+    let extra = if taken == l.data_bytes {
+        io::copy(reader, &mut io::sink())?
+    } else {
+        0
+    };
+    let got = taken.saturating_add(usize::try_from(extra).unwrap_or(usize::MAX));
     Ok(fill.finish(l.data_bytes, got, sample_rate_hz)?)
 }
 
