@@ -260,6 +260,13 @@ fn allan_variance(s: &[f64], m: usize, stride: usize, n_terms: usize) -> f64 {
         let d = second_difference(s, j * stride, m);
         d * d
     });
+    variance_of_sum(sum, m, n_terms)
+}
+
+/// σ² from Σ (second differences)² (or their products) over `n_terms` terms at cluster size
+/// m: sum / (2 m² n). m² is taken in f64: m·m overflows a 32-bit usize (wasm) from
+/// m = 65 536 on.
+fn variance_of_sum(sum: f64, m: usize, n_terms: usize) -> f64 {
     sum / (2.0 * (m as f64 * m as f64) * n_terms as f64)
 }
 
@@ -322,9 +329,8 @@ fn curve_of(
     let mut curve = AllanCurve::with_capacity(ms.len());
     for (i, &m) in ms.iter().enumerate() {
         let n_terms = estimator.n_terms(len, m);
-        // m² in f64: m·m overflows a 32-bit usize (wasm) from m = 65 536 on.
         let var = match estimator {
-            Estimator::Overlapping => sums[i] / (2.0 * (m as f64 * m as f64) * n_terms as f64),
+            Estimator::Overlapping => variance_of_sum(sums[i], m, n_terms),
             Estimator::NonOverlapping => allan_variance(s, m, estimator.stride(m), n_terms),
         };
         let dev = libm::sqrt(var);

@@ -2,7 +2,7 @@
 //! model.md §6).
 
 use super::sums::{centred_cumsum, cross_sums, overlapping_sums};
-use super::{check_input, AllanError, TauGrid};
+use super::{check_input, variance_of_sum, AllanError, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
 /// Allan covariance against τ. All vectors have one entry per τ.
@@ -109,7 +109,7 @@ impl Checked {
     }
 
     fn cluster_sizes(&self, tau0_s: f64, grid: &TauGrid) -> Result<Vec<usize>, AllanError> {
-        grid.cluster_sizes(tau0_s, self.len, (self.len - 1) / 2)
+        grid.cluster_sizes(tau0_s, self.len, Estimator::Overlapping.max_m(self.len))
     }
 
     /// The centred cumulative sum of channel `c` (`y`, as checked).
@@ -126,12 +126,10 @@ impl Checked {
             n_terms: Vec::with_capacity(ms.len()),
         };
         for (&m, sum) in ms.iter().zip(sums) {
-            let n_terms = self.len - 2 * m + 1;
+            let n_terms = Estimator::Overlapping.n_terms(self.len, m);
             out.tau_s.push(m as f64 * tau0_s);
             out.m.push(m);
-            // m² in f64: m·m overflows a 32-bit usize (wasm) from m = 65 536 on.
-            out.value
-                .push(sum / (2.0 * (m as f64 * m as f64) * n_terms as f64));
+            out.value.push(variance_of_sum(sum, m, n_terms));
             out.n_terms.push(n_terms);
         }
         out

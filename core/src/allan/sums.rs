@@ -10,11 +10,13 @@
 //! are tested bit-identical to it.
 
 /// Interleaved partial sums per sum (see the module docs).
-pub(crate) const K_LANES: usize = 4;
+const K_LANES: usize = 4;
+// `total` adds exactly four partials.
+const _: () = assert!(K_LANES == 4);
 
 /// Cluster sizes whose sums share one sweep over the cumulative sums (the sweep writes
 /// the four lanes out).
-pub(crate) const LANES: usize = 4;
+const LANES: usize = 4;
 
 /// Partial sums of one sum, one per residue k mod [`K_LANES`].
 type Partials = [f64; K_LANES];
