@@ -129,8 +129,9 @@ pub fn combine(
     filter: &FusionFilter,
     channels: &[Vec<f64>],
 ) -> Result<Vec<f64>, CombineError> {
-    // The record is checked once, here, before anything else can fail; the combiners below
-    // take it as checked.
+    // The record is checked here, before anything else can fail. The linear and steady
+    // Kalman combiners take it as checked; the time-varying run checks it again (one pass,
+    // small beside its covariance update per sample).
     let len = filter.check_record(channels)?;
     match method {
         Combiner::Mean | Combiner::Optimal => {

@@ -187,8 +187,8 @@ pub fn frequency_response(
     Ok(out)
 }
 
-/// `n_points` frequencies f(i/(n_points − 1)) for i = 0 … n_points − 1, the last exactly at
-/// Nyquist 1/(2T); `at(x)` maps x ∈ [0, 1) to a fraction of Nyquist.
+/// `n_points` frequencies Nyquist·at(i/(n_points − 1)) for i = 0 … n_points − 1, the last
+/// exactly at Nyquist 1/(2T); `at(x)` maps x ∈ [0, 1) to a fraction of Nyquist.
 fn nyquist_grid(
     period_s: f64,
     n_points: usize,
@@ -226,7 +226,7 @@ pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError
 /// # Errors
 /// `n_points` < 2, bad period, `decades` not finite and positive.
 pub fn log_grid(period_s: f64, decades: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
-    // The period is checked first, as before the grids shared `nyquist_grid`.
+    // A bad period is reported before bad decades (nyquist_grid checks the period).
     if period_s.is_finite() && period_s > 0.0 && !(decades.is_finite() && decades > 0.0) {
         return Err(FreqError::BadGrid { n_points });
     }

@@ -1,4 +1,6 @@
-//! The simulation handle the page's worker owns, and config checks for the form.
+//! What the page's workers call: simulate and analyse a config or analyse a loaded file,
+//! the paper's tables, the gain and theory figures, the Monte Carlo run, the CSV of a
+//! simulated run, the presets, and the form's config checks.
 
 use gyroarray::config::ArrayConfig;
 use gyroarray::model::{ModelError, PAGE_MAX_RECORD_VALUES};

@@ -12,9 +12,9 @@ pub enum AllanError {
         /// Samples needed.
         min: usize,
     },
-    /// A rate sample is NaN or infinite.
+    /// A rate sample is NaN, infinite, or beyond ±1e100 (where sums of squares overflow).
     NonFiniteSample {
-        /// Name of the input series (`y`, `y1`, `y2`, `channel 3`).
+        /// Name of the input series (`y`; `y1`, `y2`, … for the channels of a covariance).
         series: String,
         /// Index of the first bad sample.
         index: usize,

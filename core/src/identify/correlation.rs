@@ -12,7 +12,9 @@
 //! Quadrature: where sin⁴(m x) oscillates fast compared with everything else
 //! (m x > Wπ) it is replaced by its low-pass part (integration limits at multiples
 //! of π/m keep the error second order); elsewhere Gauss–Legendre on geometric
-//! pieces, each short compared with the fastest remaining oscillation.
+//! pieces, each short compared with the fastest remaining oscillation, except that the
+//! low-pass part's cosine terms, where a piece is long against their period, go to
+//! Filon's rule ([`integrate_cosine`]), whose cost does not grow with the frequency.
 
 use nalgebra::DMatrix;
 
