@@ -17,6 +17,7 @@
 //! runs (eq 10) in `run`.
 #![allow(non_snake_case)]
 
+use crate::record;
 use core::fmt;
 use nalgebra::{DMatrix, DVector};
 
@@ -414,7 +415,7 @@ pub(crate) fn check_record(channels: &[Vec<f64>], n: usize) -> Result<usize, KfE
                 found: c.len(),
             });
         }
-        if let Some(k) = first_non_finite(c) {
+        if let Some(k) = record::first_non_finite(c) {
             return Err(KfError::NonFiniteSample {
                 channel: i,
                 index: k,
@@ -422,31 +423,6 @@ pub(crate) fn check_record(channels: &[Vec<f64>], n: usize) -> Result<usize, KfE
         }
     }
     Ok(len)
-}
-
-/// Index of the first NaN or ±∞ in `y`. Block by block: 0·v is ±0 for a finite v and NaN
-/// otherwise, so a block's sum of them is 0 exactly when the block is finite, and that sum
-/// (unlike a search that stops early) compiles to SIMD.
-fn first_non_finite(y: &[f64]) -> Option<usize> {
-    const BLOCK: usize = 1024;
-    y.chunks(BLOCK).enumerate().find_map(|(b, block)| {
-        let mut acc = [0.0f64; 4];
-        let mut quads = block.chunks_exact(4);
-        for q in &mut quads {
-            for j in 0..4 {
-                acc[j] += q[j] * 0.0;
-            }
-        }
-        let rest: f64 = quads.remainder().iter().map(|v| v * 0.0).sum();
-        if acc.iter().sum::<f64>() + rest == 0.0 {
-            None
-        } else {
-            block
-                .iter()
-                .position(|v| !v.is_finite())
-                .map(|k| b * BLOCK + k)
-        }
-    })
 }
 
 fn check_positive(field: &'static str, value: f64) -> Result<(), KfError> {

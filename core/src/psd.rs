@@ -135,8 +135,11 @@ fn check_input(y: &[f64], fs_hz: f64, nperseg: Option<usize>) -> Result<usize, P
     if !(fs_hz.is_finite() && fs_hz > 0.0) {
         return Err(PsdError::InvalidSampleRate { fs_hz });
     }
-    if let Some((index, &value)) = y.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(PsdError::NonFiniteSample { index, value });
+    if let Some(index) = crate::record::first_non_finite(y) {
+        return Err(PsdError::NonFiniteSample {
+            index,
+            value: y[index],
+        });
     }
     let len = y.len();
     let n = nperseg.unwrap_or(DEFAULT_NPERSEG.min(len));

@@ -57,3 +57,28 @@ impl Record {
 pub fn default_names(n: usize) -> Vec<String> {
     (1..=n).map(|i| format!("gyro_{i}")).collect()
 }
+
+/// Index of the first NaN or ±∞ in `y`. Block by block: 0·v is ±0 for a finite v and NaN
+/// otherwise, so a block's sum of them is 0 exactly when the block is finite, and that sum
+/// (unlike a search that stops early) compiles to SIMD.
+pub(crate) fn first_non_finite(y: &[f64]) -> Option<usize> {
+    const BLOCK: usize = 1024;
+    y.chunks(BLOCK).enumerate().find_map(|(b, block)| {
+        let mut acc = [0.0f64; 4];
+        let mut quads = block.chunks_exact(4);
+        for q in &mut quads {
+            for j in 0..4 {
+                acc[j] += q[j] * 0.0;
+            }
+        }
+        let rest: f64 = quads.remainder().iter().map(|v| v * 0.0).sum();
+        if acc.iter().sum::<f64>() + rest == 0.0 {
+            None
+        } else {
+            block
+                .iter()
+                .position(|v| !v.is_finite())
+                .map(|k| b * BLOCK + k)
+        }
+    })
+}

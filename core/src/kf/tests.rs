@@ -223,6 +223,28 @@ fn time_varying_gain_tends_to_steady_gain() {
     assert!(out.omega.iter().all(|&w| w == 0.0));
 }
 
+/// The lean time-varying run gives the full run's ω̂, bit for bit, on a noisy record.
+#[test]
+fn time_varying_run_matches_the_full_run() {
+    let f = constant_rho_filter(
+        4,
+        0.2,
+        units::rrw_to_internal(600.0),
+        units::arw_to_internal(0.0833),
+        units::q_omega_to_internal(11_500.0),
+        0.1,
+    );
+    let mut r = rng(5);
+    let rec: Vec<Vec<f64>> = (0..4)
+        .map(|_| (0..500).map(|_| 0.01 * normal(&mut r)).collect())
+        .collect();
+    let lean = f.run_time_varying(&rec).unwrap();
+    let full = f.run_time_varying_full(&rec).unwrap().omega;
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&lean), bits(&full));
+    assert!(lean.iter().any(|&w| w != 0.0));
+}
+
 /// Figure 2: P grows linearly along the unobservable mode while K converges. In the
 /// coordinates of `steady_gain_doubling` ω is the unobservable coordinate c, and its
 /// variance grows per step by d = q_ωT − K_c S K_cᵀ = T·q_ω D_vg/(q_ω + D_vg) (using
@@ -474,7 +496,10 @@ fn the_first_non_finite_sample_is_found_in_every_position() {
         let clean: Vec<f64> = (0..len).map(|k| (k as f64 - 700.0) * 1e300).collect();
         assert_eq!(check_record(std::slice::from_ref(&clean), 1), Ok(len));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            for at in (0..len).step_by(37).chain(len.checked_sub(1)) {
+            // Every position up to 1025 (each offset in and across the 1024-sample blocks),
+            // every 37th beyond.
+            let step = if len <= 1025 { 1 } else { 37 };
+            for at in (0..len).step_by(step).chain(len.checked_sub(1)) {
                 let mut y = clean.clone();
                 y[at] = bad;
                 if at + 1 < len {
