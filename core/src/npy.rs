@@ -24,7 +24,7 @@ use core::fmt;
 use std::io::{self, Read};
 
 use crate::model::MAX_GYROS;
-use crate::record::{default_names, Record};
+use crate::record::{channel_capacity, default_names, Record};
 
 /// Why an `.npy` file was refused.
 #[derive(Clone, Debug, PartialEq)]
@@ -356,11 +356,8 @@ impl Fill {
     /// header calling for more data than the file holds allocates no more than that or
     /// twice what is there (not what the header claims, which could be terabytes).
     fn new(l: &Layout, present: bool) -> Fill {
-        // One value more than the samples, as the CSV reader leaves, so that an Allan
-        // estimator given a channel (`allan::oadev_owned`) turns it into its cumulative
-        // sum without reallocating.
         let room = if present {
-            l.rows.saturating_add(1)
+            channel_capacity(l.rows)
         } else {
             l.rows.min(FIRST_ROOM)
         };
@@ -463,10 +460,10 @@ impl Fill {
 }
 
 /// Room in `ch` for `more` samples (at most up to `rows`), doubling it when short, so a
-/// channel ends with capacity `rows + 1` exactly when all its samples come (see
+/// channel ends with [`channel_capacity`] exactly when all its samples come (see
 /// [`Fill::new`]).
 fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
-    let full = rows.saturating_add(1);
+    let full = channel_capacity(rows);
     let need = ch.len() + more;
     let need = if need >= rows { full } else { need };
     if need > ch.capacity() {

@@ -82,3 +82,10 @@ pub(crate) fn first_non_finite(y: &[f64]) -> Option<usize> {
         }
     })
 }
+
+/// The capacity the readers give a channel of `rows` samples: one value more, so that an
+/// Allan estimator given the channel (`allan::oadev_owned`) turns it into its cumulative
+/// sum (`rows + 1` values) without reallocating.
+pub(crate) fn channel_capacity(rows: usize) -> usize {
+    rows.saturating_add(1)
+}

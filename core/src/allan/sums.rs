@@ -83,7 +83,8 @@ pub(crate) fn centred_cumsum(y: &[f64], mean: f64) -> Vec<f64> {
 }
 
 /// [`centred_cumsum`] written over `y` (the same additions in the same order, so the
-/// same bits): y_k becomes S_k, and S_M is pushed (no reallocation if `y` has room).
+/// same bits): y_k becomes S_k, and S_M is pushed (no reallocation if `y` has room, as
+/// the readers leave: `record::channel_capacity`).
 pub(crate) fn centred_cumsum_in_place(y: &mut Vec<f64>, mean: f64) {
     let mut acc = 0.0;
     for v in y.iter_mut() {

@@ -3,7 +3,7 @@
 use core::fmt;
 
 use crate::model::MAX_RECORD_VALUES;
-use crate::record::{default_names, Record};
+use crate::record::{channel_capacity, default_names, Record};
 
 use super::lines::{each_content_line, LineSource, LinesError, Text};
 use time::TimeStamps;
@@ -374,12 +374,10 @@ impl Rows {
             truth_col: layout.truth_col,
             rate_cols: layout.rate_cols.clone(),
             drop_non_finite: opts.non_finite == NonFinite::DropRows,
-            // One value of room per channel, so an Allan estimator given the channel
-            // (`allan::oadev_owned`) turns it into its cumulative sum without reallocating.
             channels: layout
                 .rate_cols
                 .iter()
-                .map(|_| Vec::with_capacity(rows + 1))
+                .map(|_| Vec::with_capacity(channel_capacity(rows)))
                 .collect(),
             truth: layout.truth_col.map(|_| Vec::with_capacity(rows)),
             time: TimeStamps::with_capacity(timed),

@@ -149,3 +149,12 @@ fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
         10.0
     );
 }
+
+#[test]
+fn channels_have_room_for_their_cumulative_sum() {
+    // `allan::oadev_owned` turns a channel into its M + 1 sums in place.
+    let d = read("t,a,b\n0,1,2\n0.1,3,4\n0.2,5,6\n", &opts(None)).unwrap();
+    for ch in &d.record.channels {
+        assert!(ch.capacity() > ch.len(), "{} ≤ {}", ch.capacity(), ch.len());
+    }
+}
