@@ -186,6 +186,31 @@ fn header_and_shape_cases() {
     for (what, bytes) in &cases {
         same_everywhere(bytes, what);
     }
+    // The reference shares `parse_header`, so its errors are pinned here as well.
+    let header = |d: &str| read(&npy(1, d, &pairs), 100.0, usize::MAX).unwrap_err();
+    let h = |m: &str| NpyError::Header(m.to_string());
+    assert_eq!(
+        header("{'fortran_order': False, 'shape': (2, 2), }"),
+        h("no 'descr' entry")
+    );
+    assert_eq!(
+        header("{'descr': '<f8', 'fortran_order': 0, 'shape': (2, 2), }"),
+        h("fortran_order is '0'")
+    );
+    assert_eq!(
+        header("{'descr': '<f8', 'fortran_order': False, 'shape': [2, 2], }"),
+        h("shape '[2' is not a tuple")
+    );
+    assert_eq!(
+        header("{'descr': '<f8', 'fortran_order': False, 'shape': (2, x), }"),
+        h("shape entry 'x' is not a size")
+    );
+    for descr in ["<i8", ">f4", "<c16"] {
+        assert_eq!(
+            header(&dict(descr, false, "(2, 2)")),
+            NpyError::Dtype(descr.to_string())
+        );
+    }
 }
 
 /// A header that calls for far more data than the file holds is a length error, without
