@@ -263,15 +263,15 @@ pub fn read_lines<S: LineSource>(
     })?;
     let layout = Layout::of(first.as_deref(), count, opts).map_err(LinesError::Csv)?;
     // Second pass: the rows.
-    let mut rows = Rows::new(&layout, opts);
     let mut skip_header = layout.has_header;
+    let mut rows = Rows::new(layout, opts);
     each_content_line(source, |line_no, line| {
         if std::mem::take(&mut skip_header) {
             return Ok(());
         }
         rows.push(line_no, line)
     })?;
-    rows.finish(layout, opts).map_err(LinesError::Csv)
+    rows.finish(opts).map_err(LinesError::Csv)
 }
 
 /// What the first line and the line count say about a file.
@@ -350,11 +350,7 @@ impl Layout {
 
 /// The samples as they are parsed.
 struct Rows {
-    delimiter: Delimiter,
-    width: usize,
-    has_time: bool,
-    truth_col: Option<usize>,
-    rate_cols: Vec<usize>,
+    layout: Layout,
     drop_non_finite: bool,
     channels: Vec<Vec<f64>>,
     truth: Option<Vec<f64>>,
@@ -364,15 +360,10 @@ struct Rows {
 }
 
 impl Rows {
-    fn new(layout: &Layout, opts: &ReadOptions) -> Self {
+    fn new(layout: Layout, opts: &ReadOptions) -> Self {
         let rows = layout.rows;
         let timed = if layout.has_time { rows } else { 0 };
         Rows {
-            delimiter: layout.delimiter,
-            width: layout.width,
-            has_time: layout.has_time,
-            truth_col: layout.truth_col,
-            rate_cols: layout.rate_cols.clone(),
             drop_non_finite: opts.non_finite == NonFinite::DropRows,
             channels: layout
                 .rate_cols
@@ -383,15 +374,17 @@ impl Rows {
             time: TimeStamps::with_capacity(timed),
             dropped_lines: Vec::new(),
             row: Vec::with_capacity(layout.width),
+            layout,
         }
     }
 
     fn push(&mut self, line_no: usize, line: &str) -> Result<(), CsvError> {
-        let fields = split(line, self.delimiter);
-        if fields.len() != self.width {
+        let l = &self.layout;
+        let fields = split(line, l.delimiter);
+        if fields.len() != l.width {
             return Err(CsvError::FieldCount {
                 line: line_no,
-                expected: self.width,
+                expected: l.width,
                 got: fields.len(),
             });
         }
@@ -411,24 +404,26 @@ impl Rows {
             self.dropped_lines.push(line_no);
             return Ok(());
         }
-        if self.has_time {
+        let l = &self.layout;
+        if l.has_time {
             self.time.push(self.row[0], line_no);
         }
-        for (ch, &c) in self.channels.iter_mut().zip(&self.rate_cols) {
+        for (ch, &c) in self.channels.iter_mut().zip(&l.rate_cols) {
             ch.push(self.row[c]);
         }
-        if let (Some(tr), Some(c)) = (self.truth.as_mut(), self.truth_col) {
+        if let (Some(tr), Some(c)) = (self.truth.as_mut(), l.truth_col) {
             tr.push(self.row[c]);
         }
         Ok(())
     }
 
-    fn finish(self, layout: Layout, opts: &ReadOptions) -> Result<CsvData, CsvError> {
+    fn finish(self, opts: &ReadOptions) -> Result<CsvData, CsvError> {
+        let layout = self.layout;
         let n = self.channels[0].len();
         if n < 2 {
             return Err(CsvError::TooFewRows(n));
         }
-        let (sample_rate_hz, t0_s) = if self.has_time {
+        let (sample_rate_hz, t0_s) = if layout.has_time {
             self.time.rate(opts.sample_rate_hz)?
         } else {
             (opts.sample_rate_hz.ok_or(CsvError::NoRate)?, 0.0)
@@ -452,7 +447,7 @@ impl Rows {
             },
             delimiter: layout.delimiter,
             has_header: layout.has_header,
-            has_time: self.has_time,
+            has_time: layout.has_time,
             dropped_lines: self.dropped_lines,
         })
     }
