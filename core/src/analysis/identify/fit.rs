@@ -2,6 +2,12 @@
 //! coefficients: the five power-law terms, and, where they do not fit, the five with a
 //! first-order Gauss–Markov term ([`super::markov`]).
 
+mod tau_c;
+mod weights;
+
+use tau_c::fit_gauss_markov;
+use weights::{design, model_at, model_edf, sd_of, weighted_fit, Markov};
+
 use super::gls::{best_subset, least_squares, Coef, Solution, System, COLUMNS, GM, POWER_LAW};
 use super::markov;
 use super::plan::FitPlan;
@@ -116,128 +122,6 @@ struct Data<'a> {
     edf: &'a [f64],
     n_terms: &'a [usize],
     plan: &'a FitPlan,
-}
-
-/// The power-law noise that contributes most to the model σ² at point `i` (a rate ramp
-/// counts as random-walk FM, the steepest type with an EDF; a Gauss–Markov term as the
-/// type of its local slope).
-fn dominant(data: &Data, a: &DMatrix<f64>, coef: &Coef, tau_c: Option<f64>, i: usize) -> NoiseType {
-    let (j, _) = (0..COLUMNS)
-        .map(|j| (j, a[(i, j)] * coef[j]))
-        .fold((1, f64::NEG_INFINITY), |b, c| if c.1 > b.1 { c } else { b });
-    match j {
-        0 => NoiseType::WhitePm,
-        1 => NoiseType::WhiteFm,
-        2 => NoiseType::FlickerFm,
-        GM => {
-            let tc = tau_c.unwrap_or(1.0);
-            let at = |t: f64| libm::log(markov::ieee952_avar(1.0, tc, t));
-            let t = data.tau[i];
-            let slope = (at(t * 1.01) - at(t / 1.01)) / (2.0 * libm::log(1.01));
-            if slope > 0.5 {
-                NoiseType::RandomWalkFm
-            } else if slope > -0.5 {
-                NoiseType::FlickerFm
-            } else {
-                NoiseType::WhiteFm
-            }
-        }
-        _ => NoiseType::RandomWalkFm,
-    }
-}
-
-/// EDF of point `i` for the noise the model `coef` makes dominant there (Greenhall's
-/// algorithm, overlapping estimator, the point's windows as one stretch of
-/// n_terms + 2m phase points). The curve's own EDF assumes the noise identified from the
-/// data at each τ, which at long τ rests on few points and can be far off (white FM taken
-/// for flicker PM multiplies the EDF by ~20); the fit's weights use the model's instead.
-fn model_edf(data: &Data, a: &DMatrix<f64>, coef: &Coef, tau_c: Option<f64>, i: usize) -> f64 {
-    let m = data.m[i];
-    let noise = dominant(data, a, coef, tau_c, i);
-    greenhall_edf(noise, data.n_terms[i] + 2 * m, m, Stride::Overlapping)
-}
-
-/// Design of the fit: the five power-law bases and, for correlation time `tau_c`, the
-/// Gauss–Markov column (the Allan variance of a unit-variance rate).
-fn design(data: &Data, tau_c: Option<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(data.tau.len(), COLUMNS, |i, j| match (j, tau_c) {
-        (GM, Some(tc)) => markov::avar(data.m[i], data.tau0, tc),
-        (GM, None) => 0.0,
-        _ => Term::ALL[j].basis(data.tau[i]),
-    })
-}
-
-fn model_at(a: &DMatrix<f64>, coef: &Coef, i: usize) -> f64 {
-    (0..COLUMNS).map(|j| a[(i, j)] * coef[j]).sum()
-}
-
-/// The Gauss–Markov term's integrals for the correlation, when the fit holds one.
-struct Markov {
-    tau_c: f64,
-    integrals: Vec<super::spectral::MarkovAcc>,
-}
-
-/// Generalized least squares with covariance D ρ D: D from var(σ̂²) ≈ 2σ⁴/ν and ρ
-/// from the spectrum of the current model, both re-estimated from the fitted model
-/// (not the noisy data, which would favour low points) until they settle or `rounds` pass.
-/// Returns the solution, its system and the rounds used.
-fn weighted_fit(
-    data: &Data,
-    a: &DMatrix<f64>,
-    allowed: u32,
-    markov: Option<&Markov>,
-    rounds: usize,
-) -> (Solution, System, usize) {
-    let n = data.tau.len();
-    let mut reference = data.avar.clone();
-    let mut previous: Option<Coef> = None;
-    let mut round = 0;
-    let tau_c = markov.map(|g| g.tau_c);
-    loop {
-        round += 1;
-        let edf: Vec<f64> = match &previous {
-            Some(c) => (0..n).map(|i| model_edf(data, a, c, tau_c, i)).collect(),
-            None => data.edf.to_vec(),
-        };
-        let sd: Vec<f64> = (0..n)
-            .map(|i| {
-                let ramp = previous.map_or(0.0, |c| a[(i, RAMP)] * c[RAMP]);
-                sd_of(reference[i], ramp, edf[i])
-            })
-            .collect();
-        let rho = previous.and_then(|c| {
-            let power = [c[0], c[1], c[2], c[3], c[4]];
-            let part = markov.filter(|_| c[GM] > 0.0).map(|g| MarkovPart {
-                variance: c[GM],
-                integrals: &g.integrals,
-            });
-            correlation(data.plan.integrals(), n, &power, part)
-        });
-        let sys = System::new(a, &data.avar, &sd, rho.as_ref());
-        let sol = best_subset(&sys, allowed);
-        let mut change: f64 = 0.0;
-        for (i, r) in reference.iter_mut().enumerate() {
-            let m = model_at(a, &sol.coef, i) - a[(i, RAMP)] * sol.coef[RAMP];
-            let next = if m > 0.0 { m } else { data.avar[i] };
-            change = change.max((next - *r).abs() / *r);
-            *r = next;
-        }
-        let settled = previous.is_some() && change < 1e-9;
-        previous = Some(sol.coef);
-        if settled || round >= rounds {
-            return (sol, sys, round);
-        }
-    }
-}
-
-/// Standard deviation of σ̂² at a point whose random part of the model is `random`, its
-/// rate ramp part R²τ²/2 = `ramp` and its EDF `edf`. The random part gives 2σ_r⁴/ν. A ramp
-/// makes every Allan difference Rτ + d_k, so σ̂² gains Rτ·mean(d_k) as well; over
-/// overlapping windows that mean telescopes (to the difference of the last and first m
-/// cluster means over n), so its variance is of order 1/ν² rather than 1/ν: taken as
-/// 4σ_R²σ_r²/ν² with σ_R² the ramp part.
-fn sd_of(random: f64, ramp: f64, edf: f64) -> f64 {
-    libm::sqrt(2.0 * random * random / edf + 4.0 * ramp * random / (edf * edf))
 }
 
 /// Paper-unit estimate from σ² coefficient `c` with standard error `se_c`: p = √c,
@@ -487,104 +371,6 @@ fn model_curve(f: &Final, data: &Data) -> ModelCurve {
         });
     }
     out
-}
-
-/// The correlation time of the Gauss–Markov term that fits best: a scan over trial τc
-/// ([`SCAN_PER_OCTAVE`] per octave, the Allan peak 1.89 τc inside the curve's τ range) with
-/// few weight rounds and the power-law correlation, then a parabola through the best three.
-fn scan_tau_c(data: &Data) -> Option<f64> {
-    let (first, last) = (data.tau[0], *data.tau.last()?);
-    let (lo, hi) = (libm::log(2.0 * first / 1.89), libm::log(0.5 * last / 1.89));
-    if hi <= lo {
-        return None;
-    }
-    let step = core::f64::consts::LN_2 / SCAN_PER_OCTAVE as f64;
-    let count = ((hi - lo) / step) as usize + 1;
-    let ssr = |log_tc: f64| {
-        let a = design(data, Some(libm::exp(log_tc)));
-        let (sol, _, _) = weighted_fit(data, &a, POWER_LAW | 1 << GM, None, SCAN_ITERATIONS);
-        (sol.coef[GM] > 0.0).then_some(sol.ssr)
-    };
-    let trials: Vec<(f64, f64)> = (0..count)
-        .map(|k| lo + step * k as f64)
-        .filter_map(|x| ssr(x).map(|s| (x, s)))
-        .collect();
-    let best = trials
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?
-        .0;
-    let (x, s) = trials[best];
-    if best == 0 || best + 1 == trials.len() {
-        return Some(libm::exp(x));
-    }
-    let (s0, s2) = (trials[best - 1].1, trials[best + 1].1);
-    let curvature = s0 - 2.0 * s + s2;
-    let shift = if curvature > 0.0 {
-        (0.5 * (s0 - s2) / curvature).clamp(-1.0, 1.0) * step
-    } else {
-        0.0
-    };
-    Some(libm::exp(x + shift))
-}
-
-/// Gauss–Newton steps on ln τc at most.
-const NEWTON_STEPS: usize = 6;
-
-/// ln τc refined from `tau_c` by Gauss–Newton steps on the full weighted fit (the design's
-/// derivative in ln τc beside the other columns); the correlation's integrals stay those
-/// of `markov` (their τc changes little, and they are the costly part).
-fn refine_tau_c(data: &Data, markov: &mut Markov) {
-    for _ in 0..NEWTON_STEPS {
-        let a = design(data, Some(markov.tau_c));
-        let (sol, sys, _) = weighted_fit(
-            data,
-            &a,
-            POWER_LAW | 1 << GM,
-            Some(markov),
-            MAX_WEIGHT_ITERATIONS,
-        );
-        if sol.coef[GM] <= 0.0 {
-            return;
-        }
-        let jac: Vec<f64> = data
-            .m
-            .iter()
-            .map(|&m| sol.coef[GM] * markov::avar_dlog_tau_c(m, data.tau0, markov.tau_c))
-            .collect();
-        let Some(jw) = sys.whiten(&jac) else { return };
-        let cols: Vec<usize> = (0..COLUMNS).filter(|&j| sol.coef[j] > 0.0).collect();
-        let mut aug = DMatrix::zeros(jw.len(), cols.len() + 1);
-        for (c, &j) in cols.iter().enumerate() {
-            aug.set_column(c, &sys.column(j));
-        }
-        aug.set_column(cols.len(), &jw);
-        let Some((step, _, _)) = least_squares(&aug, &sys.residual(&sol.coef)) else {
-            return;
-        };
-        let d = step[cols.len()].clamp(-0.5, 0.5);
-        markov.tau_c *= libm::exp(d);
-        if d.abs() < 1e-4 {
-            return;
-        }
-    }
-}
-
-/// The fit with a Gauss–Markov term, if the scan finds one.
-fn fit_gauss_markov(data: &Data) -> Option<Final> {
-    let tau_c = scan_tau_c(data)?;
-    let mut markov = Markov {
-        tau_c,
-        integrals: markov_integrals(data.m, data.tau0, data.tau0 / tau_c),
-    };
-    refine_tau_c(data, &mut markov);
-    let f = eliminate(
-        data,
-        FitModel::GaussMarkov,
-        Some(&markov),
-        POWER_LAW | 1 << GM,
-    );
-    f.tau_c.is_some().then_some(f)
 }
 
 /// Both fits of a curve: the five-term model, and the model with a Gauss–Markov term when the

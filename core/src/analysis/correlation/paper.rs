@@ -1,0 +1,88 @@
+//! The paper's method, eqs. (12)–(17): the sample correlation of two outputs, with each
+//! output's white part (from its Allan analysis) taken out.
+
+use crate::analysis::allan::{oadev, TauGrid};
+use crate::analysis::identify::{identify, FitPlan};
+use crate::record::{Record, Series};
+use crate::units;
+
+use super::*;
+
+/// The grid of the channels' Allan analyses in [`paper_method`].
+const PAPER_GRID: TauGrid = TauGrid::Octave;
+
+/// White-noise variance per sample, σ_n² = N²/T, from the channel's Allan analysis (the
+/// fit's ARW, else the paper-style read-out).
+fn white_variance(y: Series<'_>, channel: usize, plan: &FitPlan) -> Result<f64, CorrelationError> {
+    let period_s = y.period_s();
+    let curve = oadev(y, &PAPER_GRID)?;
+    let id = identify(&curve, plan).map_err(CorrelationError::Identify)?;
+    let arw = id
+        .fit
+        .arw_deg_rt_h
+        .or(id.readout.arw_deg_rt_h)
+        .ok_or(CorrelationError::ArwNotResolved { channel })?;
+    let n = units::arw_to_internal(arw.value);
+    Ok(n * n / period_s)
+}
+
+/// The fit plan [`paper_method_with`] needs for records of `len` samples at `period_s`.
+pub fn paper_method_plan(len: usize, period_s: f64) -> FitPlan {
+    FitPlan::for_record(len, period_s, &PAPER_GRID)
+}
+
+/// The paper's method, eqs. (12)–(17) with ρ_wb = ρ_b (see the module docs).
+///
+/// # Errors
+/// Fewer than two channels, a channel whose Allan analysis fails or has no drift.
+pub fn paper_method(record: &Record) -> Result<Estimate, CorrelationError> {
+    paper_method_with(record, &paper_method_plan(record.len(), record.period_s()))
+}
+
+/// [`paper_method`] with the fit plan of its channels' Allan analyses, from
+/// [`paper_method_plan`]: records of one length and period share it.
+///
+/// # Errors
+/// As [`paper_method`].
+///
+/// # Panics
+/// If `plan` is for records of another length or period (see
+/// [`crate::analysis::identify::fit`]).
+pub fn paper_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, CorrelationError> {
+    let channels = record.channels();
+    let n = check(channels)?;
+    let mut stats = Vec::with_capacity(n);
+    for (i, y) in channels.iter().enumerate() {
+        let (mean, var_y) = mean_var(y);
+        let var_d = var_y - white_variance(record.channel(i), i + 1, plan)?;
+        if var_d <= 0.0 {
+            return Err(CorrelationError::NoDrift { channel: i + 1 });
+        }
+        stats.push((mean, var_y, var_d));
+    }
+    let len = channels[0].len() as f64;
+    let mut rho = vec![vec![1.0; n]; n];
+    for i in 0..n {
+        for j in 0..i {
+            let (mi, vi, di) = stats[i];
+            let (mj, vj, dj) = stats[j];
+            let cov = channels[i]
+                .iter()
+                .zip(&channels[j])
+                .map(|(a, b)| (a - mi) * (b - mj))
+                .sum::<f64>()
+                / len;
+            let rho_y = cov / libm::sqrt(vi * vj);
+            let r = rho_y * libm::sqrt(vi * vj) / libm::sqrt(di * dj);
+            rho[i][j] = r;
+            rho[j][i] = r;
+        }
+    }
+    Ok(Estimate::from_raw(
+        rho,
+        None,
+        "not computed here: the paper's method has no closed-form error; see bootstrap_paper_method".into(),
+        None,
+        None,
+    ))
+}

@@ -1,0 +1,220 @@
+use super::*;
+use crate::model::config::{ArrayConfig, Correlation, PerGyro};
+use crate::sim::simulate;
+
+const RHO: [[f64; 3]; 3] = [[1.0, 0.5, -0.3], [0.5, 1.0, 0.1], [-0.3, 0.1, 1.0]];
+
+fn array(duration_s: f64, seed: u64) -> ArrayConfig {
+    let mut c = crate::model::presets::table1(0.0);
+    c.gyros = 3;
+    c.duration_s = duration_s;
+    c.seed = seed;
+    c.arw_deg_rt_h = PerGyro::Shared(0.2);
+    c.rrw_correlation = Correlation::Matrix(RHO.iter().map(|r| r.to_vec()).collect());
+    c
+}
+
+#[test]
+fn both_methods_give_a_unit_diagonal_symmetric_matrix() {
+    let m = array(3600.0, 1).validate().unwrap();
+    let rec = simulate(&m);
+    for est in [paper_method(&rec).unwrap(), allan_method(&rec).unwrap()] {
+        for i in 0..3 {
+            assert_eq!(est.rrw_correlation[i][i], Some(1.0));
+            for j in 0..3 {
+                assert_eq!(est.rrw_correlation[i][j], est.rrw_correlation[j][i]);
+            }
+        }
+    }
+}
+
+/// Over 8 seeds each, the Allan-covariance estimate's mean lands within 4 standard errors
+/// of the mean (spread/√runs, plus a 0.02 allowance for the fit's small bias), and its
+/// spread at 4× the record length is smaller: the estimator is consistent. The paper's
+/// method is only required to run; its spread is what the page's Monte Carlo shows.
+#[test]
+#[allow(clippy::needless_range_loop)] // (i, j) index three matrices at once
+fn allan_covariance_recovers_the_matrix_and_its_spread_shrinks_with_the_record() {
+    let short = monte_carlo(&array(1800.0, 10), 8).unwrap();
+    let long = monte_carlo(&array(7200.0, 20), 8).unwrap();
+    assert_eq!((short.allan.runs, long.allan.runs), (8, 8));
+    let mut spread_short = 0.0;
+    let mut spread_long = 0.0;
+    for i in 0..3 {
+        for j in 0..i {
+            let (m, s) = (long.allan.mean[i][j], long.allan.std[i][j]);
+            assert!(
+                (m - RHO[i][j]).abs() <= 4.0 * s / 8f64.sqrt() + 0.02,
+                "ρ{i}{j}: {m} ± {s} vs {}",
+                RHO[i][j]
+            );
+            spread_short += short.allan.std[i][j];
+            spread_long += long.allan.std[i][j];
+        }
+    }
+    // Expected ratio ≈ 1/2 (√4); require < 0.8 so that 8 runs cannot pass by chance alone
+    // when the estimator is not consistent.
+    assert!(
+        spread_long < 0.8 * spread_short,
+        "spread {spread_short} → {spread_long}"
+    );
+    assert!(short.paper.runs > 0);
+}
+
+#[test]
+fn too_few_channels_and_runs_are_refused() {
+    assert_eq!(
+        allan_method(&crate::record::rec_of(&[vec![0.0; 100]])).unwrap_err(),
+        CorrelationError::TooFewChannels(1)
+    );
+    assert_eq!(
+        monte_carlo(&array(100.0, 1), 1).unwrap_err(),
+        CorrelationError::Runs(1)
+    );
+    assert!(check_runs(MIN_RUNS).is_ok() && check_runs(MAX_RUNS).is_ok());
+    assert_eq!(
+        check_runs(MAX_RUNS + 1).unwrap_err().to_string(),
+        "monte carlo: 1001 runs is not allowed; use 2 to 1000"
+    );
+}
+
+#[test]
+fn methods_by_name_run_their_estimator() {
+    crate::catalogue::check_round_trip::<CorrelationMethod>();
+    let rec = simulate(&array(1200.0, 3).validate().unwrap());
+    assert_eq!(CorrelationMethod::Paper.estimate(&rec), paper_method(&rec));
+    assert_eq!(CorrelationMethod::Allan.estimate(&rec), allan_method(&rec));
+}
+
+/// z-scores (ρ̂ − ρ)/se of every pair over `seeds` records of `array`, with each pair's
+/// estimates, for `estimate` (which returns ρ̂ and se).
+fn z_scores(
+    duration_s: f64,
+    seeds: u64,
+    estimate: impl Fn(&Record) -> Estimate,
+) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let (mut z, mut values, mut errors) = (Vec::new(), vec![Vec::new(); 3], vec![Vec::new(); 3]);
+    for seed in 0..seeds {
+        let rec = simulate(&array(duration_s, 500 + seed).validate().unwrap());
+        let e = estimate(&rec);
+        let se = e.std_err.as_ref().expect("a standard error");
+        let mut k = 0;
+        for i in 0..3 {
+            for j in 0..i {
+                let rho = e.rho(i, j).expect("a valid estimate");
+                z.push((rho - RHO[i][j]) / se[i][j]);
+                values[k].push(rho);
+                errors[k].push(se[i][j]);
+                k += 1;
+            }
+        }
+    }
+    (z, values, errors)
+}
+
+/// Pairs whose 95 % interval holds the truth, over `seeds` records.
+fn covered_by_intervals(
+    duration_s: f64,
+    seeds: u64,
+    estimate: impl Fn(&Record) -> Estimate,
+) -> usize {
+    let mut covered = 0;
+    for seed in 0..seeds {
+        let rec = simulate(&array(duration_s, 500 + seed).validate().unwrap());
+        let e = estimate(&rec);
+        let iv = e.interval95.as_ref().expect("intervals");
+        for i in 0..3 {
+            for j in 0..i {
+                covered += usize::from(iv[i][j][0] <= RHO[i][j] && RHO[i][j] <= iv[i][j][1]);
+            }
+        }
+    }
+    covered
+}
+
+fn sd(v: &[f64]) -> f64 {
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0)).sqrt()
+}
+
+/// The Allan covariance's analytic errors: over 40 seeds × 3 pairs, the 95 % intervals
+/// ρ̂ ± 1.96 se cover the truth in at least 90 % of cases (a calibrated se covers 95 %;
+/// fewer than 108 of 120 has probability below 1 % then), and each pair's mean se is
+/// within 0.7–1.4 of the spread of its estimates over the seeds.
+#[test]
+fn allan_method_standard_errors_cover_the_truth() {
+    let (z, values, errors) = z_scores(3600.0, 40, |r| allan_method(r).unwrap());
+    let covered = z.iter().filter(|z| z.abs() < 1.96).count();
+    assert!(covered >= 108, "{covered} of {} covered", z.len());
+    for (v, e) in values.iter().zip(&errors) {
+        let ratio = e.iter().sum::<f64>() / e.len() as f64 / sd(v);
+        assert!((0.7..1.4).contains(&ratio), "mean se / spread = {ratio}");
+    }
+}
+
+/// The paper method's bootstrap intervals (Fisher's z), over 24 seeds × 3 pairs with 30
+/// bootstrap runs each: they cover the truth in at least 90 % of cases (65 of 72; calibrated
+/// intervals cover 68.4 on average, and fewer than 65 has probability about 3 %). Plain
+/// ρ̂ ± 1.96 se covered 64 here: the estimates are bounded and far from normal.
+#[test]
+fn paper_method_bootstrap_errors_cover_the_truth() {
+    let terms = [(0.2, Some(600.0)); 3];
+    let covered = covered_by_intervals(3600.0, 24, |r| {
+        let plan = paper_method_plan(r.len(), r.period_s());
+        let mut e = paper_method_with(r, &plan).unwrap();
+        bootstrap_paper_method(r, &mut e, &terms, &plan, 30, 9000).unwrap();
+        e
+    });
+    assert!(covered >= 65, "{covered} of 72 covered");
+}
+
+#[test]
+fn an_estimate_outside_the_unit_interval_is_invalid_and_the_nearest_definite_matrix_is_offered() {
+    let rho = vec![
+        vec![1.0, 1.3, 0.2],
+        vec![1.3, 1.0, -0.4],
+        vec![0.2, -0.4, 1.0],
+    ];
+    let e = Estimate::from_raw(rho, None, String::new(), None, None);
+    assert_eq!(e.rho(1, 0), None);
+    assert_eq!(e.rho(2, 0), Some(0.2));
+    assert_eq!(e.invalid.len(), 1);
+    assert!(
+        e.invalid[0].reason.contains("not a correlation"),
+        "{}",
+        e.invalid[0].reason
+    );
+    assert!(!e.positive_definite);
+    let (m, note) = e.for_model();
+    assert!(note.unwrap().contains("nearest positive definite"));
+    let m = DMatrix::from_fn(3, 3, |i, j| m[i][j]);
+    assert!(m.cholesky().is_some());
+    // A valid definite estimate is used as it is.
+    let ok = Estimate::from_raw(
+        vec![vec![1.0, 0.3], vec![0.3, 1.0]],
+        None,
+        String::new(),
+        None,
+        None,
+    );
+    assert!(ok.positive_definite && ok.for_model().1.is_none());
+    assert_eq!(ok.for_model().0, vec![vec![1.0, 0.3], vec![0.3, 1.0]]);
+}
+
+#[test]
+fn a_record_without_resolvable_rrw_is_not_resolved() {
+    // Two minutes of three gyros with a weak RRW: the Allan covariance cannot tell Q from 0.
+    let mut c = array(120.0, 4);
+    c.rrw_deg_h_rt_h = PerGyro::Shared(30.0);
+    let rec = simulate(&c.validate().unwrap());
+    match allan_method(&rec) {
+        Ok(e) => {
+            assert!(!e.resolved, "{e:?}");
+            assert!(e.unresolved_reason.unwrap().contains("no resolvable RRW"));
+        }
+        Err(CorrelationError::NoRrw { .. }) => {}
+        Err(other) => panic!("{other}"),
+    }
+    let e = allan_method(&simulate(&array(3600.0, 4).validate().unwrap())).unwrap();
+    assert!(e.resolved, "{:?}", e.unresolved_reason);
+}
