@@ -1,0 +1,75 @@
+//! The header and the first data record: which columns there are, which is time.
+
+use super::*;
+
+/// The header and the first data record: the columns.
+pub(super) struct Layout {
+    pub(super) width: usize,
+    pub(super) has_header: bool,
+    pub(super) hash_header: bool,
+    pub(super) time: Option<Option<TimeUnit>>,
+    pub(super) columns: Vec<Column>,
+    pub(super) rows: usize,
+}
+
+pub(super) fn layout(
+    peek: &Peek,
+    first: Option<&[String]>,
+    content: usize,
+    delimiter: Delimiter,
+    opts: &ReadOptions,
+) -> Result<Layout, CsvError> {
+    if let Some(r) = opts.sample_rate_hz {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(CsvError::BadRate(r));
+        }
+    }
+    let first = first.ok_or(CsvError::Empty)?;
+    let in_data = first.iter().any(|f| !is_number(f));
+    let hash: Option<Vec<String>> = match (&peek.hash_line, in_data) {
+        (Some(line), false) => {
+            let mut r = csv_reader(line.as_bytes(), delimiter);
+            let mut rec = csv::ByteRecord::new();
+            let mut out = Vec::new();
+            let ok = r.read_byte_record(&mut rec).unwrap_or(false);
+            (ok && fields_all(&rec, delimiter, &mut out)
+                && out.len() == first.len()
+                && out.iter().any(|f| !is_number(f)))
+            .then_some(out)
+        }
+        _ => None,
+    };
+    let names: Option<&[String]> = if in_data {
+        Some(first)
+    } else {
+        hash.as_deref()
+    };
+    let width = first.len();
+    let time = match (opts.time_column, names) {
+        (TimeColumn::Absent, _) => None,
+        (TimeColumn::First, n) => Some(n.and_then(|n| header::time_column(&n[0])).flatten()),
+        (TimeColumn::Auto, Some(n)) => header::time_column(&n[0]),
+        (TimeColumn::Auto, None) => None,
+    };
+    let skip = usize::from(time.is_some());
+    let columns: Vec<Column> = match names {
+        Some(n) => n[skip..].iter().map(|f| header::column(f)).collect(),
+        None => (1..=width - skip)
+            .map(|k| header::unnamed(format!("gyro_{k}")))
+            .collect(),
+    };
+    if columns.iter().all(|c| c.quantity == Quantity::TrueRate) {
+        return Err(CsvError::NoChannels);
+    }
+    if time.is_none() && opts.sample_rate_hz.is_none() {
+        return Err(CsvError::NoRate);
+    }
+    Ok(Layout {
+        width,
+        has_header: names.is_some(),
+        hash_header: hash.is_some(),
+        time,
+        columns,
+        rows: content - usize::from(in_data),
+    })
+}
