@@ -60,6 +60,18 @@ impl TextTable {
     }
 }
 
+/// `n` and the word for that many: `count(1, "sample", "samples")` is "1 sample", any other
+/// `n` takes the plural.
+///
+/// ```
+/// use gyroarray::format::count;
+/// assert_eq!(count(1, "gap-free stretch", "gap-free stretches"), "1 gap-free stretch");
+/// assert_eq!(count(0, "row", "rows"), "0 rows");
+/// ```
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
 /// `x` with `digits` significant digits (fixed notation), "—" if not finite.
 pub fn sig(x: f64, digits: i32) -> String {
     if !x.is_finite() {

@@ -82,7 +82,10 @@ pub enum RecordError {
         expected: usize,
     },
     /// Too few samples.
-    #[error("{len} sample(s) per channel; a record needs at least {MIN_SAMPLES}")]
+    #[error(
+        "{} per channel; a record needs at least {MIN_SAMPLES}",
+        crate::format::count(*len, "sample", "samples")
+    )]
     TooFewSamples {
         /// Samples per channel.
         len: usize,

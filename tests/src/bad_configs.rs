@@ -20,7 +20,7 @@ pub const CASES: &[(&str, &str, &str)] = &[
     ),
     (r#""gyros": 0"#, "gyros", "1 to 64 gyros"),
     (r#""gyros": 65"#, "gyros", "1 to 64 gyros"),
-    (r#""gyros": -1"#, "gyros", "invalid value"),
+    (r#""gyros": -1"#, "gyros", "must be a whole number ≥ 0, not -1"),
     (r#""sample_rate_hz": 0"#, "sample_rate_hz", "greater than 0"),
     (
         r#""sample_rate_hz": 2e6"#,
@@ -179,7 +179,7 @@ pub const CASES: &[(&str, &str, &str)] = &[
     (
         r#""input": {"kind": "sine", "amplitude_deg_s": "big", "frequency_hz": 1}"#,
         "input.amplitude_deg_s",
-        "invalid type",
+        "must be a number, not the text \"big\"",
     ),
     (
         r#""filter": {"sqrt_q_omega_deg_h_rt_s": 0}"#,
@@ -189,9 +189,10 @@ pub const CASES: &[(&str, &str, &str)] = &[
     (
         r#""filter": {"sqrt_q": 1}"#,
         "filter.sqrt_q",
-        "unknown field",
+        "unknown key `sqrt_q`; the keys allowed here are",
     ),
-    (r#""gyro": 8"#, "gyro", "unknown field `gyro`"),
+    (r#""gyro": 8"#, "gyro", "unknown key `gyro`"),
+    (r#""gyros": 8,"#, "", "not valid JSON: a comma before a closing bracket"),
 ];
 
 /// Builds the config text for a case: the good members, with the case's keys replaced.

@@ -280,7 +280,8 @@ fn layout(dict: &str, max_values: usize) -> Result<Layout, NpyError> {
     }
     if rows < 2 {
         return Err(NpyError::Shape(format!(
-            "{rows} sample(s); a record needs at least 2"
+            "{}; a record needs at least 2",
+            crate::format::count(rows, "sample", "samples")
         )));
     }
     let values = rows.saturating_mul(cols);

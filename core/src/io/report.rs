@@ -160,9 +160,9 @@ impl ReadReport {
             })
             .collect();
         format!(
-            "gaps: {}, {} sample(s) missing: {}",
+            "gaps: {}, {} missing: {}",
             self.gaps.len(),
-            self.missing(),
+            crate::format::count(self.missing(), "sample", "samples"),
             list_some(&each, 8)
         )
     }

@@ -315,8 +315,13 @@ impl ArrayConfig {
                 }
             }
             ModelError::Json {
-                path: if path == "." { String::new() } else { path },
-                message,
+                // `?`: a syntax error, before any key was read.
+                path: if path == "." || path == "?" {
+                    String::new()
+                } else {
+                    path
+                },
+                message: super::json_words::plain(&message),
             }
         })
     }
@@ -384,7 +389,7 @@ mod tests {
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("unknown field `gyro`"), "{e}");
+        assert!(e.contains("unknown key `gyro`"), "{e}");
         let e = ArrayConfig::from_json(
             r#"{"sample_rate_hz": 10, "duration_s": 1, "gyros": 2, "input": {"kind": "sine", "amplitude_deg_s": "x", "frequency_hz": 1}}"#,
         )

@@ -33,6 +33,7 @@ pub const MATRIX_TOLERANCE: f64 = 1e-12;
 
 pub mod config;
 mod error;
+pub mod json_words;
 pub mod presets;
 
 pub use error::ModelError;

@@ -326,8 +326,8 @@ fn sensor(path: &str, v: &Value, s: Sensor, name: &str) -> Result<SensorModel, D
 /// Text that is not JSON, an unknown key, a figure without a number or with a unit the
 /// field does not take: the message names the field and the units allowed.
 pub fn read(text: &str) -> Result<Datasheet, DatasheetError> {
-    let v: Value =
-        serde_json::from_str(text).map_err(|e| DatasheetError(format!("not JSON: {e}")))?;
+    let v: Value = serde_json::from_str(text)
+        .map_err(|e| DatasheetError(crate::model::json_words::plain(&e.to_string())))?;
     let obj = v
         .as_object()
         .ok_or_else(|| DatasheetError("give a JSON object with gyro and accel figures".into()))?;

@@ -81,7 +81,9 @@ pub enum AllanError {
     },
     /// A record with gaps whose stretches hold fewer than two Allan differences at τ = τ0.
     #[error(
-        "rate samples: {len} in {stretches} gap-free stretches (the longest has {longest}) give {windows} Allan difference(s) at τ = τ0; at least two are needed"
+        "rate samples: {len} in {} (the longest has {longest}) give {} at τ = τ0; at least two are needed",
+        crate::format::count(*stretches, "gap-free stretch", "gap-free stretches"),
+        crate::format::count(*windows, "Allan difference", "Allan differences")
     )]
     StretchesTooShort {
         /// Samples in all.

@@ -56,7 +56,10 @@ use crate::model::ModelError;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CorrelationError {
     /// Fewer than two channels.
-    #[error("correlation: the record has {0} channel(s); at least 2 are needed")]
+    #[error(
+        "correlation: the record has {}; at least 2 are needed",
+        crate::format::count(*.0, "channel", "channels")
+    )]
     TooFewChannels(usize),
     /// The Allan computation refused the data.
     #[error("correlation: {0}")]

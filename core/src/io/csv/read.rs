@@ -189,7 +189,10 @@ pub enum CsvError {
     #[error("sample rate: {0} is not allowed; it must be a positive number of Hz")]
     BadRate(f64),
     /// Fewer than two samples.
-    #[error("the file has {0} data row(s); a record needs at least 2")]
+    #[error(
+        "the file has {}; a record needs at least 2",
+        crate::format::count(*.0, "data row", "data rows")
+    )]
     TooFewRows(usize),
     /// The header names only a time column (and perhaps `true_rate`).
     #[error("the header has no gyro column besides time")]

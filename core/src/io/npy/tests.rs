@@ -350,7 +350,7 @@ fn header_and_shape_cases() {
     );
     assert_eq!(
         shape("(1, 4)"),
-        "npy shape: 1 sample(s); a record needs at least 2"
+        "npy shape: 1 sample; a record needs at least 2"
     );
     assert_eq!(
         shape("(2, 65)"),

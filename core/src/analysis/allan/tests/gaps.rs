@@ -231,7 +231,7 @@ fn gapped_records_get_errors_that_say_so() {
         .to_string();
     assert_eq!(
         msg,
-        "rate samples: 3 in 3 gap-free stretches (the longest has 1) give 0 Allan difference(s) at τ = τ0; at least two are needed"
+        "rate samples: 3 in 3 gap-free stretches (the longest has 1) give 0 Allan differences at τ = τ0; at least two are needed"
     );
     // Stretches of 12 and 8: overlapping m = 5 has 12 − 10 + 1 = 3 windows, m = 6 one.
     let rec = gapped(vec![white(20, 1.0, 1)], &[(12, 4)]);
