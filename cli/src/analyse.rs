@@ -276,20 +276,27 @@ pub(crate) fn correlate(args: &CorrelateArgs) -> Result<(), String> {
     let data = args.input.load()?;
     let rec = &data.record;
     let plan = correlation::paper_method_plan(rec.len(), rec.period_s());
+    // Each channel's own noise analysis: the bootstrap's model, and the verdict on the RRW.
+    let summaries = rec
+        .series()
+        .map(|(name, y)| summarize(y, &TauGrid::Octave, &plan).map_err(|e| format!("{name}: {e}")))
+        .collect::<Result<Vec<_>, String>>();
     let est = match args.method {
         CorrelationMethod::Allan => correlation::allan_method_with(rec, &plan),
         CorrelationMethod::Paper => correlation::paper_method_with(rec, &plan).and_then(|mut e| {
-            let terms = rec
-                .series()
-                .map(|(name, y)| {
-                    let s = summarize(y, &TauGrid::Octave, &plan)
-                        .map_err(|e| format!("{name}: {e}"))?;
-                    let arw = s.best.arw_deg_rt_h.ok_or_else(|| {
-                        format!("{name}: its ARW is not resolved, so the bootstrap has no model")
-                    })?;
-                    Ok((arw.value, s.best.rrw_deg_h_rt_h.map(|r| r.value)))
-                })
-                .collect::<Result<Vec<_>, String>>();
+            let terms = summaries.as_ref().map_err(Clone::clone).and_then(|all| {
+                all.iter()
+                    .zip(rec.names())
+                    .map(|(s, name)| {
+                        let arw = s.best.arw_deg_rt_h.ok_or_else(|| {
+                            format!(
+                                "{name}: its ARW is not resolved, so the bootstrap has no model"
+                            )
+                        })?;
+                        Ok((arw.value, s.best.rrw_deg_h_rt_h.map(|r| r.value)))
+                    })
+                    .collect::<Result<Vec<_>, String>>()
+            });
             match terms {
                 Ok(terms) => correlation::bootstrap_paper_method(
                     rec,
@@ -307,6 +314,12 @@ pub(crate) fn correlate(args: &CorrelateArgs) -> Result<(), String> {
             }
         }),
     };
+    let est = est.map(|mut e| {
+        if let Ok(all) = &summaries {
+            correlation::require_channel_rrw(&mut e, rec.names(), all);
+        }
+        e
+    });
     let est = match est {
         Ok(e) => e,
         // No drift to correlate is an answer about the record, not bad input.
@@ -349,9 +362,22 @@ pub(crate) fn correlation_text(
     est: &gyroarray::analysis::correlation::Estimate,
     names: &[String],
 ) -> String {
-    let mut lines = vec![format!(
-        "RRW correlation ({method} method), value ± one standard error:"
-    )];
+    // A record that resolves no RRW gets the verdict first: the numbers below it are what the
+    // method computes, not a correlation to use.
+    let mut lines = if est.resolved {
+        vec![format!(
+            "RRW correlation ({method} method), value ± one standard error:"
+        )]
+    } else {
+        vec![
+            format!(
+                "RRW correlation ({method} method): not resolved: {}",
+                est.unresolved_reason.as_deref().unwrap_or("")
+            ),
+            "what the method computes anyway (value ± one standard error), not an estimate to use:"
+                .into(),
+        ]
+    };
     let mut table = gyroarray::format::TextTable::new(
         &std::iter::once(String::new())
             .chain(names.iter().cloned())
@@ -377,12 +403,6 @@ pub(crate) fn correlation_text(
         lines.push(format!(
             "invalid: {}–{}: {}",
             names[p.j], names[p.i], p.reason
-        ));
-    }
-    if !est.resolved {
-        lines.push(format!(
-            "not resolved: {}",
-            est.unresolved_reason.as_deref().unwrap_or("")
         ));
     }
     if let Some(m) = &est.nearest_positive_definite {

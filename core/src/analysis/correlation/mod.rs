@@ -34,6 +34,7 @@ mod paper;
 #[cfg(test)]
 mod tests;
 mod uncertainty;
+mod verdict;
 
 pub use allan::{allan_method, allan_method_on, allan_method_with, RESOLVED_SIGMAS};
 pub use bootstrap::{
@@ -42,6 +43,7 @@ pub use bootstrap::{
 pub use monte_carlo::{check_runs, monte_carlo, MonteCarlo, Spread};
 pub use nearest::nearest_correlation;
 pub use paper::{paper_method, paper_method_plan, paper_method_with};
+pub use verdict::require_channel_rrw;
 
 use crate::record::Record;
 use nalgebra::DMatrix;

@@ -218,3 +218,37 @@ fn a_record_without_resolvable_rrw_is_not_resolved() {
     let e = allan_method(&simulate(&array(3600.0, 4).validate().unwrap())).unwrap();
     assert!(e.resolved, "{:?}", e.unresolved_reason);
 }
+
+/// The verdict follows the channels' own analyses: an hour of three RRW-rich gyros keeps its
+/// resolved estimate; the same estimate judged by channels that are white noise alone (no
+/// RRW for identify to find) is not resolved, and the reason names the channel and quotes
+/// identify's own words for its RRW.
+#[test]
+fn a_correlation_is_resolved_only_where_each_channel_resolves_its_rrw() {
+    use crate::analysis::allan::TauGrid;
+    use crate::analysis::summary::summarize;
+    let rec = simulate(&array(3600.0, 4).validate().unwrap());
+    let plan = paper_method_plan(rec.len(), rec.period_s());
+    let summaries = |r: &Record| -> Vec<_> {
+        r.series()
+            .map(|(_, y)| summarize(y, &TauGrid::Octave, &plan).unwrap())
+            .collect()
+    };
+    let mut est = allan_method_with(&rec, &plan).unwrap();
+    assert!(est.resolved, "{:?}", est.unresolved_reason);
+    require_channel_rrw(&mut est, rec.names(), &summaries(&rec));
+    assert!(est.resolved, "{:?}", est.unresolved_reason);
+
+    let mut white = array(3600.0, 5);
+    white.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
+    let white = simulate(&white.validate().unwrap());
+    let judged = summaries(&white);
+    assert!(judged[0].best.rrw_deg_h_rt_h.is_none());
+    require_channel_rrw(&mut est, rec.names(), &judged);
+    assert!(!est.resolved);
+    let why = est.unresolved_reason.unwrap();
+    assert!(
+        why.starts_with("gyro_1's own noise analysis resolves no RRW (rate random walk: "),
+        "{why}"
+    );
+}
