@@ -108,8 +108,38 @@ pub fn number(x: f64, digits: i32) -> String {
     if (1e-3..1e6).contains(&a) {
         sig(x, digits)
     } else {
-        let d = (digits - 1).max(0) as usize;
-        format!("{x:.d$e}")
+        sci(x, digits)
+    }
+}
+
+/// `x` in e-notation with `digits` significant digits ("6.966e-4", "2.790e4"), "—" if not
+/// finite.
+pub fn sci(x: f64, digits: i32) -> String {
+    if !x.is_finite() {
+        return "—".into();
+    }
+    let d = (digits - 1).max(0) as usize;
+    format!("{x:.d$e}")
+}
+
+/// The numbers of one table column in one notation: each as [`number`] writes it, unless
+/// that mixes e-notation with fixed notation, when every one (whole numbers too) is written
+/// by [`sci`], so a column never shows "6.966e-4" beside "27904".
+///
+/// ```
+/// use gyroarray::format::column;
+/// assert_eq!(column(&[2.8284, 36_000.0], 4), ["2.828", "36,000"]);
+/// assert_eq!(column(&[6.9661e-4, 27_904.3, 0.0], 4), ["6.966e-4", "2.790e4", "0"]);
+/// ```
+pub fn column(xs: &[f64], digits: i32) -> Vec<String> {
+    let each: Vec<String> = xs.iter().map(|&x| number(x, digits)).collect();
+    let is_sci = |t: &String| t.contains('e');
+    if each.iter().any(is_sci) && !each.iter().all(|t| is_sci(t) || t == "0" || t == "—") {
+        xs.iter()
+            .map(|&x| if x == 0.0 { "0".into() } else { sci(x, digits) })
+            .collect()
+    } else {
+        each
     }
 }
 
@@ -129,23 +159,52 @@ fn thousands(x: f64) -> String {
     out
 }
 
-/// "value ± std_err" with the value rounded to the standard error's second significant
-/// digit (at least `digits` significant digits); [`sig`] of the value alone when the error is
-/// not a positive finite number.
+/// "value ± std_err" with the significant figures set by the standard error, as in the
+/// paper's tables: the error to two significant digits and the value rounded at the same
+/// place ("213.3 ± 3.3", "27 900 ± 310" is written "27900 ± 310", a value smaller than its
+/// error "0 ± 10"); [`sig`] of the value alone with `digits` significant digits when the error
+/// is not a positive finite number.
 ///
 /// ```
-/// assert_eq!(gyroarray::format::value_se(213.304, 3.31, 3), "213.3 ± 3.3");
-/// assert_eq!(gyroarray::format::value_se(0.083_44, 0.000_19, 3), "0.08344 ± 0.00019");
+/// use gyroarray::format::value_se;
+/// assert_eq!(value_se(213.304, 3.31, 3), "213.3 ± 3.3");
+/// assert_eq!(value_se(0.083_44, 0.000_19, 3), "0.08344 ± 0.00019");
+/// assert_eq!(value_se(27_904.3, 312.0, 3), "27900 ± 310");
+/// assert_eq!(value_se(21.04, 10.3, 3), "21 ± 10");
+/// assert_eq!(value_se(0.175_78, 10.0, 3), "0 ± 10");
+/// assert_eq!(value_se(-0.000_4, 0.012, 3), "0.000 ± 0.012");
+/// assert_eq!(value_se(2.0, f64::NAN, 3), "2.00");
 /// ```
 pub fn value_se(value: f64, std_err: f64, digits: i32) -> String {
     if !(std_err.is_finite() && std_err > 0.0) {
         return sig(value, digits);
     }
-    let err_mag = libm::floor(libm::log10(std_err)) as i32;
-    let decimals = (1 - err_mag).max(0);
-    let val_mag = libm::floor(libm::log10(value.abs().max(f64::MIN_POSITIVE))) as i32;
-    let decimals = decimals.max(digits - 1 - val_mag).max(0) as usize;
-    format!("{value:.decimals$} ± {std_err:.decimals$}")
+    // The place of the error's second significant digit, after rounding the error there
+    // (0.0996 rounds to 0.10, whose second digit is one place further left).
+    let mut place = libm::floor(libm::log10(std_err)) as i32 - 1;
+    if round_at(std_err, place) >= 10f64.powi(place + 2) {
+        place += 1;
+    }
+    if place < 0 {
+        let decimals = (-place) as usize;
+        let v = format!("{value:.decimals$}");
+        // A small negative value rounded to zero prints without its sign.
+        let v = match v.strip_prefix('-') {
+            Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+            _ => v,
+        };
+        format!("{v} ± {std_err:.decimals$}")
+    } else {
+        let (v, e) = (round_at(value, place), round_at(std_err, place));
+        // −0 (a small negative value rounded away) prints as 0.
+        format!("{:.0} ± {e:.0}", if v == 0.0 { 0.0 } else { v })
+    }
+}
+
+/// `x` rounded to a multiple of 10^`place`.
+fn round_at(x: f64, place: i32) -> f64 {
+    let unit = 10f64.powi(place);
+    libm::round(x / unit) * unit
 }
 
 /// Line width of the prose around the tables.

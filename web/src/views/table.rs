@@ -111,5 +111,34 @@ impl Table {
             self.head.len()
         );
         self.rows.push(cells);
+        self.one_notation_per_column();
+    }
+
+    /// Rewrites the plain numbers of each column (cells as [`Cell::number`] made them) in one
+    /// notation, by [`format::column`].
+    fn one_notation_per_column(&mut self) {
+        for j in 0..self.head.len() {
+            let plain: Vec<(usize, f64)> = self
+                .rows
+                .iter()
+                .enumerate()
+                .filter_map(|(i, row)| {
+                    let c = &row[j];
+                    match (c.value, c.std_err) {
+                        (Some(v), None)
+                            if c.text == format::number(v, PLAIN_DIGITS)
+                                || c.text == format::sci(v, PLAIN_DIGITS) =>
+                        {
+                            Some((i, v))
+                        }
+                        _ => None,
+                    }
+                })
+                .collect();
+            let values: Vec<f64> = plain.iter().map(|&(_, v)| v).collect();
+            for ((i, _), text) in plain.into_iter().zip(format::column(&values, PLAIN_DIGITS)) {
+                self.rows[i][j].text = text;
+            }
+        }
     }
 }

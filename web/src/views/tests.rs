@@ -122,3 +122,46 @@ fn figure4_stops_where_the_matrix_stops_being_positive_definite() {
     assert_eq!(v.table.rows[1][3].value, Some(-1.0 / 19.0));
     svg_of(&v.chart);
 }
+
+/// No column of a table mixes e-notation with fixed notation among its plain numbers: a
+/// table built with 6.966e-4 beside 27 904, and every table of a simulated run's page.
+#[test]
+fn no_column_mixes_e_notation_with_fixed_notation() {
+    fn check(t: &Table) {
+        for j in 0..t.head.len() {
+            let plain: Vec<&str> = t
+                .rows
+                .iter()
+                .map(|r| &r[j])
+                .filter(|c| c.value.is_some() && c.std_err.is_none())
+                .map(|c| c.text.as_str())
+                .filter(|s| *s != "0" && *s != "—")
+                .collect();
+            let sci = plain.iter().filter(|s| s.contains('e')).count();
+            assert!(
+                sci == 0 || sci == plain.len(),
+                "column '{}' of {:?}: {plain:?}",
+                t.head[j],
+                t.caption
+            );
+        }
+    }
+    let mut t = Table::new(&["what", "value"]);
+    t.row(vec![Cell::text("small"), Cell::number(6.9661e-4)]);
+    t.row(vec![Cell::text("large"), Cell::number(27_904.3)]);
+    t.row(vec![Cell::text("count"), Cell::number(36_000.0)]);
+    check(&t);
+    assert_eq!(t.rows[0][1].text, "6.966e-4");
+    assert_eq!(t.rows[0][1].value, Some(6.9661e-4));
+    let view = view_of(&small());
+    for t in [
+        Some(&view.noise_terms),
+        view.gain.as_ref(),
+        view.correlation.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        check(t);
+    }
+}
