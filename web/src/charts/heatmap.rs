@@ -286,7 +286,8 @@ fn draw_labels<DB: DrawingBackend>(
 ) -> Result<(), ChartError> {
     let px = style::TICK_PX.min(f64::from(l.cell_h) * 0.8).max(8.0);
     let (width, height) = (l.width(n), l.height(n));
-    for i in 0..n {
+    let step = label_step(n, l, px);
+    for i in (0..n).filter(|&i| labelled(i + 1, step)) {
         let text = if l.long_labels {
             format!("gyro {}", i + 1)
         } else {
@@ -318,6 +319,35 @@ fn draw_labels<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
+}
+
+/// Steps between labelled gyros, smallest first: 1 labels every gyro.
+const LABEL_STEPS: [usize; 10] = [1, 2, 4, 5, 8, 10, 16, 20, 25, 32];
+
+/// The smallest step of [`LABEL_STEPS`] at which labels of `px` text do not run into one
+/// another: along x the widest label (its digits at about 0.6 em each) plus a gap, along y
+/// the text height plus a gap, must fit in `step` cells.
+fn label_step(n: usize, l: &Layout, px: f64) -> usize {
+    let chars = if l.long_labels {
+        format!("gyro {n}").len()
+    } else {
+        n.to_string().len()
+    };
+    let need_x = 0.6 * px * chars as f64 + 4.0;
+    let need_y = 1.1 * px;
+    LABEL_STEPS
+        .into_iter()
+        .find(|&k| {
+            let k_px = |cell: i32| f64::from(cell) * k as f64;
+            k_px(l.cell_w) >= need_x && k_px(l.cell_h) >= need_y
+        })
+        .unwrap_or(n.max(1))
+}
+
+/// Whether gyro `g` (1-based) is labelled at `step`: its multiples, and gyro 1 when the
+/// next label is at least 4 gyros away (so "1" never crowds "2").
+fn labelled(g: usize, step: usize) -> bool {
+    g % step == 0 || (g == 1 && (step == 1 || step >= 4))
 }
 
 /// A vertical bar from +1 (top) to −1 (bottom) right of the grid, with ticks.
@@ -474,6 +504,56 @@ mod tests {
     }
 
     const SIZE_TALL: (u32, u32) = (900, 640);
+
+    /// 64 gyros on a phone-width chart: the labels are thinned to a step at which they do not
+    /// overlap (their widths at 0.6 em per digit against the cell pitch), and start from 1.
+    #[test]
+    fn sixty_four_gyros_on_a_phone_get_thinned_labels() {
+        let n = 64;
+        let values: Vec<f64> = (0..n * n)
+            .map(|k| if k / n == k % n { 1.0 } else { -0.01 })
+            .collect();
+        let chart = HeatmapChart {
+            title: "64 gyros",
+            n,
+            values: &values,
+            decimals: 2,
+        };
+        for size in [(360u32, 420u32), (900, 640)] {
+            let svg = render(size, |a| draw_heatmap(a, &chart)).expect("renders");
+            write_preview(&format!("heatmap64_{}", size.0), &svg);
+            let labels: Vec<usize> = texts(&svg)
+                .iter()
+                .filter_map(|t| t.parse::<usize>().ok())
+                .filter(|&g| (1..=n).contains(&g))
+                .collect();
+            // Each label is drawn twice (row and column).
+            let distinct: std::collections::BTreeSet<usize> = labels.iter().copied().collect();
+            assert!(distinct.contains(&1), "{size:?}: {distinct:?}");
+            let pitch = {
+                let l = Layout::new(size.0 as i32, size.1 as i32 - 40, &chart);
+                f64::from(l.cell_w)
+            };
+            let gaps: Vec<usize> = distinct
+                .iter()
+                .zip(distinct.iter().skip(1))
+                .map(|(a, b)| b - a)
+                .collect();
+            let min_gap = *gaps.iter().min().unwrap();
+            let last = *distinct.iter().next_back().unwrap();
+            assert!(
+                n - last < *gaps.iter().max().unwrap(),
+                "{size:?}: {distinct:?}"
+            );
+            assert!(
+                min_gap as f64 * pitch >= 0.6 * 8.0 * 2.0,
+                "{size:?}: labels {distinct:?} at {pitch} px per cell overlap"
+            );
+            if size.0 == 360 {
+                assert!(distinct.len() < 64, "thinned at phone width: {distinct:?}");
+            }
+        }
+    }
 
     #[test]
     fn edge_cases() {
