@@ -1,6 +1,8 @@
 //! Chart specs for the page's figures, from a [`RunAnalysis`] and its record.
 
+use gyroarray::analysis::correlation::Estimate;
 use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RunAnalysis};
+use gyroarray::format;
 use gyroarray::fusion::{self, freq, theory, FusionMethod, GainReport};
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
@@ -301,13 +303,47 @@ pub fn figure4(rhos: &[f64], n_max: usize) -> Result<super::Figure4View, String>
     Ok(super::Figure4View { chart, table })
 }
 
-fn heatmap(title: &str, m: &[Vec<f64>]) -> ChartSpec {
+fn heatmap(title: &str, m: &[Vec<f64>], decimals: usize) -> ChartSpec {
     ChartSpec::Heatmap {
         title: title.into(),
         n: m.len(),
         values: m.iter().flatten().copied().collect(),
-        decimals: 4,
+        decimals,
     }
+}
+
+/// Decimals of an exact matrix (the truth).
+const EXACT_DECIMALS: usize = 4;
+
+/// The title of an estimate's heatmap with the range of its standard errors, and the
+/// decimals its cells get: to the smallest error's second significant digit (at most
+/// [`EXACT_DECIMALS`]), 2 when there are no errors.
+fn estimate_title(title: &str, e: &Estimate) -> (String, usize) {
+    let errors: Vec<f64> = e
+        .std_err
+        .iter()
+        .flat_map(|se| {
+            se.iter().enumerate().flat_map(move |(i, row)| {
+                row.iter()
+                    .enumerate()
+                    .filter(move |&(j, v)| j != i && v.is_finite() && *v > 0.0)
+                    .map(|(_, v)| *v)
+            })
+        })
+        .collect();
+    let lo = errors.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = errors.iter().copied().fold(0.0, f64::max);
+    if errors.is_empty() {
+        return (format!("{title}; no standard errors (see the table)"), 2);
+    }
+    let decimals =
+        (1 - libm::floor(libm::log10(lo)) as i32).clamp(0, EXACT_DECIMALS as i32) as usize;
+    let range = if format::sig(lo, 2) == format::sig(hi, 2) {
+        format::sig(lo, 2)
+    } else {
+        format!("{}–{}", format::sig(lo, 2), format::sig(hi, 2))
+    };
+    (format!("{title}; standard errors {range}"), decimals)
 }
 
 /// The true RRW correlation (for a simulation) and both estimates from the record, as
@@ -319,16 +355,12 @@ pub(super) fn correlation(charts: &mut Charts, run: &RunAnalysis) {
     if let Some(truth) = &c.truth {
         charts.put(
             Figure::CorrTruth,
-            heatmap("Simulated RRW correlation (truth)", truth),
+            heatmap("Simulated RRW correlation (truth)", truth, EXACT_DECIMALS),
         );
     }
     for (figure, title, est) in [
-        (
-            Figure::CorrPaper,
-            "Estimated: paper's method (eqs 12–17)",
-            &c.paper,
-        ),
-        (Figure::CorrAllan, "Estimated: Allan covariance", &c.allan),
+        (Figure::CorrPaper, "Paper's method (eqs 12–17)", &c.paper),
+        (Figure::CorrAllan, "Allan covariance", &c.allan),
     ] {
         // Only an estimate that means something is drawn: a record without a resolvable RRW
         // gets no heatmap of numbers that look like answers (the notes say why), and an entry
@@ -339,7 +371,8 @@ pub(super) fn correlation(charts: &mut Charts, run: &RunAnalysis) {
                 .iter()
                 .map(|row| row.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
                 .collect();
-            charts.put(figure, heatmap(title, &m));
+            let (title, decimals) = estimate_title(title, e);
+            charts.put(figure, heatmap(&title, &m, decimals));
         }
     }
 }

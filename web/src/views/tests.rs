@@ -165,3 +165,41 @@ fn no_column_mixes_e_notation_with_fixed_notation() {
         check(t);
     }
 }
+
+/// An estimate's heatmap says how uncertain its numbers are: its title gives the range of
+/// the pairs' standard errors (as the run's estimate has them), and its cells are written to
+/// the smallest error's second significant digit, not to 4 decimals whatever the error.
+#[test]
+fn an_estimated_heatmap_states_its_standard_errors() {
+    let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.13);
+    c.duration_s = 3600.0;
+    let model = c.validate().unwrap();
+    let view = view_of(&model);
+    let est = view
+        .analysis
+        .correlation
+        .as_ref()
+        .unwrap()
+        .allan
+        .ok()
+        .unwrap();
+    assert!(est.resolved, "{:?}", est.unresolved_reason);
+    let se = est.std_err.as_ref().unwrap();
+    let lo = (0..8)
+        .flat_map(|i| (0..8).filter(move |&j| j != i).map(move |j| (i, j)))
+        .map(|(i, j)| se[i][j])
+        .fold(f64::INFINITY, f64::min);
+    let Some(ChartSpec::Heatmap {
+        title, decimals, ..
+    }) = view.charts.get(Figure::CorrAllan)
+    else {
+        panic!("no Allan-covariance heatmap");
+    };
+    assert!(title.contains("standard errors "), "{title}");
+    assert!(
+        title.contains(&gyroarray::format::sig(lo, 2)),
+        "{title}: smallest {lo}"
+    );
+    let want = (1 - lo.log10().floor() as i32) as usize;
+    assert_eq!(*decimals, want, "{title}");
+}
