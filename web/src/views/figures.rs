@@ -63,6 +63,7 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
         role: role_of(c).to_string(),
         values: envelope(&c.series, ENVELOPE_BUCKETS),
     }));
+    super::hidden::series(&mut series);
     charts.put(
         Figure::Fig5b,
         ChartSpec::Timeseries {
@@ -129,6 +130,7 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
             });
         }
     }
+    super::hidden::allan(&mut curves);
     charts.put(
         Figure::Fig9,
         ChartSpec::Allan {

@@ -4,6 +4,7 @@
 //! without a browser.
 
 mod figures;
+mod hidden;
 pub mod reproduce;
 mod table;
 mod tables;
