@@ -90,22 +90,11 @@ test('the sliders move section 1 and the theory, gain and Figure 11 follow', asy
   await slide('filter.sqrt_q_omega_deg_h_rt_s', 11500);
 });
 
-test('Figure 2 and Figure 11 captions state what the charts show', async () => {
-  // A fresh page at the defaults: the sliders of the tests above leave Figure 11's caption and
-  // its exported curve out of step (a bug, left open in issue 15), which this test is not for.
-  await page.goto(server.url);
-  await page.waitForSelector('body[data-ready="true"]');
-  await page.waitForSelector('#fig2[data-drawn="true"]');
-  const cap2 = await page.textContent('figure[data-chart="fig2"] figcaption');
-  const n = Number(/over the first (\d+) steps?/.exec(cap2)[1]);
-  // The trace's own length: the P b1,b1 series of the drawn spec, read back from the CSV export.
+/** Figure 11's caption against the curve it captions (its CSV export): a −3 dB point at f
+ * lies between the last grid frequency above −3 dB and the first at or below it; no point
+ * means the magnitude never falls to −3 dB on the chart. */
+async function fig11CaptionMatchesItsCurve(page) {
   const { readFileSync } = await import('node:fs');
-  const [d] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig2"]:nth-child(3)')]);
-  const lines = readFileSync(await d.path(), 'utf8').trim().split('\n');
-  assert.equal(lines.length - 1, n, cap2);
-  // Figure 11's caption against the curve it captions (its CSV export): a −3 dB point at f
-  // lies between the last grid frequency above −3 dB and the first at or below it; no point
-  // means the magnitude never falls to −3 dB on the chart.
   await page.waitForSelector('#fig11[data-drawn="true"]');
   const cap11 = await page.textContent('figure[data-chart="fig11"] figcaption');
   const [d11] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig11"]:nth-child(3)')]);
@@ -122,5 +111,21 @@ test('Figure 2 and Figure 11 captions state what the charts show', async () => {
     // The caption rounds to 3 significant figures.
     assert.ok(f >= curve[k - 1][0] * 0.995 && f <= curve[k][0] * 1.005, `${cap11} against ${curve[k - 1][0]}..${curve[k][0]} Hz`);
   }
+}
+
+test('Figure 2 and Figure 11 captions state what the charts show', async () => {
+  // After the sliders of the tests above, then on a fresh page at the defaults.
+  await fig11CaptionMatchesItsCurve(page);
+  await page.goto(server.url);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForSelector('#fig2[data-drawn="true"]');
+  const cap2 = await page.textContent('figure[data-chart="fig2"] figcaption');
+  const n = Number(/over the first (\d+) steps?/.exec(cap2)[1]);
+  // The trace's own length: the P b1,b1 series of the drawn spec, read back from the CSV export.
+  const { readFileSync } = await import('node:fs');
+  const [d] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig2"]:nth-child(3)')]);
+  const lines = readFileSync(await d.path(), 'utf8').trim().split('\n');
+  assert.equal(lines.length - 1, n, cap2);
+  await fig11CaptionMatchesItsCurve(page);
   await shots(page, 'figure[data-chart="fig2"]', 'caption-fig2');
 });

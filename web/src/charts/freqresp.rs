@@ -43,6 +43,9 @@ const REFERENCE_LOOK: LineLook = LineLook {
     dashed: true,
 };
 
+/// The phase axis spans at least 0 to minus this (°).
+const MIN_PHASE_SPAN_DEG: f64 = 10.0;
+
 /// Share of the height given to the magnitude panel when a phase panel is drawn.
 const MAGNITUDE_SHARE: f64 = 0.6;
 
@@ -106,6 +109,12 @@ pub fn draw_freqresp<DB: DrawingBackend>(
     } else {
         (area.clone(), None)
     };
+    // The phase axis spans at least 0 to −MIN_PHASE_SPAN_DEG: a lag of 10⁻⁴ ° is drawn as the
+    // flat line it is, not blown up on an axis of 10⁻⁴ ° ticks.
+    if pb.get().is_some() {
+        pb.add(0.0);
+        pb.add(-MIN_PHASE_SPAN_DEG);
+    }
     let phase = Axis::fit(&pb, 4);
     let y_label_px = frame::y_label_area_px(&magnitude).max(frame::y_label_area_px(&phase));
     let top_panel = Panel {
@@ -211,7 +220,7 @@ fn three_significant(v: f64) -> String {
 mod tests {
     use super::*;
     use crate::charts::svg_probe::{
-        assert_texts, count, count_long, render, render_ok, write_preview,
+        assert_texts, count, count_long, render, render_ok, texts, write_preview,
     };
 
     /// First-order low-pass at `fc`: magnitude in dB and phase in degrees.
@@ -233,6 +242,35 @@ mod tests {
         assert_eq!(three_significant(123.4), "123");
         assert_eq!(three_significant(1.234), "1.23");
         assert_eq!(three_significant(0.01234), "0.0123");
+    }
+
+    /// A response with almost no phase lag (the paper's default Figure 11 has about 10⁻⁴ °)
+    /// gets a phase axis whose ticks span degrees, with 0 and −10 ° among them.
+    #[test]
+    fn a_tiny_phase_lag_is_drawn_on_an_axis_of_degrees() {
+        let f: Vec<f64> = (0..50).map(|k| 0.1 * 1.2f64.powi(k)).collect();
+        let mag = vec![-0.001; f.len()];
+        let ph: Vec<f64> = f.iter().map(|x| -1e-4 * x / 100.0).collect();
+        let curves = [Response {
+            label: "virtual gyro (Kalman)",
+            role: Role::Kalman,
+            freq_hz: &f,
+            magnitude_db: &mag,
+            phase_deg: Some(&ph),
+            bandwidth_hz: None,
+        }];
+        let chart = FreqRespChart {
+            title: "Frequency response",
+            curves: &curves,
+        };
+        let svg = render_ok(|a| draw_freqresp(a, &chart));
+        let t = texts(&svg);
+        assert!(t.iter().any(|s| s == "0"), "{t:?}");
+        assert!(t.iter().any(|s| s == "−10" || s == "-10"), "{t:?}");
+        assert!(
+            !t.iter().any(|s| s.contains("e-") || s.contains("0.0001")),
+            "{t:?}"
+        );
     }
 
     #[test]
