@@ -18,6 +18,15 @@ test('the first screen has the start panel with three ways in and a chart drawn 
   }
   const chartTop = await page.$eval('#whatif-rf', (el) => el.getBoundingClientRect().top);
   assert.ok(chartTop < 800, `the chart starts in the first screen (${chartTop} px)`);
+  // On a phone too: the three buttons in the first 844 px, and the chart starting there.
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.waitForTimeout(400);
+  for (const sel of ['#start-paper', '#start-whatif', '#start-data']) {
+    assert.ok(await inFirstScreen(sel), `${sel} is in a phone's first 844 px`);
+  }
+  const phoneTop = await page.$eval('#whatif-rf', (el) => el.getBoundingClientRect().top);
+  assert.ok(phoneTop < 844 - 100, `the chart starts in a phone's first screen (${phoneTop} px)`);
+  await page.setViewportSize({ width: 1280, height: 800 });
   // The paper's results: a run time once the default run is done, and one click runs Table 1.
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
   assert.match(await page.textContent('#start-paper-time'), /^About \d+ s here: four runs like the \d+\.\d s one below\.$/);

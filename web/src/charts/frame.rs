@@ -129,9 +129,28 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
     area.draw(&Text::new(
         title.to_string(),
         (w as i32 / 2, h as i32 / 2 + 2),
-        font(px).pos(Pos::new(HPos::Center, VPos::Center)),
+        font(title_px(title, px, w)).pos(Pos::new(HPos::Center, VPos::Center)),
     ))?;
     Ok(())
+}
+
+/// Average advance of a sans-serif character, in em (a conservative estimate: the page has
+/// no text metrics in the worker).
+const EM_PER_CHAR: f64 = 0.56;
+
+/// Smallest title text, px: below this a title is left to overflow rather than be unreadable.
+const MIN_TITLE_PX: f64 = 10.0;
+
+/// `px`, or less, down to [`MIN_TITLE_PX`], so that `title` fits in `width` pixels with a
+/// margin on each side: a long title on a phone-width chart shrinks instead of being cut.
+pub(crate) fn title_px(title: &str, px: f64, width: u32) -> f64 {
+    let room = f64::from(width) - 8.0;
+    let needed = EM_PER_CHAR * title.chars().count() as f64;
+    if needed * px <= room {
+        px
+    } else {
+        (room / needed).max(MIN_TITLE_PX)
+    }
 }
 
 /// Width of the y label area: the widest tick label plus the rotated axis description.
@@ -339,4 +358,34 @@ pub(crate) fn clip_line(
     }
     let at = |t: f64| (x.at_fraction(ax + t * dx), y.at_fraction(ay + t * dy));
     Some((at(t0), at(t1)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::charts::svg_probe::render;
+
+    /// The start chart's title on a phone (352 px): drawn smaller so its estimated width fits,
+    /// where at the full title size it ran past both edges; a short title keeps its size.
+    #[test]
+    fn a_long_title_shrinks_to_the_chart_width() {
+        let title = "Drift reduction factor against the number of gyros";
+        let full = style::TITLE_PX;
+        assert!(EM_PER_CHAR * title.chars().count() as f64 * full > 344.0);
+        let px = title_px(title, full, 352);
+        assert!(px < full && px >= MIN_TITLE_PX);
+        assert!(EM_PER_CHAR * title.chars().count() as f64 * px <= 344.0 + 1e-9);
+        assert_eq!(title_px("Allan deviation", full, 352), full);
+        let size = |t: &str| -> f64 {
+            let svg = render((352, 40), |a| draw_title(a, t, full)).unwrap();
+            svg.split("font-size=\"")
+                .nth(1)
+                .and_then(|s| s.split('"').next())
+                .and_then(|s| s.trim_end_matches("px").parse().ok())
+                .expect("a font size in the SVG")
+        };
+        // The SVG's size is the font's, a fixed multiple of px.
+        let ratio = size(title) / size("Allan deviation");
+        assert!((ratio - px / full).abs() < 0.02, "{ratio} vs {}", px / full);
+    }
 }

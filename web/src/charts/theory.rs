@@ -71,7 +71,8 @@ pub fn draw_theory<DB: DrawingBackend>(
         x,
         y: Axis::fit(&yb, 7),
         x_desc: "number of gyros N (count)".into(),
-        y_desc: "drift reduction factor RF (×)".into(),
+        // Short: the rotated description must fit a phone-height panel; the title says the rest.
+        y_desc: "RF (×)".into(),
         empty,
         y_label_px: None,
     };
@@ -132,7 +133,7 @@ mod tests {
             &[
                 "Drift reduction",
                 "number of gyros N (count)",
-                "drift reduction factor RF (×)",
+                "RF (×)",
                 "ρ = −0.1",
                 "ρ = −0.05",
                 "ρ = 0",
