@@ -35,12 +35,14 @@
 //!   of Kalibr, VINS, MATLAB, gnss-ins-sim and ROS.
 //! - [`format`]: numbers and tables as the CLI and the page show them.
 //! - [`catalogue`]: the named choices (presets, results, methods) as enums.
+//! - [`classroom`]: the page's exercises, their answers computed for the settings at hand.
 
 // The core computes; printing is the CLI's job.
 #![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr))]
 
 pub mod analysis;
 pub mod catalogue;
+pub mod classroom;
 pub mod format;
 pub mod fusion;
 pub mod io;

@@ -1,0 +1,326 @@
+//! Exercises that check themselves: for each [`Exercise`], a function in [`exercises`]
+//! computes its [`Answer`] for the settings at hand (the expected values with their
+//! tolerances, a hint for a wrong response, and the worked answer as steps), and [`check`]
+//! judges a student's responses against it. Nothing here is a stored answer: every number
+//! comes from the theory, the filter, the Monte Carlo or the analysis of a log.
+
+pub mod exercises;
+#[cfg(test)]
+mod tests;
+
+use serde::{Deserialize, Serialize};
+
+use crate::catalogue::{name_traits, Catalogue};
+use crate::format::sig;
+
+pub use exercises::{
+    bandwidth_arw, estimator_spread, pd_limit, real_log, rf_sqrt_n, MC_PAIR, REAL_LOG_CHANNEL,
+};
+
+/// The exercises, in the order the page offers them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Exercise {
+    /// The positive-definite limit of a constant ρ.
+    PdLimit,
+    /// The drift reduction factor against √N, with and without correlation.
+    RfSqrtN,
+    /// How far the two estimators of ρ scatter over seeds (Monte Carlo).
+    EstimatorSpread,
+    /// The filter's bandwidth against the virtual gyro's ARW.
+    BandwidthArw,
+    /// Noise terms of a real log.
+    RealLog,
+}
+
+impl Catalogue for Exercise {
+    const KIND: &'static str = "exercise";
+    const ALL: &'static [Exercise] = &[
+        Exercise::PdLimit,
+        Exercise::RfSqrtN,
+        Exercise::EstimatorSpread,
+        Exercise::BandwidthArw,
+        Exercise::RealLog,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Exercise::PdLimit => "pd-limit",
+            Exercise::RfSqrtN => "rf-sqrt-n",
+            Exercise::EstimatorSpread => "estimator-spread",
+            Exercise::BandwidthArw => "bandwidth-arw",
+            Exercise::RealLog => "real-log",
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Exercise::PdLimit => "How negative can ρ be?",
+            Exercise::RfSqrtN => "Drift reduction against √N",
+            Exercise::EstimatorSpread => "How far does each estimator of ρ scatter?",
+            Exercise::BandwidthArw => "Bandwidth against ARW",
+            Exercise::RealLog => "A real gyro's log",
+        }
+    }
+}
+
+name_traits!(Exercise);
+
+impl<'de> Deserialize<'de> for Exercise {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
+}
+
+impl Exercise {
+    /// What the student should be able to do afterwards.
+    pub fn goal(self) -> &'static str {
+        match self {
+            Exercise::PdLimit => {
+                "Derive from the correlation matrix's eigenvalues how negative a constant ρ \
+                 may be for N gyros, and why no real array goes below it."
+            }
+            Exercise::RfSqrtN => {
+                "Compute the drift reduction factor of eq. 27 and compare it with the √N of \
+                 independent gyros."
+            }
+            Exercise::EstimatorSpread => {
+                "Judge an estimator by its error over many records (bias and spread), not by \
+                 one record's value."
+            }
+            Exercise::BandwidthArw => {
+                "Tune the filter's √q_ω for a bandwidth and see what that does, and does not \
+                 do, to the virtual gyro's angle random walk."
+            }
+            Exercise::RealLog => {
+                "Read a real gyro's ARW off its Allan curve and tell which noise terms a short \
+                 log can resolve."
+            }
+        }
+    }
+
+    /// About how long it takes, in minutes.
+    pub fn minutes(self) -> u32 {
+        match self {
+            Exercise::PdLimit => 5,
+            Exercise::RfSqrtN => 10,
+            Exercise::EstimatorSpread => 15,
+            Exercise::BandwidthArw => 15,
+            Exercise::RealLog => 10,
+        }
+    }
+}
+
+/// How close a response must be to the expected number.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
+pub enum Tolerance {
+    /// |response − value| ≤ this fraction of |value|.
+    Relative(f64),
+    /// |response − value| ≤ this.
+    Absolute(f64),
+}
+
+impl Tolerance {
+    /// Whether `response` is within this tolerance of `value`.
+    pub fn accepts(self, value: f64, response: f64) -> bool {
+        let allowed = match self {
+            Tolerance::Relative(r) => r * value.abs(),
+            Tolerance::Absolute(a) => a,
+        };
+        (response - value).abs() <= allowed
+    }
+
+    /// The tolerance in words: "within 1 %", "within ± 0.5".
+    pub fn text(self) -> String {
+        match self {
+            Tolerance::Relative(r) => format!("within {} %", sig(100.0 * r, 2)),
+            Tolerance::Absolute(a) if a < 1e-6 => "exactly".into(),
+            Tolerance::Absolute(a) => format!("within ± {}", sig(a, 2)),
+        }
+    }
+}
+
+/// A known wrong answer and what to say to whoever gives it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mistake {
+    /// The wrong value (matched with the part's tolerance).
+    pub value: f64,
+    /// The hint for it.
+    pub hint: String,
+}
+
+/// One option of a choice.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Choice {
+    /// Its stable name (the response the page sends).
+    pub name: String,
+    /// What the student reads.
+    pub label: String,
+}
+
+/// What a part of an exercise expects.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Expected {
+    /// A number.
+    Number {
+        /// The right value.
+        value: f64,
+        /// How close a response must be.
+        tolerance: Tolerance,
+        /// Its unit ("" for a pure number).
+        unit: String,
+        /// Known wrong values and their hints.
+        mistakes: Vec<Mistake>,
+    },
+    /// One of several options.
+    Choice {
+        /// The options.
+        options: Vec<Choice>,
+        /// The name of the right one.
+        correct: String,
+    },
+}
+
+/// One question of an exercise: a number to type or an option to pick.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Part {
+    /// Its key (the page's field name).
+    pub key: String,
+    /// The question.
+    pub label: String,
+    /// What it expects.
+    pub expected: Expected,
+    /// The hint for a wrong response that matches no known mistake.
+    pub hint: String,
+}
+
+/// An exercise's answer for the settings it was computed for.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Answer {
+    /// Which exercise.
+    pub exercise: Exercise,
+    /// The task, for these settings.
+    pub question: String,
+    /// Its parts.
+    pub parts: Vec<Part>,
+    /// The worked answer, step by step.
+    pub steps: Vec<String>,
+}
+
+/// Why an exercise has no answer for the settings given.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct ClassroomError(pub String);
+
+/// The verdict on one part.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PartVerdict {
+    /// The part's key.
+    pub key: String,
+    /// Whether the response was right.
+    pub right: bool,
+    /// What to tell the student: "right", or why not yet and a hint.
+    pub message: String,
+}
+
+/// The verdict on a set of responses.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Every part right.
+    pub right: bool,
+    /// Each part's verdict, in the answer's order.
+    pub parts: Vec<PartVerdict>,
+    /// The verdict in words.
+    pub text: String,
+}
+
+/// A typed number: decimal or e-notation, with "−" or "-", or a fraction "a/b".
+pub fn parse_number(text: &str) -> Option<f64> {
+    let t = text.trim().replace('\u{2212}', "-").replace(' ', "");
+    if t.is_empty() {
+        return None;
+    }
+    let v = match t.split_once('/') {
+        Some((a, b)) => a.parse::<f64>().ok()? / b.parse::<f64>().ok()?,
+        None => t.parse::<f64>().ok()?,
+    };
+    v.is_finite().then_some(v)
+}
+
+fn judge(part: &Part, response: Option<&str>) -> PartVerdict {
+    let given = response.map(str::trim).unwrap_or("");
+    let verdict = |right: bool, message: String| PartVerdict {
+        key: part.key.clone(),
+        right,
+        message,
+    };
+    if given.is_empty() {
+        return verdict(false, "Not yet: no answer given.".into());
+    }
+    match &part.expected {
+        Expected::Number {
+            value,
+            tolerance,
+            mistakes,
+            ..
+        } => match parse_number(given) {
+            None => verdict(
+                false,
+                format!("Not yet: “{given}” is not a number. Hint: {}", part.hint),
+            ),
+            Some(x) if tolerance.accepts(*value, x) => verdict(true, "Right.".into()),
+            Some(x) => {
+                let hint = mistakes
+                    .iter()
+                    .find(|m| tolerance.accepts(m.value, x))
+                    .map_or(part.hint.as_str(), |m| m.hint.as_str());
+                verdict(false, format!("Not yet. Hint: {hint}"))
+            }
+        },
+        Expected::Choice { options, correct } => {
+            if !options.iter().any(|o| o.name == given) {
+                verdict(false, "Not yet: pick one of the options.".into())
+            } else if given == correct {
+                verdict(true, "Right.".into())
+            } else {
+                verdict(false, format!("Not yet. Hint: {}", part.hint))
+            }
+        }
+    }
+}
+
+/// Judges `responses` (part key → what the student typed or picked) against `answer`.
+pub fn check(answer: &Answer, responses: &[(String, String)]) -> Verdict {
+    let parts: Vec<PartVerdict> = answer
+        .parts
+        .iter()
+        .map(|p| {
+            let r = responses
+                .iter()
+                .find(|(k, _)| *k == p.key)
+                .map(|(_, v)| v.as_str());
+            judge(p, r)
+        })
+        .collect();
+    let right = parts.iter().all(|p| p.right);
+    let wrong = parts.iter().filter(|p| !p.right).count();
+    let text = if right {
+        "Right! Compare your reasoning with the worked answer below.".to_string()
+    } else if parts.len() == 1 {
+        parts[0].message.clone()
+    } else {
+        format!(
+            "Not yet: {wrong} of {} parts to revisit. {}",
+            parts.len(),
+            parts
+                .iter()
+                .enumerate()
+                .map(|(i, p)| format!("({}) {}", (b'a' + i as u8) as char, p.message))
+                .collect::<Vec<_>>()
+                .join(" ")
+        )
+    };
+    Verdict { right, parts, text }
+}
