@@ -13,6 +13,8 @@ pub mod spec;
 pub mod views;
 
 #[cfg(target_arch = "wasm32")]
+pub mod classroom;
+#[cfg(target_arch = "wasm32")]
 pub mod draw;
 #[cfg(target_arch = "wasm32")]
 pub mod file_source;

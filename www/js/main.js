@@ -9,6 +9,7 @@ import { setup as setupPlan } from './plan-section.js';
 import { setup as setupWhatIf } from './whatif-section.js';
 import { setup as setupStale } from './stale.js';
 import { setup as setupUrlState } from './url-state.js';
+import { setup as setupExercises } from './exercises.js';
 
 const status = document.getElementById('load-status');
 try {
@@ -21,9 +22,12 @@ try {
   setupWhatIf();
   setupStale();
   setupUrlState();
+  // Section 1 takes the URL's settings before its first run; the exercises answer for them.
+  const simulated = setupSimulation();
+  setupExercises();
   status.textContent = '';
   document.body.dataset.ready = 'true';
-  await setupSimulation();
+  await simulated;
 } catch (e) {
   status.textContent = 'The page could not start: ' + (e instanceof Error ? e.message : String(e));
   status.classList.add('error');

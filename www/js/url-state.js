@@ -1,7 +1,9 @@
 // The URL carries the page's state beyond section 1's fields (which sim-section.js writes
 // after each run): section 4's ρ list, largest N and M, and the Monte Carlo's runs, as
 // `page.*` parameters, so a shared link reopens every section as it was. The preset needs
-// no parameter of its own: the menu names the preset section 1's fields equal.
+// no parameter of its own: the menu names the preset section 1's fields equal. The exercise
+// open is in the fragment, `#ex=NAME`: a teacher's link opens that exercise with the settings
+// (section 1's fields, the seed among them) its query carries.
 
 /** URL parameter -> the field it restores. */
 export const PAGE_PARAMS = { 'page.rhos': 't-rhos', 'page.nmax': 't-nmax', 'page.m': 't-m', 'page.runs': 'mc-runs' };
@@ -37,4 +39,16 @@ export function setup() {
     }
     el.addEventListener('input', save);
   }
+}
+
+/** The exercise the URL's fragment opens (`#ex=NAME`), or null. */
+export function exerciseFromHash() {
+  const m = /^#ex=([\w-]+)$/.exec(location.hash);
+  return m ? m[1] : null;
+}
+
+/** Makes `#ex=NAME` the URL's fragment, keeping its query. */
+export function setExerciseHash(name) {
+  const hash = '#ex=' + name;
+  if (location.hash !== hash) history.replaceState(null, '', location.search + hash);
 }

@@ -1,6 +1,6 @@
 // Module worker: computes with its own instance of the wasm module. It never draws
 // (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { analyse, analyseData, analyseFile, gainViews, monteCarlo, rateUnits, reproduce, simulateCsv } from '../pkg/gyroarray_web.js';
+import init, { analyse, analyseData, analyseFile, exerciseLogAnswer, exerciseSpreadAnswer, gainViews, monteCarlo, rateUnits, reproduce, simulateCsv } from '../pkg/gyroarray_web.js';
 // The test build's exports, read from the namespace: a named import of an export the
 // page's build lacks would stop this module from loading.
 import * as testExports from '../pkg/gyroarray_web.js';
@@ -29,6 +29,9 @@ const jobs = {
   units: () => JSON.parse(rateUnits()),
   montecarlo: ({ config, runs }) => JSON.parse(monteCarlo(config, runs)),
   reproduce: ({ name }) => JSON.parse(reproduce(name)),
+  // Section 8's exercises that need a simulation or a log.
+  exerciseSpread: ({ config, runs }) => JSON.parse(exerciseSpreadAnswer(config, runs)),
+  exerciseLog: ({ bytes, file, sqrtQ }) => JSON.parse(exerciseLogAnswer(bytes, file, sqrtQ)),
   async csv({ config }) {
     const text = simulateCsv(config);
     return { text, sha256: await sha256Hex(text) };

@@ -3,6 +3,7 @@
 //! text files offered for download. The worker calls [`page_view`]; native tests check it
 //! without a browser.
 
+pub mod exercises;
 mod figures;
 pub mod reproduce;
 mod table;
