@@ -147,8 +147,8 @@ pub fn pd_limit(config: &ArrayConfig) -> Result<Answer, ClassroomError> {
     Ok(Answer {
         exercise: Exercise::PdLimit,
         question: format!(
-            "Section 1 has N = {n} gyros. Section 1 refuses some negative ρ: find the limit \
-             from the correlation matrix, not by trying values."
+            "Section 1 has N = {n} gyros, and it refuses a constant ρ that is too negative. Find \
+             the limit from the correlation matrix, not by trying values."
         ),
         parts,
         steps,
@@ -395,6 +395,23 @@ pub fn virtual_gyro_arw(model: &ArrayModel) -> Result<f64, ClassroomError> {
     )))
 }
 
+/// The wrong ARWs a student is likely to give: one gyro's, and the virtual gyro's scaled
+/// with the bandwidth (as if the ARW were the total noise), where the bandwidth is one.
+fn arw_mistakes(single: f64, arw: f64, target_hz: f64, bw_now_hz: f64) -> Vec<Mistake> {
+    let mut m = vec![mistake(
+        single,
+        "that is one gyro's ARW: the filter still averages the gyros below its bandwidth.",
+    )];
+    let scaled = arw * libm::sqrt(target_hz / bw_now_hz);
+    if scaled.is_finite() && bw_now_hz > 0.0 {
+        m.push(mistake(
+            scaled,
+            "the bandwidth sets how much noise above it passes, but the ARW is the white-noise level below it.",
+        ));
+    }
+    m
+}
+
 /// The bandwidth/ARW trade-off: the √q_ω that gives a −3 dB bandwidth of a tenth of Nyquist
 /// (found by bisection on the steady-state filter), and the virtual gyro's ARW there.
 ///
@@ -460,13 +477,7 @@ pub fn bandwidth_arw(model: &ArrayModel) -> Result<Answer, ClassroomError> {
             arw,
             Tolerance::Relative(0.03),
             "°/√h",
-            vec![
-                mistake(single, "that is one gyro's ARW: the filter still averages the gyros below its bandwidth."),
-                mistake(
-                    arw * libm::sqrt(target / bw_now.min(rate / 2.0)),
-                    "lowering the bandwidth removes noise above it, but the ARW is the white-noise level below it.",
-                ),
-            ],
+            arw_mistakes(single, arw, target, bw_now.min(rate / 2.0)),
             "the ARW is the white-noise level at frequencies well below the bandwidth, where the filter weighs each gyro with its zero-frequency weights g = G(1)·c (c the optimal weights).",
         ),
     ];
@@ -493,8 +504,9 @@ pub fn bandwidth_arw(model: &ArrayModel) -> Result<Answer, ClassroomError> {
             sig((n as f64).sqrt(), 4)
         ),
         format!(
-            "So the ARW hardly moves: a lower bandwidth cuts the noise above it (and the signal with \
-             it: a {} Hz input is passed with amplitude {} instead of {}), not the white-noise level below it.",
+            "So the ARW hardly moves (G(1) stays near 1): the bandwidth decides how much of the noise \
+             above it passes, and of a fast input with it (a {} Hz input passes with amplitude {} \
+             instead of {}), not the white-noise level below it.",
             sig(probe, 3),
             sig(amp_new, 3),
             sig(amp_now, 3)

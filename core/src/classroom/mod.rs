@@ -221,7 +221,7 @@ pub struct PartVerdict {
     pub key: String,
     /// Whether the response was right.
     pub right: bool,
-    /// What to tell the student: "right", or why not yet and a hint.
+    /// What to tell the student: "right.", or what is missing or a hint.
     pub message: String,
 }
 
@@ -257,7 +257,7 @@ fn judge(part: &Part, response: Option<&str>) -> PartVerdict {
         message,
     };
     if given.is_empty() {
-        return verdict(false, "Not yet: no answer given.".into());
+        return verdict(false, "no answer given.".into());
     }
     match &part.expected {
         Expected::Number {
@@ -268,24 +268,24 @@ fn judge(part: &Part, response: Option<&str>) -> PartVerdict {
         } => match parse_number(given) {
             None => verdict(
                 false,
-                format!("Not yet: “{given}” is not a number. Hint: {}", part.hint),
+                format!("“{given}” is not a number. Hint: {}", part.hint),
             ),
-            Some(x) if tolerance.accepts(*value, x) => verdict(true, "Right.".into()),
+            Some(x) if tolerance.accepts(*value, x) => verdict(true, "right.".into()),
             Some(x) => {
                 let hint = mistakes
                     .iter()
                     .find(|m| tolerance.accepts(m.value, x))
                     .map_or(part.hint.as_str(), |m| m.hint.as_str());
-                verdict(false, format!("Not yet. Hint: {hint}"))
+                verdict(false, format!("Hint: {hint}"))
             }
         },
         Expected::Choice { options, correct } => {
             if !options.iter().any(|o| o.name == given) {
-                verdict(false, "Not yet: pick one of the options.".into())
+                verdict(false, "pick one of the options.".into())
             } else if given == correct {
-                verdict(true, "Right.".into())
+                verdict(true, "right.".into())
             } else {
-                verdict(false, format!("Not yet. Hint: {}", part.hint))
+                verdict(false, format!("Hint: {}", part.hint))
             }
         }
     }
@@ -309,7 +309,7 @@ pub fn check(answer: &Answer, responses: &[(String, String)]) -> Verdict {
     let text = if right {
         "Right! Compare your reasoning with the worked answer below.".to_string()
     } else if parts.len() == 1 {
-        parts[0].message.clone()
+        format!("Not yet: {}", parts[0].message)
     } else {
         format!(
             "Not yet: {wrong} of {} parts to revisit. {}",
