@@ -83,7 +83,7 @@ async function checkExercise(name, extra) {
 test('the section has at least five exercises, each with a goal, a time, a Check button and a live verdict', async () => {
   const names = await page.$$eval('[data-exercise]', (els) => els.map((e) => e.dataset.exercise));
   assert.ok(names.length >= 5, names.join());
-  for (const n of ['pd-limit', 'rf-sqrt-n', 'estimator-spread', 'bandwidth-arw', 'real-log']) assert.ok(names.includes(n), n);
+  for (const n of ['pd-limit', 'rf-sqrt-n', 'estimator-spread', 'bandwidth-arw', 'real-log', 'table5-claim']) assert.ok(names.includes(n), n);
   for (const n of names) {
     assert.equal(await page.$$eval(`${ex(n)} button.ex-check`, (b) => b.length), 1);
     assert.equal(await page.$$eval(`${ex(n)} [aria-live]`, (b) => b.length), 1);
@@ -100,6 +100,7 @@ test('each theory exercise: a wrong answer gets a hint, the core\'s answer is ri
   assert.ok(Math.abs(rf.parts[0].expected.value - Math.sqrt(8)) < 1e-12);
   assert.ok(Math.abs(rf.parts[1].expected.value - Math.sqrt(8 / (1 - 7 * 0.13))) < 1e-9);
   await checkExercise('bandwidth-arw');
+  await checkExercise('table5-claim');
   await shots(page, '[data-exercise="pd-limit"]', 'exercises-pd-limit');
 });
 
@@ -128,6 +129,16 @@ test('the real-log exercise loads the sample into section 2 with one click and c
   const a = await checkExercise('real-log');
   assert.equal(a.parts.find((p) => p.key === 'rrw_resolved').expected.correct, 'no');
   await shots(page, '[data-exercise="real-log"]', 'exercises-real-log');
+});
+
+test('Table 5\'s caption does not give exercise 6\'s answer away', async () => {
+  await page.click('[data-preset="table5"]');
+  await page.waitForFunction(() => /computed|failed/.test(document.querySelector('#paper-status').textContent), null, { timeout: 180000 });
+  const caption = await page.textContent('table[data-result="table5"] caption');
+  assert.match(caption, /Exercise 6/);
+  const a = await coreAnswer(page, 'table5-claim');
+  const rho = a.parts.find((p) => p.key === 'rho').expected.value;
+  assert.doesNotMatch(caption, new RegExp(`${rho.toFixed(3).replace('.', '\\.').replace('-', '[-−]')}|constant ρ =`));
 });
 
 test('the new section has no serious or critical axe violation, with verdicts shown', async () => {

@@ -11,6 +11,7 @@ use crate::format::{number, sig};
 use crate::fusion::{self, freq, theory};
 use crate::model::config::{ArrayConfig, Correlation};
 use crate::model::{ArrayModel, MAX_GYROS};
+use crate::reproduce::{Table5Term, TheoryTerms, PAPER_TABLE5};
 use crate::units;
 
 /// The pair of gyros (0-based, i < j) whose ρ the Monte Carlo exercise asks about.
@@ -600,6 +601,158 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
         question: format!(
             "Load the sample log into section 2 with the button, then read section 5's Allan curve of {}.",
             c.name
+        ),
+        parts,
+        steps,
+    })
+}
+
+/// The theory's reduction factors of `model` for ARW, bias drift and RRW (the ARW's is the
+/// best linear combination's bound 1/√(1ᵀR⁻¹1), the bias drift's that of √(2NK/√3)).
+fn theory_rfs(model: &ArrayModel) -> Result<(f64, f64, f64), ClassroomError> {
+    let (s, v) = TheoryTerms::single_and_best(model).map_err(|e| {
+        err(format!(
+            "{e}; give every gyro a positive ARW and RRW in section 1"
+        ))
+    })?;
+    Ok((
+        s.arw_deg_rt_h / v.arw_deg_rt_h,
+        s.bias_drift_deg_h / v.bias_drift_deg_h,
+        s.rrw_deg_h_rt_h / v.rrw_deg_h_rt_h,
+    ))
+}
+
+/// The paper's Table 5 claim, for section 1's array: which terms a drift correlation lifts
+/// (found by removing the model's RRW correlation and comparing the theory's factors), and
+/// the constant ρ that would give the paper's bias-drift factor of 4.69, whose Allan minimum
+/// √(2NK/√3) gains √(RF_ARW·RF_RRW).
+///
+/// # Errors
+/// A gyro without ARW or RRW, or no constant ρ reaching the paper's factor for this N.
+pub fn table5_claim(model: &ArrayModel) -> Result<Answer, ClassroomError> {
+    let n = model.gyros();
+    let (arw_rf, bias_rf, rrw_rf) = theory_rfs(model)?;
+    let lower = theory::rho_range(n).map_err(|e| err(e.to_string()))?.lower;
+    // What a drift correlation can lift: the theory with ρ = 0 against a negative ρ halfway
+    // to the limit.
+    let with_rho = |rho: f64| {
+        let mut c = model.config().clone();
+        c.rrw_correlation = Correlation::Constant(rho);
+        theory_rfs(&c.validate().map_err(|e| err(e.to_string()))?)
+    };
+    let (arw0, _, rrw0) = with_rho(0.0)?;
+    let (arw_neg, _, rrw_neg) = with_rho(0.5 * lower)?;
+    let lifts_white = arw_neg > arw0 * (1.0 + 1e-9);
+    let lifts_drift = rrw_neg > rrw0 * (1.0 + 1e-9);
+    let paper = |t: Table5Term| {
+        PAPER_TABLE5
+            .iter()
+            .find(|p| p.term == t)
+            .map_or(f64::NAN, |p| p.rf)
+    };
+    let paper_b = paper(Table5Term::BiasDrift);
+    let needed_rrw_rf = paper_b * paper_b / arw_rf;
+    let rho = theory::rho_for_equivalent_uncorrelated(n, needed_rrw_rf * needed_rrw_rf).map_err(
+        |e| {
+            err(format!(
+                "for section 1's {n} gyros no constant ρ gives a bias-drift factor of {paper_b} ({e}); \
+                 the experiment preset (4 gyros) is the paper's array"
+            ))
+        },
+    )?;
+    let naive = theory::rho_for_equivalent_uncorrelated(n, paper_b * paper_b).ok();
+    let correct = match (lifts_white, lifts_drift) {
+        (false, true) => "drift",
+        (true, _) => "all",
+        (false, false) => "none",
+    };
+    let mut mistakes = Vec::new();
+    if let Some(r) = naive {
+        mistakes.push(mistake(
+            r,
+            "that ρ makes the RRW's factor 4.69; the bias drift √(2NK/√3) gains only √(RF_ARW·RF_RRW).",
+        ));
+    }
+    let parts = vec![
+        Part {
+            key: "which".into(),
+            label: format!(
+                "In the model, which terms can a negative drift correlation lift above the white-noise bound {}?",
+                sig(arw_rf, 3)
+            ),
+            expected: Expected::Choice {
+                options: vec![
+                    Choice {
+                        name: "all".into(),
+                        label: "all four: noise density, ARW, bias drift and RRW".into(),
+                    },
+                    Choice {
+                        name: "drift".into(),
+                        label: "the drift terms only: the RRW, and the bias drift through it".into(),
+                    },
+                    Choice {
+                        name: "none".into(),
+                        label: "none of them".into(),
+                    },
+                ],
+                correct: correct.into(),
+            },
+            hint: "ρ is the correlation of the RRW's driving noise (eq. 6); the white noise n is independent between gyros in the paper's model.".into(),
+        },
+        number_part(
+            "rho",
+            format!("The constant ρ that would give {n} gyros the paper's bias-drift factor {paper_b}:"),
+            rho,
+            Tolerance::Absolute(0.005),
+            "",
+            mistakes,
+            "the Allan minimum is √(2NK/√3), so its factor is √(RF_ARW·RF_RRW): find the RRW factor it needs, then ρ from eq. 27, RF² = N/(1 + (N−1)ρ).",
+        ),
+    ];
+    let steps = vec![
+        format!(
+            "The paper reads reduction factors of {}, {} and {} (noise density, ARW, bias drift) \
+             with 4 gyros as the effect of negative correlations, above √4 = 2.",
+            paper(Table5Term::NoiseDensity),
+            paper(Table5Term::Arw),
+            paper_b
+        ),
+        format!(
+            "In the model the gyros' white noise has its own correlation (section 1's ARW \
+             correlation), not ρ: the best combination's ARW factor, 1/√(1ᵀR⁻¹1) relative to one \
+             gyro, is {} whatever ρ is. The drift's (RRW) factor, eq. 27/28, is {} with section \
+             1's correlation, {} with ρ = 0 and {} with ρ = {}.",
+            sig(arw_rf, 4),
+            sig(rrw_rf, 4),
+            sig(rrw0, 4),
+            sig(rrw_neg, 4),
+            number(0.5 * lower, 4)
+        ),
+        format!(
+            "The bias drift (the Allan minimum √(2NK/√3)) gains √(RF_ARW·RF_RRW) = √({}·{}) = {}.",
+            sig(arw_rf, 4),
+            sig(rrw_rf, 4),
+            sig(bias_rf, 4)
+        ),
+        format!(
+            "A bias-drift factor of {paper_b} needs RF_RRW = {paper_b}²/{} = {}, i.e. RF² = {} \
+             uncorrelated gyros' worth: ρ = (N/RF² − 1)/(N − 1) = {}, against the bound −1/(N−1) = {}.",
+            sig(arw_rf, 4),
+            sig(needed_rrw_rf, 4),
+            sig(needed_rrw_rf * needed_rrw_rf, 4),
+            number(rho, 4),
+            number(lower, 4)
+        ),
+        "So negative correlations cannot explain the paper's white-noise factors above 2, and would \
+         explain its bias drift only with a correlation close to the positive-definite limit."
+            .into(),
+    ];
+    Ok(Answer {
+        exercise: Exercise::Table5Claim,
+        question: format!(
+            "The paper credits negative correlations with Table 5's reduction factors of about 4.7 \
+             from 4 gyros. Test the claim with the model for section 1's {n} gyros (the experiment \
+             preset is the paper's array)."
         ),
         parts,
         steps,

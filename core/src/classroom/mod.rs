@@ -14,7 +14,8 @@ use crate::catalogue::{name_traits, Catalogue};
 use crate::format::sig;
 
 pub use exercises::{
-    bandwidth_arw, estimator_spread, pd_limit, real_log, rf_sqrt_n, MC_PAIR, REAL_LOG_CHANNEL,
+    bandwidth_arw, estimator_spread, pd_limit, real_log, rf_sqrt_n, table5_claim, MC_PAIR,
+    REAL_LOG_CHANNEL,
 };
 
 /// The exercises, in the order the page offers them.
@@ -30,6 +31,8 @@ pub enum Exercise {
     BandwidthArw,
     /// Noise terms of a real log.
     RealLog,
+    /// The paper's claim that negative correlations explain Table 5.
+    Table5Claim,
 }
 
 impl Catalogue for Exercise {
@@ -40,6 +43,7 @@ impl Catalogue for Exercise {
         Exercise::EstimatorSpread,
         Exercise::BandwidthArw,
         Exercise::RealLog,
+        Exercise::Table5Claim,
     ];
 
     fn name(self) -> &'static str {
@@ -49,6 +53,7 @@ impl Catalogue for Exercise {
             Exercise::EstimatorSpread => "estimator-spread",
             Exercise::BandwidthArw => "bandwidth-arw",
             Exercise::RealLog => "real-log",
+            Exercise::Table5Claim => "table5-claim",
         }
     }
 
@@ -59,6 +64,7 @@ impl Catalogue for Exercise {
             Exercise::EstimatorSpread => "How far does each estimator of ρ scatter?",
             Exercise::BandwidthArw => "Bandwidth against ARW",
             Exercise::RealLog => "A real gyro's log",
+            Exercise::Table5Claim => "Can correlation explain Table 5?",
         }
     }
 }
@@ -96,6 +102,11 @@ impl Exercise {
                 "Read a real gyro's ARW off its Allan curve and tell which noise terms a short \
                  log can resolve."
             }
+            Exercise::Table5Claim => {
+                "Test a published claim against the model: which noise terms a negative drift \
+                 correlation can improve beyond the white-noise bound, and what ρ the paper's \
+                 bias-drift factor would need."
+            }
         }
     }
 
@@ -107,6 +118,7 @@ impl Exercise {
             Exercise::EstimatorSpread => 15,
             Exercise::BandwidthArw => 15,
             Exercise::RealLog => 10,
+            Exercise::Table5Claim => 15,
         }
     }
 }

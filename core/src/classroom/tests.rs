@@ -305,3 +305,31 @@ fn real_log_reads_the_arw_within_its_error_and_says_whether_rrw_shows() {
     assert_eq!(choice_of(&a, "rrw_resolved"), "yes");
     assert!((number_of(&a, "arw") - 0.0833).abs() < 0.1 * 0.0833);
 }
+
+#[test]
+fn table5_claim_needs_the_rho_of_eq_27_for_the_paper_bias_drift_factor() {
+    // The experiment with constant ρ: equal gyros, independent white noise, so the ARW bound is
+    // √N = 2 and the RRW factor is eq. 27's; the bias drift gains √(2·RF_RRW).
+    let m = fast_array(-0.1, 11_500.0).validate().unwrap();
+    let a = table5_claim(&m).unwrap();
+    assert_eq!(choice_of(&a, "which"), "drift");
+    // 4.69 = √(2·RF) ⇒ RF = 4.69²/2, and RF² = N/(1 + (N−1)ρ) ⇒ ρ = (N/RF² − 1)/(N − 1).
+    let rf = 4.69f64 * 4.69 / 2.0;
+    let closed = (4.0 / (rf * rf) - 1.0) / 3.0;
+    assert!(
+        (number_of(&a, "rho") - closed).abs() < 1e-9,
+        "{}",
+        number_of(&a, "rho")
+    );
+    assert!((closed + 0.322).abs() < 5e-4, "the README's −0.322");
+    // The same with the paper's Table 2 matrix: ρ does not depend on the matrix given.
+    let exp = presets::experiment();
+    let a = table5_claim(&exp.validate().unwrap()).unwrap();
+    assert!((number_of(&a, "rho") - closed).abs() < 1e-9);
+    // Correlated white noise moves the white-noise bound, but ρ still lifts only the drift.
+    let mut c = fast_array(-0.1, 11_500.0);
+    c.arw_correlation = Correlation::Constant(-0.2);
+    c.rrw_correlation = Correlation::Constant(0.0);
+    let a = table5_claim(&c.validate().unwrap()).unwrap();
+    assert_eq!(choice_of(&a, "which"), "drift");
+}

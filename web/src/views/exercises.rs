@@ -70,6 +70,7 @@ pub fn settings_answer(name: &str, json: &str) -> Result<Answer, String> {
         Exercise::PdLimit => classroom::pd_limit(&config),
         Exercise::RfSqrtN => classroom::rf_sqrt_n(&model(&config)?),
         Exercise::BandwidthArw => classroom::bandwidth_arw(&model(&config)?),
+        Exercise::Table5Claim => classroom::table5_claim(&model(&config)?),
         Exercise::EstimatorSpread | Exercise::RealLog => {
             return Err(format!("{name} is answered by the worker"))
         }

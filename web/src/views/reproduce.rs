@@ -84,18 +84,28 @@ pub fn table1() -> Table {
     table
 }
 
-/// Table 5 in silico, with the model's verdict on the paper's claim.
+/// Table 5 in silico beside the paper's numbers and the theory's.
 pub fn table5() -> Table {
     let t = reproduce::table5(1);
     let mut table = Table::new(&[
-        "term", "paper: single", "paper: virtual", "paper: RF", "ours: single",
-        "ours: virtual (Kalman)", "ours: RF Kalman", "ours: RF optimal", "ours: RF mean",
+        "term",
+        "paper: single",
+        "paper: virtual",
+        "paper: RF",
+        "ours: single",
+        "ours: virtual (Kalman)",
+        "ours: RF Kalman",
+        "ours: RF optimal",
+        "ours: RF mean",
         "theory: RF",
     ])
-    .captioned(format!(
-        "Table 5 in silico: the experiment preset (4 gyros, 200 Hz, 0.5 h, Table 2 correlations). {}",
-        t.claim.summary
-    ));
+    // The model's verdict on the paper's claim is exercise 6's answer (`classroom::table5_claim`),
+    // so the caption does not give it away.
+    .captioned(
+        "Table 5 in silico: the experiment preset (4 gyros, 200 Hz, 0.5 h, Table 2 correlations), \
+         the paper's numbers beside ours and the theory's. Does the model support the paper's \
+         claim that negative correlations explain the factors of about 4.7? Exercise 6 below asks.",
+    );
     for r in &t.rows {
         let p = r.paper.as_ref();
         let m = |v: &Option<Measured>| Cell::maybe_measured(v.as_ref());
