@@ -74,6 +74,7 @@ function build(info, index) {
 function show(name, answerJson) {
   const it = items.get(name);
   const a = JSON.parse(answerJson);
+  const same = it.answer === answerJson;
   it.answer = answerJson;
   const el = it.el;
   el.querySelector('.ex-question').textContent = a.question;
@@ -86,8 +87,8 @@ function show(name, answerJson) {
   }
   el.querySelector('.ex-steps').replaceChildren(...a.steps.map((s) => make('li', { textContent: s })));
   el.dataset.ready = 'true';
-  // A verdict given for other settings no longer holds.
-  if (el.dataset.verdict) {
+  // A verdict given for an answer the new settings change no longer holds.
+  if (el.dataset.verdict && !same) {
     delete el.dataset.verdict;
     say(name, 'Section 1 has changed since your last check: check again.');
     for (const input of el.querySelectorAll('[aria-invalid]')) input.removeAttribute('aria-invalid');
