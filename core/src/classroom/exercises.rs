@@ -1,30 +1,21 @@
-//! One function per [`Exercise`]: its [`Answer`] for the settings given, computed by the
-//! theory (eqs. 26–27), the steady-state filter, the Monte Carlo of both correlation
-//! estimators, or the analysis of a log.
+//! The theory's exercises, answered from eqs. 26–28 for the settings given (the
+//! positive-definite limit, the reduction factor against √N, Table 5's claim), and the small
+//! builders every exercise's parts share.
 
 use nalgebra::DMatrix;
 
 use super::{Answer, Choice, ClassroomError, Exercise, Expected, Mistake, Part, Tolerance};
-use crate::analysis::correlation::MonteCarlo;
-use crate::analysis::run::RunAnalysis;
 use crate::format::{number, sig};
-use crate::fusion::{self, freq, theory};
+use crate::fusion::theory;
 use crate::model::config::{ArrayConfig, Correlation};
 use crate::model::{ArrayModel, MAX_GYROS};
 use crate::reproduce::{Table5Term, TheoryTerms, PAPER_TABLE5};
-use crate::units;
 
-/// The pair of gyros (0-based, i < j) whose ρ the Monte Carlo exercise asks about.
-pub const MC_PAIR: (usize, usize) = (0, 1);
-
-/// The channel of the log the real-log exercise asks about (0-based).
-pub const REAL_LOG_CHANNEL: usize = 0;
-
-fn err(text: impl Into<String>) -> ClassroomError {
+pub(super) fn err(text: impl Into<String>) -> ClassroomError {
     ClassroomError(text.into())
 }
 
-fn number_part(
+pub(super) fn number_part(
     key: &str,
     label: String,
     value: f64,
@@ -46,14 +37,14 @@ fn number_part(
     }
 }
 
-fn mistake(value: f64, hint: &str) -> Mistake {
+pub(super) fn mistake(value: f64, hint: &str) -> Mistake {
     Mistake {
         value,
         hint: hint.into(),
     }
 }
 
-fn yes_no(correct_yes: bool) -> Expected {
+pub(super) fn yes_no(correct_yes: bool) -> Expected {
     Expected::Choice {
         options: vec![
             Choice {
@@ -247,360 +238,6 @@ pub fn rf_sqrt_n(model: &ArrayModel) -> Result<Answer, ClassroomError> {
         question: format!(
             "Section 1's {n} gyros are fused into one virtual gyro (q_ω → ∞). By how much does \
              the fusion reduce the drift (RRW) against one gyro?"
-        ),
-        parts,
-        steps,
-    })
-}
-
-/// The estimator spread: over `mc`'s runs (seeds from `seed` on), which estimator of ρ for the pair [`MC_PAIR`] lands
-/// nearer the truth (root-mean-square error √(bias² + spread²)), and the paper method's RMS
-/// error.
-///
-/// # Errors
-/// Fewer than two gyros, or a method that gave no estimate of the pair.
-pub fn estimator_spread(mc: &MonteCarlo, seed: u64) -> Result<Answer, ClassroomError> {
-    let (i, j) = MC_PAIR;
-    if mc.truth.len() <= j {
-        return Err(err("this exercise needs at least 2 gyros in section 1"));
-    }
-    let truth = mc.truth[j][i];
-    let rms = |s: &crate::analysis::correlation::Spread| {
-        let bias = s.mean[j][i] - truth;
-        (
-            bias,
-            s.std[j][i],
-            libm::sqrt(bias * bias + s.std[j][i] * s.std[j][i]),
-        )
-    };
-    let (pb, ps, prms) = rms(&mc.paper);
-    let (ab, aspread, arms) = rms(&mc.allan);
-    if !(prms.is_finite() && arms.is_finite()) {
-        return Err(err(
-            "the Monte Carlo gave no estimate of ρ12 for one of the methods: lengthen section 1's record so the drift shows",
-        ));
-    }
-    let pair = format!("ρ{}{}", i + 1, j + 1);
-    let better = if arms <= prms { "allan" } else { "paper" };
-    let parts = vec![
-        Part {
-            key: "better".into(),
-            label: format!("Which estimator of {pair} lands nearer the truth over the runs?"),
-            expected: Expected::Choice {
-                options: vec![
-                    Choice {
-                        name: "paper".into(),
-                        label: "the paper's method (eqs. 12–17)".into(),
-                    },
-                    Choice {
-                        name: "allan".into(),
-                        label: "the Allan covariance".into(),
-                    },
-                ],
-                correct: better.into(),
-            },
-            hint: "compare √(bias² + spread²) of the two, with bias = mean − truth.".into(),
-        },
-        number_part(
-            "rms",
-            format!("The paper method's root-mean-square error of {pair}:"),
-            prms,
-            Tolerance::Relative(0.05),
-            "",
-            vec![
-                mistake(
-                    ps,
-                    "that is the spread alone: add the bias (mean − truth) in quadrature.",
-                ),
-                mistake(
-                    pb.abs(),
-                    "that is the bias alone: add the spread in quadrature.",
-                ),
-            ],
-            "RMS error = √((mean − truth)² + spread²), from the Monte Carlo table's row.",
-        ),
-    ];
-    let steps = vec![
-        format!(
-            "The Monte Carlo simulated section 1's array once per seed from {seed} on and estimated ρ \
-             each time ({} estimates by the paper's method, {} by the Allan covariance); the truth is {pair} = {}.",
-            mc.paper.runs,
-            mc.allan.runs,
-            number(truth, 4)
-        ),
-        format!(
-            "Paper method: bias {} and spread {}, so RMS error √({}² + {}²) = {}.",
-            number(pb, 3),
-            number(ps, 3),
-            number(pb, 3),
-            number(ps, 3),
-            number(prms, 3)
-        ),
-        format!(
-            "Allan covariance: bias {} and spread {}, RMS error {}.",
-            number(ab, 3),
-            number(aspread, 3),
-            number(arms, 3)
-        ),
-        format!(
-            "One record's estimate is one draw from these spreads: trust {}, whose error is {} times smaller.",
-            if better == "allan" {
-                "the Allan covariance"
-            } else {
-                "the paper's method"
-            },
-            sig(prms.max(arms) / prms.min(arms), 3)
-        ),
-    ];
-    Ok(Answer {
-        exercise: Exercise::EstimatorSpread,
-        question: format!(
-            "Run section 7's Monte Carlo for section 1's array (your seed) and read the row of {pair}."
-        ),
-        parts,
-        steps,
-    })
-}
-
-/// The steady-state filter of `config` with √q_ω = `sqrt_q`: its model, gain and −3 dB
-/// bandwidth (0 where even the DC gain is below −3 dB, ∞ where it is reached only above
-/// Nyquist).
-fn filter_at(
-    config: &ArrayConfig,
-    sqrt_q: f64,
-) -> Result<(ArrayModel, DMatrix<f64>, f64), ClassroomError> {
-    let mut c = config.clone();
-    c.filter.sqrt_q_omega_deg_h_rt_s = sqrt_q;
-    let model = c.validate().map_err(|e| err(e.to_string()))?;
-    let gain = fusion::filter_for(&model)
-        .and_then(|f| Ok(f.steady_gain_doubling()?))
-        .map_err(|e| err(e.to_string()))?;
-    let bw = match freq::bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => f,
-        Err(freq::FreqError::DcGainBelowHalfPower { .. }) => 0.0,
-        Err(freq::FreqError::NotReachedBelowNyquist { .. }) => f64::INFINITY,
-        Err(e) => return Err(err(e.to_string())),
-    };
-    Ok((model, gain, bw))
-}
-
-/// The virtual gyro's ARW (°/√h) below the filter's bandwidth: white noise passes with the
-/// filter's zero-frequency weights g = G(1)·c ([`theory::kalman_dc_weights`]), so its level
-/// is √(gᵀRg) with R the ARW covariance.
-pub fn virtual_gyro_arw(model: &ArrayModel) -> Result<f64, ClassroomError> {
-    let g = theory::kalman_dc_weights(&model.rrw_covariance(), model.q_omega())
-        .map_err(|e| err(e.to_string()))?;
-    let r = model.arw_covariance();
-    Ok(units::arw_from_internal(libm::sqrt(
-        (g.transpose() * &r * &g)[(0, 0)],
-    )))
-}
-
-/// The wrong ARWs a student is likely to give: one gyro's, and the virtual gyro's scaled
-/// with the bandwidth (as if the ARW were the total noise), where the bandwidth is one.
-fn arw_mistakes(single: f64, arw: f64, target_hz: f64, bw_now_hz: f64) -> Vec<Mistake> {
-    let mut m = vec![mistake(
-        single,
-        "that is one gyro's ARW: the filter still averages the gyros below its bandwidth.",
-    )];
-    let scaled = arw * libm::sqrt(target_hz / bw_now_hz);
-    if scaled.is_finite() && bw_now_hz > 0.0 {
-        m.push(mistake(
-            scaled,
-            "the bandwidth sets how much noise above it passes, but the ARW is the white-noise level below it.",
-        ));
-    }
-    m
-}
-
-/// The bandwidth/ARW trade-off: the √q_ω that gives a −3 dB bandwidth of a tenth of Nyquist
-/// (found by bisection on the steady-state filter), and the virtual gyro's ARW there.
-///
-/// # Errors
-/// A model the filter cannot run (a gyro without ARW or RRW), or no √q_ω up to 10⁹ °/h/√s
-/// reaching the bandwidth.
-pub fn bandwidth_arw(model: &ArrayModel) -> Result<Answer, ClassroomError> {
-    let config = model.config();
-    let rate = model.sample_rate_hz();
-    let target = rate / 20.0;
-    let (_, gain_now, bw_now) = filter_at(config, config.filter.sqrt_q_omega_deg_h_rt_s)?;
-    let arw_now = virtual_gyro_arw(model)?;
-    // Bisection on log √q_ω: the bandwidth grows with q_ω.
-    let (mut lo, mut hi) = (0.0f64, 9.0f64);
-    if filter_at(config, 10f64.powf(hi))?.2 < target {
-        return Err(err("no √q_ω up to 10⁹ °/h/√s gives this bandwidth"));
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if filter_at(config, 10f64.powf(mid))?.2 < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let sqrt_q = 10f64.powf(hi);
-    let (m, gain, bw) = filter_at(config, sqrt_q)?;
-    let arw = virtual_gyro_arw(&m)?;
-    let single = model
-        .arw()
-        .iter()
-        .map(|&a| units::arw_from_internal(a))
-        .sum::<f64>()
-        / model.gyros() as f64;
-    let probe = 2.0 * target;
-    let amp = |g: &DMatrix<f64>| {
-        freq::response(g, model.period_s(), probe)
-            .map(|c| libm::hypot(c.re, c.im))
-            .map_err(|e| err(e.to_string()))
-    };
-    let (amp_now, amp_new) = (amp(&gain_now)?, amp(&gain)?);
-    let bw_text = |b: f64| {
-        if b.is_finite() {
-            format!("{} Hz", sig(b, 3))
-        } else {
-            "above Nyquist".into()
-        }
-    };
-    let n = model.gyros();
-    let parts = vec![
-        number_part(
-            "sqrt_q",
-            format!("The √q_ω (°/h/√s) that gives a −3 dB bandwidth of {} Hz:", sig(target, 3)),
-            sqrt_q,
-            Tolerance::Relative(0.05),
-            "°/h/√s",
-            vec![],
-            "the bandwidth grows with √q_ω: move the what-if panel's √q_ω slider and watch its −3 dB bandwidth.",
-        ),
-        number_part(
-            "arw",
-            "The virtual gyro's ARW (°/√h) with that √q_ω:".into(),
-            arw,
-            Tolerance::Relative(0.03),
-            "°/√h",
-            arw_mistakes(single, arw, target, bw_now.min(rate / 2.0)),
-            "the ARW is the white-noise level at frequencies well below the bandwidth, where the filter weighs each gyro with its zero-frequency weights g = G(1)·c (c the optimal weights).",
-        ),
-    ];
-    let steps = vec![
-        format!(
-            "Now: √q_ω = {} °/h/√s gives a −3 dB bandwidth of {} at {} Hz sampling.",
-            number(config.filter.sqrt_q_omega_deg_h_rt_s, 4),
-            bw_text(bw_now),
-            number(rate, 4)
-        ),
-        format!(
-            "The bandwidth rises with q_ω; searching √q_ω for {} Hz gives √q_ω = {} °/h/√s (bandwidth {}).",
-            sig(target, 3),
-            number(sqrt_q, 4),
-            bw_text(bw)
-        ),
-        format!(
-            "Below the bandwidth the filter weighs the gyros with g = G(1)·c, G(1) = q_ω/(q_ω + D_vg): \
-             its ARW is √(gᵀRg) = {} °/√h, against {} °/√h now and {} °/√h for one gyro (√N = {} for \
-             {n} independent equal gyros).",
-            sig(arw, 4),
-            sig(arw_now, 4),
-            sig(single, 4),
-            sig((n as f64).sqrt(), 4)
-        ),
-        format!(
-            "So the ARW hardly moves (G(1) stays near 1): the bandwidth decides how much of the noise \
-             above it passes, and of a fast input with it (a {} Hz input passes with amplitude {} \
-             instead of {}), not the white-noise level below it.",
-            sig(probe, 3),
-            sig(amp_new, 3),
-            sig(amp_now, 3)
-        ),
-    ];
-    Ok(Answer {
-        exercise: Exercise::BandwidthArw,
-        question: format!(
-            "Section 1's filter samples at {} Hz. Tune √q_ω for a −3 dB bandwidth of {} Hz (a tenth of \
-             Nyquist) and say what the virtual gyro's ARW becomes.",
-            number(rate, 4),
-            sig(target, 3)
-        ),
-        parts,
-        steps,
-    })
-}
-
-/// A real log: the ARW of its channel [`REAL_LOG_CHANNEL`], as the analysis reads it off the
-/// Allan curve, and whether the log resolves that gyro's RRW.
-///
-/// # Errors
-/// The channel's ARW is not resolved.
-pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError> {
-    let c = run
-        .channels
-        .get(REAL_LOG_CHANNEL)
-        .ok_or_else(|| err(format!("{file} has no gyro channel")))?;
-    let arw = c.output.arw_deg_rt_h.as_ref().ok_or_else(|| {
-        err(format!(
-            "the analysis does not resolve the ARW of {}",
-            c.name
-        ))
-    })?;
-    let rrw = c.output.rrw_deg_h_rt_h.as_ref();
-    let duration = run.record.duration_s;
-    let sigma1 = 60.0 * arw.value;
-    let parts = vec![
-        number_part(
-            "arw",
-            format!("The ARW of channel {} (°/√h):", c.name),
-            arw.value,
-            Tolerance::Relative(0.1),
-            "°/√h",
-            vec![
-                mistake(sigma1, "that is σ(1 s) in °/h; the ARW in °/√h is σ(1 s) in °/h divided by 60."),
-                mistake(arw.value / 60.0, "divide σ(1 s) in °/h by 60 once, not twice."),
-            ],
-            "on the −½ slope of the Allan curve, N = σ(τ)·√τ; at τ = 1 s read σ in °/h and divide by 60 (√h = 60 √s).",
-        ),
-        Part {
-            key: "rrw_resolved".into(),
-            label: format!("Does this {}-second log resolve the RRW of {}?", sig(duration, 2), c.name),
-            expected: yes_no(rrw.is_some()),
-            hint: "the RRW shows as a +½ slope at long τ: does the Allan curve of this log reach one?".into(),
-        },
-    ];
-    let steps = vec![
-        format!(
-            "The log {file}: {} samples at {} Hz, {} s.",
-            number(run.record.samples as f64, 6),
-            sig(run.record.sample_rate_hz, 5),
-            sig(duration, 3)
-        ),
-        format!(
-            "The Allan curve of {} falls as τ^−½: σ(1 s) ≈ {} °/h, so N = σ(1 s)·√(1 s) = {} °/h·√s = {} °/√h \
-             (the analysis: {} ± {} °/√h).",
-            c.name,
-            sig(sigma1, 3),
-            sig(sigma1, 3),
-            sig(arw.value, 3),
-            sig(arw.value, 4),
-            sig(arw.std_err, 2)
-        ),
-        match rrw {
-            Some(k) => format!(
-                "The curve turns up as τ^+½ within the log: RRW {} ± {} °/h^1.5.",
-                sig(k.value, 3),
-                sig(k.std_err, 2)
-            ),
-            None => format!(
-                "A log of {} s has no +½ slope in its Allan curve: a MEMS gyro's RRW shows at τ of \
-                 minutes or more, so the analysis cannot resolve it. A log of hours would; until \
-                 then a datasheet's RRW can stand in for the filter's.",
-                sig(duration, 2)
-            ),
-        },
-    ];
-    Ok(Answer {
-        exercise: Exercise::RealLog,
-        question: format!(
-            "Load the sample log into section 2 with the button, then read section 5's Allan curve of {}.",
-            c.name
         ),
         parts,
         steps,

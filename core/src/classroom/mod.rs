@@ -1,10 +1,13 @@
-//! Exercises that check themselves: for each [`Exercise`], a function in [`exercises`]
+//! Exercises that check themselves: for each [`Exercise`], a function ([`exercises`] for the
+//! theory, [`filter`], [`measured`] for the Monte Carlo and a log)
 //! computes its [`Answer`] for the settings at hand (the expected values with their
 //! tolerances, a hint for a wrong response, and the worked answer as steps), and [`check`]
 //! judges a student's responses against it. Nothing here is a stored answer: every number
 //! comes from the theory, the filter, the Monte Carlo or the analysis of a log.
 
 pub mod exercises;
+pub mod filter;
+pub mod measured;
 #[cfg(test)]
 mod tests;
 
@@ -13,10 +16,9 @@ use serde::{Deserialize, Serialize};
 use crate::catalogue::{name_traits, Catalogue};
 use crate::format::sig;
 
-pub use exercises::{
-    bandwidth_arw, estimator_spread, pd_limit, real_log, rf_sqrt_n, table5_claim, MC_PAIR,
-    REAL_LOG_CHANNEL,
-};
+pub use exercises::{pd_limit, rf_sqrt_n, table5_claim};
+pub use filter::{bandwidth_arw, virtual_gyro_arw};
+pub use measured::{estimator_spread, real_log, MC_PAIR, REAL_LOG_CHANNEL};
 
 /// The exercises, in the order the page offers them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

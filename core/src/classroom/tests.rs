@@ -262,7 +262,7 @@ fn virtual_gyro_arw_is_the_dc_gain_times_arw_over_sqrt_n() {
         let d_vg = sigma_b2 * (1.0 + (n - 1.0) * rho) / n;
         let g1 = m.q_omega() / (m.q_omega() + d_vg);
         let closed = g1 * units::arw_from_internal(m.arw()[0]) / n.sqrt();
-        let arw = exercises::virtual_gyro_arw(&m).unwrap();
+        let arw = virtual_gyro_arw(&m).unwrap();
         assert!(
             (arw - closed).abs() < 1e-12 * closed,
             "ρ = {rho}: {arw} against {closed}"
@@ -274,10 +274,7 @@ fn virtual_gyro_arw_is_the_dc_gain_times_arw_over_sqrt_n() {
     let tuned = fast_array(-0.2, number_of(&a, "sqrt_q"))
         .validate()
         .unwrap();
-    assert_eq!(
-        number_of(&a, "arw"),
-        exercises::virtual_gyro_arw(&tuned).unwrap()
-    );
+    assert_eq!(number_of(&a, "arw"), virtual_gyro_arw(&tuned).unwrap());
 }
 
 #[test]
