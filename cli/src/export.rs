@@ -4,13 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use gyroarray::format::{sig, TextTable};
-use gyroarray::io::choose::{axis, ColumnChoice};
+use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::log::Sensor;
+use gyroarray::passport::from_log::{self, json};
 use gyroarray::passport::{
-    self, datasheet, tools, Coefficient, ImuModel, Num, Origin, Passport, PassportOptions,
-    SensorModel, Tool,
+    datasheet, tools, Coefficient, ImuModel, Num, Origin, Passport, PassportOptions, SensorModel,
+    Tool,
 };
-use gyroarray::record::Record;
 
 use crate::data;
 use crate::io;
@@ -93,12 +93,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     }
 }
 
-fn json<T: serde::Serialize>(v: &T) -> String {
-    let mut s = serde_json::to_string_pretty(v).expect("a passport serializes");
-    s.push('\n');
-    s
-}
-
 /// The model the arguments name, and the rate it implies.
 fn model(args: &Args) -> Result<(ImuModel, Option<f64>), String> {
     if let Some(path) = &args.datasheet {
@@ -161,43 +155,11 @@ fn from_config(path: &Path) -> Result<(ImuModel, Option<f64>), String> {
     ))
 }
 
-/// The first channel of `rec` (or the one on `axis_of`'s axis) identified as `sensor`.
-fn identify_one(
-    rec: &Record,
-    sensor: Sensor,
-    like: Option<&str>,
-) -> Result<(SensorModel, Vec<String>), String> {
-    let names = rec.names();
-    let want = like.and_then(axis).map(|(_, a)| a);
-    let k = want
-        .and_then(|a| {
-            names
-                .iter()
-                .position(|n| axis(n).map(|(_, b)| b) == Some(a))
-        })
-        .unwrap_or(0);
-    let (name, y) = rec.series().nth(k).expect("a record has a channel");
-    let m = passport::identified(sensor, name, y).map_err(|e| format!("{name}: {e}"))?;
-    let others: Vec<String> = names
-        .iter()
-        .enumerate()
-        .filter(|&(i, _)| i != k)
-        .map(|(_, n)| n.clone())
-        .collect();
-    Ok((m, others))
-}
-
 fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String> {
     let gyros = data::load_record(path, args.log_rate, None, &args.read)?;
-    let (mut gyro, others) = identify_one(&gyros.record, Sensor::Gyro, None)?;
-    if !others.is_empty() {
-        let text = format!(
-            "the files describe one gyro axis, {}; {} left out (choose one with --columns)",
-            gyro.channel,
-            others.join(", ")
-        );
+    let (gyro, left_out) = from_log::log_gyro(&gyros.record).map_err(|e| e.to_string())?;
+    if let Some(text) = left_out {
         eprintln!("{}: {text}", path.display());
-        gyro.missing.push(text);
     }
     let accel_read = data::ReadArgs {
         columns: args.accel_columns.clone(),
@@ -212,14 +174,14 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         Sensor::Accelerometer,
     ) {
         Ok(d) => {
-            let (a, _) = identify_one(&d.record, Sensor::Accelerometer, Some(&gyro.channel))?;
+            let a = from_log::log_accel(&d.record, &gyro.model).map_err(|e| e.to_string())?;
             eprintln!(
                 "{}: accelerometer {} ({} Hz) analysed in m/s²",
                 path.display(),
-                a.channel,
+                a.model.channel,
                 sig(d.record.sample_rate_hz(), 6)
             );
-            Some(a)
+            Some(a.model)
         }
         // Without a choice, a log with no accelerometer gives gyro terms only.
         Err(e) if args.accel_columns.is_none() => {
@@ -228,14 +190,9 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         }
         Err(e) => return Err(e),
     };
-    let rate = gyros.record.sample_rate_hz();
+    let name = path.display().to_string();
     Ok((
-        ImuModel {
-            origin: Origin::Log(path.display().to_string()),
-            gyro: Some(gyro),
-            accel,
-            log_rate_hz: Some(rate),
-        },
+        from_log::log_model(&name, &gyros.record, gyro.model, accel),
         None,
     ))
 }

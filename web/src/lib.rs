@@ -17,4 +17,6 @@ pub mod draw;
 #[cfg(target_arch = "wasm32")]
 pub mod file_source;
 #[cfg(target_arch = "wasm32")]
+pub mod passport;
+#[cfg(target_arch = "wasm32")]
 pub mod session;

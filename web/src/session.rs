@@ -269,11 +269,15 @@ struct DataOptions {
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
     use gyroarray::io::input::load;
     let o = data_options(options)?;
-    let loaded = match load(bytes, &load_options(&o)?) {
+    let opts = load_options(&o)?;
+    let loaded = match load(bytes, &opts) {
         Ok(loaded) => loaded,
         Err(e) => return topic_question(&e).ok_or_else(|| js(&e)),
     };
-    analysed(&o, &loaded)
+    let accels = crate::passport::accel_record(&loaded, &opts, |a| {
+        load(bytes, a).map_err(|e| e.to_string())
+    });
+    analysed(&o, &loaded, accels)
 }
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
@@ -299,23 +303,34 @@ pub fn analyse_file(
     let head = file
         .head(binlog::DETECT_LEN.max(npy::MAGIC.len()))
         .map_err(js)?;
-    let result = if binlog::detect(&head).is_some() {
-        load_binary_from(file.reader(), &opts)
-    } else if head.starts_with(npy::MAGIC) {
-        load_npy_from(&mut file.reader(), &opts)
-    } else {
+    let binary = binlog::detect(&head).is_some();
+    if !binary && !head.starts_with(npy::MAGIC) {
         file.expect_passes(2);
-        load_csv_from(&mut &file, &opts)
+    }
+    let load_with = |opts: &gyroarray::io::input::LoadOptions| {
+        if binary {
+            load_binary_from(file.reader(), opts)
+        } else if head.starts_with(npy::MAGIC) {
+            load_npy_from(&mut file.reader(), opts)
+        } else {
+            load_csv_from(&mut &file, opts)
+        }
     };
-    let loaded = match result {
+    let loaded = match load_with(&opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
             return topic_question(&e).ok_or_else(|| js(&e));
         }
         Err(LoadFromError::Io(e)) => return Err(js(e)),
     };
+    let accels = crate::passport::accel_record(&loaded, &opts, |a| {
+        load_with(a).map_err(|e| match e {
+            LoadFromError::Load(e) => e.to_string(),
+            LoadFromError::Io(e) => e.to_string(),
+        })
+    });
     file.report("analysing", None);
-    analysed(&o, &loaded)
+    analysed(&o, &loaded, accels)
 }
 
 fn data_options(options: &str) -> Result<DataOptions, JsError> {
@@ -348,8 +363,13 @@ fn load_options(o: &DataOptions) -> Result<gyroarray::io::input::LoadOptions, Js
     })
 }
 
-/// The analysis of a loaded file, as [`analyse_data`] returns it.
-fn analysed(o: &DataOptions, loaded: &gyroarray::io::input::Loaded) -> Result<String, JsError> {
+/// The analysis of a loaded file, as [`analyse_data`] returns it; `accels` is the file's
+/// accelerometer record, for the passport ([`crate::passport::accel_record`]).
+fn analysed(
+    o: &DataOptions,
+    loaded: &gyroarray::io::input::Loaded,
+    accels: Result<Option<gyroarray::record::Record>, String>,
+) -> Result<String, JsError> {
     let record = &loaded.record;
     let choice = ModelChoice::Identify {
         sqrt_q_omega_deg_h_rt_s: o.sqrt_q_omega,
@@ -357,7 +377,8 @@ fn analysed(o: &DataOptions, loaded: &gyroarray::io::input::Loaded) -> Result<St
     };
     let run = run::analyse(record, choice).map_err(js)?;
     let summary = views::data_summary(&o.name, loaded, &run);
-    let view = views::page_view(record, run).map_err(js)?;
+    let mut view = views::page_view(record, run).map_err(js)?;
+    view.passport = views::passport::of_log(&o.name, record, accels, &view.analysis);
     Ok(
         serde_json::json!({"view": view, "summary": summary, "read": loaded.report,
                           "lines": loaded.report.lines(),

@@ -4,6 +4,7 @@ import { setup as setupSimulation } from './sim-section.js';
 import { setup as setupTheory } from './theory-section.js';
 import { setup as setupCorrelation } from './correlation-section.js';
 import { setup as setupData } from './data-section.js';
+import { setup as setupPassport } from './passport-section.js';
 import { setup as setupReproduce } from './reproduce-section.js';
 import { setup as setupPlan } from './plan-section.js';
 import { setup as setupWhatIf } from './whatif-section.js';
@@ -16,6 +17,7 @@ try {
   setupTheory();
   setupCorrelation();
   setupData();
+  setupPassport();
   setupReproduce();
   setupPlan();
   setupWhatIf();

@@ -4,6 +4,7 @@ import { checkConfig, matchingPreset, presetConfig, presets } from '../pkg/gyroa
 import { clearErrors, formToParams, paramsToForm, readConfig, showError, showInputFields, strayParamsConfig, writeForm } from './state.js';
 import { cancel, onBusy, run } from './compute.js';
 import { download, draw, table } from './render.js';
+import { showPassport } from './passport-section.js';
 import { computed, computedAll } from './stale.js';
 import { withPageParams } from './url-state.js';
 
@@ -67,16 +68,7 @@ export function showAnalysis(v, source) {
   inputNote.textContent = v.input_note ?? '';
   inputNote.hidden = !v.input_note;
   computedAll(null);
-  const bar = document.getElementById('noise-exports');
-  const why = Object.assign(document.createElement('span'), {
-    className: 'hint',
-    textContent: 'Kalibr imu.yaml files (white-noise density and random walk of a gyro, for a visual–inertial calibration):',
-  });
-  bar.replaceChildren(...(v.exports.length ? [why] : []), ...v.exports.map(({ file, text }) => {
-    const b = Object.assign(document.createElement('button'), { type: 'button', textContent: `${file} (Kalibr YAML)` });
-    b.addEventListener('click', () => download(file, text, 'text/yaml'));
-    return b;
-  }));
+  showPassport(v.passport);
 }
 
 /** Runs the form's config; resolves once everything is drawn. */

@@ -1,8 +1,8 @@
 //! Records in and out: CSV ([`csv`]) and NumPy `.npy` ([`npy`]) readers and writers, ROS
 //! bags, MCAP and PX4 ULog read into a [`log::Log`] ([`binlog`]), the
 //! reader chosen by a file's content ([`input`]), what a reader found in a log before a
-//! record is chosen from it ([`log`]; units and quantities from a text header, [`header`]),
-//! and text exports for other tools ([`export`]). Every reader's log becomes a record by one
+//! record is chosen from it ([`log`]; units and quantities from a text header, [`header`]).
+//! Every reader's log becomes a record by one
 //! step ([`assemble`]): the channels chosen ([`choose`]), the stamps put on a uniform grid
 //! with their jitter and gaps ([`timing`]), units converted, sanity notes ([`sanity`]) and
 //! what was read, for the user ([`report`]).
@@ -12,7 +12,6 @@ pub mod assemble;
 pub mod binlog;
 pub mod choose;
 pub mod csv;
-pub mod export;
 pub mod header;
 pub mod input;
 pub mod log;

@@ -41,6 +41,19 @@ pub struct Datasheet {
 #[error("datasheet: {0}")]
 pub struct DatasheetError(String);
 
+impl DatasheetError {
+    /// The field the message is about (`gyro.angle_random_walk`, `accel`, `rate_hz`): the
+    /// path every message about one field starts with; `None` for the file as a whole.
+    pub fn field(&self) -> Option<&str> {
+        let (path, _) = self.0.split_once(": ")?;
+        let is_path = !path.is_empty()
+            && path
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '.');
+        is_path.then_some(path)
+    }
+}
+
 /// What a field holds, and the units it takes with their factors to the internal unit.
 struct Kind {
     units: &'static [(&'static str, f64)],
@@ -465,6 +478,17 @@ mod tests {
         let m = e(r#"{"gyro": {"angle_random_walk": "-1 °/√h"}}"#);
         assert!(m.contains("-1 is not allowed"), "{m}");
         assert!(e("{}").contains("no gyro or accel figures"));
+        let field = |t: &str| read(t).unwrap_err().field().map(String::from);
+        assert_eq!(
+            field(r#"{"gyro": {"angle_random_walk": "0.66 °/h"}}"#).as_deref(),
+            Some("gyro.angle_random_walk")
+        );
+        assert_eq!(
+            field(r#"{"rate_hz": -1, "gyro": {}}"#).as_deref(),
+            Some("rate_hz")
+        );
+        assert_eq!(field("{}"), None);
+        assert_eq!(field("[1"), None);
         assert!(e(r#"{"rate_hz": 0, "gyro": {}}"#).contains("rate_hz: give"));
     }
 }

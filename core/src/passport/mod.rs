@@ -33,16 +33,16 @@
 
 pub mod conservative;
 pub mod datasheet;
+pub mod from_log;
 mod terms;
 #[cfg(test)]
 mod tests;
 pub mod tools;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use crate::analysis::allan::TauGrid;
-use crate::analysis::identify::{Estimate, FitPlan, NoiseTerms, Term, BIAS_INSTABILITY_FACTOR};
-use crate::analysis::summary::{summarize, SummaryError};
+use crate::analysis::identify::{Estimate, NoiseTerms, Term, BIAS_INSTABILITY_FACTOR};
+use crate::analysis::summary::SummaryError;
 use crate::record::Series;
 
 pub use crate::io::log::Sensor;
@@ -51,7 +51,7 @@ pub use terms::{Num, TermEntry};
 pub use tools::{Tool, ToolFields};
 
 /// A term's value in internal units and, where it was estimated, its standard error.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Coefficient {
     /// The value (internal units, see the module docs).
     pub value: f64,
@@ -78,7 +78,7 @@ impl Coefficient {
 }
 
 /// The noise terms of one sensor axis.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SensorModel {
     /// Gyro or accelerometer.
     pub sensor: Sensor,
@@ -152,14 +152,7 @@ impl SensorModel {
 /// # Errors
 /// The Allan analysis refused the channel.
 pub fn identified(sensor: Sensor, name: &str, y: Series<'_>) -> Result<SensorModel, SummaryError> {
-    let plan = FitPlan::for_series(y, &TauGrid::Octave);
-    let s = summarize(y, &TauGrid::Octave, &plan)?;
-    Ok(SensorModel::from_terms(
-        sensor,
-        name,
-        &s.best,
-        Some(s.bias_drift_tau_s),
-    ))
+    from_log::identify(sensor, name, y).map(|i| i.model)
 }
 
 impl SensorModel {
@@ -176,7 +169,7 @@ impl SensorModel {
 }
 
 /// Where a model came from.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind", content = "what")]
 pub enum Origin {
     /// Identified from a log (its name).
@@ -199,7 +192,7 @@ impl Origin {
 }
 
 /// A gyro and an accelerometer axis, where known, and the rate of the log they came from.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ImuModel {
     /// Where the terms came from.
     pub origin: Origin,

@@ -4,6 +4,7 @@
 //! without a browser.
 
 mod figures;
+pub mod passport;
 pub mod reproduce;
 mod table;
 mod tables;
@@ -12,7 +13,6 @@ mod tests;
 mod whatif;
 
 use gyroarray::analysis::run::RunAnalysis;
-use gyroarray::io::export::kalibr_imu_yaml;
 use gyroarray::record::Record;
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
@@ -107,15 +107,6 @@ impl Serialize for Charts {
     }
 }
 
-/// A text file offered for download.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Export {
-    /// File name.
-    pub file: String,
-    /// Its text.
-    pub text: String,
-}
-
 /// Everything the page shows for one run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PageView {
@@ -130,9 +121,9 @@ pub struct PageView {
     pub gain: Option<Table>,
     /// Table "correlation", for two or more channels.
     pub correlation: Option<Table>,
-    /// Kalibr `imu.yaml` files of the first gyro and of the virtual gyro, where their ARW and
-    /// RRW are resolved.
-    pub exports: Vec<Export>,
+    /// The run's noise model for the units passport (its first gyro's terms; a log's
+    /// accelerometer too, see [`passport::of_log`]).
+    pub passport: passport::PassportSource,
     /// A warning that the record holds more than noise (a simulated input that is not zero),
     /// for the Allan and noise figures.
     pub input_note: Option<String>,
@@ -174,39 +165,14 @@ pub fn page_view(record: &Record, run: RunAnalysis) -> Result<PageView, String> 
     figures::allan(&mut charts, &run);
     figures::noise_density(&mut charts, &run);
     figures::correlation(&mut charts, &run);
-    let mut exports = Vec::new();
-    let rate = run.record.sample_rate_hz;
-    let first = run
-        .channels
-        .first()
-        .map(|g| ("imu-gyro1.yaml", "gyro 1", g));
-    let kalman = run
-        .combined
-        .as_ref()
-        .and_then(|c| c.kalman.as_ref())
-        .map(|k| {
-            (
-                "imu-virtual-gyro.yaml",
-                "the virtual gyro (Kalman)",
-                &k.analysis,
-            )
-        });
-    for (file, what, a) in first.into_iter().chain(kalman) {
-        let best = &a.output.summary.best;
-        if let (Some(n), Some(k)) = (best.arw_deg_rt_h, best.rrw_deg_h_rt_h) {
-            exports.push(Export {
-                file: file.into(),
-                text: kalibr_imu_yaml(n.value, k.value, rate, what),
-            });
-        }
-    }
+    let passport = passport::of_run(&run, "the simulated run");
     Ok(PageView {
         noise_terms: tables::noise_terms(&run),
         gain: run.gain.as_ref().map(tables::gain),
         correlation: tables::correlation(&run),
         analysis: run,
         charts,
-        exports,
+        passport,
         input_note: None,
     })
 }

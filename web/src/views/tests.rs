@@ -89,12 +89,8 @@ fn the_noise_table_recovers_the_simulated_single_gyro() {
     // Measured cells show "value ± standard error".
     assert!(single[0].text.contains(" ± ") && single[0].std_err.unwrap() > 0.0);
     // The Kalibr export carries gyro 1's ARW in rad/s/√Hz: N = 0.5/60 °/√s in rad, ±5 %.
-    let yaml = &v
-        .exports
-        .iter()
-        .find(|e| e.file == "imu-gyro1.yaml")
-        .unwrap()
-        .text;
+    let pv = passport::passport_view(&v.passport, &Default::default());
+    let yaml = &pv.downloads.iter().find(|d| d.id == "kalibr").unwrap().text;
     let nd: f64 = yaml
         .lines()
         .find_map(|l| l.strip_prefix("gyroscope_noise_density: "))
@@ -106,7 +102,10 @@ fn the_noise_table_recovers_the_simulated_single_gyro() {
         .unwrap();
     let want = (0.5f64 / 60.0).to_radians();
     assert!((nd / want - 1.0).abs() < 0.05, "{nd} vs {want}");
-    assert!(v.exports.iter().any(|e| e.file == "imu-virtual-gyro.yaml"));
+    assert!(pv
+        .downloads
+        .iter()
+        .any(|d| d.file == "imu-virtual-gyro.yaml"));
     // Optimal combination's theory RF for ρ = −0.1, N = 4: √(4/(1 − 0.3)).
     let theory = row(t, "optimal combination")[6].value.unwrap();
     assert!((theory - (4.0f64 / 0.7).sqrt()).abs() < 1e-9, "{theory}");

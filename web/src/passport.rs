@@ -1,0 +1,49 @@
+//! What the page's units passport calls: the accelerometer record of a file read for the
+//! analysis (in the worker), and the passport view of a run's model with the form's choices
+//! (on the main thread: no Allan analysis, only conversions).
+
+use gyroarray::io::input::{LoadOptions, Loaded};
+use gyroarray::io::log::{Quantity, Sensor};
+use gyroarray::record::Record;
+use wasm_bindgen::prelude::*;
+
+use crate::views::passport::{passport_view, PassportSource, ViewOptions};
+
+/// The accelerometer channels of the file `loaded` was read from, in m/s², read again by
+/// `load` with `opts` for accelerometers (the default channels, the file's units), as
+/// `gyroarray export DATA` reads them; `Ok(None)` when the file lists no accelerometer
+/// channel, so a gyro-only file is read once.
+pub fn accel_record(
+    loaded: &Loaded,
+    opts: &LoadOptions,
+    load: impl FnOnce(&LoadOptions) -> Result<Loaded, String>,
+) -> Result<Option<Record>, String> {
+    let has_accel = loaded
+        .report
+        .channels
+        .iter()
+        .any(|c| c.quantity == Quantity::Acceleration);
+    if !has_accel {
+        return Ok(None);
+    }
+    let accel = LoadOptions {
+        sensor: Sensor::Accelerometer,
+        columns: Default::default(),
+        units: None,
+        ..opts.clone()
+    };
+    load(&accel).map(|l| Some(l.record))
+}
+
+/// The passport of `source` (a run view's `passport`, as JSON) with the form's `options`
+/// (JSON [`ViewOptions`]: `show` "record" or "datasheet", `datasheet` a datasheet file's
+/// text, `rate_hz`, `conservative`): JSON [`crate::views::passport::PassportView`], whose
+/// `errors` name the field a message is for.
+#[wasm_bindgen(js_name = passportView)]
+pub fn passport_view_json(source: &str, options: &str) -> Result<String, JsError> {
+    let source: PassportSource =
+        serde_json::from_str(source).map_err(|e| JsError::new(&format!("passport source: {e}")))?;
+    let options: ViewOptions = serde_json::from_str(options)
+        .map_err(|e| JsError::new(&format!("passport options: {e}")))?;
+    Ok(serde_json::to_string(&passport_view(&source, &options)).expect("views serialize"))
+}

@@ -1,0 +1,523 @@
+//! The page's units passport: the noise model of the run shown (a log's first gyro and its
+//! accelerometer, or a simulation's first gyro), or of a datasheet typed in; its terms and
+//! every tool's fields as tables, one download per tool, and the datasheet's Allan curve
+//! over the record's. The model, the numbers and the files are the core's
+//! ([`gyroarray::passport`]), the same as `gyroarray export` writes.
+
+use gyroarray::analysis::measure::{Basis, Value};
+use gyroarray::analysis::run::RunAnalysis;
+use gyroarray::analysis::summary::ChannelSummary;
+use gyroarray::passport::from_log::{self, json};
+use gyroarray::passport::{
+    datasheet, tools, ImuModel, Num, Origin, Passport, PassportError, PassportOptions, Sensor,
+    SensorModel, Tool,
+};
+use gyroarray::record::Record;
+use gyroarray::units;
+use serde::ser::{SerializeMap, Serializer};
+use serde::{Deserialize, Serialize};
+
+use super::table::{Cell, Table};
+use crate::spec::{AllanCurveSpec, ChartSpec};
+
+/// A record's Allan curve, for the chart the datasheet's curve is drawn over.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecordCurve {
+    /// The sensor the curve is of.
+    pub sensor: Sensor,
+    /// The curve, in the chart's unit ([`chart_unit`]).
+    pub curve: AllanCurveSpec,
+}
+
+/// What a run gives the passport: its model, the virtual gyro's terms, the curves, and
+/// what to know. Sent to the page with the run's view and handed back to [`passport_view`].
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PassportSource {
+    /// The model of the record; `None` when no channel gave terms (see `notes`).
+    pub model: Option<ImuModel>,
+    /// The Kalman virtual gyro's terms, when the run has a filter.
+    pub virtual_gyro: Option<SensorModel>,
+    /// The record's Allan curves of the model's channels.
+    pub curves: Vec<RecordCurve>,
+    /// What the user should know about the model (no accelerometer channel, a channel that
+    /// gave no terms).
+    pub notes: Vec<String>,
+}
+
+/// The unit the passport's chart shows a sensor's Allan deviation in, and the factor from
+/// the record's unit (°/s, m/s²).
+pub fn chart_unit(sensor: Sensor) -> (&'static str, f64) {
+    match sensor {
+        Sensor::Gyro => ("°/h", units::bias_from_internal(1.0)),
+        Sensor::Accelerometer => ("m/s²", 1.0),
+    }
+}
+
+fn record_curve(sensor: Sensor, label: &str, s: &ChannelSummary) -> RecordCurve {
+    let k = chart_unit(sensor).1;
+    let scaled = |v: &[f64]| v.iter().map(|x| x * k).collect::<Vec<_>>();
+    let c = &s.allan;
+    RecordCurve {
+        sensor,
+        curve: AllanCurveSpec {
+            label: label.to_string(),
+            role: if sensor == Sensor::Gyro {
+                "series:0".into()
+            } else {
+                "series:2".into()
+            },
+            tau_s: c.tau_s.clone(),
+            adev: scaled(&c.adev),
+            lo: scaled(&c.lo),
+            hi: scaled(&c.hi),
+            n: c.n_terms.clone(),
+        },
+    }
+}
+
+/// The passport source of a run of `what` (a simulation): its first gyro's terms, and the
+/// virtual gyro's.
+pub fn of_run(run: &RunAnalysis, what: &str) -> PassportSource {
+    let Some(first) = run.channels.first() else {
+        return PassportSource::default();
+    };
+    let gyro = from_log::run_output(first);
+    let curves = vec![record_curve(
+        Sensor::Gyro,
+        &format!("{} (record)", first.name),
+        &first.output.summary,
+    )];
+    PassportSource {
+        model: Some(ImuModel {
+            origin: Origin::Log(what.to_string()),
+            gyro: Some(gyro),
+            accel: None,
+            log_rate_hz: Some(run.record.sample_rate_hz),
+        }),
+        virtual_gyro: virtual_gyro(run),
+        curves,
+        notes: Vec::new(),
+    }
+}
+
+fn virtual_gyro(run: &RunAnalysis) -> Option<SensorModel> {
+    let k = run.combined.as_ref()?.kalman.as_ref()?;
+    Some(from_log::run_output(&k.analysis))
+}
+
+/// The passport source of the log `name`: `gyros` is its record (the run's), `accels` its
+/// accelerometer record if it has accelerometer channels (`Ok(None)`: it has none), as
+/// `gyroarray export DATA` identifies them.
+pub fn of_log(
+    name: &str,
+    gyros: &Record,
+    accels: Result<Option<Record>, String>,
+    run: &RunAnalysis,
+) -> PassportSource {
+    let (gyro, _) = match from_log::log_gyro(gyros) {
+        Ok(g) => g,
+        Err(e) => {
+            return PassportSource {
+                notes: vec![format!("No passport: the gyro {e}.")],
+                ..PassportSource::default()
+            }
+        }
+    };
+    let mut notes = Vec::new();
+    let mut curves = vec![record_curve(
+        Sensor::Gyro,
+        &format!("{} (log)", gyro.model.channel),
+        &gyro.summary,
+    )];
+    let accel = match accels {
+        Ok(Some(r)) => match from_log::log_accel(&r, &gyro.model) {
+            Ok(a) => {
+                curves.push(record_curve(
+                    Sensor::Accelerometer,
+                    &format!("{} (log)", a.model.channel),
+                    &a.summary,
+                ));
+                Some(a.model)
+            }
+            Err(e) => {
+                notes.push(format!(
+                    "The accelerometer {e}; the passport has the gyro's terms only."
+                ));
+                None
+            }
+        },
+        Ok(None) => None,
+        Err(e) => {
+            notes.push(format!("No accelerometer terms: {e}."));
+            None
+        }
+    };
+    PassportSource {
+        model: Some(from_log::log_model(name, gyros, gyro.model, accel)),
+        virtual_gyro: virtual_gyro(run),
+        curves,
+        notes,
+    }
+}
+
+/// Which model the tables and files show.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shown {
+    /// The run's.
+    #[default]
+    Record,
+    /// The datasheet's.
+    Datasheet,
+}
+
+/// The passport form's choices, as JSON from the page.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewOptions {
+    /// Which model the tables and files show.
+    #[serde(default)]
+    pub show: Shown,
+    /// A datasheet file's text (see [`datasheet`]), as the form built it; `None`: none typed.
+    #[serde(default)]
+    pub datasheet: Option<String>,
+    /// The filter's rate (Hz); `None`: the log's (the datasheet's).
+    #[serde(default)]
+    pub rate_hz: Option<f64>,
+    /// The conservative level; `None`: the estimates.
+    #[serde(default)]
+    pub conservative: Option<f64>,
+}
+
+/// A file offered for download.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Download {
+    /// `kalibr`, `vins`, `matlab`, `gnss-ins-sim`, `ros-cov` (as `--to` takes them),
+    /// `passport`, or `virtual-kalibr`.
+    pub id: String,
+    /// The file's name.
+    pub file: String,
+    /// The button's text: what it exports.
+    pub label: String,
+    /// What the file is for, in one sentence.
+    pub about: String,
+    /// Its MIME type.
+    pub mime: &'static str,
+    /// Its text.
+    pub text: String,
+}
+
+/// A message for one field of the page's forms.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FieldError {
+    /// `rate`, `conservative`, `datasheet`, or a datasheet field (`gyro.angle_random_walk`).
+    pub field: String,
+    /// The core's message.
+    pub message: String,
+}
+
+/// The passport's charts by canvas id.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PassportCharts(pub Vec<(&'static str, ChartSpec)>);
+
+impl Serialize for PassportCharts {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (id, spec) in &self.0 {
+            map.serialize_entry(id, spec)?;
+        }
+        map.end()
+    }
+}
+
+/// What the passport part of the page shows.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PassportView {
+    /// Which model is shown (the record's when the datasheet was asked for but is not valid).
+    pub shown: Shown,
+    /// The passport shown, as `gyroarray export --to passport --json` prints it.
+    pub passport: Option<Passport>,
+    /// Table "passport": each term in IEEE 952 and SI units, and per sample.
+    pub terms: Option<Table>,
+    /// Table "passport-tools": each tool's fields.
+    pub tools: Option<Table>,
+    /// One download per tool, the passport JSON, and the virtual gyro's Kalibr file.
+    pub downloads: Vec<Download>,
+    /// What to keep in mind: the source's notes, then the passport's caveats.
+    pub caveats: Vec<String>,
+    /// The record's and the datasheet's Allan curves, one chart per sensor.
+    pub charts: PassportCharts,
+    /// What is wrong with the form, by field.
+    pub errors: Vec<FieldError>,
+}
+
+/// One sentence on what each tool's file is for.
+fn about(tool: Tool) -> &'static str {
+    match tool {
+        Tool::Kalibr => "The IMU noise file Kalibr's camera–IMU calibration reads (OpenVINS reads the same keys).",
+        Tool::Vins => "The noise keys of a VINS-Mono / VINS-Fusion config (imu_utils writes the same).",
+        Tool::Matlab => "A MATLAB script that builds gyroparams and accelparams objects for imuSensor.",
+        Tool::GnssInsSim => "The imu_err dict gnss-ins-sim's IMU model takes, as Python.",
+        Tool::RosCov => "The covariances to put in each sensor_msgs/Imu message at the filter's rate.",
+    }
+}
+
+fn field_error(e: &PassportError) -> FieldError {
+    let field = match e {
+        PassportError::BadRate(_) => "rate",
+        PassportError::BadLevel(_) => "conservative",
+        PassportError::Empty => "datasheet",
+    };
+    FieldError {
+        field: field.into(),
+        message: e.to_string(),
+    }
+}
+
+/// The datasheet's model and rate, or the message for its field.
+fn read_datasheet(text: &str) -> Result<datasheet::Datasheet, FieldError> {
+    datasheet::read(text).map_err(|e| FieldError {
+        field: e.field().map_or("datasheet", |f| f).to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The passport view of `source` with the form's `opts`.
+pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportView {
+    let mut errors = Vec::new();
+    let sheet = match opts.datasheet.as_deref() {
+        Some(text) => read_datasheet(text).map_err(|e| errors.push(e)).ok(),
+        None => {
+            if opts.show == Shown::Datasheet {
+                errors.push(FieldError {
+                    field: "datasheet".into(),
+                    message: "datasheet: type at least one gyro or accelerometer figure".into(),
+                });
+            }
+            None
+        }
+    };
+    let shown = match (&sheet, opts.show) {
+        (Some(_), Shown::Datasheet) => Shown::Datasheet,
+        _ => Shown::Record,
+    };
+    let (model, default_rate) = match (shown, &sheet) {
+        (Shown::Datasheet, Some(d)) => (Some(&d.model), d.rate_hz),
+        _ => (source.model.as_ref(), None),
+    };
+    let popts = PassportOptions {
+        rate_hz: opts.rate_hz.or(default_rate),
+        conservative: opts.conservative,
+    };
+    let passport = model.and_then(|m| {
+        Passport::new(m, &popts)
+            .map_err(|e| errors.push(field_error(&e)))
+            .ok()
+    });
+    let mut caveats = if shown == Shown::Record {
+        source.notes.clone()
+    } else {
+        Vec::new()
+    };
+    let mut downloads = Vec::new();
+    if let Some(p) = &passport {
+        caveats.extend(p.caveats.iter().cloned());
+        for tool in Tool::ALL {
+            downloads.push(Download {
+                id: tool.name().into(),
+                file: tool.file_name().into(),
+                label: format!("{} ({})", tool.label(), tool.file_name()),
+                about: about(tool).into(),
+                mime: "text/plain",
+                text: tools::file(p, tool),
+            });
+        }
+        downloads.push(Download {
+            id: "passport".into(),
+            file: "passport.json".into(),
+            label: "Passport JSON (passport.json)".into(),
+            about: "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.".into(),
+            mime: "application/json",
+            text: json(p),
+        });
+    }
+    if let (Shown::Record, Some(v), Some(m)) = (shown, &source.virtual_gyro, &source.model) {
+        let vm = ImuModel {
+            gyro: Some(v.clone()),
+            ..m.clone()
+        };
+        if let Ok(p) = Passport::new(&vm, &popts) {
+            downloads.push(Download {
+                id: "virtual-kalibr".into(),
+                file: "imu-virtual-gyro.yaml".into(),
+                label: "Kalibr imu.yaml of the virtual gyro (imu-virtual-gyro.yaml)".into(),
+                about: "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.".into(),
+                mime: "text/plain",
+                text: tools::file(&p, Tool::Kalibr),
+            });
+        }
+    }
+    PassportView {
+        shown,
+        terms: passport.as_ref().map(terms_table),
+        tools: passport.as_ref().map(tools_table),
+        charts: charts(source, sheet.as_ref()),
+        passport,
+        downloads,
+        caveats,
+        errors,
+    }
+}
+
+/// A number of the passport: "value ± standard error" where it has one.
+fn num_cell(n: Option<&Num>) -> Cell {
+    match n {
+        Some(Num {
+            value,
+            std_err: Some(se),
+            ..
+        }) => Cell::measured(&Value {
+            value: *value,
+            std_err: *se,
+            basis: Basis::Fit,
+        }),
+        Some(n) => Cell::number(n.value),
+        None => Cell::missing(),
+    }
+}
+
+fn unit_cell(n: Option<&Num>) -> Cell {
+    n.map_or_else(Cell::missing, |n| Cell::text(n.unit))
+}
+
+/// Table "passport": a row per sensor and term.
+fn terms_table(p: &Passport) -> Table {
+    let rate = |f: Option<f64>| {
+        f.map_or_else(
+            || "no rate".into(),
+            |f| format!("{} Hz", gyroarray::format::number(f, 6)),
+        )
+    };
+    let mut t = Table::new(&[
+        "term".to_string(),
+        "IEEE 952".into(),
+        "IEEE 952 unit".into(),
+        "SI".into(),
+        "SI unit".into(),
+        format!("σ per sample at the log's rate ({})", rate(p.log_rate_hz)),
+        format!("σ per sample at the filter's rate ({})", rate(p.rate_hz)),
+        "per-sample unit".into(),
+        "per sample".into(),
+    ])
+    .captioned(format!(
+        "Noise passport: terms {}. Each term with one standard error where it was estimated.",
+        p.origin
+    ));
+    for s in &p.sensors {
+        // `gyro w_RS_S_x`, but `ADIS16448 gyro` alone where the channel names the sensor.
+        let what = if s.channel.contains(s.sensor.label()) {
+            s.channel.clone()
+        } else {
+            format!("{} {}", s.sensor.label(), s.channel)
+        };
+        for e in &s.terms {
+            let sample = e.per_sample_log.as_ref().or(e.per_sample_rate.as_ref());
+            t.row(vec![
+                Cell::text(format!("{what}: {} {}", e.symbol, e.name)),
+                num_cell(Some(&e.ieee)),
+                unit_cell(Some(&e.ieee)),
+                num_cell(Some(&e.si)),
+                unit_cell(Some(&e.si)),
+                num_cell(e.per_sample_log.as_ref()),
+                num_cell(e.per_sample_rate.as_ref()),
+                unit_cell(sample),
+                Cell::text(e.per_sample_formula),
+            ]);
+        }
+    }
+    t
+}
+
+/// Table "passport-tools": a row per tool and field.
+fn tools_table(p: &Passport) -> Table {
+    let mut t = Table::new(&["field", "tool", "value", "unit", "from our terms", "note"])
+        .captioned("Tool fields: each from the terms above by the formula given.");
+    for tf in &p.tools {
+        for f in &tf.fields {
+            t.row(vec![
+                Cell::text(f.name),
+                Cell::text(tf.tool.label()),
+                num_cell(f.value.as_ref()),
+                unit_cell(f.value.as_ref()),
+                Cell::text(f.formula),
+                Cell::text(f.note.clone().unwrap_or_default()),
+            ]);
+        }
+    }
+    t
+}
+
+/// τ (s) for a datasheet's curve without a record: 0.01 s to 10⁴ s, 4 per decade.
+fn default_taus() -> Vec<f64> {
+    (0..=24)
+        .map(|k: i32| libm::pow(10.0, -2.0 + f64::from(k) / 4.0))
+        .collect()
+}
+
+/// One Allan chart per sensor that the record or the datasheet has: the record's curve with
+/// its band, and the datasheet's implied curve √(N²/τ + (0.664·B)² + K²·τ/3) over it.
+fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> PassportCharts {
+    let mut out = PassportCharts::default();
+    for (id, sensor) in [
+        ("passport-gyro", Sensor::Gyro),
+        ("passport-accel", Sensor::Accelerometer),
+    ] {
+        let (unit, k) = chart_unit(sensor);
+        let record = source.curves.iter().find(|c| c.sensor == sensor);
+        let model = sheet.and_then(|d| match sensor {
+            Sensor::Gyro => d.model.gyro.as_ref(),
+            Sensor::Accelerometer => d.model.accel.as_ref(),
+        });
+        let mut curves: Vec<AllanCurveSpec> = record.map(|c| c.curve.clone()).into_iter().collect();
+        if let Some(m) =
+            model.filter(|m| m.white.or(m.bias_instability).or(m.random_walk).is_some())
+        {
+            let tau_s = record.map_or_else(default_taus, |c| c.curve.tau_s.clone());
+            let name = match &sheet.map(|d| &d.model.origin) {
+                Some(Origin::Datasheet(n)) => n.clone(),
+                _ => String::new(),
+            };
+            curves.push(AllanCurveSpec {
+                label: format!("datasheet ({name})"),
+                role: "theory".into(),
+                adev: tau_s.iter().map(|&t| m.adev(t) * k).collect(),
+                tau_s,
+                lo: Vec::new(),
+                hi: Vec::new(),
+                n: Vec::new(),
+            });
+        }
+        if curves.is_empty() {
+            continue;
+        }
+        let title = match sensor {
+            Sensor::Gyro => "Gyro Allan deviation",
+            Sensor::Accelerometer => "Accelerometer Allan deviation",
+        };
+        out.0.push((
+            id,
+            ChartSpec::Allan {
+                title: title.into(),
+                unit: unit.into(),
+                curves,
+                guides: Vec::new(),
+                markers: Vec::new(),
+            },
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+#[path = "passport_tests.rs"]
+mod tests;
