@@ -191,6 +191,7 @@ test('a unit the field does not take: a message naming the field and its units, 
   assert.match(message, /gyro\.angle_random_walk: unit '°\/h' is not allowed; give one of °\/√h, °\/√s/);
   assert.equal(await page.getAttribute('[data-ds="gyro.angle_random_walk"]', 'aria-invalid'), 'true');
   assert.equal(await shown(), 'record');
+  assert.equal(await page.inputValue('#passport-show'), 'record', 'the choice says what is shown');
   assert.equal(await page.textContent('table[data-result="passport"]'), before);
   assert.equal(await page.getAttribute('#passport-gyro', 'data-drawn'), 'true');
   assert.match(await page.textContent('#passport-status'), /imu0\.csv.*Not used: datasheet: gyro\.angle_random_walk/);
