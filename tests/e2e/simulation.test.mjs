@@ -123,8 +123,10 @@ test('after a run every chart canvas of the analysis has ink', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
   const ids = await page.$$eval('canvas', (cs) => cs.map((c) => c.id));
-  assert.deepEqual(ids.sort(), ['corr-allan', 'corr-paper', 'corr-truth', 'fig11', 'fig12', 'fig2', 'fig4', 'fig5a', 'fig5b', 'fig9', 'whatif-fig11', 'whatif-rf']);
-  for (const id of ids) {
+  assert.deepEqual(ids.sort(), ['corr-allan', 'corr-paper', 'corr-truth', 'fig11', 'fig12', 'fig2', 'fig4', 'fig5a', 'fig5b', 'fig9', 'passport-accel', 'passport-gyro', 'whatif-fig11', 'whatif-rf']);
+  // A simulation has gyros only: the passport's accelerometer chart is not shown.
+  assert.equal(await page.isHidden('figure[data-chart="passport-accel"]'), true);
+  for (const id of ids.filter((i) => i !== 'passport-accel')) {
     const inked = await inkedPixels(page, `#${id}`);
     assert.ok(inked > 2000, `${id}: only ${inked} non-white pixels`);
   }
