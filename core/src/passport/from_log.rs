@@ -12,7 +12,7 @@ use serde::Serialize;
 use super::{ImuModel, Origin, Sensor, SensorModel};
 use crate::analysis::allan::TauGrid;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::run::ChannelAnalysis;
+use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::analysis::summary::{summarize, ChannelSummary, SummaryError};
 use crate::io::choose::axis;
 use crate::record::{Record, Series};
@@ -86,9 +86,32 @@ fn identify_one(
 /// # Errors
 /// The Allan analysis refused the channel.
 pub fn log_gyro(gyros: &Record) -> Result<(Identified, Option<String>), FromLogError> {
-    let (mut gyro, others) = identify_one(gyros, Sensor::Gyro, None)?;
+    let (gyro, others) = identify_one(gyros, Sensor::Gyro, None)?;
+    Ok(with_left_out(gyro, &others))
+}
+
+/// [`log_gyro`] of a record already analysed as `run`: its first channel's Allan analysis
+/// is the run's (the same series and fit plan, see [`run_output`]), so it is not computed
+/// twice. `None` when the run has no channel.
+pub fn log_gyro_of_run(gyros: &Record, run: &RunAnalysis) -> Option<(Identified, Option<String>)> {
+    let first = run.channels.first()?;
+    let gyro = Identified {
+        model: run_output(first),
+        summary: first.output.summary.clone(),
+    };
+    let others: Vec<String> = gyros
+        .names()
+        .iter()
+        .filter(|n| **n != first.name)
+        .cloned()
+        .collect();
+    Some(with_left_out(gyro, &others))
+}
+
+/// `gyro` with the note that the `others` were left out, if any.
+fn with_left_out(mut gyro: Identified, others: &[String]) -> (Identified, Option<String>) {
     if others.is_empty() {
-        return Ok((gyro, None));
+        return (gyro, None);
     }
     let text = format!(
         "the files describe one gyro axis, {}; {} left out (choose one with --columns)",
@@ -96,7 +119,7 @@ pub fn log_gyro(gyros: &Record) -> Result<(Identified, Option<String>), FromLogE
         others.join(", ")
     );
     gyro.model.missing.push(text.clone());
-    Ok((gyro, Some(text)))
+    (gyro, Some(text))
 }
 
 /// The accelerometer of a log: the channel of `accels` (accelerometer channels in m/s²) on
@@ -215,5 +238,7 @@ mod tests {
         let (from_log, _) = identify_one(&rec, Sensor::Gyro, None).unwrap();
         assert_eq!(from_run, from_log.model);
         assert!(from_run.white.is_some());
+        let (of_run, note) = log_gyro_of_run(&rec, &run).unwrap();
+        assert_eq!((of_run, note), log_gyro(&rec).unwrap());
     }
 }

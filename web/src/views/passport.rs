@@ -114,14 +114,9 @@ pub fn of_log(
     accels: Result<Option<Record>, String>,
     run: &RunAnalysis,
 ) -> PassportSource {
-    let (gyro, _) = match from_log::log_gyro(gyros) {
-        Ok(g) => g,
-        Err(e) => {
-            return PassportSource {
-                notes: vec![format!("No passport: the gyro {e}.")],
-                ..PassportSource::default()
-            }
-        }
+    // The run has analysed the record's first channel as `gyroarray export` does.
+    let Some((gyro, _)) = from_log::log_gyro_of_run(gyros, run) else {
+        return PassportSource::default();
     };
     let mut notes = Vec::new();
     let mut curves = vec![record_curve(
