@@ -190,14 +190,7 @@ pub(crate) fn identify(args: &IdentifyArgs) -> Result<(), String> {
                 s.bias_drift_deg_h,
                 s.bias_drift_tau_s
             );
-            let tau = &id.model.tau_s;
-            say!(
-                "  fit over τ = {} to {} s ({} points): {}",
-                tau[0],
-                tau[tau.len() - 1],
-                tau.len(),
-                id.verdict()
-            );
+            say!("  {}", s.fit_statement());
             for u in &s.best.unresolved {
                 say!("  note: {u}");
             }

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use gyroarray::analysis::identify::TauRange;
 use gyroarray::analysis::measure::Value;
 use gyroarray::analysis::run::{self, ChannelAnalysis, ModelChoice, RunAnalysis};
 use gyroarray::format::{number, value_se, TextTable};
@@ -30,6 +31,13 @@ pub(crate) struct Args {
     /// Sample rate (Hz) of a file without a time column (default: the config's, if given).
     #[arg(long)]
     rate: Option<f64>,
+    /// Fit every output's noise terms only to the Allan points with τ ≥ this (s), as
+    /// `identify --tau-min` does.
+    #[arg(long, allow_negative_numbers = true)]
+    tau_min: Option<f64>,
+    /// Fit only the Allan points with τ ≤ this (s), as `identify --tau-max` does.
+    #[arg(long, allow_negative_numbers = true)]
+    tau_max: Option<f64>,
     /// Print the analysis as JSON instead of tables.
     #[arg(long)]
     json: bool,
@@ -65,7 +73,11 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             typed_rrw_deg_h_rt_h: args.rrw,
         },
     };
-    let analysis = run::analyse(rec, choice).map_err(|e| e.to_string())?;
+    let range = TauRange {
+        min_s: args.tau_min,
+        max_s: args.tau_max,
+    };
+    let analysis = run::analyse_in(rec, choice, range).map_err(|e| e.to_string())?;
     if args.json {
         let mut v = serde_json::to_value(&analysis).expect("the analysis serializes");
         if !data.report.gaps.is_empty() {
@@ -93,7 +105,7 @@ fn terms_row(label: &str, a: &ChannelAnalysis) -> Vec<String> {
         measured(Some(&o.bias_drift_deg_h)),
         measured(o.rrw_deg_h_rt_h.as_ref()),
         measured(a.bias_instability_deg_h.as_ref()),
-        number(a.noise_density_deg_s_rt_hz, 4),
+        measured(Some(&a.noise_density_deg_s_rt_hz)),
     ]
 }
 
@@ -133,7 +145,7 @@ fn text(a: &RunAnalysis) -> String {
         measured(Some(&s.bias_drift_deg_h)),
         measured(s.rrw_deg_h_rt_h.as_ref()),
         measured(s.bias_instability_deg_h.as_ref()),
-        number(s.noise_density_deg_s_rt_hz, 4),
+        measured(Some(&s.noise_density_deg_s_rt_hz)),
         "1".into(),
         "1".into(),
         "1".into(),

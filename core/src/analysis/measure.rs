@@ -8,8 +8,8 @@ use serde::Serialize;
 
 use super::AnalysisError;
 use crate::analysis::allan::{oadev_edf, AllanCurve, NoiseType, TauGrid};
-use crate::analysis::identify::{Estimate, FitPlan, Method};
-use crate::analysis::summary::{summarize, ChannelSummary};
+use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange};
+use crate::analysis::summary::{summarize_in, ChannelSummary};
 use crate::fusion::combine::Combiner;
 use crate::fusion::FusionMethod;
 use crate::model::ArrayModel;
@@ -150,7 +150,16 @@ pub(crate) fn plan_for(model: &ArrayModel) -> FitPlan {
 /// Allan deviation (octave grid), both identifications and the Allan minimum of `y`, with
 /// `plan` from [`plan`] for its length and period.
 pub(crate) fn analyse(y: Series<'_>, plan: &FitPlan) -> Result<Output, AnalysisError> {
-    let summary = summarize(y, &GRID, plan)?;
+    analyse_in(y, plan, TauRange::default())
+}
+
+/// [`analyse`] with the noise-term fit over the τ of `range` ([`summarize_in`]).
+pub(crate) fn analyse_in(
+    y: Series<'_>,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<Output, AnalysisError> {
+    let summary = summarize_in(y, &GRID, plan, range)?;
     let curve = &summary.allan;
     let k = curve
         .tau_s

@@ -41,6 +41,9 @@ pub enum AnalysisError {
     /// A combined output is not a valid series (a sample beyond ±1e100).
     #[error(transparent)]
     Record(#[from] crate::record::RecordError),
+    /// The τ range of the noise-term fits does not fit the record.
+    #[error(transparent)]
+    TauRange(#[from] run::TauRangeError),
     /// One channel of a run could not be analysed.
     #[error("{name}: {error}")]
     Channel {

@@ -34,6 +34,7 @@
 //! ```
 
 pub mod fft;
+pub mod level;
 #[cfg(test)]
 mod tests;
 
@@ -255,6 +256,23 @@ pub fn welch(y: Series<'_>, nperseg: Option<usize>) -> Result<Psd, PsdError> {
 /// # Errors
 /// A band outside 0 ≤ lo < hi ≤ Nyquist, a band with no bin, or a malformed `psd`.
 pub fn noise_density(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<f64, PsdError> {
+    let in_band = &psd.psd[band(psd, band_hz)?];
+    Ok(libm::sqrt(
+        in_band.iter().sum::<f64>() / in_band.len() as f64,
+    ))
+}
+
+/// Number of bins [`noise_density`] averages over `band_hz` of `psd`.
+///
+/// # Errors
+/// As [`noise_density`].
+pub fn band_bins(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<usize, PsdError> {
+    band(psd, band_hz).map(|r| r.len())
+}
+
+/// The indices of the bins with lo ≤ f ≤ hi (the default band of [`noise_density`] when
+/// `band_hz` is `None`), checked.
+fn band(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<core::ops::Range<usize>, PsdError> {
     if psd.freq_hz.len() < 2 || psd.freq_hz.len() != psd.psd.len() {
         return Err(PsdError::MalformedPsd);
     }
@@ -268,21 +286,15 @@ pub fn noise_density(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<f64, PsdE
             nyquist_hz,
         });
     }
-    let in_band: Vec<f64> = psd
-        .freq_hz
-        .iter()
-        .zip(&psd.psd)
-        .filter(|(f, _)| **f >= lo_hz && **f <= hi_hz)
-        .map(|(_, &p)| p)
-        .collect();
-    if in_band.is_empty() {
-        return Err(PsdError::EmptyBand {
+    // The frequencies increase, so the bins inside form one run.
+    let start = psd.freq_hz.iter().position(|f| *f >= lo_hz);
+    let end = psd.freq_hz.iter().rposition(|f| *f <= hi_hz);
+    match (start, end) {
+        (Some(a), Some(b)) if a <= b => Ok(a..b + 1),
+        _ => Err(PsdError::EmptyBand {
             lo_hz,
             hi_hz,
             df_hz,
-        });
+        }),
     }
-    Ok(libm::sqrt(
-        in_band.iter().sum::<f64>() / in_band.len() as f64,
-    ))
 }

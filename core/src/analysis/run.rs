@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use super::array_fit;
 use super::correlation::{self, CorrelationError, Estimate};
-use super::identify::FitPlan;
+use super::identify::{FitPlan, TauRange};
 use super::measure::{self, mean_of, Output, Value};
 use super::psd::{self, Psd};
 use super::AnalysisError;
@@ -36,6 +36,9 @@ use crate::model::ArrayModel;
 use crate::record::{Record, Series};
 use crate::units;
 use nalgebra::{DMatrix, DVector};
+
+pub mod range;
+pub use range::TauRangeError;
 
 /// Iterations of P_k and K_k kept for Figure 2.
 pub const GAIN_TRACE_LEN: usize = 100;
@@ -120,8 +123,10 @@ pub struct ChannelAnalysis {
     pub output: Output,
     /// Bias instability from the weighted fit, °/h, where it resolves it.
     pub bias_instability_deg_h: Option<Value>,
-    /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz.
-    pub noise_density_deg_s_rt_hz: f64,
+    /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
+    /// with its standard error from the Welch estimator's degrees of freedom
+    /// ([`psd::level`]).
+    pub noise_density_deg_s_rt_hz: Value,
     /// The Welch PSD.
     pub psd: Psd,
 }
@@ -139,8 +144,8 @@ pub struct SingleGyro {
     pub rrw_deg_h_rt_h: Option<Value>,
     /// Mean bias instability, °/h (`None` if any gyro's is unresolved).
     pub bias_instability_deg_h: Option<Value>,
-    /// Mean noise density, °/s/√Hz.
-    pub noise_density_deg_s_rt_hz: f64,
+    /// Mean noise density, °/s/√Hz (its standard error with the ARW correlations).
+    pub noise_density_deg_s_rt_hz: Value,
     /// What the standard errors of the means assume about the gyros' correlation.
     pub std_err_basis: String,
 }
@@ -266,20 +271,21 @@ fn by_name<S: Serializer>(channels: &[ChannelAnalysis], s: S) -> Result<S::Ok, S
     map.end()
 }
 
-/// Allan curve (octave grid), noise terms, Allan minimum and Welch noise density of `y`, with
-/// the record's fit `plan`.
+/// Allan curve (octave grid), noise terms (fitted over `range`), Allan minimum and Welch noise
+/// density of `y`, with the record's fit `plan`.
 fn analyse_channel(
     name: &str,
     y: Series<'_>,
     plan: &FitPlan,
+    range: TauRange,
 ) -> Result<ChannelAnalysis, AnalysisError> {
     let channel = |error: AnalysisError| AnalysisError::Channel {
         name: name.to_string(),
         error: Box::new(error),
     };
-    let output = measure::analyse(y, plan).map_err(channel)?;
+    let output = measure::analyse_in(y, plan, range).map_err(channel)?;
     let psd = psd::welch(y, None).map_err(|e| channel(e.into()))?;
-    let noise_density = psd::noise_density(&psd, None).map_err(|e| channel(e.into()))?;
+    let nd = psd::level::noise_density_with_error(y, &psd, None).map_err(|e| channel(e.into()))?;
     Ok(ChannelAnalysis {
         name: name.to_string(),
         bias_instability_deg_h: output
@@ -289,7 +295,11 @@ fn analyse_channel(
             .as_ref()
             .map(measure::value),
         output,
-        noise_density_deg_s_rt_hz: noise_density,
+        noise_density_deg_s_rt_hz: Value {
+            value: nd.value,
+            std_err: nd.std_err,
+            basis: measure::Basis::Welch,
+        },
         psd,
     })
 }
@@ -308,11 +318,6 @@ fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> Sing
     let pick = |f: &dyn Fn(&ChannelAnalysis) -> Option<Value>| -> Vec<Option<Value>> {
         channels.iter().map(f).collect()
     };
-    let nd = channels
-        .iter()
-        .map(|c| c.noise_density_deg_s_rt_hz)
-        .sum::<f64>()
-        / n as f64;
     SingleGyro {
         gyros: n,
         arw_deg_rt_h: mean_of(&pick(&|c| c.output.arw_deg_rt_h), &arw_corr),
@@ -321,7 +326,11 @@ fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> Sing
         rrw_deg_h_rt_h: mean_of(&pick(&|c| c.output.rrw_deg_h_rt_h), &rrw_corr),
         // Bias instability has no correlation in the model: its means assume independence.
         bias_instability_deg_h: mean_of(&pick(&|c| c.bias_instability_deg_h), &identity),
-        noise_density_deg_s_rt_hz: nd,
+        noise_density_deg_s_rt_hz: mean_of(
+            &pick(&|c| Some(c.noise_density_deg_s_rt_hz)),
+            &arw_corr,
+        )
+        .expect("every output has a noise density"),
         std_err_basis: match model {
             Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
             None => "independent gyros (there is no model of their correlation)".into(),
@@ -600,12 +609,13 @@ fn combined(
     estimated: Option<&EstimatedModel>,
     single: &SingleGyro,
     plan: &FitPlan,
+    range: TauRange,
 ) -> Result<Combiners, AnalysisError> {
     let rate = record.sample_rate_hz();
     let n = record.gyros();
     let analyse_output = |method: FusionMethod, label: &str, series: Vec<f64>| {
         let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
-        let analysis = analyse_channel(label, y, plan)?;
+        let analysis = analyse_channel(label, y, plan, range)?;
         let ratio = |s: &Option<Value>, o: &Option<Value>| match (s, o) {
             (Some(s), Some(v)) if v.value > 0.0 => Some(s.ratio(v)),
             _ => None,
@@ -698,24 +708,48 @@ fn combined(
     }
 }
 
-/// Analyses `record` (see the module docs), with the filter's model from `choice`.
+/// Analyses `record` (see the module docs), with the filter's model from `choice`: [`analyse_in`]
+/// over every τ.
 ///
-/// Notes, in this order: the terms not resolved for the first channel and for the Kalman
-/// virtual gyro, the correlation estimates that failed, why there is no fusion, and, for a
+/// # Errors
+/// As [`analyse_in`].
+pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, AnalysisError> {
+    analyse_in(record, choice, TauRange::default())
+}
+
+/// Analyses `record` (see the module docs), with the filter's model from `choice` and every
+/// output's noise terms fitted over the Allan points in `range` (the range `gyroarray identify
+/// --tau-min/--tau-max` fits; the read-outs, the Allan minimum and the correlation estimates
+/// use the whole curve). An identified model is built from the terms of that fit.
+///
+/// Notes, in this order: the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
+/// of every channel and of the Kalman virtual gyro whose model does not fit, the terms not
+/// resolved for the first channel and for the Kalman virtual gyro, the correlation estimates that failed, why there is no fusion, and, for a
 /// record with gaps, how they were handled (every estimate uses the gap-free stretches; the
 /// combiners' rule is [`combine::ACROSS_GAPS`]).
 ///
 /// # Errors
-/// A channel or a combined output that cannot be analysed (too short a record, a constant
-/// channel), or a model the filter refuses.
-pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, AnalysisError> {
+/// A τ range that does not fit the record's Allan curve ([`TauRangeError`], naming the
+/// field), a channel or a combined output that cannot be analysed (too short a record, a
+/// constant channel), or a model the filter refuses.
+pub fn analyse_in(
+    record: &Record,
+    choice: ModelChoice<'_>,
+    range: TauRange,
+) -> Result<RunAnalysis, AnalysisError> {
     let rate = record.sample_rate_hz();
     // The channels, the combined outputs and the paper method's channel analyses are all
     // octave curves of series of this length, period and gaps: one fit plan serves every fit.
     let plan = measure::plan_of(record);
+    let taus: Vec<f64> = plan
+        .cluster_sizes()
+        .iter()
+        .map(|&m| m as f64 * record.period_s())
+        .collect();
+    range::check(range, &taus)?;
     let channels: Vec<ChannelAnalysis> = record
         .series()
-        .map(|(name, y)| analyse_channel(name, y, &plan))
+        .map(|(name, y)| analyse_channel(name, y, &plan, range))
         .collect::<Result<_, _>>()?;
     let estimates = (record.gyros() >= 2).then(|| {
         let mut paper = correlation::paper_method_with(record, &plan);
@@ -758,6 +792,7 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
             estimated.as_ref(),
             &single,
             &plan,
+            range,
         )?;
         if c.kalman.is_none() {
             fusion_notes.push(match c.olc {
@@ -783,6 +818,19 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
         }
     });
     let mut notes = Vec::new();
+    let kalman = combined
+        .as_ref()
+        .and_then(|c| c.kalman.as_ref())
+        .map(|k| ("virtual gyro", &k.analysis.output));
+    for (name, o) in channels
+        .iter()
+        .map(|c| (c.name.as_str(), &c.output))
+        .chain(kalman)
+    {
+        if !o.summary.noise.fit_summary.adequate {
+            notes.push(format!("{name}: {}", o.summary.fit_statement()));
+        }
+    }
     let watched = channels
         .first()
         .map(|c| ("gyro 1", &c.output))

@@ -38,6 +38,23 @@ pub struct ChannelSummary {
     pub bias_drift_tau_s: f64,
 }
 
+impl ChannelSummary {
+    /// The fit's τ range and its verdict in words ([`Identification::verdict`]): "fit over
+    /// τ = a to b s (n points): …", as `gyroarray identify` prints it and the run's notes
+    /// carry it.
+    pub fn fit_statement(&self) -> String {
+        let tau = &self.noise.model.tau_s;
+        match (tau.first(), tau.last()) {
+            (Some(a), Some(b)) => format!(
+                "fit over τ = {a} to {b} s ({} points): {}",
+                tau.len(),
+                self.noise.verdict()
+            ),
+            _ => self.noise.verdict(),
+        }
+    }
+}
+
 fn prefer(fit: Option<Estimate>, readout: Option<Estimate>) -> Option<Estimate> {
     fit.or(readout)
 }

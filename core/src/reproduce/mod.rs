@@ -96,6 +96,10 @@ impl From<AnalysisError> for ReproduceError {
             AnalysisError::Correlation(e) => ReproduceError::Correlation(e),
             AnalysisError::Record(e) => ReproduceError::Record(e),
             AnalysisError::Channel { error, .. } => ReproduceError::from(*error),
+            // The reproductions fit every τ: they never give a range.
+            AnalysisError::TauRange(_) => {
+                ReproduceError::Unsupported("a τ range (the paper's analyses fit every τ)")
+            }
         }
     }
 }

@@ -156,8 +156,8 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
     let mut levels = Vec::new();
     if let Some(g) = run.channels.first() {
         levels.push(LevelSpec {
-            value: g.noise_density_deg_s_rt_hz,
-            label: format!("{}: {:.4}", g.name, g.noise_density_deg_s_rt_hz),
+            value: g.noise_density_deg_s_rt_hz.value,
+            label: format!("{}: {:.4}", g.name, g.noise_density_deg_s_rt_hz.value),
             role: "gyro:0".into(),
         });
     }
@@ -169,7 +169,7 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
                 .map(|c| curve(&c.analysis, role_of(c).into())),
         );
         if let Some(k) = &combined.kalman {
-            let nd = k.analysis.noise_density_deg_s_rt_hz;
+            let nd = k.analysis.noise_density_deg_s_rt_hz.value;
             levels.push(LevelSpec {
                 value: nd,
                 label: format!("virtual gyro: {nd:.4}"),

@@ -22,7 +22,7 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
         Cell::measured(&o.bias_drift_deg_h),
         Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
         Cell::maybe_measured(a.bias_instability_deg_h.as_ref()),
-        Cell::number(a.noise_density_deg_s_rt_hz),
+        Cell::measured(&a.noise_density_deg_s_rt_hz),
     ]
 }
 
@@ -62,7 +62,7 @@ pub(super) fn noise_terms(run: &RunAnalysis) -> Table {
         Cell::measured(&s.bias_drift_deg_h),
         Cell::maybe_measured(s.rrw_deg_h_rt_h.as_ref()),
         Cell::maybe_measured(s.bias_instability_deg_h.as_ref()),
-        Cell::number(s.noise_density_deg_s_rt_hz),
+        Cell::measured(&s.noise_density_deg_s_rt_hz),
         Cell::number(1.0),
         Cell::number(1.0),
         Cell::number(1.0),

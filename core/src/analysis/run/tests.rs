@@ -4,6 +4,7 @@ use crate::model::config::PerGyro;
 use crate::sim::simulate;
 
 mod gaps;
+mod range;
 
 fn small(rho: f64, gyros: usize) -> ArrayModel {
     let mut c = crate::model::presets::table1(rho);
@@ -26,7 +27,7 @@ fn the_run_is_its_parts() {
         assert_eq!(c.output, alone);
         let p = psd::welch(y, None).unwrap();
         assert_eq!(
-            c.noise_density_deg_s_rt_hz,
+            c.noise_density_deg_s_rt_hz.value,
             psd::noise_density(&p, None).unwrap()
         );
     }
@@ -44,8 +45,8 @@ fn the_run_is_its_parts() {
         mean(|c| c.output.bias_drift_deg_h.value)
     );
     assert_eq!(
-        s.noise_density_deg_s_rt_hz,
-        mean(|c| c.noise_density_deg_s_rt_hz)
+        s.noise_density_deg_s_rt_hz.value,
+        mean(|c| c.noise_density_deg_s_rt_hz.value)
     );
     // The combiners' series are the fusion module's, and their RF is the ratio of RRWs.
     let combined = run.combined.as_ref().unwrap();

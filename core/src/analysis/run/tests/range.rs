@@ -1,0 +1,116 @@
+//! The run's τ range: the fit identify makes over it, checked bounds, and the fit's verdict
+//! in the notes.
+
+use super::*;
+use crate::analysis::allan::{oadev, TauGrid};
+use crate::analysis::identify::identify_in;
+
+/// White rate noise with a sinusoid of period 20 s on it: an Allan curve with a bump the
+/// five-term model cannot follow (nor a Gauss–Markov term), at 10 Hz for 2 h.
+fn bumpy() -> Record {
+    let model = small(0.0, 1);
+    let white = crate::sim::simulate(&model);
+    let rate = 10.0;
+    let y: Vec<f64> = white.channels()[0]
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v + 0.05 * libm::sin(2.0 * core::f64::consts::PI * i as f64 / (20.0 * rate)))
+        .collect();
+    Record::new(rate, vec!["bumpy".into()], vec![y]).unwrap()
+}
+
+#[test]
+fn a_tau_range_fits_every_output_as_identify_does() {
+    let model = small(-0.1, 3);
+    let rec = simulate(&model);
+    let range = TauRange {
+        min_s: Some(1.0),
+        max_s: Some(200.0),
+    };
+    let run = analyse_in(&rec, ModelChoice::Simulated(&model), range).unwrap();
+    let plan = measure::plan_of(&rec);
+    for (c, (_, y)) in run.channels.iter().zip(rec.series()) {
+        let curve = oadev(y, &TauGrid::Octave).unwrap();
+        let id = identify_in(&curve, &plan, range).unwrap();
+        assert_eq!(c.output.summary.noise, id, "{}", c.name);
+        let tau = &id.model.tau_s;
+        assert!(tau[0] >= 1.0 && *tau.last().unwrap() <= 200.0, "{tau:?}");
+    }
+    // The combined outputs are fitted over the same range.
+    for c in run.combined.as_ref().unwrap().all() {
+        assert_eq!(c.analysis.output.summary.noise.tau_range, range);
+    }
+    // The whole range is the plain analysis.
+    assert_eq!(
+        analyse_in(&rec, ModelChoice::Simulated(&model), TauRange::default()).unwrap(),
+        analyse(&rec, ModelChoice::Simulated(&model)).unwrap()
+    );
+}
+
+#[test]
+fn a_bad_range_is_refused_naming_its_field() {
+    let model = small(-0.1, 2);
+    let rec = simulate(&model);
+    let cases = [
+        (Some(-1.0), None, "tau_min"),
+        (None, Some(0.0), "tau_max"),
+        (Some(10.0), Some(5.0), "tau_min"),
+        (Some(1e6), None, "tau_min"),
+        (None, Some(1e-3), "tau_max"),
+    ];
+    for (min_s, max_s, field) in cases {
+        let range = TauRange { min_s, max_s };
+        match analyse_in(&rec, ModelChoice::Simulated(&model), range) {
+            Err(AnalysisError::TauRange(e)) => {
+                assert_eq!(e.field(), field, "{range:?}");
+                assert!(e.to_string().starts_with(field), "{e}");
+            }
+            other => panic!("{range:?}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_model_that_does_not_fit_is_said_in_the_notes_with_identify_s_words() {
+    let rec = bumpy();
+    let choice = ModelChoice::Identify {
+        sqrt_q_omega_deg_h_rt_s: 11_500.0,
+        typed_rrw_deg_h_rt_h: None,
+    };
+    let run = analyse(&rec, choice).unwrap();
+    let s = &run.channels[0].output.summary;
+    assert!(!s.noise.fit_summary.adequate, "{}", s.noise.verdict());
+    let note = format!("bumpy: {}", s.fit_statement());
+    assert!(
+        note.contains("the five-term model does not fit (χ²/dof = "),
+        "{note}"
+    );
+    assert!(run.notes.contains(&note), "{:?}", run.notes);
+    // On a range where the model fits, the notes hold no verdict.
+    let fitting = TauRange {
+        min_s: None,
+        max_s: Some(2.0),
+    };
+    let ok = analyse_in(&rec, choice, fitting).unwrap();
+    let s = &ok.channels[0].output.summary;
+    assert!(s.noise.fit_summary.adequate, "{}", s.noise.verdict());
+    assert!(
+        !ok.notes.iter().any(|n| n.contains("model does not fit")),
+        "{:?}",
+        ok.notes
+    );
+}
+
+#[test]
+fn the_noise_density_carries_its_welch_standard_error() {
+    let model = small(-0.1, 2);
+    let rec = simulate(&model);
+    let run = analyse(&rec, ModelChoice::Simulated(&model)).unwrap();
+    for (c, (_, y)) in run.channels.iter().zip(rec.series()) {
+        let p = psd::welch(y, None).unwrap();
+        let nd = psd::level::noise_density_with_error(y, &p, None).unwrap();
+        assert_eq!(c.noise_density_deg_s_rt_hz.std_err, nd.std_err);
+        assert_eq!(c.noise_density_deg_s_rt_hz.basis, measure::Basis::Welch);
+        assert!(nd.std_err > 0.0 && nd.std_err < 0.1 * nd.value, "{nd:?}");
+    }
+}
