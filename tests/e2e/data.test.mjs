@@ -75,7 +75,7 @@ test('the page shows the numbers `gyroarray analyse` prints for the same file', 
   for (const name of ['gyro_1', 'gyro_2', 'gyro_3']) {
     const ch = cli.channels[name];
     assert.deepEqual(cells[name].slice(0, 3), [ch.arw_deg_rt_h.value, ch.bias_drift_deg_h.value, ch.rrw_deg_h_rt_h.value], name);
-    assert.equal(cells[name][4], ch.noise_density_deg_s_rt_hz, name);
+    assert.equal(cells[name][4], ch.noise_density_deg_s_rt_hz.value, name);
   }
   for (const key of ['kalman', 'olc', 'mean']) {
     const c = cli.combined[key];

@@ -253,11 +253,17 @@ struct DataOptions {
     /// absent): the file's default.
     #[serde(default)]
     topics: String,
+    /// Fit the noise terms only to the Allan points with τ ≥ this (s).
+    #[serde(default)]
+    tau_min: Option<f64>,
+    /// Fit them only to the points with τ ≤ this (s).
+    #[serde(default)]
+    tau_max: Option<f64>,
 }
 
 /// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, ROS bag or ULog), then analyses it
 /// like a simulated run, with `options` as JSON (`DataOptions`: `name`, `rate_hz`,
-/// `drop_rows`, `sqrt_q_omega`, `columns`, `units`, `typed_rrw`, `topics`). The filter runs
+/// `drop_rows`, `sqrt_q_omega`, `columns`, `units`, `typed_rrw`, `topics`, `tau_min`, `tau_max`: the noise terms' fit range). The filter runs
 /// on a model identified from the record itself (each gyro's ARW and RRW from its Allan
 /// curve, ρ from the Allan covariance), with the typed RRW for gyros whose RRW the log does
 /// not resolve. Returns JSON `{"view": {...as analyse...}, "summary": {...table
@@ -355,7 +361,11 @@ fn analysed(o: &DataOptions, loaded: &gyroarray::io::input::Loaded) -> Result<St
         sqrt_q_omega_deg_h_rt_s: o.sqrt_q_omega,
         typed_rrw_deg_h_rt_h: o.typed_rrw,
     };
-    let run = run::analyse(record, choice).map_err(js)?;
+    let range = gyroarray::analysis::identify::TauRange {
+        min_s: o.tau_min,
+        max_s: o.tau_max,
+    };
+    let run = run::analyse_in(record, choice, range).map_err(js)?;
     let summary = views::data_summary(&o.name, loaded, &run);
     let view = views::page_view(record, run).map_err(js)?;
     Ok(

@@ -197,6 +197,19 @@ pub enum ChartSpec {
         /// Curves.
         curves: Vec<RfCurveSpec>,
     },
+    /// A fit's residuals in standard errors against τ, with the ±2 lines.
+    Residuals {
+        /// Title.
+        title: String,
+        /// Legend text.
+        label: String,
+        /// Role name.
+        role: String,
+        /// τ (s).
+        tau_s: Vec<f64>,
+        /// Residuals, standard errors.
+        residual_sigma: Vec<f64>,
+    },
     /// A correlation matrix with its numbers.
     Heatmap {
         /// Title.
@@ -378,6 +391,22 @@ pub fn render<DB: DrawingBackend>(
                 .collect();
             charts::theory::draw_theory(area, title, &curves)
         }
+        ChartSpec::Residuals {
+            title,
+            label,
+            role: r,
+            tau_s,
+            residual_sigma,
+        } => charts::residuals::draw_residuals(
+            area,
+            &charts::residuals::ResidualChart {
+                title,
+                label,
+                role: role(r),
+                tau_s,
+                residual_sigma,
+            },
+        ),
         ChartSpec::Heatmap {
             title,
             n,
@@ -495,6 +524,7 @@ mod tests {
             r#"{"kind":"covtrace","title":"C","dt_s":0.01,"p_unit":"(°/s)²","p":[{"label":"P11","role":"series:0","values":[1,2,3]}],"k":[{"label":"K1","role":"series:0","values":[0.5,0.4,0.4]}]}"#,
             r#"{"kind":"theory","title":"Th","curves":[{"rho":-0.1,"n":[1,2,3],"rf":[1,1.5,1.9]}]}"#,
             r#"{"kind":"heatmap","title":"H","n":2,"values":[1,0.3,0.3,1],"decimals":2}"#,
+            r#"{"kind":"residuals","title":"R","label":"g","role":"gyro:0","tau_s":[0.1,0.2,0.4],"residual_sigma":[0.5,-1,2.5]}"#,
         ];
         for json in specs {
             let spec: ChartSpec = serde_json::from_str(json).unwrap();

@@ -3,6 +3,7 @@
 import { run } from './compute.js';
 import { table } from './render.js';
 import { showAnalysis } from './sim-section.js';
+import { showResolution } from './model-section.js';
 
 let file = null;
 // The channels of the file last read, as the core listed them; null until a file is read.
@@ -40,6 +41,17 @@ async function analyse(form, status) {
       return;
     }
   }
+  const tau = {};
+  for (const key of ['tau_min', 'tau_max']) {
+    const e = form.querySelector(`[data-err="${key}"]`);
+    e.textContent = '';
+    const text = form.querySelector(`#data-${key.replace('_', '-')}`).value.trim();
+    tau[key] = text === '' ? null : Number(text);
+    if (text !== '' && Number.isNaN(tau[key])) {
+      e.textContent = `${key}: a number of seconds, or empty`;
+      return;
+    }
+  }
   let chosenTopics = '';
   if (topics) {
     chosenTopics = [...form.querySelectorAll('#data-topics input:checked')].map((c) => c.value).join(',');
@@ -74,7 +86,7 @@ async function analyse(form, status) {
   };
   const t0 = performance.now();
   try {
-    const options = { name: file.name, rate_hz: rate, drop_rows: form.querySelector('#data-drop').checked, sqrt_q_omega: sqrtQ, columns, units, typed_rrw: rrw, topics: chosenTopics };
+    const options = { name: file.name, rate_hz: rate, drop_rows: form.querySelector('#data-drop').checked, sqrt_q_omega: sqrtQ, columns, units, typed_rrw: rrw, topics: chosenTopics, ...tau };
     // The worker reads the file a piece at a time; only the samples enter its memory.
     const r = await run({ kind: 'file', file, options }, 'main', [], onProgress);
     bar.hidden = true;
@@ -88,6 +100,7 @@ async function analyse(form, status) {
     topicsRead = chosenTopics;
     showAnalysis(r.view, `your file ${file.name}`);
     table('data-summary', r.summary);
+    showResolution(r.view);
     showChannels(form, r.read, r.channels);
     const rec = r.view.analysis.record;
     status.textContent = `Read ${rec.gyros} channel(s) × ${rec.samples.toLocaleString('en')} samples and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`;
@@ -97,6 +110,8 @@ async function analyse(form, status) {
     status.classList.add('error');
     status.textContent = `${file.name}: ${e.message} (the results shown before are kept).`;
     if (/sample rate/.test(e.message)) err.textContent = e.message;
+    const field = /^tau_(min|max)/.exec(e.message);
+    if (field) form.querySelector(`[data-err="${field[0]}"]`).textContent = e.message;
   }
 }
 

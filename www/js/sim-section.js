@@ -6,6 +6,7 @@ import { cancel, onBusy, run } from './compute.js';
 import { download, draw, table } from './render.js';
 import { computed, computedAll } from './stale.js';
 import { withPageParams } from './url-state.js';
+import { showModels, showResolution } from './model-section.js';
 
 const form = document.getElementById('sim-form');
 const status = document.getElementById('sim-status');
@@ -67,6 +68,8 @@ export function showAnalysis(v, source) {
   inputNote.textContent = v.input_note ?? '';
   inputNote.hidden = !v.input_note;
   computedAll(null);
+  showModels(v);
+  showResolution(null);
   const bar = document.getElementById('noise-exports');
   const why = Object.assign(document.createElement('span'), {
     className: 'hint',

@@ -28,6 +28,8 @@ use crate::catalogue::{name_traits, Catalogue};
 use crate::model::ArrayModel;
 use crate::units;
 
+pub mod resolution;
+
 /// The term to plan for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PlanTerm {

@@ -40,6 +40,7 @@ pub mod covtrace;
 pub mod freqresp;
 pub mod heatmap;
 pub mod psd;
+pub mod residuals;
 pub mod theory;
 pub mod timeseries;
 

@@ -4,6 +4,7 @@
 //! without a browser.
 
 mod figures;
+mod model;
 pub mod reproduce;
 mod table;
 mod tables;
@@ -18,6 +19,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 pub use figures::{figure4, gain_views};
+pub use model::{model_view, ModelView};
 pub use table::{Cell, Table};
 pub use tables::{data_summary, monte_carlo};
 pub use whatif::{what_if, WhatIfView};
@@ -133,6 +135,8 @@ pub struct PageView {
     /// Kalibr `imu.yaml` files of the first gyro and of the virtual gyro, where their ARW and
     /// RRW are resolved.
     pub exports: Vec<Export>,
+    /// Each channel's identified model over its data, and what the record resolves.
+    pub model: ModelView,
     /// A warning that the record holds more than noise (a simulated input that is not zero),
     /// for the Allan and noise figures.
     pub input_note: Option<String>,
@@ -204,6 +208,7 @@ pub fn page_view(record: &Record, run: RunAnalysis) -> Result<PageView, String> 
         noise_terms: tables::noise_terms(&run),
         gain: run.gain.as_ref().map(tables::gain),
         correlation: tables::correlation(&run),
+        model: model::model_view(&run),
         analysis: run,
         charts,
         exports,
