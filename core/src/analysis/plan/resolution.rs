@@ -51,7 +51,9 @@ fn name(term: PlanTerm) -> &'static str {
 }
 
 fn hours(s: f64) -> String {
-    if s < 3600.0 {
+    if s < 60.0 {
+        format!("{} s", sig(s, 2))
+    } else if s < 3600.0 {
         format!("{} min", sig(s / 60.0, 2))
     } else {
         format!("{} h", sig(s / 3600.0, 2))
