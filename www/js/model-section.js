@@ -31,7 +31,8 @@ export function showModels(view) {
     const details = document.createElement('details');
     details.append(Object.assign(document.createElement('summary'), { textContent: `${f.name}: the numbers` }));
     const t = document.createElement('table');
-    t.className = 'result';
+    // Not a `result` table: the chart's numbers, folded away with their own CSV button.
+    t.className = 'model-numbers';
     t.dataset.result = `model-${i}`;
     details.append(t);
     fig.append(pair, cap, details);
