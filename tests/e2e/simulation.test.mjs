@@ -123,7 +123,10 @@ test('after a run every chart canvas of the analysis has ink', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
   const ids = await page.$$eval('canvas', (cs) => cs.map((c) => c.id));
-  assert.deepEqual(ids.sort(), ['corr-allan', 'corr-paper', 'corr-truth', 'fig11', 'fig12', 'fig2', 'fig4', 'fig5a', 'fig5b', 'fig9', 'whatif-fig11', 'whatif-rf']);
+  // Section 5 draws two canvases per gyro (its fitted model and the residuals; 8 gyros by default).
+  const fits = ids.filter((id) => /^model-(fit|res)-\d+$/.test(id));
+  assert.equal(fits.length, 2 * 8, fits.join());
+  assert.deepEqual(ids.filter((id) => !fits.includes(id)).sort(), ['corr-allan', 'corr-paper', 'corr-truth', 'fig11', 'fig12', 'fig2', 'fig4', 'fig5a', 'fig5b', 'fig9', 'whatif-fig11', 'whatif-rf']);
   for (const id of ids) {
     const inked = await inkedPixels(page, `#${id}`);
     assert.ok(inked > 2000, `${id}: only ${inked} non-white pixels`);
