@@ -7,6 +7,7 @@ import { download, draw, table } from './render.js';
 import { showPassport } from './passport-section.js';
 import { computed, computedAll } from './stale.js';
 import { withPageParams } from './url-state.js';
+import { showModels, showResolution } from './model-section.js';
 
 const form = document.getElementById('sim-form');
 const status = document.getElementById('sim-status');
@@ -69,6 +70,8 @@ export function showAnalysis(v, source) {
   inputNote.hidden = !v.input_note;
   computedAll(null);
   showPassport(v.passport);
+  showModels(v);
+  showResolution(null);
 }
 
 /** Runs the form's config; resolves once everything is drawn. */

@@ -6,6 +6,7 @@
 pub mod exercises;
 mod figures;
 mod hidden;
+mod model;
 pub mod passport;
 pub mod reproduce;
 mod table;
@@ -20,6 +21,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 pub use figures::{figure4, gain_views};
+pub use model::{model_view, ModelView};
 pub use table::{Cell, Table};
 pub use tables::{data_summary, monte_carlo};
 pub use whatif::{what_if, WhatIfView};
@@ -126,6 +128,8 @@ pub struct PageView {
     /// The run's noise model for the units passport (its first gyro's terms; a log's
     /// accelerometer too, see [`passport::of_log`]).
     pub passport: passport::PassportSource,
+    /// Each channel's identified model over its data, and what the record resolves.
+    pub model: ModelView,
     /// A warning that the record holds more than noise (a simulated input that is not zero),
     /// for the Allan and noise figures.
     pub input_note: Option<String>,
@@ -172,6 +176,7 @@ pub fn page_view(record: &Record, run: RunAnalysis) -> Result<PageView, String> 
         noise_terms: tables::noise_terms(&run),
         gain: run.gain.as_ref().map(tables::gain),
         correlation: tables::correlation(&run),
+        model: model::model_view(&run),
         analysis: run,
         charts,
         passport,
