@@ -116,7 +116,7 @@ test('a ROS 2 bag in MCAP with two IMU topics lists them to tick; /imu0 is then 
   // Nothing ticked: said so, nothing read.
   assert.match(await analyseAgain(page), /tick at least one IMU topic/);
   await page.check('#data-topics input[value="/imu0"]');
-  assert.match(await analyseAgain(page), /Read 3 channel\(s\)/);
+  assert.match(await analyseAgain(page), /Read 3 channels/);
   const labels = await channelLabels(page);
   assert.ok(labels.some((l) => /^1 \/imu0:x \(rad\/s, format; analysed\)/.test(l)), labels.join(' | '));
   assert.ok(labels.some((l) => /^\d+ \/imu0:linear_acceleration\.x/.test(l)), labels.join(' | '));
@@ -125,7 +125,7 @@ test('a ROS 2 bag in MCAP with two IMU topics lists them to tick; /imu0 is then 
   await sameAllan(page, file, '/imu0:x', ['--topic', '/imu0']);
   // Both ticked: the channels of both topics are listed.
   await page.check('#data-topics input[value="/imu1"]');
-  assert.match(await analyseAgain(page), /Read \d+ channel\(s\)|cannot be paired/);
+  assert.match(await analyseAgain(page), /Read \d+ channels?|cannot be paired/);
   assert.ok((await channelLabels(page)).some((l) => /^\d+ \/imu1:x/.test(l)));
   assert.deepEqual(problems, []);
   await page.close();
@@ -135,7 +135,7 @@ test('a ROS 1 bag: channels named after its topic, the x gyro\'s Allan deviation
   const { page, problems } = await openPage(browser.context, server.url);
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
   const file = fixture('rosbags_ros1_static.bag');
-  assert.match(await upload(page, file), /Read 3 channel\(s\)/);
+  assert.match(await upload(page, file), /Read 3 channels/);
   const labels = await channelLabels(page);
   assert.ok(labels.some((l) => /^1 \/imu0:x \(rad\/s, format; analysed\)/.test(l)), labels.join(' | '));
   assert.equal(await page.$$eval('#data-topics label', (ls) => ls.length), 0);

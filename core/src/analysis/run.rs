@@ -756,7 +756,13 @@ pub fn analyse_in(
         if let Ok(e) = &mut paper {
             bootstrap_paper(record, e, &channels, &plan);
         }
-        (paper, correlation::allan_method_with(record, &plan))
+        let mut allan = correlation::allan_method_with(record, &plan);
+        // A correlation of RRWs is an answer only where each channel resolves its own RRW.
+        for e in [paper.as_mut(), allan.as_mut()].into_iter().flatten() {
+            let summaries = channels.iter().map(|c| &c.output.summary);
+            correlation::require_channel_rrw(e, record.names(), summaries);
+        }
+        (paper, allan)
     });
     let allan = estimates.as_ref().map(|(_, a)| a.as_ref());
     let (model, mut fusion_notes) = match choose_model(record, choice, &channels, allan) {
@@ -914,8 +920,9 @@ fn gap_note(record: &Record, combined: bool) -> Option<String> {
     let stretches = gaps.len() + 1;
     let longest = record.stretches().map(|r| r.len()).max().unwrap_or(0);
     let mut note = format!(
-        "The record has {} gap(s), {missing} sample(s) missing: its {stretches} gap-free stretches (the longest {longest} samples) were analysed, the Allan deviations and covariances from the windows inside one stretch and the spectra from the segments inside one",
-        gaps.len()
+        "The record has {}, {} missing: its {stretches} gap-free stretches (the longest {longest} samples) were analysed, the Allan deviations and covariances from the windows inside one stretch and the spectra from the segments inside one",
+        crate::format::count(gaps.len(), "gap", "gaps"),
+        crate::format::count(missing, "sample", "samples"),
     );
     if combined {
         note.push_str("; ");

@@ -69,9 +69,9 @@ fn a_record_with_gaps_is_analysed_stretch_by_stretch() {
     let note = run
         .notes
         .iter()
-        .find(|n| n.starts_with("The record has 2 gap(s)"))
+        .find(|n| n.starts_with("The record has 2 gaps"))
         .unwrap_or_else(|| panic!("{:?}", run.notes));
-    assert!(note.contains("600 sample(s) missing"), "{note}");
+    assert!(note.contains("600 samples missing"), "{note}");
     assert!(note.contains(fusion::combine::ACROSS_GAPS), "{note}");
     // Without gaps there is no such note.
     let plain = analyse(&full, ModelChoice::Simulated(&model)).unwrap();
