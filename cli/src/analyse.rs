@@ -234,13 +234,24 @@ pub(crate) fn psd(args: &PsdArgs) -> Result<(), String> {
     let mut freq = Vec::new();
     for (name, y) in rec.series() {
         let p = psd::welch(y, args.nperseg).map_err(|e| format!("{name}: {e}"))?;
-        let nd = psd::noise_density(&p, None).map_err(|e| format!("{name}: {e}"))?;
+        let nd = psd::level::noise_density_with_error(y, &p, None)
+            .map_err(|e| format!("{name}: {e}"))?;
         if !args.input.json {
-            say!("{name}: noise density {nd:.6} °/s/√Hz (mean PSD over 10–40 % of Nyquist; {} segments of {})", p.segments, p.nperseg);
+            say!(
+                "{name}: noise density {} °/s/√Hz (± one standard error; mean PSD over 10–40 % of Nyquist; {} segments of {}; {} equivalent degrees of freedom)",
+                gyroarray::format::value_se(nd.value, nd.std_err, 4),
+                p.segments,
+                p.nperseg,
+                gyroarray::format::sig(nd.edf, 3)
+            );
         }
         freq = p.freq_hz;
         spectra.insert(name.to_string(), json!(p.psd));
-        densities.insert(name.to_string(), json!(nd));
+        densities.insert(
+            name.to_string(),
+            json!({"value": nd.value, "std_err": nd.std_err, "edf": nd.edf,
+                   "basis": psd::level::BASIS}),
+        );
     }
     if args.input.json {
         print(&with_gaps(

@@ -147,6 +147,13 @@ fn simulate_then_fuse_identify_psd_correlate() {
         p["psd"]["gyro_1"].as_array().unwrap().len(),
         p["freq_hz"].as_array().unwrap().len()
     );
+    // The noise density comes with its standard error, the run analysis' own.
+    let nd = &p["noise_density"]["gyro_1"];
+    let run = json(&gyroarray(&["analyse", d, "--json"]));
+    let channel = &run["channels"]["gyro_1"]["noise_density_deg_s_rt_hz"];
+    assert_eq!(nd["value"], channel["value"], "{nd} vs {channel}");
+    assert_eq!(nd["std_err"], channel["std_err"], "{nd} vs {channel}");
+    assert!(nd["std_err"].as_f64().unwrap() > 0.0);
     for method in ["paper", "allan"] {
         let r = json(&gyroarray(&["correlate", d, "--method", method, "--json"]));
         let m = r["rrw_correlation"].as_array().unwrap();
