@@ -5,16 +5,7 @@ use std::fmt::Write;
 use std::process::Output;
 
 mod common;
-use common::{gyroarray, temp};
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
+use common::{gyroarray, json, temp};
 
 fn text(out: &Output) -> String {
     assert!(

@@ -1,18 +1,9 @@
 //! The `gyroarray` binary: contracts of its JSON output, exit codes, and published values.
 
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
 mod common;
-use common::{gyroarray, temp};
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
+use common::{gyroarray, json, temp};
 
 #[test]
 fn bad_input_exits_2_with_the_field_named() {

@@ -24,3 +24,15 @@ pub(crate) fn temp(name: &str, contents: &str) -> std::path::PathBuf {
         .unwrap();
     path
 }
+
+/// The JSON `out` printed on stdout, after checking the command succeeded (its stderr in the
+/// failure message).
+#[allow(dead_code)] // not every test binary reads JSON
+pub(crate) fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
