@@ -149,7 +149,7 @@ test('a PX4 ULog: sensor_combined:gyro_rad[0] and the sensor_gyro instances list
   const { page, problems } = await openPage(browser.context, server.url);
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
   const file = fixture('px4_sample_log_small.ulg');
-  assert.match(await upload(page, file), /Read \d+ channel\(s\)/);
+  assert.match(await upload(page, file), /Read \d+ channels?/);
   const labels = await channelLabels(page);
   assert.ok(labels.some((l) => l.startsWith('1 sensor_combined:gyro_rad[0] (rad/s, format; analysed)')), labels.join(' | '));
   assert.ok(labels.some((l) => /^\d+ sensor_gyro\[0\]:x \(rad\/s/.test(l)), labels.join(' | '));

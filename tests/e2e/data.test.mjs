@@ -43,7 +43,7 @@ test('a CSV log is read, summarized, fused and analysed', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await ready(page);
   const status = await upload(page, simulatedCsv());
-  assert.match(status, /Read 3 channel\(s\) × 12,000 samples/);
+  assert.match(status, /Read 3 channels × 12,000 samples/);
   const summary = await page.textContent('table[data-result="data-summary"]');
   assert.match(summary, /gyro_1, gyro_2, gyro_3/);
   assert.match(summary, /10 Hz, from s stamps/);
@@ -152,7 +152,7 @@ test('an .npy file needs a rate and is then analysed', async () => {
   const file = join(dir, 'walk.npy');
   writeFileSync(file, buf);
   status = await upload(page, file);
-  assert.match(status, /Read 2 channel\(s\) × 20,000 samples/);
+  assert.match(status, /Read 2 channels × 20,000 samples/);
   assert.match(await page.textContent('table[data-result="data-summary"]'), /\.npy/);
   assert.deepEqual(problems, []);
   await page.close();
@@ -196,7 +196,7 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   await ready(page);
   const euroc = join(ROOT, 'tests/fixtures/logs/euroc_imu0.csv');
   const status = await upload(page, euroc);
-  assert.match(status, /Read 3 channel\(s\) × 1,995 samples/);
+  assert.match(status, /Read 3 channels × 1,995 samples/);
   const labels = await page.$$eval('#data-channels label', (ls) => ls.map((l) => [l.textContent, l.querySelector('input').checked, l.querySelector('input').disabled]));
   assert.equal(labels.length, 6);
   assert.match(labels[0][0], /w_RS_S_x \(rad\/s, header; analysed\), (99\.9|100\.0)\d* Hz/);
@@ -223,7 +223,7 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   await clearStatus(page);
   await page.click('#data-analyse');
   await page.waitForFunction(() => /Read \d+ channel|kept/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
-  assert.match(await page.textContent('#data-status'), /Read 1 channel\(s\)/);
+  assert.match(await page.textContent('#data-status'), /Read 1 channel /);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -123,7 +123,7 @@ test('the estimator-spread exercise runs its Monte Carlo once, fills section 7\'
 
 test('the real-log exercise loads the sample into section 2 with one click and checks its ARW', async () => {
   await page.click(`${ex('real-log')} .ex-sample`);
-  await page.waitForFunction(() => /Read 3 channel\(s\)/.test(document.querySelector('#data-status').textContent), null, { timeout: 60000 });
+  await page.waitForFunction(() => /Read 3 channels/.test(document.querySelector('#data-status').textContent), null, { timeout: 60000 });
   await page.waitForFunction(() => document.querySelector('[data-exercise="real-log"]').dataset.ready === 'true', null, { timeout: 60000 });
   assert.match(await page.textContent('#source'), /px4-sensor-combined-gyro\.csv/);
   const a = await checkExercise('real-log');

@@ -96,7 +96,7 @@ for (const [gyros, samples, rate] of [[1, LIMIT, 1000], [8, LIMIT / 8, 1000]]) {
     console.log(`upload ${gyros} × ${samples}: ${status}`);
     rmSync(path);
     assert.doesNotMatch(status, /internal error/);
-    assert.match(status, new RegExp(`Read ${gyros} channel\\(s\\) × ${samples.toLocaleString('en')} samples`));
+    assert.match(status, new RegExp(`Read ${gyros} channels? × ${samples.toLocaleString('en')} samples`));
     await page.close();
   });
 }

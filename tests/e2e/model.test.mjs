@@ -77,7 +77,7 @@ test('a simulated run draws each gyro\'s fitted model', async () => {
 test('a log\'s models are the CLI\'s, the caption says its verdict, and the τ inputs refit it', async () => {
   const { page } = shared;
   const log = bumpyCsv();
-  assert.match(await analyseFile(page, log), /Read 2 channel\(s\) × 20,000 samples/);
+  assert.match(await analyseFile(page, log), /Read 2 channels × 20,000 samples/);
   const whole = cli(['analyse', log, '--json']);
   await assertModelsAre(page, whole);
   const captions = await page.$$eval('#model-fits figcaption', (cs) => cs.map((c) => c.textContent));

@@ -83,7 +83,7 @@ test('a dropped EuRoC log: the passport table holds the CLI\'s passport numbers,
   await page.evaluate(() => { document.querySelector('#data-status').textContent = ''; });
   await page.setInputFiles('#data-file', join(dir, LOG));
   await page.waitForFunction(() => /Read \d+ channel|kept\)/.test(document.querySelector('#data-status').textContent), null, { timeout: 120000 });
-  assert.match(await page.textContent('#data-status'), /Read 3 channel\(s\) × 180,000 samples/);
+  assert.match(await page.textContent('#data-status'), /Read 3 channels × 180,000 samples/);
   await page.waitForFunction(() => /imu0\.csv/.test(document.querySelector('#passport-status').textContent));
   const p = JSON.parse(cli(LOG, '--to', 'passport', '--json'));
   assert.equal(p.origin, 'identified from imu0.csv (Allan fit, with standard errors)');
