@@ -76,7 +76,7 @@ for (const [gyros, samples, rate] of [[1, LIMIT, 1000], [8, LIMIT / 8, 1000]]) {
     const status = await simulate(page, gyros, rate, samples / rate);
     console.log(`simulation ${gyros} × ${samples}: ${status}`);
     assert.doesNotMatch(status, /internal error/);
-    assert.match(status, new RegExp(`Simulated ${gyros} gyros × ${samples.toLocaleString('en')} samples`));
+    assert.match(status, new RegExp(`Simulated ${gyros} gyros? × ${samples.toLocaleString('en')} samples`));
     await page.waitForSelector('#fig9[data-drawn="true"]');
     // Its CSV (5·10⁷ values and more: over 10⁹ characters) is refused with what to do.
     await page.click('#export-csv');

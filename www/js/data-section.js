@@ -103,7 +103,7 @@ async function analyse(form, status) {
     showResolution(r.view);
     showChannels(form, r.read, r.channels);
     const rec = r.view.analysis.record;
-    status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? "channel" : "channels"} × ${rec.samples.toLocaleString('en')} samples and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`;
+    status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? 'channel' : 'channels'} × ${rec.samples.toLocaleString('en')} samples and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`;
   } catch (e) {
     if (e.cancelled) return; // superseded by a newer job, which reports for itself
     bar.hidden = true;

@@ -90,7 +90,7 @@ export async function runForm() {
     history.replaceState(null, '', '?' + withPageParams(formToParams(form)).toString() + location.hash);
     const s = a.analysis.record;
     const ms = performance.now() - t0;
-    say(`Simulated ${s.gyros} gyros × ${s.samples.toLocaleString('en')} samples at ${s.sample_rate_hz} Hz and analysed them in ${ms.toFixed(0)} ms.`);
+    say(`Simulated ${s.gyros} ${s.gyros === 1 ? 'gyro' : 'gyros'} × ${s.samples.toLocaleString('en')} samples at ${s.sample_rate_hz} Hz and analysed them in ${ms.toFixed(0)} ms.`);
     for (const f of runListeners) f(json, a, ms);
   } catch (e) {
     if (!e.cancelled) say('Run failed: ' + e.message, true);
