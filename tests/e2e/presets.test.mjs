@@ -58,7 +58,10 @@ test('Table 5: the model predicts RF ≈ 2.16 for the drift, whatever the paper 
   assert.ok(Math.abs(rrw[7].value - rrw[9].value) <= 3 * se(rrw[7].text), rrw[7].text);
   assert.equal(arw[3].value, 4.76);
   assert.ok(Math.abs(arw[4].value - 1.57) <= 3 * se(arw[4].text), arw[4].text);
-  assert.match(await page.textContent('table[data-result="table5"] caption'), /does not|not reproduce|cannot/i);
+  // The caption asks the question and leaves the verdict to exercise 6 (section 8).
+  const caption = await page.textContent('table[data-result="table5"] caption');
+  assert.match(caption, /Exercise 6/);
+  assert.doesNotMatch(caption, /does not|not reproduce|cannot/i);
 });
 
 test('Tables 2–4: the Allan-covariance estimates land near the Table 2 truth', async () => {
