@@ -205,7 +205,7 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   const summary = await page.textContent('table[data-result="data-summary"]');
   assert.match(summary, /EuRoC/);
   assert.match(summary, /from ns stamps \(the header says ns\)/);
-  assert.match(summary, /gaps: 2, 5 sample\(s\) missing/);
+  assert.match(summary, /gaps: 2, 5 samples missing/);
   const cells = await page.$$eval('table[data-result="noise-terms"] tbody tr', (trs) => Object.fromEntries(
     trs.map((tr) => [tr.children[0].textContent, [...tr.children].slice(1).map((c) => (c.dataset.value === undefined ? null : Number(c.dataset.value)))])));
   const cli = JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'analyse', euroc, '--json'], { cwd: ROOT, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] }));
