@@ -1,0 +1,235 @@
+//! What a run analysis is made of: the model it used, each channel, the single gyro, the
+//! combined outputs, the correlation estimates.
+
+use super::*;
+
+/// Iterations of P_k and K_k kept for Figure 2.
+pub const GAIN_TRACE_LEN: usize = 100;
+
+/// Where the fusion filter's model comes from.
+#[derive(Clone, Copy, Debug)]
+pub enum ModelChoice<'a> {
+    /// The record was simulated from this model: the filter uses it, and its correlation is
+    /// the truth the estimates are shown against.
+    Simulated(&'a ArrayModel),
+    /// The user gave this model (a config): the filter uses it.
+    Given(&'a ArrayModel),
+    /// A model identified from the record itself (each gyro's ARW and RRW from its Allan
+    /// curve, ρ from the Allan covariance), with this √q_ω (°/h/√s) for the filter.
+    Identify {
+        /// √q_ω of the filter, °/h/√s.
+        sqrt_q_omega_deg_h_rt_s: f64,
+        /// The RRW (°/h^1.5) of a gyro whose RRW the record does not resolve (the user's or a
+        /// datasheet's); without it such a record gets no Kalman filter.
+        typed_rrw_deg_h_rt_h: Option<f64>,
+    },
+}
+
+/// Where the model the filter used came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelSource {
+    /// The model the record was simulated from.
+    Simulated,
+    /// A model the user gave.
+    Given,
+    /// A model identified from the record.
+    Identified,
+}
+
+/// The model the combiners used.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelUsed {
+    /// Where it came from.
+    pub source: ModelSource,
+    /// Its config (the paper's units).
+    pub config: ArrayConfig,
+    /// What had to be assumed to complete it, in words (a typed RRW, a correlation taken
+    /// as 0); empty when nothing was.
+    pub assumed: Vec<String>,
+}
+
+/// What the optimal combination's weights minimise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OlcBasis {
+    /// The drift: c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) with the model's RRW covariance (Section 4).
+    RrwCovariance,
+    /// The white noise: c = R⁻¹1/(1ᵀR⁻¹1) with the ARW covariance, when there is no RRW
+    /// model (a record too short to resolve the RRW).
+    WhiteNoiseCovariance,
+}
+
+/// What the record is.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RecordFacts {
+    /// Channel names, in the record's order.
+    pub names: Vec<String>,
+    /// Number of channels.
+    pub gyros: usize,
+    /// Samples per channel.
+    pub samples: usize,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Record length, s.
+    pub duration_s: f64,
+}
+
+/// One output (a gyro or a combined signal) analysed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelAnalysis {
+    /// The channel's name (a combined output's label).
+    pub name: String,
+    /// ARW, the paper's bias drift and RRW, each with its standard error, and the Allan curve
+    /// with both identifications.
+    #[serde(flatten)]
+    pub output: Output,
+    /// Bias instability from the weighted fit, °/h, where it resolves it.
+    pub bias_instability_deg_h: Option<Value>,
+    /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
+    /// with its standard error from the Welch estimator's degrees of freedom
+    /// ([`psd::level`]).
+    pub noise_density_deg_s_rt_hz: Value,
+    /// The Welch PSD.
+    pub psd: Psd,
+}
+
+/// The single gyro: each term averaged over the array's gyros.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SingleGyro {
+    /// Number of gyros averaged.
+    pub gyros: usize,
+    /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
+    pub arw_deg_rt_h: Option<Value>,
+    /// Mean Allan minimum, °/h.
+    pub bias_drift_deg_h: Value,
+    /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
+    pub rrw_deg_h_rt_h: Option<Value>,
+    /// Mean bias instability, °/h (`None` if any gyro's is unresolved).
+    pub bias_instability_deg_h: Option<Value>,
+    /// Mean noise density, °/s/√Hz (its standard error with the ARW correlations).
+    pub noise_density_deg_s_rt_hz: Value,
+    /// What the standard errors of the means assume about the gyros' correlation.
+    pub std_err_basis: String,
+}
+
+/// One combiner's output analysed, with its reduction factor.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CombinedAnalysis {
+    /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
+    pub method: FusionMethod,
+    /// The combiner.
+    pub combiner: Combiner,
+    /// Its output analysed (named by the combiner's label).
+    #[serde(flatten)]
+    pub analysis: ChannelAnalysis,
+    /// RF = RRW_single / RRW_output (eq 28), measured; `None` if either RRW is unresolved.
+    pub rf_measured: Option<Value>,
+    /// RF in theory: √(mean σ_b² / D_vg) for the optimal combination and the Kalman filter
+    /// (eq 27 in general form), √((tr Q_b/N) / (1ᵀQ_b1/N²)) for the plain mean; `None`
+    /// without an RRW model.
+    pub rf_theory: Option<f64>,
+    /// ARW reduction, ARW_single / ARW_output, measured; `None` if either is unresolved.
+    pub arw_rf_measured: Option<Value>,
+    /// ARW reduction in theory, √((tr R/N) / gᵀRg) with g the output's weights at low
+    /// frequency (1/N, c, or the Kalman filter's DC weights G(1)·c) and R the white-noise
+    /// covariance used.
+    pub arw_rf_theory: Option<f64>,
+    /// One standard error of `rf_theory` when its model was estimated from the record (the
+    /// identified RRWs' and ρ's errors carried through by the delta method); `None` for a
+    /// given or simulated model, whose theory is exact.
+    pub rf_theory_std_err: Option<f64>,
+    /// One standard error of `arw_rf_theory`, likewise.
+    pub arw_rf_theory_std_err: Option<f64>,
+    /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
+    #[serde(skip)]
+    pub series: Vec<f64>,
+}
+
+/// The combiners over the same record: the mean whenever there are two or more channels,
+/// the optimal combination when the weights' covariance is known, the Kalman filter when
+/// there is a model.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Combiners {
+    /// The plain mean of the gyros.
+    pub mean: CombinedAnalysis,
+    /// The optimal linear combination; `None` when a channel's ARW is not resolved either.
+    pub olc: Option<CombinedAnalysis>,
+    /// What the optimal combination minimises.
+    pub olc_basis: OlcBasis,
+    /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model.
+    pub kalman: Option<CombinedAnalysis>,
+}
+
+impl Combiners {
+    /// Those that ran, the Kalman virtual gyro first (the paper's method), then the optimal
+    /// combination and the mean.
+    pub fn all(&self) -> Vec<&CombinedAnalysis> {
+        [self.kalman.as_ref(), self.olc.as_ref(), Some(&self.mean)]
+            .into_iter()
+            .flatten()
+            .collect()
+    }
+}
+
+/// An estimate that could be made, or why not.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Estimated<T> {
+    /// The estimate.
+    Estimate(T),
+    /// Why there is none, in words.
+    Failed(String),
+}
+
+impl<T> Estimated<T> {
+    /// The estimate, if there is one.
+    pub fn ok(&self) -> Option<&T> {
+        match self {
+            Estimated::Estimate(t) => Some(t),
+            Estimated::Failed(_) => None,
+        }
+    }
+}
+
+/// The RRW correlation of a record with two or more channels.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CorrelationAnalysis {
+    /// The simulated correlation, for a simulated record.
+    pub truth: Option<Vec<Vec<f64>>>,
+    /// The paper's method (eqs 12–17).
+    pub paper: Estimated<Estimate>,
+    /// The Allan covariance (Vaccaro & Zaki 2017).
+    pub allan: Estimated<Estimate>,
+}
+
+/// Everything known about one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunAnalysis {
+    /// What the record is.
+    pub record: RecordFacts,
+    /// Each channel analysed, in the record's order (serialized as an object keyed by name).
+    #[serde(serialize_with = "by_name")]
+    pub channels: Vec<ChannelAnalysis>,
+    /// Each term averaged over the channels.
+    pub single: SingleGyro,
+    /// The model the combiners and the filter used, if there was one.
+    pub model: Option<ModelUsed>,
+    /// The combiners: for two or more channels, or one with a model.
+    pub combined: Option<Combiners>,
+    /// The steady-state filter's gain, bandwidth and weights, when there is a model.
+    pub gain: Option<GainReport>,
+    /// Both correlation estimates, for two or more channels.
+    pub correlation: Option<CorrelationAnalysis>,
+    /// What the user should know: terms not resolved, estimates that failed, why there is
+    /// no fusion.
+    pub notes: Vec<String>,
+}
+
+fn by_name<S: Serializer>(channels: &[ChannelAnalysis], s: S) -> Result<S::Ok, S::Error> {
+    let mut map = s.serialize_map(Some(channels.len()))?;
+    for c in channels {
+        map.serialize_entry(&c.name, c)?;
+    }
+    map.end()
+}
