@@ -213,6 +213,10 @@ impl ByteSource for FileBytes<'_> {
         self.0.seek(SeekFrom::Start(0))?;
         Ok(Box::new(BufReader::with_capacity(1 << 20, &mut *self.0)))
     }
+
+    fn size_hint(&self) -> Option<u64> {
+        self.0.metadata().ok().map(|m| m.len())
+    }
 }
 
 #[cfg(test)]

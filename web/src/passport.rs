@@ -9,15 +9,19 @@ use wasm_bindgen::prelude::*;
 
 use crate::views::passport::{passport_view, PassportSource, ViewOptions};
 
-/// The accelerometer channels of the file `loaded` was read from, in m/s², read again by
-/// `load` with `opts` for accelerometers (the default channels, the file's units), as
-/// `gyroarray export DATA` reads them; `Ok(None)` when the file lists no accelerometer
-/// channel, so a gyro-only file is read once.
+/// The accelerometer channels of the file `loaded` was read from, in m/s²: those the same
+/// pass read ([`Loaded::accelerometers`], taken out of `loaded`), else read again by `load`
+/// with `opts` for accelerometers (the default channels, the file's units), as `gyroarray
+/// export DATA` reads them; `Ok(None)` when the file lists no accelerometer channel, so a
+/// gyro-only file is read once.
 pub fn accel_record(
-    loaded: &Loaded,
+    loaded: &mut Loaded,
     opts: &LoadOptions,
     load: impl FnOnce(&LoadOptions) -> Result<Loaded, String>,
 ) -> Result<Option<Record>, String> {
+    if let Some(r) = loaded.accelerometers.take() {
+        return Ok(Some(r));
+    }
     let has_accel = loaded
         .report
         .channels
@@ -30,6 +34,7 @@ pub fn accel_record(
         sensor: Sensor::Accelerometer,
         columns: Default::default(),
         units: None,
+        with_accelerometers: false,
         ..opts.clone()
     };
     load(&accel).map(|l| Some(l.record))

@@ -276,11 +276,11 @@ pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
     use gyroarray::io::input::load;
     let o = data_options(options)?;
     let opts = load_options(&o)?;
-    let loaded = match load(bytes, &opts) {
+    let mut loaded = match load(bytes, &opts) {
         Ok(loaded) => loaded,
         Err(e) => return topic_question(&e).ok_or_else(|| js(&e)),
     };
-    let accels = crate::passport::accel_record(&loaded, &opts, |a| {
+    let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
         load(bytes, a).map_err(|e| e.to_string())
     });
     analysed(&o, &loaded, accels)
@@ -310,9 +310,6 @@ pub fn analyse_file(
         .head(binlog::DETECT_LEN.max(npy::MAGIC.len()))
         .map_err(js)?;
     let binary = binlog::detect(&head).is_some();
-    if !binary && !head.starts_with(npy::MAGIC) {
-        file.expect_passes(2);
-    }
     let load_with = |opts: &gyroarray::io::input::LoadOptions| {
         if binary {
             load_binary_from(file.reader(), opts)
@@ -322,14 +319,14 @@ pub fn analyse_file(
             load_csv_from(&mut &file, opts)
         }
     };
-    let loaded = match load_with(&opts) {
+    let mut loaded = match load_with(&opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
             return topic_question(&e).ok_or_else(|| js(&e));
         }
         Err(LoadFromError::Io(e)) => return Err(js(e)),
     };
-    let accels = crate::passport::accel_record(&loaded, &opts, |a| {
+    let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
         load_with(a).map_err(|e| match e {
             LoadFromError::Load(e) => e.to_string(),
             LoadFromError::Io(e) => e.to_string(),
@@ -365,6 +362,8 @@ fn load_options(o: &DataOptions) -> Result<gyroarray::io::input::LoadOptions, Js
             u => Some(u.parse().map_err(|e: String| JsError::new(&e))?),
         },
         topics: TopicChoice::from_list(&o.topics),
+        // The passport's accelerometer channels, from the same pass over a CSV.
+        with_accelerometers: true,
         ..LoadOptions::new(o.rate_hz, PAGE_MAX_RECORD_VALUES)
     })
 }

@@ -38,6 +38,9 @@ pub struct LoadOptions {
     /// The sensor the chosen channels are: gyros (°/s, the default) or accelerometers
     /// (m/s²), chosen by [`choose::resolve_for`].
     pub sensor: Sensor,
+    /// CSV, with gyros: read the default accelerometer channels in the same pass
+    /// ([`Loaded::accelerometers`]; the other formats leave it `None`).
+    pub with_accelerometers: bool,
 }
 
 impl LoadOptions {
@@ -52,6 +55,7 @@ impl LoadOptions {
             stamp_order: StampOrder::Refuse,
             topics: TopicChoice::Default,
             sensor: Sensor::Gyro,
+            with_accelerometers: false,
         }
     }
 }
@@ -74,6 +78,10 @@ pub struct Loaded {
     pub dropped_lines: Vec<usize>,
     /// What was read, for the user.
     pub report: ReadReport,
+    /// With [`LoadOptions::with_accelerometers`], a CSV's default accelerometer channels
+    /// as a read for them would give ([`csv::CsvData::accelerometers`]); `None`: read the
+    /// file again for them.
+    pub accelerometers: Option<Record>,
 }
 
 impl Loaded {
@@ -247,6 +255,7 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         rate_from_time: true,
         dropped_lines: Vec::new(),
         report: a.report,
+        accelerometers: None,
     })
 }
 
@@ -294,6 +303,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         rate_from_time: false,
         dropped_lines: Vec::new(),
         report: a.report,
+        accelerometers: None,
     })
 }
 
@@ -307,6 +317,7 @@ fn csv_options(opts: &LoadOptions) -> ReadOptions {
         units: opts.units,
         stamp_order: opts.stamp_order,
         sensor: opts.sensor,
+        with_accelerometers: opts.with_accelerometers,
     }
 }
 
@@ -319,6 +330,7 @@ fn csv_loaded(d: csv::CsvData) -> Loaded {
         rate_from_time: d.has_time,
         dropped_lines: d.dropped_lines,
         report: d.report,
+        accelerometers: d.accelerometers,
     }
 }
 

@@ -1,10 +1,11 @@
 //! CSV reader (RFC 4180, by the `csv` crate) with errors that name the line and column.
 //!
-//! Read a piece at a time from a [`ByteSource`], in three passes: the first lines (for the
-//! delimiter and a `#` header line), every record (counted, so that the size limit is
-//! checked and the channels sized before any sample is stored), then the rows, of which
-//! only the columns chosen ([`crate::io::choose`]), the time column and a `true_rate` column
-//! are parsed. The result is a [`Log`] of one group, made a record by the step every
+//! Read a piece at a time from a [`ByteSource`]: the first lines (for the delimiter and a
+//! `#` header line), then every record once, of which only the columns chosen
+//! ([`crate::io::choose`]), the time column and a `true_rate` column are parsed. The size
+//! limit is checked as rows come (past it, rows are only counted, for the error), and the
+//! channels are sized from the source's size once the first rows show how long a row is.
+//! The result is a [`Log`] of one group, made a record by the step every
 //! reader shares ([`crate::io::assemble`]).
 
 use std::io::{BufRead, BufReader, Read};
@@ -18,10 +19,9 @@ use crate::model::MAX_RECORD_VALUES;
 use crate::record::{channel_capacity, Record, RecordError};
 
 use super::source::{source_error, ByteSource, SourceError, Uncommented, Utf8Checked};
-use layout::layout;
-use records::{
-    count_records, csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek,
-};
+use layout::{layout, Layout};
+use records::{csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek, Row};
+use rows::Rows;
 use time::{median_step, TimeStamps};
 use time_unit::infer_time_unit;
 
@@ -105,6 +105,9 @@ pub struct ReadOptions {
     pub stamp_order: StampOrder,
     /// Gyro or accelerometer channels ([`choose::resolve_for`]).
     pub sensor: Sensor,
+    /// With gyro channels: read the file's default accelerometer channels in the same pass
+    /// too ([`CsvData::accelerometers`]), so that a caller who needs both reads it once.
+    pub with_accelerometers: bool,
 }
 
 impl Default for ReadOptions {
@@ -118,6 +121,7 @@ impl Default for ReadOptions {
             units: None,
             stamp_order: StampOrder::Refuse,
             sensor: Sensor::Gyro,
+            with_accelerometers: false,
         }
     }
 }
@@ -138,6 +142,12 @@ pub struct CsvData {
     pub dropped_lines: Vec<usize>,
     /// What was read.
     pub report: ReadReport,
+    /// With [`ReadOptions::with_accelerometers`]: the file's default accelerometer channels
+    /// (m/s², the file's units), the very record a read with [`Sensor::Accelerometer`] and
+    /// the default columns would give. `None` where this pass cannot promise that (no such
+    /// channel, a row left out or a field refused in either set, a `true_rate` column): read
+    /// the file again for them, which also says why they cannot be read.
+    pub accelerometers: Option<Record>,
 }
 
 /// Why a CSV text was refused.
@@ -281,6 +291,7 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
             groups: Vec::new(),
         },
     );
+    let accel = parsed.accel.take();
     let a = &parsed;
     let locate = |_: usize, row: usize| a.stamps.line_of(row);
     let details = Some(format!(
@@ -292,19 +303,22 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
             _ => "without a header",
         }
     ));
-    let assembled = assemble::assemble(
-        log,
-        &parsed.chosen,
-        &AssembleOptions {
-            sample_rate_hz: opts.sample_rate_hz,
-            units: opts.units,
-            stamp_order: opts.stamp_order,
-        },
-        details,
-        &locate,
-    )
-    .map_err(|e| CsvError::from_assemble(e, parsed.first_line))?;
-    Ok(finish(parsed, assembled))
+    let options = |units| AssembleOptions {
+        sample_rate_hz: opts.sample_rate_hz,
+        units,
+        stamp_order: opts.stamp_order,
+    };
+    let assembled = assemble::assemble(log, &parsed.chosen, &options(opts.units), details, &locate)
+        .map_err(|e| CsvError::from_assemble(e, parsed.first_line))?;
+    // The accelerometers in the file's units, as a read of their own would give them.
+    let accelerometers = accel.and_then(|accel| {
+        assemble::assemble(accel.log, &accel.chosen, &options(None), None, &locate)
+            .ok()
+            .map(|a| a.record)
+    });
+    let mut data = finish(parsed, assembled);
+    data.accelerometers = accelerometers;
+    Ok(data)
 }
 
 impl CsvError {
@@ -351,6 +365,7 @@ fn finish(parsed: Parsed, a: Assembled) -> CsvData {
         has_time: parsed.time.is_some(),
         dropped_lines: dropped,
         report,
+        accelerometers: None,
     }
 }
 
@@ -366,154 +381,49 @@ struct Parsed {
     dropped_lines: Vec<usize>,
     /// The line of the first data row.
     first_line: usize,
+    /// The accelerometer channels read in the same pass, as a log of their own.
+    accel: Option<AccelLog>,
+}
+
+/// The accelerometer channels of a gyro read ([`ReadOptions::with_accelerometers`]).
+struct AccelLog {
+    log: Log,
+    chosen: Vec<ChannelRef>,
 }
 
 fn read_log<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Parsed, ReadError> {
     let peek = peek(src)?;
     let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
-    // Second pass: the first content record and how many there are.
-    let (first, content) = count_records(src, delimiter)?;
-    let l = layout(&peek, first.as_deref(), content, delimiter, opts)?;
-    let format = if header::is_euroc(&l.columns) {
-        Format::Euroc
-    } else {
-        Format::Csv
-    };
-    let mut log = Log {
-        format,
-        groups: vec![LogGroup {
-            name: "file".into(),
-            stamps_s: None,
-            stamps_from: None,
-            channels: l
-                .columns
-                .iter()
-                .map(|c| LogChannel {
-                    name: c.name.clone(),
-                    quantity: c.quantity,
-                    unit: c.unit,
-                    unit_source: c.unit_source,
-                    values: Vec::new(),
-                })
-                .collect(),
-        }],
-    };
-    let chosen = choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(CsvError::from)?;
-    let skip = usize::from(l.time.is_some());
-    let truth = l
-        .columns
-        .iter()
-        .position(|c| c.quantity == Quantity::TrueRate);
-    // The columns stored: (field index, channel index), in field order.
-    let mut stored: Vec<(usize, usize)> = chosen
-        .iter()
-        .map(|r| (r.channel + skip, r.channel))
-        .collect();
-    if let Some(t) = truth {
-        stored.push((t + skip, t));
-    }
-    stored.sort_unstable();
-    let values = l.rows.saturating_mul(stored.len() + skip);
-    if values > opts.max_values {
-        return Err(CsvError::TooLarge {
-            values,
-            limit: opts.max_values,
-        }
-        .into());
-    }
-    // Third pass: the rows.
-    let mut columns: Vec<Vec<f64>> = stored
-        .iter()
-        .map(|_| Vec::with_capacity(channel_capacity(l.rows)))
-        .collect();
-    let mut stamps = TimeStamps::with_capacity(if skip == 1 { l.rows } else { 0 });
-    let mut lines = TimeStamps::with_capacity(0);
-    let mut dropped_lines = Vec::new();
-    let drop_non_finite = opts.non_finite == NonFinite::DropRows;
-    let mut skip_header = l.has_header && !l.hash_header;
-    let mut parsed_row = Vec::with_capacity(stored.len() + 1);
-    let mut first_line = 0;
-    each_record(src, delimiter, |line, row| {
-        if std::mem::take(&mut skip_header) {
-            return Ok(());
-        }
-        if row.len() != l.width {
-            return Err(CsvError::FieldCount {
-                line,
-                expected: l.width,
-                got: row.len(),
-            });
-        }
-        parsed_row.clear();
-        let mut finite = true;
-        let time_field = (skip == 1).then_some(0);
-        for c in time_field.into_iter().chain(stored.iter().map(|&(f, _)| f)) {
-            match number(&row[c], line, c + 1) {
-                Ok(v) => parsed_row.push(v),
-                Err(CsvError::NotFinite { .. }) if drop_non_finite => {
-                    finite = false;
-                    parsed_row.push(f64::NAN);
-                }
-                Err(e) => return Err(e),
+    let size = src.size_hint();
+    // One pass over the records: the first gives the layout, each later one a row.
+    let mut rows: Option<Rows> = None;
+    each_record(src, delimiter, |line, byte, row| match &mut rows {
+        Some(r) => r.take(line, byte, row),
+        None => {
+            let l = layout(&peek, Some(&row.to_strings()), delimiter, opts)?;
+            let header_here = l.has_header && !l.hash_header;
+            let r = rows.insert(Rows::new(l, opts, size)?);
+            if header_here {
+                r.data_start = byte;
+                Ok(())
+            } else {
+                r.take(line, byte, row)
             }
         }
-        if !finite {
-            dropped_lines.push(line);
-            return Ok(());
-        }
-        if first_line == 0 {
-            first_line = line;
-        }
-        if skip == 1 {
-            stamps.push(parsed_row[0], line);
-        } else {
-            lines.mark(line);
-        }
-        for (col, v) in columns.iter_mut().zip(&parsed_row[skip..]) {
-            col.push(*v);
-        }
-        Ok(())
     })?;
-    let n = columns.first().map_or(0, Vec::len);
-    if n < 2 {
-        return Err(CsvError::TooFewRows(n).into());
-    }
-    let group = &mut log.groups[0];
-    for ((_, ch), values) in stored.iter().zip(columns) {
-        group.channels[*ch].values = values;
-    }
-    let time = match l.time {
-        Some(named) => {
-            let (unit, how) = match named {
-                Some(u) => (u, format!("the header says {}", u.label())),
-                None => infer_time_unit(stamps.values()),
-            };
-            let raw = stamps.take_values();
-            group.stamps_s = Some(if unit == TimeUnit::S {
-                raw
-            } else {
-                raw.into_iter().map(|t| unit.to_seconds(t)).collect()
-            });
-            group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
-            Some(unit)
+    let Some(r) = rows else {
+        return Err(match layout(&peek, None, delimiter, opts) {
+            Err(e) => e,
+            Ok(_) => CsvError::Empty,
         }
-        None => None,
+        .into());
     };
-    Ok(Parsed {
-        log,
-        chosen,
-        delimiter,
-        has_header: l.has_header,
-        hash_header: l.hash_header,
-        time,
-        stamps: if skip == 1 { stamps } else { lines },
-        dropped_lines,
-        first_line,
-    })
+    r.finish(delimiter)
 }
 
 mod layout;
 mod records;
+mod rows;
 #[cfg(test)]
 mod tests;
 mod time;

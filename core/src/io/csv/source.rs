@@ -4,20 +4,29 @@
 
 use std::io::{self, Read};
 
-/// Bytes of a CSV file, read from the start as often as asked: the reader reads them up to
-/// three times (the first lines for the delimiter, the whole to count the rows, so that the
-/// size limit is checked and the channels sized before any sample is stored, then the rows).
+/// Bytes of a CSV file, read from the start as often as asked: the reader reads the first
+/// lines (for the delimiter), then the whole once.
 pub trait ByteSource {
     /// A reader from the first byte (rewinding the source).
     ///
     /// # Errors
     /// The source's own.
     fn open(&mut self) -> io::Result<Box<dyn Read + '_>>;
+
+    /// The source's size in bytes, if known: the reader sizes the channels by it (an
+    /// estimate only; a wrong one costs memory or copies, never a value).
+    fn size_hint(&self) -> Option<u64> {
+        None
+    }
 }
 
 impl ByteSource for &[u8] {
     fn open(&mut self) -> io::Result<Box<dyn Read + '_>> {
         Ok(Box::new(*self))
+    }
+
+    fn size_hint(&self) -> Option<u64> {
+        Some(self.len() as u64)
     }
 }
 

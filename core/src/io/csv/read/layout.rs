@@ -9,13 +9,11 @@ pub(super) struct Layout {
     pub(super) hash_header: bool,
     pub(super) time: Option<Option<TimeUnit>>,
     pub(super) columns: Vec<Column>,
-    pub(super) rows: usize,
 }
 
 pub(super) fn layout(
     peek: &Peek,
     first: Option<&[String]>,
-    content: usize,
     delimiter: Delimiter,
     opts: &ReadOptions,
 ) -> Result<Layout, CsvError> {
@@ -29,13 +27,11 @@ pub(super) fn layout(
     let hash: Option<Vec<String>> = match (&peek.hash_line, in_data) {
         (Some(line), false) => {
             let mut r = csv_reader(line.as_bytes(), delimiter);
-            let mut rec = csv::ByteRecord::new();
-            let mut out = Vec::new();
-            let ok = r.read_byte_record(&mut rec).unwrap_or(false);
-            (ok && fields_all(&rec, delimiter, &mut out)
-                && out.len() == first.len()
-                && out.iter().any(|f| !is_number(f)))
-            .then_some(out)
+            let mut rec = csv::StringRecord::new();
+            let ok = r.read_record(&mut rec).unwrap_or(false);
+            ok.then(|| fields_all(&rec, delimiter))
+                .flatten()
+                .filter(|out| out.len() == first.len() && out.iter().any(|f| !is_number(f)))
         }
         _ => None,
     };
@@ -70,6 +66,5 @@ pub(super) fn layout(
         hash_header: hash.is_some(),
         time,
         columns,
-        rows: content - usize::from(in_data),
     })
 }

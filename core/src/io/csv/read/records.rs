@@ -95,137 +95,122 @@ pub(super) fn csv_reader<R: Read>(input: R, delimiter: Delimiter) -> csv::Reader
         .from_reader(input)
 }
 
-/// The fields of `record`, trimmed (and, for whitespace, without the empty ones), or `None`
-/// for a blank record or one whose first field starts with `#`.
-///
-/// The strings of `out` are reused (a file's rows have the same width), so a row costs no
-/// allocation.
-fn fields(record: &csv::ByteRecord, delimiter: Delimiter, out: &mut Vec<String>) -> bool {
-    let mut kept = 0;
-    for f in record.iter() {
-        let f = text(f);
-        let f = f.trim();
-        if delimiter == Delimiter::Whitespace && f.is_empty() {
-            continue;
-        }
-        match out.get_mut(kept) {
-            Some(s) => {
-                s.clear();
-                s.push_str(f);
-            }
-            None => out.push(f.to_string()),
-        }
-        kept += 1;
-    }
-    out.truncate(kept);
-    let blank = out.is_empty() || (out.len() == 1 && out[0].is_empty());
-    !(blank || out[0].starts_with('#'))
-}
-
-/// A field as text: borrowed when it is UTF-8 (always, behind [`Utf8Checked`]), with
-/// replacement characters otherwise.
-fn text(field: &[u8]) -> std::borrow::Cow<'_, str> {
-    match core::str::from_utf8(field) {
-        Ok(s) => s.into(),
-        Err(_) => String::from_utf8_lossy(field),
+/// `field` trimmed.
+fn trimmed(field: &str) -> &str {
+    // Most fields start and end with a visible ASCII byte: no character of theirs to trim
+    // (every whitespace `str::trim` removes is a control, a space or non-ASCII).
+    let visible = |b: Option<&u8>| b.is_some_and(|&b| b > b' ' && b < 0x7f);
+    let bytes = field.as_bytes();
+    if visible(bytes.first()) && visible(bytes.last()) {
+        field
+    } else {
+        field.trim()
     }
 }
 
-/// Whether [`fields`] would take `record` for content, without copying its fields.
-fn is_content(record: &csv::ByteRecord, delimiter: Delimiter) -> bool {
-    let (mut kept, mut first_empty, mut first_hash) = (0, false, false);
-    for f in record.iter() {
-        let f = text(f);
-        let f = f.trim();
-        if delimiter == Delimiter::Whitespace && f.is_empty() {
-            continue;
-        }
-        if kept == 0 {
-            (first_empty, first_hash) = (f.is_empty(), f.starts_with('#'));
-        }
-        kept += 1;
-        if kept == 2 {
-            break;
-        }
-    }
-    let blank = kept == 0 || (kept == 1 && first_empty);
-    !(blank || first_hash)
+/// A content record's fields, trimmed (and, for whitespace, without the empty ones), read
+/// from the record where they lie.
+pub(super) struct Row<'r> {
+    record: &'r csv::StringRecord,
+    /// The record's index of each field kept; `None`: every field (a delimiter other
+    /// than whitespace).
+    kept: Option<&'r [usize]>,
 }
 
-/// The first content record of the source and how many there are, reading the fields of
-/// that one record only.
-pub(super) fn count_records<S: ByteSource>(
-    src: &mut S,
+impl<'r> Row<'r> {
+    /// How many fields.
+    pub(super) fn len(&self) -> usize {
+        self.kept.map_or(self.record.len(), <[usize]>::len)
+    }
+
+    /// Field `k` (0-based), trimmed.
+    pub(super) fn get(&self, k: usize) -> &'r str {
+        trimmed(&self.record[self.kept.map_or(k, |kept| kept[k])])
+    }
+
+    /// Every field, as owned text.
+    pub(super) fn to_strings(&self) -> Vec<String> {
+        (0..self.len()).map(|k| self.get(k).to_string()).collect()
+    }
+}
+
+/// The fields of `record` (trimmed; for whitespace, the non-empty ones, their record
+/// indices in `kept`).
+fn row<'r>(
+    record: &'r csv::StringRecord,
     delimiter: Delimiter,
-) -> Result<(Option<Vec<String>>, usize), ReadError> {
-    let input = Utf8Checked::new(
-        src.open()
-            .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
-    );
-    let mut reader = csv_reader(Uncommented::new(input), delimiter);
-    let mut record = csv::ByteRecord::new();
-    let (mut first, mut content) = (None, 0usize);
-    loop {
-        match reader.read_byte_record(&mut record) {
-            Ok(false) => return Ok((first, content)),
-            Ok(true) => {}
-            Err(e) => {
-                return Err(match e.into_kind() {
-                    csv::ErrorKind::Io(e) => ReadError::Source(source_error(e)),
-                    other => unreachable!("a flexible byte reader fails only on I/O: {other:?}"),
-                })
-            }
+    kept: &'r mut Vec<usize>,
+) -> Row<'r> {
+    if delimiter == Delimiter::Whitespace {
+        kept.clear();
+        kept.extend((0..record.len()).filter(|&i| !trimmed(&record[i]).is_empty()));
+        Row {
+            record,
+            kept: Some(kept),
         }
-        if first.is_none() {
-            let mut row = Vec::new();
-            if fields(&record, delimiter, &mut row) {
-                first = Some(row);
-                content += 1;
-            }
-        } else if is_content(&record, delimiter) {
-            content += 1;
-        }
+    } else {
+        Row { record, kept: None }
     }
 }
 
-/// Every content record of the source, with its line.
+/// [`row`], or `None` for a blank record or one whose first field starts with `#`.
+fn keep<'r>(
+    record: &'r csv::StringRecord,
+    delimiter: Delimiter,
+    kept: &'r mut Vec<usize>,
+) -> Option<Row<'r>> {
+    let row = row(record, delimiter, kept);
+    let n = row.len();
+    let first = (n > 0).then(|| row.get(0))?;
+    (!((n == 1 && first.is_empty()) || first.starts_with('#'))).then_some(row)
+}
+
+/// Every content record of the source, in one pass: `f(line, byte, row)` with the record's
+/// (last) 1-based line and the byte offset after it.
 pub(super) fn each_record<S: ByteSource>(
     src: &mut S,
     delimiter: Delimiter,
-    mut f: impl FnMut(usize, &[String]) -> Result<(), CsvError>,
+    mut f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError>,
 ) -> Result<(), ReadError> {
     let input = Utf8Checked::new(
         src.open()
             .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
     );
     let mut reader = csv_reader(Uncommented::new(input), delimiter);
-    let mut record = csv::ByteRecord::new();
-    let mut row = Vec::new();
+    // Text records: each record is checked as UTF-8 once (it always is, behind
+    // `Utf8Checked`), and its fields are borrowed as text.
+    let mut record = csv::StringRecord::new();
+    let mut kept = Vec::new();
     loop {
-        match reader.read_byte_record(&mut record) {
+        match reader.read_record(&mut record) {
             Ok(false) => return Ok(()),
             Ok(true) => {}
             Err(e) => {
+                let at = e.position().map_or(0, |p| p.byte() as usize);
                 return Err(match e.into_kind() {
                     csv::ErrorKind::Io(e) => ReadError::Source(source_error(e)),
-                    other => unreachable!("a flexible byte reader fails only on I/O: {other:?}"),
-                })
+                    csv::ErrorKind::Utf8 { .. } => {
+                        ReadError::Source(SourceError::NotText { offset: at })
+                    }
+                    other => {
+                        unreachable!("a flexible reader fails only on I/O or UTF-8: {other:?}")
+                    }
+                });
             }
         }
-        if fields(&record, delimiter, &mut row) {
+        if let Some(row) = keep(&record, delimiter, &mut kept) {
             // Every record ends with a line end: the reader is now on the next line. (A
             // quoted field across line ends names the record's last line.)
-            let line = reader.position().line() as usize - 1;
-            f(line, &row)?;
+            let at = reader.position();
+            f(at.line() as usize - 1, at.byte(), &row)?;
         }
     }
 }
 
-/// Every field of `rec`, trimmed (without empty ones for whitespace); false for none.
-pub(super) fn fields_all(
-    rec: &csv::ByteRecord,
-    delimiter: Delimiter,
-    out: &mut Vec<String>,
-) -> bool {
-    fields(rec, delimiter, out) || !out.is_empty()
+/// Every field of `rec`, trimmed (without empty ones for whitespace); none for a record
+/// with no field.
+pub(super) fn fields_all(rec: &csv::StringRecord, delimiter: Delimiter) -> Option<Vec<String>> {
+    let mut kept = Vec::new();
+    let row = row(rec, delimiter, &mut kept);
+    (row.len() > 0).then(|| row.to_strings())
 }

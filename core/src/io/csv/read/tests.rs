@@ -288,3 +288,53 @@ fn units_in_the_header_and_the_users_choice() {
     assert_eq!(d.record.names(), ["gy", "gx"]);
     assert_eq!(d.record.channels()[0], vec![deg(1.0), deg(2.0), deg(3.0)]);
 }
+
+#[test]
+fn accelerometers_read_in_the_same_pass_equal_a_read_of_their_own() {
+    let euroc = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2]\n\
+                 1000000000,0.01,0.02,9.8,0.1\n1010000000,0.02,0.01,9.7,0.2\n\
+                 1020000000,0.03,0.00,9.9,0.3\n1040000000,0.01,0.05,9.8,0.1\n";
+    let both = ReadOptions {
+        with_accelerometers: true,
+        ..ReadOptions::default()
+    };
+    let alone = ReadOptions {
+        sensor: Sensor::Accelerometer,
+        ..ReadOptions::default()
+    };
+    let d = read(euroc, &both).unwrap();
+    assert_eq!(
+        d.record,
+        read(euroc, &ReadOptions::default()).unwrap().record
+    );
+    let want = read(euroc, &alone).unwrap().record;
+    assert_eq!(d.accelerometers.as_ref(), Some(&want));
+    assert_eq!(
+        want.names(),
+        ["a_RS_S_x".to_string(), "a_RS_S_y".to_string()]
+    );
+    // Not asked for, or no accelerometer channel: none.
+    assert_eq!(
+        read(euroc, &ReadOptions::default()).unwrap().accelerometers,
+        None
+    );
+    let gyros_only = "t,g\n0,1\n0.1,2\n0.2,3\n";
+    assert_eq!(read(gyros_only, &both).unwrap().accelerometers, None);
+    // A refused accelerometer field leaves the gyros read and the accelerometers to a read
+    // of their own (which says why); so does a row the gyro read leaves out.
+    let bad_accel = euroc.replace("9.7,", "x,");
+    let d = read(&bad_accel, &both).unwrap();
+    assert_eq!(d.accelerometers, None);
+    assert!(matches!(
+        read(&bad_accel, &alone),
+        Err(CsvError::NotANumber { line: 3, .. })
+    ));
+    let dropped = ReadOptions {
+        non_finite: NonFinite::DropRows,
+        ..both.clone()
+    };
+    let nan_gyro = euroc.replace("0.02,0.01", "nan,0.01");
+    let d = read(&nan_gyro, &dropped).unwrap();
+    assert_eq!(d.dropped_lines, vec![3]);
+    assert_eq!(d.accelerometers, None);
+}

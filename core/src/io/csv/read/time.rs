@@ -24,6 +24,12 @@ impl TimeStamps {
         }
     }
 
+    /// Room for `rows` stamps in all.
+    pub(super) fn reserve(&mut self, rows: usize) {
+        self.times
+            .reserve_exact(rows.saturating_sub(self.times.len()));
+    }
+
     pub(super) fn push(&mut self, time: f64, line: usize) {
         self.times.push(time);
         self.mark(line);

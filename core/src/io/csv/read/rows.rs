@@ -1,0 +1,282 @@
+//! The rows as they are read: the layout and the channels chosen, the values stored so far,
+//! the size limit, the accelerometers read alongside.
+
+use super::*;
+
+/// Rows read after the count given by the source's size is estimated (and the channels
+/// sized for it).
+const ESTIMATE_AFTER: usize = 1024;
+
+/// The rows as they are read: the layout and the channels chosen, the values stored so far.
+pub(super) struct Rows {
+    l: Layout,
+    log: Log,
+    chosen: Vec<ChannelRef>,
+    /// The columns stored: (field index, channel index), in field order.
+    stored: Vec<(usize, usize)>,
+    /// 1 when the first field is time.
+    skip: usize,
+    columns: Vec<Vec<f64>>,
+    stamps: TimeStamps,
+    lines: TimeStamps,
+    dropped_lines: Vec<usize>,
+    drop_non_finite: bool,
+    parsed: Vec<f64>,
+    first_line: usize,
+    /// Data rows seen (kept or not).
+    seen: usize,
+    /// Values a data row counts against the limit.
+    per_row: usize,
+    max_values: usize,
+    /// Past the limit: rows are only counted, for the error.
+    over: bool,
+    /// The source's size in bytes, if known, and the byte offset where data rows start.
+    size: Option<u64>,
+    pub(super) data_start: u64,
+    /// The accelerometer channels also read; dropped at the first row that would make them
+    /// differ from a read of their own ([`CsvData::accelerometers`]).
+    accel: Option<AccelRows>,
+}
+
+/// The accelerometer channels as they are read: their references, (field index, channel
+/// index) and values.
+struct AccelRows {
+    chosen: Vec<ChannelRef>,
+    fields: Vec<(usize, usize)>,
+    values: Vec<Vec<f64>>,
+}
+
+impl Rows {
+    pub(super) fn new(l: Layout, opts: &ReadOptions, size: Option<u64>) -> Result<Rows, CsvError> {
+        let format = if header::is_euroc(&l.columns) {
+            Format::Euroc
+        } else {
+            Format::Csv
+        };
+        let log = Log {
+            format,
+            groups: vec![LogGroup {
+                name: "file".into(),
+                stamps_s: None,
+                stamps_from: None,
+                channels: l
+                    .columns
+                    .iter()
+                    .map(|c| LogChannel {
+                        name: c.name.clone(),
+                        quantity: c.quantity,
+                        unit: c.unit,
+                        unit_source: c.unit_source,
+                        values: Vec::new(),
+                    })
+                    .collect(),
+            }],
+        };
+        let chosen = choose::resolve_for(&log, &opts.columns, opts.sensor)?;
+        let skip = usize::from(l.time.is_some());
+        let truth = l
+            .columns
+            .iter()
+            .position(|c| c.quantity == Quantity::TrueRate);
+        let mut stored: Vec<(usize, usize)> = chosen
+            .iter()
+            .map(|r| (r.channel + skip, r.channel))
+            .collect();
+        if let Some(t) = truth {
+            stored.push((t + skip, t));
+        }
+        stored.sort_unstable();
+        let accel = (opts.with_accelerometers && opts.sensor == Sensor::Gyro && truth.is_none())
+            .then(|| choose::resolve_for(&log, &ColumnChoice::Default, Sensor::Accelerometer).ok())
+            .flatten()
+            .map(|chosen| {
+                let fields: Vec<(usize, usize)> = chosen
+                    .iter()
+                    .map(|r| (r.channel + skip, r.channel))
+                    .collect();
+                let values = fields.iter().map(|_| Vec::new()).collect();
+                AccelRows {
+                    chosen,
+                    fields,
+                    values,
+                }
+            });
+        let start = ESTIMATE_AFTER + 1;
+        Ok(Rows {
+            columns: stored.iter().map(|_| Vec::with_capacity(start)).collect(),
+            per_row: stored.len() + skip,
+            stamps: TimeStamps::with_capacity(if skip == 1 { start } else { 0 }),
+            lines: TimeStamps::with_capacity(0),
+            parsed: Vec::with_capacity(stored.len() + 1),
+            l,
+            log,
+            chosen,
+            stored,
+            skip,
+            dropped_lines: Vec::new(),
+            drop_non_finite: opts.non_finite == NonFinite::DropRows,
+            first_line: 0,
+            seen: 0,
+            max_values: opts.max_values,
+            over: false,
+            size,
+            data_start: 0,
+            accel,
+        })
+    }
+
+    /// Room for the rows still to come, by the bytes left and the bytes a row took so far
+    /// (2 % more, and one value more: [`channel_capacity`]), never more than the limit lets
+    /// in: so the channels are not copied as they grow.
+    fn reserve(&mut self, byte: u64) {
+        let Some(size) = self.size else { return };
+        let per_row = (byte.saturating_sub(self.data_start)) as f64 / self.seen as f64;
+        let left = size.saturating_sub(byte) as f64;
+        let allowed = (self.max_values / self.per_row.max(1)).saturating_sub(self.seen);
+        let more = ((left / per_row.max(1.0)) * 1.02 + 16.0).min(allowed as f64) as usize;
+        let room = channel_capacity(self.seen + more);
+        let accel = self.accel.iter_mut().flat_map(|a| a.values.iter_mut());
+        for c in self.columns.iter_mut().chain(accel) {
+            c.reserve_exact(room.saturating_sub(c.len()));
+        }
+        if self.skip == 1 {
+            self.stamps.reserve(room);
+        }
+    }
+
+    /// One data row.
+    pub(super) fn take(&mut self, line: usize, byte: u64, row: &Row<'_>) -> Result<(), CsvError> {
+        self.seen += 1;
+        if self.over || self.seen.saturating_mul(self.per_row) > self.max_values {
+            self.over = true;
+            return Ok(());
+        }
+        if self.seen == ESTIMATE_AFTER {
+            self.reserve(byte);
+        }
+        if row.len() != self.l.width {
+            return Err(CsvError::FieldCount {
+                line,
+                expected: self.l.width,
+                got: row.len(),
+            });
+        }
+        self.parsed.clear();
+        let mut finite = true;
+        let time_field = (self.skip == 1).then_some(0);
+        for c in time_field
+            .into_iter()
+            .chain(self.stored.iter().map(|&(f, _)| f))
+        {
+            match number(row.get(c), line, c + 1) {
+                Ok(v) => self.parsed.push(v),
+                Err(CsvError::NotFinite { .. }) if self.drop_non_finite => {
+                    finite = false;
+                    self.parsed.push(f64::NAN);
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        if !finite {
+            self.dropped_lines.push(line);
+            self.accel = None;
+            return Ok(());
+        }
+        if let Some(a) = &mut self.accel {
+            for (&(f, _), col) in a.fields.iter().zip(a.values.iter_mut()) {
+                match number(row.get(f), line, f + 1) {
+                    Ok(v) => col.push(v),
+                    Err(_) => {
+                        self.accel = None;
+                        break;
+                    }
+                }
+            }
+        }
+        if self.first_line == 0 {
+            self.first_line = line;
+        }
+        if self.skip == 1 {
+            self.stamps.push(self.parsed[0], line);
+        } else {
+            self.lines.mark(line);
+        }
+        for (col, v) in self.columns.iter_mut().zip(&self.parsed[self.skip..]) {
+            col.push(*v);
+        }
+        Ok(())
+    }
+
+    /// The rows read: the log, or why not.
+    pub(super) fn finish(mut self, delimiter: Delimiter) -> Result<Parsed, ReadError> {
+        if self.over {
+            return Err(CsvError::TooLarge {
+                values: self.seen.saturating_mul(self.per_row),
+                limit: self.max_values,
+            }
+            .into());
+        }
+        let n = self.columns.first().map_or(0, Vec::len);
+        if n < 2 {
+            return Err(CsvError::TooFewRows(n).into());
+        }
+        // The accelerometers' log: the same channels (so their references hold), only
+        // theirs with values, and the stamps (added below).
+        // A read of their own would refuse them above the limit.
+        let (n_rows, limit, skip) = (n, self.max_values, self.skip);
+        let within =
+            |fields: &[(usize, usize)]| n_rows.saturating_mul(fields.len() + skip) <= limit;
+        let accel = self.accel.take().filter(|a| within(&a.fields));
+        let mut accel = accel.map(|a| {
+            let mut log = self.log.clone();
+            for ((_, ch), v) in a.fields.iter().zip(a.values) {
+                log.groups[0].channels[*ch].values = v;
+            }
+            AccelLog {
+                log,
+                chosen: a.chosen,
+            }
+        });
+        let group = &mut self.log.groups[0];
+        for ((_, ch), values) in self.stored.iter().zip(self.columns) {
+            group.channels[*ch].values = values;
+        }
+        let time = match self.l.time {
+            Some(named) => {
+                let (unit, how) = match named {
+                    Some(u) => (u, format!("the header says {}", u.label())),
+                    None => infer_time_unit(self.stamps.values()),
+                };
+                let raw = self.stamps.take_values();
+                group.stamps_s = Some(if unit == TimeUnit::S {
+                    raw
+                } else {
+                    raw.into_iter().map(|t| unit.to_seconds(t)).collect()
+                });
+                group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
+                if let Some(a) = &mut accel {
+                    a.log.groups[0].stamps_s.clone_from(&group.stamps_s);
+                    a.log.groups[0].stamps_from.clone_from(&group.stamps_from);
+                }
+                Some(unit)
+            }
+            None => None,
+        };
+        Ok(Parsed {
+            log: self.log,
+            chosen: self.chosen,
+            delimiter,
+            has_header: self.l.has_header,
+            hash_header: self.l.hash_header,
+            time,
+            stamps: if self.skip == 1 {
+                self.stamps
+            } else {
+                self.lines
+            },
+            dropped_lines: self.dropped_lines,
+            first_line: self.first_line,
+            accel,
+        })
+    }
+}
