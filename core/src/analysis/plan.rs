@@ -19,11 +19,14 @@
 //! model does not hold (a Gauss–Markov bias) are left out of the prediction, and the plan
 //! says so.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
 use crate::analysis::allan::{model_curve, AllanCovCurve, PowerLawModel, TauGrid};
 use crate::analysis::correlation::allan_method_on;
-use crate::analysis::identify::{fit, FitPlan, Term, SIGNIFICANCE};
+use crate::analysis::identify::spectral::PairIntegrals;
+use crate::analysis::identify::{fit, FitPlan, NoiseTerms, Term, SIGNIFICANCE};
 use crate::catalogue::{name_traits, Catalogue};
 use crate::model::ArrayModel;
 use crate::units;
@@ -167,23 +170,71 @@ fn power_law(model: &ArrayModel, i: usize) -> PowerLawModel {
 /// of `model` would report, in the term's unit; `None` where the estimator would not resolve
 /// the term at that length (or the record is too short for its grid).
 pub fn predicted_std_err(model: &ArrayModel, term: PlanTerm, samples: usize) -> Option<f64> {
+    predicted_std_err_in(model, term, samples, &mut PlanCache::default())
+}
+
+/// What the planner keeps between the lengths it tries and the terms it plans for, for one
+/// model: the fit plans' integrals (by τ₀), and each length's fitted terms (the same fit
+/// serves ARW, bias instability and RRW). The results are the same bits as without it.
+#[derive(Debug, Default)]
+pub(crate) struct PlanCache {
+    integrals: PairIntegrals,
+    /// The model the fits are of: gyro 1's power-law coefficients and τ₀, as bits.
+    model: Option<([u64; 5], u64)>,
+    /// The fitted terms at each length (`None`: no fit).
+    fits: BTreeMap<usize, Option<NoiseTerms>>,
+}
+
+/// [`predicted_std_err`], with what `cache` keeps.
+fn predicted_std_err_in(
+    model: &ArrayModel,
+    term: PlanTerm,
+    samples: usize,
+    cache: &mut PlanCache,
+) -> Option<f64> {
     let t0 = model.period_s();
     let grid = TauGrid::Octave;
-    let plan = FitPlan::for_record(samples, t0, &grid);
-    if plan.cluster_sizes().is_empty() {
-        return None;
-    }
     if term == PlanTerm::Rho {
+        let plan = FitPlan::for_record_in(samples, t0, &grid, &mut cache.integrals);
+        if plan.cluster_sizes().is_empty() {
+            return None;
+        }
         return rho_std_err(model, samples, &plan);
     }
-    let curve = model_curve(&power_law(model, 0), samples, t0, &grid).ok()?;
-    let (terms, _) = fit(&curve, &plan).ok()?;
+    let own = power_law(model, 0);
+    let key = (
+        [
+            own.quantization,
+            own.white,
+            own.flicker,
+            own.random_walk,
+            own.ramp,
+        ]
+        .map(f64::to_bits),
+        t0.to_bits(),
+    );
+    if cache.model != Some(key) {
+        cache.model = Some(key);
+        cache.fits.clear();
+    }
+    let terms = match cache.fits.get(&samples) {
+        Some(terms) => terms,
+        None => {
+            let plan = FitPlan::for_record_in(samples, t0, &grid, &mut cache.integrals);
+            let terms = (!plan.cluster_sizes().is_empty())
+                .then(|| model_curve(&own, samples, t0, &grid).ok())
+                .flatten()
+                .and_then(|curve| fit(&curve, &plan).ok())
+                .map(|(terms, _)| terms);
+            cache.fits.entry(samples).or_insert(terms)
+        }
+    };
     let which = match term {
         PlanTerm::Arw => Term::AngleRandomWalk,
         PlanTerm::BiasInstability => Term::BiasInstability,
         _ => Term::RateRandomWalk,
     };
-    terms.get(which).map(|e| e.std_err)
+    terms.as_ref()?.get(which).map(|e| e.std_err)
 }
 
 /// The Allan-covariance estimator's standard error of ρ₁₂ on the pair's expected curves.
@@ -226,6 +277,18 @@ fn rho_std_err(model: &ArrayModel, samples: usize, plan: &FitPlan) -> Option<f64
 /// # Errors
 /// A precision outside (0, 1), a term the model does not have, ρ of a one-gyro model.
 pub fn plan(model: &ArrayModel, term: PlanTerm, precision: f64) -> Result<Plan, PlanError> {
+    plan_in(model, term, precision, &mut PlanCache::default())
+}
+
+/// [`plan`], with what `cache` keeps ([`PlanCache`]): the search tries some thirty lengths,
+/// whose octave grids share most pairs of cluster sizes, and the terms of one model try the
+/// same lengths.
+pub(crate) fn plan_in(
+    model: &ArrayModel,
+    term: PlanTerm,
+    precision: f64,
+    cache: &mut PlanCache,
+) -> Result<Plan, PlanError> {
     if !(precision > 0.0 && precision < 1.0) {
         return Err(PlanError::Precision(precision));
     }
@@ -275,7 +338,8 @@ pub fn plan(model: &ArrayModel, term: PlanTerm, precision: f64) -> Result<Plan, 
             crate::format::sig(resolvable / value.abs(), 3)
         ));
     }
-    let meets = |n: usize| predicted_std_err(model, term, n).filter(|&se| se <= needed);
+    let mut meets =
+        |n: usize| predicted_std_err_in(model, term, n, cache).filter(|&se| se <= needed);
     let gyros_used = if term == PlanTerm::Rho { 2 } else { 1 };
     if model.gauss_markov_sigma()[..gyros_used]
         .iter()

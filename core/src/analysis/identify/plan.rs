@@ -1,7 +1,7 @@
 //! The fit's plan: the spectral integrals of one τ grid, computed once and shared by every
 //! curve on that grid.
 
-use super::spectral::{spectral_integrals, Acc};
+use super::spectral::{spectral_integrals_in, Acc, PairIntegrals};
 use super::{check_curve, IdentifyError};
 use crate::analysis::allan::{oadev_cluster_sizes, oadev_cluster_sizes_of, AllanCurve, TauGrid};
 use crate::record::Series;
@@ -36,7 +36,7 @@ pub struct FitPlan {
     pub(super) m: Vec<usize>,
     /// τ₀ as [`fit`](super::fit) reads it off such a curve, τ/m of its first point (s).
     pub(super) tau0_s: f64,
-    /// [`spectral_integrals`] of `m` at `tau0_s`.
+    /// [`spectral_integrals_in`] of `m` at `tau0_s`.
     integrals: Vec<Acc>,
 }
 
@@ -47,6 +47,11 @@ impl FitPlan {
     /// # Panics
     /// If a cluster size is 0 or `tau0_s` is not finite and positive.
     pub fn new(m: &[usize], tau0_s: f64) -> FitPlan {
+        FitPlan::new_in(m, tau0_s, &mut PairIntegrals::default())
+    }
+
+    /// [`FitPlan::new`], the integrals of the pairs in `cache` taken from it.
+    fn new_in(m: &[usize], tau0_s: f64, cache: &mut PairIntegrals) -> FitPlan {
         assert!(
             m.iter().all(|&m| m > 0) && tau0_s.is_finite() && tau0_s > 0.0,
             "a fit plan needs cluster sizes ≥ 1 and a positive τ₀"
@@ -54,7 +59,7 @@ impl FitPlan {
         FitPlan {
             m: m.to_vec(),
             tau0_s,
-            integrals: spectral_integrals(m, tau0_s),
+            integrals: spectral_integrals_in(m, tau0_s, cache),
         }
     }
 
@@ -76,6 +81,18 @@ impl FitPlan {
         FitPlan::for_sizes(oadev_cluster_sizes(len, tau0_s, grid), tau0_s)
     }
 
+    /// [`FitPlan::for_record`], with the integrals of the pairs of cluster sizes already in
+    /// `cache` taken from it (the same bits), and the new ones left there: for many plans
+    /// at one τ₀ (the record planner's search over lengths).
+    pub(crate) fn for_record_in(
+        len: usize,
+        tau0_s: f64,
+        grid: &TauGrid,
+        cache: &mut PairIntegrals,
+    ) -> FitPlan {
+        FitPlan::for_sizes_in(oadev_cluster_sizes(len, tau0_s, grid), tau0_s, cache)
+    }
+
     /// [`FitPlan::for_record`] of the series `y`, gaps included (with gaps the largest τ is
     /// set by the gap-free stretches).
     pub fn for_series(y: Series<'_>, grid: &TauGrid) -> FitPlan {
@@ -83,9 +100,15 @@ impl FitPlan {
     }
 
     fn for_sizes(m: Option<Vec<usize>>, tau0_s: f64) -> FitPlan {
+        FitPlan::for_sizes_in(m, tau0_s, &mut PairIntegrals::default())
+    }
+
+    fn for_sizes_in(m: Option<Vec<usize>>, tau0_s: f64, cache: &mut PairIntegrals) -> FitPlan {
         match m {
             // The curve's τ is m·τ₀ and the fit reads τ₀ back as τ/m: the same rounding here.
-            Some(m) if !m.is_empty() => FitPlan::new(&m, m[0] as f64 * tau0_s / m[0] as f64),
+            Some(m) if !m.is_empty() => {
+                FitPlan::new_in(&m, m[0] as f64 * tau0_s / m[0] as f64, cache)
+            }
             _ => FitPlan::default(),
         }
     }

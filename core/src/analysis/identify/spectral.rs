@@ -277,19 +277,38 @@ fn filon_panel<const K: usize>(
     }
 }
 
-/// Source-product integrals for all pairs of cluster sizes `m`, row-major n × n.
-pub(crate) fn spectral_integrals(m: &[usize], tau0: f64) -> Vec<Acc> {
+/// Source-product integrals for all pairs of cluster sizes `m`, row-major n × n, taking the
+/// pairs already in `cache` from it and leaving the new ones there. A pair's integrals depend on its two cluster sizes and τ₀ only, so grids that
+/// share cluster sizes (the octave grids of records of different lengths: the planner's
+/// search) share them; the values are the same bits as computed afresh.
+pub(crate) fn spectral_integrals_in(m: &[usize], tau0: f64, cache: &mut PairIntegrals) -> Vec<Acc> {
+    if cache.tau0_bits != Some(tau0.to_bits()) {
+        *cache = PairIntegrals {
+            tau0_bits: Some(tau0.to_bits()),
+            ..PairIntegrals::default()
+        };
+    }
     let n = m.len();
     let mut out = vec![[0.0; PRODUCTS]; n * n];
     for a in 0..n {
         for b in a..n {
-            let (lo, hi) = (m[a].min(m[b]) as f64, m[a].max(m[b]) as f64);
-            let j = pair_integrals(lo, hi, tau0);
+            let (lo, hi) = (m[a].min(m[b]), m[a].max(m[b]));
+            let j = *cache
+                .pairs
+                .entry((lo, hi))
+                .or_insert_with(|| pair_integrals(lo as f64, hi as f64, tau0));
             out[a * n + b] = j;
             out[b * n + a] = j;
         }
     }
     out
+}
+
+/// The integrals of pairs of cluster sizes at one τ₀, kept for [`spectral_integrals_in`].
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PairIntegrals {
+    tau0_bits: Option<u64>,
+    pairs: std::collections::BTreeMap<(usize, usize), Acc>,
 }
 
 /// Products of the Gauss–Markov source with each of the four sources and with itself.

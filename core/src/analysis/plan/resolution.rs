@@ -11,7 +11,7 @@
 
 use serde::Serialize;
 
-use super::{plan, PlanTerm};
+use super::{plan_in, PlanCache, PlanTerm};
 use crate::analysis::summary::ChannelSummary;
 use crate::format::sig;
 use crate::model::config::{ArrayConfig, PerGyro};
@@ -107,11 +107,13 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
         return Vec::new();
     };
     let target = format!("±{} %", sig(100.0 * TARGET_PRECISION, 2));
+    // The three searches try the same lengths of one model: they share the fits.
+    let mut cache = PlanCache::default();
     bound
         .iter()
         .zip(&planned)
         .map(|(&(term, estimate, _, whence), &value)| {
-            let p = plan(&model, term, TARGET_PRECISION).ok();
+            let p = plan_in(&model, term, TARGET_PRECISION, &mut cache).ok();
             let duration_s = p.as_ref().and_then(|p| p.duration_s);
             let unit = term.unit();
             let would = match duration_s {
@@ -148,6 +150,7 @@ mod tests {
     use super::*;
     use crate::analysis::allan::TauGrid;
     use crate::analysis::identify::FitPlan;
+    use crate::analysis::plan::plan;
     use crate::analysis::summary::summarize;
     use crate::sim::simulate;
 

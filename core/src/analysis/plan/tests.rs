@@ -148,3 +148,49 @@ fn impossible_plans_say_why() {
     assert!(plan(&one, PlanTerm::Rho, 0.1).is_err());
     crate::catalogue::check_round_trip::<PlanTerm>();
 }
+
+#[test]
+fn kept_integrals_give_the_same_bits_as_fresh_ones() {
+    // One cache across lengths whose octave grids differ and across terms, as the search
+    // and the resolution list use it: every standard error equals the fresh plan's to the bit.
+    let mut c = crate::model::presets::table1(0.4);
+    c.gyros = 2;
+    let model = c.validate().unwrap();
+    let mut cache = PlanCache::default();
+    let mut compared = 0;
+    for samples in [64, 200, 100_000, 5_000, 70_000, 1 << 20] {
+        for term in [
+            PlanTerm::Arw,
+            PlanTerm::Rrw,
+            PlanTerm::BiasInstability,
+            PlanTerm::Rho,
+        ] {
+            let kept = predicted_std_err_in(&model, term, samples, &mut cache);
+            let fresh = predicted_std_err(&model, term, samples);
+            assert_eq!(
+                kept.map(f64::to_bits),
+                fresh.map(f64::to_bits),
+                "{term:?} at {samples}"
+            );
+            compared += usize::from(fresh.is_some());
+        }
+    }
+    assert!(compared >= 12, "only {compared} lengths resolved a term");
+    // A model at another rate (another τ₀) starts the cache afresh rather than reuse pairs
+    // or fits.
+    c.sample_rate_hz = 250.0;
+    let other = c.validate().unwrap();
+    assert_eq!(
+        predicted_std_err_in(&other, PlanTerm::Arw, 5_000, &mut cache).map(f64::to_bits),
+        predicted_std_err(&other, PlanTerm::Arw, 5_000).map(f64::to_bits)
+    );
+    // So does another model at the same rate: its fits are not the first model's.
+    c.arw_deg_rt_h = crate::model::config::PerGyro::Shared(2.0);
+    let third = c.validate().unwrap();
+    let fresh = predicted_std_err(&third, PlanTerm::Arw, 5_000);
+    assert_ne!(fresh, predicted_std_err(&other, PlanTerm::Arw, 5_000));
+    assert_eq!(
+        predicted_std_err_in(&third, PlanTerm::Arw, 5_000, &mut cache).map(f64::to_bits),
+        fresh.map(f64::to_bits)
+    );
+}
