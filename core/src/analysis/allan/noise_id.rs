@@ -106,36 +106,54 @@ impl<'a> Decimated<'a> {
         self.x(j) - self.c[0] - self.c[1] * p1 - self.c[2] * p2
     }
 
-    /// The residuals differenced `d` times (0, 1 or 2), at point j (as numpy's `diff`).
-    fn value(&self, d: usize, j: usize) -> f64 {
+    /// `f` of each of the residuals differenced `d` times (0, 1 or 2; as numpy's `diff`),
+    /// in order, each residual computed once.
+    fn each_value(&self, d: usize, mut f: impl FnMut(f64)) {
         match d {
-            0 => self.residual(j),
-            1 => self.residual(j + 1) - self.residual(j),
+            0 => (0..self.n).for_each(|j| f(self.residual(j))),
+            1 => {
+                let mut e0 = self.residual(0);
+                for j in 1..self.n {
+                    let e1 = self.residual(j);
+                    f(e1 - e0);
+                    e0 = e1;
+                }
+            }
             _ => {
-                let (e0, e1, e2) = (self.residual(j), self.residual(j + 1), self.residual(j + 2));
-                (e2 - e1) - (e1 - e0)
+                let (mut e0, mut e1) = (self.residual(0), self.residual(1));
+                for j in 2..self.n {
+                    let e2 = self.residual(j);
+                    f((e2 - e1) - (e1 - e0));
+                    (e0, e1) = (e1, e2);
+                }
             }
         }
     }
 
-    /// (Σ lag-1 products, Σ squares) of the d-times differenced residuals about their mean.
+    /// (Σ lag-1 products, Σ squares) of the d-times differenced residuals v about their
+    /// mean μ, in one pass: with S = Σv, Q = Σv², P = Σ v_j v_{j−1} over `len` values,
+    /// Σ(v − μ)² = Q − μS and Σ(v_j − μ)(v_{j−1} − μ) = P − μ(2S − v_first − v_last) +
+    /// (len − 1)μ². The residuals' mean is small against their spread (a constant is
+    /// fitted, and differences of residuals telescope), so little cancels.
     fn lag1_sums(&self, d: usize) -> (f64, f64) {
-        let len = self.n - d;
-        let mut sum = 0.0;
-        for j in 0..len {
-            sum += self.value(d, j);
-        }
-        let mean = sum / len as f64;
-        let (mut products, mut squares) = (0.0, 0.0);
-        let mut previous = self.value(d, 0) - mean;
-        squares += previous * previous;
-        for j in 1..len {
-            let v = self.value(d, j) - mean;
-            products += previous * v;
+        let (mut sum, mut squares, mut products) = (0.0, 0.0, 0.0);
+        let (mut first, mut last, mut len) = (0.0, 0.0, 0usize);
+        self.each_value(d, |v| {
+            sum += v;
             squares += v * v;
-            previous = v;
-        }
-        (products, squares)
+            if len == 0 {
+                first = v;
+            } else {
+                products += last * v;
+            }
+            last = v;
+            len += 1;
+        });
+        let mean = sum / len as f64;
+        (
+            products - mean * (2.0 * sum - first - last) + (len - 1) as f64 * mean * mean,
+            squares - mean * sum,
+        )
     }
 }
 
