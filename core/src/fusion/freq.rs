@@ -132,6 +132,90 @@ pub fn response(gain: &DMatrix<f64>, period_s: f64, f_hz: f64) -> Result<Complex
     Ok((0..n).fold(Complex::new(0.0, 0.0), |acc, i| acc + y[i] * gain[(n, i)]))
 }
 
+/// [`response`] at many frequencies of one gain: HK is reduced once to Hessenberg form
+/// HK = Q T Qᵀ (Q orthogonal, T upper Hessenberg), so that
+/// G = (Qᵀk_ω)ᵀ ((1 − z⁻¹)I + z⁻¹T)⁻¹ Qᵀ1_N costs one Hessenberg solve, O(N²), a frequency
+/// instead of an LU's O(N³). The same G to rounding (tests compare them); the bandwidth
+/// search and Figure 11 evaluate thousands of frequencies.
+struct Responses {
+    n: usize,
+    period_s: f64,
+    /// T, row-major.
+    t: Vec<f64>,
+    /// Qᵀk_ω and Qᵀ1_N.
+    left: Vec<f64>,
+    right: Vec<f64>,
+    /// The system of one frequency, row-major, and its right-hand side (reused).
+    work: Vec<Complex<f64>>,
+    rhs: Vec<Complex<f64>>,
+}
+
+impl Responses {
+    fn new(gain: &DMatrix<f64>, period_s: f64) -> Result<Responses, FreqError> {
+        let n = check(gain, period_s)?;
+        let hk = DMatrix::from_fn(n, n, |i, j| gain[(i, j)] + gain[(n, j)]);
+        let (q, t) = hk.hessenberg().unpack();
+        let k_omega = DVector::from_fn(n, |i, _| gain[(n, i)]);
+        Ok(Responses {
+            n,
+            period_s,
+            t: (0..n * n).map(|k| t[(k / n, k % n)]).collect(),
+            left: (q.transpose() * k_omega).iter().copied().collect(),
+            right: (0..n).map(|i| q.column(i).sum()).collect(),
+            work: vec![Complex::new(0.0, 0.0); n * n],
+            rhs: vec![Complex::new(0.0, 0.0); n],
+        })
+    }
+
+    /// G(e^{j2πfT}).
+    fn at(&mut self, f_hz: f64) -> Result<Complex<f64>, FreqError> {
+        let n = self.n;
+        let zi = z_inverse(f_hz, self.period_s)?;
+        let c = Complex::new(1.0, 0.0) - zi;
+        let (a, b) = (&mut self.work, &mut self.rhs);
+        for i in 0..n {
+            for j in 0..n {
+                let diag = if i == j { c } else { Complex::new(0.0, 0.0) };
+                a[i * n + j] = diag + zi * self.t[i * n + j];
+            }
+            b[i] = Complex::new(self.right[i], 0.0);
+        }
+        // Gaussian elimination with partial pivoting: below the diagonal only the
+        // subdiagonal is non-zero, so each column pivots between two rows.
+        for k in 0..n.saturating_sub(1) {
+            if a[(k + 1) * n + k].norm_sqr() > a[k * n + k].norm_sqr() {
+                for j in k..n {
+                    a.swap(k * n + j, (k + 1) * n + j);
+                }
+                b.swap(k, k + 1);
+            }
+            let pivot = a[k * n + k];
+            if pivot.norm_sqr() == 0.0 {
+                return Err(FreqError::Singular { f_hz });
+            }
+            let l = a[(k + 1) * n + k] / pivot;
+            for j in k..n {
+                let v = a[k * n + j];
+                a[(k + 1) * n + j] -= l * v;
+            }
+            let v = b[k];
+            b[k + 1] -= l * v;
+        }
+        for i in (0..n).rev() {
+            let mut acc = b[i];
+            for j in i + 1..n {
+                acc -= a[i * n + j] * b[j];
+            }
+            let d = a[i * n + i];
+            if d.norm_sqr() == 0.0 {
+                return Err(FreqError::Singular { f_hz });
+            }
+            b[i] = acc / d;
+        }
+        Ok((0..n).fold(Complex::new(0.0, 0.0), |acc, i| acc + b[i] * self.left[i]))
+    }
+}
+
 /// G(e^{j2πfT}) by the literal formula e_ωᵀ(I − Az⁻¹)⁻¹K_s1_N with A = I − K_sH
 /// ((N+1)-dimensional). Singular at f = 0 (see module docs); use [`response`] there.
 ///
@@ -179,8 +263,9 @@ pub fn frequency_response(
         magnitude_db: Vec::with_capacity(freqs_hz.len()),
         phase_rad: Vec::with_capacity(freqs_hz.len()),
     };
+    let mut g_at = Responses::new(gain, period_s)?;
     for &f in freqs_hz {
-        let g = response(gain, period_s, f)?;
+        let g = g_at.at(f)?;
         let mag = libm::hypot(g.re, g.im);
         out.magnitude.push(mag);
         out.magnitude_db.push(20.0 * libm::log10(mag));
@@ -254,7 +339,8 @@ pub const BANDWIDTH_GRID_POINTS: usize = 1800;
 /// [`FreqError::NotReachedBelowNyquist`] if |G| > 1/√2 at every grid point;
 /// bad gain or period.
 pub fn bandwidth_3db(gain: &DMatrix<f64>, period_s: f64) -> Result<f64, FreqError> {
-    let mag = |f: f64| response(gain, period_s, f).map(|g| libm::hypot(g.re, g.im));
+    let mut g_at = Responses::new(gain, period_s)?;
+    let mut mag = |f: f64| g_at.at(f).map(|g| libm::hypot(g.re, g.im));
     let dc = mag(0.0)?;
     if dc <= HALF_POWER {
         return Err(FreqError::DcGainBelowHalfPower { dc_gain: dc });

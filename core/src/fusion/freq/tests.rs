@@ -219,3 +219,26 @@ fn response_table_and_errors() {
     assert!(matches!(e, FreqError::NotReachedBelowNyquist { .. }), "{e}");
     assert!(e.to_string().contains("not reached below Nyquist"));
 }
+
+/// The Hessenberg form the grid and the bandwidth search use gives the LU solve's G to
+/// 1e-12 relative, DC and Nyquist included, for arrays of 1 to 24 gyros.
+#[test]
+fn hessenberg_responses_equal_the_lu_solve() {
+    for seed in 0..16 {
+        let n = [1, 2, 3, 5, 8, 13, 16, 24][seed as usize % 8];
+        let f = random_filter(100 + seed, n);
+        let K = f.steady_gain_doubling().unwrap();
+        let t = f.period_s();
+        let mut many = Responses::new(&K, t).unwrap();
+        for frac in [0.0, 1e-6, 1e-3, 0.01, 0.1, 0.37, 0.8, 1.0] {
+            let fr = frac * 0.5 / t;
+            let (a, b) = (many.at(fr).unwrap(), response(&K, t, fr).unwrap());
+            let d = libm::hypot(a.re - b.re, a.im - b.im) / libm::hypot(b.re, b.im);
+            assert!(d <= 1e-12, "seed {seed}, N = {n}, f = {fr}: {a} vs {b}");
+        }
+        assert!(matches!(
+            many.at(0.6 / t),
+            Err(FreqError::BadFrequency { .. })
+        ));
+    }
+}
