@@ -72,7 +72,9 @@ async function whatIfSteps() {
   const fig11 = canvas(960, 420);
   document.body.append(rf, fig11);
   const sliders = {
-    gyros: (k) => 2 + (k % 63),
+    // The slider's own range (www/js/whatif-section.js: 1 to 16; larger N is typed in
+    // section 1's box, not stepped).
+    gyros: (k) => 1 + (k % 16),
     rrw_correlation: (k) => -0.1 + 0.9 * (k / STEPS),
     arw_deg_rt_h: (k) => 0.01 * 1000 ** (k / STEPS),
     rrw_deg_h_rt_h: (k) => 1e4 ** (k / STEPS),
@@ -81,6 +83,11 @@ async function whatIfSteps() {
   const results = [];
   for (const { name } of JSON.parse(page.presets())) {
     const base = JSON.parse(page.presetConfig(name));
+    // The page draws the what-if when a preset is chosen, before any slider moves: that
+    // first drawing (the module's code compiled on first use) is not a step.
+    const first = JSON.parse(page.whatIf(JSON.stringify(base)));
+    if (first.rf_chart) page.drawChart(rf, JSON.stringify(first.rf_chart.chart));
+    page.drawChart(fig11, JSON.stringify(first.charts.fig11));
     for (const [key, value] of Object.entries(sliders)) {
       status.textContent = `What-if steps: ${name}, ${key}…`;
       await breathe();
