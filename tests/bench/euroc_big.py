@@ -24,8 +24,10 @@ def main():
     rng = np.random.default_rng(a.seed)
     n = int(round(a.rate * a.duration))
     period_ns = 1e9 / a.rate
-    stamps = (1_403_636_579_758_555_392 + np.arange(n) * period_ns
-              + rng.uniform(-0.1, 0.1, n) * period_ns).astype(np.int64)
+    # The offsets in float64, the epoch added in int64: 1.4e18 as a float64 is only good to
+    # 256 ns, which would make every step a multiple of 256 ns.
+    stamps = 1_403_636_579_758_555_392 + np.round(
+        np.arange(n) * period_ns + rng.uniform(-0.1, 0.1, n) * period_ns).astype(np.int64)
     white = 0.2 * np.pi / 180 / 60 * np.sqrt(a.rate)        # rad/s per sample for 0.2 °/√h
     walk = 3.0 * np.pi / 180 / 3600 ** 1.5 / np.sqrt(a.rate)  # rad/s per step for 3 °/h^1.5
     cols = {"#timestamp [ns]": stamps}

@@ -83,8 +83,15 @@ fn euroc() -> Result<(), String> {
         }
     }
     // The gaps and the rate from pandas' stamps: a step over 1.5 T is round(step/T) − 1
-    // missing samples, T = 10 ms the nominal step.
-    let t: Vec<f64> = cols[0].iter().map(|ns| ns / 1e9).collect();
+    // missing samples, T = 10 ms the nominal step. pandas reads the stamps as int64; as
+    // float64 ns (256 ns apart at 1.4·10¹⁸) the span would be off by 10⁻⁸.
+    let ns: Vec<i64> = expected
+        .lines()
+        .skip(1)
+        .map(|l| l.split('\t').next().and_then(|v| v.parse().ok()))
+        .collect::<Option<_>>()
+        .ok_or("pandas wrote stamps that are not int64")?;
+    let t: Vec<f64> = ns.iter().map(|&v| (v - ns[0]) as f64 / 1e9).collect();
     let mut gaps = Vec::new();
     for k in 1..t.len() {
         let step = t[k] - t[k - 1];

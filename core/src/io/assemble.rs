@@ -155,7 +155,14 @@ pub fn assemble(
         let Some(stamps) = g.stamps_s.take() else {
             continue;
         };
-        let (stamps, kept) = ordered(stamps, p.group, &g.name, opts.stamp_order, locate)?;
+        let (stamps, kept) = ordered(
+            stamps,
+            g.stamps_origin_s,
+            p.group,
+            &g.name,
+            opts.stamp_order,
+            locate,
+        )?;
         if kept.len() < g.channels.first().map_or(0, |c| c.values.len()) {
             dropped.extend(
                 missing_from(&kept, g.channels.iter().map(|c| c.values.len()).max())
@@ -193,14 +200,14 @@ pub fn assemble(
                     source,
                 })?
             };
-            let n = s.len() - 1 + t.missing();
-            let mean = n as f64 / (s[s.len() - 1] - s[0]);
+            let mean = grid_rate(s, &t);
             if !(mean.is_finite() && mean > 0.0) {
                 return Err(AssembleError::Timing {
                     group: log.groups[first.group].name.clone(),
                     source: TimingError::TooFew { len: s.len() },
                 });
             }
+            let t0 = log.groups[first.group].stamps_origin_s + s[0];
             let from = log.groups[first.group]
                 .stamps_from
                 .clone()
@@ -212,14 +219,14 @@ pub fn assemble(
                         given_hz: g,
                     })
                 }
-                Some(g) => (g, s[0], Some(t), format!("as given (the {from} agree)")),
-                None => (mean, s[0], Some(t), format!("from {from}")),
+                Some(g) => (g, t0, Some(t), format!("as given (the {from} agree)")),
+                None => (mean, t0, Some(t), format!("from {from}")),
             }
         }
         (None, Some(g)) => (g, 0.0, None, "as given (the file stores no time)".into()),
         (None, None) => return Err(AssembleError::NoRate),
     };
-    let mut found = channels_found(&log, chosen, &parts, opts.units);
+    let mut found = channels_found(&log, chosen, &parts, opts.units, rate_hz);
     let mut names = Vec::with_capacity(chosen.len());
     let mut channels = Vec::with_capacity(chosen.len());
     let mut notes = Vec::new();
@@ -319,6 +326,7 @@ fn missing_from(kept: &[usize], len: Option<usize>) -> impl Iterator<Item = usiz
 /// request), and the original index of each kept stamp.
 fn ordered(
     stamps: Vec<f64>,
+    origin_s: f64,
     group: usize,
     name: &str,
     order: StampOrder,
@@ -336,8 +344,8 @@ fn ordered(
             line: locate(group, k),
             message: format!(
                 "time {} s does not come after the previous {} s (time must increase)",
-                stamps[k],
-                stamps[k - 1]
+                origin_s + stamps[k],
+                origin_s + stamps[k - 1]
             ),
         });
     }
@@ -454,20 +462,32 @@ fn converted(ch: &mut LogChannel, unit: Unit, p: &Part) -> Vec<f64> {
     v
 }
 
-/// Every channel of `log` for the report.
+/// The rate of the grid that `stamps` (s) with `timing`'s gaps are put on: its samples,
+/// missing ones included, over its span. The rate the record takes, and the one the channel
+/// list shows (the median step's 1/T can differ in the 5th digit under jitter).
+fn grid_rate(stamps: &[f64], timing: &Timing) -> f64 {
+    let n = stamps.len() - 1 + timing.missing();
+    n as f64 / (stamps[stamps.len() - 1] - stamps[0])
+}
+
+/// Every channel of `log` for the report; the first part's group at the record's rate
+/// `rate_hz`, other timed groups at the rate of their own grid.
 fn channels_found(
     log: &Log,
     chosen: &[ChannelRef],
     parts: &[Part],
     units: Option<Unit>,
+    rate_hz: f64,
 ) -> Vec<ChannelFound> {
     let mut out = Vec::new();
     for (g, group) in log.groups.iter().enumerate() {
-        let rate = parts
-            .iter()
-            .find(|p| p.group == g)
-            .and_then(|p| p.timing.as_ref())
-            .map(|t| t.rate_hz);
+        let rate = parts.iter().find(|p| p.group == g).and_then(|p| {
+            if p.group == parts[0].group {
+                return p.timing.as_ref().map(|_| rate_hz);
+            }
+            let (s, t) = (p.stamps.as_ref()?, p.timing.as_ref()?);
+            Some(grid_rate(s, t))
+        });
         for (c, ch) in group.channels.iter().enumerate() {
             let is_chosen = chosen.contains(&ChannelRef {
                 group: g,

@@ -404,6 +404,7 @@ mod tests {
                 .map(|(g, chans)| LogGroup {
                     name: g.to_string(),
                     stamps_s: None,
+                    stamps_origin_s: 0.0,
                     stamps_from: None,
                     channels: chans
                         .iter()

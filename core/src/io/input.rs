@@ -277,6 +277,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         groups: vec![LogGroup {
             name: "file".into(),
             stamps_s: None,
+            stamps_origin_s: 0.0,
             stamps_from: None,
             channels,
         }],

@@ -265,6 +265,11 @@ pub struct LogGroup {
     /// Time of each sample, s (`None`: the file stores no time, a rate must be given).
     #[serde(skip)]
     pub stamps_s: Option<Vec<f64>>,
+    /// The time the stamps count from, s: sample k is at `stamps_origin_s + stamps_s[k]`.
+    /// Kept apart so that float64 keeps the steps of Unix-epoch stamps to the nanosecond
+    /// (a Unix time in seconds as one float64 is only good to 0.24 µs).
+    #[serde(skip)]
+    pub stamps_origin_s: f64,
     /// Where the stamps come from, in words ("ns stamps", "header.stamp", "µs timestamp").
     pub stamps_from: Option<String>,
     /// The channels.

@@ -19,6 +19,7 @@ fn group(name: &str, stamps: Option<Vec<f64>>, channels: Vec<LogChannel>) -> Log
     LogGroup {
         name: name.into(),
         stamps_s: stamps,
+        stamps_origin_s: 0.0,
         stamps_from: Some("ns stamps".into()),
         channels,
     }

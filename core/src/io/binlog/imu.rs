@@ -390,6 +390,7 @@ fn group(topic: &str, s: Series) -> LogGroup {
     LogGroup {
         name: topic.into(),
         stamps_s: Some(s.stamps_s),
+        stamps_origin_s: 0.0,
         stamps_from: Some("header.stamp".into()),
         channels,
     }

@@ -22,7 +22,7 @@ use super::source::{source_error, ByteSource, SourceError, Uncommented, Utf8Chec
 use layout::{layout, Layout};
 use records::{csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek, Row};
 use rows::Rows;
-use time::{median_step, TimeStamps};
+use time::{median_step, whole_part, TimeStamps};
 use time_unit::infer_time_unit;
 
 /// The field separator found in the file.

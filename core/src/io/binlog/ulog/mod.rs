@@ -472,6 +472,7 @@ impl Ulog {
                 Some(LogGroup {
                     name: g.name,
                     stamps_s: Some(stamps),
+                    stamps_origin_s: 0.0,
                     stamps_from: Some(g.stamps_from.into()),
                     channels,
                 })

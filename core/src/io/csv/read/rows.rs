@@ -58,6 +58,7 @@ impl Rows {
             groups: vec![LogGroup {
                 name: "file".into(),
                 stamps_s: None,
+                stamps_origin_s: 0.0,
                 stamps_from: None,
                 channels: l
                     .columns
@@ -163,7 +164,17 @@ impl Rows {
         }
         self.parsed.clear();
         let mut finite = true;
-        let time_field = (self.skip == 1).then_some(0);
+        // A plain decimal stamp is split into its whole part and fraction, not parsed as
+        // one float (see `TimeStamps`); another form goes through `number` below.
+        let whole = if self.skip == 1 {
+            whole_part(row.get(0))
+        } else {
+            None
+        };
+        if whole.is_some() {
+            self.parsed.push(0.0);
+        }
+        let time_field = (self.skip == 1 && whole.is_none()).then_some(0);
         for c in time_field
             .into_iter()
             .chain(self.stored.iter().map(|&(f, _)| f))
@@ -197,7 +208,10 @@ impl Rows {
             self.first_line = line;
         }
         if self.skip == 1 {
-            self.stamps.push(self.parsed[0], line);
+            match whole {
+                Some(w) => self.stamps.push_whole(w, line),
+                None => self.stamps.push_float(self.parsed[0], line),
+            }
         } else {
             self.lines.mark(line);
         }
@@ -243,9 +257,10 @@ impl Rows {
         }
         let time = match self.l.time {
             Some(named) => {
+                let origin = self.stamps.origin();
                 let (unit, how) = match named {
                     Some(u) => (u, format!("the header says {}", u.label())),
-                    None => infer_time_unit(self.stamps.values()),
+                    None => infer_time_unit(origin, self.stamps.values()),
                 };
                 let raw = self.stamps.take_values();
                 group.stamps_s = Some(if unit == TimeUnit::S {
@@ -253,10 +268,12 @@ impl Rows {
                 } else {
                     raw.into_iter().map(|t| unit.to_seconds(t)).collect()
                 });
+                group.stamps_origin_s = unit.to_seconds(origin);
                 group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
                 if let Some(a) = &mut accel {
                     a.log.groups[0].stamps_s.clone_from(&group.stamps_s);
                     a.log.groups[0].stamps_from.clone_from(&group.stamps_from);
+                    a.log.groups[0].stamps_origin_s = group.stamps_origin_s;
                 }
                 Some(unit)
             }

@@ -338,3 +338,37 @@ fn accelerometers_read_in_the_same_pass_equal_a_read_of_their_own() {
     assert_eq!(d.dropped_lines, vec![3]);
     assert_eq!(d.accelerometers, None);
 }
+
+#[test]
+fn epoch_stamps_keep_their_steps_and_the_channel_list_shows_the_records_rate() {
+    // 400 Hz EuRoC stamps (ns since 1970) with up to ±0.1 T of jitter. As float64 seconds
+    // their steps would come in multiples of 0.24 µs and the median step read 0.00250006 s.
+    let t0: i64 = 1_403_636_579_758_555_392;
+    let mut state = 12345u64;
+    let stamps: Vec<i64> = (0..4001i64)
+        .map(|k| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            t0 + k * 2_500_000 + ((state >> 33) % 500_001) as i64 - 250_000
+        })
+        .collect();
+    let mut text = String::from("#timestamp [ns],w_RS_S_x [rad s^-1]\n");
+    for (k, t) in stamps.iter().enumerate() {
+        text.push_str(&format!("{t},{}\n", 1e-3 * (k % 3) as f64));
+    }
+    let d = read(&text, &opts(None)).unwrap();
+    let rate = d.record.sample_rate_hz();
+    let span_ns = (stamps[stamps.len() - 1] - stamps[0]) as f64;
+    let mean = (stamps.len() - 1) as f64 / (span_ns * 1e-9);
+    assert!((rate - mean).abs() < 1e-12 * mean, "{rate} {mean}");
+    assert_eq!(d.report.channels[0].rate_hz, Some(rate));
+    // The median step (4000 steps: the mean of the middle two) is the integers' own.
+    let mut steps: Vec<i64> = stamps.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_unstable();
+    let middle = (steps[1999] + steps[2000]) as f64 * 0.5e-9;
+    let t = d.report.period_s.unwrap();
+    assert!((t - middle).abs() < 1e-15, "{t} {middle}");
+    // The record still starts at the file's first stamp.
+    assert!((d.record.t0_s() - stamps[0] as f64 * 1e-9).abs() < 1e-6);
+}

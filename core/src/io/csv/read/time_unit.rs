@@ -16,9 +16,10 @@ pub(super) const SLOWEST_INFERRED_HZ: f64 = 10.0;
 
 /// The unit of a time column whose name does not say it, and how it was found: from the
 /// first stamp when it is a Unix time in some unit, else from the median step (below 1: s;
-/// else the first of ms, µs, ns that gives at least 10 Hz).
-pub(super) fn infer_time_unit(raw: &[f64]) -> (TimeUnit, String) {
-    let first = raw[0].abs();
+/// else the first of ms, µs, ns that gives at least 10 Hz). `raw` are the stamps less
+/// `origin`, in the column's unit.
+pub(super) fn infer_time_unit(origin: f64, raw: &[f64]) -> (TimeUnit, String) {
+    let first = (origin + raw[0]).abs();
     if let Some(&(u, _, _)) = EPOCH_RANGES
         .iter()
         .find(|(_, lo, hi)| (*lo..*hi).contains(&first))
