@@ -86,16 +86,71 @@ impl Timing {
     }
 }
 
-/// The median of `v` (the mean of the two middle values for an even count); reorders `v`.
-fn median(v: &mut [f64]) -> f64 {
-    let n = v.len();
-    let (_, &mut hi, _) = v.select_nth_unstable_by(n / 2, f64::total_cmp);
+/// The median step of `stamps` (at least 2): the middle one, or the mean of the two middle
+/// ones for an even count.
+fn median_step(stamps: &[f64]) -> f64 {
+    let n = stamps.len() - 1;
+    let hi = nth_step(stamps, n / 2);
     if n % 2 == 1 {
         hi
     } else {
-        let lo = v[..n / 2].iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        0.5 * (lo + hi)
+        0.5 * (nth_step(stamps, n / 2 - 1) + hi)
     }
+}
+
+/// The key of `x` in [`f64::total_cmp`]'s order, as an unsigned number.
+pub(crate) fn order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    }
+}
+
+/// The `f64` whose [`order_key`] is `key`.
+pub(crate) fn from_order_key(key: u64) -> f64 {
+    f64::from_bits(if key >> 63 == 1 {
+        key & !(1 << 63)
+    } else {
+        !key
+    })
+}
+
+/// Digit width of the radix selection.
+const DIGIT_BITS: u32 = 16;
+
+/// The `rank`-th smallest (0-based) of the steps `times[k+1] − times[k]` of `times` (at
+/// least 2 stamps, `rank` below their count) in [`f64::total_cmp`]'s order, as a sort would
+/// give.
+///
+/// Found by radix selection on the steps' order keys, 16 bits at a time: each pass counts
+/// the steps whose key starts with the digits fixed so far, computing them again from the
+/// stamps, so no array of steps is made: four passes over the stamps and 512 KiB of counts
+/// (more than an array of steps for logs under 64 Ki samples, where either is small).
+pub(crate) fn nth_step(times: &[f64], rank: usize) -> f64 {
+    let steps = || times.windows(2).map(|w| w[1] - w[0]);
+    let mut rank = rank;
+    let (mut prefix, mut fixed) = (0u64, 0u32);
+    let mut counts = vec![0usize; 1 << DIGIT_BITS];
+    while fixed < 64 {
+        counts.fill(0);
+        let shift = 64 - fixed - DIGIT_BITS;
+        for s in steps() {
+            let key = order_key(s);
+            if fixed == 0 || key >> (64 - fixed) == prefix {
+                counts[((key >> shift) & 0xFFFF) as usize] += 1;
+            }
+        }
+        let mut digit = 0;
+        while rank >= counts[digit] {
+            rank -= counts[digit];
+            digit += 1;
+        }
+        prefix = prefix << DIGIT_BITS | digit as u64;
+        fixed += DIGIT_BITS;
+    }
+    from_order_key(prefix)
 }
 
 /// Puts `stamps_s` (seconds, one per sample) on a uniform grid (see the module docs).
@@ -111,15 +166,14 @@ pub fn regularize(stamps_s: &[f64]) -> Result<Timing, TimingError> {
     if let Some((index, &value)) = stamps_s.iter().enumerate().find(|(_, t)| !t.is_finite()) {
         return Err(TimingError::NotFinite { index, value });
     }
-    let mut steps: Vec<f64> = stamps_s.windows(2).map(|w| w[1] - w[0]).collect();
-    if let Some(k) = steps.iter().position(|&d| d <= 0.0) {
+    if let Some(k) = stamps_s.windows(2).position(|w| w[1] - w[0] <= 0.0) {
         return Err(TimingError::NotIncreasing {
             index: k + 1,
             t_s: stamps_s[k + 1],
             prev_s: stamps_s[k],
         });
     }
-    let period_s = median(&mut steps);
+    let period_s = median_step(stamps_s);
     let mut gaps = Vec::new();
     let (mut sum_sq, mut max_s, mut off, mut counted) = (0.0f64, 0.0f64, 0usize, 0usize);
     for (k, w) in stamps_s.windows(2).enumerate() {
@@ -158,6 +212,23 @@ pub fn regularize(stamps_s: &[f64]) -> Result<Timing, TimingError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        #[test]
+        fn median_step_is_the_sorted_steps_median(
+            steps in proptest::collection::vec(1e-4f64..1.0, 1..200)
+        ) {
+            let mut t = vec![0.0];
+            for d in &steps {
+                t.push(t[t.len() - 1] + d);
+            }
+            let mut s: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+            s.sort_by(f64::total_cmp);
+            let m = s.len();
+            let want = if m % 2 == 1 { s[m / 2] } else { 0.5 * (s[m / 2 - 1] + s[m / 2]) };
+            proptest::prop_assert_eq!(median_step(&t).to_bits(), want.to_bits());
+        }
+    }
 
     #[test]
     fn uniform_stamps_have_no_jitter_or_gap() {
@@ -244,7 +315,7 @@ mod tests {
         // Even count of steps: the mean of the middle two.
         let g = regularize(&[0.0, 1.0, 3.0, 4.0, 5.5]).unwrap();
         assert_eq!(g.period_s, 1.25);
-        let mut v = vec![3.0, 1.0, 2.0];
-        assert_eq!(median(&mut v), 2.0);
+        // Odd: the middle one (steps 3, 1, 2).
+        assert_eq!(median_step(&[0.0, 3.0, 4.0, 6.0]), 2.0);
     }
 }

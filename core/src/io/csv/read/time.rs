@@ -1,6 +1,8 @@
 //! The time column: its stamps as they are read, and the lines the rows came from (kept
 //! only where a row does not follow on the next line).
 
+use crate::io::timing::nth_step;
+
 /// Time stamps in row order, counted from the first one's whole part, and the 1-based
 /// line of each.
 ///
@@ -131,63 +133,17 @@ pub(super) fn whole_part(text: &str) -> Option<(i64, f64)> {
     Some((whole, fraction))
 }
 
-/// The key of `x` in [`f64::total_cmp`]'s order, as an unsigned number.
-fn order_key(x: f64) -> u64 {
-    let bits = x.to_bits();
-    if bits >> 63 == 1 {
-        !bits
-    } else {
-        bits | 1 << 63
-    }
-}
-
-/// The `f64` whose [`order_key`] is `key`.
-fn from_order_key(key: u64) -> f64 {
-    f64::from_bits(if key >> 63 == 1 {
-        key & !(1 << 63)
-    } else {
-        !key
-    })
-}
-
-/// Digit width of the radix selection.
-const DIGIT_BITS: u32 = 16;
-
 /// The median step of `times` (at least 2 stamps): the ⌊(n−1)/2⌋-th smallest of the n − 1
-/// steps `times[k+1] − times[k]` in [`f64::total_cmp`]'s order, as a sort would give.
-///
-/// Found by radix selection on the steps' order keys, 16 bits at a time: each pass counts
-/// the steps whose key starts with the digits fixed so far, computing them again from the
-/// stamps, so no array of steps is made: four passes over the stamps and 512 KiB of counts
-/// (more than an array of steps for files under 64 Ki rows, where either is small).
+/// steps `times[k+1] − times[k]` in [`f64::total_cmp`]'s order, as a sort would give
+/// ([`nth_step`]: no array of steps is made).
 pub(crate) fn median_step(times: &[f64]) -> f64 {
-    let steps = || times.windows(2).map(|w| w[1] - w[0]);
-    let mut rank = (times.len() - 1) / 2;
-    let (mut prefix, mut fixed) = (0u64, 0u32);
-    let mut counts = vec![0usize; 1 << DIGIT_BITS];
-    while fixed < 64 {
-        counts.fill(0);
-        let shift = 64 - fixed - DIGIT_BITS;
-        for s in steps() {
-            let key = order_key(s);
-            if fixed == 0 || key >> (64 - fixed) == prefix {
-                counts[((key >> shift) & 0xFFFF) as usize] += 1;
-            }
-        }
-        let mut digit = 0;
-        while rank >= counts[digit] {
-            rank -= counts[digit];
-            digit += 1;
-        }
-        prefix = prefix << DIGIT_BITS | digit as u64;
-        fixed += DIGIT_BITS;
-    }
-    from_order_key(prefix)
+    nth_step(times, (times.len() - 1) / 2)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::timing::{from_order_key, order_key};
     use proptest::prelude::*;
 
     fn sorted_median(times: &[f64]) -> f64 {
