@@ -174,7 +174,8 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         Sensor::Accelerometer,
     ) {
         Ok(d) => {
-            let a = from_log::log_accel(&d.record, &gyro.model).map_err(|e| e.to_string())?;
+            let a =
+                from_log::log_accel(&d.record, &gyro.model.channel).map_err(|e| e.to_string())?;
             eprintln!(
                 "{}: accelerometer {} ({} Hz) analysed in m/s²",
                 path.display(),

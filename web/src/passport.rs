@@ -2,6 +2,7 @@
 //! analysis (in the worker), and the passport view of a run's model with the form's choices
 //! (on the main thread: no Allan analysis, only conversions).
 
+use gyroarray::io::choose::{self, ColumnChoice, ColumnRef};
 use gyroarray::io::input::{LoadOptions, Loaded};
 use gyroarray::io::log::{Quantity, Sensor};
 use gyroarray::record::Record;
@@ -9,11 +10,11 @@ use wasm_bindgen::prelude::*;
 
 use crate::views::passport::{passport_view, PassportSource, ViewOptions};
 
-/// The accelerometer channels of the file `loaded` was read from, in m/s²: those the same
-/// pass read ([`Loaded::accelerometers`], taken out of `loaded`), else read again by `load`
-/// with `opts` for accelerometers (the default channels, the file's units), as `gyroarray
-/// export DATA` reads them; `Ok(None)` when the file lists no accelerometer channel, so a
-/// gyro-only file is read once.
+/// The accelerometer channel the passport pairs with the first gyro of the file `loaded`
+/// was read from ([`choose::on_axis_of`]), in m/s²: the one the same pass read
+/// ([`Loaded::accelerometers`], taken out of `loaded`), else read again by `load` with `opts`
+/// for that channel alone, in the file's units; `Ok(None)` when the file lists no
+/// accelerometer channel, so a gyro-only file is read once.
 pub fn accel_record(
     loaded: &mut Loaded,
     opts: &LoadOptions,
@@ -22,17 +23,22 @@ pub fn accel_record(
     if let Some(r) = loaded.accelerometers.take() {
         return Ok(Some(r));
     }
-    let has_accel = loaded
-        .report
-        .channels
+    let channels = &loaded.report.channels;
+    let accels: Vec<&str> = channels
         .iter()
-        .any(|c| c.quantity == Quantity::Acceleration);
-    if !has_accel {
+        .filter(|c| c.quantity == Quantity::Acceleration)
+        .map(|c| c.name.as_str())
+        .collect();
+    let gyro = channels
+        .iter()
+        .find(|c| c.chosen)
+        .map_or("", |c| c.name.as_str());
+    let Some(k) = choose::on_axis_of(gyro, accels.iter().copied()) else {
         return Ok(None);
-    }
+    };
     let accel = LoadOptions {
         sensor: Sensor::Accelerometer,
-        columns: Default::default(),
+        columns: ColumnChoice::Listed(vec![ColumnRef::Name(accels[k].to_string())]),
         units: None,
         with_accelerometers: false,
         ..opts.clone()

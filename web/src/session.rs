@@ -376,6 +376,8 @@ fn analysed(
     accels: Result<Option<gyroarray::record::Record>, String>,
 ) -> Result<String, JsError> {
     let record = &loaded.record;
+    // The accelerometer's terms first, and its samples let go before the run.
+    let accel = views::passport::log_accel(accels, record);
     let choice = ModelChoice::Identify {
         sqrt_q_omega_deg_h_rt_s: o.sqrt_q_omega,
         typed_rrw_deg_h_rt_h: o.typed_rrw,
@@ -387,7 +389,7 @@ fn analysed(
     let run = run::analyse_in(record, choice, range).map_err(js)?;
     let summary = views::data_summary(&o.name, loaded, &run);
     let mut view = views::page_view(record, run).map_err(js)?;
-    view.passport = views::passport::of_log(&o.name, record, accels, &view.analysis);
+    view.passport = views::passport::of_log(&o.name, record, accel, &view.analysis);
     Ok(
         serde_json::json!({"view": view, "summary": summary, "read": loaded.report,
                           "lines": loaded.report.lines(),

@@ -449,12 +449,17 @@ fn converted(ch: &mut LogChannel, unit: Unit, p: &Part) -> Vec<f64> {
         v.truncate(p.range.end);
         v.drain(..p.range.start);
     }
+    in_record_units(v, unit)
+}
+
+/// The values `v` in `unit` as a record keeps them: °/s or m/s², with room for the
+/// cumulative sum an Allan estimator makes of the channel in place.
+pub(crate) fn in_record_units(mut v: Vec<f64>, unit: Unit) -> Vec<f64> {
     if !matches!(unit, Unit::DegPerS | Unit::Unknown | Unit::MPerS2) {
         for x in &mut v {
             *x = unit.to_internal(*x);
         }
     }
-    // Room for the cumulative sum an Allan estimator makes of the channel in place.
     let room = crate::record::channel_capacity(v.len());
     if v.capacity() < room {
         v.reserve_exact(room - v.len());

@@ -231,6 +231,30 @@ pub fn resolve(log: &Log, choice: &ColumnChoice) -> Result<Vec<ChannelRef>, Choo
     resolve_for(log, choice, Sensor::Gyro)
 }
 
+/// Of the channels `names`, the one a passport pairs with the channel `like`: the first
+/// whose name has `like`'s axis (`a_RS_S_x` for `w_RS_S_x`), else the first; `None` when
+/// `names` is empty.
+pub fn on_axis_of<'a>(like: &str, names: impl IntoIterator<Item = &'a str>) -> Option<usize> {
+    let want = axis(like).map(|(_, a)| a);
+    let mut first = None;
+    for (k, n) in names.into_iter().enumerate() {
+        first.get_or_insert(k);
+        if want.is_some() && axis(n).map(|(_, b)| b) == want {
+            return Some(k);
+        }
+    }
+    first
+}
+
+/// The accelerometer channel a passport pairs with the gyro channel `gyro`: of the default
+/// accelerometer channels ([`resolve_for`]), the one [`on_axis_of`] the gyro; `None` when the
+/// log has none.
+pub fn paired_accelerometer(log: &Log, gyro: ChannelRef) -> Option<ChannelRef> {
+    let accels = resolve_for(log, &ColumnChoice::Default, Sensor::Accelerometer).ok()?;
+    let name = |r: &ChannelRef| log.groups[r.group].channels[r.channel].name.as_str();
+    on_axis_of(name(&gyro), accels.iter().map(name)).map(|k| accels[k])
+}
+
 /// [`resolve`] for the channels of `sensor`: the default takes that sensor's channels by
 /// the same rule as the gyros', and a listed channel of another quantity is refused.
 ///

@@ -38,8 +38,8 @@ pub struct LoadOptions {
     /// The sensor the chosen channels are: gyros (°/s, the default) or accelerometers
     /// (m/s²), chosen by [`choose::resolve_for`].
     pub sensor: Sensor,
-    /// CSV, with gyros: read the default accelerometer channels in the same pass
-    /// ([`Loaded::accelerometers`]; the other formats leave it `None`).
+    /// CSV, with gyros: read the accelerometer channel paired with the first gyro in the
+    /// same pass ([`Loaded::accelerometers`]; the other formats leave it `None`).
     pub with_accelerometers: bool,
 }
 
@@ -78,8 +78,8 @@ pub struct Loaded {
     pub dropped_lines: Vec<usize>,
     /// What was read, for the user.
     pub report: ReadReport,
-    /// With [`LoadOptions::with_accelerometers`], a CSV's default accelerometer channels
-    /// as a read for them would give ([`csv::CsvData::accelerometers`]); `None`: read the
+    /// With [`LoadOptions::with_accelerometers`], a CSV's accelerometer channel paired with
+    /// the first gyro, as a read of it alone would give ([`csv::CsvData::accelerometers`]); `None`: read the
     /// file again for them.
     pub accelerometers: Option<Record>,
 }

@@ -14,7 +14,7 @@ use crate::analysis::allan::TauGrid;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::analysis::summary::{summarize, ChannelSummary, SummaryError};
-use crate::io::choose::axis;
+use crate::io::choose::on_axis_of;
 use crate::record::{Record, Series};
 
 /// A channel's terms and the Allan analysis they came from.
@@ -57,13 +57,8 @@ fn identify_one(
     like: Option<&str>,
 ) -> Result<(Identified, Vec<String>), FromLogError> {
     let names = rec.names();
-    let want = like.and_then(axis).map(|(_, a)| a);
-    let k = want
-        .and_then(|a| {
-            names
-                .iter()
-                .position(|n| axis(n).map(|(_, b)| b) == Some(a))
-        })
+    let k = like
+        .and_then(|l| on_axis_of(l, names.iter().map(String::as_str)))
         .unwrap_or(0);
     let (name, y) = rec.series().nth(k).expect("a record has a channel");
     let got = identify(sensor, name, y).map_err(|error| FromLogError {
@@ -123,12 +118,12 @@ fn with_left_out(mut gyro: Identified, others: &[String]) -> (Identified, Option
 }
 
 /// The accelerometer of a log: the channel of `accels` (accelerometer channels in m/s²) on
-/// `gyro`'s axis, else its first.
+/// the axis of the gyro channel named `gyro` (the model's `channel`), else its first.
 ///
 /// # Errors
 /// The Allan analysis refused the channel.
-pub fn log_accel(accels: &Record, gyro: &SensorModel) -> Result<Identified, FromLogError> {
-    identify_one(accels, Sensor::Accelerometer, Some(&gyro.channel)).map(|(a, _)| a)
+pub fn log_accel(accels: &Record, gyro: &str) -> Result<Identified, FromLogError> {
+    identify_one(accels, Sensor::Accelerometer, Some(gyro)).map(|(a, _)| a)
 }
 
 /// The model of the log `name` whose gyro record is `gyros`: `gyro` and `accel` from
@@ -216,7 +211,7 @@ mod tests {
         .unwrap();
         let mut gyro = log_gyro(&rec).unwrap().0.model;
         gyro.channel = "w_z".into();
-        let a = log_accel(&accels, &gyro).unwrap();
+        let a = log_accel(&accels, &gyro.channel).unwrap();
         assert_eq!(a.model.channel, "a_z");
         assert_eq!(a.model.sensor, Sensor::Accelerometer);
     }

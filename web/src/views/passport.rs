@@ -7,7 +7,7 @@
 use gyroarray::analysis::measure::{Basis, Value};
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::analysis::summary::ChannelSummary;
-use gyroarray::passport::from_log::{self, json};
+use gyroarray::passport::from_log::{self, json, FromLogError, Identified};
 use gyroarray::passport::{
     datasheet, tools, ImuModel, Num, Origin, Passport, PassportError, PassportOptions, Sensor,
     SensorModel, Tool,
@@ -105,15 +105,21 @@ fn virtual_gyro(run: &RunAnalysis) -> Option<SensorModel> {
     Some(from_log::run_output(&k.analysis))
 }
 
-/// The passport source of the log `name`: `gyros` is its record (the run's), `accels` its
-/// accelerometer record if it has accelerometer channels (`Ok(None)`: it has none), as
-/// `gyroarray export DATA` identifies them.
-pub fn of_log(
-    name: &str,
-    gyros: &Record,
-    accels: Result<Option<Record>, String>,
-    run: &RunAnalysis,
-) -> PassportSource {
+/// A log's accelerometer for the passport, identified before the gyros' run so that its
+/// samples are not kept through it.
+pub type LogAccel = Result<Option<Result<Identified, FromLogError>>, String>;
+
+/// The accelerometer of `accels` (the log's accelerometer record if it has accelerometer
+/// channels, `Ok(None)`: it has none, `Err`: why it could not be read) paired with the
+/// record `gyros`' first channel, as `gyroarray export DATA` identifies it.
+pub fn log_accel(accels: Result<Option<Record>, String>, gyros: &Record) -> LogAccel {
+    let first = gyros.names().first().map_or("", String::as_str);
+    accels.map(|a| a.map(|r| from_log::log_accel(&r, first)))
+}
+
+/// The passport source of the log `name`: `gyros` is its record (the run's), `accel` its
+/// accelerometer ([`log_accel`]).
+pub fn of_log(name: &str, gyros: &Record, accel: LogAccel, run: &RunAnalysis) -> PassportSource {
     // The run has analysed the record's first channel as `gyroarray export` does.
     let Some((gyro, _)) = from_log::log_gyro_of_run(gyros, run) else {
         return PassportSource::default();
@@ -124,8 +130,8 @@ pub fn of_log(
         &format!("{} (log)", gyro.model.channel),
         &gyro.summary,
     )];
-    let accel = match accels {
-        Ok(Some(r)) => match from_log::log_accel(&r, &gyro.model) {
+    let accel = match accel {
+        Ok(Some(a)) => match a {
             Ok(a) => {
                 curves.push(record_curve(
                     Sensor::Accelerometer,

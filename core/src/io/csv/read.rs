@@ -105,8 +105,9 @@ pub struct ReadOptions {
     pub stamp_order: StampOrder,
     /// Gyro or accelerometer channels ([`choose::resolve_for`]).
     pub sensor: Sensor,
-    /// With gyro channels: read the file's default accelerometer channels in the same pass
-    /// too ([`CsvData::accelerometers`]), so that a caller who needs both reads it once.
+    /// With gyro channels: read, in the same pass, the accelerometer channel a passport pairs
+    /// with the first gyro ([`choose::paired_accelerometer`], [`CsvData::accelerometers`]),
+    /// so that a caller who needs both reads the file once and keeps one channel more.
     pub with_accelerometers: bool,
 }
 
@@ -142,9 +143,9 @@ pub struct CsvData {
     pub dropped_lines: Vec<usize>,
     /// What was read.
     pub report: ReadReport,
-    /// With [`ReadOptions::with_accelerometers`]: the file's default accelerometer channels
-    /// (m/s², the file's units), the very record a read with [`Sensor::Accelerometer`] and
-    /// the default columns would give. `None` where this pass cannot promise that (no such
+    /// With [`ReadOptions::with_accelerometers`]: the accelerometer channel paired with the
+    /// first gyro (m/s², the file's units), the very record a read of that channel alone
+    /// with [`Sensor::Accelerometer`] would give. `None` where this pass cannot promise that (no such
     /// channel, a row left out or a field refused in either set, a `true_rate` column): read
     /// the file again for them, which also says why they cannot be read.
     pub accelerometers: Option<Record>,
@@ -310,12 +311,8 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
     };
     let assembled = assemble::assemble(log, &parsed.chosen, &options(opts.units), details, &locate)
         .map_err(|e| CsvError::from_assemble(e, parsed.first_line))?;
-    // The accelerometers in the file's units, as a read of their own would give them.
-    let accelerometers = accel.and_then(|accel| {
-        assemble::assemble(accel.log, &accel.chosen, &options(None), None, &locate)
-            .ok()
-            .map(|a| a.record)
-    });
+    // The accelerometer in the file's units, as a read of its own would give it.
+    let accelerometers = accel.and_then(|accel| accel.on_grid_of(&assembled));
     let mut data = finish(parsed, assembled);
     data.accelerometers = accelerometers;
     Ok(data)
@@ -381,14 +378,34 @@ struct Parsed {
     dropped_lines: Vec<usize>,
     /// The line of the first data row.
     first_line: usize,
-    /// The accelerometer channels read in the same pass, as a log of their own.
+    /// The accelerometer channel read in the same pass.
     accel: Option<AccelLog>,
 }
 
-/// The accelerometer channels of a gyro read ([`ReadOptions::with_accelerometers`]).
+/// The accelerometer channel of a gyro read ([`ReadOptions::with_accelerometers`]), one
+/// value per row kept.
 struct AccelLog {
-    log: Log,
-    chosen: Vec<ChannelRef>,
+    name: String,
+    unit: Unit,
+    values: Vec<f64>,
+}
+
+impl AccelLog {
+    /// The channel as a record on the grid of `gyros`, assembled from the same rows: their
+    /// stamps are its stamps, so a read of it alone gives the same rate, start and gaps.
+    /// `None` when a row was left out by time (which the gyros' kept rows would have to say).
+    fn on_grid_of(self, gyros: &Assembled) -> Option<Record> {
+        let r = &gyros.record;
+        if !gyros.report.rows_dropped.is_empty() || self.values.len() != r.len() {
+            return None;
+        }
+        let values = assemble::in_record_units(self.values, self.unit);
+        Record::new(r.sample_rate_hz(), vec![self.name], vec![values])
+            .ok()?
+            .starting_at(r.t0_s())
+            .with_gaps(r.gaps().to_vec())
+            .ok()
+    }
 }
 
 fn read_log<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Parsed, ReadError> {

@@ -33,15 +33,13 @@ pub(super) struct Rows {
     /// The source's size in bytes, if known, and the byte offset where data rows start.
     size: Option<u64>,
     pub(super) data_start: u64,
-    /// The accelerometer channels also read; dropped at the first row that would make them
-    /// differ from a read of their own ([`CsvData::accelerometers`]).
+    /// The accelerometer channel also read; dropped at the first row that would make it
+    /// differ from a read of its own ([`CsvData::accelerometers`]).
     accel: Option<AccelRows>,
 }
 
-/// The accelerometer channels as they are read: their references, (field index, channel
-/// index) and values.
+/// The accelerometer channel as it is read: its (field index, channel index) and values.
 struct AccelRows {
-    chosen: Vec<ChannelRef>,
     fields: Vec<(usize, usize)>,
     values: Vec<Vec<f64>>,
 }
@@ -88,19 +86,11 @@ impl Rows {
         }
         stored.sort_unstable();
         let accel = (opts.with_accelerometers && opts.sensor == Sensor::Gyro && truth.is_none())
-            .then(|| choose::resolve_for(&log, &ColumnChoice::Default, Sensor::Accelerometer).ok())
+            .then(|| choose::paired_accelerometer(&log, *chosen.first()?))
             .flatten()
-            .map(|chosen| {
-                let fields: Vec<(usize, usize)> = chosen
-                    .iter()
-                    .map(|r| (r.channel + skip, r.channel))
-                    .collect();
-                let values = fields.iter().map(|_| Vec::new()).collect();
-                AccelRows {
-                    chosen,
-                    fields,
-                    values,
-                }
+            .map(|paired| AccelRows {
+                fields: vec![(paired.channel + skip, paired.channel)],
+                values: vec![Vec::new()],
             });
         let start = ESTIMATE_AFTER + 1;
         Ok(Rows {
@@ -234,24 +224,23 @@ impl Rows {
         if n < 2 {
             return Err(CsvError::TooFewRows(n).into());
         }
-        // The accelerometers' log: the same channels (so their references hold), only
-        // theirs with values, and the stamps (added below).
-        // A read of their own would refuse them above the limit.
+        // The accelerometer (a read of its own would refuse it above the limit), its values
+        // put on the gyros' grid once they are assembled (`AccelLog::on_grid_of`).
         let (n_rows, limit, skip) = (n, self.max_values, self.skip);
         let within =
             |fields: &[(usize, usize)]| n_rows.saturating_mul(fields.len() + skip) <= limit;
         let accel = self.accel.take().filter(|a| within(&a.fields));
-        let mut accel = accel.map(|a| {
-            let mut log = self.log.clone();
-            for ((_, ch), v) in a.fields.iter().zip(a.values) {
-                log.groups[0].channels[*ch].values = v;
-            }
-            AccelLog {
-                log,
-                chosen: a.chosen,
-            }
-        });
         let group = &mut self.log.groups[0];
+        let accel = accel.and_then(|a| {
+            let (_, ch) = a.fields[0];
+            let values = a.values.into_iter().next()?;
+            let c = &group.channels[ch];
+            Some(AccelLog {
+                name: c.name.clone(),
+                unit: c.unit,
+                values,
+            })
+        });
         for ((_, ch), values) in self.stored.iter().zip(self.columns) {
             group.channels[*ch].values = values;
         }
@@ -270,11 +259,6 @@ impl Rows {
                 });
                 group.stamps_origin_s = unit.to_seconds(origin);
                 group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
-                if let Some(a) = &mut accel {
-                    a.log.groups[0].stamps_s.clone_from(&group.stamps_s);
-                    a.log.groups[0].stamps_from.clone_from(&group.stamps_from);
-                    a.log.groups[0].stamps_origin_s = group.stamps_origin_s;
-                }
                 Some(unit)
             }
             None => None,

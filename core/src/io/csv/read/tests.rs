@@ -290,7 +290,7 @@ fn units_in_the_header_and_the_users_choice() {
 }
 
 #[test]
-fn accelerometers_read_in_the_same_pass_equal_a_read_of_their_own() {
+fn the_paired_accelerometer_read_in_the_same_pass_equals_a_read_of_its_own() {
     let euroc = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2]\n\
                  1000000000,0.01,0.02,9.8,0.1\n1010000000,0.02,0.01,9.7,0.2\n\
                  1020000000,0.03,0.00,9.9,0.3\n1040000000,0.01,0.05,9.8,0.1\n";
@@ -298,10 +298,12 @@ fn accelerometers_read_in_the_same_pass_equal_a_read_of_their_own() {
         with_accelerometers: true,
         ..ReadOptions::default()
     };
-    let alone = ReadOptions {
+    let only = |name: &str| ReadOptions {
         sensor: Sensor::Accelerometer,
+        columns: name.parse().unwrap(),
         ..ReadOptions::default()
     };
+    let alone = only("a_RS_S_x");
     let d = read(euroc, &both).unwrap();
     assert_eq!(
         d.record,
@@ -309,10 +311,19 @@ fn accelerometers_read_in_the_same_pass_equal_a_read_of_their_own() {
     );
     let want = read(euroc, &alone).unwrap().record;
     assert_eq!(d.accelerometers.as_ref(), Some(&want));
-    assert_eq!(
-        want.names(),
-        ["a_RS_S_x".to_string(), "a_RS_S_y".to_string()]
-    );
+    assert_eq!(want.names(), ["a_RS_S_x".to_string()]);
+    // The one on the first gyro's axis: y for a record that starts with w_RS_S_y.
+    let y_first = ReadOptions {
+        columns: "w_RS_S_y,w_RS_S_x".parse().unwrap(),
+        ..both.clone()
+    };
+    let d = read(euroc, &y_first).unwrap();
+    let want = read(euroc, &only("a_RS_S_y")).unwrap().record;
+    assert_eq!(d.accelerometers.as_ref(), Some(&want));
+    // No axis in the gyro's name: the first accelerometer.
+    let plain = euroc.replacen("w_RS_S_x [rad s^-1]", "gyro [rad s^-1]", 1);
+    let d = read(&plain, &both).unwrap();
+    assert_eq!(d.accelerometers.unwrap().names(), ["a_RS_S_x".to_string()]);
     // Not asked for, or no accelerometer channel: none.
     assert_eq!(
         read(euroc, &ReadOptions::default()).unwrap().accelerometers,
