@@ -426,6 +426,49 @@ pub fn through_load() -> Result<(), String> {
             .collect();
         same(ch, &deg, &format!("{} {} in °/s", f.0, names[i]))?;
     }
+    // The accelerometer kept from the same pass equals a read of it alone, on the first
+    // gyro's axis.
+    let mut paired = 0;
+    let files = ROS_ONE_TOPIC.iter().map(|(f, _)| (f, ""));
+    let two = ROS_TWO_TOPICS.iter().map(|(f, _)| (f, "/imu0"));
+    let ulogs = ULOGS.iter().map(|f| (f, "sensor_combined"));
+    for (f, topics) in files.chain(two).chain(ulogs) {
+        let both = LoadOptions {
+            topics: TopicChoice::from_list(topics),
+            with_accelerometers: true,
+            ..LoadOptions::new(None, usize::MAX)
+        };
+        // Some writers' files start with extreme values (f64::MAX rad/s) to test the reader:
+        // as °/s they are refused, and there is nothing to pair.
+        let Ok(l) = load(f.1, &both) else {
+            continue;
+        };
+        paired += 1;
+        let a = l
+            .accelerometers
+            .ok_or_else(|| format!("{}: no accelerometer from the same pass", f.0))?;
+        let name = a.names()[0].clone();
+        let alone = LoadOptions {
+            sensor: gyroarray::io::log::Sensor::Accelerometer,
+            columns: name.parse()?,
+            with_accelerometers: false,
+            ..both.clone()
+        };
+        let want = load(f.1, &alone)
+            .map_err(|e| format!("{}: {e}", f.0))?
+            .record;
+        let axis = |n: &str| gyroarray::io::choose::axis(n).map(|(_, a)| a);
+        if a != want || axis(&name) != axis(&l.record.names()[0]) {
+            return Err(format!(
+                "{}: the accelerometer {name} of the same pass differs from a read of its own, or is off the axis of {}",
+                f.0,
+                l.record.names()[0]
+            ));
+        }
+    }
+    if paired < 4 {
+        return Err(format!("only {paired} files to pair an accelerometer in"));
+    }
     let two = &ROS_TWO_TOPICS[0].0;
     match load(two.1, &LoadOptions::new(None, usize::MAX)) {
         Err(LoadError::Binary(BinLogError::SeveralTopics { .. })) => Ok(()),

@@ -38,8 +38,8 @@ pub struct LoadOptions {
     /// The sensor the chosen channels are: gyros (°/s, the default) or accelerometers
     /// (m/s²), chosen by [`choose::resolve_for`].
     pub sensor: Sensor,
-    /// CSV, with gyros: read the accelerometer channel paired with the first gyro in the
-    /// same pass ([`Loaded::accelerometers`]; the other formats leave it `None`).
+    /// CSV and binary logs, with gyros: keep the accelerometer channel paired with the first
+    /// gyro from the same pass ([`Loaded::accelerometers`]; `.npy` leaves it `None`).
     pub with_accelerometers: bool,
 }
 
@@ -78,9 +78,9 @@ pub struct Loaded {
     pub dropped_lines: Vec<usize>,
     /// What was read, for the user.
     pub report: ReadReport,
-    /// With [`LoadOptions::with_accelerometers`], a CSV's accelerometer channel paired with
-    /// the first gyro, as a read of it alone would give ([`csv::CsvData::accelerometers`]); `None`: read the
-    /// file again for them.
+    /// With [`LoadOptions::with_accelerometers`], the accelerometer channel paired with the
+    /// first gyro, as a read of it alone would give ([`csv::CsvData::accelerometers`]);
+    /// `None`: read the file again for it.
     pub accelerometers: Option<Record>,
 }
 
@@ -234,6 +234,9 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         }
         _ => None,
     };
+    let accelerometers = (opts.with_accelerometers && opts.sensor == Sensor::Gyro)
+        .then(|| paired_accel_record(&log, chosen[0], opts))
+        .flatten();
     let mut a = assemble::assemble(
         log,
         &chosen,
@@ -255,8 +258,39 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         rate_from_time: true,
         dropped_lines: Vec::new(),
         report: a.report,
-        accelerometers: None,
+        accelerometers,
     })
+}
+
+/// The accelerometer channel of the binary log `log` paired with the gyro `gyro`
+/// ([`choose::paired_accelerometer`]), as a read of it alone would give it: that channel and
+/// its group's stamps, assembled on their own; `None` when there is none, or when it cannot
+/// be assembled (a read of its own says why).
+fn paired_accel_record(log: &Log, gyro: choose::ChannelRef, opts: &LoadOptions) -> Option<Record> {
+    let r = choose::paired_accelerometer(log, gyro)?;
+    let g = &log.groups[r.group];
+    let one = Log {
+        format: log.format,
+        groups: vec![LogGroup {
+            name: g.name.clone(),
+            stamps_s: g.stamps_s.clone(),
+            stamps_origin_s: g.stamps_origin_s,
+            stamps_from: g.stamps_from.clone(),
+            channels: vec![g.channels[r.channel].clone()],
+        }],
+    };
+    let only = [choose::ChannelRef {
+        group: 0,
+        channel: 0,
+    }];
+    let options = AssembleOptions {
+        sample_rate_hz: opts.sample_rate_hz,
+        units: None,
+        stamp_order: opts.stamp_order,
+    };
+    assemble::assemble(one, &only, &options, None, &|_, k| k + 1)
+        .ok()
+        .map(|a| a.record)
 }
 
 /// An `.npy` record through the shared step: its columns `gyro_1`… in °/s, assumed.
