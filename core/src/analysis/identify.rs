@@ -148,12 +148,13 @@ impl Identification {
             text.push_str("; no fitted term is resolved");
             match self.suggested_tau_min_s {
                 Some(t) => text.push_str(&format!(
-                    "; the five-term model fits the points from τ = {} s up (a τ range: --tau-min {})",
-                    crate::format::sig(t, 3),
-                    crate::format::sig(t, 3)
+                    "; the five-term model fits the points from τ = {t} s up (fit from there: \
+                     --tau-min {t} in the CLI, the τ fields on the page)",
+                    t = crate::format::sig(t, 3),
                 )),
                 None => text.push_str(
-                    "; no τ range cut from below fits either (--tau-min/--tau-max choose one)",
+                    "; no τ range cut from below fits either (choose one: --tau-min and \
+                     --tau-max in the CLI, the τ fields on the page)",
                 ),
             }
         }

@@ -80,6 +80,14 @@ fn a_model_that_does_not_fit_is_said_in_the_notes_with_identify_s_words() {
     let run = analyse(&rec, choice).unwrap();
     let s = &run.channels[0].output.summary;
     assert!(!s.noise.fit_summary.adequate, "{}", s.noise.verdict());
+    // Where to choose a range, for the CLI's user and the page's.
+    assert!(
+        s.noise
+            .verdict()
+            .contains("in the CLI, the τ fields on the page)"),
+        "{}",
+        s.noise.verdict()
+    );
     let note = format!("bumpy: {}", s.fit_statement());
     assert!(
         note.contains("the five-term model does not fit (χ²/dof = "),
