@@ -465,7 +465,7 @@ pub fn analyse_in(
     }
     let watched = channels
         .first()
-        .map(|c| ("gyro 1", &c.output))
+        .map(|c| (c.name.as_str(), &c.output))
         .into_iter()
         .chain(
             combined

@@ -94,6 +94,15 @@ fn a_model_that_does_not_fit_is_said_in_the_notes_with_identify_s_words() {
         "{note}"
     );
     assert!(run.notes.contains(&note), "{:?}", run.notes);
+    // The terms it leaves unresolved are named by the channel's own name too.
+    assert!(
+        run.notes
+            .iter()
+            .any(|n| n.starts_with("bumpy: ") && *n != note)
+            && !run.notes.iter().any(|n| n.starts_with("gyro 1")),
+        "{:?}",
+        run.notes
+    );
     // On a range where the model fits, the notes hold no verdict.
     let fitting = TauRange {
         min_s: None,
