@@ -39,7 +39,7 @@ async function analyseAgain(page) {
 }
 
 function cli(args) {
-  return execFileSync('cargo', ['run', '-q', '--release', '-p', 'gyroarray-cli', '--', ...args], { cwd: ROOT, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'pipe'] }).toString();
+  return execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', ...args], { cwd: ROOT, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'pipe'] }).toString();
 }
 
 function cliError(args) {

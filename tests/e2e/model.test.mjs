@@ -36,7 +36,7 @@ function bumpyCsv() {
   return path;
 }
 
-const cli = (args) => JSON.parse(execFileSync('cargo', ['run', '-q', '--release', '-p', 'gyroarray-cli', '--', ...args], { cwd: ROOT, maxBuffer: 1 << 28 }));
+const cli = (args) => JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', ...args], { cwd: ROOT, maxBuffer: 1 << 28 }));
 
 async function analyseFile(page, path) {
   await page.evaluate(() => { document.querySelector('#data-status').textContent = ''; });

@@ -13,7 +13,7 @@ import { join } from 'node:path';
 import { ROOT, pageForFile, shots } from './harness.mjs';
 
 // The CLI the page is compared with, built before the page's hooks start their timers.
-execFileSync('cargo', ['build', '--release', '-q', '-p', 'gyroarray-cli'], { cwd: ROOT });
+execFileSync('cargo', ['build', '-q', '-p', 'gyroarray-cli'], { cwd: ROOT });
 let page, dir;
 pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
 before(() => { dir = mkdtempSync(join(tmpdir(), 'gyroarray-passport-')); });
@@ -47,7 +47,7 @@ function writeLog() {
 }
 
 /** `gyroarray export ARGS` run in the log's directory (so the file is named as the page names it). */
-const cli = (...args) => execFileSync(join(ROOT, 'target', 'release', 'gyroarray'), ['export', ...args],
+const cli = (...args) => execFileSync(join(ROOT, 'target', 'debug', 'gyroarray'), ['export', ...args],
   { cwd: dir, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] }).toString();
 
 async function downloaded(selector) {

@@ -83,14 +83,12 @@ fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
         residual_sigma: model.residual_sigma.clone(),
     };
     let mut caption = format!("{name}: {}.", s.fit_statement());
-    if !s.noise.fit_summary.adequate {
-        caption.push_str(&match s.noise.suggested_tau_min_s {
-            Some(t) => format!(
-                " For a loaded log, section 2's field “fit the noise terms from τ” takes that range: {} s.",
-                format::sig(t, 3)
-            ),
-            None => " For a loaded log, section 2's two τ fields choose the fit's range.".into(),
-        });
+    // The verdict says where a range is chosen; the field's own words, where one fits.
+    if let (false, Some(t)) = (s.noise.fit_summary.adequate, s.noise.suggested_tau_min_s) {
+        caption.push_str(&format!(
+            " For a loaded log, section 2's field “fit the noise terms from τ” takes that range: {} s.",
+            format::sig(t, 3)
+        ));
     }
     let mut table = Table::new(&[
         "τ (s)",
