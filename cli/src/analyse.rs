@@ -65,16 +65,35 @@ pub(crate) fn allan(args: &AllanArgs) -> Result<(), String> {
     let gaps = (!data.report.gaps.is_empty()).then(|| data.gaps_json());
     let rec = data.record;
     let mut out = Map::new();
+    let estimator = if args.non_overlapping {
+        adev_owned
+    } else {
+        oadev_owned
+    };
     // Each channel is given up to its estimator, which turns it into its cumulative sum
-    // in place: the peak is the record, not the record plus a sum.
-    for (name, y) in rec.into_series() {
-        let estimator = if args.non_overlapping {
-            adev_owned
-        } else {
-            oadev_owned
-        };
-        let c =
-            estimator(y, &grid, &AllanOptions::default()).map_err(|e| format!("{name}: {e}"))?;
+    // in place: the peak is the record, not the record plus a sum. The channels are
+    // independent: one thread each, printed in order.
+    let curves: Vec<(String, _)> = std::thread::scope(|s| {
+        let grid = &grid;
+        let running: Vec<_> = rec
+            .into_series()
+            .map(|(name, y)| {
+                (
+                    name,
+                    s.spawn(move || estimator(y, grid, &AllanOptions::default())),
+                )
+            })
+            .collect();
+        running
+            .into_iter()
+            .map(|(name, t)| {
+                let c = t.join().expect("an Allan estimator does not panic");
+                (name, c)
+            })
+            .collect()
+    });
+    for (name, c) in curves {
+        let c = c.map_err(|e| format!("{name}: {e}"))?;
         if !args.input.json {
             say!("{name}: τ (s), Allan deviation (°/h) [68.3 % interval], terms, the interval's noise");
             for k in 0..c.tau_s.len() {
