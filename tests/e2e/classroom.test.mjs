@@ -105,6 +105,9 @@ test('the sliders move section 1 and the theory, gain and Figure 11 follow', asy
 async function fig11CaptionMatchesItsCurve(page) {
   const { readFileSync } = await import('node:fs');
   await page.waitForSelector('#fig11[data-drawn="true"]');
+  // The live redraw for the last slider step has come back (until then the figure is marked
+  // out of date, and its caption and curve may be of an earlier step).
+  await page.waitForSelector('figure[data-chart="fig11"]:not([data-stale="true"])');
   const cap11 = await page.textContent('figure[data-chart="fig11"] figcaption');
   const [d11] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig11"]:nth-child(3)')]);
   const [, ...rows] = readFileSync(await d11.path(), 'utf8').trim().split('\n\n')[0].trim().split('\n');

@@ -166,45 +166,157 @@ fn keep<'r>(
 }
 
 /// Every content record of the source, in one pass: `f(line, byte, row)` with the record's
-/// (last) 1-based line and the byte offset after it.
+/// (last) 1-based line and the byte offset after it, in the file's order.
+///
+/// Natively, for a source of [`PARALLEL_FROM`] bytes or more, the records are split on this
+/// thread and `f` runs on another, a batch of records behind (the two halves of the work
+/// take about as long on a large CSV); the calls, their order and the first error are those
+/// of the one-thread loop the page's WebAssembly runs.
 pub(super) fn each_record<S: ByteSource>(
     src: &mut S,
     delimiter: Delimiter,
-    mut f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError>,
+    f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError> + Send,
 ) -> Result<(), ReadError> {
+    let size = src.size_hint();
     let input = Utf8Checked::new(
         src.open()
             .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
     );
     let mut reader = csv_reader(Uncommented::new(input), delimiter);
+    #[cfg(not(target_arch = "wasm32"))]
+    if size.is_some_and(|s| s >= PARALLEL_FROM) {
+        return split_here_parse_there(&mut reader, delimiter, f);
+    }
+    #[cfg(target_arch = "wasm32")]
+    let _ = size;
+    one_thread(&mut reader, delimiter, f)
+}
+
+/// Sources from this size (bytes) are split and parsed on two threads (native builds).
+#[cfg(not(target_arch = "wasm32"))]
+pub(super) const PARALLEL_FROM: u64 = 4 << 20;
+
+/// The next record into `record`: the reader's line and byte after it, or `None` at the end.
+fn next_record<R: Read>(
+    reader: &mut csv::Reader<R>,
+    record: &mut csv::StringRecord,
+) -> Result<Option<(usize, u64)>, ReadError> {
+    match reader.read_record(record) {
+        Ok(false) => Ok(None),
+        // Every record ends with a line end: the reader is now on the next line. (A quoted
+        // field across line ends names the record's last line.)
+        Ok(true) => {
+            let at = reader.position();
+            Ok(Some((at.line() as usize - 1, at.byte())))
+        }
+        Err(e) => {
+            let at = e.position().map_or(0, |p| p.byte() as usize);
+            Err(match e.into_kind() {
+                csv::ErrorKind::Io(e) => ReadError::Source(source_error(e)),
+                csv::ErrorKind::Utf8 { .. } => {
+                    ReadError::Source(SourceError::NotText { offset: at })
+                }
+                other => {
+                    unreachable!("a flexible reader fails only on I/O or UTF-8: {other:?}")
+                }
+            })
+        }
+    }
+}
+
+fn one_thread<R: Read>(
+    reader: &mut csv::Reader<R>,
+    delimiter: Delimiter,
+    mut f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError>,
+) -> Result<(), ReadError> {
     // Text records: each record is checked as UTF-8 once (it always is, behind
     // `Utf8Checked`), and its fields are borrowed as text.
     let mut record = csv::StringRecord::new();
     let mut kept = Vec::new();
-    loop {
-        match reader.read_record(&mut record) {
-            Ok(false) => return Ok(()),
-            Ok(true) => {}
-            Err(e) => {
-                let at = e.position().map_or(0, |p| p.byte() as usize);
-                return Err(match e.into_kind() {
-                    csv::ErrorKind::Io(e) => ReadError::Source(source_error(e)),
-                    csv::ErrorKind::Utf8 { .. } => {
-                        ReadError::Source(SourceError::NotText { offset: at })
-                    }
-                    other => {
-                        unreachable!("a flexible reader fails only on I/O or UTF-8: {other:?}")
-                    }
-                });
-            }
-        }
+    while let Some((line, byte)) = next_record(reader, &mut record)? {
         if let Some(row) = keep(&record, delimiter, &mut kept) {
-            // Every record ends with a line end: the reader is now on the next line. (A
-            // quoted field across line ends names the record's last line.)
-            let at = reader.position();
-            f(at.line() as usize - 1, at.byte(), &row)?;
+            f(line, byte, &row)?;
         }
     }
+    Ok(())
+}
+
+/// Records handed from the splitting thread to the parsing one at a time.
+#[cfg(not(target_arch = "wasm32"))]
+const BATCH: usize = 1024;
+
+/// A batch of records with the line and byte after each; `len` of them are filled.
+#[cfg(not(target_arch = "wasm32"))]
+#[derive(Default)]
+struct Batch {
+    records: Vec<csv::StringRecord>,
+    at: Vec<(usize, u64)>,
+    len: usize,
+}
+
+/// [`one_thread`], with the records split here and `f` called on a scoped thread. A read
+/// error is raised after `f` has seen every record before it, and an error of `f` wins over
+/// a read error further on, as in one thread.
+#[cfg(not(target_arch = "wasm32"))]
+fn split_here_parse_there<R: Read>(
+    reader: &mut csv::Reader<R>,
+    delimiter: Delimiter,
+    mut f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError> + Send,
+) -> Result<(), ReadError> {
+    use std::sync::mpsc::{channel, sync_channel};
+    let (full, filled) = sync_channel::<Batch>(4);
+    let (give_back, returned) = channel::<Batch>();
+    std::thread::scope(|s| {
+        let parser = s.spawn(move || -> Result<(), CsvError> {
+            let mut kept = Vec::new();
+            for b in filled {
+                for (record, &(line, byte)) in b.records[..b.len].iter().zip(&b.at) {
+                    if let Some(row) = keep(record, delimiter, &mut kept) {
+                        f(line, byte, &row)?;
+                    }
+                }
+                // The splitter may have finished: then the batch is simply dropped.
+                let _ = give_back.send(b);
+            }
+            Ok(())
+        });
+        let split = (|| -> Result<(), ReadError> {
+            loop {
+                let mut b = returned.try_recv().unwrap_or_default();
+                b.len = 0;
+                let mut end = false;
+                while b.len < BATCH {
+                    if b.records.len() == b.len {
+                        b.records.push(csv::StringRecord::new());
+                        b.at.push((0, 0));
+                    }
+                    let read = next_record(reader, &mut b.records[b.len]);
+                    match read {
+                        Ok(Some(at)) => {
+                            b.at[b.len] = at;
+                            b.len += 1;
+                        }
+                        Ok(None) => {
+                            end = true;
+                            break;
+                        }
+                        Err(e) => {
+                            // The records before it go first, as in one thread.
+                            let _ = full.send(b);
+                            return Err(e);
+                        }
+                    }
+                }
+                // A send fails only when the parser has stopped at an error of `f`.
+                if full.send(b).is_err() || end {
+                    return Ok(());
+                }
+            }
+        })();
+        drop(full);
+        let parsed = parser.join().expect("the row parser does not panic");
+        parsed.map_err(ReadError::from).and(split)
+    })
 }
 
 /// Every field of `rec`, trimmed (without empty ones for whitespace); none for a record

@@ -383,3 +383,76 @@ fn epoch_stamps_keep_their_steps_and_the_channel_list_shows_the_records_rate() {
     // The record still starts at the file's first stamp.
     assert!((d.record.t0_s() - stamps[0] as f64 * 1e-9).abs() < 1e-6);
 }
+
+/// A source that does not say its size: read on one thread.
+struct Unsized<'a>(&'a [u8]);
+
+impl ByteSource for Unsized<'_> {
+    fn open(&mut self) -> std::io::Result<Box<dyn Read + '_>> {
+        Ok(Box::new(self.0))
+    }
+}
+
+#[test]
+fn two_threads_read_what_one_thread_reads_with_the_same_first_error() {
+    // A EuRoC log of 6 MiB (threaded natively) with jitter, a gap and a comment line.
+    let mut text =
+        String::from("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],a_RS_S_x [m s^-2]\n");
+    let t0: u64 = 1_403_636_579_758_555_392;
+    let mut k = 0u64;
+    while (text.len() as u64) < super::records::PARALLEL_FROM + (2 << 20) {
+        if k != 5000 {
+            let jitter = (k * 7919) % 200_000;
+            text.push_str(&format!(
+                "{},{:.9},{:.9},9.81\n",
+                t0 + k * 5_000_000 + jitter,
+                1e-3 * ((k % 17) as f64),
+                -2e-3 * ((k % 5) as f64)
+            ));
+        }
+        if k == 20_000 {
+            text.push_str("# a comment in the middle\n");
+        }
+        k += 1;
+    }
+    let both = ReadOptions {
+        with_accelerometers: true,
+        ..ReadOptions::default()
+    };
+    let read_both = |bytes: &[u8]| {
+        let mut sized = bytes;
+        assert!(sized.size_hint().unwrap() >= super::records::PARALLEL_FROM);
+        (
+            read_source(&mut sized, &both).map_err(|e| e.to_string()),
+            read_source(&mut Unsized(bytes), &both).map_err(|e| e.to_string()),
+        )
+    };
+    let (two, one) = read_both(text.as_bytes());
+    let two = two.unwrap();
+    assert_eq!(Ok(two.clone()), one);
+    assert_eq!(two.record.len(), k as usize - 1);
+    assert_eq!(two.record.gaps().len(), 1);
+    assert!(two.accelerometers.is_some());
+    // A bad number in the middle; then also bytes that are not UTF-8 near the end (the bad
+    // number comes first in the file, and first in both); then those bytes alone.
+    let row = text.lines().nth(60_000).unwrap().to_string();
+    let bad = text.replacen(
+        &row,
+        &row.replacen(",9.81", ",9.8x", 1).replacen(",0.", ",abc", 1),
+        1,
+    );
+    let (two, one) = read_both(bad.as_bytes());
+    assert!(two.as_ref().unwrap_err().contains("line 60001"), "{two:?}");
+    assert_eq!(two.map(|_| ()), one.map(|_| ()));
+    let mut late = bad.clone().into_bytes();
+    let n = late.len();
+    late[n - 100] = 0xff;
+    let (two, one) = read_both(&late);
+    assert!(two.as_ref().unwrap_err().contains("line 60001"), "{two:?}");
+    assert_eq!(two.map(|_| ()), one.map(|_| ()));
+    let mut only = text.into_bytes();
+    only[n - 100] = 0xff;
+    let (two, one) = read_both(&only);
+    assert!(two.is_err(), "{two:?}");
+    assert_eq!(two.map(|_| ()), one.map(|_| ()));
+}
