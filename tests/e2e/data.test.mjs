@@ -206,6 +206,9 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   assert.match(summary, /EuRoC/);
   assert.match(summary, /from ns stamps \(the header says ns\)/);
   assert.match(summary, /gaps: 2, 5 samples missing/);
+  // The channel list gives the summary's rate, written the same way.
+  const rate = /([\d.]+) Hz, from ns stamps/.exec(summary)[1];
+  for (const [text] of labels) assert.ok(text.endsWith(`, ${rate} Hz`), `${text} against the summary's ${rate} Hz`);
   const cells = await page.$$eval('table[data-result="noise-terms"] tbody tr', (trs) => Object.fromEntries(
     trs.map((tr) => [tr.children[0].textContent, [...tr.children].slice(1).map((c) => (c.dataset.value === undefined ? null : Number(c.dataset.value)))])));
   const cli = JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'analyse', euroc, '--json'], { cwd: ROOT, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] }));

@@ -393,7 +393,8 @@ fn analysed(
     Ok(
         serde_json::json!({"view": view, "summary": summary, "read": loaded.report,
                           "lines": loaded.report.lines(),
-                          "channels": loaded.report.channel_lines()})
+                          "channels": loaded.report.channel_lines(),
+                          "rates": loaded.report.channel_rates()})
         .to_string(),
     )
 }

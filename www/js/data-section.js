@@ -101,7 +101,7 @@ async function analyse(form, status) {
     showAnalysis(r.view, `your file ${file.name}`);
     table('data-summary', r.summary);
     showResolution(r.view);
-    showChannels(form, r.read, r.channels);
+    showChannels(form, r.read, r.channels, r.rates);
     const rec = r.view.analysis.record;
     status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? 'channel' : 'channels'} × ${rec.samples.toLocaleString('en')} samples and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`;
   } catch (e) {
@@ -117,7 +117,7 @@ async function analyse(form, status) {
 
 // The channels found, one checkbox each (the gyros only), ticked as analysed; text from the
 // file goes in as text.
-function showChannels(form, read, words) {
+function showChannels(form, read, words, rates) {
   found = read.channels;
   const box = form.querySelector('#data-channels');
   box.querySelectorAll('label').forEach((l) => l.remove());
@@ -128,7 +128,8 @@ function showChannels(form, read, words) {
     tick.value = String(c.number);
     tick.checked = c.chosen;
     tick.disabled = c.quantity === 'acceleration' || c.quantity === 'true_rate';
-    const rate = c.rate_hz ? `, ${c.rate_hz.toPrecision(5)} Hz` : '';
+    // The rate as the summary's rate line writes it.
+    const rate = rates[i] ? `, ${rates[i]} Hz` : '';
     label.append(tick, ` ${words[i]}${rate}`);
     box.append(label);
   });

@@ -122,6 +122,14 @@ impl ReadReport {
             .collect()
     }
 
+    /// Each channel's rate as the rate line writes it (`400.000`), where it has one.
+    pub fn channel_rates(&self) -> Vec<Option<String>> {
+        self.channels
+            .iter()
+            .map(|c| c.rate_hz.map(|r| number(r, 6)))
+            .collect()
+    }
+
     /// The rate, in words: `100 Hz, from ns stamps`.
     pub fn rate_line(&self) -> String {
         format!("{} Hz, {}", number(self.rate_hz, 6), self.rate_from)
