@@ -29,10 +29,8 @@ pub fn accel_record(
         .filter(|c| c.quantity == Quantity::Acceleration)
         .map(|c| c.name.as_str())
         .collect();
-    let gyro = channels
-        .iter()
-        .find(|c| c.chosen)
-        .map_or("", |c| c.name.as_str());
+    // The record's first gyro (the order chosen, not the file's).
+    let gyro = loaded.record.names().first().map_or("", String::as_str);
     let Some(k) = choose::on_axis_of(gyro, accels.iter().copied()) else {
         return Ok(None);
     };
