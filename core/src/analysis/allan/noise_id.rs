@@ -106,53 +106,64 @@ impl<'a> Decimated<'a> {
         self.x(j) - self.c[0] - self.c[1] * p1 - self.c[2] * p2
     }
 
-    /// `f` of each of the residuals differenced `d` times (0, 1 or 2; as numpy's `diff`),
-    /// in order, each residual computed once.
-    fn each_value(&self, d: usize, mut f: impl FnMut(f64)) {
-        match d {
-            0 => (0..self.n).for_each(|j| f(self.residual(j))),
-            1 => {
-                let mut e0 = self.residual(0);
-                for j in 1..self.n {
-                    let e1 = self.residual(j);
-                    f(e1 - e0);
-                    e0 = e1;
-                }
+    /// (Σ lag-1 products, Σ squares) of the residuals differenced d = 0, 1 and 2 times (as
+    /// numpy's `diff`), each about its own mean, entry d: one pass over the points, each
+    /// residual computed once. Each level's sums take its values in order, as a pass of its
+    /// own would ([`Level`]), so they have the bits of `lag1_sums_one` in the tests.
+    fn lag1_sums(&self) -> [(f64, f64); D_MAX + 1] {
+        let mut levels = [Level::default(); D_MAX + 1];
+        let (mut e0, mut e1) = (0.0, 0.0);
+        for j in 0..self.n {
+            let e2 = self.residual(j);
+            levels[0].add(e2);
+            if j >= 1 {
+                levels[1].add(e2 - e1);
             }
-            _ => {
-                let (mut e0, mut e1) = (self.residual(0), self.residual(1));
-                for j in 2..self.n {
-                    let e2 = self.residual(j);
-                    f((e2 - e1) - (e1 - e0));
-                    (e0, e1) = (e1, e2);
-                }
+            if j >= 2 {
+                levels[2].add((e2 - e1) - (e1 - e0));
             }
+            (e0, e1) = (e1, e2);
         }
+        levels.map(|l| l.sums())
+    }
+}
+
+/// The running sums of one differenced series for [`Decimated::lag1_sums`]: with S = Σv,
+/// Q = Σv², P = Σ v_j v_{j−1} over `len` values, Σ(v − μ)² = Q − μS and
+/// Σ(v_j − μ)(v_{j−1} − μ) = P − μ(2S − v_first − v_last) + (len − 1)μ². The residuals'
+/// mean is small against their spread (a constant is fitted, and differences of residuals
+/// telescope), so little cancels.
+#[derive(Clone, Copy, Default)]
+struct Level {
+    sum: f64,
+    squares: f64,
+    products: f64,
+    first: f64,
+    last: f64,
+    len: usize,
+}
+
+impl Level {
+    #[inline(always)]
+    fn add(&mut self, v: f64) {
+        self.sum += v;
+        self.squares += v * v;
+        if self.len == 0 {
+            self.first = v;
+        } else {
+            self.products += self.last * v;
+        }
+        self.last = v;
+        self.len += 1;
     }
 
-    /// (Σ lag-1 products, Σ squares) of the d-times differenced residuals v about their
-    /// mean μ, in one pass: with S = Σv, Q = Σv², P = Σ v_j v_{j−1} over `len` values,
-    /// Σ(v − μ)² = Q − μS and Σ(v_j − μ)(v_{j−1} − μ) = P − μ(2S − v_first − v_last) +
-    /// (len − 1)μ². The residuals' mean is small against their spread (a constant is
-    /// fitted, and differences of residuals telescope), so little cancels.
-    fn lag1_sums(&self, d: usize) -> (f64, f64) {
-        let (mut sum, mut squares, mut products) = (0.0, 0.0, 0.0);
-        let (mut first, mut last, mut len) = (0.0, 0.0, 0usize);
-        self.each_value(d, |v| {
-            sum += v;
-            squares += v * v;
-            if len == 0 {
-                first = v;
-            } else {
-                products += last * v;
-            }
-            last = v;
-            len += 1;
-        });
-        let mean = sum / len as f64;
+    /// (Σ lag-1 products, Σ squares) about the mean.
+    fn sums(&self) -> (f64, f64) {
+        let mean = self.sum / self.len as f64;
         (
-            products - mean * (2.0 * sum - first - last) + (len - 1) as f64 * mean * mean,
-            squares - mean * sum,
+            self.products - mean * (2.0 * self.sum - self.first - self.last)
+                + (self.len - 1) as f64 * mean * mean,
+            self.squares - mean * self.sum,
         )
     }
 }
@@ -169,9 +180,10 @@ pub(crate) fn identify(s: &[f64], stretches: &[Range<usize>], m: usize) -> Optio
     if parts.is_empty() {
         return None;
     }
+    let sums: Vec<[(f64, f64); D_MAX + 1]> = parts.iter().map(Decimated::lag1_sums).collect();
     for d in 0..=D_MAX {
-        let (products, squares) = parts.iter().fold((0.0, 0.0), |(a, b), p| {
-            let (pa, pb) = p.lag1_sums(d);
+        let (products, squares) = sums.iter().fold((0.0, 0.0), |(a, b), p| {
+            let (pa, pb) = p[d];
             (a + pa, b + pb)
         });
         let r1 = products / squares;
@@ -205,6 +217,58 @@ mod tests {
     fn id(y: &[f64], m: usize) -> Option<Lag1> {
         let mean = y.iter().sum::<f64>() / y.len() as f64;
         identify(&centred_cumsum(y, mean), &[0..y.len()], m)
+    }
+
+    /// One level's sums in a pass of its own, as the identification ran before the passes
+    /// were fused: the reference for [`Decimated::lag1_sums`].
+    fn lag1_sums_one(p: &Decimated<'_>, d: usize) -> (f64, f64) {
+        let e: Vec<f64> = (0..p.n).map(|j| p.residual(j)).collect();
+        let v: Vec<f64> = match d {
+            0 => e,
+            1 => e.windows(2).map(|w| w[1] - w[0]).collect(),
+            _ => e
+                .windows(3)
+                .map(|w| (w[2] - w[1]) - (w[1] - w[0]))
+                .collect(),
+        };
+        let (mut sum, mut squares, mut products) = (0.0, 0.0, 0.0);
+        for (j, &x) in v.iter().enumerate() {
+            sum += x;
+            squares += x * x;
+            if j > 0 {
+                products += v[j - 1] * x;
+            }
+        }
+        let (first, last, len) = (v[0], v[v.len() - 1], v.len());
+        let mean = sum / len as f64;
+        (
+            products - mean * (2.0 * sum - first - last) + (len - 1) as f64 * mean * mean,
+            squares - mean * sum,
+        )
+    }
+
+    #[test]
+    fn one_pass_gives_each_levels_own_pass_to_the_bit() {
+        for (y, stretch) in [
+            (white(5_000, 1.0, 21), 0..5_000),
+            (random_walk(5_000, 1.0, 22), 0..5_000),
+            (random_walk(5_000, 1.0, 23), 1_234..4_321),
+        ] {
+            let mean = y.iter().sum::<f64>() / y.len() as f64;
+            let s = centred_cumsum(&y, mean);
+            for m in [1, 2, 7, 64, 100] {
+                let p = Decimated::new(&s, &stretch, m);
+                let fused = p.lag1_sums();
+                for (d, &got) in fused.iter().enumerate() {
+                    let want = lag1_sums_one(&p, d);
+                    assert_eq!(
+                        (got.0.to_bits(), got.1.to_bits()),
+                        (want.0.to_bits(), want.1.to_bits()),
+                        "m {m} d {d}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
