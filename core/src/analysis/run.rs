@@ -378,7 +378,9 @@ pub fn analyse_in(
         .map(|(name, y)| analyse_channel(name, y, &plan, range))
         .collect::<Result<_, _>>()?;
     let estimates = (record.gyros() >= 2).then(|| {
-        let mut paper = correlation::paper_method_with(record, &plan);
+        // The channels' own octave curves: the paper method needs no others.
+        let curves: Vec<_> = channels.iter().map(|c| &c.output.summary.allan).collect();
+        let mut paper = correlation::paper_method_on(record, &curves, &plan);
         if let Ok(e) = &mut paper {
             bootstrap_paper(record, e, &channels, &plan);
         }

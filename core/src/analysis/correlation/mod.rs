@@ -42,7 +42,7 @@ pub use bootstrap::{
 };
 pub use monte_carlo::{check_runs, monte_carlo, MonteCarlo, Spread};
 pub use nearest::nearest_correlation;
-pub use paper::{paper_method, paper_method_plan, paper_method_with};
+pub use paper::{paper_method, paper_method_on, paper_method_plan, paper_method_with};
 pub use verdict::require_channel_rrw;
 
 use crate::record::Record;

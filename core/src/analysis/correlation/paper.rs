@@ -1,7 +1,7 @@
 //! The paper's method, eqs. (12)–(17): the sample correlation of two outputs, with each
 //! output's white part (from its Allan analysis) taken out.
 
-use crate::analysis::allan::{oadev, TauGrid};
+use crate::analysis::allan::{oadev, AllanCurve, TauGrid};
 use crate::analysis::identify::{identify, FitPlan};
 use crate::record::{Record, Series};
 use crate::units;
@@ -11,12 +11,15 @@ use super::*;
 /// The grid of the channels' Allan analyses in [`paper_method`].
 const PAPER_GRID: TauGrid = TauGrid::Octave;
 
-/// White-noise variance per sample, σ_n² = N²/T, from the channel's Allan analysis (the
-/// fit's ARW, else the paper-style read-out).
-fn white_variance(y: Series<'_>, channel: usize, plan: &FitPlan) -> Result<f64, CorrelationError> {
-    let period_s = y.period_s();
-    let curve = oadev(y, &PAPER_GRID)?;
-    let id = identify(&curve, plan).map_err(CorrelationError::Identify)?;
+/// White-noise variance per sample, σ_n² = N²/T, from the channel's Allan analysis `curve`
+/// (the fit's ARW, else the paper-style read-out).
+fn white_variance(
+    curve: &AllanCurve,
+    period_s: f64,
+    channel: usize,
+    plan: &FitPlan,
+) -> Result<f64, CorrelationError> {
+    let id = identify(curve, plan).map_err(CorrelationError::Identify)?;
     let arw = id
         .fit
         .arw_deg_rt_h
@@ -49,12 +52,41 @@ pub fn paper_method(record: &Record) -> Result<Estimate, CorrelationError> {
 /// If `plan` is for records of another length or period (see
 /// [`crate::analysis::identify::fit`]).
 pub fn paper_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, CorrelationError> {
+    paper_method_from(record, |i, y: Series<'_>| {
+        white_variance(&oadev(y, &PAPER_GRID)?, y.period_s(), i + 1, plan)
+    })
+}
+
+/// [`paper_method_with`] on the channels' octave Allan curves already computed
+/// (`curves[i]` of channel i, as [`oadev`] with [`TauGrid::Octave`] gives them, e.g. a run
+/// analysis's): the same estimate, without computing them again.
+///
+/// # Errors
+/// As [`paper_method`].
+///
+/// # Panics
+/// As [`paper_method_with`], and if `curves` has fewer entries than the record channels.
+pub fn paper_method_on(
+    record: &Record,
+    curves: &[&AllanCurve],
+    plan: &FitPlan,
+) -> Result<Estimate, CorrelationError> {
+    paper_method_from(record, |i, y: Series<'_>| {
+        white_variance(curves[i], y.period_s(), i + 1, plan)
+    })
+}
+
+/// The paper's method with channel i's white-noise variance per sample from `white(i, y)`.
+fn paper_method_from(
+    record: &Record,
+    mut white: impl FnMut(usize, Series<'_>) -> Result<f64, CorrelationError>,
+) -> Result<Estimate, CorrelationError> {
     let channels = record.channels();
     let n = check(channels)?;
     let mut stats = Vec::with_capacity(n);
     for (i, y) in channels.iter().enumerate() {
         let (mean, var_y) = mean_var(y);
-        let var_d = var_y - white_variance(record.channel(i), i + 1, plan)?;
+        let var_d = var_y - white(i, record.channel(i))?;
         if var_d <= 0.0 {
             return Err(CorrelationError::NoDrift { channel: i + 1 });
         }

@@ -28,6 +28,33 @@ fn both_methods_give_a_unit_diagonal_symmetric_matrix() {
     }
 }
 
+#[test]
+fn the_paper_method_on_curves_already_computed_equals_its_own() {
+    let m = array(3600.0, 5).validate().unwrap();
+    let rec = simulate(&m);
+    let plan = paper_method_plan(rec.len(), rec.period_s());
+    let curves: Vec<_> = rec
+        .series()
+        .map(|(_, y)| {
+            crate::analysis::allan::oadev(y, &crate::analysis::allan::TauGrid::Octave).unwrap()
+        })
+        .collect();
+    let on = paper_method_on(&rec, &curves.iter().collect::<Vec<_>>(), &plan).unwrap();
+    assert_eq!(on, paper_method_with(&rec, &plan).unwrap());
+    // Another record's curves give another answer: the curves are what it reads.
+    let other = simulate(&array(3600.0, 6).validate().unwrap());
+    let others: Vec<_> = other
+        .series()
+        .map(|(_, y)| {
+            crate::analysis::allan::oadev(y, &crate::analysis::allan::TauGrid::Octave).unwrap()
+        })
+        .collect();
+    assert_ne!(
+        paper_method_on(&rec, &others.iter().collect::<Vec<_>>(), &plan).unwrap(),
+        on
+    );
+}
+
 /// Over 8 seeds each, the Allan-covariance estimate's mean lands within 4 standard errors
 /// of the mean (spread/√runs, plus a 0.02 allowance for the fit's small bias), and its
 /// spread at 4× the record length is smaller: the estimator is consistent. The paper's
