@@ -438,6 +438,7 @@ fn read_log<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Parsed, Re
     r.finish(delimiter)
 }
 
+mod decimal;
 mod layout;
 mod records;
 mod rows;

@@ -2,6 +2,7 @@
 //! first lines, comment and blank lines, fields as trimmed text, numbers with their line and
 //! column.
 
+use super::decimal::parse_f64;
 use super::*;
 
 /// The delimiter of the first content line: tab, else `;`, else `,`, else whitespace,
@@ -30,14 +31,14 @@ pub(super) fn detect(first: &str) -> Delimiter {
 }
 
 pub(super) fn is_number(text: &str) -> bool {
-    text.parse::<f64>().is_ok()
+    parse_f64(text).is_some()
 }
 
 pub(super) fn number(text: &str, line: usize, column: usize) -> Result<f64, CsvError> {
-    match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        Ok(_) => Err(CsvError::NotFinite { line, column }),
-        Err(_) => Err(CsvError::NotANumber {
+    match parse_f64(text) {
+        Some(v) if v.is_finite() => Ok(v),
+        Some(_) => Err(CsvError::NotFinite { line, column }),
+        None => Err(CsvError::NotANumber {
             line,
             column,
             text: text.chars().take(40).collect(),

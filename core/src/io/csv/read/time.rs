@@ -1,6 +1,7 @@
 //! The time column: its stamps as they are read, and the lines the rows came from (kept
 //! only where a row does not follow on the next line).
 
+use super::decimal::{parse_f64, parse_i64};
 use crate::io::timing::nth_step;
 
 /// Time stamps in row order, counted from the first one's whole part, and the 1-based
@@ -116,14 +117,14 @@ pub(super) fn whole_part(text: &str) -> Option<(i64, f64)> {
     let whole: i64 = if digits.is_empty() {
         0
     } else {
-        int.parse().ok()?
+        parse_i64(int)?
     };
     let negative = int.starts_with('-');
     let fraction = if frac.is_empty() {
         0.0
     } else {
         // `.digits`, as Rust's float grammar allows.
-        let f: f64 = text[int.len()..].parse().ok()?;
+        let f = parse_f64(&text[int.len()..])?;
         if negative {
             -f
         } else {
