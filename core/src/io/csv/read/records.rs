@@ -202,7 +202,27 @@ fn next_record<R: Read>(
     reader: &mut csv::Reader<R>,
     record: &mut csv::StringRecord,
 ) -> Result<Option<(usize, u64)>, ReadError> {
-    match reader.read_record(record) {
+    let read = reader.read_record(record);
+    after_read(reader, read)
+}
+
+/// [`next_record`] as bytes, unchecked: for a record checked later (on another thread).
+#[cfg(not(target_arch = "wasm32"))]
+fn next_byte_record<R: Read>(
+    reader: &mut csv::Reader<R>,
+    record: &mut csv::ByteRecord,
+) -> Result<Option<(usize, u64)>, ReadError> {
+    let read = reader.read_byte_record(record);
+    after_read(reader, read)
+}
+
+/// The outcome of a read: the line and byte after the record, `None` at the end, or the
+/// error as the reader's.
+fn after_read<R: Read>(
+    reader: &csv::Reader<R>,
+    read: csv::Result<bool>,
+) -> Result<Option<(usize, u64)>, ReadError> {
+    match read {
         Ok(false) => Ok(None),
         // Every record ends with a line end: the reader is now on the next line. (A quoted
         // field across line ends names the record's last line.)
@@ -246,11 +266,13 @@ fn one_thread<R: Read>(
 #[cfg(not(target_arch = "wasm32"))]
 const BATCH: usize = 1024;
 
-/// A batch of records with the line and byte after each; `len` of them are filled.
+/// A batch of records with the line and byte after each; `len` of them are filled. The
+/// records are split as bytes and checked as text on the parsing thread (the check is about
+/// a seventh of the splitting thread's work on a large CSV).
 #[cfg(not(target_arch = "wasm32"))]
 #[derive(Default)]
 struct Batch {
-    records: Vec<csv::StringRecord>,
+    records: Vec<csv::ByteRecord>,
     at: Vec<(usize, u64)>,
     len: usize,
 }
@@ -268,13 +290,18 @@ fn split_here_parse_there<R: Read>(
     let (full, filled) = sync_channel::<Batch>(4);
     let (give_back, returned) = channel::<Batch>();
     std::thread::scope(|s| {
-        let parser = s.spawn(move || -> Result<(), CsvError> {
+        let parser = s.spawn(move || -> Result<(), ReadError> {
             let mut kept = Vec::new();
-            for b in filled {
-                for (record, &(line, byte)) in b.records[..b.len].iter().zip(&b.at) {
-                    if let Some(row) = keep(record, delimiter, &mut kept) {
+            // Swapped with each record checked, so no record is allocated anew.
+            let mut spare = csv::ByteRecord::new();
+            for mut b in filled {
+                for (slot, &(line, byte)) in b.records[..b.len].iter_mut().zip(&b.at) {
+                    let bytes = core::mem::replace(slot, spare);
+                    let record = csv::StringRecord::from_byte_record(bytes).map_err(not_text)?;
+                    if let Some(row) = keep(&record, delimiter, &mut kept) {
                         f(line, byte, &row)?;
                     }
+                    spare = record.into_byte_record();
                 }
                 // The splitter may have finished: then the batch is simply dropped.
                 let _ = give_back.send(b);
@@ -288,10 +315,10 @@ fn split_here_parse_there<R: Read>(
                 let mut end = false;
                 while b.len < BATCH {
                     if b.records.len() == b.len {
-                        b.records.push(csv::StringRecord::new());
+                        b.records.push(csv::ByteRecord::new());
                         b.at.push((0, 0));
                     }
-                    let read = next_record(reader, &mut b.records[b.len]);
+                    let read = next_byte_record(reader, &mut b.records[b.len]);
                     match read {
                         Ok(Some(at)) => {
                             b.at[b.len] = at;
@@ -316,7 +343,17 @@ fn split_here_parse_there<R: Read>(
         })();
         drop(full);
         let parsed = parser.join().expect("the row parser does not panic");
-        parsed.map_err(ReadError::from).and(split)
+        parsed.and(split)
+    })
+}
+
+/// The error of a record that is not UTF-8, at the record's first byte. (Not met behind
+/// [`Utf8Checked`], which stops the read at the first byte that is not, with its offset.)
+#[cfg(not(target_arch = "wasm32"))]
+fn not_text(e: csv::FromUtf8Error) -> ReadError {
+    let record = e.into_byte_record();
+    ReadError::Source(SourceError::NotText {
+        offset: record.position().map_or(0, |p| p.byte() as usize),
     })
 }
 
