@@ -7,8 +7,8 @@ pandas.read_csv + allantools.oadev on the same file, and the page (tests/bench/b
 
 Writes the file with tests/bench/euroc_big.py if it is missing (never committed). Checks
 that allantools (data_type='freq', taus='octave', in °/s) gives gyroarray's Allan deviation
-of the three gyros to 1e-9 relative at every τ, then times both sides as whole processes
-(median of the runs): wall time, CPU time (user + sys) and peak RSS from /usr/bin/time -v.
+of the three gyros to 1e-9 relative at every τ, then times both sides as whole processes,
+taking turns (median of the runs): wall time, CPU time (user + sys) and peak RSS from /usr/bin/time -v.
 Needs numpy, pandas and allantools (pip). Not a test: it prints a table, exits 1 if a check
 fails.
 """
@@ -50,9 +50,15 @@ def timed(cmd, stdout=subprocess.DEVNULL):
     return wall, cpu, int(field("Maximum resident set size \\(kbytes\\)")) * 1024
 
 
-def median_runs(cmd, repeat):
-    runs = [timed(cmd) for _ in range(repeat)]
-    return {k: statistics.median(r[i] for r in runs) for i, k in enumerate(["wall_s", "cpu_s", "peak_rss_bytes"])}
+def median_runs(cmds, repeat):
+    """Each of cmds (name: command) `repeat` times, taking turns (a busier or quieter spell of
+    the machine falls on both sides): the medians of each's wall, CPU and peak RSS."""
+    runs = {name: [] for name in cmds}
+    for _ in range(repeat):
+        for name, cmd in cmds.items():
+            runs[name].append(timed(cmd))
+    return {name: {k: statistics.median(r[i] for r in rs) for i, k in enumerate(["wall_s", "cpu_s", "peak_rss_bytes"])}
+            for name, rs in runs.items()}
 
 
 def main():
@@ -88,8 +94,8 @@ def main():
     report = {
         "file": a.file, "file_bytes": os.path.getsize(a.file), "rows": n,
         "parsed_series_bytes": parsed, "max_rel_diff": worst,
-        "gyroarray": median_runs([a.bin, "allan", a.file, "--json"], a.repeat),
-        "pandas_allantools": median_runs([sys.executable, script, a.file, os.devnull], a.repeat),
+        **median_runs({"gyroarray": [a.bin, "allan", a.file, "--json"],
+                       "pandas_allantools": [sys.executable, script, a.file, os.devnull]}, a.repeat),
     }
     if not a.no_page:
         out = subprocess.run(["node", os.path.join(ROOT, "tests", "bench", "big_page.mjs"), a.file,
