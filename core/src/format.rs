@@ -72,7 +72,16 @@ pub fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// `x` with `digits` significant digits (fixed notation), "—" if not finite.
+/// `x` with `digits` significant digits (fixed notation), "—" if not finite. A value that
+/// rounds up to the next power of ten keeps `digits` digits ("0.0100", not "0.01000").
+///
+/// ```
+/// use gyroarray::format::sig;
+/// assert_eq!(sig(0.012345, 3), "0.0123");
+/// assert_eq!(sig(0.0099999, 3), "0.0100");
+/// assert_eq!(sig(-9.99996, 4), "-10.00");
+/// assert_eq!(sig(999.96, 4), "1000");
+/// ```
 pub fn sig(x: f64, digits: i32) -> String {
     if !x.is_finite() {
         return "—".into();
@@ -82,7 +91,13 @@ pub fn sig(x: f64, digits: i32) -> String {
     }
     let magnitude = libm::floor(libm::log10(x.abs())) as i32;
     let decimals = (digits - 1 - magnitude).max(0) as usize;
-    format!("{x:.decimals$}")
+    let text = format!("{x:.decimals$}");
+    let rounded: f64 = text.parse().unwrap_or(x);
+    if decimals > 0 && libm::floor(libm::log10(rounded.abs())) as i32 > magnitude {
+        let decimals = decimals - 1;
+        return format!("{x:.decimals$}");
+    }
+    text
 }
 
 /// `x` as a table shows a number without a standard error: a whole number below 10¹⁵ in
