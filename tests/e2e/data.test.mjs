@@ -230,3 +230,37 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('a channel that cannot be analysed (constant) is named, the channels are listed to untick it, and the rest is analysed', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  const before = await page.textContent('table[data-result="noise-terms"]');
+  // Two noisy gyros and a constant one, 100 Hz, 200 s, from a fixed sequence (no seed to trust).
+  const rows = ['time_s,gx,gy,gz'];
+  let s = 12345;
+  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return (s / 2147483648 - 0.5) * 0.02; };
+  for (let i = 0; i < 20000; i++) rows.push(`${(i / 100).toFixed(2)},${noise().toFixed(6)},${noise().toFixed(6)},0.5`);
+  const file = join(dir, 'constant.csv');
+  writeFileSync(file, rows.join('\n') + '\n');
+  // Before a file: no empty channel or topic list on the page.
+  assert.equal(await page.isVisible('#data-channels'), false);
+  assert.equal(await page.isVisible('#data-topics'), false);
+  const status = await upload(page, file);
+  assert.match(status, /gz: allan curve: adev\[0\] = 0/);
+  assert.match(status, /gz is constant \(0\.500000 °\/s at every sample\)/);
+  assert.match(status, /Untick a channel in the list above/);
+  assert.match(status, /the results shown before are kept/);
+  assert.equal(await page.textContent('table[data-result="noise-terms"]'), before);
+  const labels = await page.$$eval('#data-channels label', (ls) => ls.map((l) => [l.textContent, l.querySelector('input').checked]));
+  assert.deepEqual(labels.map(([t, c]) => [t.split(' ')[2], c]), [['gx', true], ['gy', true], ['gz', true]]);
+  assert.equal(await page.isVisible('#data-channels'), true);
+  assert.equal(await page.isVisible('#data-topics'), false, 'a CSV has no topics to tick');
+  await page.uncheck('#data-channels input[value="3"]');
+  await clearStatus(page);
+  await page.click('#data-analyse');
+  await page.waitForFunction(() => /Read \d+ channel|kept/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
+  assert.match(await page.textContent('#data-status'), /Read 2 channels × 20,000 samples/);
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /gx, gy/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

@@ -270,7 +270,10 @@ struct DataOptions {
 /// "data-summary"...}, "read": {...what was read: format, channels found, rate, jitter, gaps,
 /// notes...}, "lines": [...the same in words...], "channels": [...each channel found in
 /// words...]}`, or `{"choose_topics": ...}` ([`topic_question`]) for a bag whose IMU topic
-/// must be chosen; a file that cannot be read is an error, and the page keeps what it had.
+/// must be chosen, or `{"analysis_failed": {"message", "notes", "read", "channels", "rates"}}`
+/// for a file read whose channels cannot be analysed (the run's error, the read's notes and
+/// what was read, as above); a file that cannot be read is an error, and the page keeps what
+/// it had.
 #[wasm_bindgen(js_name = analyseData)]
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
     use gyroarray::io::input::load;
@@ -386,7 +389,18 @@ fn analysed(
         min_s: o.tau_min,
         max_s: o.tau_max,
     };
-    let run = run::analyse_in(record, choice, range).map_err(js)?;
+    let run = match run::analyse_in(record, choice, range) {
+        Ok(run) => run,
+        // The file was read: its channels go back with the error, so the page can list them
+        // to untick the one at fault (a constant channel, say) instead of ending at the error.
+        Err(e) => {
+            return Ok(serde_json::json!({"analysis_failed": {
+                "message": e.to_string(), "notes": loaded.report.notes,
+                "read": loaded.report, "channels": loaded.report.channel_lines(),
+                "rates": loaded.report.channel_rates()}})
+            .to_string())
+        }
+    };
     let summary = views::data_summary(&o.name, loaded, &run);
     let mut view = views::page_view(record, run).map_err(js)?;
     view.passport = views::passport::of_log(&o.name, record, accel, &view.analysis);

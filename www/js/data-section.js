@@ -98,6 +98,15 @@ async function analyse(form, status) {
       return;
     }
     topicsRead = chosenTopics;
+    if (r.analysis_failed) {
+      // Read, but not analysable as chosen: the channels to untick, the error and the notes.
+      const f = r.analysis_failed;
+      showChannels(form, f.read, f.channels, f.rates);
+      status.classList.add('error');
+      const notes = f.notes.length ? ` ${f.notes.join('; ')}.` : '';
+      status.textContent = `${file.name}: ${f.message}.${notes} Untick a channel in the list above, or change the options, and analyse again (the results shown before are kept).`;
+      return;
+    }
     showAnalysis(r.view, `your file ${file.name}`);
     table('data-summary', r.summary);
     showResolution(r.view);
