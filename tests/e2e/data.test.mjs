@@ -264,3 +264,29 @@ test('a channel that cannot be analysed (constant) is named, the channels are li
   assert.deepEqual(problems, []);
   await page.close();
 });
+
+test('a file refused at a late line lists its channels from the header, so the faulty one can be unticked', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  const before = await page.textContent('table[data-result="noise-terms"]');
+  const rows = ['time_s,gx,gy,gz'];
+  let s = 777;
+  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return (s / 2147483648 - 0.5) * 0.02; };
+  for (let i = 0; i < 20000; i++) rows.push(`${(i / 100).toFixed(2)},${noise().toFixed(6)},${noise().toFixed(6)},${i === 15000 ? 'n/a' : noise().toFixed(6)}`);
+  const file = join(dir, 'late-text.csv');
+  writeFileSync(file, rows.join('\n') + '\n');
+  const status = await upload(page, file);
+  assert.match(status, /line 15002, column 4: 'n\/a' is not a number/);
+  assert.match(status, /Untick a channel in the list above/);
+  assert.equal(await page.textContent('table[data-result="noise-terms"]'), before);
+  // Listed from the header: names, units, the default choice; no rates (nothing was read).
+  const labels = await page.$$eval('#data-channels label', (ls) => ls.map((l) => [l.textContent, l.querySelector('input').checked]));
+  assert.deepEqual(labels, [[' 1 gx (°/s, assumed; analysed)', true], [' 2 gy (°/s, assumed; analysed)', true], [' 3 gz (°/s, assumed; analysed)', true]]);
+  await page.uncheck('#data-channels input[value="3"]');
+  await clearStatus(page);
+  await page.click('#data-analyse');
+  await page.waitForFunction(() => /Read \d+ channel|kept/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
+  assert.match(await page.textContent('#data-status'), /Read 2 channels × 20,000 samples/);
+  assert.deepEqual(problems, []);
+  await page.close();
+});

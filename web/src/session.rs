@@ -270,10 +270,9 @@ struct DataOptions {
 /// "data-summary"...}, "read": {...what was read: format, channels found, rate, jitter, gaps,
 /// notes...}, "lines": [...the same in words...], "channels": [...each channel found in
 /// words...]}`, or `{"choose_topics": ...}` ([`topic_question`]) for a bag whose IMU topic
-/// must be chosen, or `{"analysis_failed": {"message", "notes", "read", "channels", "rates"}}`
-/// for a file read whose channels cannot be analysed (the run's error, the read's notes and
-/// what was read, as above); a file that cannot be read is an error, and the page keeps what
-/// it had.
+/// must be chosen, or `{"not_analysed": ...}` ([`not_analysed`]) for a file read whose
+/// channels cannot be analysed; a file that cannot be read is an error, and the page keeps
+/// what it had.
 #[wasm_bindgen(js_name = analyseData)]
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
     use gyroarray::io::input::load;
@@ -281,7 +280,15 @@ pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
     let opts = load_options(&o)?;
     let mut loaded = match load(bytes, &opts) {
         Ok(loaded) => loaded,
-        Err(e) => return topic_question(&e).ok_or_else(|| js(&e)),
+        Err(e) => {
+            let csv = gyroarray::io::binlog::detect(bytes).is_none()
+                && !bytes.starts_with(gyroarray::io::npy::MAGIC);
+            let found = || {
+                csv.then(|| gyroarray::io::input::csv_channels_from(&mut &bytes[..], &opts).ok())
+                    .flatten()
+            };
+            return refused(&e, found);
+        }
     };
     let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
         load(bytes, a).map_err(|e| e.to_string())
@@ -313,10 +320,11 @@ pub fn analyse_file(
         .head(binlog::DETECT_LEN.max(npy::MAGIC.len()))
         .map_err(js)?;
     let binary = binlog::detect(&head).is_some();
+    let npy = head.starts_with(npy::MAGIC);
     let load_with = |opts: &gyroarray::io::input::LoadOptions| {
         if binary {
             load_binary_from(file.reader(), opts)
-        } else if head.starts_with(npy::MAGIC) {
+        } else if npy {
             load_npy_from(&mut file.reader(), opts)
         } else {
             load_csv_from(&mut &file, opts)
@@ -325,7 +333,12 @@ pub fn analyse_file(
     let mut loaded = match load_with(&opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
-            return topic_question(&e).ok_or_else(|| js(&e));
+            let found = || {
+                (!binary && !npy)
+                    .then(|| gyroarray::io::input::csv_channels_from(&mut &file, &opts).ok())
+                    .flatten()
+            };
+            return refused(&e, found);
         }
         Err(LoadFromError::Io(e)) => return Err(js(e)),
     };
@@ -394,11 +407,14 @@ fn analysed(
         // The file was read: its channels go back with the error, so the page can list them
         // to untick the one at fault (a constant channel, say) instead of ending at the error.
         Err(e) => {
-            return Ok(serde_json::json!({"analysis_failed": {
-                "message": e.to_string(), "notes": loaded.report.notes,
-                "read": loaded.report, "channels": loaded.report.channel_lines(),
-                "rates": loaded.report.channel_rates()}})
-            .to_string())
+            let report = &loaded.report;
+            return Ok(not_analysed(
+                "analysis",
+                &e.to_string(),
+                &report.notes,
+                &report.channels,
+                report.channel_rates(),
+            ));
         }
     };
     let summary = views::data_summary(&o.name, loaded, &run);
@@ -411,6 +427,43 @@ fn analysed(
                           "rates": loaded.report.channel_rates()})
         .to_string(),
     )
+}
+
+/// The answer to a file the reader refused: the topics to choose from ([`topic_question`]),
+/// else, where `found()` gives the channels of a CSV's first lines, those with the error
+/// ([`not_analysed`]), else the error.
+fn refused(
+    e: &gyroarray::io::input::LoadError,
+    found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
+) -> Result<String, JsError> {
+    if let Some(question) = topic_question(e) {
+        return Ok(question);
+    }
+    match found() {
+        Some(found) => {
+            let rates = vec![None; found.len()];
+            Ok(not_analysed("read", &e.to_string(), &[], &found, rates))
+        }
+        None => Err(js(e)),
+    }
+}
+
+/// What the page shows when a file's channels cannot be analysed as chosen: JSON
+/// `{"not_analysed": {"stage": "read" | "analysis", "message": the core's error, "notes": the
+/// read's notes, "read": {"channels": [...]}, "channels": [...in words...], "rates": [...]}}`,
+/// so it can list the channels found to untick the one at fault.
+fn not_analysed(
+    stage: &str,
+    message: &str,
+    notes: &[String],
+    found: &[gyroarray::io::report::ChannelFound],
+    rates: Vec<Option<String>>,
+) -> String {
+    serde_json::json!({"not_analysed": {
+        "stage": stage, "message": message, "notes": notes,
+        "read": {"channels": found},
+        "channels": gyroarray::io::report::channel_lines(found), "rates": rates}})
+    .to_string()
 }
 
 /// What the page asks when a bag holds several IMU topics and none was chosen, or a chosen

@@ -98,9 +98,10 @@ async function analyse(form, status) {
       return;
     }
     topicsRead = chosenTopics;
-    if (r.analysis_failed) {
-      // Read, but not analysable as chosen: the channels to untick, the error and the notes.
-      const f = r.analysis_failed;
+    if (r.not_analysed) {
+      // Not analysable as chosen (read, or refused at a line): the channels to untick, the
+      // error and the notes.
+      const f = r.not_analysed;
       showChannels(form, f.read, f.channels, f.rates);
       status.classList.add('error');
       const notes = f.notes.length ? ` ${f.notes.join('; ')}.` : '';

@@ -226,7 +226,7 @@ pub fn assemble(
         (None, Some(g)) => (g, 0.0, None, "as given (the file stores no time)".into()),
         (None, None) => return Err(AssembleError::NoRate),
     };
-    let mut found = channels_found(&log, chosen, &parts, opts.units, rate_hz);
+    let found = channels_found(&log, chosen, &parts, opts.units, rate_hz);
     let mut names = Vec::with_capacity(chosen.len());
     let mut channels = Vec::with_capacity(chosen.len());
     let mut notes = Vec::new();
@@ -250,11 +250,6 @@ pub fn assemble(
         }
     }
     let gaps = timing.as_ref().map(|t| t.gaps.clone()).unwrap_or_default();
-    for f in &mut found {
-        if f.chosen {
-            f.unit = opts.units.unwrap_or(f.unit);
-        }
-    }
     notes.extend(sanity::notes(&names, &channels, &found, rate_hz));
     let mut record = Record::new(rate_hz, names, channels)?.starting_at(t0_s);
     if let Some(truth) = truth {
@@ -475,8 +470,17 @@ fn grid_rate(stamps: &[f64], timing: &Timing) -> f64 {
     n as f64 / (stamps[stamps.len() - 1] - stamps[0])
 }
 
+/// Every channel of `log` as the report lists them, before any is read: no rates.
+pub(crate) fn channels_unread(
+    log: &Log,
+    chosen: &[ChannelRef],
+    units: Option<Unit>,
+) -> Vec<ChannelFound> {
+    channels_found(log, chosen, &[], units, 0.0)
+}
+
 /// Every channel of `log` for the report; the first part's group at the record's rate
-/// `rate_hz`, other timed groups at the rate of their own grid.
+/// `rate_hz`, other timed groups at the rate of their own grid (no rate without `parts`).
 fn channels_found(
     log: &Log,
     chosen: &[ChannelRef],
@@ -503,7 +507,12 @@ fn channels_found(
                 group: group.name.clone(),
                 name: ch.name.clone(),
                 quantity: ch.quantity,
-                unit: ch.unit,
+                // The user's unit for the chosen channels.
+                unit: if is_chosen {
+                    units.unwrap_or(ch.unit)
+                } else {
+                    ch.unit
+                },
                 unit_source: if is_chosen && units.is_some() {
                     UnitSource::User
                 } else {

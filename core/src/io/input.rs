@@ -15,7 +15,7 @@ use crate::io::choose::{self, ChooseError, ColumnChoice};
 use crate::io::csv::{self, ByteSource, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError, ReadFromError};
-use crate::io::report::ReadReport;
+use crate::io::report::{ChannelFound, ReadReport};
 use crate::record::Record;
 
 /// How to read the file.
@@ -166,13 +166,30 @@ pub fn load_csv_from<S: ByteSource>(
 ) -> Result<Loaded, LoadFromError> {
     csv::read_source(source, &csv_options(opts))
         .map(csv_loaded)
-        .map_err(|e| match e {
-            csv::ReadError::Csv(e) => LoadFromError::Load(LoadError::Csv(e)),
-            csv::ReadError::Source(csv::SourceError::NotText { offset }) => {
-                LoadFromError::Load(LoadError::NotText { offset })
-            }
-            csv::ReadError::Source(csv::SourceError::Io(e)) => LoadFromError::Io(e),
-        })
+        .map_err(csv_error)
+}
+
+/// The channels of a CSV in `source` as [`load_csv_from`] with `opts` would list them in
+/// [`Loaded::report`] (the chosen ones marked; no rates), from its first lines only: for a
+/// list to choose from when the read fails further on.
+///
+/// # Errors
+/// As [`load_csv_from`], where those first lines give no channels to choose from.
+pub fn csv_channels_from<S: ByteSource>(
+    source: &mut S,
+    opts: &LoadOptions,
+) -> Result<Vec<ChannelFound>, LoadFromError> {
+    csv::channels_in(source, &csv_options(opts)).map_err(csv_error)
+}
+
+fn csv_error(e: csv::ReadError) -> LoadFromError {
+    match e {
+        csv::ReadError::Csv(e) => LoadFromError::Load(LoadError::Csv(e)),
+        csv::ReadError::Source(csv::SourceError::NotText { offset }) => {
+            LoadFromError::Load(LoadError::NotText { offset })
+        }
+        csv::ReadError::Source(csv::SourceError::Io(e)) => LoadFromError::Io(e),
+    }
 }
 
 /// [`load`] of an `.npy` file from `reader` (e.g. a file read a piece at a time, never
@@ -421,5 +438,61 @@ mod tests {
             load(b"a\n\xff\xfe\n", &opts(Some(1.0))).unwrap_err(),
             LoadError::NotText { offset: 2 }
         );
+    }
+
+    /// The channels a read lists, with their rates taken out.
+    fn unrated(mut found: Vec<ChannelFound>) -> Vec<ChannelFound> {
+        for c in &mut found {
+            c.rate_hz = None;
+        }
+        found
+    }
+
+    #[test]
+    fn the_channels_from_the_first_lines_are_those_a_read_lists() {
+        let euroc = std::fs::read(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../tests/fixtures/logs/euroc_imu0.csv"
+        ))
+        .unwrap();
+        let plain =
+            b"# a comment\ntime_s,gx [rad/s],gy,gz,true_rate\n0,1,2,3,0\n0.5,2,3,4,0\n1,3,4,5,0\n";
+        for bytes in [&euroc[..], &plain[..]] {
+            for (columns, units) in [("", None), ("2", None), ("1,3", Some(Unit::MilliDegPerS))] {
+                let o = LoadOptions {
+                    columns: columns.parse().unwrap(),
+                    units,
+                    ..opts(None)
+                };
+                let read = load(bytes, &o).unwrap().report.channels;
+                let listed = csv_channels_from(&mut &bytes[..], &o).unwrap();
+                assert!(listed.iter().all(|c| c.rate_hz.is_none()));
+                assert_eq!(listed, unrated(read), "columns {columns:?}");
+            }
+        }
+        // A read that fails far into the file: the same list as the file without the fault.
+        let good = String::from_utf8(euroc.clone()).unwrap();
+        let lines: Vec<&str> = good.lines().collect();
+        let mut fields: Vec<&str> = lines[1500].split(',').collect();
+        fields[2] = "x";
+        let bad_line = fields.join(",");
+        let mut bad = lines.clone();
+        bad[1500] = &bad_line;
+        let bad = bad.join("\n");
+        let o = opts(None);
+        assert!(matches!(
+            load(bad.as_bytes(), &o),
+            Err(LoadError::Csv(CsvError::NotANumber { line: 1501, .. }))
+        ));
+        let listed = csv_channels_from(&mut bad.as_bytes(), &o).unwrap();
+        assert_eq!(
+            listed,
+            unrated(load(good.as_bytes(), &o).unwrap().report.channels)
+        );
+        // No layout, no list: the read's own error.
+        assert!(matches!(
+            csv_channels_from(&mut &b"a,b\n1,2\n"[..], &o),
+            Err(LoadFromError::Load(LoadError::Csv(CsvError::NoRate)))
+        ));
     }
 }

@@ -101,25 +101,7 @@ impl ReadReport {
     /// The channels found, in words: `1 w_RS_S_x (rad/s, header; analysed)`,
     /// `4 a_RS_S_x (acceleration, m/s², header)`.
     pub fn channel_lines(&self) -> Vec<String> {
-        self.channels
-            .iter()
-            .map(|c| {
-                let mut parts = Vec::new();
-                if c.quantity != Quantity::AngularRate {
-                    parts.push(c.quantity.label().to_string());
-                }
-                if c.unit != Unit::Unknown {
-                    parts.push(format!("{}, {}", c.unit.label(), c.unit_source.short()));
-                }
-                format!(
-                    "{} {} ({}{})",
-                    c.number,
-                    c.name,
-                    parts.join(", "),
-                    if c.chosen { "; analysed" } else { "" }
-                )
-            })
-            .collect()
+        channel_lines(&self.channels)
     }
 
     /// Each channel's rate as the rate line writes it (`400.000`), where it has one.
@@ -208,4 +190,27 @@ impl ReadReport {
         out.extend(self.notes.iter().map(|n| format!("note: {n}")));
         out
     }
+}
+
+/// The channels `channels` in words, as [`ReadReport::channel_lines`] gives them.
+pub fn channel_lines(channels: &[ChannelFound]) -> Vec<String> {
+    channels
+        .iter()
+        .map(|c| {
+            let mut parts = Vec::new();
+            if c.quantity != Quantity::AngularRate {
+                parts.push(c.quantity.label().to_string());
+            }
+            if c.unit != Unit::Unknown {
+                parts.push(format!("{}, {}", c.unit.label(), c.unit_source.short()));
+            }
+            format!(
+                "{} {} ({}{})",
+                c.number,
+                c.name,
+                parts.join(", "),
+                if c.chosen { "; analysed" } else { "" }
+            )
+        })
+        .collect()
 }

@@ -17,7 +17,8 @@ mod source;
 mod write;
 
 pub use read::{
-    read, read_source, CsvData, CsvError, Delimiter, NonFinite, ReadError, ReadOptions, TimeColumn,
+    channels_in, read, read_source, CsvData, CsvError, Delimiter, NonFinite, ReadError,
+    ReadOptions, TimeColumn,
 };
 pub use source::{ByteSource, SourceError};
 pub use write::{to_csv, write_header, write_rows};

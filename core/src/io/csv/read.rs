@@ -318,6 +318,33 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
     Ok(data)
 }
 
+/// The channels of the CSV in `src` as a read with `opts` would list them (the chosen ones
+/// marked; no rates), from its header and first content line only: what the page lists when
+/// a read fails further on, so a channel at fault can be left out.
+///
+/// # Errors
+/// Where those first lines cannot be read, or give no layout or no channel choice, the
+/// error a read would give.
+pub fn channels_in<S: ByteSource>(
+    src: &mut S,
+    opts: &ReadOptions,
+) -> Result<Vec<crate::io::report::ChannelFound>, ReadError> {
+    let peek = peek(src)?;
+    let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
+    let first = peek.content.as_deref().and_then(|line| {
+        let mut r = csv_reader(line.as_bytes(), delimiter);
+        let mut rec = csv::StringRecord::new();
+        r.read_record(&mut rec)
+            .unwrap_or(false)
+            .then(|| fields_all(&rec, delimiter))
+            .flatten()
+    });
+    let l = layout(&peek, first.as_deref(), delimiter, opts)?;
+    let log = l.empty_log();
+    let chosen = choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(CsvError::from)?;
+    Ok(assemble::channels_unread(&log, &chosen, opts.units))
+}
+
 impl CsvError {
     fn from_assemble(e: AssembleError, first_line: usize) -> CsvError {
         match e {

@@ -68,3 +68,34 @@ pub(super) fn layout(
         columns,
     })
 }
+
+impl Layout {
+    /// The file as a log of its columns, with no values yet.
+    pub(super) fn empty_log(&self) -> Log {
+        let format = if header::is_euroc(&self.columns) {
+            Format::Euroc
+        } else {
+            Format::Csv
+        };
+        Log {
+            format,
+            groups: vec![LogGroup {
+                name: "file".into(),
+                stamps_s: None,
+                stamps_origin_s: 0.0,
+                stamps_from: None,
+                channels: self
+                    .columns
+                    .iter()
+                    .map(|c| LogChannel {
+                        name: c.name.clone(),
+                        quantity: c.quantity,
+                        unit: c.unit,
+                        unit_source: c.unit_source,
+                        values: Vec::new(),
+                    })
+                    .collect(),
+            }],
+        }
+    }
+}

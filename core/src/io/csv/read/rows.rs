@@ -46,31 +46,7 @@ struct AccelRows {
 
 impl Rows {
     pub(super) fn new(l: Layout, opts: &ReadOptions, size: Option<u64>) -> Result<Rows, CsvError> {
-        let format = if header::is_euroc(&l.columns) {
-            Format::Euroc
-        } else {
-            Format::Csv
-        };
-        let log = Log {
-            format,
-            groups: vec![LogGroup {
-                name: "file".into(),
-                stamps_s: None,
-                stamps_origin_s: 0.0,
-                stamps_from: None,
-                channels: l
-                    .columns
-                    .iter()
-                    .map(|c| LogChannel {
-                        name: c.name.clone(),
-                        quantity: c.quantity,
-                        unit: c.unit,
-                        unit_source: c.unit_source,
-                        values: Vec::new(),
-                    })
-                    .collect(),
-            }],
-        };
+        let log = l.empty_log();
         let chosen = choose::resolve_for(&log, &opts.columns, opts.sensor)?;
         let skip = usize::from(l.time.is_some());
         let truth = l
