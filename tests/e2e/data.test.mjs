@@ -231,17 +231,24 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   await page.close();
 });
 
+// A 100 Hz, 200 s CSV of gyros gx, gy, gz from a fixed sequence (no seed to trust);
+// `third(i, noise)` gives row i's gz field.
+function threeGyroCsv(name, seed, third) {
+  const rows = ['time_s,gx,gy,gz'];
+  let s = seed;
+  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return ((s / 2147483648 - 0.5) * 0.02).toFixed(6); };
+  for (let i = 0; i < 20000; i++) rows.push(`${(i / 100).toFixed(2)},${noise()},${noise()},${third(i, noise)}`);
+  const file = join(dir, name);
+  writeFileSync(file, rows.join('\n') + '\n');
+  return file;
+}
+
 test('a channel that cannot be analysed (constant) is named, the channels are listed to untick it, and the rest is analysed', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await ready(page);
   const before = await page.textContent('table[data-result="noise-terms"]');
-  // Two noisy gyros and a constant one, 100 Hz, 200 s, from a fixed sequence (no seed to trust).
-  const rows = ['time_s,gx,gy,gz'];
-  let s = 12345;
-  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return (s / 2147483648 - 0.5) * 0.02; };
-  for (let i = 0; i < 20000; i++) rows.push(`${(i / 100).toFixed(2)},${noise().toFixed(6)},${noise().toFixed(6)},0.5`);
-  const file = join(dir, 'constant.csv');
-  writeFileSync(file, rows.join('\n') + '\n');
+  // Two noisy gyros and a constant one.
+  const file = threeGyroCsv('constant.csv', 12345, () => '0.5');
   // Before a file: no empty channel or topic list on the page.
   assert.equal(await page.isVisible('#data-channels'), false);
   assert.equal(await page.isVisible('#data-topics'), false);
@@ -269,12 +276,7 @@ test('a file refused at a late line lists its channels from the header, so the f
   const { page, problems } = await openPage(browser.context, server.url);
   await ready(page);
   const before = await page.textContent('table[data-result="noise-terms"]');
-  const rows = ['time_s,gx,gy,gz'];
-  let s = 777;
-  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return (s / 2147483648 - 0.5) * 0.02; };
-  for (let i = 0; i < 20000; i++) rows.push(`${(i / 100).toFixed(2)},${noise().toFixed(6)},${noise().toFixed(6)},${i === 15000 ? 'n/a' : noise().toFixed(6)}`);
-  const file = join(dir, 'late-text.csv');
-  writeFileSync(file, rows.join('\n') + '\n');
+  const file = threeGyroCsv('late-text.csv', 777, (i, noise) => (i === 15000 ? 'n/a' : noise()));
   const status = await upload(page, file);
   assert.match(status, /line 15002, column 4: 'n\/a' is not a number/);
   assert.match(status, /Untick a channel in the list above/);
