@@ -11,17 +11,26 @@ pub(crate) fn gyroarray(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-/// Writes `contents` to `name` in this test binary's own temporary folder.
+/// Writes `contents` to `name` in this test binary's own temporary folder. Written under a
+/// name of its own, then renamed: tests run in parallel, and one writing a file another is
+/// reading would truncate it under the reader (it happened: "the file has no data rows").
 pub(crate) fn temp(name: &str, contents: &str) -> std::path::PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static WRITES: AtomicUsize = AtomicUsize::new(0);
     let exe = std::env::current_exe().expect("a test binary has a path");
     let stem = exe.file_stem().and_then(|s| s.to_str()).unwrap_or("test");
     let dir = std::env::temp_dir().join(format!("gyroarray-{stem}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
-    std::fs::File::create(&path)
+    let part = dir.join(format!(
+        "{name}.part{}",
+        WRITES.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::File::create(&part)
         .unwrap()
         .write_all(contents.as_bytes())
         .unwrap();
+    std::fs::rename(&part, &path).unwrap();
     path
 }
 
