@@ -219,6 +219,12 @@ test('a EuRoC imu0/data.csv: channels listed with units, the gyros analysed as t
   await page.locator('#data').screenshot({ path: join(ROOT, 'tests/e2e/artifacts/data-euroc-1280.png') });
   await page.setViewportSize({ width: 390, height: 844 });
   await page.locator('#data').screenshot({ path: join(ROOT, 'tests/e2e/artifacts/data-euroc-390.png') });
+  // On a phone every channel's label, its rate included, lies inside the list (it wraps).
+  const cut = await page.$$eval('#data-channels label', (ls) => {
+    const form = document.getElementById('data-form').getBoundingClientRect();
+    return ls.filter((l) => l.getBoundingClientRect().right > Math.min(form.right, document.documentElement.clientWidth) + 0.5).map((l) => l.textContent);
+  });
+  assert.deepEqual(cut, []);
   // Re-analysed with only the y gyro ticked: the file is kept.
   await page.setViewportSize({ width: 1200, height: 900 });
   await page.uncheck('#data-channels input[value="1"]');
