@@ -74,6 +74,12 @@ test('the Allan CSV is one tidy table: column, tau_s, adev, lo, hi, n', async ()
 test('no export button is named only by its format', async () => {
   const names = await page.$$eval('.exports button', (bs) => bs.map((b) => b.getAttribute('aria-label') ?? b.textContent));
   assert.ok(names.length > 20);
-  for (const n of names) assert.doesNotMatch(n, /^(PNG|SVG|CSV|CSV data|Table CSV)$/, n);
+  for (const n of names) {
+    assert.doesNotMatch(n, /^(PNG|SVG|CSV|CSV data|Table CSV)$/, n);
+    // Nor by the page's internal id ("Table noise-terms"), nor with a channel's name recased.
+    assert.doesNotMatch(n, /^Table [a-z]/, n);
+    assert.doesNotMatch(n, /^Gyro_/, n);
+  }
+  assert.ok(names.includes('The noise terms as CSV'), names.join(' | '));
   assert.ok(names.includes('Figure 9 / 13 as PNG'), names.join(' | '));
 });

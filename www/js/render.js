@@ -77,8 +77,21 @@ function region(el, label) {
 }
 
 /** The name a table is known by: its caption's first sentence, else its result name. */
+// What a table without a caption of its own holds: its region's label and its CSV button's.
+const TABLE_TITLES = {
+  'data-summary': "the file's summary",
+  gain: 'the filter gain and bandwidth',
+  fig4: 'Figure 4 in numbers',
+  'noise-terms': 'the noise terms',
+  correlation: 'the correlation estimates',
+  'monte-carlo': 'the Monte Carlo spread',
+};
+
 function tableTitle(name, data) {
+  if (TABLE_TITLES[name]) return TABLE_TITLES[name];
   const first = data?.caption ? data.caption.split(/[.:]/)[0].trim() : '';
+  // A model table's caption starts with its channel's name.
+  if (first && name.startsWith('model-')) return `the model fit of ${first}`;
   return first && first.length <= 60 ? first : `table ${name}`;
 }
 
@@ -206,7 +219,9 @@ function addTableExport(box, name, data) {
     box.after(bar);
   }
   const title = tableTitle(name, data);
-  const b = button(`${title[0].toUpperCase()}${title.slice(1)} as CSV`, () => download(`${name}.csv`, tableCsv(data), 'text/csv'));
+  // A sentence's capital for the page's own words, never for a name from a file.
+  const text = title.startsWith('the ') ? `T${title.slice(1)}` : title;
+  const b = button(`${text} as CSV`, () => download(`${name}.csv`, tableCsv(data), 'text/csv'));
   b.dataset.exportTable = name;
   bar.replaceChildren(b);
 }
