@@ -295,6 +295,12 @@ test('a file refused at a late line lists its channels from the header, so the f
   await page.click('#data-analyse');
   await page.waitForFunction(() => /Read \d+ channel|kept/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
   assert.match(await page.textContent('#data-status'), /Read 2 channels × 20,000 samples/);
+  // Where no choice of channels helps (no data rows), the error alone, and no list.
+  const empty = join(dir, 'header-only.csv');
+  writeFileSync(empty, 'time_s,gx,gy,gz\n');
+  const refused = await upload(page, empty);
+  assert.match(refused, /header-only\.csv: the file has 0 data rows; a record needs at least 2 \(the results shown before are kept\)/);
+  assert.equal(await page.isVisible('#data-channels'), false);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -430,16 +430,28 @@ fn analysed(
 }
 
 /// The answer to a file the reader refused: the topics to choose from ([`topic_question`]),
-/// else, where `found()` gives the channels of a CSV's first lines, those with the error
-/// ([`not_analysed`]), else the error.
+/// else, for an error another choice of channels can avoid (a bad value in a column, too
+/// many values) and where `found()` gives the channels of a CSV's first lines, those with the
+/// error ([`not_analysed`]), else the error.
 fn refused(
     e: &gyroarray::io::input::LoadError,
     found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
 ) -> Result<String, JsError> {
+    use gyroarray::io::csv::CsvError;
+    use gyroarray::io::input::LoadError;
     if let Some(question) = topic_question(e) {
         return Ok(question);
     }
-    match found() {
+    let choice_helps = matches!(
+        e,
+        LoadError::Csv(
+            CsvError::NotANumber { .. }
+                | CsvError::NotFinite { .. }
+                | CsvError::TooLarge { .. }
+                | CsvError::Record(_)
+        )
+    );
+    match if choice_helps { found() } else { None } {
         Some(found) => {
             let rates = vec![None; found.len()];
             Ok(not_analysed("read", &e.to_string(), &[], &found, rates))
