@@ -14,10 +14,12 @@ count_cargo() {
   passed=$((passed + p)); failed=$((failed + f))
 }
 
+times=()
 suite() { # name, command...
-  local name=$1; shift
+  local name=$1 start=$SECONDS; shift
   echo "=== $name: $*"
   if "$@" 2>&1 | tee "$logs/$name.log"; then :; else broken+=("$name"); fi
+  times+=("$name $((SECONDS - start)) s")
 }
 
 # Format and lints first: a failure here fails the run like a failing test.
@@ -41,6 +43,7 @@ f=$(grep -E '^ℹ fail [0-9]+' "$logs/e2e.log" | awk '{print $3}')
 passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
 
 echo
+echo "wall time per suite: $(IFS=,; echo "${times[*]}" | sed 's/,/, /g')"
 [ ${#broken[@]} -eq 0 ] || echo "suites that did not finish cleanly: ${broken[*]}"
 echo "$passed passed, $failed failed"
 [ ${#broken[@]} -eq 0 ] && [ "$failed" -eq 0 ]
