@@ -404,9 +404,10 @@ fn analysed(
     };
     let run = match run::analyse_in(record, choice, range) {
         Ok(run) => run,
-        // The file was read: its channels go back with the error, so the page can list them
-        // to untick the one at fault (a constant channel, say) instead of ending at the error.
-        Err(e) => {
+        // The file was read but a channel cannot be analysed: its channels go back with the
+        // error, so the page can list them to untick the one at fault (a constant channel,
+        // say) instead of ending at the error.
+        Err(e @ gyroarray::analysis::AnalysisError::Channel { .. }) => {
             let report = &loaded.report;
             return Ok(not_analysed(
                 "analysis",
@@ -416,6 +417,7 @@ fn analysed(
                 report.channel_rates(),
             ));
         }
+        Err(e) => return Err(js(e)),
     };
     let summary = views::data_summary(&o.name, loaded, &run);
     let mut view = views::page_view(record, run).map_err(js)?;
@@ -460,7 +462,8 @@ fn refused(
     }
 }
 
-/// What the page shows when a file's channels cannot be analysed as chosen: JSON
+/// What the page shows when a file's channels cannot be analysed as chosen (one of them
+/// cannot be analysed, or the CSV was refused at a value of one): JSON
 /// `{"not_analysed": {"stage": "read" | "analysis", "message": the core's error, "notes": the
 /// read's notes, "read": {"channels": [...]}, "channels": [...in words...], "rates": [...]}}`,
 /// so it can list the channels found to untick the one at fault.

@@ -106,6 +106,7 @@ async function analyse(form, status) {
       status.classList.add('error');
       const notes = f.notes.length ? ` ${f.notes.join('; ')}.` : '';
       status.textContent = `${file.name}: ${f.message}.${notes} Untick a channel in the list above, or change the options, and analyse again (the results shown before are kept).`;
+      fieldError(form, err, f.message);
       return;
     }
     showAnalysis(r.view, `your file ${file.name}`);
@@ -119,10 +120,15 @@ async function analyse(form, status) {
     bar.hidden = true;
     status.classList.add('error');
     status.textContent = `${file.name}: ${e.message} (the results shown before are kept).`;
-    if (/sample rate/.test(e.message)) err.textContent = e.message;
-    const field = /^tau_(min|max)/.exec(e.message);
-    if (field) form.querySelector(`[data-err="${field[0]}"]`).textContent = e.message;
+    fieldError(form, err, e.message);
   }
+}
+
+// The core's message beside the field it names (the sample rate, a τ bound), if it names one.
+function fieldError(form, rateErr, message) {
+  if (/sample rate/.test(message)) rateErr.textContent = message;
+  const field = /^tau_(min|max)/.exec(message);
+  if (field) form.querySelector(`[data-err="${field[0]}"]`).textContent = message;
 }
 
 // The channels found, one checkbox each (the gyros only), ticked as analysed; text from the
