@@ -13,7 +13,9 @@ serve: wasm
 	python3 -m http.server $(PORT) --bind 127.0.0.1 --directory www
 
 ## Everything: native tests, wasm tests in Chromium, browser e2e; ends with "N passed, M failed"
-test: deps deps-browser deps-node
+## (the three installs run side by side: a compile, a download and unpacking, a download)
+test:
+	@$(MAKE) --no-print-directory -j3 deps deps-browser deps-node
 	bash tests/run-all.sh
 
 deps:

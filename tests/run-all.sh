@@ -22,22 +22,33 @@ suite() { # name, command...
   times+=("$name $((SECONDS - start)) s")
 }
 
-# Format and lints first: a failure here fails the run like a failing test.
+# Format first: a failure here fails the run like a failing test.
 suite fmt cargo fmt --all -- --check
-suite clippy cargo clippy --workspace --all-targets --color never -- -D warnings
-suite clippy-wasm cargo clippy --target wasm32-unknown-unknown -p gyroarray-web -p gyroarray-tests -p gyroarray-bench -p gyroarray-bench-web --all-targets --color never -- -D warnings
 
+# Clippy rides on the builds: clippy-driver compiles the workspace's own crates (cargo's
+# RUSTC_WORKSPACE_WRAPPER; dependencies are built by plain rustc), so each crate is compiled
+# once, linted and built in the same pass, instead of a clippy check per target and then a
+# build. CLIPPY_ARGS is how `cargo clippy -- -D warnings` hands its arguments to the driver.
+export RUSTC_WORKSPACE_WRAPPER=clippy-driver
+export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
+
+# Native: the lints and tests of every crate (lib, bins, tests, doc tests).
 suite native cargo test --workspace --color never
 count_cargo "$logs/native.log"
 
+# wasm32: the lints of every crate built for the page or the bench page, then the core checks
+# and the wasm API run in Chromium.
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
 export CHROMEDRIVER=/usr/bin/chromedriver
-suite wasm bash -c 'cd web && cargo test --target wasm32-unknown-unknown -p gyroarray-web --color never'
+suite wasm bash -c 'cargo test --target wasm32-unknown-unknown -p gyroarray-web -p gyroarray-tests -p gyroarray-bench -p gyroarray-bench-web --no-run --color never &&
+  cd web && cargo test --target wasm32-unknown-unknown -p gyroarray-web --color never'
 count_cargo "$logs/wasm.log"
 
 suite build make --no-print-directory wasm
 suite build-test make --no-print-directory wasm-test
-suite e2e node --test --test-reporter=spec --test-timeout=300000 tests/e2e/
+# Two test files at a time: each has its own server, browser and page, and a page spends much
+# of its time waiting on its worker or a redraw, so two share the two cores.
+suite e2e node --test --test-reporter=spec --test-concurrency=2 --test-timeout=300000 tests/e2e/
 p=$(grep -E '^ℹ pass [0-9]+' "$logs/e2e.log" | awk '{print $3}')
 f=$(grep -E '^ℹ fail [0-9]+' "$logs/e2e.log" | awk '{print $3}')
 passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
