@@ -2,6 +2,8 @@
 
 use gyroarray_tests::run;
 
+mod citations;
+
 #[test]
 fn bad_configs() {
     run("bad configs give their messages");

@@ -49,7 +49,7 @@ fn a_closed_pipe_is_not_a_crash() {
 
 #[test]
 fn allan_json_reproduces_the_nbs14_vectors() {
-    // NBS14 rate data, τ0 = 1 s (model.md §5): ADEV(1) = 91.22945, OADEV(2) = 85.95287,
+    // NBS14 rate data, τ0 = 1 s (docs/model.md §5): ADEV(1) = 91.22945, OADEV(2) = 85.95287,
     // non-overlapping ADEV(2) = 115.8082.
     let csv = temp("nbs14.csv", "892\n809\n823\n798\n671\n644\n883\n903\n677\n");
     let path = csv.to_str().unwrap();

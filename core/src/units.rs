@@ -2,7 +2,7 @@
 //!
 //! Internally time is in seconds and rate in degrees per second (°/s). The paper quotes
 //! noise terms in hour-based units; this module is the only place where the factors
-//! 60, 3600 and 216000 appear (model.md §1).
+//! 60, 3600 and 216000 appear (docs/model.md §1).
 //!
 //! | quantity | paper's unit | internal unit |
 //! |---|---|---|

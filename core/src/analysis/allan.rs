@@ -1,8 +1,8 @@
 //! Allan deviation of gyro rate samples (IEEE Std 952-1997 Annex C, NIST SP 1065 §5.2).
 //!
 //! Conventions: rates in °/s, times in s, τ = m·τ₀ with m a whole number of samples per
-//! cluster. All estimators work on the cumulative angle θ_k = τ₀ Σ_{i<k} y_i (model.md
-//! §5), built once per call, so each τ costs O(M) and allocates nothing. The mean rate
+//! cluster. All estimators work on the cumulative angle θ_k = τ₀ Σ_{i<k} y_i (docs/model.md §5),
+//! built once per call, so each τ costs O(M) and allocates nothing. The mean rate
 //! is removed before the sum: the Allan variance does not depend on it, and it keeps
 //! the cumulative sum small, which preserves precision on biased records.
 //!

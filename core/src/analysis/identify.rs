@@ -1,5 +1,5 @@
 //! Gyro noise terms from an Allan deviation curve (IEEE Std 952-1997 Annex C; paper
-//! §5; model.md §5):
+//! §5; docs/model.md §5):
 //!
 //! σ²(τ) = 3Q²/τ² + N²/τ + (2 ln 2/π) B² + K²τ/3 + R²τ²/2
 //!

@@ -1,5 +1,5 @@
 //! Frequency response of the steady-state fusion filter from a common input rate ω to the
-//! virtual-gyro output ω̂ (model.md §3; the paper's Figure 11).
+//! virtual-gyro output ω̂ (docs/model.md §3; the paper's Figure 11).
 //!
 //! With A = (I − K_sH)Φ (Φ = I):
 //! G(z) = e_ωᵀ (I − A z⁻¹)⁻¹ K_s 1_N, evaluated at z = e^{j2πfT}.
@@ -327,7 +327,7 @@ pub const BANDWIDTH_GRID_DECADES: f64 = 9.0;
 /// Points of the bandwidth search grid.
 pub const BANDWIDTH_GRID_POINTS: usize = 1800;
 
-/// −3 dB bandwidth: the lowest f with |G(e^{j2πfT})| ≤ 1/√2 (model.md §3).
+/// −3 dB bandwidth: the lowest f with |G(e^{j2πfT})| ≤ 1/√2 (docs/model.md §3).
 ///
 /// The first crossing is bracketed on a log grid of [`BANDWIDTH_GRID_POINTS`] points over
 /// [`BANDWIDTH_GRID_DECADES`] decades below Nyquist (200 points per decade: a dip narrower

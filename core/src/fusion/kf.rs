@@ -4,9 +4,9 @@
 //! noise w_b, eq 2) and the true rate ω, itself modelled as a random walk (eq 3). All are
 //! random walks, so the transition matrix is Φ = I_(N+1); the measurement is
 //! Z = H X + v with H = [I_N | 1_N] (eq 2). With sample period T the discrete noise
-//! covariances are Q_d = blkdiag(Q_b·T, q_ω·T) and R_d = R/T (model.md §3).
+//! covariances are Q_d = blkdiag(Q_b·T, q_ω·T) and R_d = R/T (docs/model.md §3).
 //!
-//! Units are internal (model.md §1): rates in °/s, Q_b in (°/s)²/s, R in °²/s,
+//! Units are internal (docs/model.md §1): rates in °/s, Q_b in (°/s)²/s, R in °²/s,
 //! q_ω in (°/s)²/s, T in s.
 //!
 //! The common mode u = [1 … 1, −1]ᵀ satisfies H u = 0: it is unobservable, so the

@@ -2,7 +2,7 @@
 //! linear combination (Vaccaro & Zaki, Sensors 2017, 17(2), 352).
 //!
 //! Q_b is the continuous RRW covariance of eq (6) ((°/s)²/s). With q_ω → ∞ the filter's
-//! drift (RRW) variance is D_vg = 1/(1ᵀQ_b⁻¹1) (eq 25 in that limit; model.md §4); for equal
+//! drift (RRW) variance is D_vg = 1/(1ᵀQ_b⁻¹1) (eq 25 in that limit; docs/model.md §4); for equal
 //! gyros with constant correlation ρ (eq 26) this is eq (27), D_vg = σ_b²(1 + (N−1)ρ)/N.
 //! The drift reduction factor is RF = √(σ_b²/D_vg) (the RRW ratio of eq 28).
 //!

@@ -1,4 +1,4 @@
-//! Named configurations that set up the paper's runs (model.md §7).
+//! Named configurations that set up the paper's runs (docs/model.md §7).
 //!
 //! The paper leaves some settings out; the choices made here are:
 //! - **Table 1** (`table1-rho…`): N = 8, T = 0.1 s, RRW 600 °/h^1.5, ARW 0.0833 °/√h,

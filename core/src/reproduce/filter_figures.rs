@@ -1,5 +1,5 @@
 //! Figures 2 and 11: the fusion filter of the paper's settings on its own, without a
-//! simulation (model.md §3).
+//! simulation (docs/model.md §3).
 
 use core::fmt;
 

@@ -1,7 +1,7 @@
 //! The paper's results as data ([`Reproduction`] names them): Tables 1–5 and Figures 2, 4
 //! and 11, each with the paper's numbers, ours (simulated with the presets of
 //! [`crate::model::presets`] and analysed with this crate) and the theory of Section 4, side
-//! by side (model.md §7).
+//! by side (docs/model.md §7).
 //!
 //! - [`table1`]: the eight-gyro simulation of Section 5.1, fused by the Kalman virtual gyro
 //!   (steady gain, eq 10), the optimal linear combination and the plain mean; RF = RRW ratio

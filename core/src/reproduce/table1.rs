@@ -1,4 +1,4 @@
-//! Table 1: the eight-gyro simulation of Section 5.1 (model.md §7).
+//! Table 1: the eight-gyro simulation of Section 5.1 (docs/model.md §7).
 
 use core::fmt;
 

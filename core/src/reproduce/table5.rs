@@ -1,6 +1,6 @@
 //! Table 5: the four-gyro experiment of Section 5.2.2 in silico, and what the model
 //! predicts for the paper's claim that its reduction factors above √4 = 2 come from the
-//! negative correlations (model.md §7).
+//! negative correlations (docs/model.md §7).
 
 use crate::record::Series;
 use core::fmt;

@@ -196,7 +196,7 @@ impl fmt::Display for Tables24 {
         f.write_str(&wrap(&format!(
             "Spread over the three tests: the paper's tables up to sd {:.3}; the Allan-covariance \
              estimates up to {:.3} (estimation noise alone, {} s records); the paper's method (eqs 12–17) on the same simulated records {:.2} to {:.2}: \
-             the sample correlation of random walks does not settle (model.md §6), so in the \
+             the sample correlation of random walks does not settle (docs/model.md §6), so in the \
              model it gives far less consistent tables than the paper's.",
             max(|p| p.paper_std),
             max(|p| p.allan_std),
@@ -238,7 +238,7 @@ mod tests {
     /// nominal). A new estimate differs from the truth by s_z·t_ν; with a 1 % family-wise
     /// error over the 18 checks (Bonferroni), the bound is t_30 at 1 − 0.01/36 (≈ 4.0).
     /// The paper's method is also checked to scatter more than the Allan method on every
-    /// pair (its spurious-correlation weakness, model.md §6).
+    /// pair (its spurious-correlation weakness, docs/model.md §6).
     #[test]
     fn allan_estimate_recovers_table2_within_monte_carlo_spread() {
         let cfg = presets::experiment();

@@ -1,5 +1,5 @@
 //! Allan covariance of two rate channels (Vaccaro & Zaki, Sensors 2017, 17(2), 352;
-//! model.md §6).
+//! docs/model.md §6).
 
 use super::stretches::Stretches;
 use super::sums::{centred_cumsum, cross_sums, overlapping_sums};

@@ -447,7 +447,7 @@ impl Fits {
 
 /// Generalized least-squares fit of
 /// σ²(τ) = 3Q²/τ² + N²/τ + (2 ln 2/π)B² + K²τ/3 + R²τ²/2
-/// (IEEE Std 952 Annex C, model.md §5) to the Allan variance σ̂² of every curve point, and,
+/// (IEEE Std 952 Annex C, docs/model.md §5) to the Allan variance σ̂² of every curve point, and,
 /// when that model does not fit, of the model with a first-order Gauss–Markov rate added.
 ///
 /// - Covariance of the σ̂²: variances 2σ⁴/ν (ν the point's EDF, so the curve's

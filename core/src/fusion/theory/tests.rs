@@ -88,7 +88,7 @@ fn d_vg_full_matrix_matches_direct_inverse() {
     assert!((a - b).abs() <= 1e-12 * b);
 }
 
-/// The theory column of model.md §7, Table 1: RF = √(8/(1 + 7ρ)) = 2.83, 1.83, 9.43, 36.5
+/// The theory column of docs/model.md §7, Table 1: RF = √(8/(1 + 7ρ)) = 2.83, 1.83, 9.43, 36.5
 /// (published to 3 significant figures, so ±0.005 / ±0.05).
 #[test]
 fn table1_theory_reduction_factors() {
@@ -104,7 +104,7 @@ fn table1_theory_reduction_factors() {
 }
 
 /// The bound of eq (26) agrees with Cholesky just inside and outside it, and with
-/// model.md's example (ρ = −0.142 legal for N = 8, −0.143 not).
+/// the example of docs/model.md §2 (ρ = −0.142 legal for N = 8, −0.143 not).
 #[test]
 fn rho_range_matches_cholesky() {
     let r8 = rho_range(8).unwrap();
