@@ -231,6 +231,18 @@ mod tests {
         for got in rrw {
             assert!((got / 600.0 - 1.0).abs() < 0.3, "RRW {got}");
         }
+        // Every simulated ρ = 0.3 within 5 of the Allan-covariance estimate's standard errors.
+        let Correlation::Matrix(rho) = &fitted.rrw_correlation else {
+            panic!("{:?}", fitted.rrw_correlation)
+        };
+        let se = correlation::allan_method(&rec).unwrap().std_err.unwrap();
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            let (got, se) = (rho[i][j], se[i][j]);
+            assert!(
+                se > 0.0 && (got - 0.3).abs() < 5.0 * se,
+                "ρ{i}{j} {got} ± {se}"
+            );
+        }
         assert!(identified_model(&rec, 11_500.0).is_ok());
     }
 
