@@ -217,10 +217,26 @@ fn estimator_spread_runs_on_the_monte_carlo_of_a_config() {
     c.duration_s = 600.0;
     let mc = crate::analysis::correlation::monte_carlo(&c, 3).unwrap();
     let a = estimator_spread(&mc, c.seed).unwrap();
+    // The paper's method run on each seed's record here, against the configured ρ = −0.2:
+    // √(bias² + spread²), the spread with n − 1.
     let (i, j) = MC_PAIR;
-    let p = &mc.paper;
-    let closed = ((p.mean[j][i] - mc.truth[j][i]).powi(2) + p.std[j][i].powi(2)).sqrt();
-    assert!((number_of(&a, "rms") - closed).abs() < 1e-12);
+    let est: Vec<f64> = (0..3)
+        .map(|k| {
+            let mut run = c.clone();
+            run.seed = c.seed + k;
+            let rec = sim::simulate(&run.validate().unwrap());
+            let e = crate::analysis::correlation::paper_method(&rec).unwrap();
+            e.rrw_correlation[j][i].expect("a correlation")
+        })
+        .collect();
+    let mean = est.iter().sum::<f64>() / 3.0;
+    let var = est.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 2.0;
+    let rms = ((mean + 0.2).powi(2) + var).sqrt();
+    assert!(
+        (number_of(&a, "rms") - rms).abs() < 1e-12,
+        "{} vs {rms}",
+        number_of(&a, "rms")
+    );
 }
 
 /// The experiment's array (4 gyros, 200 Hz) with constant ρ, so eq. 27 applies.
