@@ -124,13 +124,19 @@ fn simulate_then_fuse_identify_psd_correlate() {
         assert!(text.starts_with("time_s,virtual_gyro\n0,"), "{method}");
         assert_eq!(text.lines().count(), 6001, "{method}");
     }
+    // Each fitted term lies within 5 standard errors of what the config simulated (no B).
     let id = json(&gyroarray(&["identify", d, "--json"]));
     for g in ["gyro_1", "gyro_2", "gyro_3"] {
-        assert!(id[g]["arw_deg_rt_h"]["value"].is_f64(), "{g}");
-        assert!(id[g]["rrw_deg_h_rt_h"]["std_err"].is_f64(), "{g}");
+        for (term, truth) in [("arw_deg_rt_h", 0.5), ("rrw_deg_h_rt_h", 600.0)] {
+            let (v, se) = (&id[g][term]["value"], &id[g][term]["std_err"]);
+            let (v, se) = (v.as_f64().unwrap(), se.as_f64().unwrap());
+            assert!((v - truth).abs() < 5.0 * se, "{g} {term}: {v} ± {se}");
+        }
+        let b = &id[g]["bias_instability_deg_h"];
+        let num = |k: &str| b[k].as_f64().unwrap();
         assert!(
-            id[g]["bias_instability_deg_h"].is_object()
-                || id[g]["bias_instability_deg_h"].is_null()
+            b.is_null() || num("value") <= 5.0 * num("std_err"),
+            "{g}: B {b}"
         );
     }
     let p = json(&gyroarray(&["psd", d, "--json"]));
