@@ -24,6 +24,19 @@ function parseCsv(text) {
   return rows;
 }
 
+/** Overlapping Allan deviation of rates `y` at m samples per cluster, from its definition:
+ * √(½⟨(ȳ₂ − ȳ₁)²⟩) over every pair of adjacent cluster means, slid one sample at a time. */
+function oadev(y, m) {
+  let [a, b, sum] = [0, 0, 0];
+  for (let i = 0; i < m; i++) { a += y[i]; b += y[i + m]; }
+  for (let k = 0; k + 2 * m <= y.length; k++) {
+    sum += ((b - a) / m) ** 2;
+    a += y[k + m] - y[k];
+    b += y[k + 2 * m] - y[k + m];
+  }
+  return Math.sqrt(sum / (2 * (y.length - 2 * m + 1)));
+}
+
 async function downloaded(selector) {
   const [d] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
   return readFileSync(await d.path(), 'utf8');
@@ -61,8 +74,16 @@ test('every table\'s CSV button exports its table with the header\'s field count
 test('the Allan CSV is one tidy table: column, tau_s, adev, lo, hi, n', async () => {
   const rows = parseCsv(await downloaded('[data-export-chart="fig9"]:nth-child(3)'));
   assert.deepEqual(rows[0], ['column', 'tau_s', 'adev', 'lo', 'hi', 'n']);
-  const curves = await page.evaluate(() => document.querySelector('#fig9').dataset.drawn);
-  assert.equal(curves, 'true');
+  // gyro_1's curve is the overlapping Allan deviation of the run's own CSV, in °/h.
+  const run = parseCsv(await downloaded('#export-csv')).filter((r) => r.length > 1);
+  const y = run.slice(1).map((r) => Number(r[run[0].indexOf('gyro_1')]));
+  const dt = Number(run[2][0]) - Number(run[1][0]);
+  for (const r of rows.slice(1).filter((r) => r[0] === 'gyro_1')) {
+    const m = Math.round(Number(r[1]) / dt);
+    const want = oadev(y, m) * 3600;
+    assert.ok(Math.abs(Number(r[2]) / want - 1) < 1e-9, `τ ${r[1]}: ${r[2]} against ${want}`);
+    assert.equal(Number(r[5]), y.length - 2 * m + 1, `τ ${r[1]}: n`);
+  }
   const labels = new Set(rows.slice(1).map((r) => r[0]));
   assert.ok(labels.has('gyro_1') && labels.size >= 9, [...labels].join());
   for (const r of rows.slice(1)) {
