@@ -69,15 +69,15 @@ fuzz:
 	done; \
 	if [ -n "$$failed" ]; then echo "fuzz: crashes in$$failed (see tests/fuzz/artifacts/)"; exit 1; fi
 
-## Benchmarks, not part of `make test` (about 13 min): native `gyroarray bench`, the same
+## Benchmarks, not part of `make test` (about 13 min): native `gyroarray-bench` (tests/bench/native), the same
 ## operations in wasm in headless Chromium beside native (and the page's own timings),
 ## allantools/scipy on the same data. Tables on stdout, JSON in target/bench/; see BENCHMARKS.md.
 BENCH_SIZES ?= 1e5,1e6,1e7
 BENCH_REPEAT ?= 5
 BENCH_COMPARE_SIZES ?= 1e6,1e7
 bench: wasm bench-wasm deps-browser deps-node
-	cargo build --release -p gyroarray-cli
+	cargo build --release -p gyroarray-bench-native
 	@mkdir -p target/bench
-	target/release/gyroarray bench --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --save target/bench/native.json
+	target/release/gyroarray-bench --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --save target/bench/native.json
 	node tests/bench/wasm.mjs --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --native target/bench/native.json --out target/bench/wasm.json
 	python3 tests/bench/compare.py --sizes $(BENCH_COMPARE_SIZES) --repeat $(BENCH_REPEAT) --out target/bench/compare.json

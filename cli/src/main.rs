@@ -12,7 +12,6 @@ macro_rules! say {
 }
 
 mod analyse;
-mod bench;
 mod choice;
 mod data;
 mod export;
@@ -69,8 +68,6 @@ enum Command {
     /// How long a static log must be to estimate ARW, bias instability, RRW or ρ to a
     /// given standard error (predicted by the estimators the analysis uses).
     Plan(plan::Args),
-    /// Time, throughput and peak memory of simulate, fuse, Allan, PSD and identify.
-    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -91,7 +88,6 @@ fn main() -> ExitCode {
         Command::Identify(args) => analyse::identify(&args),
         Command::Psd(args) => analyse::psd(&args),
         Command::Correlate(args) => analyse::correlate(&args),
-        Command::Bench(args) => bench::run(&args),
         Command::Export(args) => export::run(&args),
     };
     match result {

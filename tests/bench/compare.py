@@ -35,7 +35,7 @@ def parse_args():
     p.add_argument("--py-repeat", type=int, default=3, help="timed runs of allantools/scipy")
     p.add_argument("--venv", default=os.path.join(ROOT, "target", "bench", "venv"))
     p.add_argument("--bin", default=os.environ.get(
-        "GYROARRAY_BIN", os.path.join(ROOT, "target", "release", "gyroarray")))
+        "GYROARRAY_BENCH", os.path.join(ROOT, "target", "release", "gyroarray-bench")))
     p.add_argument("--data-dir", default=os.path.join(ROOT, "target", "bench"))
     p.add_argument("--out", help="also write the report as JSON")
     p.add_argument("--in-venv", action="store_true", help=argparse.SUPPRESS)
@@ -63,7 +63,7 @@ def make_data(np, n, rate, path):
 
 
 def ours(args, path, extra):
-    out = subprocess.run([args.bin, "bench", "--compare", path, "--rate", str(args.rate), *extra],
+    out = subprocess.run([args.bin, "--compare", path, "--rate", str(args.rate), *extra],
                          check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -73,7 +73,7 @@ def max_rel(a, b):
 
 
 def timed(f, runs, warm_up_s=1.0):
-    """Untimed runs for warm_up_s (at least one), as `gyroarray bench` does, then the runs."""
+    """Untimed runs for warm_up_s (at least one), as `gyroarray-bench` does, then the runs."""
     start = time.perf_counter()
     f()
     while time.perf_counter() - start < warm_up_s:

@@ -1,14 +1,14 @@
 // Times the core's operations inside wasm in headless Chromium (www/bench.html, which loads
 // the bench module www/bench-pkg/ that `make bench-wasm` builds),
-// prints them beside the native `gyroarray bench --json` numbers as ratios, and measures
+// prints them beside the native `gyroarray-bench --json` numbers as ratios, and measures
 // the page itself: wasm size gzipped, load until interactive, and each preset's run
 // (simulate + analyse + draw) as the page reports it.
 //
 //   node tests/bench/wasm.mjs [--sizes 1e5,1e6,1e7] [--repeat 5] [--ops a,b]
 //                             [--native native.json] [--out wasm.json] [--page-runs 3]
 //
-// Without --native the native numbers are measured first with $GYROARRAY_BIN (default
-// target/release/gyroarray). Each size runs in a fresh page, so each starts with a fresh
+// Without --native the native numbers are measured first with $GYROARRAY_BENCH (default
+// target/release/gyroarray-bench). Each size runs in a fresh page, so each starts with a fresh
 // module and its memory figure is that size's high-water mark. Not a test: no assertions.
 import { execFileSync } from 'node:child_process';
 import { readFileSync, writeFileSync } from 'node:fs';
@@ -38,8 +38,8 @@ const fmt = (s) => (s == null ? '—' : s < 1e-3 ? `${(s * 1e6).toFixed(1)} µs`
 
 function nativeResults(o) {
   if (o.native) return JSON.parse(readFileSync(o.native, 'utf8'));
-  const bin = process.env.GYROARRAY_BIN ?? join(ROOT, 'target', 'release', 'gyroarray');
-  const args = ['bench', '--json', '--sizes', o.sizes, '--repeat', o.repeat];
+  const bin = process.env.GYROARRAY_BENCH ?? join(ROOT, 'target', 'release', 'gyroarray-bench');
+  const args = ['--json', '--sizes', o.sizes, '--repeat', o.repeat];
   if (o.ops) args.push('--ops', o.ops);
   return JSON.parse(execFileSync(bin, args, { encoding: 'utf8', maxBuffer: 1 << 26 }));
 }

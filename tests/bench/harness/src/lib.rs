@@ -1,7 +1,7 @@
 //! # gyroarray-bench
 //!
-//! The benchmarks of the core, written once for both places they run: `gyroarray bench`
-//! (natively, `cli/src/bench/`) and the bench page (inside WebAssembly in Chromium,
+//! The benchmarks of the core, written once for both places they run: `gyroarray-bench`
+//! (natively, `tests/bench/native/`) and the bench page (inside WebAssembly in Chromium,
 //! `tests/bench/web/` and `www/bench.html`). Both time the same [`Op`]s on the same
 //! [`Workload`] with the same rule ([`measure`]); each side supplies only its [`Clock`], its
 //! memory [`Probe`] and its input and output, so their times can be divided.

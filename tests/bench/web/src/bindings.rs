@@ -45,7 +45,7 @@ thread_local! {
     static WORK: RefCell<Option<Workload>> = const { RefCell::new(None) };
 }
 
-/// The operations in the order `gyroarray bench` runs them: JSON
+/// The operations in the order `gyroarray-bench` runs them: JSON
 /// `[{"name", "label", "fixed_size"}]` (`fixed_size`: a preset run, at its own size).
 #[wasm_bindgen(js_name = benchOps)]
 pub fn bench_ops() -> String {

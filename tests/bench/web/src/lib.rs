@@ -1,6 +1,6 @@
 //! # gyroarray-bench-web
 //!
-//! The operations of `gyroarray bench`, timed inside WebAssembly for `www/bench.html`:
+//! The operations of `gyroarray-bench`, timed inside WebAssembly for `www/bench.html`:
 //! the workloads, operations and timing rule are `gyroarray-bench`'s, so the results can
 //! be divided by the native ones. This module supplies the clock (`performance.now()`,
 //! coarsened to 0.1 ms in a page that is not cross-origin isolated), the memory reading

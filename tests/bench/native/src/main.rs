@@ -1,12 +1,13 @@
-//! `gyroarray bench`: wall time, throughput and peak memory of the core's operations at
+//! `gyroarray-bench`: wall time, throughput and peak memory of the core's operations at
 //! several record lengths, and (`--compare FILE.npy`) Allan deviation and Welch PSD timed
 //! on a given file for `tests/bench/compare.py`.
 //!
 //! The operations, their data and the timing rule are `gyroarray-bench`'s (the bench page
-//! runs the same in wasm); this command supplies the clock ([`Instant`]), the memory probe
+//! runs the same in wasm); this binary supplies the clock ([`Instant`]), the memory probe
 //! and the report.
 //!
-//! Memory: a counting global allocator around [`System`](std::alloc::System) tracks the
+//! Memory: a counting global allocator around [`System`](std::alloc::System) (installed in
+//! this binary only, not in the shipped `gyroarray`) tracks the
 //! live heap bytes and their peak, reset before each operation; the reported peak is the
 //! operation's own data (the input it reads plus everything it allocates), compared with
 //! the raw data it reads or produces (channels × samples × 8 bytes). The process's peak
@@ -15,20 +16,24 @@
 //! operations.
 
 use std::path::PathBuf;
+use std::process::ExitCode;
 use std::sync::atomic::Ordering::Relaxed;
 use std::time::Instant;
 
+use clap::Parser;
 use gyroarray::analysis::allan::{oadev, TauGrid};
 use gyroarray::analysis::psd;
+use gyroarray::io::choose::ColumnChoice;
+use gyroarray::io::input::{load, LoadOptions};
 use gyroarray_bench::{
     measure, row, Clock, Measurement, Op, Probe, Workload, MIN_BATCH_S, SLOW_REPEAT, SLOW_S,
 };
 use serde_json::{json, Value};
 
-use crate::data;
-
-#[derive(clap::Args)]
-pub(crate) struct Args {
+/// Time, throughput and peak memory of simulate, fuse, Allan, PSD and identify.
+#[derive(Parser)]
+#[command(name = "gyroarray-bench", version, about)]
+struct Args {
     /// Samples per gyro, comma-separated (1e5 and 100000 both work).
     #[arg(long, value_delimiter = ',', value_parser = parse_size,
           default_value = "1e5,1e6,1e7")]
@@ -55,10 +60,10 @@ pub(crate) struct Args {
     /// With --compare: print the results (τ, ADEV, frequencies, PSD) as JSON, untimed.
     #[arg(long, requires = "compare")]
     check: bool,
-    /// With --compare: how to read the file (a CSV or EuRoC log's first chosen channel is
-    /// timed).
-    #[command(flatten)]
-    read: data::ReadArgs,
+    /// With --compare: the channels to read, as `gyroarray --columns` takes them (the first
+    /// is timed).
+    #[arg(long, requires = "compare", value_parser = |s: &str| s.parse::<ColumnChoice>())]
+    columns: Option<ColumnChoice>,
 }
 
 fn parse_size(text: &str) -> Result<usize, String> {
@@ -134,7 +139,17 @@ fn time(
 
 // ---------------------------------------------------------------- the command
 
-pub(crate) fn run(args: &Args) -> Result<(), String> {
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("gyroarray-bench: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(args: &Args) -> Result<(), String> {
     if let Some(path) = &args.compare {
         return compare(path, args);
     }
@@ -191,7 +206,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     if args.json {
-        say!("{text}");
+        println!("{text}");
     }
     Ok(())
 }
@@ -233,7 +248,7 @@ const MIB: f64 = 1024.0 * 1024.0;
 
 fn print_row(r: &Value, header: bool) {
     if header {
-        say!("\noperation          samples     median    spread (min–max)    throughput  peak heap  /raw    VmHWM τ/pass");
+        println!("\noperation          samples     median    spread (min–max)    throughput  peak heap  /raw    VmHWM τ/pass");
     }
     let f = |k: &str| r[k].as_f64();
     let throughput = match (f("throughput"), r["unit"].as_str()) {
@@ -242,7 +257,7 @@ fn print_row(r: &Value, header: bool) {
         _ => "—".into(),
     };
     let opt = |v: Option<f64>, fmt: &dyn Fn(f64) -> String| v.map_or("—".into(), fmt);
-    say!(
+    println!(
         "{:<16} {:>9} {:>10} {:>19} {:>13} {:>10} {:>5} {:>8} {:>6}",
         r["op"].as_str().unwrap_or(""),
         r["samples"],
@@ -269,9 +284,21 @@ fn ms(s: f64) -> String {
 }
 
 /// `--compare FILE [--rate R]`: oadev (octave) and welch (nperseg 256) on the file's first
-/// chosen channel (an `.npy` file, or a CSV without time stamps, needs the rate).
+/// chosen channel (an `.npy` file, or a CSV without time stamps, needs the rate). The file
+/// is read whole, before anything is timed.
 fn compare(path: &std::path::Path, args: &Args) -> Result<(), String> {
-    let rec = data::load_record(path, args.rate, None, &args.read)?.record;
+    let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let bytes = std::fs::read(path).map_err(|e| failed(&e))?;
+    let opts = LoadOptions {
+        columns: args.columns.clone().unwrap_or_default(),
+        ..LoadOptions::new(args.rate, gyroarray::model::MAX_RECORD_VALUES)
+    };
+    let loaded = load(&bytes, &opts).map_err(|e| failed(&e))?;
+    drop(bytes);
+    for line in loaded.report.lines() {
+        eprintln!("{}: {line}", path.display());
+    }
+    let rec = loaded.record;
     let y = rec.channel(0);
     let allan = || oadev(y, &TauGrid::Octave).map_err(|e| e.to_string());
     let welch = || psd::welch(y, None).map_err(|e| e.to_string());
@@ -292,6 +319,6 @@ fn compare(path: &std::path::Path, args: &Args) -> Result<(), String> {
         let welch_t = timed(&|| welch().map_or(f64::NAN, |p| p.psd[1]));
         json!({"samples": y.len(), "oadev": oadev_t, "welch": welch_t})
     };
-    say!("{}", serde_json::to_string_pretty(&report).expect("json"));
+    println!("{}", serde_json::to_string_pretty(&report).expect("json"));
     Ok(())
 }
