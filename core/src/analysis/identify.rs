@@ -344,11 +344,17 @@ pub(crate) fn check_curve(curve: &AllanCurve) -> Result<f64, IdentifyError> {
         });
     }
     let tau0 = curve.tau_s[0] / curve.m[0].max(1) as f64;
-    let off = |i: usize| (curve.tau_s[i] / curve.m[i] as f64 - tau0).abs() > 1e-9 * tau0;
+    let off = |i: usize| !same_tau0(curve.tau_s[i] / curve.m[i] as f64, tau0);
     if let Some(index) = (0..n).find(|&i| curve.m[i] == 0 || off(i)) {
         return Err(IdentifyError::InconsistentTau { index });
     }
     Ok(tau0)
+}
+
+/// Whether two τ₀ (τ/m of two curve points) are one, to 1e-9 relative: τ = m·τ₀ rounds, so
+/// τ/m of another point can differ from τ₀ in its last bits.
+pub(crate) fn same_tau0(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * b
 }
 
 /// The paper's read-outs and the weighted fit of one Allan curve, with `plan` for its grid.

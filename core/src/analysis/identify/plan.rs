@@ -2,7 +2,7 @@
 //! curve on that grid.
 
 use super::spectral::{spectral_integrals_in, Acc, PairIntegrals};
-use super::{check_curve, IdentifyError};
+use super::{check_curve, same_tau0, IdentifyError};
 use crate::analysis::allan::{oadev_cluster_sizes, oadev_cluster_sizes_of, AllanCurve, TauGrid};
 use crate::record::Series;
 
@@ -138,12 +138,13 @@ impl FitPlan {
         }
     }
 
-    /// Whether it serves `curve`: the same cluster sizes and τ₀, to the bit.
+    /// Whether it serves `curve`: the same cluster sizes and τ₀ (to [`same_tau0`]'s rounding: a
+    /// curve cut from below takes its τ₀ from another point).
     pub fn serves(&self, curve: &AllanCurve) -> bool {
         check_curve(curve).is_ok_and(|tau0| self.serves_checked(curve, tau0))
     }
 
     pub(super) fn serves_checked(&self, curve: &AllanCurve, tau0_s: f64) -> bool {
-        curve.m == self.m && tau0_s.to_bits() == self.tau0_s.to_bits()
+        curve.m == self.m && same_tau0(tau0_s, self.tau0_s)
     }
 }

@@ -308,6 +308,21 @@ fn a_plan_for_the_record_serves_its_curves_and_fits_as_the_curves_own() {
 }
 
 #[test]
+fn a_fit_from_a_later_point_is_served_by_the_curve_s_plan() {
+    // At τ₀ = 0.1 s, τ/m of m = 3 and of m = 4 differ in the last bit: a fit over the points
+    // from the second up, and the search for a τ_min that fits, take τ₀ from other points.
+    let curve = oadev(ser(&record(3000, true, 5), T), &TauGrid::PerDecade(10)).unwrap();
+    assert_ne!(curve.tau_s[0] / 3.0, curve.tau_s[1] / 4.0);
+    let plan = FitPlan::for_curve(&curve).unwrap();
+    let range = TauRange {
+        min_s: Some(curve.tau_s[1]),
+        max_s: None,
+    };
+    assert!(identify_in(&curve, &plan, range).is_ok());
+    assert!(identify(&curve, &plan).is_ok());
+}
+
+#[test]
 fn one_plan_fits_every_channel_of_a_record_as_a_fresh_one_does() {
     let plan = FitPlan::for_record(20_000, T, &TauGrid::Octave);
     for seed in 0..3 {
