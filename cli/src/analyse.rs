@@ -1,15 +1,15 @@
-//! `gyroarray allan | identify | psd | correlate`: analyses of a record, one JSON object
-//! per column (keyed by the column's name) or a readable table.
+//! `gyroarray allan | identify | psd | correlate`: analyses of a record, as JSON (the core's
+//! result, keyed by channel name where there is one per channel) or a readable table.
 
 use std::path::PathBuf;
 
-use gyroarray::analysis::allan::{adev_owned, oadev_owned, AllanOptions, NoiseBasis, TauGrid};
-use gyroarray::analysis::correlation::{self, CorrelationMethod};
-use gyroarray::analysis::identify::{Estimate, FitPlan, FitSummary, NoiseTerms, TauRange};
-use gyroarray::analysis::psd;
-use gyroarray::analysis::summary::{summarize, summarize_in};
+use gyroarray::analysis::allan::{Estimator, NoiseBasis, TauGrid};
+use gyroarray::analysis::channels;
+use gyroarray::analysis::correlation::{self, CorrelationMethod, Estimated};
+use gyroarray::analysis::identify::{Estimate, TauRange};
+use gyroarray::io::report::{ReadReport, WithGaps};
 use gyroarray::units;
-use serde_json::{json, Map, Value};
+use serde::Serialize;
 
 use crate::choice::Choice;
 use crate::data;
@@ -35,12 +35,16 @@ impl Input {
     }
 }
 
-/// `value` with the record's gaps under `"gaps"`, where it has any (a JSON object).
-fn with_gaps(mut value: Value, d: &data::Data) -> Value {
-    if !d.report.gaps.is_empty() {
-        value["gaps"] = d.gaps_json();
-    }
-    value
+/// `result` as JSON with the gaps the read found ([`WithGaps`]).
+pub(crate) fn print_json<T: Serialize>(result: T, report: &ReadReport) {
+    let out = WithGaps {
+        result,
+        gaps: report.gaps.clone(),
+    };
+    say!(
+        "{}",
+        serde_json::to_string_pretty(&out).expect("a result serializes")
+    );
 }
 
 #[derive(clap::Args)]
@@ -55,99 +59,40 @@ pub(crate) struct AllanArgs {
     non_overlapping: bool,
 }
 
-fn print(value: &Value) {
-    say!("{}", serde_json::to_string_pretty(value).expect("json"));
-}
-
 pub(crate) fn allan(args: &AllanArgs) -> Result<(), String> {
     let grid: TauGrid = args.taus.parse()?;
-    let data = args.input.load()?;
-    let gaps = (!data.report.gaps.is_empty()).then(|| data.gaps_json());
-    let rec = data.record;
-    let mut out = Map::new();
+    let data::Data { record, report } = args.input.load()?;
     let estimator = if args.non_overlapping {
-        adev_owned
+        Estimator::NonOverlapping
     } else {
-        oadev_owned
+        Estimator::Overlapping
     };
-    // Each channel is given up to its estimator, which turns it into its cumulative sum
-    // in place: the peak is the record, not the record plus a sum. The channels are
-    // independent: one thread each, printed in order.
-    let curves: Vec<(String, _)> = std::thread::scope(|s| {
-        let grid = &grid;
-        let running: Vec<_> = rec
-            .into_series()
-            .map(|(name, y)| {
-                (
-                    name,
-                    s.spawn(move || estimator(y, grid, &AllanOptions::default())),
-                )
-            })
-            .collect();
-        running
-            .into_iter()
-            .map(|(name, t)| {
-                let c = t.join().expect("an Allan estimator does not panic");
-                (name, c)
-            })
-            .collect()
-    });
-    for (name, c) in curves {
-        let c = c.map_err(|e| format!("{name}: {e}"))?;
-        if !args.input.json {
-            say!("{name}: τ (s), Allan deviation (°/h) [68.3 % interval], terms, the interval's noise");
-            for k in 0..c.tau_s.len() {
-                let h = units::bias_from_internal;
-                say!(
-                    "  {:>10.4}  {:>12.6} [{:.6}, {:.6}]  {}  {}{}",
-                    c.tau_s[k],
-                    h(c.adev[k]),
-                    h(c.lo[k]),
-                    h(c.hi[k]),
-                    c.n_terms[k],
-                    c.noise[k].label(),
-                    match c.noise_basis[k] {
-                        NoiseBasis::Lag1Autocorrelation => String::new(),
-                        basis => format!(" ({})", basis.label()),
-                    }
-                );
-            }
-        }
-        let mut v = json!({"tau": c.tau_s, "adev": c.adev, "lo": c.lo, "hi": c.hi,
-                           "n": c.n_terms, "edf": c.edf, "noise": c.noise,
-                           "noise_basis": c.noise_basis, "unit": "°/s"});
-        if let Some(g) = &gaps {
-            v["gaps"] = g.clone();
-        }
-        out.insert(name.clone(), v);
-    }
+    // The record is given up to the estimators (see `allan_curves`).
+    let curves = channels::allan_curves(record, &grid, estimator).map_err(|e| e.to_string())?;
     if args.input.json {
-        print(&Value::Object(out));
+        print_json(curves, &report);
+        return Ok(());
+    }
+    for (name, c) in &curves.channels {
+        say!("{name}: τ (s), Allan deviation (°/h) [68.3 % interval], terms, the interval's noise");
+        for k in 0..c.tau_s.len() {
+            let h = units::bias_from_internal;
+            say!(
+                "  {:>10.4}  {:>12.6} [{:.6}, {:.6}]  {}  {}{}",
+                c.tau_s[k],
+                h(c.adev[k]),
+                h(c.lo[k]),
+                h(c.hi[k]),
+                c.n_terms[k],
+                c.noise[k].label(),
+                match c.noise_basis[k] {
+                    NoiseBasis::Lag1Autocorrelation => String::new(),
+                    basis => format!(" ({})", basis.label()),
+                }
+            );
+        }
     }
     Ok(())
-}
-
-fn estimate_json(e: &Option<Estimate>) -> Value {
-    match e {
-        None => Value::Null,
-        Some(e) => json!({"value": e.value, "std_err": e.std_err, "lo": e.lo, "hi": e.hi,
-                          "method": e.method.to_string()}),
-    }
-}
-
-fn terms_json(t: &NoiseTerms) -> Value {
-    json!({
-        "quantization_deg": estimate_json(&t.quantization_deg),
-        "arw_deg_rt_h": estimate_json(&t.arw_deg_rt_h),
-        "bias_instability_deg_h": estimate_json(&t.bias_instability_deg_h),
-        "rrw_deg_h_rt_h": estimate_json(&t.rrw_deg_h_rt_h),
-        "rate_ramp_deg_h2": estimate_json(&t.rate_ramp_deg_h2),
-        "gauss_markov_sigma_deg_h": estimate_json(&t.gauss_markov_sigma_deg_h),
-        "gauss_markov_time_s": estimate_json(&t.gauss_markov_time_s),
-        "unresolved": t.unresolved.iter().map(|u| u.to_string())
-            .chain(t.gauss_markov_unresolved.iter().map(|u| u.to_string()))
-            .collect::<Vec<_>>(),
-    })
 }
 
 fn show(label: &str, e: &Option<Estimate>, unit: &str) {
@@ -160,12 +105,6 @@ fn show(label: &str, e: &Option<Estimate>, unit: &str) {
         ),
         None => say!("  {label:<18} {:>12}", "not resolved"),
     }
-}
-
-fn quality_json(s: &FitSummary) -> Value {
-    json!({"model": s.model, "chi2": s.chi2, "dof": s.dof, "chi2_per_dof": s.chi2_per_dof,
-           "limit_per_dof": s.chi2_limit_per_dof,
-           "level": gyroarray::analysis::identify::ADEQUACY, "adequate": s.adequate})
 }
 
 #[derive(clap::Args)]
@@ -182,56 +121,39 @@ pub(crate) struct IdentifyArgs {
 
 pub(crate) fn identify(args: &IdentifyArgs) -> Result<(), String> {
     let data = args.input.load()?;
-    let rec = &data.record;
     let range = TauRange {
         min_s: args.tau_min,
         max_s: args.tau_max,
     };
-    let mut out = Map::new();
-    let plan = FitPlan::for_record(rec.len(), rec.period_s(), &TauGrid::Octave);
-    for (name, y) in rec.series() {
-        let s =
-            summarize_in(y, &TauGrid::Octave, &plan, range).map_err(|e| format!("{name}: {e}"))?;
-        let id = &s.noise;
-        if !args.input.json {
-            say!("{name} (fit where resolved, else the paper's read-out):");
-            show("ARW", &s.best.arw_deg_rt_h, "°/√h");
-            show("bias instability", &s.best.bias_instability_deg_h, "°/h");
-            show("RRW", &s.best.rrw_deg_h_rt_h, "°/h^1.5");
-            show("quantization", &s.best.quantization_deg, "°");
-            show("rate ramp", &s.best.rate_ramp_deg_h2, "°/h²");
-            if s.best.gauss_markov_sigma_deg_h.is_some() {
-                show("Gauss–Markov σ", &s.best.gauss_markov_sigma_deg_h, "°/h");
-                show("Gauss–Markov τc", &s.best.gauss_markov_time_s, "s");
-            }
-            say!(
-                "  bias drift (Allan minimum) {:.6} °/h at τ = {} s",
-                s.bias_drift_deg_h,
-                s.bias_drift_tau_s
-            );
-            say!("  {}", s.fit_statement());
-            for u in &s.best.unresolved {
-                say!("  note: {u}");
-            }
-            if let Some(u) = &s.best.gauss_markov_unresolved {
-                say!("  note: {u}");
-            }
-        }
-        let mut v = terms_json(&s.best);
-        v["bias_drift_deg_h"] = json!(s.bias_drift_deg_h);
-        v["bias_drift_tau_s"] = json!(s.bias_drift_tau_s);
-        v["readout"] = terms_json(&id.readout);
-        v["fit"] = terms_json(&id.fit);
-        v["model"] = json!({"tau": id.model.tau_s, "adev": id.model.adev, "lo": id.model.lo,
-                            "hi": id.model.hi, "residual_sigma": id.model.residual_sigma,
-                            "unit": "°/s"});
-        v["fit_quality"] = quality_json(&id.fit_summary);
-        v["models_tried"] = id.models_tried.iter().map(quality_json).collect();
-        v["verdict"] = json!(id.verdict());
-        out.insert(name.to_string(), with_gaps(v, &data));
-    }
+    let all = channels::identifications(&data.record, range).map_err(|e| e.to_string())?;
     if args.input.json {
-        print(&Value::Object(out));
+        print_json(all, &data.report);
+        return Ok(());
+    }
+    for (name, id) in &all.channels {
+        let (s, best) = (&id.summary, &id.summary.best);
+        say!("{name} (fit where resolved, else the paper's read-out):");
+        show("ARW", &best.arw_deg_rt_h, "°/√h");
+        show("bias instability", &best.bias_instability_deg_h, "°/h");
+        show("RRW", &best.rrw_deg_h_rt_h, "°/h^1.5");
+        show("quantization", &best.quantization_deg, "°");
+        show("rate ramp", &best.rate_ramp_deg_h2, "°/h²");
+        if best.gauss_markov_sigma_deg_h.is_some() {
+            show("Gauss–Markov σ", &best.gauss_markov_sigma_deg_h, "°/h");
+            show("Gauss–Markov τc", &best.gauss_markov_time_s, "s");
+        }
+        say!(
+            "  bias drift (Allan minimum) {:.6} °/h at τ = {} s",
+            s.bias_drift_deg_h,
+            s.bias_drift_tau_s
+        );
+        say!("  {}", id.verdict);
+        for u in &best.unresolved {
+            say!("  note: {u}");
+        }
+        if let Some(u) = &best.gauss_markov_unresolved {
+            say!("  note: {u}");
+        }
     }
     Ok(())
 }
@@ -247,37 +169,20 @@ pub(crate) struct PsdArgs {
 
 pub(crate) fn psd(args: &PsdArgs) -> Result<(), String> {
     let data = args.input.load()?;
-    let rec = &data.record;
-    let mut spectra = Map::new();
-    let mut densities = Map::new();
-    let mut freq = Vec::new();
-    for (name, y) in rec.series() {
-        let p = psd::welch(y, args.nperseg).map_err(|e| format!("{name}: {e}"))?;
-        let nd = psd::level::noise_density_with_error(y, &p, None)
-            .map_err(|e| format!("{name}: {e}"))?;
-        if !args.input.json {
-            say!(
-                "{name}: noise density {} °/s/√Hz (± one standard error; mean PSD over 10–40 % of Nyquist; {} segments of {}; {} equivalent degrees of freedom)",
-                gyroarray::format::value_se(nd.value, nd.std_err, 4),
-                p.segments,
-                p.nperseg,
-                gyroarray::format::sig(nd.edf, 3)
-            );
-        }
-        freq = p.freq_hz;
-        spectra.insert(name.to_string(), json!(p.psd));
-        densities.insert(
-            name.to_string(),
-            json!({"value": nd.value, "std_err": nd.std_err, "edf": nd.edf,
-                   "basis": psd::level::BASIS}),
-        );
-    }
+    let all = channels::spectra(&data.record, args.nperseg).map_err(|e| e.to_string())?;
     if args.input.json {
-        print(&with_gaps(
-            json!({"freq_hz": freq, "psd": spectra, "psd_unit": "(°/s)²/Hz",
-                   "noise_density": densities, "noise_density_unit": "°/s/√Hz"}),
-            &data,
-        ));
+        print_json(all, &data.report);
+        return Ok(());
+    }
+    for (name, s) in &all.channels {
+        let (p, nd) = (&s.psd, &s.noise_density_deg_s_rt_hz);
+        say!(
+            "{name}: noise density {} °/s/√Hz (± one standard error; mean PSD over 10–40 % of Nyquist; {} segments of {}; {} equivalent degrees of freedom)",
+            gyroarray::format::value_se(nd.value, nd.std_err, 4),
+            p.segments,
+            p.nperseg,
+            gyroarray::format::sig(nd.edf, 3)
+        );
     }
     Ok(())
 }
@@ -295,85 +200,23 @@ pub(crate) struct CorrelateArgs {
 }
 
 pub(crate) fn correlate(args: &CorrelateArgs) -> Result<(), String> {
-    use gyroarray::analysis::correlation::CorrelationError;
     let data = args.input.load()?;
     let rec = &data.record;
-    let plan = correlation::paper_method_plan(rec.len(), rec.period_s());
-    // Each channel's own noise analysis: the bootstrap's model, and the verdict on the RRW.
-    let summaries = rec
-        .series()
-        .map(|(name, y)| summarize(y, &TauGrid::Octave, &plan).map_err(|e| format!("{name}: {e}")))
-        .collect::<Result<Vec<_>, String>>();
-    let est = match args.method {
-        CorrelationMethod::Allan => correlation::allan_method_with(rec, &plan),
-        CorrelationMethod::Paper => correlation::paper_method_with(rec, &plan).and_then(|mut e| {
-            let terms = summaries.as_ref().map_err(Clone::clone).and_then(|all| {
-                all.iter()
-                    .zip(rec.names())
-                    .map(|(s, name)| {
-                        let arw = s.best.arw_deg_rt_h.ok_or_else(|| {
-                            format!(
-                                "{name}: its ARW is not resolved, so the bootstrap has no model"
-                            )
-                        })?;
-                        Ok((arw.value, s.best.rrw_deg_h_rt_h.map(|r| r.value)))
-                    })
-                    .collect::<Result<Vec<_>, String>>()
-            });
-            match terms {
-                Ok(terms) => correlation::bootstrap_paper_method(
-                    rec,
-                    &mut e,
-                    &terms,
-                    &plan,
-                    args.bootstrap,
-                    1,
-                )
-                .map(|()| e),
-                Err(why) => {
-                    e.std_err_basis = format!("not computed: {why}");
-                    Ok(e)
-                }
-            }
-        }),
-    };
-    let est = est.map(|mut e| {
-        if let Ok(all) = &summaries {
-            correlation::require_channel_rrw(&mut e, rec.names(), all);
-        }
-        e
-    });
-    let est = match est {
-        Ok(e) => e,
-        // No drift to correlate is an answer about the record, not bad input.
-        Err(e @ (CorrelationError::NoRrw { .. } | CorrelationError::NoDrift { .. })) => {
-            if args.input.json {
-                print(&with_gaps(
-                    json!({"method": args.method, "names": rec.names(), "resolved": false,
-                              "unresolved_reason": e.to_string()}),
-                    &data,
-                ));
-            } else {
-                say!(
-                    "RRW correlation ({} method): not resolved: {e}",
-                    args.method
-                );
-            }
-            return Ok(());
-        }
-        Err(e) => return Err(e.to_string()),
-    };
+    let c = correlation::correlate(rec, args.method, args.bootstrap).map_err(|e| e.to_string())?;
     if args.input.json {
-        let mut v = serde_json::to_value(&est).expect("an estimate serializes");
-        v["method"] = json!(args.method);
-        v["names"] = json!(rec.names());
-        print(&with_gaps(v, &data));
+        print_json(c, &data.report);
         return Ok(());
     }
-    say!(
-        "{}",
-        correlation_text(&args.method.to_string(), &est, rec.names())
-    );
+    match &c.estimate {
+        Estimated::Estimate(est) => say!(
+            "{}",
+            correlation_text(&args.method.to_string(), est, rec.names())
+        ),
+        Estimated::Failed(why) => say!(
+            "RRW correlation ({} method): not resolved: {why}",
+            args.method
+        ),
+    }
     Ok(())
 }
 

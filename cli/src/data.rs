@@ -16,7 +16,6 @@ use gyroarray::io::log::{Sensor, Unit};
 use gyroarray::io::report::ReadReport;
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
-use serde_json::{json, Value};
 
 /// How to read DATA, shared by every command that takes it.
 #[derive(clap::Args, Clone, Debug, Default)]
@@ -53,13 +52,6 @@ pub(crate) struct Data {
     pub record: Record,
     /// What was read (already printed on stderr).
     pub report: ReadReport,
-}
-
-impl Data {
-    /// The gaps for a command's JSON: `[{at_sample, at_s, missing, duration_s, line}]`.
-    pub(crate) fn gaps_json(&self) -> Value {
-        json!(self.report.gaps)
-    }
 }
 
 /// Reads `path` (MCAP, ROS bag, ULog or `.npy` by their magic bytes, else CSV). The rate is the CSV's time column,

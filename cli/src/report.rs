@@ -79,14 +79,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     };
     let analysis = run::analyse_in(rec, choice, range).map_err(|e| e.to_string())?;
     if args.json {
-        let mut v = serde_json::to_value(&analysis).expect("the analysis serializes");
-        if !data.report.gaps.is_empty() {
-            v["gaps"] = data.gaps_json();
-        }
-        say!(
-            "{}",
-            serde_json::to_string_pretty(&v).expect("the analysis serializes")
-        );
+        crate::analyse::print_json(analysis, &data.report);
     } else {
         say!("{}", text(&analysis));
     }

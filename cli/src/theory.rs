@@ -4,7 +4,6 @@ use std::path::PathBuf;
 
 use gyroarray::model::presets::Preset;
 use gyroarray::{fusion::theory, units};
-use serde_json::json;
 
 use crate::choice::Choice;
 use crate::io;
@@ -51,43 +50,24 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             cfg.validate().map_err(|e| e.to_string())?.rrw_covariance()
         }
     };
-    let n = qb.nrows();
-    let rf = theory::reduction_factors(&qb).map_err(|e| e.to_string())?;
-    let weights: Vec<f64> = theory::optimal_weights(&qb)
-        .map_err(|e| e.to_string())?
-        .iter()
-        .copied()
-        .collect();
-    let to_paper = |var: f64| units::rrw_from_internal(libm::sqrt(var)).powi(2);
-    let range = theory::rho_range(n).map_err(|e| e.to_string())?;
-    let report = json!({
-        "gyros": n,
-        "d_vg": to_paper(rf.d_vg),
-        "d_vg_unit": "(°/h^1.5)²",
-        "rrw_vg_deg_h_rt_h": units::rrw_from_internal(libm::sqrt(rf.d_vg)),
-        "rf": rf.rf_vs_mean,
-        "rf_vs_best": rf.rf_vs_best,
-        "weights": weights,
-        "rho_min": if range.lower.is_finite() { json!(range.lower) } else { json!(null) },
-        "rho_max": range.upper,
-    });
+    let t = theory::array_theory(&qb).map_err(|e| e.to_string())?;
     if args.json {
-        say!("{}", serde_json::to_string_pretty(&report).expect("json"));
+        say!("{}", serde_json::to_string_pretty(&t).expect("json"));
     } else {
-        say!("gyros: {n}");
+        say!("gyros: {}", t.gyros);
         say!(
             "D_vg: {:.6e} (°/h^1.5)², virtual gyro RRW {:.6} °/h^1.5",
-            to_paper(rf.d_vg),
-            units::rrw_from_internal(libm::sqrt(rf.d_vg))
+            t.d_vg_deg2_h3,
+            t.rrw_vg_deg_h_rt_h
         );
         say!(
             "drift reduction factor RF: {:.4} (against the best gyro: {:.4})",
-            rf.rf_vs_mean,
-            rf.rf_vs_best
+            t.rf,
+            t.rf_vs_best
         );
         say!(
             "optimal weights: {}",
-            weights
+            t.weights
                 .iter()
                 .map(|w| format!("{w:.4}"))
                 .collect::<Vec<_>>()
@@ -95,7 +75,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         );
         say!(
             "positive-definite range of a constant ρ: {:.6} < ρ < 1",
-            range.lower
+            t.rho_min.unwrap_or(f64::NEG_INFINITY)
         );
     }
     Ok(())

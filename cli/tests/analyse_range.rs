@@ -58,34 +58,15 @@ fn analyse_with_a_tau_range_fits_as_identify_does() {
         i_args.extend(&range);
         let (a, id) = (json(&gyroarray(&a_args)), json(&gyroarray(&i_args)));
         for g in ["gyro_1", "gyro_2"] {
-            let (ch, idg) = (&a["channels"][g], &id[g]);
+            // identify's channel is the run's channel summary, with the fit's verdict.
+            let (ch, mut idg) = (&a["channels"][g], id["channels"][g].clone());
+            let verdict = idg.as_object_mut().unwrap().remove("verdict").unwrap();
+            assert!(
+                verdict.as_str().unwrap().starts_with("fit over τ = "),
+                "{verdict}"
+            );
+            assert_eq!(ch["summary"], idg, "{range:?} {g}");
             let noise = &ch["summary"]["noise"];
-            for (mine, theirs) in [
-                ("tau_s", "tau"),
-                ("adev", "adev"),
-                ("lo", "lo"),
-                ("hi", "hi"),
-                ("residual_sigma", "residual_sigma"),
-            ] {
-                assert_eq!(
-                    noise["model"][mine], idg["model"][theirs],
-                    "{range:?} {g} {mine}"
-                );
-            }
-            assert_eq!(
-                noise["fit_summary"]["chi2_per_dof"], idg["fit_quality"]["chi2_per_dof"],
-                "{range:?} {g}"
-            );
-            assert_eq!(
-                noise["fit_summary"]["adequate"],
-                idg["fit_quality"]["adequate"]
-            );
-            for term in ["arw_deg_rt_h", "rrw_deg_h_rt_h", "bias_instability_deg_h"] {
-                assert_eq!(
-                    ch["summary"]["best"][term]["value"], idg[term]["value"],
-                    "{range:?} {g} {term}"
-                );
-            }
             let first = noise["model"]["tau_s"][0].as_f64().unwrap();
             if range[0] == "--tau-min" {
                 assert!(first >= range[1].parse::<f64>().unwrap(), "{first}");

@@ -56,11 +56,12 @@ fn allan_json_reproduces_the_nbs14_vectors() {
     let over = json(&gyroarray(&[
         "allan", path, "--rate", "1", "--taus", "1,2", "--json",
     ]));
-    let adev = &over["gyro_1"]["adev"];
+    let adev = &over["channels"]["gyro_1"]["adev"];
     assert!((adev[0].as_f64().unwrap() - 91.22945).abs() < 1e-5);
     assert!((adev[1].as_f64().unwrap() - 85.95287).abs() < 1e-5);
-    for key in ["tau", "lo", "hi", "n"] {
-        assert_eq!(over["gyro_1"][key].as_array().unwrap().len(), 2, "{key}");
+    for key in ["tau_s", "lo", "hi", "n_terms"] {
+        let values = &over["channels"]["gyro_1"][key];
+        assert_eq!(values.as_array().unwrap().len(), 2, "{key}");
     }
     let non = json(&gyroarray(&[
         "allan",
@@ -72,7 +73,7 @@ fn allan_json_reproduces_the_nbs14_vectors() {
         "--non-overlapping",
         "--json",
     ]));
-    assert!((non["gyro_1"]["adev"][1].as_f64().unwrap() - 115.8082).abs() < 1e-4);
+    assert!((non["channels"]["gyro_1"]["adev"][1].as_f64().unwrap() - 115.8082).abs() < 1e-4);
 }
 
 #[test]
@@ -84,7 +85,7 @@ fn theory_and_gain_json_contracts() {
     assert!((t["rf"].as_f64().unwrap() - (8.0f64 / (1.0 - 0.91)).sqrt()).abs() < 1e-12);
     assert!((t["rho_min"].as_f64().unwrap() + 1.0 / 7.0).abs() < 1e-15);
     assert_eq!(t["weights"].as_array().unwrap().len(), 8);
-    assert!(t["d_vg"].is_f64());
+    assert!(t["d_vg_deg2_h3"].is_f64());
     let g = json(&gyroarray(&["gain", "--preset", "experiment", "--json"]));
     let gain = g["gain"].as_array().unwrap();
     assert_eq!((gain.len(), gain[0].as_array().unwrap().len()), (5, 4));
@@ -126,20 +127,21 @@ fn simulate_then_fuse_identify_psd_correlate() {
     }
     let id = json(&gyroarray(&["identify", d, "--json"]));
     for g in ["gyro_1", "gyro_2", "gyro_3"] {
-        assert!(id[g]["arw_deg_rt_h"]["value"].is_f64(), "{g}");
-        assert!(id[g]["rrw_deg_h_rt_h"]["std_err"].is_f64(), "{g}");
+        let best = &id["channels"][g]["best"];
+        assert!(best["arw_deg_rt_h"]["value"].is_f64(), "{g}");
+        assert!(best["rrw_deg_h_rt_h"]["std_err"].is_f64(), "{g}");
         assert!(
-            id[g]["bias_instability_deg_h"].is_object()
-                || id[g]["bias_instability_deg_h"].is_null()
+            best["bias_instability_deg_h"].is_object() || best["bias_instability_deg_h"].is_null()
         );
     }
     let p = json(&gyroarray(&["psd", d, "--json"]));
+    let spectrum = &p["channels"]["gyro_1"];
     assert_eq!(
-        p["psd"]["gyro_1"].as_array().unwrap().len(),
-        p["freq_hz"].as_array().unwrap().len()
+        spectrum["psd"]["psd"].as_array().unwrap().len(),
+        spectrum["psd"]["freq_hz"].as_array().unwrap().len()
     );
     // The noise density comes with its standard error, the run analysis' own.
-    let nd = &p["noise_density"]["gyro_1"];
+    let nd = &spectrum["noise_density_deg_s_rt_hz"];
     let run = json(&gyroarray(&["analyse", d, "--json"]));
     let channel = &run["channels"]["gyro_1"]["noise_density_deg_s_rt_hz"];
     assert_eq!(nd["value"], channel["value"], "{nd} vs {channel}");
@@ -147,7 +149,7 @@ fn simulate_then_fuse_identify_psd_correlate() {
     assert!(nd["std_err"].as_f64().unwrap() > 0.0);
     for method in ["paper", "allan"] {
         let r = json(&gyroarray(&["correlate", d, "--method", method, "--json"]));
-        let m = r["rrw_correlation"].as_array().unwrap();
+        let m = r["estimate"]["rrw_correlation"].as_array().unwrap();
         assert_eq!(m.len(), 3);
         assert_eq!(m[1][1].as_f64(), Some(1.0));
     }

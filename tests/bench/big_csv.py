@@ -79,14 +79,14 @@ def main():
     with open(ours_json, "w") as f:
         subprocess.run([a.bin, "allan", a.file, "--json"], stdout=f, stderr=subprocess.DEVNULL, check=True)
     subprocess.run([sys.executable, script, a.file, theirs_json], check=True)
-    ours, theirs = json.load(open(ours_json)), json.load(open(theirs_json))
+    ours, theirs = json.load(open(ours_json))["channels"], json.load(open(theirs_json))
     worst = 0.0
     for g in GYROS:
         # Both octave grids hold m = 1, 2, 4, …; our τ = m·T with T the stamps' median step
         # (2.4999998 ms: the float64 ns stamps), allantools' m/400 Hz: the same m by position.
-        common = list(zip(ours[g]["tau"], ours[g]["adev"], theirs[g]["tau"], theirs[g]["adev"]))
+        common = list(zip(ours[g]["tau_s"], ours[g]["adev"], theirs[g]["tau"], theirs[g]["adev"]))
         if len(common) < 10 or any(abs(t1 / t2 - 1) > 1e-6 for t1, _, t2, _ in common):
-            sys.exit(f"{g}: the τ grids differ: {ours[g]['tau'][:3]} vs {theirs[g]['tau'][:3]}")
+            sys.exit(f"{g}: the τ grids differ: {ours[g]['tau_s'][:3]} vs {theirs[g]['tau'][:3]}")
         worst = max(worst, max(abs(x / y - 1) for _, x, _, y in common))
     ok = worst <= 1e-9
     n = 1_440_000

@@ -91,9 +91,9 @@ const channelLabels = (page) => page.$$eval('#data-channels label', (ls) => ls.m
 async function sameAllan(page, file, name, extra = []) {
   const curves = await figure9(page);
   assert.ok(curves[name], `Figure 9 has ${name}: ${Object.keys(curves).join(' | ')}`);
-  const ours = JSON.parse(cli(['allan', file, '--json', ...extra]))[name];
+  const ours = JSON.parse(cli(['allan', file, '--json', ...extra])).channels[name];
   assert.ok(ours, `the CLI reports ${name}`);
-  assert.deepEqual(curves[name].tau, ours.tau);
+  assert.deepEqual(curves[name].tau, ours.tau_s);
   // The page draws °/h; the CLI prints °/s: the page's numbers are the CLI's times 3600, bit
   // for bit (the same multiplication).
   assert.deepEqual(curves[name].adev, ours.adev.map((v) => v * 3600));

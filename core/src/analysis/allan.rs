@@ -121,9 +121,11 @@ impl Default for AllanOptions {
 }
 
 /// Overlapping or non-overlapping clusters.
-#[derive(Debug, Clone, Copy)]
-enum Estimator {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Estimator {
+    /// Every window of 2m samples ([`oadev`]).
     Overlapping,
+    /// Consecutive clusters of m samples ([`adev`]).
     NonOverlapping,
 }
 
@@ -437,7 +439,7 @@ fn allan_curve(
 }
 
 /// [`allan_curve`] that turns `y` into its centred cumulative sum in place.
-fn allan_curve_owned(
+pub(crate) fn allan_curve_owned(
     estimator: Estimator,
     y: OwnedSeries,
     grid: &TauGrid,

@@ -2,10 +2,12 @@
 //! ([`psd`]), the noise terms ([`identify`]) and one channel's summary of them
 //! ([`summary`]), the RRW correlation between channels ([`correlation`]), and an array model
 //! identified from a record ([`array_fit`]); measured values with their standard errors
-//! ([`measure`]) and the whole analysis of a run ([`run`]).
+//! ([`measure`]), a record's channels analysed one by one ([`channels`]) and the whole
+//! analysis of a run ([`run`]).
 
 pub mod allan;
 pub mod array_fit;
+pub mod channels;
 pub mod correlation;
 pub mod identify;
 pub mod measure;

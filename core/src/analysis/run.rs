@@ -24,6 +24,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use super::array_fit;
+pub use super::correlation::Estimated;
 use super::correlation::{self, CorrelationError, Estimate};
 use super::identify::{FitPlan, TauRange};
 use super::measure::{self, mean_of, Output, Value};
@@ -183,8 +184,8 @@ fn white_covariance(
     }))
 }
 
-/// The paper method's standard errors by its bootstrap, within the run's budget; without
-/// them the estimate says why.
+/// The paper method's standard errors by its bootstrap ([`correlation::bootstrap_with`]),
+/// within the run's budget; without them the estimate says why.
 fn bootstrap_paper(
     record: &Record,
     est: &mut Estimate,
@@ -192,29 +193,12 @@ fn bootstrap_paper(
     plan: &FitPlan,
 ) {
     let values = record.gyros() * record.len();
-    let terms: Option<Vec<(f64, Option<f64>)>> = channels
-        .iter()
-        .map(|c| {
-            c.output
-                .arw_deg_rt_h
-                .map(|a| (a.value, c.output.rrw_deg_h_rt_h.map(|r| r.value)))
-        })
-        .collect();
-    let Some(terms) = terms else {
-        est.std_err_basis =
-            "not computed: a channel's ARW is not resolved, so there is no model to simulate"
-                .into();
-        return;
-    };
     match correlation::bootstrap_runs_within_budget(values) {
         Some(runs) => {
             // A fixed seed: the same record gets the same errors.
             let seed = 0x5eed_0000 ^ values as u64;
-            if let Err(e) =
-                correlation::bootstrap_paper_method(record, est, &terms, plan, runs, seed)
-            {
-                est.std_err_basis = format!("not computed: {e}");
-            }
+            let summaries = channels.iter().map(|c| &c.output.summary);
+            correlation::bootstrap_with(record, est, summaries, plan, runs, seed);
         }
         None => {
             est.std_err_basis = format!(

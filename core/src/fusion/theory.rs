@@ -269,6 +269,48 @@ pub fn reduction_factors(qb: &DMatrix<f64>) -> Result<ReductionFactors, TheoryEr
     })
 }
 
+/// The theory of an array with RRW covariance Q_b, in the paper's units (what `gyroarray
+/// theory` reports).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ArrayTheory {
+    /// Number of gyros N.
+    pub gyros: usize,
+    /// D_vg = 1/(1ᵀQ_b⁻¹1), the combined gyro's RRW variance, (°/h^1.5)².
+    pub d_vg_deg2_h3: f64,
+    /// √D_vg, the combined gyro's RRW, °/h^1.5.
+    pub rrw_vg_deg_h_rt_h: f64,
+    /// RF against the mean single gyro ([`ReductionFactors::rf_vs_mean`]).
+    pub rf: f64,
+    /// RF against the best single gyro ([`ReductionFactors::rf_vs_best`]).
+    pub rf_vs_best: f64,
+    /// The optimal weights c ([`optimal_weights`]).
+    pub weights: Vec<f64>,
+    /// The lower end of a constant ρ's range ([`rho_range`]); `None` for one gyro.
+    pub rho_min: Option<f64>,
+    /// Its upper end; `None` for one gyro.
+    pub rho_max: Option<f64>,
+}
+
+/// D_vg, RF, the optimal weights and a constant ρ's range of `qb` ((°/s)²/s).
+///
+/// # Errors
+/// As [`d_vg`].
+pub fn array_theory(qb: &DMatrix<f64>) -> Result<ArrayTheory, TheoryError> {
+    let rf = reduction_factors(qb)?;
+    let range = rho_range(qb.nrows())?;
+    let rrw_vg = crate::units::rrw_from_internal(libm::sqrt(rf.d_vg));
+    Ok(ArrayTheory {
+        gyros: qb.nrows(),
+        d_vg_deg2_h3: rrw_vg * rrw_vg,
+        rrw_vg_deg_h_rt_h: rrw_vg,
+        rf: rf.rf_vs_mean,
+        rf_vs_best: rf.rf_vs_best,
+        weights: optimal_weights(qb)?.iter().copied().collect(),
+        rho_min: Some(range.lower).filter(|v| v.is_finite()),
+        rho_max: Some(range.upper).filter(|v| v.is_finite()),
+    })
+}
+
 /// RF of the plain mean (1/N)Σy_i against the mean single gyro: its drift variance is
 /// 1ᵀQ_b1/N², so RF = √((tr Q_b/N) / (1ᵀQ_b1/N²)). For constant ρ it is eq (27)'s
 /// √(N/(1 + (N−1)ρ)), since the optimal weights are then 1/N.

@@ -1,8 +1,8 @@
 //! What was read from a log, for the user: the format, every channel found (name, quantity,
 //! unit and how the unit is known, whether it is analysed), the sample rate and where it
 //! came from, the jitter of the stamps, the gaps, the rows left out, and the sanity notes.
-//! The CLI prints [`ReadReport::lines`] on stderr and puts [`ReadReport::gaps`] in its JSON;
-//! the page lists the channels and shows the same lines.
+//! The CLI prints [`ReadReport::lines`] on stderr and puts [`ReadReport::gaps`] in its JSON
+//! ([`WithGaps`]); the page lists the channels and shows the same lines.
 
 use serde::Serialize;
 
@@ -81,6 +81,18 @@ pub struct ReadReport {
     /// What the user should know before any analysis: assumed units, channels that look
     /// like time, constant or implausible channels, each with what to do.
     pub notes: Vec<String>,
+}
+
+/// A result computed from a log's record, with the gaps the read found in it: what the
+/// CLI's `--json` prints.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WithGaps<T> {
+    /// The result.
+    #[serde(flatten)]
+    pub result: T,
+    /// The gaps ([`ReadReport::gaps`]); left out when there are none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub gaps: Vec<GapFound>,
 }
 
 /// `items` joined by `, `, the first `max` of them, then `…` and how many more.

@@ -11,7 +11,7 @@ use super::*;
 const FISHER_LIMIT: f64 = 0.999;
 
 /// Bootstrap runs that must give an estimate of a pair for its standard error to be reported.
-const MIN_BOOTSTRAP_RUNS: usize = 8;
+pub const MIN_BOOTSTRAP_RUNS: usize = 8;
 
 /// Most values a run analysis simulates for the paper method's bootstrap.
 pub const BOOTSTRAP_BUDGET_VALUES: usize = 3_000_000;
@@ -45,7 +45,7 @@ pub fn bootstrap_paper_method(
 ) -> Result<(), CorrelationError> {
     let n = record.gyros();
     if runs < MIN_BOOTSTRAP_RUNS {
-        return Err(CorrelationError::Runs(runs));
+        return Err(CorrelationError::BootstrapRuns(runs));
     }
     let Some(rrw) = terms.iter().map(|t| t.1).collect::<Option<Vec<f64>>>() else {
         let i = terms.iter().position(|t| t.1.is_none()).unwrap_or(0);

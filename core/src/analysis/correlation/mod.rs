@@ -28,6 +28,7 @@
 
 mod allan;
 mod bootstrap;
+mod correlate;
 mod monte_carlo;
 mod nearest;
 mod paper;
@@ -39,7 +40,9 @@ mod verdict;
 pub use allan::{allan_method, allan_method_on, allan_method_with, RESOLVED_SIGMAS};
 pub use bootstrap::{
     bootstrap_paper_method, bootstrap_runs_within_budget, BOOTSTRAP_BUDGET_VALUES, BOOTSTRAP_RUNS,
+    MIN_BOOTSTRAP_RUNS,
 };
+pub use correlate::{bootstrap_with, correlate, Correlated};
 pub use monte_carlo::{check_runs, monte_carlo, MonteCarlo, Spread};
 pub use nearest::nearest_correlation;
 pub use paper::{paper_method, paper_method_on, paper_method_plan, paper_method_with};
@@ -102,6 +105,9 @@ pub enum CorrelationError {
     /// Monte Carlo run count out of range.
     #[error("monte carlo: {0} runs is not allowed; use {MIN_RUNS} to {MAX_RUNS}")]
     Runs(usize),
+    /// Too few bootstrap runs for a standard error.
+    #[error("bootstrap: {0} runs is not allowed; use at least {MIN_BOOTSTRAP_RUNS}")]
+    BootstrapRuns(usize),
 }
 
 /// Fewest Monte Carlo runs accepted: a spread needs two.
@@ -148,6 +154,26 @@ impl CorrelationMethod {
         match self {
             CorrelationMethod::Paper => paper_method(record),
             CorrelationMethod::Allan => allan_method(record),
+        }
+    }
+}
+
+/// An estimate that could be made, or why not.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Estimated<T> {
+    /// The estimate.
+    Estimate(T),
+    /// Why there is none, in words.
+    Failed(String),
+}
+
+impl<T> Estimated<T> {
+    /// The estimate, if there is one.
+    pub fn ok(&self) -> Option<&T> {
+        match self {
+            Estimated::Estimate(t) => Some(t),
+            Estimated::Failed(_) => None,
         }
     }
 }

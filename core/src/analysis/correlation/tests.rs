@@ -279,3 +279,35 @@ fn a_correlation_is_resolved_only_where_each_channel_resolves_its_rrw() {
         "{why}"
     );
 }
+
+#[test]
+fn correlate_bootstraps_the_paper_method_and_answers_no_drift_with_the_reason() {
+    let rec = simulate(&array(3600.0, 9).validate().unwrap());
+    let c = correlate(&rec, CorrelationMethod::Paper, 8).unwrap();
+    assert_eq!(
+        (c.method, c.names.as_slice()),
+        (CorrelationMethod::Paper, rec.names())
+    );
+    let Estimated::Estimate(e) = &c.estimate else {
+        panic!("{:?}", c.estimate)
+    };
+    assert!(
+        e.std_err_basis.contains("over 8 records"),
+        "{}",
+        e.std_err_basis
+    );
+    assert_eq!(
+        correlate(&rec, CorrelationMethod::Paper, 7).unwrap_err(),
+        CorrelationError::BootstrapRuns(7)
+    );
+    // White noise alone: no RRW for the Allan covariance to correlate.
+    let mut white = array(600.0, 2);
+    white.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
+    let rec = simulate(&white.validate().unwrap());
+    let c = correlate(&rec, CorrelationMethod::Allan, 8).unwrap();
+    assert!(
+        matches!(&c.estimate, Estimated::Failed(why) if why.contains("no positive RRW")),
+        "{:?}",
+        c.estimate
+    );
+}

@@ -28,7 +28,7 @@ pub const MAX_BIN_LAG: usize = 64;
 pub const BASIS: &str = "the Welch estimator's equivalent degrees of freedom for a spectrum flat over the band (Hann window, 50 % overlap: the overlap of adjacent bins and of adjacent segments counted), ν = 2(E S)²/var S, and se(√level)/√level = 1/√(2ν)";
 
 /// The noise density with its standard error.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct NoiseDensity {
     /// √(mean PSD over the band), °/s/√Hz.
     pub value: f64,

@@ -172,26 +172,6 @@ impl Combiners {
     }
 }
 
-/// An estimate that could be made, or why not.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Estimated<T> {
-    /// The estimate.
-    Estimate(T),
-    /// Why there is none, in words.
-    Failed(String),
-}
-
-impl<T> Estimated<T> {
-    /// The estimate, if there is one.
-    pub fn ok(&self) -> Option<&T> {
-        match self {
-            Estimated::Estimate(t) => Some(t),
-            Estimated::Failed(_) => None,
-        }
-    }
-}
-
 /// The RRW correlation of a record with two or more channels.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CorrelationAnalysis {

@@ -1,0 +1,209 @@
+//! A record's channels analysed one by one, each result under the channel's name: the Allan
+//! curves, the noise identifications and the spectra (`gyroarray allan`, `identify`, `psd`).
+
+use serde::ser::{SerializeMap, Serializer};
+use serde::Serialize;
+
+use super::allan::{allan_curve_owned, AllanCurve, AllanError, AllanOptions, Estimator, TauGrid};
+use super::identify::TauRange;
+use super::psd::{self, level::NoiseDensity, Psd, PsdError};
+use super::summary::{summarize_in, ChannelSummary, SummaryError};
+use super::{measure, AnalysisError};
+use crate::record::{OwnedSeries, Record};
+
+/// One result per channel, in the record's order.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(bound = "T: Serialize")]
+pub struct Channels<T> {
+    /// Each channel's name and result (serialized as an object keyed by name).
+    #[serde(serialize_with = "by_name")]
+    pub channels: Vec<(String, T)>,
+}
+
+fn by_name<T: Serialize, S: Serializer>(channels: &[(String, T)], s: S) -> Result<S::Ok, S::Error> {
+    let mut map = s.serialize_map(Some(channels.len()))?;
+    for (name, t) in channels {
+        map.serialize_entry(name, t)?;
+    }
+    map.end()
+}
+
+/// `error` of channel `name`.
+fn of_channel(name: &str, error: AnalysisError) -> AnalysisError {
+    AnalysisError::Channel {
+        name: name.to_string(),
+        error: Box::new(error),
+    }
+}
+
+/// The Allan deviation of each channel of `record` on `grid` by `estimator`, with the
+/// default options. Each channel is given up to its estimator, which turns it into its
+/// cumulative sum in place, so the peak memory is the record, not the record and a sum; on
+/// native targets each channel has a thread of its own.
+///
+/// # Errors
+/// The first channel the estimator refuses ([`AllanError`], named).
+pub fn allan_curves(
+    record: Record,
+    grid: &TauGrid,
+    estimator: Estimator,
+) -> Result<Channels<AllanCurve>, AnalysisError> {
+    let curve = |y: OwnedSeries| allan_curve_owned(estimator, y, grid, &AllanOptions::default());
+    each_given_up(record, &curve)
+        .into_iter()
+        .map(|(name, c)| match c {
+            Ok(c) => Ok((name, c)),
+            Err(e) => Err(of_channel(&name, SummaryError::Allan(e).into())),
+        })
+        .collect::<Result<_, _>>()
+        .map(|channels| Channels { channels })
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn each_given_up<T: Send>(
+    record: Record,
+    f: &(dyn Fn(OwnedSeries) -> Result<T, AllanError> + Sync),
+) -> Vec<(String, Result<T, AllanError>)> {
+    std::thread::scope(|s| {
+        let running: Vec<_> = record
+            .into_series()
+            .map(|(name, y)| (name, s.spawn(move || f(y))))
+            .collect();
+        running
+            .into_iter()
+            .map(|(name, t)| {
+                (
+                    name,
+                    t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+                )
+            })
+            .collect()
+    })
+}
+
+#[cfg(target_arch = "wasm32")]
+fn each_given_up<T: Send>(
+    record: Record,
+    f: &(dyn Fn(OwnedSeries) -> Result<T, AllanError> + Sync),
+) -> Vec<(String, Result<T, AllanError>)> {
+    record.into_series().map(|(name, y)| (name, f(y))).collect()
+}
+
+/// One channel's noise identification and its verdict.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Identified {
+    /// The Allan curve, both identifications, the preferred terms and the Allan minimum.
+    #[serde(flatten)]
+    pub summary: ChannelSummary,
+    /// The fit's τ range and verdict in words ([`ChannelSummary::fit_statement`]).
+    pub verdict: String,
+}
+
+/// The noise terms of each channel of `record` ([`summarize_in`] on the octave grid, fitted
+/// over `range`), with the fit plan the run analysis uses, so both give the same terms.
+///
+/// # Errors
+/// The first channel that cannot be summarized (named).
+pub fn identifications(
+    record: &Record,
+    range: TauRange,
+) -> Result<Channels<Identified>, AnalysisError> {
+    let plan = measure::plan_of(record);
+    record
+        .series()
+        .map(|(name, y)| {
+            let summary = summarize_in(y, &TauGrid::Octave, &plan, range)
+                .map_err(|e| of_channel(name, e.into()))?;
+            let verdict = summary.fit_statement();
+            Ok((name.to_string(), Identified { summary, verdict }))
+        })
+        .collect::<Result<_, _>>()
+        .map(|channels| Channels { channels })
+}
+
+/// One channel's Welch PSD and noise density.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Spectrum {
+    /// The one-sided Welch PSD.
+    pub psd: Psd,
+    /// √(mean PSD over 10–40 % of Nyquist), °/s/√Hz, with its standard error and degrees of
+    /// freedom ([`psd::level`]).
+    pub noise_density_deg_s_rt_hz: NoiseDensity,
+}
+
+/// The Welch PSD (segments of `nperseg` samples, default [`psd::DEFAULT_NPERSEG`] or the
+/// record's length) and the noise density of each channel of `record`.
+///
+/// # Errors
+/// The first channel refused ([`PsdError`], named).
+pub fn spectra(
+    record: &Record,
+    nperseg: Option<usize>,
+) -> Result<Channels<Spectrum>, AnalysisError> {
+    record
+        .series()
+        .map(|(name, y)| {
+            let spectrum = psd::welch(y, nperseg).and_then(|psd| {
+                let nd = psd::level::noise_density_with_error(y, &psd, None)?;
+                Ok(Spectrum {
+                    psd,
+                    noise_density_deg_s_rt_hz: nd,
+                })
+            });
+            let spectrum = spectrum.map_err(|e: PsdError| of_channel(name, e.into()))?;
+            Ok((name.to_string(), spectrum))
+        })
+        .collect::<Result<_, _>>()
+        .map(|channels| Channels { channels })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::allan::{adev, oadev};
+    use crate::analysis::summary::summarize_in;
+
+    fn record() -> Record {
+        let mut c = crate::model::presets::table1(0.2);
+        (c.gyros, c.duration_s) = (3, 600.0);
+        crate::sim::simulate(&c.validate().unwrap())
+    }
+
+    #[test]
+    fn each_channel_s_curve_is_its_own_estimator_s_in_the_record_s_order() {
+        let rec = record();
+        type One = fn(crate::record::Series<'_>, &TauGrid) -> Result<AllanCurve, AllanError>;
+        for (estimator, one) in [
+            (Estimator::Overlapping, oadev as One),
+            (Estimator::NonOverlapping, adev),
+        ] {
+            let all = allan_curves(rec.clone(), &TauGrid::Octave, estimator).unwrap();
+            let names: Vec<&str> = all.channels.iter().map(|(n, _)| n.as_str()).collect();
+            assert_eq!(names, rec.names());
+            for ((_, c), (_, y)) in all.channels.iter().zip(rec.series()) {
+                assert_eq!(c, &one(y, &TauGrid::Octave).unwrap(), "{estimator:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn identify_and_psd_are_per_channel_and_a_refusal_names_the_channel() {
+        let rec = record();
+        let range = TauRange {
+            min_s: Some(0.4),
+            max_s: None,
+        };
+        let ids = identifications(&rec, range).unwrap();
+        let plan = measure::plan_of(&rec);
+        for ((name, id), (_, y)) in ids.channels.iter().zip(rec.series()) {
+            let own = summarize_in(y, &TauGrid::Octave, &plan, range).unwrap();
+            assert_eq!(id.summary, own, "{name}");
+            assert_eq!(id.verdict, own.fit_statement());
+        }
+        let all = spectra(&rec, Some(128)).unwrap();
+        let (_, first) = &all.channels[0];
+        assert_eq!(first.psd, psd::welch(rec.channel(0), Some(128)).unwrap());
+        let e = spectra(&rec, Some(rec.len() + 1)).unwrap_err().to_string();
+        assert!(e.starts_with("gyro_1: "), "{e}");
+    }
+}
