@@ -18,7 +18,7 @@ use crate::io::report::{ReadReport, RowsDropped};
 use crate::model::MAX_RECORD_VALUES;
 use crate::record::{channel_capacity, Record, RecordError};
 
-use super::source::{source_error, ByteSource, SourceError, Uncommented, Utf8Checked};
+use super::source::{source_error, ByteSource, LineEnded, SourceError, Utf8Checked};
 use layout::{layout, Layout};
 use records::{csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek, Row};
 use rows::Rows;

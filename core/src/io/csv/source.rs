@@ -163,90 +163,40 @@ impl<R: Read> Read for Utf8Checked<R> {
     }
 }
 
-/// A reader that blanks comment lines (a `#` after nothing but spaces or tabs at the start
-/// of a line outside quotes: every byte up to the line end becomes a space, so the line
-/// still counts) and ends the text with a line end if it lacks one. The CSV parser then
-/// sees blank records where comments were, and every record ends with a line end, so its
-/// position after a record names that record's last line.
-pub(super) struct Uncommented<R> {
+/// A reader that ends the text with a line end if it lacks one, so that every record ends
+/// with one and the CSV parser's position after a record names the line after it.
+pub(super) struct LineEnded<R> {
     inner: R,
-    at_line_start: bool,
-    in_comment: bool,
-    in_quotes: bool,
     last: Option<u8>,
     ended: bool,
 }
 
-impl<R: Read> Uncommented<R> {
+impl<R: Read> LineEnded<R> {
     pub(super) fn new(inner: R) -> Self {
-        Uncommented {
+        LineEnded {
             inner,
-            at_line_start: true,
-            in_comment: false,
-            in_quotes: false,
             last: None,
             ended: false,
         }
     }
 }
 
-impl<R: Read> Read for Uncommented<R> {
+impl<R: Read> Read for LineEnded<R> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         if buf.is_empty() || self.ended {
             return Ok(0);
         }
         let n = self.inner.read(buf)?;
-        if n == 0 {
-            self.ended = true;
-            if self.last.is_some_and(|b| b != b'\n') {
-                buf[0] = b'\n';
-                return Ok(1);
-            }
-            return Ok(0);
+        if n > 0 {
+            self.last = Some(buf[n - 1]);
+            return Ok(n);
         }
-        let mut i = 0;
-        while i < n {
-            // Within a comment only its line end matters, and within a line's content only
-            // a quote or a line end: jump to the next one.
-            if self.in_comment {
-                let k = memchr::memchr(b'\n', &buf[i..n]).unwrap_or(n - i);
-                buf[i..i + k].fill(b' ');
-                i += k;
-                if i == n {
-                    break;
-                }
-            } else if !self.at_line_start || self.in_quotes {
-                match memchr::memchr2(b'"', b'\n', &buf[i..n]) {
-                    Some(k) => i += k,
-                    None => break,
-                }
-            }
-            let b = &mut buf[i];
-            i += 1;
-            if self.in_comment {
-                self.in_comment = false;
-                self.at_line_start = true;
-                continue;
-            }
-            if self.at_line_start && !self.in_quotes {
-                match *b {
-                    b' ' | b'\t' | b'\r' | b'\n' => continue,
-                    b'#' => {
-                        *b = b' ';
-                        self.in_comment = true;
-                        continue;
-                    }
-                    _ => self.at_line_start = false,
-                }
-            }
-            match *b {
-                b'"' => self.in_quotes = !self.in_quotes,
-                b'\n' if !self.in_quotes => self.at_line_start = true,
-                _ => {}
-            }
+        self.ended = true;
+        if self.last.is_some_and(|b| b != b'\n') {
+            buf[0] = b'\n';
+            return Ok(1);
         }
-        self.last = Some(buf[n - 1]);
-        Ok(n)
+        Ok(0)
     }
 }
 
@@ -281,19 +231,24 @@ mod tests {
     }
 
     #[test]
-    fn comment_lines_are_blanked_outside_quotes() {
-        let through = |text: &str| {
-            let mut out = String::new();
-            Uncommented::new(text.as_bytes())
-                .read_to_string(&mut out)
+    fn a_line_end_is_added_only_where_missing() {
+        for (text, want) in [
+            ("a\n1", "a\n1\n"),
+            ("a\n1\n", "a\n1\n"),
+            ("1\r", "1\r\n"),
+            ("", ""),
+        ] {
+            for trickle in [false, true] {
+                let mut out = String::new();
+                if trickle {
+                    LineEnded::new(Trickle(text.as_bytes())).read_to_string(&mut out)
+                } else {
+                    LineEnded::new(text.as_bytes()).read_to_string(&mut out)
+                }
                 .unwrap();
-            out
-        };
-        assert_eq!(through("a\n# x,\"y\n1\n"), "a\n      \n1\n");
-        assert_eq!(through("  #c\r\n1"), "     \n1\n");
-        assert_eq!(through("\"a\n#b\",1\n#c\n"), "\"a\n#b\",1\n  \n");
-        assert_eq!(through("x#1\n"), "x#1\n");
-        assert_eq!(through(""), "");
+                assert_eq!(out, want, "{text:?} trickle {trickle}");
+            }
+        }
     }
 
     #[test]

@@ -5,29 +5,18 @@
 use super::decimal::parse_f64;
 use super::*;
 
-/// The delimiter of the first content line: tab, else `;`, else `,`, else whitespace,
-/// looking only outside quotes.
+/// The delimiter of the first content line: tab, else `;`, else `,`, whichever splits it as
+/// the CSV parser reads it (so a `"` opens a quoted field only at a field's start, and one
+/// inside a field, as in a unit `rate ["/s]`, is a character), else whitespace.
 pub(super) fn detect(first: &str) -> Delimiter {
-    let mut quoted = false;
-    let (mut tab, mut semi, mut comma) = (false, false, false);
-    for c in first.chars() {
-        match c {
-            '"' => quoted = !quoted,
-            '\t' if !quoted => tab = true,
-            ';' if !quoted => semi = true,
-            ',' if !quoted => comma = true,
-            _ => {}
-        }
-    }
-    if tab {
-        Delimiter::Tab
-    } else if semi {
-        Delimiter::Semicolon
-    } else if comma {
-        Delimiter::Comma
-    } else {
-        Delimiter::Whitespace
-    }
+    let mut rec = csv::ByteRecord::new();
+    [Delimiter::Tab, Delimiter::Semicolon, Delimiter::Comma]
+        .into_iter()
+        .find(|&d| {
+            let mut r = csv_reader(first.as_bytes(), d);
+            r.read_byte_record(&mut rec).is_ok_and(|_| rec.len() > 1)
+        })
+        .unwrap_or(Delimiter::Whitespace)
 }
 
 pub(super) fn is_number(text: &str) -> bool {
@@ -87,12 +76,17 @@ pub(super) fn peek<S: ByteSource>(src: &mut S) -> Result<Peek, ReadError> {
     }
 }
 
-/// A CSV reader of `delimiter` over `input`.
+/// A CSV reader of `delimiter` over `input` that skips comment lines: a `#` at a record's
+/// first byte up to the line end, whatever quotes the comment holds (a line end inside a
+/// quoted field starts no record). It does not see a `#` after spaces or tabs as a comment:
+/// [`keep`] drops that record, which is right unless a field of it opens with a `"` (a
+/// quoted field then runs on past the line end); the `csv` crate has no option for it.
 pub(super) fn csv_reader<R: Read>(input: R, delimiter: Delimiter) -> csv::Reader<R> {
     csv::ReaderBuilder::new()
         .delimiter(delimiter.byte())
         .has_headers(false)
         .flexible(true)
+        .comment(Some(b'#'))
         .from_reader(input)
 }
 
@@ -154,7 +148,8 @@ fn row<'r>(
     }
 }
 
-/// [`row`], or `None` for a blank record or one whose first field starts with `#`.
+/// [`row`], or `None` for a blank record or one whose first field starts with `#` (a
+/// comment after spaces or tabs, which [`csv_reader`] does not skip).
 fn keep<'r>(
     record: &'r csv::StringRecord,
     delimiter: Delimiter,
@@ -183,7 +178,7 @@ pub(super) fn each_record<S: ByteSource>(
         src.open()
             .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
     );
-    let mut reader = csv_reader(Uncommented::new(input), delimiter);
+    let mut reader = csv_reader(LineEnded::new(input), delimiter);
     #[cfg(not(target_arch = "wasm32"))]
     if size.is_some_and(|s| s >= PARALLEL_FROM) {
         return split_here_parse_there(&mut reader, delimiter, f);

@@ -195,6 +195,30 @@ fn rfc4180_quotes_delimiters_and_line_ends_inside_fields() {
     assert_eq!(d.record.channels()[0], vec![1.0, 2.0]);
 }
 
+/// A `"` inside a field (a unit such as `rate ["/s]`) is a character, not a quote, for the
+/// delimiter as for the records; and a comment holding a field that opens with a `"`, or
+/// one after spaces, swallows no rows.
+#[test]
+fn a_lone_quote_in_a_header_unit_or_a_comment_is_a_character() {
+    let text = "x [\"/s],y [\"/s]\n# x,\"y\n1,2\n  # by hand\n3,4\n# \"\n5,6";
+    let d = read(text, &opts(Some(1.0))).unwrap();
+    assert_eq!(d.delimiter, Delimiter::Comma);
+    assert_eq!(d.record.names(), ["x [\"/s]", "y [\"/s]"]);
+    assert_eq!(
+        d.record.channels(),
+        vec![vec![1.0, 3.0, 5.0], vec![2.0, 4.0, 6.0]]
+    );
+    let e = read(&text.replace("5,6", "5,z"), &opts(Some(1.0))).unwrap_err();
+    assert_eq!(
+        e,
+        CsvError::NotANumber {
+            line: 7,
+            column: 2,
+            text: "z".into()
+        }
+    );
+}
+
 #[test]
 fn euroc_header_line_ns_stamps_rad_s_and_accelerometers_kept_apart() {
     let mut text = String::from(
