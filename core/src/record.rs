@@ -14,6 +14,7 @@
 //! filter) use the samples of one stretch at a time.
 
 mod series;
+pub(crate) mod sum;
 #[cfg(test)]
 mod tests;
 
@@ -24,7 +25,7 @@ use core::ops::Range;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::analysis::allan::sum_and_bounded;
+use sum::sum_and_bounded;
 
 /// Largest |rate| accepted, °/s: squared differences of larger values overflow f64. No gyro
 /// comes near it.

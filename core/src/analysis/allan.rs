@@ -66,7 +66,6 @@ pub(crate) use greenhall::{edf as greenhall_edf, Stride};
 pub use grid::{TauGrid, MAX_PER_DECADE};
 pub use noise::{EdfNoise, NoiseBasis, PowerLawModel};
 use stretches::Stretches;
-pub(crate) use sums::sum_and_bounded;
 use sums::{centred_cumsum, second_difference};
 
 use crate::record::{OwnedSeries, Series};
@@ -402,7 +401,7 @@ fn allan_variance(s: &[f64], stretches: &Stretches, m: usize, n_terms: usize) ->
         if terms == 0 {
             continue;
         }
-        let part = sums::lane_sum_of(terms, |j| {
+        let part = crate::record::sum::lane_sum_of(terms, |j| {
             let d = second_difference(s, r.start + j * stride, m);
             d * d
         });

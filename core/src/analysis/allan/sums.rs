@@ -1,73 +1,13 @@
-//! The summation kernels behind every Allan estimator: the mean, the centred cumulative
-//! sum, and the sums of second differences over many cluster sizes.
+//! The summation kernels behind every Allan estimator: the centred cumulative sum, and the
+//! sums of second differences over many cluster sizes.
 //!
-//! Summation order (fixed, so native and wasm give the same bits): a sum over k is kept
-//! as [`K_LANES`] partial sums, partial j taking the terms with k ≡ j (mod [`K_LANES`]) in
-//! increasing k, and the partials are added as (p₀ + p₁) + (p₂ + p₃). That order lets the
-//! compiler keep the partials in SIMD registers and hides the latency of the add that bounds
-//! a single running sum.
-//! [`lane_sum_of`] is the plain, one-term-at-a-time statement of the order; the fast sweeps
-//! are tested bit-identical to it.
+//! Summation order: [`crate::record::sum`].
 
-/// Interleaved partial sums per sum (see the module docs).
-const K_LANES: usize = 4;
-// `total` adds exactly four partials.
-const _: () = assert!(K_LANES == 4);
+use crate::record::sum::{total, Partials, EMPTY, K_LANES};
 
 /// Cluster sizes whose sums share one sweep over the cumulative sums (the sweep writes
 /// the four lanes out).
 const LANES: usize = 4;
-
-/// Partial sums of one sum, one per residue k mod [`K_LANES`].
-type Partials = [f64; K_LANES];
-
-/// −0.0 is where `Iterator::sum` starts for f64 (so an empty sum is −0.0).
-const EMPTY: Partials = [-0.0; K_LANES];
-
-/// Total of the partials, in the fixed order (p₀ + p₁) + (p₂ + p₃).
-#[inline]
-fn total(p: &Partials) -> f64 {
-    (p[0] + p[1]) + (p[2] + p[3])
-}
-
-/// Σ_k term(k) for k in 0..n in the fixed summation order, one term at a time: the
-/// reference the fast kernels must reproduce bit for bit.
-pub(crate) fn lane_sum_of(n: usize, term: impl Fn(usize) -> f64) -> f64 {
-    let mut p = EMPTY;
-    for k in 0..n {
-        p[k % K_LANES] += term(k);
-    }
-    total(&p)
-}
-
-/// Σ y in the fixed order, and whether every |y_k| ≤ `max_abs` (false for NaN and ±∞),
-/// in one pass. `max_abs` · len(y) must be finite: then a NaN or ±∞ sample, and only
-/// such a sample, makes the sum non-finite, and the running maxima of |y| catch the rest.
-pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
-    let mut p = EMPTY;
-    let mut largest = [0.0f64; K_LANES];
-    let mut chunks = y.chunks_exact(K_LANES);
-    for c in &mut chunks {
-        for j in 0..K_LANES {
-            p[j] += c[j];
-            // Not f64::max: this form compiles to one SIMD max; NaN is caught by the sum.
-            if c[j].abs() > largest[j] {
-                largest[j] = c[j].abs();
-            }
-        }
-    }
-    for (j, &v) in chunks.remainder().iter().enumerate() {
-        p[j] += v;
-        if v.abs() > largest[j] {
-            largest[j] = v.abs();
-        }
-    }
-    let sum = total(&p);
-    (
-        sum,
-        sum.is_finite() && largest.iter().all(|&a| a <= max_abs),
-    )
-}
 
 /// Cumulative sum S_0 = 0, S_{k+1} = S_k + (y_k − `mean`): the angle θ_k/τ₀ without the
 /// mean rate. A running sum, so S_k is the same however many cluster sizes read it.

@@ -3,6 +3,7 @@
 
 use super::testdata::{random_walk, white};
 use super::*;
+use crate::record::sum;
 #[allow(unused_imports)]
 use crate::record::{default_names, ser, ser_at, OwnedSeries, Record, Series};
 use proptest::prelude::*;
@@ -261,13 +262,13 @@ proptest! {
 /// the sweeps of `LANES` cluster sizes, `K_LANES` indices at a time, must reproduce bit
 /// for bit.
 fn one_m_at_a_time(s1: &[f64], s2: &[f64], m: usize) -> f64 {
-    sums::lane_sum_of(s1.len() - 2 * m, |k| {
+    sum::lane_sum_of(s1.len() - 2 * m, |k| {
         second_difference(s1, k, m) * second_difference(s2, k, m)
     })
 }
 
 fn cumsum(y: &[f64]) -> Vec<f64> {
-    centred_cumsum(y, sums::lane_sum_of(y.len(), |k| y[k]) / y.len() as f64)
+    centred_cumsum(y, sum::lane_sum_of(y.len(), |k| y[k]) / y.len() as f64)
 }
 
 #[test]
@@ -324,15 +325,15 @@ fn the_dispatched_sweeps_match_the_portable_build_bit_for_bit() {
 fn the_fused_check_sums_in_the_fixed_order() {
     for len in 0..40 {
         let y = white(len, 3.0, 77 + len as u64);
-        let (sum, bounded) = sums::sum_and_bounded(&y, crate::record::MAX_ABS_RATE);
-        assert_eq!(sum.to_bits(), sums::lane_sum_of(len, |k| y[k]).to_bits());
+        let (sum, bounded) = sum::sum_and_bounded(&y, crate::record::MAX_ABS_RATE);
+        assert_eq!(sum.to_bits(), sum::lane_sum_of(len, |k| y[k]).to_bits());
         assert!(bounded);
         for bad in [f64::NAN, f64::INFINITY, -2e100] {
             for at in 0..len {
                 let mut z = y.clone();
                 z[at] = bad;
                 assert!(
-                    !sums::sum_and_bounded(&z, crate::record::MAX_ABS_RATE).1,
+                    !sum::sum_and_bounded(&z, crate::record::MAX_ABS_RATE).1,
                     "{len} {at}"
                 );
             }
