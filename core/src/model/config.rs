@@ -101,6 +101,39 @@ pub enum InputProfile {
     },
 }
 
+/// The true input rate of `profile` at time `t_s` for a record of `duration_s` (°/s).
+pub fn input_rate(profile: &InputProfile, t_s: f64, duration_s: f64) -> f64 {
+    use core::f64::consts::TAU;
+    match *profile {
+        InputProfile::Zero => 0.0,
+        InputProfile::Constant { rate_deg_s } => rate_deg_s,
+        InputProfile::Sine {
+            amplitude_deg_s,
+            frequency_hz,
+            phase_deg,
+            offset_deg_s,
+        } => {
+            let phase = phase_deg.to_radians();
+            offset_deg_s + amplitude_deg_s * libm::sin(TAU * frequency_hz * t_s + phase)
+        }
+        InputProfile::Step { rate_deg_s, at_s } => {
+            if t_s >= at_s {
+                rate_deg_s
+            } else {
+                0.0
+            }
+        }
+        InputProfile::Chirp {
+            amplitude_deg_s,
+            f0_hz,
+            f1_hz,
+        } => {
+            let sweep = (f1_hz - f0_hz) / (2.0 * duration_s);
+            amplitude_deg_s * libm::sin(TAU * (f0_hz * t_s + sweep * t_s * t_s))
+        }
+    }
+}
+
 /// The `input` object as written: a kind and that kind's fields, so a wrongly typed field is
 /// reported by its own key path and a field of another kind is refused.
 #[derive(Deserialize)]
@@ -404,6 +437,27 @@ mod tests {
         assert!(
             e.contains("arw_deg_rt_h") && e.contains("one per gyro"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn input_profiles() {
+        let step = InputProfile::Step {
+            rate_deg_s: 2.0,
+            at_s: 1.0,
+        };
+        assert_eq!(input_rate(&step, 0.99, 10.0), 0.0);
+        assert_eq!(input_rate(&step, 1.0, 10.0), 2.0);
+        let chirp = InputProfile::Chirp {
+            amplitude_deg_s: 1.0,
+            f0_hz: 0.0,
+            f1_hz: 2.0,
+        };
+        // Instantaneous frequency f0 + (f1 − f0) t / D: at t = D the phase is (f0 + f1)/2 · D.
+        let d = 10.0;
+        let phase = 0.5 * (0.0 + 2.0) * d;
+        assert!(
+            (input_rate(&chirp, d, d) - libm::sin(core::f64::consts::TAU * phase)).abs() < 1e-12
         );
     }
 }

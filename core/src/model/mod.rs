@@ -325,7 +325,7 @@ impl ArrayModel {
     }
     /// The true input rate ω at time `t_s` (°/s).
     pub fn true_rate(&self, t_s: f64) -> f64 {
-        crate::sim::input_rate(&self.config.input, t_s, self.config.duration_s)
+        config::input_rate(&self.config.input, t_s, self.config.duration_s)
     }
 }
 
