@@ -5,13 +5,10 @@ use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
-use gyroarray::io::assemble::StampOrder;
-use gyroarray::io::binlog::{self, TopicChoice};
+use gyroarray::io::binlog::TopicChoice;
 use gyroarray::io::choose::ColumnChoice;
-use gyroarray::io::csv::{ByteSource, CsvError, NonFinite};
-use gyroarray::io::input::{
-    load_binary_from, load_csv_from, load_npy_from, LoadError, LoadFromError, LoadOptions,
-};
+use gyroarray::io::csv::ByteSource;
+use gyroarray::io::input::{self, LoadFromError, LoadOptions, LogSource};
 use gyroarray::io::log::{Sensor, Unit};
 use gyroarray::io::report::ReadReport;
 use gyroarray::model::ArrayModel;
@@ -62,16 +59,10 @@ impl Data {
     }
 }
 
-/// Reads `path` (MCAP, ROS bag, ULog or `.npy` by their magic bytes, else CSV). The rate is the CSV's time column,
-/// else `rate`, else `fallback` (e.g. the config's rate). Errors name the file. What was
-/// read is printed on stderr, one `path: …` line per item.
-///
-/// Neither kind of file is held whole: a CSV is read a piece at a time, three times (the
-/// first lines, the records counted, then the rows parsed; once more when it has no time
-/// column and `fallback` is used, since the count finds that out), an `.npy` file once,
-/// 64 KiB at a time, into the record's channels (its header checked before any sample is
-/// stored). Records and messages are those of the whole file through
-/// `gyroarray::io::input::load`.
+/// Reads `path` through `gyroarray::io::input::read`, a piece at a time, never whole. The
+/// rate is the file's time, else `rate`, else `fallback` (e.g. the config's rate). Errors
+/// name the file ([`message`]). What was read is printed on stderr, one `path: …` line per
+/// item.
 pub(crate) fn load_record(
     path: &Path,
     rate: Option<f64>,
@@ -103,62 +94,38 @@ pub(crate) fn load_as(
     read: &ReadArgs,
     sensor: Sensor,
 ) -> Result<Data, String> {
-    let name = path.display();
-    let io = |e: std::io::Error| format!("{name}: {e}");
-    let mut file = File::open(path).map_err(io)?;
-    let drop = read.drop_rows;
-    let mut opts = LoadOptions {
-        non_finite: if drop {
-            NonFinite::DropRows
-        } else {
-            NonFinite::Reject
-        },
+    let mut file = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let opts = LoadOptions {
+        fallback_rate_hz: fallback,
         columns: read.columns.clone().unwrap_or_default(),
         units: read.units,
-        stamp_order: if drop {
-            StampOrder::DropRows
-        } else {
-            StampOrder::Refuse
-        },
         topics: read
             .topic
             .as_deref()
             .map_or(TopicChoice::Default, TopicChoice::from_list),
         sensor,
-        ..LoadOptions::new(rate, gyroarray::model::MAX_RECORD_VALUES)
+        ..LoadOptions::new(rate, gyroarray::model::MAX_RECORD_VALUES).dropping_rows(read.drop_rows)
     };
-    let load_once = |opts: &LoadOptions, file: &mut File| {
-        if is_binary_log(file).map_err(LoadFromError::Io)? {
-            return load_binary_from(BufReader::with_capacity(1 << 20, &mut *file), opts);
-        }
-        if is_npy(file).map_err(LoadFromError::Io)? {
-            return load_npy_from(file, opts);
-        }
-        load_csv_from(&mut FileBytes(file), opts)
-    };
-    let no_rate = |e: &LoadFromError| {
-        matches!(
-            e,
-            LoadFromError::Load(LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
-        )
-    };
-    let result = match load_once(&opts, &mut file) {
-        Err(e) if no_rate(&e) && rate.is_none() && fallback.is_some() => {
-            opts.sample_rate_hz = fallback;
-            load_once(&opts, &mut file)
-        }
-        other => other,
-    };
-    result
+    input::read(&mut FileBytes(&mut file), &opts)
         .map(|l| Data {
             record: l.record,
             report: l.report,
         })
-        .map_err(|e| match e {
-            e if no_rate(&e) => format!("{name}: the file stores no time; give --rate HZ"),
-            LoadFromError::Io(e) => io(e),
-            LoadFromError::Load(e) => format!("{name}: {e}"),
-        })
+        .map_err(|e| message(path, &e))
+}
+
+/// Why `path` could not be read, in the CLI's words: the core's message after the file's
+/// name, and the flag that gives a rate where one would mend it.
+pub(crate) fn message(path: &Path, e: &LoadFromError) -> String {
+    match e {
+        LoadFromError::Load(e) if e.wants_rate() => {
+            format!(
+                "{}: the file stores no time; give --rate HZ",
+                path.display()
+            )
+        }
+        e => format!("{}: {e}", path.display()),
+    }
 }
 
 /// Checks that the record read from `path` is the array `model` describes: as many gyros,
@@ -182,29 +149,6 @@ pub(crate) fn check_fits(path: &Path, rec: &Record, model: &ArrayModel) -> Resul
     Ok(())
 }
 
-/// Whether `file` starts with an MCAP, ROS bag or ULog magic; leaves it at its start.
-fn is_binary_log(file: &mut File) -> std::io::Result<bool> {
-    file.seek(SeekFrom::Start(0))?;
-    let mut head = Vec::with_capacity(binlog::DETECT_LEN);
-    file.by_ref()
-        .take(binlog::DETECT_LEN as u64)
-        .read_to_end(&mut head)?;
-    file.seek(SeekFrom::Start(0))?;
-    Ok(binlog::detect(&head).is_some())
-}
-
-/// Whether `file` starts with the `.npy` magic number; leaves it at its start.
-fn is_npy(file: &mut File) -> std::io::Result<bool> {
-    use gyroarray::io::npy::MAGIC;
-    file.seek(SeekFrom::Start(0))?;
-    let mut head = Vec::with_capacity(MAGIC.len());
-    file.by_ref()
-        .take(MAGIC.len() as u64)
-        .read_to_end(&mut head)?;
-    file.seek(SeekFrom::Start(0))?;
-    Ok(head == MAGIC)
-}
-
 /// A file read from its start on each pass, 1 MiB at a time.
 struct FileBytes<'a>(&'a mut File);
 
@@ -219,6 +163,8 @@ impl ByteSource for FileBytes<'_> {
     }
 }
 
+impl LogSource for FileBytes<'_> {}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,15 +176,9 @@ mod tests {
     /// The whole file through `input::load`: what the streaming `load_record` must give.
     fn whole(path: &Path, bytes: &[u8], rate: Option<f64>) -> Result<Record, String> {
         let opts = LoadOptions::new(rate, gyroarray::model::MAX_RECORD_VALUES);
-        load(bytes, &opts).map(|l| l.record).map_err(|e| match e {
-            LoadError::NoRate | LoadError::Csv(CsvError::NoRate) => {
-                format!(
-                    "{}: the file stores no time; give --rate HZ",
-                    path.display()
-                )
-            }
-            e => format!("{}: {e}", path.display()),
-        })
+        load(bytes, &opts)
+            .map(|l| l.record)
+            .map_err(|e| message(path, &LoadFromError::Load(e)))
     }
 
     /// Every bad-input case of the corpus, and files with the line-end, BOM, comment and

@@ -1,11 +1,11 @@
-//! A record from the bytes of a file: a ROS 2 bag in MCAP, a ROS 1 bag or a PX4 ULog when
-//! it starts with their magic bytes ([`binlog::detect`]), NumPy `.npy` when it starts with
-//! the `.npy` magic number, CSV text (UTF-8, EuRoC among it) otherwise. Used by the CLI and the page alike;
-//! the CLI reads files a piece at a time instead ([`load_csv_from`], [`load_npy_from`],
-//! [`load_binary_from`]), to
-//! the same records and errors. Every format ends in the shared step
-//! ([`crate::io::assemble`]): the channels chosen, units converted, stamps on a grid, and a
-//! [`ReadReport`] of what was read.
+//! A record from a file: a ROS 2 bag in MCAP, a ROS 1 bag or a PX4 ULog when it starts with
+//! their magic bytes ([`binlog::detect`]), NumPy `.npy` when it starts with the `.npy` magic
+//! number, CSV text (UTF-8, EuRoC among it) otherwise. [`read`] is the one entry the CLI and
+//! the page use: it takes the file as a [`LogSource`] (read a piece at a time, never whole),
+//! tells its format once, gives a file that stores no time the fallback rate, and returns the
+//! record with a [`ReadReport`] of what was read, or a typed error. Every format ends in the
+//! shared step ([`crate::io::assemble`]): the channels chosen, units converted, stamps on a
+//! grid.
 
 use std::io::{self, Read};
 
@@ -23,6 +23,8 @@ use crate::record::Record;
 pub struct LoadOptions {
     /// Sample rate for files without time stamps (`.npy`, CSV without a time column).
     pub sample_rate_hz: Option<f64>,
+    /// The rate for such a file when `sample_rate_hz` is not given (e.g. a config's).
+    pub fallback_rate_hz: Option<f64>,
     /// What to do with CSV rows holding NaN or infinity.
     pub non_finite: NonFinite,
     /// Largest channels × samples accepted.
@@ -48,6 +50,7 @@ impl LoadOptions {
     pub fn new(sample_rate_hz: Option<f64>, max_values: usize) -> LoadOptions {
         LoadOptions {
             sample_rate_hz,
+            fallback_rate_hz: None,
             non_finite: NonFinite::Reject,
             max_values,
             columns: ColumnChoice::Default,
@@ -56,6 +59,19 @@ impl LoadOptions {
             topics: TopicChoice::Default,
             sensor: Sensor::Gyro,
             with_accelerometers: false,
+        }
+    }
+
+    /// With `drop`, rows holding NaN or infinity and samples whose time does not increase
+    /// left out (and listed); without, refused.
+    pub fn dropping_rows(self, drop: bool) -> LoadOptions {
+        if !drop {
+            return self;
+        }
+        LoadOptions {
+            non_finite: NonFinite::DropRows,
+            stamp_order: StampOrder::DropRows,
+            ..self
         }
     }
 }
@@ -125,56 +141,131 @@ pub enum LoadError {
     Binary(BinLogError),
 }
 
-/// Why [`load_npy_from`] or [`load_csv_from`] failed: the file or its reader.
+impl LoadError {
+    /// Whether the file stores no time and no rate was given: the refusal a rate mends.
+    pub fn wants_rate(&self) -> bool {
+        matches!(self, LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
+    }
+}
+
+/// Why [`read`] failed: the file or its source.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadFromError {
     /// The file was read and refused (as [`load`] refuses its bytes).
     #[error(transparent)]
     Load(LoadError),
-    /// The reader failed.
+    /// The source failed.
     #[error(transparent)]
     Io(io::Error),
 }
 
-/// Reads `bytes` as `.npy` or CSV (see the module docs).
-pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    if binlog::detect(bytes).is_some() {
-        let log = binlog::read(bytes, &binary_options(opts)).map_err(LoadError::Binary)?;
-        return log_loaded(log, opts);
+/// A file [`read`] reads: its bytes from the start as often as asked ([`ByteSource`]), and
+/// its first bytes, to tell the format by.
+pub trait LogSource: ByteSource {
+    /// The first `n` bytes (fewer if the file is shorter).
+    ///
+    /// # Errors
+    /// The source's own.
+    fn head(&mut self, n: usize) -> io::Result<Vec<u8>> {
+        let mut head = Vec::with_capacity(n);
+        self.open()?.take(n as u64).read_to_end(&mut head)?;
+        Ok(head)
     }
-    if bytes.starts_with(npy::MAGIC) {
-        let rate = opts.sample_rate_hz.ok_or(LoadError::NoRate)?;
-        let record = npy::read(bytes, rate, opts.max_values).map_err(LoadError::Npy)?;
-        return npy_loaded(record, opts);
-    }
-    let text = core::str::from_utf8(bytes).map_err(|e| LoadError::NotText {
-        offset: e.valid_up_to(),
-    })?;
-    let d = csv::read(text, &csv_options(opts)).map_err(LoadError::Csv)?;
-    Ok(csv_loaded(d))
 }
 
-/// [`load`] of a CSV from a [`ByteSource`] (e.g. a file read a piece at a time, never
-/// whole): the same record and the same errors as `load` of the same bytes, invalid UTF-8
-/// as [`LoadError::NotText`] and the source's own failures as [`LoadFromError::Io`].
+impl LogSource for &[u8] {}
+
+/// What a file is, by its first [`HEAD_LEN`] bytes.
+#[derive(Clone, Copy)]
+enum Kind {
+    Binary,
+    Npy,
+    Csv,
+}
+
+const HEAD_LEN: usize = if binlog::DETECT_LEN > npy::MAGIC.len() {
+    binlog::DETECT_LEN
+} else {
+    npy::MAGIC.len()
+};
+
+fn sniff(head: &[u8]) -> Kind {
+    if binlog::detect(head).is_some() {
+        Kind::Binary
+    } else if head.starts_with(npy::MAGIC) {
+        Kind::Npy
+    } else {
+        Kind::Csv
+    }
+}
+
+/// Reads the file in `source` (see the module docs), a piece at a time: a CSV three times
+/// (the first lines, the records counted, then the rows parsed), an `.npy` file or a binary
+/// log once. A file that stores no time is read at [`LoadOptions::sample_rate_hz`], else
+/// once more at [`LoadOptions::fallback_rate_hz`].
 ///
 /// # Errors
-/// As [`load`] for CSV text, or the source's.
-pub fn load_csv_from<S: ByteSource>(
+/// The file's refusal ([`LoadError`]; [`LoadError::wants_rate`] where a rate would mend
+/// it), or the source's.
+pub fn read<S: LogSource>(source: &mut S, opts: &LoadOptions) -> Result<Loaded, LoadFromError> {
+    let kind = sniff(&source.head(HEAD_LEN).map_err(LoadFromError::Io)?);
+    match (read_as(kind, source, opts), opts.fallback_rate_hz) {
+        (Err(LoadFromError::Load(e)), Some(rate)) if e.wants_rate() => {
+            let opts = LoadOptions {
+                sample_rate_hz: Some(rate),
+                ..opts.clone()
+            };
+            read_as(kind, source, &opts)
+        }
+        (result, _) => result,
+    }
+}
+
+/// [`read`] of a file's bytes.
+pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
+    read(&mut &bytes[..], opts).map_err(|e| match e {
+        LoadFromError::Load(e) => e,
+        LoadFromError::Io(e) => unreachable!("reading a byte slice failed: {e}"),
+    })
+}
+
+fn read_as<S: LogSource>(
+    kind: Kind,
     source: &mut S,
     opts: &LoadOptions,
 ) -> Result<Loaded, LoadFromError> {
-    csv::read_source(source, &csv_options(opts))
-        .map(csv_loaded)
-        .map_err(csv_error)
+    let load = LoadFromError::Load;
+    match kind {
+        Kind::Binary => {
+            let reader = source.open().map_err(LoadFromError::Io)?;
+            let log = binlog::read_from(reader, &binary_options(opts)).map_err(|e| match e {
+                binlog::ReadFromError::Log(e) => load(LoadError::Binary(e)),
+                binlog::ReadFromError::Io(e) => LoadFromError::Io(e),
+            })?;
+            log_loaded(log, opts).map_err(load)
+        }
+        Kind::Npy => {
+            let rate = opts.sample_rate_hz.ok_or(load(LoadError::NoRate))?;
+            let mut reader = source.open().map_err(LoadFromError::Io)?;
+            let record =
+                npy::read_from(&mut reader, rate, opts.max_values).map_err(|e| match e {
+                    ReadFromError::Npy(e) => load(LoadError::Npy(e)),
+                    ReadFromError::Io(e) => LoadFromError::Io(e),
+                })?;
+            npy_loaded(record, opts).map_err(load)
+        }
+        Kind::Csv => csv::read_source(source, &csv_options(opts))
+            .map(csv_loaded)
+            .map_err(csv_error),
+    }
 }
 
-/// The channels of a CSV in `source` as [`load_csv_from`] with `opts` would list them in
+/// The channels of a CSV in `source` as [`read`] with `opts` would list them in
 /// [`Loaded::report`] (the chosen ones marked; no rates), from its first lines only: for a
 /// list to choose from when the read fails further on.
 ///
 /// # Errors
-/// As [`load_csv_from`], where those first lines give no channels to choose from.
+/// As [`read`], where those first lines give no channels to choose from.
 pub fn csv_channels_from<S: ByteSource>(
     source: &mut S,
     opts: &LoadOptions,
@@ -190,43 +281,6 @@ fn csv_error(e: csv::ReadError) -> LoadFromError {
         }
         csv::ReadError::Source(csv::SourceError::Io(e)) => LoadFromError::Io(e),
     }
-}
-
-/// [`load`] of an `.npy` file from `reader` (e.g. a file read a piece at a time, never
-/// whole; see [`npy::read_from`]): the same record and the same errors as `load` of bytes
-/// that start with the `.npy` magic number, [`LoadError::NoRate`] before anything is read,
-/// and the reader's own failures as [`LoadFromError::Io`]. It does not fall back to CSV: a
-/// reader that is not `.npy` is refused as `load` refuses a cut `.npy` file.
-///
-/// # Errors
-/// As [`load`] for an `.npy` file, or the reader's.
-pub fn load_npy_from<R: Read + ?Sized>(
-    reader: &mut R,
-    opts: &LoadOptions,
-) -> Result<Loaded, LoadFromError> {
-    let rate = opts
-        .sample_rate_hz
-        .ok_or(LoadFromError::Load(LoadError::NoRate))?;
-    let record = npy::read_from(reader, rate, opts.max_values).map_err(|e| match e {
-        ReadFromError::Npy(e) => LoadFromError::Load(LoadError::Npy(e)),
-        ReadFromError::Io(e) => LoadFromError::Io(e),
-    })?;
-    npy_loaded(record, opts).map_err(LoadFromError::Load)
-}
-
-/// [`load`] of a ROS 2 MCAP, ROS 1 bag or PX4 ULog from `reader` (from the file's start),
-/// read a piece at a time (see [`binlog`]): the same record and errors as `load` of the same
-/// bytes, and the reader's own failures as [`LoadFromError::Io`]. Tell the format first with
-/// [`binlog::detect`] on the first [`binlog::DETECT_LEN`] bytes.
-///
-/// # Errors
-/// As [`load`] for these formats, or the reader's.
-pub fn load_binary_from<R: Read>(reader: R, opts: &LoadOptions) -> Result<Loaded, LoadFromError> {
-    let log = binlog::read_from(reader, &binary_options(opts)).map_err(|e| match e {
-        binlog::ReadFromError::Log(e) => LoadFromError::Load(LoadError::Binary(e)),
-        binlog::ReadFromError::Io(e) => LoadFromError::Io(e),
-    })?;
-    log_loaded(log, opts).map_err(LoadFromError::Load)
 }
 
 fn binary_options(opts: &LoadOptions) -> BinOptions {
@@ -414,26 +468,23 @@ mod tests {
         }
         assert_eq!(load(&npy, &opts(None)).unwrap_err(), LoadError::NoRate);
         assert_eq!(load(&npy, &opts(Some(5.0))).unwrap().format, "npy");
-        // From a reader, the same (and the rate is missed before anything is read).
-        let streamed = |bytes: &[u8], rate| match load_npy_from(&mut &bytes[..], &opts(rate)) {
-            Ok(l) => Ok(l),
-            Err(LoadFromError::Load(e)) => Err(e),
-            Err(LoadFromError::Io(e)) => panic!("{e}"),
+        // A file that stores no time takes the fallback rate; a given rate or a time column
+        // comes first.
+        let fallback = |rate| LoadOptions {
+            fallback_rate_hz: Some(7.0),
+            ..opts(rate)
         };
-        assert_eq!(streamed(&npy, None), load(&npy, &opts(None)));
-        assert_eq!(streamed(b"", None), Err(LoadError::NoRate));
-        assert_eq!(streamed(&npy, Some(5.0)), load(&npy, &opts(Some(5.0))));
-        for cut in 0..npy.len() {
-            let bytes = &npy[..cut];
-            if bytes.starts_with(b"\x93NUMPY") {
-                assert_eq!(streamed(bytes, Some(5.0)), load(bytes, &opts(Some(5.0))));
-            } else {
-                assert!(matches!(
-                    streamed(bytes, Some(5.0)),
-                    Err(LoadError::Npy(NpyError::Header(_)))
-                ));
-            }
-        }
+        let rate_of =
+            |bytes: &[u8], o: &LoadOptions| load(bytes, o).unwrap().record.sample_rate_hz();
+        assert_eq!(rate_of(&npy, &fallback(None)), 7.0);
+        assert_eq!(rate_of(&npy, &fallback(Some(5.0))), 5.0);
+        assert_eq!(rate_of(b"a\n1\n2\n", &fallback(None)), 7.0);
+        assert_eq!(rate_of(b"time_s,a\n0,1\n0.5,2\n", &fallback(None)), 2.0);
+        assert!(load(b"a\n1\n2\n", &opts(None)).unwrap_err().wants_rate());
+        assert!(load(&npy, &opts(None)).unwrap_err().wants_rate());
+        assert!(!load(&npy[..npy.len() - 1], &opts(Some(5.0)))
+            .unwrap_err()
+            .wants_rate());
         assert_eq!(
             load(b"a\n\xff\xfe\n", &opts(Some(1.0))).unwrap_err(),
             LoadError::NotText { offset: 2 }

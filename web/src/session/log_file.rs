@@ -3,6 +3,7 @@
 //! units it offers.
 
 use gyroarray::analysis::run::{self, ModelChoice};
+use gyroarray::io::input::{self, LoadFromError, LogSource};
 use gyroarray::model::PAGE_MAX_RECORD_VALUES;
 use wasm_bindgen::prelude::*;
 
@@ -53,25 +54,7 @@ struct DataOptions {
 /// what it had.
 #[wasm_bindgen(js_name = analyseData)]
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
-    use gyroarray::io::input::load;
-    let o = data_options(options)?;
-    let opts = load_options(&o)?;
-    let mut loaded = match load(bytes, &opts) {
-        Ok(loaded) => loaded,
-        Err(e) => {
-            let csv = gyroarray::io::binlog::detect(bytes).is_none()
-                && !bytes.starts_with(gyroarray::io::npy::MAGIC);
-            let found = || {
-                csv.then(|| gyroarray::io::input::csv_channels_from(&mut &bytes[..], &opts).ok())
-                    .flatten()
-            };
-            return refused(&e, found);
-        }
-    };
-    let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
-        load(bytes, a).map_err(|e| e.to_string())
-    });
-    analysed(&o, &loaded, accels)
+    analyse_source(&mut &bytes[..], options, || ())
 }
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
@@ -87,46 +70,29 @@ pub fn analyse_file(
     options: &str,
     progress: Option<js_sys::Function>,
 ) -> Result<String, JsError> {
-    use crate::file_source::JsFile;
-    use gyroarray::io::binlog;
-    use gyroarray::io::input::{load_binary_from, load_csv_from, load_npy_from, LoadFromError};
-    use gyroarray::io::npy;
+    let file = crate::file_source::JsFile::new(read, size as usize, progress);
+    analyse_source(&mut &file, options, || file.report("analysing", None))
+}
+
+/// [`analyse_data`] of the file in `source`; `on_read` is called once the record is read.
+fn analyse_source<S: LogSource>(
+    source: &mut S,
+    options: &str,
+    on_read: impl FnOnce(),
+) -> Result<String, JsError> {
     let o = data_options(options)?;
     let opts = load_options(&o)?;
-    let file = JsFile::new(read, size as usize, progress);
-    let head = file
-        .head(binlog::DETECT_LEN.max(npy::MAGIC.len()))
-        .map_err(js)?;
-    let binary = binlog::detect(&head).is_some();
-    let npy = head.starts_with(npy::MAGIC);
-    let load_with = |opts: &gyroarray::io::input::LoadOptions| {
-        if binary {
-            load_binary_from(file.reader(), opts)
-        } else if npy {
-            load_npy_from(&mut file.reader(), opts)
-        } else {
-            load_csv_from(&mut &file, opts)
-        }
-    };
-    let mut loaded = match load_with(&opts) {
+    let mut loaded = match input::read(source, &opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
-            let found = || {
-                (!binary && !npy)
-                    .then(|| gyroarray::io::input::csv_channels_from(&mut &file, &opts).ok())
-                    .flatten()
-            };
-            return refused(&e, found);
+            return refused(&e, || input::csv_channels_from(source, &opts).ok())
         }
         Err(LoadFromError::Io(e)) => return Err(js(e)),
     };
     let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
-        load_with(a).map_err(|e| match e {
-            LoadFromError::Load(e) => e.to_string(),
-            LoadFromError::Io(e) => e.to_string(),
-        })
+        input::read(source, a).map_err(|e| e.to_string())
     });
-    file.report("analysing", None);
+    on_read();
     analysed(&o, &loaded, accels)
 }
 
@@ -134,31 +100,17 @@ fn data_options(options: &str) -> Result<DataOptions, JsError> {
     serde_json::from_str(options).map_err(|e| JsError::new(&format!("data options: {e}")))
 }
 
-fn load_options(o: &DataOptions) -> Result<gyroarray::io::input::LoadOptions, JsError> {
-    use gyroarray::io::assemble::StampOrder;
-    use gyroarray::io::binlog::TopicChoice;
-    use gyroarray::io::csv::NonFinite;
-    use gyroarray::io::input::LoadOptions;
-    Ok(LoadOptions {
-        non_finite: if o.drop_rows {
-            NonFinite::DropRows
-        } else {
-            NonFinite::Reject
-        },
-        stamp_order: if o.drop_rows {
-            StampOrder::DropRows
-        } else {
-            StampOrder::Refuse
-        },
+fn load_options(o: &DataOptions) -> Result<input::LoadOptions, JsError> {
+    Ok(input::LoadOptions {
         columns: o.columns.parse().map_err(|e: String| JsError::new(&e))?,
         units: match o.units.trim() {
             "" => None,
             u => Some(u.parse().map_err(|e: String| JsError::new(&e))?),
         },
-        topics: TopicChoice::from_list(&o.topics),
+        topics: gyroarray::io::binlog::TopicChoice::from_list(&o.topics),
         // The passport's accelerometer channels, from the same pass over a CSV.
         with_accelerometers: true,
-        ..LoadOptions::new(o.rate_hz, PAGE_MAX_RECORD_VALUES)
+        ..input::LoadOptions::new(o.rate_hz, PAGE_MAX_RECORD_VALUES).dropping_rows(o.drop_rows)
     })
 }
 
@@ -166,7 +118,7 @@ fn load_options(o: &DataOptions) -> Result<gyroarray::io::input::LoadOptions, Js
 /// accelerometer record, for the passport ([`crate::passport::accel_record`]).
 fn analysed(
     o: &DataOptions,
-    loaded: &gyroarray::io::input::Loaded,
+    loaded: &input::Loaded,
     accels: Result<Option<gyroarray::record::Record>, String>,
 ) -> Result<String, JsError> {
     let record = &loaded.record;
@@ -214,11 +166,11 @@ fn analysed(
 /// many values) and where `found()` gives the channels of a CSV's first lines, those with the
 /// error ([`not_analysed`]), else the error.
 fn refused(
-    e: &gyroarray::io::input::LoadError,
+    e: &input::LoadError,
     found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
 ) -> Result<String, JsError> {
     use gyroarray::io::csv::CsvError;
-    use gyroarray::io::input::LoadError;
+    use input::LoadError;
     if let Some(question) = topic_question(e) {
         return Ok(question);
     }
@@ -263,9 +215,9 @@ fn not_analysed(
 /// one is not there: JSON `{"choose_topics": {"message": the core's error, "topics": [{"name",
 /// "messages"}…]}}` (`messages` null where the error does not count them), so the page can
 /// list the topics to tick instead of ending at the error. `None` for every other error.
-fn topic_question(e: &gyroarray::io::input::LoadError) -> Option<String> {
+fn topic_question(e: &input::LoadError) -> Option<String> {
     use gyroarray::io::binlog::BinLogError;
-    use gyroarray::io::input::LoadError;
+    use input::LoadError;
     let topics: Vec<serde_json::Value> = match e {
         LoadError::Binary(BinLogError::SeveralTopics { topics, .. }) => topics
             .iter()
