@@ -9,6 +9,7 @@
 //! page's build (`make wasm`) leaves it out, the test run's (`make wasm-test`) has it.
 
 pub mod charts;
+pub mod data_options;
 pub mod spec;
 pub mod views;
 

@@ -1,44 +1,14 @@
-//! The user's log file: how the page reads it (`DataOptions`), its analysis (`analyseData`,
+//! The user's log file: its analysis (`analyseData`,
 //! `analyseFile`), what the page is told when it must choose topics or channels, and the
 //! units it offers.
 
 use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::io::input::{self, LoadFromError, LogSource};
-use gyroarray::model::PAGE_MAX_RECORD_VALUES;
 use wasm_bindgen::prelude::*;
 
 use super::js;
+use crate::data_options::DataOptions;
 use crate::views;
-
-/// How the page reads a file: `analyseData`'s options, as JSON.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DataOptions {
-    /// The file's name (for the summary).
-    name: String,
-    /// Sample rate (Hz) for a file without time stamps.
-    rate_hz: Option<f64>,
-    /// Leave out rows with NaN or infinity and rows whose time does not increase.
-    drop_rows: bool,
-    /// √q_ω of the identified model's filter, °/h/√s.
-    sqrt_q_omega: f64,
-    /// The channels: names or 1-based numbers, comma-separated; empty: the default.
-    columns: String,
-    /// Their unit (`deg/s`, `rad/s`, `mdps`); empty: as the file says.
-    units: String,
-    /// RRW (°/h^1.5) for gyros whose RRW the log does not resolve.
-    typed_rrw: Option<f64>,
-    /// ROS bags and MCAP: the IMU topics, comma-separated; ULog: the groups; empty (or
-    /// absent): the file's default.
-    #[serde(default)]
-    topics: String,
-    /// Fit the noise terms only to the Allan points with τ ≥ this (s).
-    #[serde(default)]
-    tau_min: Option<f64>,
-    /// Fit them only to the points with τ ≤ this (s).
-    #[serde(default)]
-    tau_max: Option<f64>,
-}
 
 /// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, ROS bag or ULog), then analyses it
 /// like a simulated run, with `options` as JSON (`DataOptions`: `name`, `rate_hz`,
@@ -80,8 +50,8 @@ fn analyse_source<S: LogSource>(
     options: &str,
     on_read: impl FnOnce(),
 ) -> Result<String, JsError> {
-    let o = data_options(options)?;
-    let opts = load_options(&o)?;
+    let o = DataOptions::from_json(options).map_err(|e| JsError::new(&e))?;
+    let opts = o.load_options().map_err(|e| JsError::new(&e))?;
     let mut loaded = match input::read(source, &opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
@@ -94,24 +64,6 @@ fn analyse_source<S: LogSource>(
     });
     on_read();
     analysed(&o, &loaded, accels)
-}
-
-fn data_options(options: &str) -> Result<DataOptions, JsError> {
-    serde_json::from_str(options).map_err(|e| JsError::new(&format!("data options: {e}")))
-}
-
-fn load_options(o: &DataOptions) -> Result<input::LoadOptions, JsError> {
-    Ok(input::LoadOptions {
-        columns: o.columns.parse().map_err(|e: String| JsError::new(&e))?,
-        units: match o.units.trim() {
-            "" => None,
-            u => Some(u.parse().map_err(|e: String| JsError::new(&e))?),
-        },
-        topics: gyroarray::io::binlog::TopicChoice::from_list(&o.topics),
-        // The passport's accelerometer channels, from the same pass over a CSV.
-        with_accelerometers: true,
-        ..input::LoadOptions::new(o.rate_hz, PAGE_MAX_RECORD_VALUES).dropping_rows(o.drop_rows)
-    })
 }
 
 /// The analysis of a loaded file, as [`analyse_data`] returns it; `accels` is the file's
