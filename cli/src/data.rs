@@ -251,6 +251,85 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
+    /// Every fixture (CSV variants, EuRoC, `.npy`, ROS 1 bags, MCAP plain, zstd and lz4,
+    /// ULog; their notes and expected outputs as files that are no log) and every refused case
+    /// of the corpus, with and without a rate or a topic: the CLI's read and the page's (its options
+    /// through `gyroarray_web::data_options` into the same reader) give the same record and
+    /// report, or the same error.
+    #[test]
+    fn the_cli_and_the_page_read_every_file_alike() {
+        use gyroarray_web::data_options::DataOptions;
+        let dir = std::env::temp_dir().join(format!("gyroarray-alike-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures");
+        let mut files: Vec<(String, Vec<u8>)> = ["logs", "npy"]
+            .iter()
+            .flat_map(|d| std::fs::read_dir(fixtures.join(d)).unwrap())
+            .map(|e| e.unwrap().path())
+            .map(|p| {
+                (
+                    p.file_name().unwrap().to_string_lossy().into(),
+                    std::fs::read(&p).unwrap(),
+                )
+            })
+            .collect();
+        files.extend(
+            gyroarray_tests::bad_inputs::REFUSED
+                .iter()
+                .map(|&(what, bytes, _, _)| (what.to_string(), bytes.to_vec())),
+        );
+        let (mut read, mut refused) = (std::collections::BTreeSet::new(), 0);
+        for (i, (what, bytes)) in files.iter().enumerate() {
+            let path = dir.join(format!("file{i}"));
+            std::fs::write(&path, bytes).unwrap();
+            for (rate, topic) in [(None, ""), (Some(200.0), ""), (None, "/imu0")] {
+                let args = ReadArgs {
+                    topic: Some(topic.into()).filter(|t: &String| !t.is_empty()),
+                    ..ReadArgs::default()
+                };
+                let cli = load_quietly(&path, rate, None, &args);
+                let options = json!({"name": what, "rate_hz": rate, "drop_rows": false,
+                    "sqrt_q_omega": 1.0, "columns": "", "units": "", "typed_rrw": null,
+                    "topics": topic});
+                let opts = DataOptions::from_json(&options.to_string())
+                    .and_then(|o| o.load_options())
+                    .unwrap();
+                match (cli, input::read(&mut &bytes[..], &opts)) {
+                    (Ok(c), Ok(p)) => {
+                        assert_eq!((c.record, c.report), (p.record, p.report), "{what}");
+                        read.insert(what.as_str());
+                    }
+                    (Err(c), Err(p)) => {
+                        assert_eq!(c, message(&path, &p), "{what}");
+                        refused += 1;
+                    }
+                    (c, p) => panic!(
+                        "{what}, rate {rate:?}, topic {topic:?}: the CLI {:?}, the page {:?}",
+                        c.map(|d| d.report.lines()),
+                        p.map(|l| l.report.lines())
+                    ),
+                }
+            }
+        }
+        let formats = [
+            "euroc_imu0.csv",
+            "pandas_quoted.csv",
+            "numpy_savetxt.txt",
+            "c_order_5x3.npy",
+            "rosbags_ros1_static.bag",
+            "rosbags_ros2_static_two_imus.mcap",
+            "px4_sample_log_small.ulg",
+        ];
+        for f in formats {
+            assert!(read.contains(f), "{f} was not read; read: {read:?}");
+        }
+        assert!(
+            refused > gyroarray_tests::bad_inputs::REFUSED.len(),
+            "{refused} refused"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
     /// An `.npy` file (version 1.0, dict padded as NumPy pads it) of `values` in file order.
     fn npy(descr: &str, fortran: bool, shape: &str, values: &[f64]) -> Vec<u8> {
         let order = if fortran { "True" } else { "False" };
