@@ -1,43 +1,14 @@
-//! The user's log file: how the page reads it (`DataOptions`), its analysis (`analyseData`,
+//! The user's log file: its analysis (`analyseData`,
 //! `analyseFile`), what the page is told when it must choose topics or channels, and the
 //! units it offers.
 
 use gyroarray::analysis::run::{self, ModelChoice};
-use gyroarray::model::PAGE_MAX_RECORD_VALUES;
+use gyroarray::io::input::{self, LoadFromError, LogSource};
 use wasm_bindgen::prelude::*;
 
 use super::js;
+use crate::data_options::DataOptions;
 use crate::views;
-
-/// How the page reads a file: `analyseData`'s options, as JSON.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DataOptions {
-    /// The file's name (for the summary).
-    name: String,
-    /// Sample rate (Hz) for a file without time stamps.
-    rate_hz: Option<f64>,
-    /// Leave out rows with NaN or infinity and rows whose time does not increase.
-    drop_rows: bool,
-    /// √q_ω of the identified model's filter, °/h/√s.
-    sqrt_q_omega: f64,
-    /// The channels: names or 1-based numbers, comma-separated; empty: the default.
-    columns: String,
-    /// Their unit (`deg/s`, `rad/s`, `mdps`); empty: as the file says.
-    units: String,
-    /// RRW (°/h^1.5) for gyros whose RRW the log does not resolve.
-    typed_rrw: Option<f64>,
-    /// ROS bags and MCAP: the IMU topics, comma-separated; ULog: the groups; empty (or
-    /// absent): the file's default.
-    #[serde(default)]
-    topics: String,
-    /// Fit the noise terms only to the Allan points with τ ≥ this (s).
-    #[serde(default)]
-    tau_min: Option<f64>,
-    /// Fit them only to the points with τ ≤ this (s).
-    #[serde(default)]
-    tau_max: Option<f64>,
-}
 
 /// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, ROS bag or ULog), then analyses it
 /// like a simulated run, with `options` as JSON (`DataOptions`: `name`, `rate_hz`,
@@ -53,25 +24,7 @@ struct DataOptions {
 /// what it had.
 #[wasm_bindgen(js_name = analyseData)]
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
-    use gyroarray::io::input::load;
-    let o = data_options(options)?;
-    let opts = load_options(&o)?;
-    let mut loaded = match load(bytes, &opts) {
-        Ok(loaded) => loaded,
-        Err(e) => {
-            let csv = gyroarray::io::binlog::detect(bytes).is_none()
-                && !bytes.starts_with(gyroarray::io::npy::MAGIC);
-            let found = || {
-                csv.then(|| gyroarray::io::input::csv_channels_from(&mut &bytes[..], &opts).ok())
-                    .flatten()
-            };
-            return refused(&e, found);
-        }
-    };
-    let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
-        load(bytes, a).map_err(|e| e.to_string())
-    });
-    analysed(&o, &loaded, accels)
+    analyse_source(&mut &bytes[..], options, || ())
 }
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
@@ -87,86 +40,37 @@ pub fn analyse_file(
     options: &str,
     progress: Option<js_sys::Function>,
 ) -> Result<String, JsError> {
-    use crate::file_source::JsFile;
-    use gyroarray::io::binlog;
-    use gyroarray::io::input::{load_binary_from, load_csv_from, load_npy_from, LoadFromError};
-    use gyroarray::io::npy;
-    let o = data_options(options)?;
-    let opts = load_options(&o)?;
-    let file = JsFile::new(read, size as usize, progress);
-    let head = file
-        .head(binlog::DETECT_LEN.max(npy::MAGIC.len()))
-        .map_err(js)?;
-    let binary = binlog::detect(&head).is_some();
-    let npy = head.starts_with(npy::MAGIC);
-    let load_with = |opts: &gyroarray::io::input::LoadOptions| {
-        if binary {
-            load_binary_from(file.reader(), opts)
-        } else if npy {
-            load_npy_from(&mut file.reader(), opts)
-        } else {
-            load_csv_from(&mut &file, opts)
-        }
-    };
-    let mut loaded = match load_with(&opts) {
+    let file = crate::file_source::JsFile::new(read, size as usize, progress);
+    analyse_source(&mut &file, options, || file.report("analysing", None))
+}
+
+/// [`analyse_data`] of the file in `source`; `on_read` is called once the record is read.
+fn analyse_source<S: LogSource>(
+    source: &mut S,
+    options: &str,
+    on_read: impl FnOnce(),
+) -> Result<String, JsError> {
+    let o = DataOptions::from_json(options).map_err(|e| JsError::new(&e))?;
+    let opts = o.load_options().map_err(|e| JsError::new(&e))?;
+    let mut loaded = match input::read(source, &opts) {
         Ok(loaded) => loaded,
         Err(LoadFromError::Load(e)) => {
-            let found = || {
-                (!binary && !npy)
-                    .then(|| gyroarray::io::input::csv_channels_from(&mut &file, &opts).ok())
-                    .flatten()
-            };
-            return refused(&e, found);
+            return refused(&e, || input::csv_channels_from(source, &opts).ok())
         }
         Err(LoadFromError::Io(e)) => return Err(js(e)),
     };
     let accels = crate::passport::accel_record(&mut loaded, &opts, |a| {
-        load_with(a).map_err(|e| match e {
-            LoadFromError::Load(e) => e.to_string(),
-            LoadFromError::Io(e) => e.to_string(),
-        })
+        input::read(source, a).map_err(|e| e.to_string())
     });
-    file.report("analysing", None);
+    on_read();
     analysed(&o, &loaded, accels)
-}
-
-fn data_options(options: &str) -> Result<DataOptions, JsError> {
-    serde_json::from_str(options).map_err(|e| JsError::new(&format!("data options: {e}")))
-}
-
-fn load_options(o: &DataOptions) -> Result<gyroarray::io::input::LoadOptions, JsError> {
-    use gyroarray::io::assemble::StampOrder;
-    use gyroarray::io::binlog::TopicChoice;
-    use gyroarray::io::csv::NonFinite;
-    use gyroarray::io::input::LoadOptions;
-    Ok(LoadOptions {
-        non_finite: if o.drop_rows {
-            NonFinite::DropRows
-        } else {
-            NonFinite::Reject
-        },
-        stamp_order: if o.drop_rows {
-            StampOrder::DropRows
-        } else {
-            StampOrder::Refuse
-        },
-        columns: o.columns.parse().map_err(|e: String| JsError::new(&e))?,
-        units: match o.units.trim() {
-            "" => None,
-            u => Some(u.parse().map_err(|e: String| JsError::new(&e))?),
-        },
-        topics: TopicChoice::from_list(&o.topics),
-        // The passport's accelerometer channels, from the same pass over a CSV.
-        with_accelerometers: true,
-        ..LoadOptions::new(o.rate_hz, PAGE_MAX_RECORD_VALUES)
-    })
 }
 
 /// The analysis of a loaded file, as [`analyse_data`] returns it; `accels` is the file's
 /// accelerometer record, for the passport ([`crate::passport::accel_record`]).
 fn analysed(
     o: &DataOptions,
-    loaded: &gyroarray::io::input::Loaded,
+    loaded: &input::Loaded,
     accels: Result<Option<gyroarray::record::Record>, String>,
 ) -> Result<String, JsError> {
     let record = &loaded.record;
@@ -214,11 +118,11 @@ fn analysed(
 /// many values) and where `found()` gives the channels of a CSV's first lines, those with the
 /// error ([`not_analysed`]), else the error.
 fn refused(
-    e: &gyroarray::io::input::LoadError,
+    e: &input::LoadError,
     found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
 ) -> Result<String, JsError> {
     use gyroarray::io::csv::CsvError;
-    use gyroarray::io::input::LoadError;
+    use input::LoadError;
     if let Some(question) = topic_question(e) {
         return Ok(question);
     }
@@ -263,9 +167,9 @@ fn not_analysed(
 /// one is not there: JSON `{"choose_topics": {"message": the core's error, "topics": [{"name",
 /// "messages"}…]}}` (`messages` null where the error does not count them), so the page can
 /// list the topics to tick instead of ending at the error. `None` for every other error.
-fn topic_question(e: &gyroarray::io::input::LoadError) -> Option<String> {
+fn topic_question(e: &input::LoadError) -> Option<String> {
     use gyroarray::io::binlog::BinLogError;
-    use gyroarray::io::input::LoadError;
+    use input::LoadError;
     let topics: Vec<serde_json::Value> = match e {
         LoadError::Binary(BinLogError::SeveralTopics { topics, .. }) => topics
             .iter()
