@@ -6,13 +6,13 @@ use plotters_svg::SVGBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::spec::{render, ChartSpec};
+use crate::charts::{render, ChartSpec};
 
 fn parse(spec_json: &str) -> Result<ChartSpec, JsError> {
     serde_json::from_str(spec_json).map_err(|e| JsError::new(&format!("chart spec: {e}")))
 }
 
-/// Draws a chart spec (JSON, see `spec::ChartSpec`) on `canvas`.
+/// Draws a chart spec (JSON, see `charts::ChartSpec`) on `canvas`.
 #[wasm_bindgen(js_name = drawChart)]
 pub fn draw_chart(canvas: HtmlCanvasElement, spec_json: &str) -> Result<(), JsError> {
     let spec = parse(spec_json)?;

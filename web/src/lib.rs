@@ -9,7 +9,6 @@
 //! page's build (`make wasm`) leaves it out, the test run's (`make wasm-test`) has it.
 
 pub mod charts;
-pub mod spec;
 pub mod views;
 
 #[cfg(target_arch = "wasm32")]

@@ -112,7 +112,7 @@ fn every_check_has_a_wasm_test() {
 /// usize there, so the parts are cut in u64 (checked against u128 arithmetic).
 #[wasm_bindgen_test]
 fn envelope_of_a_long_series() {
-    use gyroarray_web::spec::{envelope, part_edge};
+    use gyroarray_web::charts::timeseries::{envelope, part_edge};
     use gyroarray_web::views::ENVELOPE_BUCKETS;
     let len = 3_000_000usize;
     for b in [1, 1000, ENVELOPE_BUCKETS - 1, ENVELOPE_BUCKETS] {

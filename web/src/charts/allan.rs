@@ -1,5 +1,5 @@
 //! Log–log Allan deviation curves (paper, Figures 9 and 13), with optional confidence bands,
-//! slope guide lines (−½ for angle random walk, +½ for rate random walk) and read-out markers.
+//! and slope guide lines (−½ for angle random walk, +½ for rate random walk).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -9,36 +9,41 @@ use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, Chart, LegendEntry, Panel};
 use super::style::{self, LineLook, Role};
 use super::{check_same_len, ChartError};
-
-/// Lower and upper confidence limits, one per τ of the curve, in the chart's unit.
-#[derive(Debug, Clone, Copy)]
-pub struct Band<'a> {
-    /// Lower limit at each τ.
-    pub lo: &'a [f64],
-    /// Upper limit at each τ.
-    pub hi: &'a [f64],
-}
+use serde::{Deserialize, Serialize};
 
 /// One Allan deviation curve.
-#[derive(Debug, Clone, Copy)]
-pub struct AllanCurve<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AllanCurve {
     /// Legend text (empty: no legend entry).
-    pub label: &'a str,
+    pub label: String,
     /// What the curve is, which fixes its colour and line.
     pub role: Role,
     /// Cluster times τ in seconds.
-    pub tau_s: &'a [f64],
+    pub tau_s: Vec<f64>,
     /// Allan deviation at each τ, in the chart's unit.
-    pub adev: &'a [f64],
-    /// Confidence band, drawn as a translucent area.
-    pub band: Option<Band<'a>>,
-    /// Draw a dot at every (τ, σ) point.
-    pub show_points: bool,
+    pub adev: Vec<f64>,
+    /// Lower confidence limit at each τ (empty: no band), drawn with `hi` as a translucent
+    /// area.
+    #[serde(default)]
+    pub lo: Vec<f64>,
+    /// Upper confidence limit at each τ.
+    #[serde(default)]
+    pub hi: Vec<f64>,
+    /// Number of terms in each τ's sum (for exports; the chart does not draw it).
+    #[serde(default)]
+    pub n: Vec<usize>,
+}
+
+impl AllanCurve {
+    /// The confidence band (lower, upper), if the curve has one.
+    fn band(&self) -> Option<(&[f64], &[f64])> {
+        (!self.lo.is_empty()).then_some((&self.lo, &self.hi))
+    }
 }
 
 /// A straight guide line of log–log slope `slope` through (`tau_s`, `value`).
-#[derive(Debug, Clone, Copy)]
-pub struct SlopeGuide<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Guide {
     /// Log–log slope (−½ for ARW, +½ for RRW).
     pub slope: f64,
     /// τ of the point the line goes through, s.
@@ -46,55 +51,43 @@ pub struct SlopeGuide<'a> {
     /// Deviation there, in the chart's unit.
     pub value: f64,
     /// Text written at that point.
-    pub label: &'a str,
+    pub label: String,
 }
 
-impl SlopeGuide<'static> {
+impl Guide {
     /// The −½ slope of angle random walk through (τ, σ), e.g. the ARW read-out at τ = 1 s.
     pub fn arw(tau_s: f64, value: f64) -> Self {
-        SlopeGuide {
+        Guide {
             slope: -0.5,
             tau_s,
             value,
-            label: "−½ ARW",
+            label: "−½ ARW".into(),
         }
     }
 
     /// The +½ slope of rate random walk through (τ, σ), e.g. the RRW read-out at τ = 3 s.
     pub fn rrw(tau_s: f64, value: f64) -> Self {
-        SlopeGuide {
+        Guide {
             slope: 0.5,
             tau_s,
             value,
-            label: "+½ RRW",
+            label: "+½ RRW".into(),
         }
     }
 }
 
-/// A labelled point, e.g. the Allan minimum ("bias instability").
-#[derive(Debug, Clone, Copy)]
-pub struct Marker<'a> {
-    /// τ of the point, s.
-    pub tau_s: f64,
-    /// Deviation there, in the chart's unit.
-    pub value: f64,
-    /// Text written beside the point.
-    pub label: &'a str,
-}
-
 /// Everything the Allan chart shows.
-#[derive(Debug, Clone, Copy)]
-pub struct AllanChart<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AllanChart {
     /// Title above the plot (empty: none).
-    pub title: &'a str,
+    pub title: String,
     /// Unit of the deviations, shown in the y label, e.g. "°/h".
-    pub unit: &'a str,
+    pub unit: String,
     /// The curves, drawn in this order.
-    pub curves: &'a [AllanCurve<'a>],
+    pub curves: Vec<AllanCurve>,
     /// Slope guide lines.
-    pub guides: &'a [SlopeGuide<'a>],
-    /// Labelled points.
-    pub markers: &'a [Marker<'a>],
+    #[serde(default)]
+    pub guides: Vec<Guide>,
 }
 
 const GUIDE_LOOK: LineLook = LineLook {
@@ -106,63 +99,56 @@ const GUIDE_LOOK: LineLook = LineLook {
 /// Draws the Allan deviation chart.
 ///
 /// Points with τ ≤ 0, σ ≤ 0 or non-finite values are skipped (a line breaks there); a band
-/// is drawn where τ, lo and hi are all valid. Guides and markers with non-positive or
-/// non-finite coordinates are skipped. With no drawable curve point the frame and "no data"
-/// are drawn (guides and markers alone do not count as data).
+/// is drawn where τ, lo and hi are all valid. Guides with non-positive or non-finite
+/// coordinates are skipped. With no drawable curve point the frame and "no data" are drawn
+/// (guides alone do not count as data).
 ///
 /// # Errors
-/// [`ChartError::InvalidInput`] if a curve's `tau_s`, `adev`, `band.lo` and `band.hi` differ
-/// in length; [`ChartError::Backend`] if drawing fails.
+/// [`ChartError::InvalidInput`] if a curve's `tau_s`, `adev` and (with a band) `lo` and `hi`
+/// differ in length; [`ChartError::Backend`] if drawing fails.
 pub fn draw_allan<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &AllanChart<'_>,
+    chart: &AllanChart,
 ) -> Result<(), ChartError> {
-    for c in chart.curves {
-        check_same_len("Allan curve", c.label, c.tau_s.len(), c.adev.len())?;
-        if let Some(b) = c.band {
-            check_same_len("Allan band (lo)", c.label, c.tau_s.len(), b.lo.len())?;
-            check_same_len("Allan band (hi)", c.label, c.tau_s.len(), b.hi.len())?;
+    for c in &chart.curves {
+        check_same_len("Allan curve", &c.label, c.tau_s.len(), c.adev.len())?;
+        if let Some((lo, hi)) = c.band() {
+            check_same_len("Allan band (lo)", &c.label, c.tau_s.len(), lo.len())?;
+            check_same_len("Allan band (hi)", &c.label, c.tau_s.len(), hi.len())?;
         }
     }
-    let order = frame::draw_order(chart.curves, |c| c.role);
+    let order = frame::draw_order(&chart.curves, |c| c.role);
     let (mut xb, mut yb) = (Bounds::new(Scale::Log), Bounds::new(Scale::Log));
     let mut legend = Vec::new();
     for &i in &order {
         let c = &chart.curves[i];
         let mut any = false;
-        for (k, (&t, &s)) in c.tau_s.iter().zip(c.adev).enumerate() {
+        for (k, (&t, &s)) in c.tau_s.iter().zip(&c.adev).enumerate() {
             if Scale::Log.accepts(t) && Scale::Log.accepts(s) {
                 any = true;
                 xb.add(t);
                 yb.add(s);
             }
-            if let Some(b) = c.band {
+            if let Some((lo, hi)) = c.band() {
                 if Scale::Log.accepts(t) {
-                    yb.add(b.lo[k]);
-                    yb.add(b.hi[k]);
+                    yb.add(lo[k]);
+                    yb.add(hi[k]);
                 }
             }
         }
         if any && !c.label.is_empty() {
-            let mut entry = LegendEntry::new(c.label, style::look(c.role));
-            entry.marker = c.show_points;
-            legend.push(entry);
+            legend.push(LegendEntry::new(&c.label, style::look(c.role)));
         }
     }
     let empty = xb.get().is_none();
-    let anchors = chart
-        .guides
-        .iter()
-        .map(|g| (g.tau_s, g.value))
-        .chain(chart.markers.iter().map(|m| (m.tau_s, m.value)));
-    for (t, v) in anchors {
-        if Scale::Log.accepts(t) && Scale::Log.accepts(v) {
-            xb.add(t);
-            yb.add(v);
+    for g in &chart.guides {
+        if Scale::Log.accepts(g.tau_s) && Scale::Log.accepts(g.value) {
+            xb.add(g.tau_s);
+            yb.add(g.value);
         }
     }
     let panel = Panel {
-        title: chart.title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x: Axis::fit(&xb, 10),
@@ -178,22 +164,14 @@ pub fn draw_allan<DB: DrawingBackend>(
         }
         for &i in &order {
             let c = &chart.curves[i];
-            let look = style::look(c.role);
             let (x, y) = frame::axes(ctx);
             let pts = c.tau_s.iter().copied().zip(c.adev.iter().copied());
-            let runs = frame::runs(pts, &x, &y);
-            for run in &runs {
-                frame::draw_run(ctx, run, look)?;
-                if c.show_points {
-                    frame::draw_markers(ctx, run, look)?;
-                }
+            for run in &frame::runs(pts, &x, &y) {
+                frame::draw_run(ctx, run, style::look(c.role))?;
             }
         }
-        for g in chart.guides {
+        for g in &chart.guides {
             draw_guide(ctx, g)?;
-        }
-        for m in chart.markers {
-            draw_marker(ctx, m)?;
         }
         Ok(())
     })
@@ -202,11 +180,13 @@ pub fn draw_allan<DB: DrawingBackend>(
 /// The band as translucent polygons, one per run of valid points.
 fn draw_band<DB: DrawingBackend>(
     ctx: &mut Chart<'_, DB>,
-    c: &AllanCurve<'_>,
+    c: &AllanCurve,
 ) -> Result<(), ChartError> {
-    let Some(b) = c.band else { return Ok(()) };
+    let Some((lo, hi)) = c.band() else {
+        return Ok(());
+    };
     let valid = |k: usize| {
-        Scale::Log.accepts(c.tau_s[k]) && Scale::Log.accepts(b.lo[k]) && Scale::Log.accepts(b.hi[k])
+        Scale::Log.accepts(c.tau_s[k]) && Scale::Log.accepts(lo[k]) && Scale::Log.accepts(hi[k])
     };
     let fill = style::look(c.role).color.mix(style::BAND_OPACITY).filled();
     let mut k = 0;
@@ -219,18 +199,15 @@ fn draw_band<DB: DrawingBackend>(
         while k < c.tau_s.len() && valid(k) {
             k += 1;
         }
-        let upper = (start..k).map(|j| (c.tau_s[j], b.hi[j]));
-        let lower = (start..k).rev().map(|j| (c.tau_s[j], b.lo[j]));
+        let upper = (start..k).map(|j| (c.tau_s[j], hi[j]));
+        let lower = (start..k).rev().map(|j| (c.tau_s[j], lo[j]));
         let outline: Vec<(f64, f64)> = upper.chain(lower).collect();
         ctx.draw_series(std::iter::once(Polygon::new(outline, fill)))?;
     }
     Ok(())
 }
 
-fn draw_guide<DB: DrawingBackend>(
-    ctx: &mut Chart<'_, DB>,
-    g: &SlopeGuide<'_>,
-) -> Result<(), ChartError> {
+fn draw_guide<DB: DrawingBackend>(ctx: &mut Chart<'_, DB>, g: &Guide) -> Result<(), ChartError> {
     if !(Scale::Log.accepts(g.tau_s) && Scale::Log.accepts(g.value) && g.slope.is_finite()) {
         return Ok(());
     }
@@ -247,34 +224,11 @@ fn draw_guide<DB: DrawingBackend>(
     };
     frame::draw_note(
         ctx,
-        g.label,
+        &g.label,
         (g.tau_s, g.value),
         offset,
         Pos::new(h, VPos::Bottom),
         GUIDE_LOOK.color,
-    )
-}
-
-fn draw_marker<DB: DrawingBackend>(
-    ctx: &mut Chart<'_, DB>,
-    m: &Marker<'_>,
-) -> Result<(), ChartError> {
-    if !(Scale::Log.accepts(m.tau_s) && Scale::Log.accepts(m.value)) {
-        return Ok(());
-    }
-    let p = (m.tau_s, m.value);
-    ctx.draw_series(std::iter::once(Circle::new(
-        p,
-        5,
-        style::INK.stroke_width(2),
-    )))?;
-    frame::draw_note(
-        ctx,
-        m.label,
-        p,
-        (7, 6),
-        Pos::new(HPos::Left, VPos::Top),
-        style::INK,
     )
 }
 
@@ -297,49 +251,39 @@ mod tests {
         (tau, adev, lo, hi)
     }
 
+    fn curve(label: &str, role: Role, tau_s: &[f64], adev: &[f64]) -> AllanCurve {
+        AllanCurve {
+            label: label.into(),
+            role,
+            tau_s: tau_s.to_vec(),
+            adev: adev.to_vec(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            n: Vec::new(),
+        }
+    }
+
     #[test]
     fn draws_curves_bands_guides_and_labels() {
         let (tau, g, glo, ghi) = model(100.0, 20.0);
         let (_, kf, klo, khi) = model(25.0, 4.0);
-        let band = Band { lo: &klo, hi: &khi };
-        let curves = [
-            AllanCurve {
-                label: "virtual gyro (Kalman)",
-                role: Role::Kalman,
-                tau_s: &tau,
-                adev: &kf,
-                band: Some(band),
-                show_points: true,
-            },
-            AllanCurve {
-                label: "gyro 1",
-                role: Role::Gyro(0),
-                tau_s: &tau,
-                adev: &g,
-                band: Some(Band { lo: &glo, hi: &ghi }),
-                show_points: false,
-            },
-            AllanCurve {
-                label: "theory",
-                role: Role::Theory,
-                tau_s: &tau,
-                adev: &kf,
-                band: None,
-                show_points: false,
-            },
-        ];
-        let guides = [SlopeGuide::arw(1.0, 100.0), SlopeGuide::rrw(3.0, 20.0)];
-        let markers = [Marker {
-            tau_s: 10.0,
-            value: 20.0,
-            label: "minimum",
-        }];
         let chart = AllanChart {
-            title: "Allan deviation",
-            unit: "°/h",
-            curves: &curves,
-            guides: &guides,
-            markers: &markers,
+            title: "Allan deviation".into(),
+            unit: "°/h".into(),
+            curves: vec![
+                AllanCurve {
+                    lo: klo,
+                    hi: khi,
+                    ..curve("virtual gyro (Kalman)", Role::Kalman, &tau, &kf)
+                },
+                AllanCurve {
+                    lo: glo,
+                    hi: ghi,
+                    ..curve("gyro 1", Role::Gyro(0), &tau, &g)
+                },
+                curve("theory", Role::Theory, &tau, &kf),
+            ],
+            guides: vec![Guide::arw(1.0, 100.0), Guide::rrw(3.0, 20.0)],
         };
         let svg = render_ok(|a| draw_allan(a, &chart));
         write_preview("allan", &svg);
@@ -354,7 +298,6 @@ mod tests {
                 "virtual gyro (Kalman)",
                 "−½ ARW",
                 "+½ RRW",
-                "minimum",
                 "1",
                 "10",
             ],
@@ -371,73 +314,46 @@ mod tests {
             count(&svg, "polyline", GUIDE_LOOK.color) > 4,
             "two dashed guides"
         );
-        // 40 markers on the Kalman curve, and one in its legend swatch.
-        assert_eq!(count(&svg, "circle", style::KALMAN_COLOR), 41);
     }
 
     #[test]
     fn edge_cases() {
         let empty = AllanChart {
-            title: "",
-            unit: "°/h",
-            curves: &[],
-            guides: &[],
-            markers: &[],
+            title: String::new(),
+            unit: "°/h".into(),
+            curves: Vec::new(),
+            guides: Vec::new(),
         };
         assert_texts(&render_ok(|a| draw_allan(a, &empty)), &["no data"]);
         let tau = [0.0, -1.0, 1.0, 2.0, f64::NAN, 4.0];
         let s = [1.0, 1.0, 5.0, 0.0, 3.0, 5.0];
-        let curves = [AllanCurve {
-            label: "g",
-            role: Role::Gyro(2),
-            tau_s: &tau,
-            adev: &s,
-            band: None,
-            show_points: false,
-        }];
-        let chart = AllanChart {
-            curves: &curves,
-            ..empty
+        let with = |c: AllanCurve| AllanChart {
+            curves: vec![c],
+            ..empty.clone()
         };
-        let svg = render_ok(|a| draw_allan(a, &chart));
+        let svg = render_ok(|a| draw_allan(a, &with(curve("g", Role::Gyro(2), &tau, &s))));
         // Only (1, 5) and (4, 5) survive, separately: two dots, no polyline.
         assert_eq!(count(&svg, "polyline", style::GYRO_COLORS[2]), 0);
         assert_eq!(count(&svg, "circle", style::GYRO_COLORS[2]), 2);
-        let one = [AllanCurve {
-            tau_s: &tau[2..3],
-            adev: &s[2..3],
-            ..curves[0]
-        }];
-        render_ok(|a| {
-            draw_allan(
-                a,
-                &AllanChart {
-                    curves: &one,
-                    ..empty
-                },
-            )
-        });
-        let bad = [AllanCurve {
-            tau_s: &tau[..3],
-            ..curves[0]
-        }];
-        let err = render((900, 420), |a| {
-            draw_allan(
-                a,
-                &AllanChart {
-                    curves: &bad,
-                    ..empty
-                },
-            )
-        });
+        let one = curve("g", Role::Gyro(2), &tau[2..3], &s[2..3]);
+        render_ok(|a| draw_allan(a, &with(one)));
+        let bad = curve("g", Role::Gyro(2), &tau[..3], &s);
+        let err = render((900, 420), |a| draw_allan(a, &with(bad)));
         assert!(matches!(err, Err(ChartError::InvalidInput(m)) if m.contains("\"g\"")));
-        let guides = [SlopeGuide::arw(-1.0, 3.0), SlopeGuide::rrw(1.0, f64::NAN)];
+        let short_band = AllanCurve {
+            lo: s[..5].to_vec(),
+            hi: s.to_vec(),
+            ..curve("b", Role::Gyro(2), &tau, &s)
+        };
+        let err = render((900, 420), |a| draw_allan(a, &with(short_band)));
+        assert!(matches!(err, Err(ChartError::InvalidInput(m)) if m.contains("band (lo)")));
+        let guides = vec![Guide::arw(-1.0, 3.0), Guide::rrw(1.0, f64::NAN)];
         render_ok(|a| {
             draw_allan(
                 a,
                 &AllanChart {
-                    guides: &guides,
-                    ..empty
+                    guides,
+                    ..empty.clone()
                 },
             )
         });

@@ -10,31 +10,34 @@ use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, LegendEntry, Panel};
 use super::style::{self, LineLook, Role};
 use super::{check_same_len, ChartError};
+use serde::{Deserialize, Serialize};
 
 /// One filter's response.
-#[derive(Debug, Clone, Copy)]
-pub struct Response<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Response {
     /// Legend text (empty: no legend entry).
-    pub label: &'a str,
+    pub label: String,
     /// Which filter, which fixes its colour and line.
     pub role: Role,
     /// Frequencies in Hz.
-    pub freq_hz: &'a [f64],
+    pub freq_hz: Vec<f64>,
     /// |G(e^{j2πfT})| in dB at each frequency.
-    pub magnitude_db: &'a [f64],
+    pub magnitude_db: Vec<f64>,
     /// arg G in degrees at each frequency; any curve with a phase adds the phase panel.
-    pub phase_deg: Option<&'a [f64]>,
+    #[serde(default)]
+    pub phase_deg: Option<Vec<f64>>,
     /// The −3 dB bandwidth in Hz, marked with a vertical line and "−3 dB at … Hz".
+    #[serde(default)]
     pub bandwidth_hz: Option<f64>,
 }
 
 /// Everything the frequency-response chart shows.
-#[derive(Debug, Clone, Copy)]
-pub struct FreqRespChart<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FreqRespChart {
     /// Title above the plot (empty: none).
-    pub title: &'a str,
+    pub title: String,
     /// The responses, drawn in this order.
-    pub curves: &'a [Response<'a>],
+    pub curves: Vec<Response>,
 }
 
 const REFERENCE_LOOK: LineLook = LineLook {
@@ -61,40 +64,40 @@ const MAGNITUDE_SHARE: f64 = 0.6;
 /// in length; [`ChartError::Backend`] if drawing fails.
 pub fn draw_freqresp<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &FreqRespChart<'_>,
+    chart: &FreqRespChart,
 ) -> Result<(), ChartError> {
-    for c in chart.curves {
+    for c in &chart.curves {
         check_same_len(
             "frequency response",
-            c.label,
+            &c.label,
             c.freq_hz.len(),
             c.magnitude_db.len(),
         )?;
-        if let Some(p) = c.phase_deg {
-            check_same_len("phase response", c.label, c.freq_hz.len(), p.len())?;
+        if let Some(p) = &c.phase_deg {
+            check_same_len("phase response", &c.label, c.freq_hz.len(), p.len())?;
         }
     }
-    let order = frame::draw_order(chart.curves, |c| c.role);
+    let order = frame::draw_order(&chart.curves, |c| c.role);
     let mut xb = Bounds::new(Scale::Log);
     let (mut mb, mut pb) = (Bounds::new(Scale::Linear), Bounds::new(Scale::Linear));
     let mut legend = Vec::new();
     for &i in &order {
         let c = &chart.curves[i];
         let mut any = false;
-        for (k, (&f, &m)) in c.freq_hz.iter().zip(c.magnitude_db).enumerate() {
+        for (k, (&f, &m)) in c.freq_hz.iter().zip(&c.magnitude_db).enumerate() {
             if Scale::Log.accepts(f) && m.is_finite() {
                 any = true;
                 xb.add(f);
                 mb.add(m);
             }
-            if let Some(p) = c.phase_deg {
+            if let Some(p) = &c.phase_deg {
                 if Scale::Log.accepts(f) {
                     pb.add(p[k]);
                 }
             }
         }
         if any && !c.label.is_empty() {
-            legend.push(LegendEntry::new(c.label, style::look(c.role)));
+            legend.push(LegendEntry::new(&c.label, style::look(c.role)));
         }
     }
     let empty = xb.get().is_none();
@@ -118,7 +121,7 @@ pub fn draw_freqresp<DB: DrawingBackend>(
     let phase = Axis::fit(&pb, 4);
     let y_label_px = frame::y_label_area_px(&magnitude).max(frame::y_label_area_px(&phase));
     let top_panel = Panel {
-        title: chart.title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x: x.clone(),
@@ -200,7 +203,7 @@ pub fn draw_freqresp<DB: DrawingBackend>(
         let (x, y) = frame::axes(ctx);
         for &i in &order {
             let c = &chart.curves[i];
-            let Some(p) = c.phase_deg else { continue };
+            let Some(p) = &c.phase_deg else { continue };
             let pts = c.freq_hz.iter().copied().zip(p.iter().copied());
             for run in frame::runs(pts, &x, &y) {
                 frame::draw_run(ctx, &run, style::look(c.role))?;
@@ -244,6 +247,24 @@ mod tests {
         assert_eq!(three_significant(0.01234), "0.0123");
     }
 
+    fn response(role: Role, f: &[f64], mag: &[f64], phase: Option<&[f64]>) -> Response {
+        Response {
+            label: "virtual gyro (Kalman)".into(),
+            role,
+            freq_hz: f.to_vec(),
+            magnitude_db: mag.to_vec(),
+            phase_deg: phase.map(<[f64]>::to_vec),
+            bandwidth_hz: None,
+        }
+    }
+
+    fn chart(title: &str, curves: Vec<Response>) -> FreqRespChart {
+        FreqRespChart {
+            title: title.into(),
+            curves,
+        }
+    }
+
     /// A response with almost no phase lag (the paper's default Figure 11 has about 10⁻⁴ °)
     /// gets a phase axis whose ticks span degrees, with 0 and −10 ° among them.
     #[test]
@@ -251,19 +272,8 @@ mod tests {
         let f: Vec<f64> = (0..50).map(|k| 0.1 * 1.2f64.powi(k)).collect();
         let mag = vec![-0.001; f.len()];
         let ph: Vec<f64> = f.iter().map(|x| -1e-4 * x / 100.0).collect();
-        let curves = [Response {
-            label: "virtual gyro (Kalman)",
-            role: Role::Kalman,
-            freq_hz: &f,
-            magnitude_db: &mag,
-            phase_deg: Some(&ph),
-            bandwidth_hz: None,
-        }];
-        let chart = FreqRespChart {
-            title: "Frequency response",
-            curves: &curves,
-        };
-        let svg = render_ok(|a| draw_freqresp(a, &chart));
+        let curves = vec![response(Role::Kalman, &f, &mag, Some(&ph))];
+        let svg = render_ok(|a| draw_freqresp(a, &chart("Frequency response", curves)));
         let t = texts(&svg);
         assert!(t.iter().any(|s| s == "0"), "{t:?}");
         assert!(t.iter().any(|s| s == "−10" || s == "-10"), "{t:?}");
@@ -276,19 +286,11 @@ mod tests {
     #[test]
     fn draws_magnitude_phase_and_bandwidth() {
         let (f, mag, ph) = low_pass(40.2);
-        let curves = [Response {
-            label: "virtual gyro (Kalman)",
-            role: Role::Kalman,
-            freq_hz: &f,
-            magnitude_db: &mag,
-            phase_deg: Some(&ph),
+        let curves = vec![Response {
             bandwidth_hz: Some(40.2),
+            ..response(Role::Kalman, &f, &mag, Some(&ph))
         }];
-        let chart = FreqRespChart {
-            title: "Frequency response",
-            curves: &curves,
-        };
-        let svg = render_ok(|a| draw_freqresp(a, &chart));
+        let svg = render_ok(|a| draw_freqresp(a, &chart("Frequency response", curves)));
         write_preview("freqresp", &svg);
         assert_texts(
             &svg,
@@ -316,61 +318,31 @@ mod tests {
     #[test]
     fn magnitude_only_and_edge_cases() {
         let (f, mag, _) = low_pass(5.0);
-        let curves = [Response {
-            label: "",
-            role: Role::Series(0),
-            freq_hz: &f,
-            magnitude_db: &mag,
-            phase_deg: None,
+        let curve = Response {
+            label: String::new(),
             bandwidth_hz: Some(-1.0),
-        }];
-        let svg = render_ok(|a| {
-            draw_freqresp(
-                a,
-                &FreqRespChart {
-                    title: "",
-                    curves: &curves,
-                },
-            )
-        });
+            ..response(Role::Series(0), &f, &mag, None)
+        };
+        let svg = render_ok(|a| draw_freqresp(a, &chart("", vec![curve.clone()])));
         assert_texts(&svg, &["frequency (Hz)", "magnitude (dB)"]);
         assert!(!svg.contains("phase (°)"));
         assert_eq!(count(&svg, "polyline", style::SERIES_COLORS[0]), 1);
-        let empty = FreqRespChart {
-            title: "",
-            curves: &[],
+        assert_texts(
+            &render_ok(|a| draw_freqresp(a, &chart("", Vec::new()))),
+            &["no data"],
+        );
+        let flat = Response {
+            freq_hz: vec![1.0; 3],
+            magnitude_db: vec![0.0; 3],
+            phase_deg: Some(vec![f64::NAN; 3]),
+            ..curve
         };
-        assert_texts(&render_ok(|a| draw_freqresp(a, &empty)), &["no data"]);
-        let z = [0.0; 3];
-        let nan_phase = [f64::NAN; 3];
-        let flat = [Response {
-            freq_hz: &[1.0, 1.0, 1.0],
-            magnitude_db: &z,
-            phase_deg: Some(&nan_phase),
-            ..curves[0]
-        }];
-        render_ok(|a| {
-            draw_freqresp(
-                a,
-                &FreqRespChart {
-                    title: "",
-                    curves: &flat,
-                },
-            )
-        });
-        let bad = [Response {
-            phase_deg: Some(&z[..2]),
-            ..flat[0]
-        }];
-        let err = render((900, 420), |a| {
-            draw_freqresp(
-                a,
-                &FreqRespChart {
-                    title: "",
-                    curves: &bad,
-                },
-            )
-        });
+        render_ok(|a| draw_freqresp(a, &chart("", vec![flat.clone()])));
+        let bad = Response {
+            phase_deg: Some(vec![0.0; 2]),
+            ..flat
+        };
+        let err = render((900, 420), |a| draw_freqresp(a, &chart("", vec![bad])));
         assert!(matches!(err, Err(ChartError::InvalidInput(_))));
     }
 }

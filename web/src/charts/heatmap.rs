@@ -9,18 +9,27 @@ use super::axis::typographic_minus;
 use super::frame;
 use super::style::{self, font};
 use super::ChartError;
+use serde::{Deserialize, Serialize};
 
 /// The matrix to draw.
-#[derive(Debug, Clone, Copy)]
-pub struct HeatmapChart<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HeatmapChart {
     /// Title above the matrix (empty: none).
-    pub title: &'a str,
+    pub title: String,
     /// Matrix size N (rows = columns = gyros).
     pub n: usize,
-    /// Row-major N×N values, normally correlations in [−1, 1].
-    pub values: &'a [f64],
+    /// Row-major N×N values, normally correlations in [−1, 1]; a cell without a value (an
+    /// estimate that is not a correlation) is NaN here and `null` in the JSON.
+    #[serde(deserialize_with = "nullable_f64s")]
+    pub values: Vec<f64>,
     /// Decimal places written in the cells (at most 6; 2–4 suit correlations).
     pub decimals: usize,
+}
+
+/// Numbers where `null` stands for NaN (serde_json writes NaN as `null`).
+fn nullable_f64s<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let v: Vec<Option<f64>> = Deserialize::deserialize(d)?;
+    Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
 }
 
 /// Colours of the diverging scale at −1, −0.5, 0, 0.5, 1 (ColorBrewer RdBu).
@@ -111,7 +120,7 @@ fn text_px(chars: usize, cell_w: i32, cell_h: i32) -> f64 {
 /// twice their height (and `max_w`) to fit their text. Prefers the requested decimals at a
 /// comfortable size, then fewer decimals (down to 2), then no leading zero; failing all,
 /// takes the format that gets the largest text.
-fn cell_format(chart: &HeatmapChart<'_>, cell_h: i32, max_w: i32) -> (CellFormat, f64, i32) {
+fn cell_format(chart: &HeatmapChart, cell_h: i32, max_w: i32) -> (CellFormat, f64, i32) {
     let lowest = chart.decimals.min(2);
     let mut candidates: Vec<CellFormat> = (lowest..=chart.decimals)
         .rev()
@@ -164,7 +173,7 @@ fn cell_format(chart: &HeatmapChart<'_>, cell_h: i32, max_w: i32) -> (CellFormat
 /// [`ChartError::Backend`] if drawing fails.
 pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &HeatmapChart<'_>,
+    chart: &HeatmapChart,
 ) -> Result<(), ChartError> {
     let n = chart.n;
     if chart.values.len() != n * n {
@@ -185,7 +194,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     if !chart.title.is_empty() {
         let h = (style::TITLE_PX * 1.6).round() as u32;
         let (top, below) = area.split_vertically(h);
-        frame::draw_title(&top, chart.title, style::TITLE_PX)?;
+        frame::draw_title(&top, &chart.title, style::TITLE_PX)?;
         area = below;
     }
     let (w, h) = area.dim_in_pixel();
@@ -221,7 +230,7 @@ const BAR_RESERVE: i32 = 90;
 const MARGIN: i32 = 8;
 
 impl Layout {
-    fn new(w: i32, h: i32, chart: &HeatmapChart<'_>) -> Self {
+    fn new(w: i32, h: i32, chart: &HeatmapChart) -> Self {
         let n = chart.n as i32;
         let long_labels = chart.n <= 8;
         let left = if long_labels { 64 } else { 48 };
@@ -253,7 +262,7 @@ impl Layout {
 
 fn draw_cells<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &HeatmapChart<'_>,
+    chart: &HeatmapChart,
     l: &Layout,
 ) -> Result<(), ChartError> {
     let n = chart.n;
@@ -444,9 +453,9 @@ mod tests {
     #[test]
     fn draws_table_2_with_numbers_and_labels() {
         let chart = HeatmapChart {
-            title: "RRW correlation, test 1",
+            title: "RRW correlation, test 1".into(),
             n: 4,
-            values: &TABLE2,
+            values: TABLE2.to_vec(),
             decimals: 4,
         };
         let svg = render_ok(|a| draw_heatmap(a, &chart));
@@ -489,9 +498,9 @@ mod tests {
             })
             .collect();
         let chart = HeatmapChart {
-            title: "16 gyros",
+            title: "16 gyros".into(),
             n,
-            values: &values,
+            values: values.clone(),
             decimals: 4,
         };
         let svg = render(SIZE_TALL, |a| draw_heatmap(a, &chart)).expect("renders");
@@ -514,9 +523,9 @@ mod tests {
             .map(|k| if k / n == k % n { 1.0 } else { -0.01 })
             .collect();
         let chart = HeatmapChart {
-            title: "64 gyros",
+            title: "64 gyros".into(),
             n,
-            values: &values,
+            values: values.clone(),
             decimals: 2,
         };
         for size in [(360u32, 420u32), (900, 640)] {
@@ -558,28 +567,28 @@ mod tests {
     #[test]
     fn edge_cases() {
         let none = HeatmapChart {
-            title: "",
+            title: String::new(),
             n: 0,
-            values: &[],
+            values: Vec::new(),
             decimals: 2,
         };
         assert_texts(&render_ok(|a| draw_heatmap(a, &none)), &["no data"]);
         let one = HeatmapChart {
             n: 1,
-            values: &[1.0],
-            ..none
+            values: vec![1.0],
+            ..none.clone()
         };
         assert_texts(&render_ok(|a| draw_heatmap(a, &one)), &["1.00", "gyro 1"]);
         let nan = HeatmapChart {
             n: 2,
-            values: &[1.0, f64::NAN, f64::INFINITY, 1.0],
-            ..none
+            values: vec![1.0, f64::NAN, f64::INFINITY, 1.0],
+            ..none.clone()
         };
         assert_texts(&render_ok(|a| draw_heatmap(a, &nan)), &["–"]);
         let bad = HeatmapChart {
             n: 3,
-            values: &TABLE2,
-            ..none
+            values: TABLE2.to_vec(),
+            ..none.clone()
         };
         assert!(matches!(
             render((900, 420), |a| draw_heatmap(a, &bad)),
@@ -587,9 +596,9 @@ mod tests {
         ));
         let too_fine = HeatmapChart {
             n: 4,
-            values: &TABLE2,
+            values: TABLE2.to_vec(),
             decimals: 9,
-            ..none
+            ..none.clone()
         };
         assert!(matches!(
             render((900, 420), |a| draw_heatmap(a, &too_fine)),

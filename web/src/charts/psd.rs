@@ -9,42 +9,44 @@ use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, LegendEntry, Panel};
 use super::style::{self, LineLook, Role};
 use super::{check_same_len, ChartError};
+use serde::{Deserialize, Serialize};
 
 /// One noise-density curve.
-#[derive(Debug, Clone, Copy)]
-pub struct PsdCurve<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PsdCurve {
     /// Legend text (empty: no legend entry).
-    pub label: &'a str,
+    pub label: String,
     /// What the curve is, which fixes its colour and line.
     pub role: Role,
     /// Frequencies in Hz (a DC bin at 0 Hz is skipped on the log axis).
-    pub freq_hz: &'a [f64],
+    pub freq_hz: Vec<f64>,
     /// √PSD (one-sided) at each frequency, in the chart's unit.
-    pub density: &'a [f64],
+    pub density: Vec<f64>,
 }
 
 /// A horizontal dashed read-out line with a label at its right end.
-#[derive(Debug, Clone, Copy)]
-pub struct Level<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Level {
     /// Height of the line, in the chart's unit.
     pub value: f64,
     /// Text written at the line's right end.
-    pub label: &'a str,
+    pub label: String,
     /// Colour of the line and label (the role's colour; dashed in any case).
     pub role: Role,
 }
 
 /// Everything the noise-density chart shows.
-#[derive(Debug, Clone, Copy)]
-pub struct PsdChart<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PsdChart {
     /// Title above the plot (empty: none).
-    pub title: &'a str,
+    pub title: String,
     /// Unit of the density, shown in the y label, e.g. "°/s/√Hz".
-    pub unit: &'a str,
+    pub unit: String,
     /// The curves, drawn in this order.
-    pub curves: &'a [PsdCurve<'a>],
+    pub curves: Vec<PsdCurve>,
     /// Read-out levels.
-    pub levels: &'a [Level<'a>],
+    #[serde(default)]
+    pub levels: Vec<Level>,
 }
 
 /// Draws the noise-density chart.
@@ -58,23 +60,23 @@ pub struct PsdChart<'a> {
 /// [`ChartError::Backend`] if drawing fails.
 pub fn draw_psd<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &PsdChart<'_>,
+    chart: &PsdChart,
 ) -> Result<(), ChartError> {
-    for c in chart.curves {
+    for c in &chart.curves {
         check_same_len(
             "noise-density curve",
-            c.label,
+            &c.label,
             c.freq_hz.len(),
             c.density.len(),
         )?;
     }
-    let order = frame::draw_order(chart.curves, |c| c.role);
+    let order = frame::draw_order(&chart.curves, |c| c.role);
     let (mut xb, mut yb) = (Bounds::new(Scale::Log), Bounds::new(Scale::Log));
     let mut legend = Vec::new();
     for &i in &order {
         let c = &chart.curves[i];
         let mut any = false;
-        for (&f, &d) in c.freq_hz.iter().zip(c.density) {
+        for (&f, &d) in c.freq_hz.iter().zip(&c.density) {
             if Scale::Log.accepts(f) && Scale::Log.accepts(d) {
                 any = true;
                 xb.add(f);
@@ -82,13 +84,13 @@ pub fn draw_psd<DB: DrawingBackend>(
             }
         }
         if any && !c.label.is_empty() {
-            legend.push(LegendEntry::new(c.label, style::look(c.role)));
+            legend.push(LegendEntry::new(&c.label, style::look(c.role)));
         }
     }
     let empty = xb.get().is_none();
     chart.levels.iter().for_each(|l| yb.add(l.value));
     let panel = Panel {
-        title: chart.title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x: Axis::fit(&xb, 10),
@@ -117,7 +119,7 @@ pub fn draw_psd<DB: DrawingBackend>(
             let anchor = Pos::new(HPos::Right, VPos::Bottom);
             frame::draw_note(
                 ctx,
-                l.label,
+                &l.label,
                 (x.hi(), l.value),
                 (-6, -3),
                 anchor,
@@ -145,41 +147,38 @@ mod tests {
         (f, d)
     }
 
+    fn psd_curve(label: &str, role: Role, freq_hz: &[f64], density: &[f64]) -> PsdCurve {
+        PsdCurve {
+            label: label.into(),
+            role,
+            freq_hz: freq_hz.to_vec(),
+            density: density.to_vec(),
+        }
+    }
+
+    fn level(value: f64, label: &str, role: Role) -> Level {
+        Level {
+            value,
+            label: label.into(),
+            role,
+        }
+    }
+
     #[test]
     fn draws_curves_levels_and_labels() {
         let (f, g) = curve(0.040, 0.5);
         let (_, v) = curve(0.009, 0.2);
-        let curves = [
-            PsdCurve {
-                label: "virtual gyro (Kalman)",
-                role: Role::Kalman,
-                freq_hz: &f,
-                density: &v,
-            },
-            PsdCurve {
-                label: "gyro 1",
-                role: Role::Gyro(0),
-                freq_hz: &f,
-                density: &g,
-            },
-        ];
-        let levels = [
-            Level {
-                value: 0.040,
-                label: "0.040 °/s/√Hz",
-                role: Role::Gyro(0),
-            },
-            Level {
-                value: 0.009,
-                label: "0.009 °/s/√Hz",
-                role: Role::Kalman,
-            },
-        ];
         let chart = PsdChart {
-            title: "Noise density",
-            unit: "°/s/√Hz",
-            curves: &curves,
-            levels: &levels,
+            title: "Noise density".into(),
+            unit: "°/s/√Hz".into(),
+            curves: vec![
+                psd_curve("virtual gyro (Kalman)", Role::Kalman, &f, &v),
+                psd_curve("gyro 1", Role::Gyro(0), &f, &g),
+            ],
+            levels: vec![
+                level(0.040, "0.040 °/s/√Hz", Role::Gyro(0)),
+                level(0.009, "0.009 °/s/√Hz", Role::Kalman),
+            ],
         };
         let svg = render_ok(|a| draw_psd(a, &chart));
         write_preview("psd", &svg);
@@ -205,57 +204,30 @@ mod tests {
     #[test]
     fn edge_cases() {
         let empty = PsdChart {
-            title: "",
-            unit: "°/s/√Hz",
-            curves: &[],
-            levels: &[],
+            title: String::new(),
+            unit: "°/s/√Hz".into(),
+            curves: Vec::new(),
+            levels: Vec::new(),
         };
         assert_texts(&render_ok(|a| draw_psd(a, &empty)), &["no data"]);
         let f = [0.0, 1.0, 2.0];
         let d = [1.0, 1.0, 1.0];
-        let curves = [PsdCurve {
-            label: "flat",
-            role: Role::Mean,
-            freq_hz: &f,
-            density: &d,
-        }];
-        let svg = render_ok(|a| {
-            draw_psd(
-                a,
-                &PsdChart {
-                    curves: &curves,
-                    ..empty
-                },
-            )
-        });
+        let flat = PsdChart {
+            curves: vec![psd_curve("flat", Role::Mean, &f, &d)],
+            ..empty.clone()
+        };
+        let svg = render_ok(|a| draw_psd(a, &flat));
         assert_eq!(count(&svg, "polyline", style::MEAN_COLOR), 1);
-        let levels = [Level {
-            value: -1.0,
-            label: "neg",
-            role: Role::Theory,
-        }];
-        render_ok(|a| {
-            draw_psd(
-                a,
-                &PsdChart {
-                    levels: &levels,
-                    ..empty
-                },
-            )
-        });
-        let bad = [PsdCurve {
-            freq_hz: &f[..2],
-            ..curves[0]
-        }];
-        let err = render((900, 420), |a| {
-            draw_psd(
-                a,
-                &PsdChart {
-                    curves: &bad,
-                    ..empty
-                },
-            )
-        });
+        let negative = PsdChart {
+            levels: vec![level(-1.0, "neg", Role::Theory)],
+            ..empty.clone()
+        };
+        render_ok(|a| draw_psd(a, &negative));
+        let bad = PsdChart {
+            curves: vec![psd_curve("flat", Role::Mean, &f[..2], &d)],
+            ..empty
+        };
+        let err = render((900, 420), |a| draw_psd(a, &bad));
         assert!(matches!(err, Err(ChartError::InvalidInput(_))));
     }
 }

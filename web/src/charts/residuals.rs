@@ -9,23 +9,24 @@ use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, LegendEntry, Panel};
 use super::style::{self, LineLook, Role};
 use super::{check_same_len, ChartError};
+use serde::{Deserialize, Serialize};
 
 /// Where most residuals of a model that fits lie: within ± this many standard errors.
 pub const BAND_SIGMA: f64 = 2.0;
 
 /// Everything the residual chart shows.
-#[derive(Debug, Clone, Copy)]
-pub struct ResidualChart<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ResidualChart {
     /// Title above the plot (empty: none).
-    pub title: &'a str,
+    pub title: String,
     /// Legend text of the residuals.
-    pub label: &'a str,
+    pub label: String,
     /// Which output they are of (its colour).
     pub role: Role,
     /// τ of each residual, s.
-    pub tau_s: &'a [f64],
+    pub tau_s: Vec<f64>,
     /// Residual at each τ, in standard errors.
-    pub residual_sigma: &'a [f64],
+    pub residual_sigma: Vec<f64>,
 }
 
 /// Draws the residuals as dots joined by a thin line, with dashed lines at ±[`BAND_SIGMA`]
@@ -39,11 +40,11 @@ pub struct ResidualChart<'a> {
 /// [`ChartError::Backend`] if drawing fails.
 pub fn draw_residuals<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    chart: &ResidualChart<'_>,
+    chart: &ResidualChart,
 ) -> Result<(), ChartError> {
     check_same_len(
         "residuals",
-        chart.label,
+        &chart.label,
         chart.tau_s.len(),
         chart.residual_sigma.len(),
     )?;
@@ -51,7 +52,7 @@ pub fn draw_residuals<DB: DrawingBackend>(
     let points: Vec<(f64, f64)> = chart
         .tau_s
         .iter()
-        .zip(chart.residual_sigma)
+        .zip(&chart.residual_sigma)
         .filter(|(t, r)| Scale::Log.accepts(**t) && r.is_finite())
         .map(|(&t, &r)| (t, r))
         .collect();
@@ -67,11 +68,11 @@ pub fn draw_residuals<DB: DrawingBackend>(
     if !empty && !chart.label.is_empty() {
         legend.push(LegendEntry {
             marker: true,
-            ..LegendEntry::new(chart.label, look)
+            ..LegendEntry::new(&chart.label, look)
         });
     }
     let panel = Panel {
-        title: chart.title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x: Axis::fit(&xb, 10),
@@ -107,16 +108,24 @@ mod tests {
     use super::*;
     use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
 
+    fn chart(role: Role, tau_s: &[f64], residual_sigma: &[f64]) -> ResidualChart {
+        ResidualChart {
+            title: String::new(),
+            label: "x".into(),
+            role,
+            tau_s: tau_s.to_vec(),
+            residual_sigma: residual_sigma.to_vec(),
+        }
+    }
+
     #[test]
     fn draws_the_residuals_and_the_two_sigma_lines() {
         let tau: Vec<f64> = (0..12).map(|k| 0.01 * 2f64.powi(k)).collect();
         let r: Vec<f64> = (0..12).map(|k| f64::from(k % 5) - 2.0 + 0.3).collect();
         let chart = ResidualChart {
-            title: "gyro_1: residuals",
-            label: "gyro_1",
-            role: Role::Gyro(0),
-            tau_s: &tau,
-            residual_sigma: &r,
+            title: "gyro_1: residuals".into(),
+            label: "gyro_1".into(),
+            ..chart(Role::Gyro(0), &tau, &r)
         };
         let svg = render_ok(|a| draw_residuals(a, &chart));
         write_preview("residuals", &svg);
@@ -136,37 +145,15 @@ mod tests {
 
     #[test]
     fn edge_cases() {
-        let chart = ResidualChart {
-            title: "",
-            label: "x",
-            role: Role::Mean,
-            tau_s: &[],
-            residual_sigma: &[],
-        };
-        assert_texts(&render_ok(|a| draw_residuals(a, &chart)), &["no data"]);
+        let empty = chart(Role::Mean, &[], &[]);
+        assert_texts(&render_ok(|a| draw_residuals(a, &empty)), &["no data"]);
         let tau = [0.0, 1.0, 2.0];
         let r = [1.0, f64::NAN, 50.0];
-        let svg = render_ok(|a| {
-            draw_residuals(
-                a,
-                &ResidualChart {
-                    tau_s: &tau,
-                    residual_sigma: &r,
-                    ..chart
-                },
-            )
-        });
+        let svg = render_ok(|a| draw_residuals(a, &chart(Role::Mean, &tau, &r)));
         // τ = 0 and NaN are skipped: two dots, and the legend's.
         assert_eq!(count(&svg, "circle", style::MEAN_COLOR), 3);
         let bad = render((900, 420), |a| {
-            draw_residuals(
-                a,
-                &ResidualChart {
-                    tau_s: &tau[..2],
-                    residual_sigma: &r,
-                    ..chart
-                },
-            )
+            draw_residuals(a, &chart(Role::Mean, &tau[..2], &r))
         });
         assert!(matches!(bad, Err(ChartError::InvalidInput(_))));
     }

@@ -9,9 +9,11 @@
 //! Font sizes are CSS pixels and chosen for a 900×420 canvas seen on a laptop or a projector.
 
 use plotters::style::{FontDesc, FontFamily, FontStyle, RGBColor, ShapeStyle, TextStyle, BLACK};
+use serde::{Deserialize, Serialize};
 
-/// What a series is, which fixes its colour and line look.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What a series is, which fixes its colour and line look; in JSON `{"gyro": 0}`, `"kalman"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Role {
     /// One component gyro of the array, numbered from 0 (colours cycle after 8).
     Gyro(usize),

@@ -9,16 +9,26 @@ use super::axis::{typographic_minus, Axis, Bounds, Scale};
 use super::frame::{self, LegendEntry, Panel};
 use super::style::{self, Role};
 use super::{check_same_len, ChartError};
+use serde::{Deserialize, Serialize};
 
 /// RF at integer N for one ρ.
-#[derive(Debug, Clone, Copy)]
-pub struct RfCurve<'a> {
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RfCurve {
     /// The constant correlation factor; the legend reads "ρ = −0.1".
     pub rho: f64,
     /// Numbers of gyros.
-    pub n: &'a [usize],
+    pub n: Vec<usize>,
     /// Drift reduction factor at each N.
-    pub rf: &'a [f64],
+    pub rf: Vec<f64>,
+}
+
+/// Everything the RF chart shows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TheoryChart {
+    /// Title above the plot (empty: none).
+    pub title: String,
+    /// One curve per ρ.
+    pub curves: Vec<RfCurve>,
 }
 
 /// Draws RF against N, one line with a dot at each integer N per ρ (colours
@@ -32,9 +42,9 @@ pub struct RfCurve<'a> {
 /// [`ChartError::Backend`] if drawing fails.
 pub fn draw_theory<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    title: &str,
-    curves: &[RfCurve<'_>],
+    chart: &TheoryChart,
 ) -> Result<(), ChartError> {
+    let curves = &chart.curves;
     let labels: Vec<String> = curves.iter().map(|c| rho_label(c.rho)).collect();
     for (c, label) in curves.iter().zip(&labels) {
         check_same_len("RF curve", label, c.n.len(), c.rf.len())?;
@@ -43,7 +53,7 @@ pub fn draw_theory<DB: DrawingBackend>(
     let mut legend = Vec::new();
     for (i, (c, label)) in curves.iter().zip(&labels).enumerate() {
         let mut any = false;
-        for (&n, &rf) in c.n.iter().zip(c.rf) {
+        for (&n, &rf) in c.n.iter().zip(&c.rf) {
             if rf.is_finite() {
                 any = true;
                 xb.add(n as f64);
@@ -65,7 +75,7 @@ pub fn draw_theory<DB: DrawingBackend>(
         None => Axis::linear(0.5, 10.5, 16, 1.0),
     };
     let panel = Panel {
-        title: title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x,
@@ -117,16 +127,24 @@ mod tests {
         assert_eq!(rho_label(-0.142), "ρ = −0.142");
     }
 
+    fn chart(title: &str, curves: Vec<RfCurve>) -> TheoryChart {
+        TheoryChart {
+            title: title.into(),
+            curves,
+        }
+    }
+
     #[test]
     fn draws_one_line_and_dots_per_rho() {
         let rhos = [-0.1, -0.05, 0.0, 0.1, 0.3];
-        let data: Vec<(Vec<usize>, Vec<f64>)> = rhos.iter().map(|&r| eq27(r, 10)).collect();
         let curves: Vec<RfCurve> = rhos
             .iter()
-            .zip(&data)
-            .map(|(&rho, (n, rf))| RfCurve { rho, n, rf })
+            .map(|&rho| {
+                let (n, rf) = eq27(rho, 10);
+                RfCurve { rho, n, rf }
+            })
             .collect();
-        let svg = render_ok(|a| draw_theory(a, "Drift reduction", &curves));
+        let svg = render_ok(|a| draw_theory(a, &chart("Drift reduction", curves.clone())));
         write_preview("theory", &svg);
         assert_texts(
             &svg,
@@ -143,12 +161,12 @@ mod tests {
                 "10",
             ],
         );
-        for (i, (n, _)) in data.iter().enumerate() {
-            let c = style::SERIES_COLORS[i];
-            assert_eq!(count(&svg, "polyline", c), 1, "curve {i}");
+        for (i, c) in curves.iter().enumerate() {
+            let color = style::SERIES_COLORS[i];
+            assert_eq!(count(&svg, "polyline", color), 1, "curve {i}");
             assert_eq!(
-                count(&svg, "circle", c),
-                n.len() + 1,
+                count(&svg, "circle", color),
+                c.n.len() + 1,
                 "dots of curve {i} + legend"
             );
         }
@@ -156,26 +174,19 @@ mod tests {
 
     #[test]
     fn short_and_bad_curves() {
-        let svg = render_ok(|a| draw_theory(a, "", &[]));
+        let svg = render_ok(|a| draw_theory(a, &chart("", Vec::new())));
         assert_texts(&svg, &["no data"]);
-        let one = [RfCurve {
-            rho: 0.0,
-            n: &[4],
-            rf: &[2.0],
-        }];
-        render_ok(|a| draw_theory(a, "", &one));
-        let gaps = [RfCurve {
-            rho: -0.5,
-            n: &[1, 2, 3],
-            rf: &[1.0, f64::INFINITY, f64::NAN],
-        }];
-        render_ok(|a| draw_theory(a, "", &gaps));
-        let bad = [RfCurve {
-            rho: 0.1,
-            n: &[1, 2],
-            rf: &[1.0],
-        }];
-        let err = render((900, 420), |a| draw_theory(a, "", &bad));
+        let curve = |rho, n: &[usize], rf: &[f64]| RfCurve {
+            rho,
+            n: n.to_vec(),
+            rf: rf.to_vec(),
+        };
+        let one = vec![curve(0.0, &[4], &[2.0])];
+        render_ok(|a| draw_theory(a, &chart("", one)));
+        let gaps = vec![curve(-0.5, &[1, 2, 3], &[1.0, f64::INFINITY, f64::NAN])];
+        render_ok(|a| draw_theory(a, &chart("", gaps)));
+        let bad = chart("", vec![curve(0.1, &[1, 2], &[1.0])]);
+        let err = render((900, 420), |a| draw_theory(a, &bad));
         assert!(matches!(err, Err(ChartError::InvalidInput(m)) if m.contains("ρ = 0.1")));
     }
 }

@@ -10,8 +10,22 @@ use plotters::prelude::*;
 
 use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, LegendEntry, Panel};
-use super::style::{self, Role};
-use super::ChartError;
+use super::style;
+use super::{ChartError, Series};
+use serde::{Deserialize, Serialize};
+
+/// Everything the time-series chart shows.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TimeseriesChart {
+    /// Title above the plot (empty: none).
+    pub title: String,
+    /// Time of each series' first value, s.
+    pub t0_s: f64,
+    /// Time between values, s.
+    pub dt_s: f64,
+    /// The series in °/s (they may differ in length).
+    pub series: Vec<Series>,
+}
 
 /// Minimum and maximum of the finite samples `first..end` (one pixel column).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,8 +56,7 @@ pub struct MinMax {
 pub fn decimate_minmax(values: &[f64], columns: usize) -> Vec<MinMax> {
     let len = values.len();
     let n = columns.min(len);
-    // u64 arithmetic: b·len overflows a 32-bit usize (wasm32) for long records.
-    let edge = |b: usize| ((b as u64 * len as u64) / n as u64) as usize;
+    let edge = |b: usize| part_edge(b, len, n);
     (0..n)
         .filter_map(|b| {
             let (first, end) = (edge(b), edge(b + 1));
@@ -94,44 +107,40 @@ pub(crate) fn envelope_runs(
 
 /// Draws rate against time, one line per series, decimated to the plot's pixel columns.
 ///
-/// `series` holds `(label, values in °/s, role)`; sample `i` is at `t0_s + i·dt_s`. Series
-/// may have different lengths. An empty `series`, or series without finite values, draw the
-/// frame and "no data". Series without finite values get no legend entry.
+/// Sample `i` of a series is at `t0_s + i·dt_s`. An empty `series`, or series without finite
+/// values, draw the frame and "no data". Series without finite values get no legend entry.
 ///
 /// # Errors
 /// [`ChartError::InvalidInput`] if `dt_s` is not positive and finite or `t0_s` is not
 /// finite; [`ChartError::Backend`] if drawing fails.
 pub fn draw_timeseries<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    title: &str,
-    t0_s: f64,
-    dt_s: f64,
-    series: &[(&str, &[f64], Role)],
+    chart: &TimeseriesChart,
 ) -> Result<(), ChartError> {
+    let (t0_s, dt_s, series) = (chart.t0_s, chart.dt_s, &chart.series);
     if !(dt_s > 0.0 && dt_s.is_finite() && t0_s.is_finite()) {
         return Err(ChartError::InvalidInput(format!(
             "time series: t0 = {t0_s} s, dt = {dt_s} s (dt must be positive, both finite)"
         )));
     }
-    let order = frame::draw_order(series, |s| s.2);
+    let order = frame::draw_order(series, |s| s.role);
     let mut yb = Bounds::new(Scale::Linear);
     let mut legend = Vec::new();
     let mut longest = 0;
     for &i in &order {
-        let (label, values, role) = series[i];
-        yb.add_all(values);
-        let has_data = values.iter().any(|v| v.is_finite());
-        if has_data {
-            longest = longest.max(values.len());
-            if !label.is_empty() {
-                legend.push(LegendEntry::new(label, style::look(role)));
+        let s = &series[i];
+        yb.add_all(&s.values);
+        if s.values.iter().any(|v| v.is_finite()) {
+            longest = longest.max(s.values.len());
+            if !s.label.is_empty() {
+                legend.push(LegendEntry::new(&s.label, style::look(s.role)));
             }
         }
     }
     let empty = yb.get().is_none();
     let x = time_axis(t0_s, dt_s, longest, 10);
     let panel = Panel {
-        title: title.to_string(),
+        title: chart.title.clone(),
         title_px: style::TITLE_PX,
         legend,
         x,
@@ -141,17 +150,17 @@ pub fn draw_timeseries<DB: DrawingBackend>(
         empty,
         y_label_px: None,
     };
-    frame::draw_panel(area, panel, |chart| {
-        let width = chart.plotting_area().dim_in_pixel().0 as usize;
+    frame::draw_panel(area, panel, |ctx| {
+        let width = ctx.plotting_area().dim_in_pixel().0 as usize;
         for &i in &order {
-            let (_, values, role) = series[i];
+            let s = &series[i];
             // In u64: width·len passes a 32-bit usize (wasm32) for long series.
-            let columns = (width as u64 * values.len() as u64)
+            let columns = (width as u64 * s.values.len() as u64)
                 .div_ceil(longest.max(1) as u64)
                 .max(1) as usize;
-            let bins = decimate_minmax(values, columns);
+            let bins = decimate_minmax(&s.values, columns);
             for run in envelope_runs(&bins, |k| t0_s + k * dt_s) {
-                frame::draw_run(chart, &run, style::look(role))?;
+                frame::draw_run(ctx, &run, style::look(s.role))?;
             }
         }
         Ok(())
@@ -173,10 +182,49 @@ pub(crate) fn time_axis(t0_s: f64, dt_s: f64, len: usize, max_ticks: usize) -> A
     }
 }
 
+/// The min/max envelope of `values` in `buckets` equal parts: for each part its minimum and
+/// maximum in the order they occur, 2·buckets values in all (the values themselves when
+/// there are at most 2·buckets). Drawn at spacing duration/(2·buckets), it looks the same as
+/// the full series at any width up to `buckets` pixels, so the worker sends it instead of a
+/// long record.
+pub fn envelope(values: &[f64], buckets: usize) -> Vec<f64> {
+    if values.len() <= 2 * buckets || buckets == 0 {
+        return values.to_vec();
+    }
+    let mut out = Vec::with_capacity(2 * buckets);
+    for b in 0..buckets {
+        let (start, end) = (
+            part_edge(b, values.len(), buckets),
+            part_edge(b + 1, values.len(), buckets),
+        );
+        let part = &values[start..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, v) in part.iter().enumerate() {
+            if *v < part[lo] {
+                lo = i;
+            }
+            if *v > part[hi] {
+                hi = i;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push(part[a]);
+        out.push(part[b]);
+    }
+    out
+}
+
+/// Where part `b` of `len` values cut into `parts` equal parts starts: ⌊b·len/parts⌋, in u64
+/// because b·len passes a 32-bit usize (wasm32) from 2³² (a 5·10⁷-sample series in 86 parts).
+pub fn part_edge(b: usize, len: usize, parts: usize) -> usize {
+    (b as u64 * len as u64 / parts as u64) as usize
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::charts::svg_probe::{assert_texts, count, gyro_like, render_ok, write_preview};
+    use crate::charts::Role;
 
     /// The obvious implementation: per bin, scan the bin.
     fn brute_force(values: &[f64], columns: usize) -> Vec<MinMax> {
@@ -263,6 +311,23 @@ mod tests {
         assert_eq!(runs.len(), 2);
     }
 
+    fn series(label: &str, values: &[f64], role: Role) -> Series {
+        Series {
+            label: label.into(),
+            role,
+            values: values.to_vec(),
+        }
+    }
+
+    fn chart(title: &str, t0_s: f64, dt_s: f64, series: Vec<Series>) -> TimeseriesChart {
+        TimeseriesChart {
+            title: title.into(),
+            t0_s,
+            dt_s,
+            series,
+        }
+    }
+
     #[test]
     fn draws_labels_legend_and_one_path_per_series() {
         let g1 = gyro_like(100_000, 1, 0.05, 0.002);
@@ -272,12 +337,12 @@ mod tests {
             .zip(&g2)
             .map(|(a, b)| 0.5 * (a + b) * 0.3)
             .collect();
-        let series: [(&str, &[f64], Role); 3] = [
-            ("virtual gyro (Kalman)", &kf, Role::Kalman),
-            ("gyro 1", &g1, Role::Gyro(0)),
-            ("gyro 2", &g2, Role::Gyro(1)),
+        let all = vec![
+            series("virtual gyro (Kalman)", &kf, Role::Kalman),
+            series("gyro 1", &g1, Role::Gyro(0)),
+            series("gyro 2", &g2, Role::Gyro(1)),
         ];
-        let svg = render_ok(|a| draw_timeseries(a, "Combined output", 0.0, 0.01, &series));
+        let svg = render_ok(|a| draw_timeseries(a, &chart("Combined output", 0.0, 0.01, all)));
         write_preview("timeseries", &svg);
         assert_texts(
             &svg,
@@ -305,8 +370,7 @@ mod tests {
 
     #[test]
     fn edge_cases_draw_without_error() {
-        let empty: [(&str, &[f64], Role); 0] = [];
-        let svg = render_ok(|a| draw_timeseries(a, "", 0.0, 0.1, &empty));
+        let svg = render_ok(|a| draw_timeseries(a, &chart("", 0.0, 0.1, Vec::new())));
         write_preview("timeseries_empty", &svg);
         assert_texts(&svg, &["no data", "rate (°/s)"]);
         let nan = [f64::NAN; 10];
@@ -314,19 +378,46 @@ mod tests {
         let flat = [1.0; 50];
         let mixed = [1.0, f64::NAN, f64::INFINITY, 2.0, 3.0];
         for values in [&nan[..], &one[..], &flat[..], &mixed[..], &[][..]] {
-            let s: [(&str, &[f64], Role); 1] = [("g", values, Role::Gyro(0))];
-            render_ok(|a| draw_timeseries(a, "t", 5.0, 0.1, &s));
+            let s = vec![series("g", values, Role::Gyro(0))];
+            render_ok(|a| draw_timeseries(a, &chart("t", 5.0, 0.1, s)));
         }
-        let svg =
-            render_ok(|a| draw_timeseries(a, "", 0.0, 0.1, &[("g", &mixed[..], Role::Gyro(0))]));
+        let s = vec![series("g", &mixed, Role::Gyro(0))];
+        let svg = render_ok(|a| draw_timeseries(a, &chart("", 0.0, 0.1, s)));
         assert_eq!(
             count(&svg, "polyline", style::GYRO_COLORS[0]),
             1,
             "1.0 alone is a dot"
         );
-        let s: [(&str, &[f64], Role); 1] = [("g", &flat, Role::Gyro(0))];
-        let err =
-            crate::charts::svg_probe::render((900, 420), |a| draw_timeseries(a, "", 0.0, 0.0, &s));
+        let s = vec![series("g", &flat, Role::Gyro(0))];
+        let err = crate::charts::svg_probe::render((900, 420), |a| {
+            draw_timeseries(a, &chart("", 0.0, 0.0, s))
+        });
         assert!(matches!(err, Err(ChartError::InvalidInput(_))));
+    }
+
+    #[test]
+    fn envelope_keeps_every_bucket_extreme_in_order() {
+        let values: Vec<f64> = (0..10_000)
+            .map(|i| f64::from((i * 7919) % 1000) - 500.0)
+            .collect();
+        let env = envelope(&values, 100);
+        assert_eq!(env.len(), 200);
+        for b in 0..100 {
+            let part = &values[b * 100..(b + 1) * 100];
+            let lo = part.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = part.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let pair = [env[2 * b], env[2 * b + 1]];
+            assert!(pair.contains(&lo) && pair.contains(&hi), "bucket {b}");
+            let (ilo, ihi) = (
+                part.iter().position(|&v| v == lo).unwrap(),
+                part.iter().position(|&v| v == hi).unwrap(),
+            );
+            assert_eq!(
+                pair[0],
+                if ilo <= ihi { lo } else { hi },
+                "order in bucket {b}"
+            );
+        }
+        assert_eq!(envelope(&values[..150], 100), values[..150].to_vec());
     }
 }

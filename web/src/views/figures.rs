@@ -7,21 +7,26 @@ use gyroarray::fusion::{self, freq, theory, FusionMethod, GainReport};
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
 use gyroarray::units;
-use gyroarray::Catalogue;
 use nalgebra::DMatrix;
 
 use super::table::{Cell, Table};
 use super::{Charts, Figure, ENVELOPE_BUCKETS};
-use crate::spec::{
-    envelope, AllanCurveSpec, ChartSpec, GuideSpec, LevelSpec, PsdCurveSpec, ResponseSpec,
-    RfCurveSpec, Series,
-};
+use crate::charts::allan::{AllanChart, AllanCurve, Guide};
+use crate::charts::covtrace::CovTraceChart;
+use crate::charts::freqresp::{FreqRespChart, Response};
+use crate::charts::heatmap::HeatmapChart;
+use crate::charts::psd::{Level, PsdChart, PsdCurve};
+use crate::charts::theory::{RfCurve, TheoryChart};
+use crate::charts::timeseries::{envelope, TimeseriesChart};
+use crate::charts::{ChartSpec, Role, Series};
 
-/// A combined output's role in the charts' style (`kalman`, `optimal`, `mean`).
-fn role_of(c: &CombinedAnalysis) -> &'static str {
+/// A combined output's role in the charts' style.
+fn role_of(c: &CombinedAnalysis) -> Role {
     match c.method {
-        FusionMethod::Optimal => "optimal",
-        other => other.name(),
+        FusionMethod::Kalman => Role::Kalman,
+        FusionMethod::KalmanTimeVarying => Role::Series(0),
+        FusionMethod::Optimal => Role::Optimal,
+        FusionMethod::Mean => Role::Mean,
     }
 }
 
@@ -40,19 +45,19 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
         .enumerate()
         .map(|(i, (y, name))| Series {
             label: name.clone(),
-            role: format!("gyro:{i}"),
+            role: Role::Gyro(i),
             values: envelope(y, ENVELOPE_BUCKETS),
         })
         .collect();
     let t0 = record.t0_s();
     charts.put(
         Figure::Fig5a,
-        ChartSpec::Timeseries {
+        ChartSpec::Timeseries(TimeseriesChart {
             title: "Component gyro outputs".into(),
             t0_s: t0,
             dt_s: dt,
             series: gyros.clone(),
-        },
+        }),
     );
     let Some(combined) = &run.combined else {
         return;
@@ -60,18 +65,18 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     let mut series = gyros;
     series.extend(combined.all().into_iter().map(|c| Series {
         label: c.analysis.name.clone(),
-        role: role_of(c).to_string(),
+        role: role_of(c),
         values: envelope(&c.series, ENVELOPE_BUCKETS),
     }));
     super::hidden::series(&mut series);
     charts.put(
         Figure::Fig5b,
-        ChartSpec::Timeseries {
+        ChartSpec::Timeseries(TimeseriesChart {
             title: "Combined output against the component gyros".into(),
             t0_s: t0,
             dt_s: dt,
             series,
-        },
+        }),
     );
 }
 
@@ -79,9 +84,9 @@ fn deg_h(v: &[f64]) -> Vec<f64> {
     v.iter().map(|&x| units::bias_from_internal(x)).collect()
 }
 
-fn allan_curve(a: &ChannelAnalysis, role: String, band: bool) -> AllanCurveSpec {
+fn allan_curve(a: &ChannelAnalysis, role: Role, band: bool) -> AllanCurve {
     let c = &a.output.summary.allan;
-    AllanCurveSpec {
+    AllanCurve {
         label: a.name.clone(),
         role,
         tau_s: c.tau_s.clone(),
@@ -95,18 +100,18 @@ fn allan_curve(a: &ChannelAnalysis, role: String, band: bool) -> AllanCurveSpec 
 /// Figures 9/13: Allan deviation of every gyro and of the combined outputs, in °/h, with
 /// −½ and +½ guides through the first gyro's identified ARW and RRW.
 pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
-    let mut curves: Vec<AllanCurveSpec> = run
+    let mut curves: Vec<AllanCurve> = run
         .channels
         .iter()
         .enumerate()
-        .map(|(i, g)| allan_curve(g, format!("gyro:{i}"), false))
+        .map(|(i, g)| allan_curve(g, Role::Gyro(i), false))
         .collect();
     if let Some(combined) = &run.combined {
         curves.extend(
             combined
                 .all()
                 .into_iter()
-                .map(|c| allan_curve(&c.analysis, role_of(c).into(), true)),
+                .map(|c| allan_curve(&c.analysis, role_of(c), true)),
         );
     }
     let mut guides = Vec::new();
@@ -114,38 +119,29 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
         // σ(τ) = N/√τ: at τ = 1 s it is N (°/√s → °/h per unit √s); σ(τ) = K√(τ/3): at 3 s, K.
         let best = &g.output.summary.best;
         if let Some(n) = best.arw_deg_rt_h {
-            guides.push(GuideSpec {
-                slope: -0.5,
-                tau_s: 1.0,
-                value: units::bias_from_internal(units::arw_to_internal(n.value)),
-                label: "−½ ARW".into(),
-            });
+            let value = units::bias_from_internal(units::arw_to_internal(n.value));
+            guides.push(Guide::arw(1.0, value));
         }
         if let Some(k) = best.rrw_deg_h_rt_h {
-            guides.push(GuideSpec {
-                slope: 0.5,
-                tau_s: 3.0,
-                value: units::bias_from_internal(units::rrw_to_internal(k.value)),
-                label: "+½ RRW".into(),
-            });
+            let value = units::bias_from_internal(units::rrw_to_internal(k.value));
+            guides.push(Guide::rrw(3.0, value));
         }
     }
     super::hidden::allan(&mut curves);
     charts.put(
         Figure::Fig9,
-        ChartSpec::Allan {
+        ChartSpec::Allan(AllanChart {
             title: "Allan deviation".into(),
             unit: "°/h".into(),
             curves,
             guides,
-            markers: Vec::new(),
-        },
+        }),
     );
 }
 
 /// Figure 12: noise density √PSD of every gyro and of the combined outputs.
 pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
-    let curve = |a: &ChannelAnalysis, role: String| PsdCurveSpec {
+    let curve = |a: &ChannelAnalysis, role: Role| PsdCurve {
         label: a.name.clone(),
         role,
         freq_hz: a.psd.freq_hz.clone(),
@@ -155,14 +151,14 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
         .channels
         .iter()
         .enumerate()
-        .map(|(i, g)| curve(g, format!("gyro:{i}")))
+        .map(|(i, g)| curve(g, Role::Gyro(i)))
         .collect();
     let mut levels = Vec::new();
     if let Some(g) = run.channels.first() {
-        levels.push(LevelSpec {
+        levels.push(Level {
             value: g.noise_density_deg_s_rt_hz.value,
             label: format!("{}: {:.4}", g.name, g.noise_density_deg_s_rt_hz.value),
-            role: "gyro:0".into(),
+            role: Role::Gyro(0),
         });
     }
     if let Some(combined) = &run.combined {
@@ -170,25 +166,25 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
             combined
                 .all()
                 .into_iter()
-                .map(|c| curve(&c.analysis, role_of(c).into())),
+                .map(|c| curve(&c.analysis, role_of(c))),
         );
         if let Some(k) = &combined.kalman {
             let nd = k.analysis.noise_density_deg_s_rt_hz.value;
-            levels.push(LevelSpec {
+            levels.push(Level {
                 value: nd,
                 label: format!("virtual gyro: {nd:.4}"),
-                role: "kalman".into(),
+                role: Role::Kalman,
             });
         }
     }
     charts.put(
         Figure::Fig12,
-        ChartSpec::Psd {
+        ChartSpec::Psd(PsdChart {
             title: "Noise density".into(),
             unit: "°/s/√Hz".into(),
             curves,
             levels,
-        },
+        }),
     );
 }
 
@@ -197,32 +193,32 @@ pub(super) fn gain(charts: &mut Charts, n: usize, t: f64, gain: &GainReport) -> 
     if let Some(trace) = &gain.trace {
         // Gyro 1's entries stand for all: the paper's Figure 2 plots a few components.
         let column = |rows: &[Vec<f64>], j: usize| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
-        let series = |label: &str, role: &str, values| Series {
+        let series = |label: &str, role, values| Series {
             label: label.into(),
-            role: role.into(),
+            role,
             values,
         };
         let p = vec![
-            series("P b1,b1", "gyro:0", column(&trace.p_diag, 0)),
-            series("P ω,ω", "kalman", column(&trace.p_diag, n)),
-            series("P b1,ω", "series:2", trace.p_b1_omega.clone()),
+            series("P b1,b1", Role::Gyro(0), column(&trace.p_diag, 0)),
+            series("P ω,ω", Role::Kalman, column(&trace.p_diag, n)),
+            series("P b1,ω", Role::Series(2), trace.p_b1_omega.clone()),
         ];
         let mut k = vec![
-            series("K ω,1", "kalman", column(&trace.k_omega, 0)),
-            series("K b1,1", "gyro:0", column(&trace.k_b1, 0)),
+            series("K ω,1", Role::Kalman, column(&trace.k_omega, 0)),
+            series("K b1,1", Role::Gyro(0), column(&trace.k_b1, 0)),
         ];
         if n > 1 {
-            k.push(series("K b1,2", "series:2", column(&trace.k_b1, 1)));
+            k.push(series("K b1,2", Role::Series(2), column(&trace.k_b1, 1)));
         }
         charts.put(
             Figure::Fig2,
-            ChartSpec::Covtrace {
+            ChartSpec::Covtrace(CovTraceChart {
                 title: "Covariance P(t) and gain K(t)".into(),
                 dt_s: t,
                 p_unit: "(°/s)²".into(),
                 p,
                 k,
-            },
+            }),
         );
     }
     response(charts, n, t, &gain.gain, gain.bandwidth_hz)
@@ -241,17 +237,17 @@ pub(super) fn response(
     let r = freq::frequency_response(&k, t, &freqs).map_err(|e| e.to_string())?;
     charts.put(
         Figure::Fig11,
-        ChartSpec::Freqresp {
+        ChartSpec::Freqresp(FreqRespChart {
             title: "Frequency response of the Kalman virtual gyro".into(),
-            curves: vec![ResponseSpec {
+            curves: vec![Response {
                 label: "|G(f)|".into(),
-                role: "kalman".into(),
+                role: Role::Kalman,
                 freq_hz: r.freq_hz,
                 magnitude_db: r.magnitude_db,
                 phase_deg: Some(r.phase_rad.iter().map(|p| p.to_degrees()).collect()),
                 bandwidth_hz,
             }],
-        },
+        }),
     );
     Ok(())
 }
@@ -272,17 +268,17 @@ pub fn gain_views(model: &ArrayModel) -> Result<super::GainView, String> {
 /// stops (the last N at which the constant-ρ matrix is positive definite).
 pub fn figure4(rhos: &[f64], n_max: usize) -> Result<super::Figure4View, String> {
     let curves = theory::figure4_curves(rhos, n_max).map_err(|e| e.to_string())?;
-    let chart = ChartSpec::Theory {
+    let chart = ChartSpec::Theory(TheoryChart {
         title: "Drift reduction factor against the number of gyros".into(),
         curves: curves
             .iter()
-            .map(|c| RfCurveSpec {
+            .map(|c| RfCurve {
                 rho: c.rho,
                 n: c.points.iter().map(|p| p.0).collect(),
                 rf: c.points.iter().map(|p| p.1).collect(),
             })
             .collect(),
-    };
+    });
     let mut table = Table::new(&[
         "ρ",
         "last positive-definite N",
@@ -306,12 +302,12 @@ pub fn figure4(rhos: &[f64], n_max: usize) -> Result<super::Figure4View, String>
 }
 
 fn heatmap(title: &str, m: &[Vec<f64>], decimals: usize) -> ChartSpec {
-    ChartSpec::Heatmap {
+    ChartSpec::Heatmap(HeatmapChart {
         title: title.into(),
         n: m.len(),
         values: m.iter().flatten().copied().collect(),
         decimals,
-    }
+    })
 }
 
 /// Decimals of an exact matrix (the truth).

@@ -3,8 +3,9 @@
 //! a missing result. The drawing order is the charts' ([`crate::charts::style::z_order`] of
 //! the roles: gyros, then the mean, the optimal combination, the Kalman filter on top).
 
+use crate::charts::allan::AllanCurve;
 use crate::charts::style::z_order;
-use crate::spec::{role, AllanCurveSpec, Series};
+use crate::charts::{Role, Series};
 
 /// Two Allan curves within this ratio at every τ are one line on a log–log chart (a 2 px
 /// line on a few decades over a few hundred pixels spans about 3 %).
@@ -18,19 +19,19 @@ const SERIES_FRACTION: f64 = 0.01;
 /// are drawn in their order.
 fn cover<T>(
     items: &[T],
-    role_of: impl Fn(&T) -> &str,
+    role_of: impl Fn(&T) -> Role,
     covers: impl Fn(&T, &T) -> bool,
     i: usize,
 ) -> Option<usize> {
-    let z = |k: usize| (z_order(role(role_of(&items[k]))), k);
+    let z = |k: usize| (z_order(role_of(&items[k])), k);
     (0..items.len())
         .filter(|&j| z(j) > z(i) && covers(&items[i], &items[j]))
         .max_by_key(|&j| z(j))
 }
 
 /// Marks each Allan curve that a later-drawn one covers (same τ, within [`ALLAN_RATIO`]).
-pub(super) fn allan(curves: &mut [AllanCurveSpec]) {
-    let covers = |a: &AllanCurveSpec, b: &AllanCurveSpec| {
+pub(super) fn allan(curves: &mut [AllanCurve]) {
+    let covers = |a: &AllanCurve, b: &AllanCurve| {
         !a.adev.is_empty()
             && a.tau_s == b.tau_s
             && a.adev
@@ -39,7 +40,7 @@ pub(super) fn allan(curves: &mut [AllanCurveSpec]) {
                 .all(|(&x, &y)| x > 0.0 && y > 0.0 && x / y <= ALLAN_RATIO && y / x <= ALLAN_RATIO)
     };
     let under: Vec<Option<usize>> = (0..curves.len())
-        .map(|i| cover(curves, |c| &c.role, covers, i))
+        .map(|i| cover(curves, |c| c.role, covers, i))
         .collect();
     for (i, j) in under.into_iter().enumerate() {
         if let Some(j) = j {
@@ -73,7 +74,7 @@ pub(super) fn series(series: &mut [Series]) {
                 .all(|(x, y)| (x - y).abs() <= tolerance)
     };
     let under: Vec<Option<usize>> = (0..series.len())
-        .map(|i| cover(series, |s| &s.role, covers, i))
+        .map(|i| cover(series, |s| s.role, covers, i))
         .collect();
     for (i, j) in under.into_iter().enumerate() {
         if let Some(j) = j {
@@ -91,10 +92,10 @@ pub(super) fn series(series: &mut [Series]) {
 mod tests {
     use super::*;
 
-    fn curve(label: &str, role: &str, adev: &[f64]) -> AllanCurveSpec {
-        AllanCurveSpec {
+    fn curve(label: &str, role: Role, adev: &[f64]) -> AllanCurve {
+        AllanCurve {
             label: label.into(),
-            role: role.into(),
+            role,
             tau_s: (0..adev.len()).map(|k| f64::from(1u32 << k)).collect(),
             adev: adev.to_vec(),
             lo: Vec::new(),
@@ -109,10 +110,10 @@ mod tests {
     #[test]
     fn a_curve_is_under_the_topmost_curve_that_covers_it() {
         let mut curves = vec![
-            curve("virtual gyro (Kalman)", "kalman", &[10.0, 5.0, 3.0]),
-            curve("mean of gyros", "mean", &[10.1, 5.05, 3.03]),
-            curve("optimal combination", "optimal", &[10.0, 5.5, 3.0]),
-            curve("gyro_1", "gyro:0", &[20.0, 9.0, 6.0]),
+            curve("virtual gyro (Kalman)", Role::Kalman, &[10.0, 5.0, 3.0]),
+            curve("mean of gyros", Role::Mean, &[10.1, 5.05, 3.03]),
+            curve("optimal combination", Role::Optimal, &[10.0, 5.5, 3.0]),
+            curve("gyro_1", Role::Gyro(0), &[20.0, 9.0, 6.0]),
         ];
         allan(&mut curves);
         let labels: Vec<&str> = curves.iter().map(|c| c.label.as_str()).collect();
@@ -129,17 +130,17 @@ mod tests {
 
     #[test]
     fn series_under_another_say_so() {
-        let s = |label: &str, role: &str, values: Vec<f64>| Series {
+        let s = |label: &str, role, values: Vec<f64>| Series {
             label: label.into(),
-            role: role.into(),
+            role,
             values,
         };
         let mut all = vec![
-            s("gyro_1", "gyro:0", vec![-100.0, 100.0, -90.0, 95.0]),
-            s("mean of gyros", "mean", vec![-1.0, 1.0, -0.5, 0.6]),
+            s("gyro_1", Role::Gyro(0), vec![-100.0, 100.0, -90.0, 95.0]),
+            s("mean of gyros", Role::Mean, vec![-1.0, 1.0, -0.5, 0.6]),
             s(
                 "virtual gyro (Kalman)",
-                "kalman",
+                Role::Kalman,
                 vec![-1.2, 1.1, -0.4, 0.5],
             ),
         ];

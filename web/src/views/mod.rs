@@ -26,7 +26,7 @@ pub use table::{Cell, Table};
 pub use tables::{data_summary, monte_carlo};
 pub use whatif::{what_if, WhatIfView};
 
-use crate::spec::ChartSpec;
+use crate::charts::ChartSpec;
 
 /// Buckets of the min/max envelope of drawn time series (≥ the canvas width in pixels).
 pub const ENVELOPE_BUCKETS: usize = 2048;

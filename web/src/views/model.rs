@@ -12,7 +12,9 @@ use gyroarray::units;
 use serde::Serialize;
 
 use super::table::{Cell, Table};
-use crate::spec::{AllanCurveSpec, ChartSpec};
+use crate::charts::allan::{AllanChart, AllanCurve};
+use crate::charts::residuals::ResidualChart;
+use crate::charts::{ChartSpec, Role};
 
 /// One channel's fit.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -48,23 +50,23 @@ fn deg_h(v: &[f64]) -> Vec<f64> {
 
 fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
     let (data, model) = (&s.allan, &s.noise.model);
-    let role = format!("gyro:{i}");
-    let fit = ChartSpec::Allan {
+    let role = Role::Gyro(i);
+    let fit = ChartSpec::Allan(AllanChart {
         title: format!("{name}: data and fitted model"),
         unit: "°/h".into(),
         curves: vec![
-            AllanCurveSpec {
+            AllanCurve {
                 label: format!("{name} (68 % band)"),
-                role: role.clone(),
+                role,
                 tau_s: data.tau_s.clone(),
                 adev: deg_h(&data.adev),
                 lo: deg_h(&data.lo),
                 hi: deg_h(&data.hi),
                 n: data.n_terms.clone(),
             },
-            AllanCurveSpec {
+            AllanCurve {
                 label: "fitted model (±1 standard error)".into(),
-                role: "theory".into(),
+                role: Role::Theory,
                 tau_s: model.tau_s.clone(),
                 adev: deg_h(&model.adev),
                 lo: deg_h(&model.lo),
@@ -73,15 +75,14 @@ fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
             },
         ],
         guides: Vec::new(),
-        markers: Vec::new(),
-    };
-    let residuals = ChartSpec::Residuals {
+    });
+    let residuals = ChartSpec::Residuals(ResidualChart {
         title: format!("{name}: residuals"),
         label: name.to_string(),
         role,
         tau_s: model.tau_s.clone(),
         residual_sigma: model.residual_sigma.clone(),
-    };
+    });
     let mut caption = format!("{name}: {}.", s.fit_statement());
     // The verdict says where a range is chosen; the field's own words, where one fits.
     if let (false, Some(t)) = (s.noise.fit_summary.adequate, s.noise.suggested_tau_min_s) {
@@ -158,7 +159,7 @@ mod tests {
         assert_eq!(v.fits.len(), 2);
         for (f, ch) in v.fits.iter().zip(&run.channels) {
             let m = &ch.output.summary.noise.model;
-            let ChartSpec::Allan { curves, .. } = &f.fit else {
+            let ChartSpec::Allan(AllanChart { curves, .. }) = &f.fit else {
                 panic!("an Allan chart")
             };
             assert_eq!(curves[1].tau_s, m.tau_s);
@@ -167,7 +168,7 @@ mod tests {
                 (&curves[1].lo, &curves[1].hi),
                 (&deg_h(&m.lo), &deg_h(&m.hi))
             );
-            let ChartSpec::Residuals { residual_sigma, .. } = &f.residuals else {
+            let ChartSpec::Residuals(ResidualChart { residual_sigma, .. }) = &f.residuals else {
                 panic!("a residual chart")
             };
             assert_eq!(residual_sigma, &m.residual_sigma);

@@ -18,7 +18,8 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
 use super::table::{Cell, Table};
-use crate::spec::{AllanCurveSpec, ChartSpec};
+use crate::charts::allan::{AllanChart, AllanCurve};
+use crate::charts::{ChartSpec, Role};
 
 /// A record's Allan curve, for the chart the datasheet's curve is drawn over.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -26,7 +27,7 @@ pub struct RecordCurve {
     /// The sensor the curve is of.
     pub sensor: Sensor,
     /// The curve, in the chart's unit ([`chart_unit`]).
-    pub curve: AllanCurveSpec,
+    pub curve: AllanCurve,
 }
 
 /// What a run gives the passport: its model, the virtual gyro's terms, the curves, and
@@ -59,12 +60,12 @@ fn record_curve(sensor: Sensor, label: &str, s: &ChannelSummary) -> RecordCurve 
     let c = &s.allan;
     RecordCurve {
         sensor,
-        curve: AllanCurveSpec {
+        curve: AllanCurve {
             label: label.to_string(),
             role: if sensor == Sensor::Gyro {
-                "series:0".into()
+                Role::Series(0)
             } else {
-                "series:2".into()
+                Role::Series(2)
             },
             tau_s: c.tau_s.clone(),
             adev: scaled(&c.adev),
@@ -479,7 +480,7 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
             Sensor::Gyro => d.model.gyro.as_ref(),
             Sensor::Accelerometer => d.model.accel.as_ref(),
         });
-        let mut curves: Vec<AllanCurveSpec> = record.map(|c| c.curve.clone()).into_iter().collect();
+        let mut curves: Vec<AllanCurve> = record.map(|c| c.curve.clone()).into_iter().collect();
         if let Some(m) =
             model.filter(|m| m.white.or(m.bias_instability).or(m.random_walk).is_some())
         {
@@ -488,9 +489,9 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
                 Some(Origin::Datasheet(n)) => n.clone(),
                 _ => String::new(),
             };
-            curves.push(AllanCurveSpec {
+            curves.push(AllanCurve {
                 label: format!("datasheet ({name})"),
-                role: "theory".into(),
+                role: Role::Theory,
                 adev: tau_s.iter().map(|&t| m.adev(t) * k).collect(),
                 tau_s,
                 lo: Vec::new(),
@@ -507,13 +508,12 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
         };
         out.0.push((
             id,
-            ChartSpec::Allan {
+            ChartSpec::Allan(AllanChart {
                 title: title.into(),
                 unit: unit.into(),
                 curves,
                 guides: Vec::new(),
-                markers: Vec::new(),
-            },
+            }),
         ));
     }
     out

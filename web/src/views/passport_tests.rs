@@ -72,7 +72,7 @@ fn a_datasheet_gives_its_passport_and_its_curve_over_the_records() {
     let p = v.passport.unwrap();
     assert_eq!(p.rate_hz, Some(200.0));
     assert!(p.origin.contains("ADIS16448"));
-    let ChartSpec::Allan { curves, .. } = &v.charts.0[0].1 else {
+    let ChartSpec::Allan(AllanChart { curves, .. }) = &v.charts.0[0].1 else {
         panic!("an Allan chart")
     };
     assert_eq!(curves.len(), 2);

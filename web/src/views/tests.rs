@@ -2,11 +2,10 @@ use gyroarray::analysis::run::{analyse, ModelChoice, RunAnalysis};
 use gyroarray::model::config::{ArrayConfig, PerGyro};
 use gyroarray::model::ArrayModel;
 use gyroarray::sim::simulate;
-use plotters::prelude::*;
-use plotters_svg::SVGBackend;
 
 use super::*;
-use crate::spec::render;
+use crate::charts::heatmap::HeatmapChart;
+use crate::charts::svg_probe::assert_draws_data;
 
 fn small() -> ArrayModel {
     let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.1);
@@ -22,16 +21,6 @@ fn view_of(model: &ArrayModel) -> PageView {
     page_view(&rec, run).unwrap()
 }
 
-fn svg_of(spec: &ChartSpec) -> String {
-    let mut svg = String::new();
-    {
-        let area = SVGBackend::with_string(&mut svg, (960, 440)).into_drawing_area();
-        render(&area, spec).unwrap();
-        area.present().unwrap();
-    }
-    svg
-}
-
 #[test]
 fn every_figure_is_built_and_renders() {
     let v = view_of(&small());
@@ -40,18 +29,14 @@ fn every_figure_is_built_and_renders() {
             .charts
             .get(figure)
             .unwrap_or_else(|| panic!("{} missing: notes {:?}", figure.id(), v.analysis.notes));
-        assert!(
-            svg_of(spec).contains("<polyline") || figure.id().starts_with("corr"),
-            "{} draws no line",
-            figure.id()
-        );
+        assert_draws_data(spec, figure.id());
     }
     // Long series arrive as envelopes, not whole records.
-    let Some(ChartSpec::Timeseries { series, .. }) = v.charts.get(Figure::Fig5a) else {
+    let Some(ChartSpec::Timeseries(c)) = v.charts.get(Figure::Fig5a) else {
         panic!("fig5a is a time series")
     };
-    assert_eq!(series.len(), 4);
-    for s in series {
+    assert_eq!(c.series.len(), 4);
+    for s in &c.series {
         assert_eq!(s.values.len(), 2 * ENVELOPE_BUCKETS);
     }
     // The JSON keys the charts by canvas id.
@@ -119,7 +104,7 @@ fn figure4_stops_where_the_matrix_stops_being_positive_definite() {
     // −1/(N−1) at N = 10 and N = 20.
     assert_eq!(v.table.rows[0][3].value, Some(-1.0 / 9.0));
     assert_eq!(v.table.rows[1][3].value, Some(-1.0 / 19.0));
-    svg_of(&v.chart);
+    assert_draws_data(&v.chart, "fig4");
 }
 
 /// No column of a table mixes e-notation with fixed notation among its plain numbers: a
@@ -188,9 +173,9 @@ fn an_estimated_heatmap_states_its_standard_errors() {
         .flat_map(|i| (0..8).filter(move |&j| j != i).map(move |j| (i, j)))
         .map(|(i, j)| se[i][j])
         .fold(f64::INFINITY, f64::min);
-    let Some(ChartSpec::Heatmap {
+    let Some(ChartSpec::Heatmap(HeatmapChart {
         title, decimals, ..
-    }) = view.charts.get(Figure::CorrAllan)
+    })) = view.charts.get(Figure::CorrAllan)
     else {
         panic!("no Allan-covariance heatmap");
     };
