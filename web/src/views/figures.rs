@@ -23,8 +23,7 @@ use crate::charts::{ChartSpec, Role, Series};
 /// A combined output's role in the charts' style.
 fn role_of(c: &CombinedAnalysis) -> Role {
     match c.method {
-        FusionMethod::Kalman => Role::Kalman,
-        FusionMethod::KalmanTimeVarying => Role::Series(0),
+        FusionMethod::Kalman | FusionMethod::KalmanTimeVarying => Role::Kalman,
         FusionMethod::Optimal => Role::Optimal,
         FusionMethod::Mean => Role::Mean,
     }
