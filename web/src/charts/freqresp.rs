@@ -2,6 +2,7 @@
 //! output (paper, Figure 11): magnitude in dB against log frequency with the −3 dB line and
 //! the bandwidth marked, and optionally the phase in degrees in a second panel below.
 
+use gyroarray::format;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -174,7 +175,7 @@ pub fn draw_freqresp<DB: DrawingBackend>(
             } else {
                 (6, HPos::Left)
             };
-            let text = format!("−3 dB at {} Hz", three_significant(bw));
+            let text = format!("−3 dB at {} Hz", format::sig(bw, 3));
             let dy = 8 + 18 * k as i32;
             frame::draw_note(
                 ctx,
@@ -213,12 +214,6 @@ pub fn draw_freqresp<DB: DrawingBackend>(
     })
 }
 
-/// `v` with three significant digits and no exponent: 40.2, 123, 1.23, 0.0123.
-fn three_significant(v: f64) -> String {
-    let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.decimals$}")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,14 +232,6 @@ mod tests {
             .collect();
         let ph = f.iter().map(|f| -(f / fc).atan().to_degrees()).collect();
         (f, mag, ph)
-    }
-
-    #[test]
-    fn significant_digits() {
-        assert_eq!(three_significant(40.23), "40.2");
-        assert_eq!(three_significant(123.4), "123");
-        assert_eq!(three_significant(1.234), "1.23");
-        assert_eq!(three_significant(0.01234), "0.0123");
     }
 
     fn response(role: Role, f: &[f64], mag: &[f64], phase: Option<&[f64]>) -> Response {
