@@ -1,5 +1,6 @@
 //! Chart specs for the page's figures, from a [`RunAnalysis`] and its record.
 
+use gyroarray::analysis::allan;
 use gyroarray::analysis::correlation::Estimate;
 use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RunAnalysis};
 use gyroarray::format;
@@ -79,21 +80,36 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     );
 }
 
-fn deg_h(v: &[f64]) -> Vec<f64> {
+/// Deviations in °/s, in °/h.
+pub(super) fn deg_h(v: &[f64]) -> Vec<f64> {
     v.iter().map(|&x| units::bias_from_internal(x)).collect()
 }
 
-fn allan_curve(a: &ChannelAnalysis, role: Role, band: bool) -> AllanCurve {
-    let c = &a.output.summary.allan;
+/// A record's Allan curve `c` as a chart's curve, its values times `scale` (the chart's unit
+/// per unit of the record), with its 68 % band when `band`.
+pub(super) fn allan_curve(
+    label: String,
+    role: Role,
+    c: &allan::AllanCurve,
+    scale: f64,
+    band: bool,
+) -> AllanCurve {
+    let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect();
     AllanCurve {
-        label: a.name.clone(),
+        label,
         role,
         tau_s: c.tau_s.clone(),
-        adev: deg_h(&c.adev),
-        lo: if band { deg_h(&c.lo) } else { Vec::new() },
-        hi: if band { deg_h(&c.hi) } else { Vec::new() },
+        adev: scaled(&c.adev),
+        lo: if band { scaled(&c.lo) } else { Vec::new() },
+        hi: if band { scaled(&c.hi) } else { Vec::new() },
         n: c.n_terms.clone(),
     }
+}
+
+/// `a`'s Allan curve in °/h.
+fn channel_curve(a: &ChannelAnalysis, role: Role, band: bool) -> AllanCurve {
+    let deg_h = units::bias_from_internal(1.0);
+    allan_curve(a.name.clone(), role, &a.output.summary.allan, deg_h, band)
 }
 
 /// Figures 9/13: Allan deviation of every gyro and of the combined outputs, in °/h, with
@@ -103,14 +119,14 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
         .channels
         .iter()
         .enumerate()
-        .map(|(i, g)| allan_curve(g, Role::Gyro(i), false))
+        .map(|(i, g)| channel_curve(g, Role::Gyro(i), false))
         .collect();
     if let Some(combined) = &run.combined {
         curves.extend(
             combined
                 .all()
                 .into_iter()
-                .map(|c| allan_curve(&c.analysis, role_of(c), true)),
+                .map(|c| channel_curve(&c.analysis, role_of(c), true)),
         );
     }
     let mut guides = Vec::new();

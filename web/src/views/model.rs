@@ -11,6 +11,7 @@ use gyroarray::format;
 use gyroarray::units;
 use serde::Serialize;
 
+use super::figures::{allan_curve, deg_h};
 use super::table::{Cell, Table};
 use crate::charts::allan::{AllanChart, AllanCurve};
 use crate::charts::residuals::ResidualChart;
@@ -44,10 +45,6 @@ pub struct ModelView {
     pub resolution: Vec<String>,
 }
 
-fn deg_h(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|&x| units::bias_from_internal(x)).collect()
-}
-
 fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
     let (data, model) = (&s.allan, &s.noise.model);
     let role = Role::Gyro(i);
@@ -55,15 +52,13 @@ fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
         title: format!("{name}: data and fitted model"),
         unit: "°/h".into(),
         curves: vec![
-            AllanCurve {
-                label: format!("{name} (68 % band)"),
+            allan_curve(
+                format!("{name} (68 % band)"),
                 role,
-                tau_s: data.tau_s.clone(),
-                adev: deg_h(&data.adev),
-                lo: deg_h(&data.lo),
-                hi: deg_h(&data.hi),
-                n: data.n_terms.clone(),
-            },
+                data,
+                units::bias_from_internal(1.0),
+                true,
+            ),
             AllanCurve {
                 label: "fitted model (±1 standard error)".into(),
                 role: Role::Theory,

@@ -55,24 +55,14 @@ pub fn chart_unit(sensor: Sensor) -> (&'static str, f64) {
 }
 
 fn record_curve(sensor: Sensor, label: &str, s: &ChannelSummary) -> RecordCurve {
-    let k = chart_unit(sensor).1;
-    let scaled = |v: &[f64]| v.iter().map(|x| x * k).collect::<Vec<_>>();
-    let c = &s.allan;
+    let role = match sensor {
+        Sensor::Gyro => Role::Series(0),
+        Sensor::Accelerometer => Role::Series(2),
+    };
+    let scale = chart_unit(sensor).1;
     RecordCurve {
         sensor,
-        curve: AllanCurve {
-            label: label.to_string(),
-            role: if sensor == Sensor::Gyro {
-                Role::Series(0)
-            } else {
-                Role::Series(2)
-            },
-            tau_s: c.tau_s.clone(),
-            adev: scaled(&c.adev),
-            lo: scaled(&c.lo),
-            hi: scaled(&c.hi),
-            n: c.n_terms.clone(),
-        },
+        curve: super::figures::allan_curve(label.to_string(), role, &s.allan, scale, true),
     }
 }
 
