@@ -6,7 +6,7 @@ use plotters_svg::SVGBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use crate::charts::{render, ChartSpec};
+use crate::charts::{csv, render, ChartSpec};
 
 fn parse(spec_json: &str) -> Result<ChartSpec, JsError> {
     serde_json::from_str(spec_json).map_err(|e| JsError::new(&format!("chart spec: {e}")))
@@ -34,4 +34,10 @@ pub fn chart_svg(spec_json: &str, width: u32, height: u32) -> Result<String, JsE
         area.present().map_err(|e| JsError::new(&e.to_string()))?;
     }
     Ok(svg)
+}
+
+/// The data the chart plots, as CSV text (see `charts::csv`).
+#[wasm_bindgen(js_name = chartCsv)]
+pub fn chart_csv(spec_json: &str) -> Result<String, JsError> {
+    Ok(csv(&parse(spec_json)?))
 }

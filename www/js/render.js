@@ -1,6 +1,6 @@
 // Drawing chart specs, filling result tables, and the export buttons under each figure.
 // Text from data (labels, column names) is always set with textContent, never as HTML.
-import { chartSvg, drawChart } from '../pkg/gyroarray_web.js';
+import { chartCsv, chartSvg, drawChart } from '../pkg/gyroarray_web.js';
 
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
@@ -147,35 +147,6 @@ function csvRow(values) {
   }).join(',') + '\n';
 }
 
-/** The data a chart spec plots, as CSV text. */
-export function specCsv(spec) {
-  switch (spec.kind) {
-    case 'timeseries': {
-      let out = csvRow(['time_s', ...spec.series.map((s) => s.label)]);
-      const len = Math.max(...spec.series.map((s) => s.values.length));
-      for (let k = 0; k < len; k++) out += csvRow([spec.t0_s + k * spec.dt_s, ...spec.series.map((s) => s.values[k])]);
-      return out;
-    }
-    // One tidy table: a row per curve and τ (adev, lo, hi in the chart's unit, °/h; lo and hi
-    // empty for a curve drawn without a band; n the number of terms averaged).
-    case 'allan': return csvRow(['column', 'tau_s', 'adev', 'lo', 'hi', 'n'])
-      + spec.curves.flatMap((c) => c.tau_s.map((t, k) => csvRow([c.label, t, c.adev[k], c.lo[k], c.hi[k], c.n?.[k]]))).join('');
-    case 'psd': return csvRow(['freq_hz', ...spec.curves.map((c) => `${c.label} (${spec.unit})`)])
-      + spec.curves[0].freq_hz.map((f, k) => csvRow([f, ...spec.curves.map((c) => c.density[k])])).join('');
-    case 'freqresp': return spec.curves.map((c) => csvRow(['freq_hz', 'magnitude_db', 'phase_deg'])
-      + c.freq_hz.map((f, k) => csvRow([f, c.magnitude_db[k], c.phase_deg?.[k]])).join('')).join('\n');
-    case 'covtrace': return csvRow(['time_s', ...spec.p.map((s) => s.label), ...spec.k.map((s) => s.label)])
-      + spec.p[0].values.map((_, k) => csvRow([(k + 1) * spec.dt_s, ...spec.p.map((s) => s.values[k]), ...spec.k.map((s) => s.values[k])])).join('');
-    case 'theory': return csvRow(['rho', 'N', 'RF']) + spec.curves.flatMap((c) => c.n.map((n, k) => csvRow([c.rho, n, c.rf[k]]))).join('');
-    case 'heatmap': {
-      let out = '';
-      for (let i = 0; i < spec.n; i++) out += csvRow(spec.values.slice(i * spec.n, (i + 1) * spec.n));
-      return out;
-    }
-    default: return '';
-  }
-}
-
 function button(label, onClick) {
   const b = Object.assign(document.createElement('button'), { type: 'button', textContent: label });
   b.addEventListener('click', onClick);
@@ -205,7 +176,7 @@ function addExports(fig, id) {
   bar.append(
     named(`${name} as PNG`, 'PNG', () => canvas.toBlob((blob) => download(`${id}.png`, blob), 'image/png')),
     named('SVG', 'SVG', () => download(`${id}.svg`, chartSvg(specs.get(id), canvas.width, canvas.height), 'image/svg+xml')),
-    named('CSV data', 'CSV data', () => download(`${id}.csv`, specCsv(JSON.parse(specs.get(id))), 'text/csv')),
+    named('CSV data', 'CSV data', () => download(`${id}.csv`, chartCsv(specs.get(id)), 'text/csv')),
   );
   fig.append(bar);
 }

@@ -40,6 +40,7 @@ pub mod style;
 
 pub mod allan;
 pub mod covtrace;
+mod csv;
 pub mod freqresp;
 pub mod heatmap;
 pub mod psd;
@@ -55,6 +56,7 @@ use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
+pub use csv::csv;
 pub use style::Role;
 
 /// A named series of values: a gyro's rate, an entry of P or K.
