@@ -10,7 +10,6 @@
 
 pub mod charts;
 pub mod data_options;
-pub mod spec;
 pub mod views;
 
 #[cfg(target_arch = "wasm32")]
