@@ -1,5 +1,5 @@
-//! `gyroarray allan | identify | psd | correlate`: analyses of a record, as JSON (the core's
-//! result, keyed by channel name where there is one per channel) or a readable table.
+//! `gyroarray allan | identify | psd | correlate`: the core's analyses of a record, as JSON or
+//! a readable table.
 
 use std::path::PathBuf;
 

@@ -36,10 +36,8 @@ fn of_channel(name: &str, error: AnalysisError) -> AnalysisError {
     }
 }
 
-/// The Allan deviation of each channel of `record` on `grid` by `estimator`, with the
-/// default options. Each channel is given up to its estimator, which turns it into its
-/// cumulative sum in place, so the peak memory is the record, not the record and a sum; on
-/// native targets each channel has a thread of its own.
+/// The Allan deviation of each channel of `record` on `grid` by `estimator`, each channel
+/// given up to it (summed in place: the peak memory is the record); a thread each on native.
 ///
 /// # Errors
 /// The first channel the estimator refuses ([`AllanError`], named).
@@ -99,8 +97,8 @@ pub struct Identified {
     pub verdict: String,
 }
 
-/// The noise terms of each channel of `record` ([`summarize_in`] on the octave grid, fitted
-/// over `range`), with the fit plan the run analysis uses, so both give the same terms.
+/// The noise terms of each channel of `record` ([`summarize_in`], octave grid, fitted over
+/// `range`) with the run analysis' fit plan.
 ///
 /// # Errors
 /// The first channel that cannot be summarized (named).
@@ -126,8 +124,7 @@ pub fn identifications(
 pub struct Spectrum {
     /// The one-sided Welch PSD.
     pub psd: Psd,
-    /// √(mean PSD over 10–40 % of Nyquist), °/s/√Hz, with its standard error and degrees of
-    /// freedom ([`psd::level`]).
+    /// √(mean PSD over 10–40 % of Nyquist), °/s/√Hz, with its error ([`psd::level`]).
     pub noise_density_deg_s_rt_hz: NoiseDensity,
 }
 

@@ -351,8 +351,7 @@ pub(crate) fn check_curve(curve: &AllanCurve) -> Result<f64, IdentifyError> {
     Ok(tau0)
 }
 
-/// Whether two τ₀ (τ/m of two curve points) are one, to 1e-9 relative: τ = m·τ₀ rounds, so
-/// τ/m of another point can differ from τ₀ in its last bits.
+/// Whether two τ₀ (τ/m of two curve points; τ = m·τ₀ rounds) are one, to 1e-9 relative.
 pub(crate) fn same_tau0(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-9 * b
 }

@@ -83,8 +83,7 @@ pub struct ReadReport {
     pub notes: Vec<String>,
 }
 
-/// A result computed from a log's record, with the gaps the read found in it: what the
-/// CLI's `--json` prints.
+/// A result of a log's record with the gaps the read found (the CLI's `--json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct WithGaps<T> {
     /// The result.

@@ -1,6 +1,5 @@
-//! One method's RRW correlation of a record, as `gyroarray correlate` reports it: each
-//! channel's own noise analysis gives the paper method's bootstrap its model and the
-//! estimate its verdict on the RRW.
+//! One method's RRW correlation of a record (`gyroarray correlate`), with each channel's own
+//! noise analysis as the bootstrap's model and the verdict on the RRW.
 
 use crate::analysis::allan::TauGrid;
 use crate::analysis::identify::FitPlan;
@@ -20,14 +19,11 @@ pub struct Correlated {
     pub estimate: Estimated<Estimate>,
 }
 
-/// The RRW correlation of `record` by `method`: for the paper method with standard errors
-/// from `bootstrap_runs` records simulated from each channel's identified model (seeds 1,
-/// 2, …; [`bootstrap_with`]); the estimate not resolved where a channel's own analysis
-/// resolves no RRW ([`require_channel_rrw`]).
+/// The RRW correlation of `record` by `method`, the paper method's errors from
+/// `bootstrap_runs` replicas (seeds 1, 2, …), checked by [`require_channel_rrw`].
 ///
 /// # Errors
-/// Fewer than 8 bootstrap runs for the paper method, or the method refuses the record for
-/// another reason than its drift (too few channels, too short a record).
+/// Fewer than 8 bootstrap runs, or a refusal other than no drift (too few channels).
 pub fn correlate(
     record: &Record,
     method: CorrelationMethod,
@@ -71,10 +67,9 @@ pub fn correlate(
     })
 }
 
-/// [`bootstrap_paper_method`] of `est` on each channel's identified ARW and RRW
-/// (`summaries`, in the record's order, named by it); where it cannot run, the estimate's
-/// `std_err_basis` says why.
-pub fn bootstrap_with<'a>(
+/// [`bootstrap_paper_method`] of `est` on each channel's identified ARW and RRW (`summaries`,
+/// in the record's order); where it cannot run, `est.std_err_basis` says why.
+pub(crate) fn bootstrap_with<'a>(
     record: &Record,
     est: &mut Estimate,
     summaries: impl IntoIterator<Item = &'a ChannelSummary>,

@@ -138,8 +138,7 @@ impl FitPlan {
         }
     }
 
-    /// Whether it serves `curve`: the same cluster sizes and τ₀ (to [`same_tau0`]'s rounding: a
-    /// curve cut from below takes its τ₀ from another point).
+    /// Whether it serves `curve`: the same cluster sizes and τ₀ (to 1e-9 relative).
     pub fn serves(&self, curve: &AllanCurve) -> bool {
         check_curve(curve).is_ok_and(|tau0| self.serves_checked(curve, tau0))
     }
