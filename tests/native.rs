@@ -91,9 +91,6 @@ fn rng_streams() {
 
 #[test]
 fn every_check_has_a_test() {
-    assert_eq!(
-        gyroarray_tests::ALL.len(),
-        17,
-        "add a #[test] for the new check"
-    );
+    let missing = gyroarray_tests::checks_not_run(include_str!("native.rs"));
+    assert!(missing.is_empty(), "add a #[test] for {missing:?}");
 }

@@ -87,3 +87,17 @@ pub fn run(name: &str) {
         panic!("{name}: {e}");
     }
 }
+
+/// The checks of [`ALL`] that `harness`, a test file's source, never passes to [`run`]
+/// outside a comment.
+pub fn checks_not_run(harness: &str) -> Vec<&'static str> {
+    let code: String = harness
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.starts_with("//"))
+        .collect();
+    ALL.iter()
+        .map(|(name, _)| *name)
+        .filter(|name| !code.contains(&format!("run(\"{name}\"")))
+        .collect()
+}

@@ -101,10 +101,10 @@ fn rng_simd_blocks() {
 
 #[wasm_bindgen_test]
 fn every_check_has_a_wasm_test() {
-    assert_eq!(
-        gyroarray_tests::ALL.len(),
-        17,
-        "add a #[wasm_bindgen_test] for the new check"
+    let missing = gyroarray_tests::checks_not_run(include_str!("wasm.rs"));
+    assert!(
+        missing.is_empty(),
+        "add a #[wasm_bindgen_test] for {missing:?}"
     );
 }
 
