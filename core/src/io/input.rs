@@ -252,7 +252,7 @@ fn read_as<S: LogSource>(
                     ReadFromError::Npy(e) => load(LoadError::Npy(e)),
                     ReadFromError::Io(e) => LoadFromError::Io(e),
                 })?;
-            npy_loaded(record, opts).map_err(load)
+            log_loaded(npy_log(record), opts).map_err(load)
         }
         Kind::Csv => csv::read_source(source, &csv_options(opts))
             .map(csv_loaded)
@@ -290,13 +290,16 @@ fn binary_options(opts: &LoadOptions) -> BinOptions {
     }
 }
 
-/// A binary log through the shared step; a sample is named by its 1-based message number.
+/// A binary log or an `.npy` file's through the shared step; a sample is named by its
+/// 1-based message number.
 fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     let format = match log.format {
         Format::Mcap => "mcap",
         Format::RosBag => "rosbag",
+        Format::Npy => "npy",
         _ => "ulog",
     };
+    let rate_from_time = log.format != Format::Npy;
     let chosen =
         choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(LoadError::Columns)?;
     let left_out = match opts.columns {
@@ -326,7 +329,7 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
         format,
         delimiter: None,
         has_header: false,
-        rate_from_time: true,
+        rate_from_time,
         dropped_lines: Vec::new(),
         report: a.report,
         accelerometers,
@@ -364,9 +367,8 @@ fn paired_accel_record(log: &Log, gyro: choose::ChannelRef, opts: &LoadOptions) 
         .map(|a| a.record)
 }
 
-/// An `.npy` record through the shared step: its columns `gyro_1`… in °/s, assumed.
-fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    let rate = record.sample_rate_hz();
+/// An `.npy` record as a log: its columns `gyro_1`… in °/s, assumed, without stamps.
+fn npy_log(record: Record) -> Log {
     let channels = record
         .into_series()
         .map(|(name, s)| LogChannel {
@@ -377,7 +379,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
             values: s.into_samples(),
         })
         .collect();
-    let log = Log {
+    Log {
         format: Format::Npy,
         groups: vec![LogGroup {
             name: "file".into(),
@@ -386,31 +388,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
             stamps_from: None,
             channels,
         }],
-    };
-    let chosen =
-        choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(LoadError::Columns)?;
-    let a = assemble::assemble(
-        log,
-        &chosen,
-        &AssembleOptions {
-            sample_rate_hz: Some(rate),
-            units: opts.units,
-            stamp_order: opts.stamp_order,
-        },
-        None,
-        &|_, k| k + 1,
-    )
-    .map_err(LoadError::Assemble)?;
-    Ok(Loaded {
-        record: a.record,
-        format: "npy",
-        delimiter: None,
-        has_header: false,
-        rate_from_time: false,
-        dropped_lines: Vec::new(),
-        report: a.report,
-        accelerometers: None,
-    })
+    }
 }
 
 fn csv_options(opts: &LoadOptions) -> ReadOptions {
