@@ -1,7 +1,5 @@
-//! How the page reads a user's log file: the options of `analyseData` and `analyseFile`
-//! (JSON [`DataOptions`]) as the core's [`LoadOptions`], for its one reader
-//! ([`gyroarray::io::input::read`]). Native too, so the CLI's tests read each file as the
-//! page does.
+//! The page's options for reading a log file (JSON [`DataOptions`]) as the core's
+//! [`LoadOptions`]; native too, so the CLI's tests read each file as the page does.
 
 use gyroarray::io::binlog::TopicChoice;
 use gyroarray::io::input::LoadOptions;

@@ -199,10 +199,9 @@ fn sniff(head: &[u8]) -> Kind {
     }
 }
 
-/// Reads the file in `source` (see the module docs), a piece at a time: a CSV three times
-/// (the first lines, the records counted, then the rows parsed), an `.npy` file or a binary
-/// log once. A file that stores no time is read at [`LoadOptions::sample_rate_hz`], else
-/// once more at [`LoadOptions::fallback_rate_hz`].
+/// Reads the file in `source` (see the module docs): a CSV three times (the first lines, the
+/// records counted, the rows parsed), an `.npy` file or a binary log once; a file that
+/// stores no time once more at [`LoadOptions::fallback_rate_hz`] when no rate is given.
 ///
 /// # Errors
 /// The file's refusal ([`LoadError`]; [`LoadError::wants_rate`] where a rate would mend
@@ -290,8 +289,7 @@ fn binary_options(opts: &LoadOptions) -> BinOptions {
     }
 }
 
-/// A binary log or an `.npy` file's through the shared step; a sample is named by its
-/// 1-based message number.
+/// A binary or `.npy` log through the shared step; a sample is named by its 1-based number.
 fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     let format = match log.format {
         Format::Mcap => "mcap",
