@@ -12,7 +12,7 @@ use std::io::{self, Read};
 use crate::io::assemble::{self, AssembleError, AssembleOptions, StampOrder};
 use crate::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
 use crate::io::choose::{self, ChooseError, ColumnChoice};
-use crate::io::csv::{self, ByteSource, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn};
+use crate::io::csv::{self, ByteSource, CsvError, NonFinite, ReadOptions, TimeColumn};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError, ReadFromError};
 use crate::io::report::{ChannelFound, ReadReport};
@@ -83,10 +83,6 @@ pub struct Loaded {
     pub record: Record,
     /// `csv`, `npy`, `mcap`, `rosbag` or `ulog`.
     pub format: &'static str,
-    /// CSV: the delimiter found.
-    pub delimiter: Option<Delimiter>,
-    /// CSV: whether there was a header line.
-    pub has_header: bool,
     /// Whether the rate came from a time column (else it was given).
     pub rate_from_time: bool,
     /// CSV lines left out (NaN or infinity with [`NonFinite::DropRows`], time not
@@ -325,8 +321,6 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     Ok(Loaded {
         record: a.record,
         format,
-        delimiter: None,
-        has_header: false,
         rate_from_time,
         dropped_lines: Vec::new(),
         report: a.report,
@@ -407,8 +401,6 @@ fn csv_loaded(d: csv::CsvData) -> Loaded {
     Loaded {
         record: d.record,
         format: "csv",
-        delimiter: Some(d.delimiter),
-        has_header: d.has_header,
         rate_from_time: d.has_time,
         dropped_lines: d.dropped_lines,
         report: d.report,
