@@ -12,7 +12,7 @@ use std::io::{self, Read};
 use crate::io::assemble::{self, AssembleError, AssembleOptions, StampOrder};
 use crate::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
 use crate::io::choose::{self, ChooseError, ColumnChoice};
-use crate::io::csv::{self, ByteSource, CsvError, Delimiter, NonFinite, ReadOptions, TimeColumn};
+use crate::io::csv::{self, ByteSource, CsvError, NonFinite, ReadOptions, TimeColumn};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError, ReadFromError};
 use crate::io::report::{ChannelFound, ReadReport};
@@ -83,10 +83,6 @@ pub struct Loaded {
     pub record: Record,
     /// `csv`, `npy`, `mcap`, `rosbag` or `ulog`.
     pub format: &'static str,
-    /// CSV: the delimiter found.
-    pub delimiter: Option<Delimiter>,
-    /// CSV: whether there was a header line.
-    pub has_header: bool,
     /// Whether the rate came from a time column (else it was given).
     pub rate_from_time: bool,
     /// CSV lines left out (NaN or infinity with [`NonFinite::DropRows`], time not
@@ -199,10 +195,9 @@ fn sniff(head: &[u8]) -> Kind {
     }
 }
 
-/// Reads the file in `source` (see the module docs), a piece at a time: a CSV three times
-/// (the first lines, the records counted, then the rows parsed), an `.npy` file or a binary
-/// log once. A file that stores no time is read at [`LoadOptions::sample_rate_hz`], else
-/// once more at [`LoadOptions::fallback_rate_hz`].
+/// Reads the file in `source` (see the module docs): a CSV three times (the first lines, the
+/// records counted, the rows parsed), an `.npy` file or a binary log once; a file that
+/// stores no time once more at [`LoadOptions::fallback_rate_hz`] when no rate is given.
 ///
 /// # Errors
 /// The file's refusal ([`LoadError`]; [`LoadError::wants_rate`] where a rate would mend
@@ -252,7 +247,7 @@ fn read_as<S: LogSource>(
                     ReadFromError::Npy(e) => load(LoadError::Npy(e)),
                     ReadFromError::Io(e) => LoadFromError::Io(e),
                 })?;
-            npy_loaded(record, opts).map_err(load)
+            log_loaded(npy_log(record), opts).map_err(load)
         }
         Kind::Csv => csv::read_source(source, &csv_options(opts))
             .map(csv_loaded)
@@ -290,13 +285,15 @@ fn binary_options(opts: &LoadOptions) -> BinOptions {
     }
 }
 
-/// A binary log through the shared step; a sample is named by its 1-based message number.
+/// A binary or `.npy` log through the shared step; a sample is named by its 1-based number.
 fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     let format = match log.format {
         Format::Mcap => "mcap",
         Format::RosBag => "rosbag",
+        Format::Npy => "npy",
         _ => "ulog",
     };
+    let rate_from_time = log.format != Format::Npy;
     let chosen =
         choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(LoadError::Columns)?;
     let left_out = match opts.columns {
@@ -324,9 +321,7 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     Ok(Loaded {
         record: a.record,
         format,
-        delimiter: None,
-        has_header: false,
-        rate_from_time: true,
+        rate_from_time,
         dropped_lines: Vec::new(),
         report: a.report,
         accelerometers,
@@ -364,9 +359,8 @@ fn paired_accel_record(log: &Log, gyro: choose::ChannelRef, opts: &LoadOptions) 
         .map(|a| a.record)
 }
 
-/// An `.npy` record through the shared step: its columns `gyro_1`… in °/s, assumed.
-fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    let rate = record.sample_rate_hz();
+/// An `.npy` record as a log: its columns `gyro_1`… in °/s, assumed, without stamps.
+fn npy_log(record: Record) -> Log {
     let channels = record
         .into_series()
         .map(|(name, s)| LogChannel {
@@ -377,7 +371,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
             values: s.into_samples(),
         })
         .collect();
-    let log = Log {
+    Log {
         format: Format::Npy,
         groups: vec![LogGroup {
             name: "file".into(),
@@ -386,31 +380,7 @@ fn npy_loaded(record: Record, opts: &LoadOptions) -> Result<Loaded, LoadError> {
             stamps_from: None,
             channels,
         }],
-    };
-    let chosen =
-        choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(LoadError::Columns)?;
-    let a = assemble::assemble(
-        log,
-        &chosen,
-        &AssembleOptions {
-            sample_rate_hz: Some(rate),
-            units: opts.units,
-            stamp_order: opts.stamp_order,
-        },
-        None,
-        &|_, k| k + 1,
-    )
-    .map_err(LoadError::Assemble)?;
-    Ok(Loaded {
-        record: a.record,
-        format: "npy",
-        delimiter: None,
-        has_header: false,
-        rate_from_time: false,
-        dropped_lines: Vec::new(),
-        report: a.report,
-        accelerometers: None,
-    })
+    }
 }
 
 fn csv_options(opts: &LoadOptions) -> ReadOptions {
@@ -431,8 +401,6 @@ fn csv_loaded(d: csv::CsvData) -> Loaded {
     Loaded {
         record: d.record,
         format: "csv",
-        delimiter: Some(d.delimiter),
-        has_header: d.has_header,
         rate_from_time: d.has_time,
         dropped_lines: d.dropped_lines,
         report: d.report,
