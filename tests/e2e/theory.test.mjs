@@ -67,6 +67,25 @@ test('Figure 4 starts from the paper\'s ρ, and the presets carry labels', async
   assert.ok(options.some(([value]) => value === 'figure2'));
 });
 
+/** The module's limits (the core's), for `gyros` gyros. */
+const coreLimits = (gyros) => page.evaluate(async (g) => JSON.parse((await import('./pkg/gyroarray_web.js')).limits(g)), gyros);
+
+test('Figure 4\'s largest N and the ρ slider\'s lower end are the core\'s', async () => {
+  const { figure4_n: n } = await coreLimits();
+  const paperN = await page.inputValue('#t-nmax');
+  await page.fill('#t-nmax', String(n.max + 1));
+  assert.equal(await page.textContent('[data-err="nmax"]'), `largest N: a whole number from ${n.min} to ${n.max}`);
+  await page.fill('#t-nmax', paperN);
+  for (const gyros of [5, 12]) {
+    await page.fill('#f-gyros', String(gyros));
+    const { rho_lower: lower } = await coreLimits(gyros);
+    assert.ok(Math.abs(lower + 1 / (gyros - 1)) < 1e-15, `−1/(N−1) for N = ${gyros}: ${lower}`);
+    const min = Number(await page.getAttribute('#wi-rrw_correlation', 'min'));
+    assert.ok(min > lower && min - lower < 2e-3, `slider min ${min} a step inside ${lower}`);
+  }
+  await page.fill('#f-gyros', '8');
+});
+
 test('the Monte Carlo refuses run counts outside the core\'s limits', async () => {
   for (const runs of ['1', '1001']) {
     await page.fill('#mc-runs', runs);

@@ -6,10 +6,10 @@
 use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::catalogue::{self, Catalogue};
 use gyroarray::fusion::theory;
-use gyroarray::model::config::ArrayConfig;
+use gyroarray::model::config::{ArrayConfig, DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S};
 use gyroarray::model::presets::Preset;
-use gyroarray::model::{ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
-use gyroarray::reproduce::Reproduction;
+use gyroarray::model::{rho_lower_bound, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
+use gyroarray::reproduce::{Reproduction, FIGURE4_N_RANGE};
 use gyroarray::{analysis::correlation, io::csv, sim};
 
 use crate::views;
@@ -178,10 +178,43 @@ pub fn plan_record(json: &str, term: &str, precision: f64) -> Result<String, JsE
     Ok(v.to_string())
 }
 
-/// The run counts the Monte Carlo accepts, as JSON `{"min", "max"}`.
-#[wasm_bindgen(js_name = monteCarloRuns)]
-pub fn monte_carlo_runs() -> String {
-    serde_json::json!({"min": correlation::MIN_RUNS, "max": correlation::MAX_RUNS}).to_string()
+/// A range of values a field accepts.
+#[derive(serde::Serialize)]
+struct Range<T> {
+    min: T,
+    max: T,
+}
+
+/// The limits and defaults the page's fields use, from the core (JSON of [`Limits`]).
+#[derive(serde::Serialize)]
+struct Limits {
+    /// The Monte Carlo's run counts.
+    runs: Range<usize>,
+    /// Figure 4's largest N.
+    figure4_n: Range<usize>,
+    /// √q_ω of a config that gives none (°/h/√s).
+    sqrt_q_omega_deg_h_rt_s: f64,
+    /// The lower bound −1/(N−1) of a constant ρ for the `gyros` asked about, `None` when
+    /// that is not a whole number from 2 to [`MAX_GYROS`].
+    rho_lower: Option<f64>,
+}
+
+/// The limits and defaults the page's fields use (see [`Limits`]), ρ's for `gyros` gyros.
+#[wasm_bindgen]
+pub fn limits(gyros: Option<f64>) -> String {
+    let n = gyros.filter(|g| g.fract() == 0.0 && (2.0..=MAX_GYROS as f64).contains(g));
+    json(&Limits {
+        runs: Range {
+            min: correlation::MIN_RUNS,
+            max: correlation::MAX_RUNS,
+        },
+        figure4_n: Range {
+            min: *FIGURE4_N_RANGE.start(),
+            max: *FIGURE4_N_RANGE.end(),
+        },
+        sqrt_q_omega_deg_h_rt_s: DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S,
+        rho_lower: n.map(|n| rho_lower_bound(n as usize)),
+    })
 }
 
 fn validated(json: &str) -> Result<gyroarray::model::ArrayModel, JsError> {

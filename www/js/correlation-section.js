@@ -1,12 +1,12 @@
 // Section 6: the Monte Carlo of both correlation estimators over many seeds.
-import { monteCarloRuns } from '../pkg/gyroarray_web.js';
+import { limits as coreLimits } from '../pkg/gyroarray_web.js';
 import { currentConfig } from './sim-section.js';
 import { run } from './compute.js';
 import { table } from './render.js';
 import { computed } from './stale.js';
 
 export function setup() {
-  const limits = JSON.parse(monteCarloRuns());
+  const limits = JSON.parse(coreLimits()).runs;
   const form = document.getElementById('mc-form');
   const status = document.getElementById('mc-status');
   form.addEventListener('submit', async (ev) => {

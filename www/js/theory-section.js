@@ -1,7 +1,7 @@
 // Section 4: Figure 4 (runs on the main thread: it is a closed form) and the
 // "N gyros as good as M uncorrelated ones" question, N from section 1's form. The formulas,
 // their bounds, the wording of the answer and Figure 4's settings are the core's.
-import { equivalentRho, figure4, reproduce } from '../pkg/gyroarray_web.js';
+import { equivalentRho, figure4, limits, reproduce } from '../pkg/gyroarray_web.js';
 import { draw, table } from './render.js';
 import { onRun } from './sim-section.js';
 
@@ -21,8 +21,9 @@ function drawFigure4(form) {
     fieldError(form, 'rhos', 'ρ values: give numbers separated by commas, each between −1 and 1');
     return;
   }
-  if (!/^\d+$/.test(nText) || nMax < 2 || nMax > 200) {
-    fieldError(form, 'nmax', 'largest N: a whole number from 2 to 200');
+  const n = JSON.parse(limits()).figure4_n;
+  if (!/^\d+$/.test(nText) || nMax < n.min || nMax > n.max) {
+    fieldError(form, 'nmax', `largest N: a whole number from ${n.min} to ${n.max}`);
     return;
   }
   try {

@@ -2,7 +2,7 @@
 // section 1's fields; each step redraws the theory's RF curve, Figure 11 and the headline
 // numbers from the core's closed forms on the main thread (no simulation, no worker), once
 // per animation frame however fast the slider moves.
-import { whatIf } from '../pkg/gyroarray_web.js';
+import { limits, whatIf } from '../pkg/gyroarray_web.js';
 import { draw } from './render.js';
 import { readConfig } from './state.js';
 import { onRun } from './sim-section.js';
@@ -34,10 +34,9 @@ function fromTrack(s, t) {
   return Number(v.toPrecision(3));
 }
 
-/** ρ's slider stops inside the positive-definite range −1/(N−1) < ρ < 1 of section 1's N. */
+/** ρ's slider stops a step inside the core's positive-definite range of section 1's N. */
 function rhoBounds() {
-  const n = Number(field('gyros').value);
-  const lower = Number.isInteger(n) && n > 1 ? -1 / (n - 1) : -0.99;
+  const lower = JSON.parse(limits(Number(field('gyros').value))).rho_lower ?? -0.99;
   return { min: Math.ceil((lower + 1e-3) * 1000) / 1000, max: 0.99 };
 }
 

@@ -7,6 +7,9 @@ use super::text::{sig, TextTable};
 /// The largest N Figure 4 is drawn to here, by the CLI and the page.
 pub const FIGURE4_N_MAX: usize = 20;
 
+/// The range of the largest N the page's Figure 4 is drawn to on request.
+pub const FIGURE4_N_RANGE: core::ops::RangeInclusive<usize> = 2..=200;
+
 /// Figure 4 for N = 1 … `n_max`: one curve per ρ of [`FIGURE4_RHOS`], each stopping at the
 /// last N for which the constant-ρ matrix is positive definite (ρ = −0.1 ends at N = 10).
 /// A thin wrapper of [`figure4_curves`].
