@@ -178,28 +178,23 @@ pub fn plan_record(json: &str, term: &str, precision: f64) -> Result<String, JsE
     Ok(v.to_string())
 }
 
-/// A range of values a field accepts.
 #[derive(serde::Serialize)]
 struct Range<T> {
     min: T,
     max: T,
 }
 
-/// The limits and defaults the page's fields use, from the core (JSON of [`Limits`]).
+/// The Monte Carlo's runs, Figure 4's largest N, the default √q_ω (°/h/√s) and ρ's bound
+/// −1/(N−1) for `gyros` (`None` unless a whole number from 2 to [`MAX_GYROS`]).
 #[derive(serde::Serialize)]
 struct Limits {
-    /// The Monte Carlo's run counts.
     runs: Range<usize>,
-    /// Figure 4's largest N.
     figure4_n: Range<usize>,
-    /// √q_ω of a config that gives none (°/h/√s).
     sqrt_q_omega_deg_h_rt_s: f64,
-    /// The lower bound −1/(N−1) of a constant ρ for the `gyros` asked about, `None` when
-    /// that is not a whole number from 2 to [`MAX_GYROS`].
     rho_lower: Option<f64>,
 }
 
-/// The limits and defaults the page's fields use (see [`Limits`]), ρ's for `gyros` gyros.
+/// The limits and defaults the page's fields show, from the core: JSON of [`Limits`].
 #[wasm_bindgen]
 pub fn limits(gyros: Option<f64>) -> String {
     let n = gyros.filter(|g| g.fract() == 0.0 && (2.0..=MAX_GYROS as f64).contains(g));

@@ -1,11 +1,9 @@
-//! The summation order of a record's means and of the Allan estimators' sums
-//! ([`crate::analysis::allan`]), fixed so native and wasm give the same bits: a sum over k
-//! is kept as [`K_LANES`] partial sums, partial j taking the terms with k ≡ j (mod
-//! [`K_LANES`]) in increasing k, and the partials are added as (p₀ + p₁) + (p₂ + p₃). That
-//! order lets the compiler keep the partials in SIMD registers and hides the latency of the
-//! add that bounds a single running sum.
-//! [`lane_sum_of`] is the plain, one-term-at-a-time statement of the order; the fast sweeps
-//! are tested bit-identical to it.
+//! The summation order of a record's means and the Allan sums, fixed so native and wasm give
+//! the same bits: a sum over k is kept as [`K_LANES`] partial sums, partial j taking the
+//! terms with k ≡ j (mod [`K_LANES`]) in increasing k, and the partials are added as
+//! (p₀ + p₁) + (p₂ + p₃). That order lets the compiler keep the partials in SIMD registers
+//! and hides the latency of the add that bounds a single running sum. [`lane_sum_of`] is the
+//! plain, one-term-at-a-time statement of the order; the fast sweeps are tested bit-identical.
 
 /// Interleaved partial sums per sum (see the module docs).
 pub(crate) const K_LANES: usize = 4;

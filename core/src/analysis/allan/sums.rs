@@ -1,7 +1,5 @@
 //! The summation kernels behind every Allan estimator: the centred cumulative sum, and the
-//! sums of second differences over many cluster sizes.
-//!
-//! Summation order: [`crate::record::sum`].
+//! sums of second differences over many cluster sizes, in [`crate::record::sum`]'s order.
 
 use crate::record::sum::{total, Partials, EMPTY, K_LANES};
 

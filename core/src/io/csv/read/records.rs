@@ -76,11 +76,9 @@ pub(super) fn peek<S: ByteSource>(src: &mut S) -> Result<Peek, ReadError> {
     }
 }
 
-/// A CSV reader of `delimiter` over `input` that skips comment lines: a `#` at a record's
-/// first byte up to the line end, whatever quotes the comment holds (a line end inside a
-/// quoted field starts no record). It does not see a `#` after spaces or tabs as a comment:
-/// [`keep`] drops that record, which is right unless a field of it opens with a `"` (a
-/// quoted field then runs on past the line end); the `csv` crate has no option for it.
+/// A CSV reader of `delimiter` over `input` that skips a `#` at a record's first byte up to
+/// the line end, quotes and all. The `csv` crate has no option for a `#` after spaces: [`keep`]
+/// drops that record, right unless a field of it opens with a `"` (quoted past the line end).
 pub(super) fn csv_reader<R: Read>(input: R, delimiter: Delimiter) -> csv::Reader<R> {
     csv::ReaderBuilder::new()
         .delimiter(delimiter.byte())
