@@ -235,7 +235,7 @@ fn draw_guide<DB: DrawingBackend>(ctx: &mut Chart<'_, DB>, g: &Guide) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::testutil::{assert_texts, count, render, render_ok, write_preview};
 
     /// ARW + RRW model curve σ(τ) = √(N²/τ + K²τ/3) in °/h, with ±20 % / ±25 % limits.
     fn model(n: f64, k: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {

@@ -116,7 +116,7 @@ fn draw_traces<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::testutil::{assert_texts, count, render, render_ok, write_preview};
     use crate::charts::Role;
 
     fn trace(label: &str, i: usize, values: Vec<f64>) -> Series {

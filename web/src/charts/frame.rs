@@ -363,7 +363,7 @@ pub(crate) fn clip_line(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::render;
+    use crate::charts::testutil::render;
 
     /// The start chart's title on a phone (352 px): drawn smaller so its estimated width fits,
     /// where at the full title size it ran past both edges; a short title keeps its size.

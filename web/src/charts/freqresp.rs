@@ -217,7 +217,7 @@ pub fn draw_freqresp<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{
+    use crate::charts::testutil::{
         assert_texts, count, count_long, render, render_ok, texts, write_preview,
     };
 

@@ -415,7 +415,7 @@ fn draw_color_bar<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, texts, write_preview};
+    use crate::charts::testutil::{assert_texts, count, render, render_ok, texts, write_preview};
 
     /// The paper's Table 2 (measured RRW correlations of the four-gyro array, test 1).
     const TABLE2: [f64; 16] = [

@@ -49,7 +49,7 @@ pub mod theory;
 pub mod timeseries;
 
 #[cfg(test)]
-pub(crate) mod svg_probe;
+pub(crate) mod testutil;
 
 use plotters::coord::Shift;
 use plotters::drawing::DrawingAreaErrorKind;
@@ -149,7 +149,7 @@ pub(crate) fn check_same_len(
 #[cfg(test)]
 mod tests {
     use super::style::{self, font};
-    use super::svg_probe::{assert_draws_data, render, texts};
+    use super::testutil::{assert_draws_data, render, texts};
     use super::{heatmap, ChartError, ChartSpec, Role};
 
     /// Natively, with no font feature, plotters measures text with its naive fallback: a

@@ -106,7 +106,7 @@ pub fn draw_residuals<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::testutil::{assert_texts, count, render, render_ok, write_preview};
 
     fn chart(role: Role, tau_s: &[f64], residual_sigma: &[f64]) -> ResidualChart {
         ResidualChart {

@@ -109,7 +109,7 @@ fn rho_label(rho: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, render, render_ok, write_preview};
+    use crate::charts::testutil::{assert_texts, count, render, render_ok, write_preview};
 
     /// Eq. 27 up to `n_max`, stopping where 1 + (N−1)ρ ≤ 0.
     fn eq27(rho: f64, n_max: usize) -> (Vec<usize>, Vec<f64>) {

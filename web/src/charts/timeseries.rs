@@ -223,7 +223,7 @@ pub fn part_edge(b: usize, len: usize, parts: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::svg_probe::{assert_texts, count, gyro_like, render_ok, write_preview};
+    use crate::charts::testutil::{assert_texts, count, gyro_like, render_ok, write_preview};
     use crate::charts::Role;
 
     /// The obvious implementation: per bin, scan the bin.
@@ -389,7 +389,7 @@ mod tests {
             "1.0 alone is a dot"
         );
         let s = vec![series("g", &flat, Role::Gyro(0))];
-        let err = crate::charts::svg_probe::render((900, 420), |a| {
+        let err = crate::charts::testutil::render((900, 420), |a| {
             draw_timeseries(a, &chart("", 0.0, 0.0, s))
         });
         assert!(matches!(err, Err(ChartError::InvalidInput(_))));

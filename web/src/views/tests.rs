@@ -5,7 +5,7 @@ use gyroarray::sim::simulate;
 
 use super::*;
 use crate::charts::heatmap::HeatmapChart;
-use crate::charts::svg_probe::assert_draws_data;
+use crate::charts::testutil::assert_draws_data;
 
 fn small() -> ArrayModel {
     let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.1);
