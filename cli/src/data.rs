@@ -280,7 +280,7 @@ mod tests {
                     ..ReadArgs::default()
                 };
                 let cli = load_quietly(&path, rate, None, &args);
-                let options = json!({"name": what, "rate_hz": rate, "drop_rows": false,
+                let options = serde_json::json!({"name": what, "rate_hz": rate, "drop_rows": false,
                     "sqrt_q_omega": 1.0, "columns": "", "units": "", "typed_rrw": null,
                     "topics": topic});
                 let opts = DataOptions::from_json(&options.to_string())
