@@ -10,6 +10,7 @@
 
 pub mod charts;
 pub mod data_options;
+pub mod log_analysis;
 pub mod views;
 
 #[cfg(target_arch = "wasm32")]

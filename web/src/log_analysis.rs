@@ -1,0 +1,195 @@
+//! The page's analysis of a user's log file, native so its document can be compared with
+//! the CLI's: what `analyseData` and `analyseFile` return, and the accelerometer record the
+//! units passport pairs with the file's first gyro.
+
+use gyroarray::analysis::run::{self, ModelChoice};
+use gyroarray::io::choose::{self, ColumnChoice, ColumnRef};
+use gyroarray::io::input::{self, LoadFromError, LoadOptions, Loaded, LogSource};
+use gyroarray::io::log::{Quantity, Sensor};
+use gyroarray::record::Record;
+
+use crate::data_options::DataOptions;
+use crate::views;
+
+/// The page's analysis of the file in `source` (`analyseData`, `analyseFile`) with `options`
+/// as JSON [`DataOptions`]; `on_read` is called once the record is read. An error is the
+/// core's message.
+pub fn analyse_source<S: LogSource>(
+    source: &mut S,
+    options: &str,
+    on_read: impl FnOnce(),
+) -> Result<String, String> {
+    let o = DataOptions::from_json(options)?;
+    let opts = o.load_options()?;
+    let mut loaded = match input::read(source, &opts) {
+        Ok(loaded) => loaded,
+        Err(LoadFromError::Load(e)) => {
+            return refused(&e, || input::csv_channels_from(source, &opts).ok())
+        }
+        Err(LoadFromError::Io(e)) => return Err(e.to_string()),
+    };
+    let accels = accel_record(&mut loaded, &opts, |a| {
+        input::read(source, a).map_err(|e| e.to_string())
+    });
+    on_read();
+    analysed(&o, &loaded, accels)
+}
+
+/// The analysis of a loaded file, as [`analyse_source`] returns it; `accels` is the file's
+/// accelerometer record, for the passport ([`accel_record`]).
+fn analysed(
+    o: &DataOptions,
+    loaded: &input::Loaded,
+    accels: Result<Option<gyroarray::record::Record>, String>,
+) -> Result<String, String> {
+    let record = &loaded.record;
+    // The accelerometer's terms first, and its samples let go before the run.
+    let accel = views::passport::log_accel(accels, record);
+    let choice = ModelChoice::Identify {
+        sqrt_q_omega_deg_h_rt_s: o.sqrt_q_omega,
+        typed_rrw_deg_h_rt_h: o.typed_rrw,
+    };
+    let range = gyroarray::analysis::identify::TauRange {
+        min_s: o.tau_min,
+        max_s: o.tau_max,
+    };
+    let run = match run::analyse_in(record, choice, range) {
+        Ok(run) => run,
+        // The file was read but a channel cannot be analysed: its channels go back with the
+        // error, so the page can list them to untick the one at fault (a constant channel,
+        // say) instead of ending at the error.
+        Err(e @ gyroarray::analysis::AnalysisError::Channel { .. }) => {
+            let report = &loaded.report;
+            return Ok(not_analysed(
+                "analysis",
+                &e.to_string(),
+                &report.notes,
+                &report.channels,
+                report.channel_rates(),
+            ));
+        }
+        Err(e) => return Err(e.to_string()),
+    };
+    let summary = views::data_summary(&o.name, loaded, &run);
+    let mut view = views::page_view(record, run)?;
+    view.passport = views::passport::of_log(&o.name, record, accel, &view.analysis);
+    Ok(
+        serde_json::json!({"view": view, "summary": summary, "read": loaded.report,
+                          "lines": loaded.report.lines(),
+                          "channels": loaded.report.channel_lines(),
+                          "rates": loaded.report.channel_rates()})
+        .to_string(),
+    )
+}
+
+/// The answer to a file the reader refused: the topics to choose from ([`topic_question`]),
+/// else, for an error another choice of channels can avoid (a bad value in a column, too
+/// many values) and where `found()` gives the channels of a CSV's first lines, those with the
+/// error ([`not_analysed`]), else the error.
+fn refused(
+    e: &input::LoadError,
+    found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
+) -> Result<String, String> {
+    use gyroarray::io::csv::CsvError;
+    use input::LoadError;
+    if let Some(question) = topic_question(e) {
+        return Ok(question);
+    }
+    let choice_helps = matches!(
+        e,
+        LoadError::Csv(
+            CsvError::NotANumber { .. }
+                | CsvError::NotFinite { .. }
+                | CsvError::TooLarge { .. }
+                | CsvError::Record(_)
+        )
+    );
+    match if choice_helps { found() } else { None } {
+        Some(found) => {
+            let rates = vec![None; found.len()];
+            Ok(not_analysed("read", &e.to_string(), &[], &found, rates))
+        }
+        None => Err(e.to_string()),
+    }
+}
+
+/// What the page shows when a file's channels cannot be analysed as chosen (one of them
+/// cannot be analysed, or the CSV was refused at a value of one): JSON
+/// `{"not_analysed": {"stage": "read" | "analysis", "message": the core's error, "notes": the
+/// read's notes, "read": {"channels": [...]}, "channels": [...in words...], "rates": [...]}}`,
+/// so it can list the channels found to untick the one at fault.
+fn not_analysed(
+    stage: &str,
+    message: &str,
+    notes: &[String],
+    found: &[gyroarray::io::report::ChannelFound],
+    rates: Vec<Option<String>>,
+) -> String {
+    serde_json::json!({"not_analysed": {
+        "stage": stage, "message": message, "notes": notes,
+        "read": {"channels": found},
+        "channels": gyroarray::io::report::channel_lines(found), "rates": rates}})
+    .to_string()
+}
+
+/// What the page asks when a bag holds several IMU topics and none was chosen, or a chosen
+/// one is not there: JSON `{"choose_topics": {"message": the core's error, "topics": [{"name",
+/// "messages"}…]}}` (`messages` null where the error does not count them), so the page can
+/// list the topics to tick instead of ending at the error. `None` for every other error.
+fn topic_question(e: &input::LoadError) -> Option<String> {
+    use gyroarray::io::binlog::BinLogError;
+    use input::LoadError;
+    let topics: Vec<serde_json::Value> = match e {
+        LoadError::Binary(BinLogError::SeveralTopics { topics, .. }) => topics
+            .iter()
+            .map(|(name, n)| serde_json::json!({"name": name, "messages": n}))
+            .collect(),
+        LoadError::Binary(BinLogError::NoSuchTopic { imu_topics, .. })
+            if !imu_topics.is_empty() =>
+        {
+            imu_topics
+                .iter()
+                .map(|name| serde_json::json!({"name": name, "messages": null}))
+                .collect()
+        }
+        _ => return None,
+    };
+    Some(
+        serde_json::json!({"choose_topics": {"message": e.to_string(), "topics": topics}})
+            .to_string(),
+    )
+}
+
+/// The accelerometer channel the passport pairs with the first gyro of the file `loaded`
+/// was read from ([`choose::on_axis_of`]), in m/s²: the one the same pass read
+/// ([`Loaded::accelerometers`], taken out of `loaded`), else read again by `load` with `opts`
+/// for that channel alone, in the file's units; `Ok(None)` when the file lists no
+/// accelerometer channel, so a gyro-only file is read once.
+pub fn accel_record(
+    loaded: &mut Loaded,
+    opts: &LoadOptions,
+    load: impl FnOnce(&LoadOptions) -> Result<Loaded, String>,
+) -> Result<Option<Record>, String> {
+    if let Some(r) = loaded.accelerometers.take() {
+        return Ok(Some(r));
+    }
+    let channels = &loaded.report.channels;
+    let accels: Vec<&str> = channels
+        .iter()
+        .filter(|c| c.quantity == Quantity::Acceleration)
+        .map(|c| c.name.as_str())
+        .collect();
+    // The record's first gyro (the order chosen, not the file's).
+    let gyro = loaded.record.names().first().map_or("", String::as_str);
+    let Some(k) = choose::on_axis_of(gyro, accels.iter().copied()) else {
+        return Ok(None);
+    };
+    let accel = LoadOptions {
+        sensor: Sensor::Accelerometer,
+        columns: ColumnChoice::Listed(vec![ColumnRef::Name(accels[k].to_string())]),
+        units: None,
+        with_accelerometers: false,
+        ..opts.clone()
+    };
+    load(&accel).map(|l| Some(l.record))
+}
