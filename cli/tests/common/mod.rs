@@ -14,6 +14,7 @@ pub(crate) fn gyroarray(args: &[&str]) -> Output {
 /// Writes `contents` to `name` in this test binary's own temporary folder. Written under a
 /// name of its own, then renamed: tests run in parallel, and one writing a file another is
 /// reading would truncate it under the reader (it happened: "the file has no data rows").
+#[allow(dead_code)] // not every test binary writes files
 pub(crate) fn temp(name: &str, contents: &str) -> std::path::PathBuf {
     use std::sync::atomic::{AtomicUsize, Ordering};
     static WRITES: AtomicUsize = AtomicUsize::new(0);
