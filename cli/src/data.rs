@@ -164,7 +164,6 @@ mod tests {
     use gyroarray::io::input::load;
     use gyroarray::model::MAX_RECORD_VALUES;
     use gyroarray::record::Record;
-    use serde_json::json;
 
     /// The whole file through `input::load`: what the streaming `load_record` must give.
     fn whole(path: &Path, bytes: &[u8], rate: Option<f64>) -> Result<Record, String> {
