@@ -10,7 +10,6 @@ use gyroarray::format::{number, value_se, TextTable};
 use crate::{data, io};
 
 /// √q_ω the page's form starts with, °/h/√s (the paper's experiment).
-const DEFAULT_SQRT_Q_OMEGA: f64 = 11_500.0;
 
 #[derive(clap::Args)]
 pub(crate) struct Args {
@@ -22,7 +21,7 @@ pub(crate) struct Args {
     #[arg(long)]
     config: Option<PathBuf>,
     /// √q_ω of the identified model's filter, °/h/√s (without --config).
-    #[arg(long, default_value_t = DEFAULT_SQRT_Q_OMEGA, conflicts_with = "config")]
+    #[arg(long, default_value_t = gyroarray::model::config::DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S, conflicts_with = "config")]
     sqrt_q_omega: f64,
     /// RRW (°/h^1.5, e.g. a datasheet's) for the gyros whose RRW the record does not resolve,
     /// so the identified model is complete and the Kalman filter runs (without --config).

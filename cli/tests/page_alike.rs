@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use gyroarray::model::config::DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S;
 use serde_json::{json, Value};
 
 mod common;
@@ -40,7 +41,7 @@ fn analyse_json_is_the_pages_analysis_of_the_same_file() {
         (
             "rosbags_ros1_static.bag",
             &[],
-            json!({"typed_rrw": null, "sqrt_q_omega": 11500.0}),
+            json!({"typed_rrw": null, "sqrt_q_omega": DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S}),
         ),
     ];
     for (file, args, opts) in cases {

@@ -201,6 +201,7 @@ mod tests {
         let (_, first) = &all.channels[0];
         assert_eq!(first.psd, psd::welch(rec.channel(0), Some(128)).unwrap());
         let e = spectra(&rec, Some(rec.len() + 1)).unwrap_err().to_string();
-        assert!(e.starts_with("gyro_1: "), "{e}");
+        let welch = psd::welch(rec.channel(0), Some(rec.len() + 1)).unwrap_err();
+        assert_eq!(e, format!("gyro_1: noise density: {welch}"));
     }
 }

@@ -24,8 +24,7 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use super::array_fit;
-pub use super::correlation::Estimated;
-use super::correlation::{self, CorrelationError, Estimate};
+use super::correlation::{self, CorrelationError, Estimate, Estimated};
 use super::identify::{FitPlan, TauRange};
 use super::measure::{self, mean_of, Output, Value};
 use super::psd::{self, Psd};

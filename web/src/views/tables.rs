@@ -1,9 +1,8 @@
 //! The page's result tables of a run, from its [`RunAnalysis`].
 
-use gyroarray::analysis::correlation::Estimate;
 use gyroarray::analysis::correlation::MonteCarlo;
+use gyroarray::analysis::correlation::{Estimate, Estimated};
 use gyroarray::analysis::measure::{Basis, Value};
-use gyroarray::analysis::run::Estimated;
 use gyroarray::analysis::run::{ChannelAnalysis, RunAnalysis};
 use gyroarray::format;
 use gyroarray::fusion::GainReport;
