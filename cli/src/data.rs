@@ -280,12 +280,19 @@ mod tests {
                     ..ReadArgs::default()
                 };
                 let cli = load_quietly(&path, rate, None, &args);
-                let options = serde_json::json!({"name": what, "rate_hz": rate, "drop_rows": false,
-                    "sqrt_q_omega": 1.0, "columns": "", "units": "", "typed_rrw": null,
-                    "topics": topic});
-                let opts = DataOptions::from_json(&options.to_string())
-                    .and_then(|o| o.load_options())
-                    .unwrap();
+                let options = DataOptions {
+                    name: what.clone(),
+                    rate_hz: rate,
+                    drop_rows: false,
+                    sqrt_q_omega: 1.0,
+                    columns: String::new(),
+                    units: String::new(),
+                    typed_rrw: None,
+                    topics: topic.into(),
+                    tau_min: None,
+                    tau_max: None,
+                };
+                let opts = options.load_options().unwrap();
                 match (cli, input::read(&mut &bytes[..], &opts)) {
                     (Ok(c), Ok(p)) => {
                         assert_eq!((c.record, c.report), (p.record, p.report), "{what}");
