@@ -5,11 +5,19 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::axis::typographic_minus;
 use super::frame;
 use super::style::{self, font};
 use super::ChartError;
 use serde::{Deserialize, Serialize};
+
+mod cells;
+mod colour;
+
+use cells::{cell_format, cell_text, CellFormat};
+pub use colour::diverging_color;
+use colour::text_color;
+#[cfg(test)]
+use colour::MISSING;
 
 /// The matrix to draw.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,132 +40,8 @@ fn nullable_f64s<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::
     Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
 }
 
-/// Colours of the diverging scale at −1, −0.5, 0, 0.5, 1 (ColorBrewer RdBu).
-const SCALE: [(f64, (u8, u8, u8)); 5] = [
-    (-1.0, (0x21, 0x66, 0xAC)),
-    (-0.5, (0x92, 0xC5, 0xDE)),
-    (0.0, (0xF7, 0xF7, 0xF7)),
-    (0.5, (0xF4, 0xA5, 0x82)),
-    (1.0, (0xB2, 0x18, 0x2B)),
-];
-
-/// Fill of a cell whose value is not finite.
-const MISSING: RGBColor = RGBColor(0xBB, 0xBB, 0xBB);
-
 /// Text smaller than this is not written in the cells (the colours still show the values).
 const MIN_CELL_TEXT_PX: f64 = 7.0;
-
-/// Colour of `v` on the diverging scale; values outside [−1, 1] take the end colours.
-pub fn diverging_color(v: f64) -> RGBColor {
-    if !v.is_finite() {
-        return MISSING;
-    }
-    let v = v.clamp(-1.0, 1.0);
-    let k = SCALE
-        .windows(2)
-        .position(|w| v <= w[1].0)
-        .unwrap_or(SCALE.len() - 2);
-    let ((a, ca), (b, cb)) = (SCALE[k], SCALE[k + 1]);
-    let t = (v - a) / (b - a);
-    let mix = |x: u8, y: u8| (f64::from(x) + t * (f64::from(y) - f64::from(x))).round() as u8;
-    RGBColor(mix(ca.0, cb.0), mix(ca.1, cb.1), mix(ca.2, cb.2))
-}
-
-/// White or dark text, whichever contrasts more with `bg` (WCAG relative luminance).
-fn text_color(bg: RGBColor) -> RGBColor {
-    let lin = |c: u8| {
-        let c = f64::from(c) / 255.0;
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    };
-    let l = 0.2126 * lin(bg.0) + 0.7152 * lin(bg.1) + 0.0722 * lin(bg.2);
-    // Contrast with white (1.05 / (l + 0.05)) beats contrast with black above l ≈ 0.18.
-    if l < 0.18 {
-        WHITE
-    } else {
-        style::INK
-    }
-}
-
-/// How cell values are written: decimals, and whether "0.25" keeps its leading zero
-/// (correlation tables often write ".25" when space is short).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct CellFormat {
-    decimals: usize,
-    leading_zero: bool,
-}
-
-/// The text of a cell.
-fn cell_text(v: f64, f: CellFormat) -> String {
-    if !v.is_finite() {
-        return "–".to_string();
-    }
-    let d = f.decimals;
-    let mut s = format!("{v:.d$}");
-    if !f.leading_zero && d > 0 {
-        if let Some(rest) = s.strip_prefix("0.") {
-            s = format!(".{rest}");
-        } else if let Some(rest) = s.strip_prefix("-0.") {
-            s = format!("-.{rest}");
-        }
-    }
-    typographic_minus(s)
-}
-
-/// Comfortable cell text size; smaller text first sheds decimals.
-const COMFORTABLE_CELL_TEXT_PX: f64 = 10.0;
-
-/// Cell text size for `chars` characters in a `cell_w`×`cell_h` cell.
-fn text_px(chars: usize, cell_w: i32, cell_h: i32) -> f64 {
-    let by_width = f64::from(cell_w) * 0.92 / (chars.max(1) as f64 * 0.58);
-    (f64::from(cell_h) * 0.55).min(by_width).min(15.0)
-}
-
-/// The cell format, font size and cell width for cells `cell_h` tall that may widen up to
-/// twice their height (and `max_w`) to fit their text. Prefers the requested decimals at a
-/// comfortable size, then fewer decimals (down to 2), then no leading zero; failing all,
-/// takes the format that gets the largest text.
-fn cell_format(chart: &HeatmapChart, cell_h: i32, max_w: i32) -> (CellFormat, f64, i32) {
-    let lowest = chart.decimals.min(2);
-    let mut candidates: Vec<CellFormat> = (lowest..=chart.decimals)
-        .rev()
-        .map(|decimals| CellFormat {
-            decimals,
-            leading_zero: true,
-        })
-        .collect();
-    candidates.push(CellFormat {
-        decimals: lowest,
-        leading_zero: false,
-    });
-    let sized: Vec<(CellFormat, f64, i32)> = candidates
-        .into_iter()
-        .map(|f| {
-            let chars = chart
-                .values
-                .iter()
-                .map(|&v| cell_text(v, f).chars().count())
-                .max()
-                .unwrap_or(1);
-            let want = (chars as f64 * 0.58 * COMFORTABLE_CELL_TEXT_PX / 0.92).ceil() as i32;
-            let cell_w = want.clamp(cell_h, 2 * cell_h).min(max_w.max(cell_h));
-            (f, text_px(chars, cell_w, cell_h), cell_w)
-        })
-        .collect();
-    sized
-        .iter()
-        .copied()
-        .find(|&(_, px, _)| px >= COMFORTABLE_CELL_TEXT_PX)
-        .unwrap_or_else(|| {
-            sized
-                .iter()
-                .copied()
-                .fold(sized[0], |best, c| if c.1 > best.1 { c } else { best })
-        })
-}
 
 /// Draws the heatmap in the largest grid that fits beside the colour bar (square cells, or
 /// up to twice as wide as tall when the numbers need the room).
