@@ -270,11 +270,16 @@ mod tests {
                 .iter()
                 .map(|&(what, bytes, _, _)| (what.to_string(), bytes.to_vec())),
         );
-        let (mut read, mut refused) = (std::collections::BTreeSet::new(), 0);
+        let (mut read, mut refusals) = (std::collections::BTreeSet::new(), Vec::new());
         for (i, (what, bytes)) in files.iter().enumerate() {
             let path = dir.join(format!("file{i}"));
             std::fs::write(&path, bytes).unwrap();
-            for (rate, topic) in [(None, ""), (Some(200.0), ""), (None, "/imu0")] {
+            for (rate, topic) in [
+                (None, ""),
+                (Some(200.0), ""),
+                (None, "/imu0"),
+                (None, "sensor_combined"),
+            ] {
                 let args = ReadArgs {
                     topic: Some(topic.into()).filter(|t: &String| !t.is_empty()),
                     ..ReadArgs::default()
@@ -300,7 +305,7 @@ mod tests {
                     }
                     (Err(c), Err(p)) => {
                         assert_eq!(c, message(&path, &p), "{what}");
-                        refused += 1;
+                        refusals.push((what.clone(), c));
                     }
                     (c, p) => panic!(
                         "{what}, rate {rate:?}, topic {topic:?}: the CLI {:?}, the page {:?}",
@@ -310,21 +315,55 @@ mod tests {
                 }
             }
         }
-        let formats = [
-            "euroc_imu0.csv",
-            "pandas_quoted.csv",
-            "numpy_savetxt.txt",
-            "c_order_5x3.npy",
-            "rosbags_ros1_static.bag",
-            "rosbags_ros2_static_two_imus.mcap",
-            "px4_sample_log_small.ulg",
+        // Every fixture log reads (each format and compression, both paths) or is refused for
+        // the reason it was made for: a decoder broken on both sides must not pass as "refused
+        // alike". The fixtures with an infinite sample are refused only after every message was
+        // decompressed and decoded.
+        let refused_for = [
+            ("mcap_imu_json.mcap", "'json' encoding"),
+            ("mcap_ros2_lz4.mcap", "/imu/data:z[0] = inf"),
+            ("mcap_ros2_none.mcap", "/imu/data:z[0] = inf"),
+            ("mcap_ros2_zstd.mcap", "/imu/data:z[0] = inf"),
+            ("rosbags_ros2_none.mcap", "/imu/data:z[0] = inf"),
+            ("rosbags_ros2_zstd.mcap", "/imu0:z[0] = inf"),
+            ("rosbags_ros1_bz2.bag", "/imu/data:z[0] = inf"),
+            ("rosbags_ros1_lz4.bag", "/imu/data:z[0] = inf"),
+            ("rosbags_ros1_none.bag", "/imu/data:z[0] = inf"),
+            ("rosbags_ros1_two_imus.bag", "/imu0:z[0] = inf"),
+            ("rosbags_ros1_no_imu.bag", "no IMU topic"),
+            ("pyulog_no_gyro.ulg", "no gyro data"),
+            ("nan_4x2.npy", "is NaN or infinite"),
+            ("int64_3.npy", "'<i8' is not supported"),
+            ("channels_by_samples.npy", "save the transpose"),
+            ("three_d.npy", "dimensions"),
+            ("truncated.npy", "truncated"),
         ];
-        for f in formats {
-            assert!(read.contains(f), "{f} was not read; read: {read:?}");
+        let sidecar = |f: &str| {
+            [".json", ".expected", ".md", ".py"]
+                .iter()
+                .any(|s| f.ends_with(s))
+        };
+        for (f, _) in &files[..files.len() - gyroarray_tests::bad_inputs::REFUSED.len()] {
+            if sidecar(f) {
+                continue;
+            }
+            match refused_for.iter().find(|(name, _)| name == f) {
+                Some((_, why)) => assert!(
+                    !read.contains(f.as_str())
+                        && refusals.iter().any(|(w, m)| w == f && m.contains(why)),
+                    "{f} was not refused for '{why}': {:?}",
+                    refusals.iter().filter(|(w, _)| w == f).collect::<Vec<_>>()
+                ),
+                None => assert!(
+                    read.contains(f.as_str()),
+                    "{f} was not read; read: {read:?}"
+                ),
+            }
         }
         assert!(
-            refused > gyroarray_tests::bad_inputs::REFUSED.len(),
-            "{refused} refused"
+            refusals.len() > gyroarray_tests::bad_inputs::REFUSED.len(),
+            "{} refused",
+            refusals.len()
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }
