@@ -281,11 +281,14 @@ fn log_accepted() -> Result<(), String> {
             ..opts(None)
         },
     )?;
-    if back.dropped_lines != [4] || back.record.channels()[0] != vec![1.0, 2.0, 4.0] {
-        return Err(format!(
-            "time going back, dropped on request: {:?}",
-            back.dropped_lines
-        ));
+    let dropped: Vec<usize> = back
+        .report
+        .rows_dropped
+        .iter()
+        .flat_map(|r| r.lines.clone())
+        .collect();
+    if dropped != [4] || back.record.channels()[0] != vec![1.0, 2.0, 4.0] {
+        return Err(format!("time going back, dropped on request: {dropped:?}"));
     }
     Ok(())
 }
@@ -318,7 +321,13 @@ fn plain_accepted() -> Result<(), String> {
         },
     )
     .map_err(|e| e.to_string())?;
-    if dropped.dropped_lines != vec![3] || dropped.record.channels()[0] != vec![1.0, 3.0] {
+    let lines: Vec<usize> = dropped
+        .report
+        .rows_dropped
+        .iter()
+        .flat_map(|r| r.lines.clone())
+        .collect();
+    if lines != [3] || dropped.record.channels()[0] != vec![1.0, 3.0] {
         return Err("dropping NaN rows on request".into());
     }
     Ok(())

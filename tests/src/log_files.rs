@@ -405,12 +405,12 @@ pub fn through_load() -> Result<(), String> {
     let names: Vec<String> = (0..3)
         .map(|i| format!("sensor_combined:gyro_rad[{i}]"))
         .collect();
-    if loaded.record.names() != names || loaded.format != "ulog" {
+    if loaded.record.names() != names || loaded.report.format != Format::Ulog {
         return Err(format!(
-            "{}: {:?} as {}",
+            "{}: {:?} as {:?}",
             f.0,
             loaded.record.names(),
-            loaded.format
+            loaded.report.format
         ));
     }
     for (i, ch) in loaded.record.channels().iter().enumerate() {
@@ -475,7 +475,7 @@ pub fn through_load() -> Result<(), String> {
         other => Err(format!(
             "{} through load: {:?}",
             two.0,
-            other.map(|l| l.format)
+            other.map(|l| l.report.format)
         )),
     }
 }

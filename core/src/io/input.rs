@@ -81,14 +81,7 @@ impl LoadOptions {
 pub struct Loaded {
     /// The record (°/s).
     pub record: Record,
-    /// `csv`, `npy`, `mcap`, `rosbag` or `ulog`.
-    pub format: &'static str,
-    /// Whether the rate came from a time column (else it was given).
-    pub rate_from_time: bool,
-    /// CSV lines left out (NaN or infinity with [`NonFinite::DropRows`], time not
-    /// increasing with [`StampOrder::DropRows`]).
-    pub dropped_lines: Vec<usize>,
-    /// What was read, for the user.
+    /// What was read, for the user: the format, where the rate came from, the rows left out.
     pub report: ReadReport,
     /// With [`LoadOptions::with_accelerometers`], the accelerometer channel paired with the
     /// first gyro, as a read of it alone would give ([`csv::CsvData::accelerometers`]);
@@ -287,13 +280,6 @@ fn binary_options(opts: &LoadOptions) -> BinOptions {
 
 /// A binary or `.npy` log through the shared step; a sample is named by its 1-based number.
 fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    let format = match log.format {
-        Format::Mcap => "mcap",
-        Format::RosBag => "rosbag",
-        Format::Npy => "npy",
-        _ => "ulog",
-    };
-    let rate_from_time = log.format != Format::Npy;
     let chosen =
         choose::resolve_for(&log, &opts.columns, opts.sensor).map_err(LoadError::Columns)?;
     let left_out = match opts.columns {
@@ -320,9 +306,6 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     a.report.notes.extend(left_out);
     Ok(Loaded {
         record: a.record,
-        format,
-        rate_from_time,
-        dropped_lines: Vec::new(),
         report: a.report,
         accelerometers,
     })
@@ -400,9 +383,6 @@ fn csv_options(opts: &LoadOptions) -> ReadOptions {
 fn csv_loaded(d: csv::CsvData) -> Loaded {
     Loaded {
         record: d.record,
-        format: "csv",
-        rate_from_time: d.has_time,
-        dropped_lines: d.dropped_lines,
         report: d.report,
         accelerometers: d.accelerometers,
     }
@@ -420,8 +400,12 @@ mod tests {
     fn picks_the_reader_by_content() {
         let csv = load(b"time_s,a\n0,1\n0.5,2\n", &opts(None)).unwrap();
         assert_eq!(
-            (csv.format, csv.record.sample_rate_hz(), csv.rate_from_time),
-            ("csv", 2.0, true)
+            (csv.report.format, csv.record.sample_rate_hz()),
+            (Format::Csv, 2.0)
+        );
+        assert!(
+            csv.report.period_s.is_some(),
+            "the rate is from the time column"
         );
         let mut npy = b"\x93NUMPY\x01\x00".to_vec();
         let mut header = "{'descr': '<f8', 'fortran_order': False, 'shape': (2,), }".to_string();
@@ -435,7 +419,10 @@ mod tests {
             npy.extend_from_slice(&v.to_le_bytes());
         }
         assert_eq!(load(&npy, &opts(None)).unwrap_err(), LoadError::NoRate);
-        assert_eq!(load(&npy, &opts(Some(5.0))).unwrap().format, "npy");
+        assert_eq!(
+            load(&npy, &opts(Some(5.0))).unwrap().report.format,
+            Format::Npy
+        );
         // A file that stores no time takes the fallback rate; a given rate or a time column
         // comes first.
         let fallback = |rate| LoadOptions {
