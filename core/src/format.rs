@@ -3,6 +3,10 @@
 //! significant digit ([`value_se`], as in the paper's tables); a value without one gets a fixed
 //! number of significant digits ([`sig`]). Text tables align their columns ([`TextTable`]).
 
+mod table;
+
+pub use table::{Cell, Table};
+
 /// An aligned text table.
 pub struct TextTable {
     rows: Vec<Vec<String>>,

@@ -10,7 +10,6 @@ use gyroarray::record::Record;
 use gyroarray::units;
 use nalgebra::DMatrix;
 
-use super::table::{Cell, Table};
 use super::{Charts, Figure, ENVELOPE_BUCKETS};
 use crate::charts::allan::{AllanChart, AllanCurve, Guide};
 use crate::charts::covtrace::CovTraceChart;
@@ -20,6 +19,7 @@ use crate::charts::psd::{Level, PsdChart, PsdCurve};
 use crate::charts::theory::{RfCurve, TheoryChart};
 use crate::charts::timeseries::{envelope, TimeseriesChart};
 use crate::charts::{ChartSpec, Role, Series};
+use gyroarray::format::{Cell, Table};
 
 /// A combined output's role in the charts' style.
 fn role_of(c: &CombinedAnalysis) -> Role {

@@ -9,7 +9,6 @@ mod hidden;
 mod model;
 pub mod passport;
 pub mod reproduce;
-mod table;
 mod tables;
 #[cfg(test)]
 mod tests;
@@ -21,8 +20,8 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 pub use figures::{figure4, gain_views};
+pub use gyroarray::format::{Cell, Table};
 pub use model::{model_view, ModelView};
-pub use table::{Cell, Table};
 pub use tables::{data_summary, monte_carlo};
 pub use whatif::{what_if, WhatIfView};
 

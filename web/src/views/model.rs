@@ -12,10 +12,10 @@ use gyroarray::units;
 use serde::Serialize;
 
 use super::figures::{allan_curve, deg_h};
-use super::table::{Cell, Table};
 use crate::charts::allan::{AllanChart, AllanCurve};
 use crate::charts::residuals::ResidualChart;
 use crate::charts::{ChartSpec, Role};
+use gyroarray::format::{Cell, Table};
 
 /// One channel's fit.
 #[derive(Clone, Debug, PartialEq, Serialize)]

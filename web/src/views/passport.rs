@@ -17,9 +17,9 @@ use gyroarray::units;
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
-use super::table::{Cell, Table};
 use crate::charts::allan::{AllanChart, AllanCurve};
 use crate::charts::{ChartSpec, Role};
+use gyroarray::format::{Cell, Table};
 
 /// A record's Allan curve, for the chart the datasheet's curve is drawn over.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

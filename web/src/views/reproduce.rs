@@ -6,8 +6,8 @@ use gyroarray::model::presets;
 use gyroarray::reproduce::{self, Combined, GyroMean, Value as Measured};
 use serde::Serialize;
 
-use super::table::{Cell, Table};
 use super::{Charts, GainView};
+use gyroarray::format::{Cell, Table};
 
 /// A reproduction shown as figures (drawn in their own sections) and a table.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -10,7 +10,7 @@ use gyroarray::io::input::Loaded;
 use gyroarray::io::report::list_some;
 use gyroarray::model::config::PerGyro;
 
-use super::table::{Cell, Table};
+use gyroarray::format::{Cell, Table};
 
 /// The columns of an output's row after its label: ARW, bias drift, RRW, bias instability,
 /// noise density.

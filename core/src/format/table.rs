@@ -1,9 +1,9 @@
-//! A result table as the page shows it: a header and rows of cells, each cell's text already
-//! formatted by the core's formatter ([`gyroarray::format`]) and its number kept beside it for
+//! A result table, for the CLI and the page alike: a header and rows of cells, each cell's text already
+//! formatted by [`crate::format`] and its number kept beside it for
 //! the page's `data-value` and the table's CSV export.
 
-use gyroarray::analysis::measure::Value;
-use gyroarray::format;
+use crate::analysis::measure::Value;
+use crate::format;
 use serde::Serialize;
 
 /// Significant digits of a measured value at least (it gets more when its standard error
