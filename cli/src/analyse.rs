@@ -7,6 +7,7 @@ use gyroarray::analysis::allan::{Estimator, NoiseBasis, TauGrid};
 use gyroarray::analysis::channels;
 use gyroarray::analysis::correlation::{self, CorrelationMethod, Estimated};
 use gyroarray::analysis::identify::{Estimate, TauRange};
+use gyroarray::format::Cell;
 use gyroarray::io::report::{ReadReport, WithGaps};
 use gyroarray::units;
 use serde::Serialize;
@@ -244,26 +245,26 @@ pub(crate) fn correlation_text(
                 .into(),
         ]
     };
-    let mut table = gyroarray::format::TextTable::new(
+    let mut table = gyroarray::format::Table::new(
         &std::iter::once(String::new())
             .chain(names.iter().cloned())
             .collect::<Vec<_>>(),
     );
     for (i, name) in names.iter().enumerate() {
-        let mut row = vec![name.clone()];
+        let mut row = vec![Cell::text(name.clone())];
         for j in 0..names.len() {
-            row.push(match (est.rho(i, j), &est.std_err) {
-                _ if i == j => "1".into(),
+            row.push(Cell::text(match (est.rho(i, j), &est.std_err) {
+                _ if i == j => "1".to_string(),
                 (None, _) => "invalid".into(),
                 (Some(r), Some(se)) if se[i][j].is_finite() => {
                     gyroarray::format::value_se(r, se[i][j], 2)
                 }
                 (Some(r), _) => format!("{} (no error)", gyroarray::format::sig(r, 3)),
-            });
+            }));
         }
         table.row(row);
     }
-    lines.push(table.render());
+    lines.push(table.text());
     lines.push(format!("standard errors: {}", est.std_err_basis));
     for p in &est.invalid {
         lines.push(format!(

@@ -3,13 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use gyroarray::format::{sig, TextTable};
+use gyroarray::format::sig;
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::log::Sensor;
 use gyroarray::passport::from_log::{self, json};
 use gyroarray::passport::{
-    datasheet, tools, Coefficient, ImuModel, Num, Origin, Passport, PassportOptions, SensorModel,
-    Tool,
+    datasheet, tables, tools, Coefficient, ImuModel, Origin, Passport, PassportOptions,
+    SensorModel, Tool,
 };
 
 use crate::data;
@@ -198,58 +198,11 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
     ))
 }
 
-fn num(n: &Option<Num>) -> String {
-    match n {
-        Some(n) => {
-            let v = match n.std_err {
-                Some(e) => format!("{} ± {}", sig(n.value, 4), sig(e, 2)),
-                None => sig(n.value, 4),
-            };
-            format!("{v} {}", n.unit)
-        }
-        None => "—".into(),
-    }
-}
-
-/// The passport as text: the terms, then every tool's fields.
+/// The passport as text: the page's tables of its terms and of every tool's fields.
 fn render(p: &Passport) -> String {
-    let mut out = format!("Noise passport: terms {}\n", p.origin);
-    if let Some(f) = p.rate_hz {
-        out += &format!("for a filter at {} Hz\n", sig(f, 6));
-    }
-    for s in &p.sensors {
-        out += &format!("\n{} {}:\n", s.sensor.label(), s.channel);
-        let mut t = TextTable::new(&[
-            "term",
-            "IEEE 952",
-            "SI",
-            "per sample (log's rate)",
-            "per sample (filter's rate)",
-        ]);
-        for e in &s.terms {
-            t.row(vec![
-                format!("{} {}", e.symbol, e.name),
-                num(&Some(e.ieee)),
-                num(&Some(e.si)),
-                num(&e.per_sample_log),
-                num(&e.per_sample_rate),
-            ]);
-        }
-        out += &t.render();
-    }
-    for tool in &p.tools {
-        out += &format!("\n{} ({}):\n", tool.tool.label(), tool.file_name);
-        let mut t = TextTable::new(&["field", "value", "from our terms"]);
-        for f in &tool.fields {
-            let v = match (&f.value, &f.note) {
-                (Some(_), _) => num(&f.value),
-                (None, Some(n)) => format!("— ({n})"),
-                (None, None) => "—".into(),
-            };
-            t.row(vec![f.name.to_string(), v, f.formula.to_string()]);
-        }
-        out += &t.render();
-    }
+    let mut out = tables::terms(p).text();
+    out.push('\n');
+    out += &tables::tools(p).text();
     for c in &p.caveats {
         out += &format!("\nnote: {c}\n");
     }

@@ -3,9 +3,8 @@
 use std::path::PathBuf;
 
 use gyroarray::analysis::identify::TauRange;
-use gyroarray::analysis::measure::Value;
-use gyroarray::analysis::run::{self, ChannelAnalysis, ModelChoice, RunAnalysis};
-use gyroarray::format::{number, value_se, TextTable};
+use gyroarray::analysis::run::{self, tables, ModelChoice, RunAnalysis};
+use gyroarray::format::number;
 
 use crate::{data, io};
 
@@ -85,24 +84,8 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-fn measured(v: Option<&Value>) -> String {
-    v.map_or_else(|| "—".into(), |v| value_se(v.value, v.std_err, 3))
-}
-
-fn terms_row(label: &str, a: &ChannelAnalysis) -> Vec<String> {
-    let o = &a.output;
-    vec![
-        label.to_string(),
-        measured(o.arw_deg_rt_h.as_ref()),
-        measured(Some(&o.bias_drift_deg_h)),
-        measured(o.rrw_deg_h_rt_h.as_ref()),
-        measured(a.bias_instability_deg_h.as_ref()),
-        measured(Some(&a.noise_density_deg_s_rt_hz)),
-    ]
-}
-
 /// The analysis as text: what was read, the noise terms of every output, the filter and the
-/// correlation, and the notes.
+/// correlation, and the notes: the page's tables ([`tables`]), as text.
 fn text(a: &RunAnalysis) -> String {
     let r = &a.record;
     let mut out = format!(
@@ -118,73 +101,18 @@ fn text(a: &RunAnalysis) -> String {
         None => out.push_str("filter model: none (no fusion; see the notes)\n"),
     }
     out.push('\n');
-    let mut t = TextTable::new(&[
-        "output",
-        "ARW °/√h",
-        "bias drift °/h",
-        "RRW °/h^1.5",
-        "bias instab. °/h",
-        "ND °/s/√Hz",
-        "RF",
-        "RF theory",
-        "ARW RF",
-        "ARW RF theory",
-    ]);
-    let s = &a.single;
-    t.row(vec![
-        format!("single gyro (mean of {})", s.gyros),
-        measured(s.arw_deg_rt_h.as_ref()),
-        measured(Some(&s.bias_drift_deg_h)),
-        measured(s.rrw_deg_h_rt_h.as_ref()),
-        measured(s.bias_instability_deg_h.as_ref()),
-        measured(Some(&s.noise_density_deg_s_rt_hz)),
-        "1".into(),
-        "1".into(),
-        "1".into(),
-        "1".into(),
-    ]);
-    if let Some(c) = &a.combined {
-        for c in c.all() {
-            let mut row = terms_row(&c.analysis.name, &c.analysis);
-            let theory = |v: Option<f64>, se: Option<f64>| match (v, se) {
-                (Some(v), Some(se)) if se > 0.0 => value_se(v, se, 3),
-                (Some(v), _) => number(v, 4),
-                (None, _) => "—".into(),
-            };
-            row.push(measured(c.rf_measured.as_ref()));
-            row.push(theory(c.rf_theory, c.rf_theory_std_err));
-            row.push(measured(c.arw_rf_measured.as_ref()));
-            row.push(theory(c.arw_rf_theory, c.arw_rf_theory_std_err));
-            t.row(row);
-        }
-    }
-    for g in &a.channels {
-        t.row(terms_row(&g.name, g));
-    }
-    out.push_str(&t.render());
+    out.push_str(&tables::noise_terms(a).text());
     out.push_str(&format!(
         "(value ± one standard error; the single gyro's errors assume {})\n",
-        s.std_err_basis
+        a.single.std_err_basis
     ));
     if let Some(g) = &a.gain {
-        let bw = g.bandwidth_hz.map_or_else(
-            || "above Nyquist".into(),
-            |f| format!("{} Hz", number(f, 4)),
-        );
-        out.push_str(&format!(
-            "\nfilter: −3 dB bandwidth {bw}, DC gain {}, {} iterations to converge\n",
-            number(g.dc_gain, 10),
-            g.iterations_text()
-        ));
+        out.push_str("\nfilter:\n");
+        out.push_str(&tables::gain(g).text());
     }
-    if let Some(c) = &a.correlation {
-        if let Some(e) = c.allan.ok() {
-            let names: Vec<String> = a.channels.iter().map(|ch| ch.name.clone()).collect();
-            out.push_str(&format!(
-                "\n{}\n",
-                crate::analyse::correlation_text("allan", e, &names)
-            ));
-        }
+    if let Some(t) = tables::correlation(a) {
+        out.push('\n');
+        out.push_str(&t.text());
     }
     if !a.notes.is_empty() {
         out.push('\n');

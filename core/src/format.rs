@@ -1,67 +1,35 @@
 //! Numbers and tables as people read them: one formatter for the CLI's text and the page's
 //! tables. A measured value is shown with its standard error, rounded to the error's second
 //! significant digit ([`value_se`], as in the paper's tables); a value without one gets a fixed
-//! number of significant digits ([`sig`]). Text tables align their columns ([`TextTable`]).
+//! number of significant digits ([`sig`]). Tables are [`Table`]s, rendered as aligned text or CSV.
 
 mod table;
 
-pub use table::{Cell, Table};
+pub use table::{Cell, Table, MARKS};
 
-/// An aligned text table.
-pub struct TextTable {
-    rows: Vec<Vec<String>>,
+/// One CSV line: fields joined by commas, a field with a comma, quote or line break quoted
+/// (RFC 4180); the CSV downloads of tables and charts.
+pub fn csv_row<S: AsRef<str>>(out: &mut String, fields: impl IntoIterator<Item = S>) {
+    let quoted: Vec<String> = fields
+        .into_iter()
+        .map(|f| {
+            let f = f.as_ref();
+            if f.contains([',', '"', '\n']) {
+                format!("\"{}\"", f.replace('"', "\"\""))
+            } else {
+                f.to_string()
+            }
+        })
+        .collect();
+    out.push_str(&quoted.join(","));
+    out.push('\n');
 }
 
-impl TextTable {
-    /// A table with this header row.
-    pub fn new<S: AsRef<str>>(header: &[S]) -> TextTable {
-        TextTable {
-            rows: vec![header.iter().map(|s| s.as_ref().to_string()).collect()],
-        }
-    }
-
-    /// Appends a row (missing cells are blank).
-    pub fn row(&mut self, cells: Vec<String>) {
-        self.rows.push(cells);
-    }
-
-    /// Renders the table, each line ending in a newline.
-    pub fn render(&self) -> String {
-        let cols = self.rows.iter().map(Vec::len).max().unwrap_or(0);
-        let width = |c: usize| {
-            self.rows
-                .iter()
-                .filter_map(|r| r.get(c))
-                .map(|s| s.chars().count())
-                .max()
-                .unwrap_or(0)
-        };
-        let widths: Vec<usize> = (0..cols).map(width).collect();
-        let mut out = String::new();
-        for (i, row) in self.rows.iter().enumerate() {
-            let mut line = String::new();
-            for (c, w) in widths.iter().enumerate() {
-                let cell = row.get(c).map_or("", String::as_str);
-                let pad = w - cell.chars().count();
-                if c == 0 {
-                    line.push_str(cell);
-                    line.push_str(&" ".repeat(pad));
-                } else {
-                    line.push_str("  ");
-                    line.push_str(&" ".repeat(pad));
-                    line.push_str(cell);
-                }
-            }
-            out.push_str(line.trim_end());
-            out.push('\n');
-            if i == 0 {
-                let total = widths.iter().sum::<usize>() + 2 * cols.saturating_sub(1);
-                out.push_str(&"-".repeat(total));
-                out.push('\n');
-            }
-        }
-        out
-    }
+/// A number's CSV field, unrounded (Rust's shortest round-trip form): empty when missing
+/// or not finite.
+pub fn csv_number(v: Option<&f64>) -> String {
+    v.filter(|v| v.is_finite())
+        .map_or_else(String::new, f64::to_string)
 }
 
 /// `n` and the word for that many: `count(1, "sample", "samples")` is "1 sample", any other
@@ -257,13 +225,39 @@ mod tests {
 
     #[test]
     fn columns_align_and_unicode_counts_as_one() {
-        let mut t = TextTable::new(&["ρ", "ARW °/√h"]);
-        t.row(vec!["−0.142".into(), "0.03".into()]);
-        let s = t.render();
+        let mut t = Table::new(&["ρ", "ARW °/√h"]);
+        t.row(vec![Cell::text("−0.142"), Cell::text("0.03")]);
+        let s = t.text();
         let lines: Vec<&str> = s.lines().collect();
         assert_eq!(lines[0], "ρ       ARW °/√h");
         assert_eq!(lines[2], "−0.142      0.03");
         assert_eq!(lines[1].chars().count(), lines[0].chars().count());
+    }
+
+    #[test]
+    fn a_table_as_csv_has_the_headings_fields_in_every_row() {
+        let v = |value, std_err, basis| crate::analysis::measure::Value {
+            value,
+            std_err,
+            basis,
+        };
+        use crate::analysis::measure::Basis;
+        let mut t = Table::new(&["output", "ARW, °/√h", "RF"]).captioned("not in the CSV");
+        t.row(vec![
+            Cell::text("gyro \"a\""),
+            Cell::measured(&v(0.125, 0.0125, Basis::Readout)),
+            Cell::missing(),
+        ]);
+        t.row(vec![Cell::text("mean"), Cell::missing(), Cell::number(2.5)]);
+        assert_eq!(t.rows[0][1].text, "0.125 ± 0.013 (r)");
+        assert_eq!(
+            t.csv(),
+            "output,\"ARW, °/√h\",\"ARW, °/√h std. error\",RF\n\
+             \"gyro \"\"a\"\"\",0.125,0.0125,\n\
+             mean,,,2.5\n"
+        );
+        let text = t.text();
+        assert!(text.starts_with("not in the CSV\noutput"), "{text}");
     }
 
     #[test]

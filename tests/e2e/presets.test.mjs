@@ -36,15 +36,15 @@ test('Table 1: the virtual gyro RF matches eq. 27 within 3 standard errors', asy
   await preset('table1');
   const r = await rows('table1');
   for (const rho of [0, 0.2, -0.13, -0.142]) {
-    const kalman = r.find((row) => row[0].text === `ρ = ${rho}: ours, Kalman virtual gyro`);
-    const theory = r.find((row) => row[0].text === `ρ = ${rho}: theory (eq. 27)`);
+    const kalman = r.find((row) => row[0].text === `ρ = ${rho}: ours, Kalman virtual gyro (steady gain)`);
+    const theory = r.find((row) => row[0].text === `ρ = ${rho}: theory, virtual gyro (eq. 27)`);
     assert.ok(kalman && theory, `rows for ρ = ${rho}`);
-    const rf = kalman[4].value;
+    const rf = kalman[5].value;
     const expected = Math.sqrt(8 / (1 + 7 * rho));
-    assert.ok(Math.abs(theory[4].value - expected) < 1e-9);
-    assert.ok(Math.abs(rf - expected) <= 3 * se(kalman[4].text), `ρ = ${rho}: RF ${rf} vs ${expected}`);
+    assert.ok(Math.abs(theory[5].value - expected) < 1e-9);
+    assert.ok(Math.abs(rf - expected) <= 3 * se(kalman[5].text), `ρ = ${rho}: RF ${rf} vs ${expected}`);
     const paper = r.find((row) => row[0].text === `ρ = ${rho}: paper (KF virtual gyro)`);
-    assert.ok(paper[4].value > 2, 'the paper\'s RF is shown');
+    assert.ok(paper[5].value > 2, 'the paper\'s RF is shown');
   }
 });
 
@@ -53,9 +53,9 @@ test('Table 5: the model predicts RF ≈ 2.16 for the drift, whatever the paper 
   const r = await rows('table5');
   const rrw = r.find((row) => row[0].text.startsWith('RRW'));
   const arw = r.find((row) => row[0].text.startsWith('ARW'));
-  assert.ok(Math.abs(rrw[9].value - 2.16) < 0.01, `theory RF ${rrw[9].value}`);
+  assert.ok(Math.abs(rrw[11].value - 2.16) < 0.01, `theory RF ${rrw[11].value}`);
   // The optimal combination's RRW RF lands within 3 standard errors of the theory's.
-  assert.ok(Math.abs(rrw[7].value - rrw[9].value) <= 3 * se(rrw[7].text), rrw[7].text);
+  assert.ok(Math.abs(rrw[7].value - rrw[11].value) <= 3 * se(rrw[7].text), rrw[7].text);
   assert.equal(arw[3].value, 4.76);
   assert.ok(Math.abs(arw[4].value - 1.57) <= 3 * se(arw[4].text), arw[4].text);
   // The caption asks the question and leaves the verdict to exercise 6 (section 8).
@@ -70,7 +70,7 @@ test('Tables 2–4: the Allan-covariance estimates land near the Table 2 truth',
   assert.equal(r.length, 6);
   for (const row of r) {
     const truth = row[1].value;
-    for (const k of [5, 6, 7]) assert.ok(Math.abs(row[k].value - truth) < 0.15, `${row[0].text}: ${row[k].value} vs ${truth}`);
+    for (const k of [6, 7, 8]) assert.ok(Math.abs(row[k].value - truth) < 0.15, `${row[0].text}: ${row[k].value} vs ${truth}`);
   }
 });
 

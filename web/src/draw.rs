@@ -41,3 +41,11 @@ pub fn chart_svg(spec_json: &str, width: u32, height: u32) -> Result<String, JsE
 pub fn chart_csv(spec_json: &str) -> Result<String, JsError> {
     Ok(csv(&parse(spec_json)?))
 }
+
+/// A result table (JSON of `gyroarray::format::Table`, as the page received it) as CSV text.
+#[wasm_bindgen(js_name = tableCsv)]
+pub fn table_csv(table_json: &str) -> Result<String, JsError> {
+    let table: gyroarray::format::Table =
+        serde_json::from_str(table_json).map_err(|e| JsError::new(&format!("table: {e}")))?;
+    Ok(table.csv())
+}

@@ -1,6 +1,6 @@
 // Drawing chart specs, filling result tables, and the export buttons under each figure.
 // Text from data (labels, column names) is always set with textContent, never as HTML.
-import { chartCsv, chartSvg, drawChart } from '../pkg/gyroarray_web.js';
+import { chartCsv, chartSvg, drawChart, tableCsv } from '../pkg/gyroarray_web.js';
 
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
@@ -140,13 +140,6 @@ export function download(name, content, type) {
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
-function csvRow(values) {
-  return values.map((v) => {
-    const s = v === null || v === undefined ? '' : String(v);
-    return /[",\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
-  }).join(',') + '\n';
-}
-
 function button(label, onClick) {
   const b = Object.assign(document.createElement('button'), { type: 'button', textContent: label });
   b.addEventListener('click', onClick);
@@ -192,23 +185,8 @@ function addTableExport(box, name, data) {
   const title = tableTitle(name, data);
   // A sentence's capital for the page's own words, never for a name from a file.
   const text = title.startsWith('the ') ? `T${title.slice(1)}` : title;
-  const b = button(`${text} as CSV`, () => download(`${name}.csv`, tableCsv(data), 'text/csv'));
+  const b = button(`${text} as CSV`, () => download(`${name}.csv`, tableCsv(JSON.stringify(data)), 'text/csv'));
   b.dataset.exportTable = name;
   bar.replaceChildren(b);
 }
 
-/** A result table as CSV: one header row, and in every row the header's number of fields
- * (a row with fewer cells than the header gets empty ones). */
-export function tableCsv(data) {
-  // A column with a standard error in any row gets a std. error column, empty where absent,
-  // so every row has the header's number of fields. Numbers are written unrounded.
-  const cell = (r, i) => r[i] ?? { text: '' };
-  const withSe = data.head.map((_, i) => data.rows.some((r) => typeof cell(r, i).std_err === 'number'));
-  const head = data.head.flatMap((h, i) => (withSe[i] ? [h, `${h} std. error`] : [h]));
-  const flat = (row) => data.head.flatMap((_, i) => {
-    const c = cell(row, i);
-    const v = typeof c.value === 'number' ? c.value : (c.text === '—' ? '' : c.text);
-    return withSe[i] ? [v, c.std_err ?? ''] : [v];
-  });
-  return csvRow(head) + data.rows.map((r) => csvRow(flat(r))).join('');
-}

@@ -4,7 +4,7 @@
 //! ([`crate::reproduce`]) both report these.
 
 use nalgebra::DMatrix;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::AnalysisError;
 use crate::analysis::allan::{oadev_edf, AllanCurve, NoiseType, TauGrid};
@@ -17,7 +17,7 @@ use crate::record::{Record, Series};
 use crate::Catalogue;
 
 /// Which estimate a reported number is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// The weighted least-squares fit of the Allan variance model ([`crate::analysis::identify::fit`]).

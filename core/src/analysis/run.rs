@@ -40,6 +40,7 @@ use nalgebra::{DMatrix, DVector};
 pub mod range;
 pub use range::TauRangeError;
 
+pub mod tables;
 mod theory_rf;
 mod types;
 

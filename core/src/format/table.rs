@@ -1,10 +1,12 @@
-//! A result table, for the CLI and the page alike: a header and rows of cells, each cell's text already
-//! formatted by [`crate::format`] and its number kept beside it for
-//! the page's `data-value` and the table's CSV export.
+//! A result table, built once for the CLI and the page alike: a header and rows of cells,
+//! each cell's text formatted by [`crate::format`], with its number, standard error and
+//! basis kept beside it (the page's `data-value`, the CSV download). Rendered as aligned
+//! text ([`Table::text`], the CLI) and CSV ([`Table::csv`], both downloads); the page
+//! puts the cells' text into HTML as it is.
 
-use crate::analysis::measure::Value;
+use crate::analysis::measure::{Basis, Value};
 use crate::format;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Significant digits of a measured value at least (it gets more when its standard error
 /// is small: see [`format::value_se`]).
@@ -13,7 +15,7 @@ const MEASURED_DIGITS: i32 = 3;
 const PLAIN_DIGITS: i32 = 4;
 
 /// One cell.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
     /// What the page shows.
     pub text: String,
@@ -23,6 +25,9 @@ pub struct Cell {
     /// Its standard error, if it is a measured value.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub std_err: Option<f64>,
+    /// How a measured value was obtained; a read-out or a mix is marked in the text.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub basis: Option<Basis>,
 }
 
 impl Cell {
@@ -32,6 +37,7 @@ impl Cell {
             text: text.into(),
             value: None,
             std_err: None,
+            basis: None,
         }
     }
 
@@ -46,7 +52,13 @@ impl Cell {
             text: format::number(v, PLAIN_DIGITS),
             value: Some(v),
             std_err: None,
+            basis: None,
         }
+    }
+
+    /// A number as a source prints it (the paper's tables): every digit it has.
+    pub fn printed(v: f64) -> Cell {
+        Cell::labelled(v, v.to_string())
     }
 
     /// A number, or "—".
@@ -54,12 +66,41 @@ impl Cell {
         v.map_or_else(Cell::missing, Cell::number)
     }
 
-    /// A measured value: "value ± standard error".
+    /// A measured value: "value ± standard error", with "(r)" after a paper read-out and
+    /// "(m)" after a mix of bases ([`MARKS`] says so in words).
     pub fn measured(v: &Value) -> Cell {
+        let mark = match v.basis {
+            Basis::Readout => " (r)",
+            Basis::Mixed => " (m)",
+            _ => "",
+        };
         Cell {
-            text: format::value_se(v.value, v.std_err, MEASURED_DIGITS),
+            text: format!(
+                "{}{mark}",
+                format::value_se(v.value, v.std_err, MEASURED_DIGITS)
+            ),
             value: Some(v.value),
             std_err: Some(v.std_err),
+            basis: Some(v.basis),
+        }
+    }
+
+    /// An estimate "value ± standard error" of no particular basis (a correlation, a
+    /// theory value from estimated inputs).
+    pub fn estimate(value: f64, std_err: f64) -> Cell {
+        Cell {
+            text: format::value_se(value, std_err, MEASURED_DIGITS),
+            value: Some(value),
+            std_err: Some(std_err),
+            basis: None,
+        }
+    }
+
+    /// A number with the text given (a rate with where it came from, a count in words).
+    pub fn labelled(v: f64, text: impl Into<String>) -> Cell {
+        Cell {
+            value: Some(v),
+            ..Cell::text(text)
         }
     }
 
@@ -69,8 +110,12 @@ impl Cell {
     }
 }
 
+/// What [`Cell::measured`]'s marks mean, for a caption or a legend.
+pub const MARKS: &str = "value ± one standard error; (r) = the paper's slope read-out where \
+the weighted least-squares fit does not resolve the term, (m) = from values of mixed bases";
+
 /// A table: `head` names the columns (units in the names), every row has one cell per column.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Table {
     /// Caption, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -112,6 +157,72 @@ impl Table {
         );
         self.rows.push(cells);
         self.one_notation_per_column();
+    }
+
+    /// The table as aligned text (the CLI): the caption wrapped above, the headings, a rule,
+    /// then the rows; the first column left-aligned, the others right-aligned.
+    pub fn text(&self) -> String {
+        let width = |c: usize| {
+            std::iter::once(self.head[c].as_str())
+                .chain(self.rows.iter().map(|r| r[c].text.as_str()))
+                .map(|s| s.chars().count())
+                .max()
+                .unwrap_or(0)
+        };
+        let widths: Vec<usize> = (0..self.head.len()).map(width).collect();
+        let line = |cells: &mut dyn Iterator<Item = &str>| {
+            let mut line = String::new();
+            for (c, (cell, w)) in cells.zip(&widths).enumerate() {
+                let pad = " ".repeat(w - cell.chars().count());
+                if c == 0 {
+                    line.push_str(cell);
+                    line.push_str(&pad);
+                } else {
+                    line.push_str("  ");
+                    line.push_str(&pad);
+                    line.push_str(cell);
+                }
+            }
+            line.trim_end().to_string() + "\n"
+        };
+        let mut out = self
+            .caption
+            .as_deref()
+            .map_or_else(String::new, format::wrap);
+        out.push_str(&line(&mut self.head.iter().map(String::as_str)));
+        let rule = widths.iter().sum::<usize>() + 2 * widths.len().saturating_sub(1);
+        out.push_str(&"-".repeat(rule));
+        out.push('\n');
+        for row in &self.rows {
+            out.push_str(&line(&mut row.iter().map(|c| c.text.as_str())));
+        }
+        out
+    }
+
+    /// The table as CSV (the downloads): one header row, numbers unrounded, and a
+    /// "std. error" column after each column that has a standard error in any row (empty
+    /// where a row has none); a cell without a number gives its text, "—" an empty field.
+    pub fn csv(&self) -> String {
+        let with_se: Vec<bool> = (0..self.head.len())
+            .map(|j| self.rows.iter().any(|r| r[j].std_err.is_some()))
+            .collect();
+        let mut out = String::new();
+        let head = self.head.iter().zip(&with_se).flat_map(|(h, &se)| {
+            std::iter::once(h.clone()).chain(se.then(|| format!("{h} std. error")))
+        });
+        format::csv_row(&mut out, head);
+        for row in &self.rows {
+            let fields = row.iter().zip(&with_se).flat_map(|(c, &se)| {
+                let v = match c.value {
+                    Some(v) => format::csv_number(Some(&v)),
+                    None if c.text == "—" => String::new(),
+                    None => c.text.clone(),
+                };
+                std::iter::once(v).chain(se.then(|| format::csv_number(c.std_err.as_ref())))
+            });
+            format::csv_row(&mut out, fields);
+        }
+        out
     }
 
     /// Rewrites the plain numbers of each column (cells as [`Cell::number`] made them) in one

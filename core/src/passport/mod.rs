@@ -34,6 +34,7 @@
 pub mod conservative;
 pub mod datasheet;
 pub mod from_log;
+pub mod tables;
 mod terms;
 #[cfg(test)]
 mod tests;

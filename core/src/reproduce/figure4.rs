@@ -2,7 +2,7 @@
 
 use crate::fusion::theory::{figure4_curves, RfCurve, FIGURE4_RHOS};
 
-use super::text::{sig, TextTable};
+use crate::format::{sig, Cell, Table};
 
 /// The largest N Figure 4 is drawn to here, by the CLI and the page.
 pub const FIGURE4_N_MAX: usize = 20;
@@ -35,12 +35,12 @@ pub fn figure4_text(curves: &[RfCurve]) -> String {
         .unwrap_or(0);
     let mut header = vec!["N".to_string()];
     header.extend(curves.iter().map(|c| format!("ρ = {}", c.rho)));
-    let mut tab = TextTable::new(&header);
+    let mut tab = Table::new(&header);
     for n in 1..=n_max {
-        let mut row = vec![n.to_string()];
+        let mut row = vec![Cell::text(n.to_string())];
         for c in curves {
             let rf = c.points.iter().find(|p| p.0 == n).map(|p| p.1);
-            row.push(rf.map_or("—".into(), |v| sig(v, 4)));
+            row.push(rf.map_or_else(Cell::missing, |v| Cell::text(sig(v, 4))));
         }
         tab.row(row);
     }
@@ -48,7 +48,7 @@ pub fn figure4_text(curves: &[RfCurve]) -> String {
         "Figure 4 — drift reduction factor RF = √(N/(1 + (N−1)ρ)) against the number of gyros N\n\
          source: theory, eq (27); — = ρ ≤ −1/(N−1), the correlation matrix is not positive definite\n",
     );
-    out.push_str(&tab.render());
+    out.push_str(&tab.text());
     out
 }
 

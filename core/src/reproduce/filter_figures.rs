@@ -6,8 +6,8 @@ use core::fmt;
 use serde::Serialize;
 
 use super::setup::Setup;
-use super::text::{sig, wrap, TextTable};
 use super::ReproduceError;
+use crate::format::{sig, wrap, Cell, Table};
 use crate::fusion::{gain_report, GainReport};
 use crate::model::presets;
 
@@ -71,8 +71,9 @@ pub fn figure11() -> Result<Figure11, ReproduceError> {
     })
 }
 
-fn bandwidth(b: Option<f64>) -> String {
-    b.map_or("not reached below Nyquist".into(), |b| format!("{b:.1} Hz"))
+/// A −3 dB bandwidth's cell, Hz, or why there is none.
+fn bandwidth(b: Option<f64>) -> Cell {
+    b.map_or_else(|| Cell::text("not reached below Nyquist"), Cell::number)
 }
 
 impl fmt::Display for Figure2 {
@@ -88,13 +89,16 @@ impl fmt::Display for Figure2 {
              iterations; −3 dB bandwidth {}.",
             self.gain.tolerance,
             self.gain.iterations_text(),
-            bandwidth(self.gain.bandwidth_hz)
+            self.gain.bandwidth_hz.map_or_else(
+                || "not reached below Nyquist".into(),
+                |b| format!("{b:.1} Hz")
+            )
         )))?;
         let Some(trace) = &self.gain.trace else {
             return Ok(());
         };
         let n = self.setup.gyros;
-        let mut tab = TextTable::new(&[
+        let mut tab = Table::new(&[
             "step",
             "t (s)",
             "P b1,b1 ((°/s)²)",
@@ -105,16 +109,62 @@ impl fmt::Display for Figure2 {
         ]);
         for k in (FIGURE2_TEXT_STRIDE - 1..trace.time_s.len()).step_by(FIGURE2_TEXT_STRIDE) {
             tab.row(vec![
-                (k + 1).to_string(),
-                sig(trace.time_s[k], 3),
-                format!("{:.4e}", trace.p_diag[k][0]),
-                format!("{:.4e}", trace.p_diag[k][n]),
-                format!("{:.4e}", trace.p_b1_omega[k]),
-                format!("{:.6}", trace.k_omega[k][0]),
-                format!("{:.6}", trace.k_b1[k][0]),
+                Cell::text((k + 1).to_string()),
+                Cell::text(sig(trace.time_s[k], 3)),
+                Cell::text(format!("{:.4e}", trace.p_diag[k][0])),
+                Cell::text(format!("{:.4e}", trace.p_diag[k][n])),
+                Cell::text(format!("{:.4e}", trace.p_b1_omega[k])),
+                Cell::text(format!("{:.6}", trace.k_omega[k][0])),
+                Cell::text(format!("{:.6}", trace.k_b1[k][0])),
             ]);
         }
-        f.write_str(&tab.render())
+        f.write_str(&tab.text())
+    }
+}
+
+impl Figure2 {
+    /// The filter's convergence and bandwidth, for the CLI and the page.
+    pub fn table(&self) -> Table {
+        let g = &self.gain;
+        let mut table = Table::new(&["quantity", "value"]).captioned(
+            "Figure 2: ARW 0.1667 °/√h, RRW 600 °/h^1.5, T = 0.01 s (N = 8 and √q_ω are not given \
+             by the paper). P grows linearly along the unobservable common mode while K \
+             converges, as the paper describes.",
+        );
+        table.row(vec![
+            Cell::text(format!(
+                "iterations until K changes by < {:e} (relative)",
+                g.tolerance
+            )),
+            g.iterations.map_or_else(
+                || Cell::text(g.iterations_text()),
+                |n| Cell::number(n as f64),
+            ),
+        ]);
+        table.row(vec![
+            Cell::text("−3 dB bandwidth (Hz)"),
+            bandwidth(g.bandwidth_hz),
+        ]);
+        table
+    }
+}
+
+impl Figure11 {
+    /// The paper's bandwidth and ours, for the CLI and the page.
+    pub fn table(&self) -> Table {
+        let mut table = Table::new(&["source", "−3 dB bandwidth (Hz)"]).captioned(
+            "Figure 11: 4 gyros at 200 Hz, ARW 1.57 °/√h, √q_ω = 11 500 °/h/√s. The paper reads \
+             40 Hz off its plot; a 4 % difference is within plot-reading and rounding of √q_ω.",
+        );
+        table.row(vec![
+            Cell::text("paper (read off Figure 11)"),
+            Cell::number(self.paper_bandwidth_hz),
+        ]);
+        table.row(vec![
+            Cell::text("ours (this filter)"),
+            bandwidth(self.bandwidth_hz),
+        ]);
+        table
     }
 }
 
@@ -125,16 +175,7 @@ impl fmt::Display for Figure11 {
             "Figure 11 — response of the virtual gyro to a rate common to all gyros"
         )?;
         writeln!(f, "filter: {}", self.setup.line())?;
-        let mut tab = TextTable::new(&["source", "−3 dB bandwidth"]);
-        tab.row(vec![
-            "paper (read off Figure 11)".into(),
-            format!("{} Hz", self.paper_bandwidth_hz),
-        ]);
-        tab.row(vec![
-            "ours (this filter)".into(),
-            bandwidth(self.bandwidth_hz),
-        ]);
-        f.write_str(&tab.render())?;
+        f.write_str(&self.table().text())?;
         writeln!(f, "DC gain: 1 − {:.1e}", 1.0 - self.dc_gain)
     }
 }
@@ -181,6 +222,9 @@ mod tests {
         assert!(at(0.99 * b) > libm::sqrt(0.5) && at(1.01 * b) < libm::sqrt(0.5));
         // Within plot-reading of the paper's 40 Hz.
         assert!((b / PAPER_FIGURE11_BANDWIDTH_HZ - 1.0).abs() < 0.1, "{b}");
-        assert!(fig.to_string().contains(&format!("{b:.1} Hz")), "{fig}");
+        assert!(
+            fig.to_string().contains(&crate::format::number(b, 4)),
+            "{fig}"
+        );
     }
 }

@@ -31,7 +31,6 @@ mod setup;
 mod table1;
 mod table5;
 mod tables2_4;
-mod text;
 
 pub use crate::analysis::measure::{Basis, Combined, GyroMean, Output, Value};
 pub use figure4::{figure4, figure4_text, FIGURE4_N_MAX, FIGURE4_N_RANGE};

@@ -5,10 +5,10 @@ use core::fmt;
 use serde::Serialize;
 
 use super::setup::{Setup, TheoryTerms};
-use super::text::{opt_pm, sig, value_pm, wrap, TextTable, LEGEND};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::measure::{plan_for, Combined, GyroMean};
+use crate::format::{wrap, Cell, Table, MARKS};
 use crate::fusion::freq::{self, FreqError};
 use crate::fusion::theory;
 use crate::fusion::{filter_for, FusionMethod};
@@ -191,90 +191,111 @@ impl fmt::Display for Table1 {
             f,
             "Table 1 — filtering results against the correlation factor ρ"
         )?;
-        writeln!(f, "simulation: {}", self.setup.line())?;
         f.write_str(&wrap(
             "source: paper = Xue et al. 2018 Table 1 (KF virtual gyro); ours = this \
              simulation; theory = eq (27) and the two-term Allan model, q_ω → ∞",
         ))?;
-        f.write_str(&wrap(&format!(
-            "{LEGEND}; RF = RRW_single / RRW_vg (eq 28)"
-        )))?;
+        f.write_str(&self.table().text())?;
         for r in &self.rows {
-            writeln!(f)?;
             let t = &r.theory;
             let bw = t
                 .kalman_bandwidth_hz
                 .map_or("above Nyquist".to_string(), |b| format!("{b:.1} Hz"));
             writeln!(
                 f,
-                "ρ = {}   (Kalman: DC gain 1 − {:.1e}, max |g − c| = {:.1e}, −3 dB bandwidth {bw})",
+                "ρ = {}: Kalman DC gain 1 − {:.1e}, max |g − c| = {:.1e}, −3 dB bandwidth {bw}",
                 r.rho,
                 1.0 - t.kalman_dc_gain,
                 t.kalman_dc_weight_error
             )?;
-            let mut tab = TextTable::new(&[
-                "source",
-                "ARW °/√h",
-                "bias drift °/h",
-                "τ_min s",
-                "RRW °/h^1.5",
-                "RF",
-            ]);
-            if let Some(p) = &r.paper {
-                tab.row(vec![
-                    "paper  KF virtual gyro".into(),
-                    p.arw_deg_rt_h.to_string(),
-                    p.bias_drift_deg_h.to_string(),
-                    String::new(),
-                    p.rrw_deg_h_rt_h.to_string(),
-                    p.rf.to_string(),
-                ]);
-            }
-            let s = &r.single;
-            tab.row(vec![
-                format!("ours   single (mean of {})", s.gyros.len()),
-                opt_pm(s.arw_deg_rt_h.as_ref(), 3),
-                value_pm(&s.bias_drift_deg_h, 3),
-                String::new(),
-                opt_pm(s.rrw_deg_h_rt_h.as_ref(), 3),
-                String::new(),
-            ]);
-            for (label, c) in [
-                ("ours   Kalman (steady K_s)", &r.kalman),
-                ("ours   optimal combination", &r.optimal),
-                ("ours   mean", &r.mean),
-            ] {
-                let o = &c.output;
-                tab.row(vec![
-                    label.into(),
-                    opt_pm(o.arw_deg_rt_h.as_ref(), 3),
-                    value_pm(&o.bias_drift_deg_h, 3),
-                    sig(o.bias_drift_tau_s, 2),
-                    opt_pm(o.rrw_deg_h_rt_h.as_ref(), 3),
-                    opt_pm(c.rf.as_ref(), 3),
-                ]);
-            }
-            for (label, th, rf) in [
-                ("theory single", &t.single, String::new()),
-                ("theory virtual gyro", &t.virtual_gyro, sig(t.rf, 4)),
-            ] {
-                tab.row(vec![
-                    label.into(),
-                    sig(th.arw_deg_rt_h, 3),
-                    sig(th.bias_drift_deg_h, 4),
-                    String::new(),
-                    sig(th.rrw_deg_h_rt_h, 4),
-                    rf,
-                ]);
-            }
-            f.write_str(&tab.render())?;
         }
-        writeln!(f)?;
-        f.write_str(&wrap(&self.notes()))
+        Ok(())
     }
 }
 
 impl Table1 {
+    /// The table, for the CLI and the page: per ρ the paper's row, ours (single gyro, Kalman,
+    /// optimal combination, mean) and the theory's, with the bias drift's τ.
+    pub fn table(&self) -> Table {
+        let s = &self.setup;
+        let mut table = Table::new(&[
+            "row",
+            "ARW (°/√h)",
+            "bias drift (°/h)",
+            "τ of the drift (s)",
+            "RRW (°/h^1.5)",
+            "RF (eq. 28)",
+        ])
+        .captioned(format!(
+            "Table 1: N = {}, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, \
+             seed {}. Ours: {MARKS}; bias drift = the Allan minimum (octave τ); RF = RRW of the \
+             single gyro / RRW of the output. {}",
+            s.gyros,
+            s.sample_rate_hz,
+            s.duration_s,
+            s.arw_deg_rt_h,
+            s.rrw_deg_h_rt_h,
+            s.sqrt_q_omega_deg_h_rt_s,
+            s.seed,
+            self.notes()
+        ));
+        for r in &self.rows {
+            let rho = format!("ρ = {}", r.rho);
+            if let Some(p) = &r.paper {
+                table.row(vec![
+                    Cell::text(format!("{rho}: paper (KF virtual gyro)")),
+                    Cell::printed(p.arw_deg_rt_h),
+                    Cell::printed(p.bias_drift_deg_h),
+                    Cell::missing(),
+                    Cell::printed(p.rrw_deg_h_rt_h),
+                    Cell::printed(p.rf),
+                ]);
+            }
+            let g = &r.single;
+            table.row(vec![
+                Cell::text(format!(
+                    "{rho}: ours, single gyro (mean of {})",
+                    g.gyros.len()
+                )),
+                Cell::maybe_measured(g.arw_deg_rt_h.as_ref()),
+                Cell::measured(&g.bias_drift_deg_h),
+                Cell::missing(),
+                Cell::maybe_measured(g.rrw_deg_h_rt_h.as_ref()),
+                Cell::number(1.0),
+            ]);
+            for (label, c) in [
+                ("Kalman virtual gyro (steady gain)", &r.kalman),
+                ("optimal combination", &r.optimal),
+                ("mean", &r.mean),
+            ] {
+                let o = &c.output;
+                table.row(vec![
+                    Cell::text(format!("{rho}: ours, {label}")),
+                    Cell::maybe_measured(o.arw_deg_rt_h.as_ref()),
+                    Cell::measured(&o.bias_drift_deg_h),
+                    Cell::number(o.bias_drift_tau_s),
+                    Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
+                    Cell::maybe_measured(c.rf.as_ref()),
+                ]);
+            }
+            let t = &r.theory;
+            for (label, th, rf) in [
+                ("theory, single gyro", &t.single, 1.0),
+                ("theory, virtual gyro (eq. 27)", &t.virtual_gyro, t.rf),
+            ] {
+                table.row(vec![
+                    Cell::text(format!("{rho}: {label}")),
+                    Cell::number(th.arw_deg_rt_h),
+                    Cell::number(th.bias_drift_deg_h),
+                    Cell::missing(),
+                    Cell::number(th.rrw_deg_h_rt_h),
+                    Cell::number(rf),
+                ]);
+            }
+        }
+        table
+    }
+
     /// What the rows say, in words: whether the Kalman filter is the q_ω → ∞ filter of
     /// eq (27) at these settings, and where the paper's ARW lies below what any combination
     /// of the gyros can reach.
@@ -388,9 +409,9 @@ mod tests {
         let text = t.to_string();
         for needle in [
             "ρ = -0.142",
-            "paper  KF virtual gyro",
+            "ρ = -0.142: paper (KF virtual gyro)",
             "32.242",
-            "theory virtual gyro",
+            "ρ = -0.142: theory, virtual gyro (eq. 27)",
         ] {
             assert!(text.contains(needle), "{needle} missing from\n{text}");
         }

@@ -8,9 +8,9 @@ use core::fmt;
 use serde::Serialize;
 
 use super::setup::{Setup, TheoryTerms};
-use super::text::{opt_pm, sig, wrap, TextTable, LEGEND};
 use super::ReproduceError;
 use crate::analysis::measure::{plan_for, Basis, Combined, GyroMean, Value};
+use crate::format::{wrap, Cell, Table, MARKS};
 use crate::fusion::freq::{self, FreqError};
 use crate::fusion::theory;
 use crate::fusion::{filter_for, FusionError, FusionMethod};
@@ -392,40 +392,6 @@ fn claim(model: &ArrayModel, rows: &[Table5Row]) -> Result<Claim, ReproduceError
     })
 }
 
-/// Row labels of the text table, one per [`cell`] line.
-const LINES: [&str; 11] = [
-    "paper  single gyro",
-    "paper  virtual gyro (KF)",
-    "paper  RF",
-    "ours   single (mean of the gyros)",
-    "ours   Kalman virtual gyro",
-    "ours   RF Kalman",
-    "ours   RF optimal combination",
-    "ours   RF mean",
-    "theory single",
-    "theory virtual gyro",
-    "theory RF",
-];
-
-/// The text-table cell of term row `r` on line `line` of [`LINES`].
-fn cell(r: &Table5Row, line: usize) -> String {
-    let paper =
-        |g: fn(&PaperTable5Row) -> f64| r.paper.as_ref().map_or("—".into(), |p| g(p).to_string());
-    match line {
-        0 => paper(|p| p.single),
-        1 => paper(|p| p.virtual_gyro),
-        2 => paper(|p| p.rf),
-        3 => opt_pm(r.single.as_ref(), 3),
-        4 => opt_pm(r.virtual_gyro.as_ref(), 3),
-        5 => opt_pm(r.rf.as_ref(), 3),
-        6 => opt_pm(r.optimal_rf.as_ref(), 3),
-        7 => opt_pm(r.mean_rf.as_ref(), 3),
-        8 => sig(r.theory_single, 4),
-        9 => sig(r.theory_virtual_gyro, 4),
-        _ => sig(r.theory_rf, 3),
-    }
-}
-
 impl fmt::Display for Table5 {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "Table 5 — drift test of the four-gyro array, in silico")?;
@@ -445,26 +411,61 @@ impl fmt::Display for Table5 {
             "source: paper = Xue et al. 2018 Table 5 (real array); ours = simulated with the \
              Table 2 correlations; theory = the model's prediction (basis per row below)",
         ))?;
-        f.write_str(&wrap(&format!("{LEGEND}; RF = single / virtual gyro")))?;
-        let mut header = vec!["source".to_string()];
-        header.extend(
-            self.rows
-                .iter()
-                .map(|r| format!("{} {}", r.term.label(), r.unit)),
-        );
-        let mut tab = TextTable::new(&header);
-        for (line, label) in LINES.iter().enumerate() {
-            let mut row = vec![label.to_string()];
-            row.extend(self.rows.iter().map(|r| cell(r, line)));
-            tab.row(row);
-        }
-        f.write_str(&tab.render())?;
+        f.write_str(&self.table().text())?;
         writeln!(f, "theory basis:")?;
         for r in &self.rows {
             writeln!(f, "  {}: {}", r.term.label(), r.theory_basis)?;
         }
         writeln!(f)?;
         f.write_str(&wrap(&self.claim.summary))
+    }
+}
+
+impl Table5 {
+    /// The table, for the CLI and the page: per term the paper's numbers, ours and the
+    /// theory's.
+    pub fn table(&self) -> Table {
+        let mut table = Table::new(&[
+            "term",
+            "paper: single",
+            "paper: virtual",
+            "paper: RF",
+            "ours: single",
+            "ours: virtual (Kalman)",
+            "ours: RF Kalman",
+            "ours: RF optimal",
+            "ours: RF mean",
+            "theory: single",
+            "theory: virtual",
+            "theory: RF",
+        ])
+        // The model's verdict on the paper's claim is exercise 6's answer
+        // (`classroom::table5_claim`), so the caption does not give it away.
+        .captioned(format!(
+            "Table 5 in silico: the experiment preset (4 gyros, 200 Hz, 0.5 h, Table 2 \
+             correlations), the paper's numbers beside ours and the theory's. Ours: {MARKS}; \
+             RF = single / virtual gyro. Does the model support the paper's claim that negative \
+             correlations explain the factors of about 4.7? Exercise 6 asks."
+        ));
+        for r in &self.rows {
+            let p = r.paper.as_ref();
+            let m = |v: &Option<Value>| Cell::maybe_measured(v.as_ref());
+            table.row(vec![
+                Cell::text(format!("{} ({})", r.term.label(), r.unit)),
+                p.map_or_else(Cell::missing, |p| Cell::printed(p.single)),
+                p.map_or_else(Cell::missing, |p| Cell::printed(p.virtual_gyro)),
+                p.map_or_else(Cell::missing, |p| Cell::printed(p.rf)),
+                m(&r.single),
+                m(&r.virtual_gyro),
+                m(&r.rf),
+                m(&r.optimal_rf),
+                m(&r.mean_rf),
+                Cell::number(r.theory_single),
+                Cell::number(r.theory_virtual_gyro),
+                Cell::number(r.theory_rf),
+            ]);
+        }
+        table
     }
 }
 

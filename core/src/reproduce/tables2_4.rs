@@ -6,9 +6,9 @@ use core::fmt;
 use serde::Serialize;
 
 use super::setup::Setup;
-use super::text::{sig, wrap, TextTable};
 use super::ReproduceError;
 use crate::analysis::correlation::{allan_method, paper_method_plan, paper_method_with, Estimate};
+use crate::format::{wrap, Cell, Table};
 use crate::model::config::ArrayConfig;
 use crate::model::presets::{self, TABLE2_CORRELATION};
 use crate::sim::simulate;
@@ -133,7 +133,7 @@ pub fn tables2_4_with(config: &ArrayConfig, seeds: [u64; 3]) -> Result<Tables24,
     for i in 0..4 {
         for j in i + 1..4 {
             // An estimate that is not a correlation (outside [−1, 1]) is NaN here: null in
-            // the JSON, "invalid" in the text, left out of the spread.
+            // the JSON, "not a correlation" in the table, left out of the spread.
             let pick = |e: &[Estimate]| [0, 1, 2].map(|t| e[t].rho(i, j).unwrap_or(f64::NAN));
             let (p, a, m) = (paper.map(|t| t[i][j]), pick(&allan), pick(&paper_m));
             pairs.push(PairRow {
@@ -173,23 +173,7 @@ impl fmt::Display for Tables24 {
              (Allan = Allan-covariance fit, Vaccaro & Zaki 2017; eq17 = the paper's eqs 12–17)",
             self.seeds
         )))?;
-        writeln!(f, "sd = sample standard deviation over the three tests")?;
-        let mut tab = TextTable::new(&[
-            "pair", "truth", "paper 1", "paper 2", "paper 3", "sd", "Allan 1", "Allan 2",
-            "Allan 3", "sd", "eq17 1", "eq17 2", "eq17 3", "sd",
-        ]);
-        let three = |v: &[f64; 3], row: &mut Vec<String>| row.extend(v.iter().map(|x| sig4(*x)));
-        for p in &self.pairs {
-            let mut row = vec![format!("{}–{}", p.i, p.j), sig4(p.truth)];
-            three(&p.paper, &mut row);
-            row.push(sig(p.paper_std, 2));
-            three(&p.allan, &mut row);
-            row.push(sig(p.allan_std, 2));
-            three(&p.paper_method, &mut row);
-            row.push(sig(p.paper_method_std, 2));
-            tab.row(row);
-        }
-        f.write_str(&tab.render())?;
+        f.write_str(&self.table().text())?;
         let max = |g: fn(&PairRow) -> f64| self.pairs.iter().map(g).fold(0.0, f64::max);
         let min = |g: fn(&PairRow) -> f64| self.pairs.iter().map(g).fold(f64::INFINITY, f64::min);
         writeln!(f)?;
@@ -207,11 +191,58 @@ impl fmt::Display for Tables24 {
     }
 }
 
-fn sig4(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4}")
-    } else {
-        "invalid".into()
+impl Tables24 {
+    /// The off-diagonal entries, for the CLI and the page: the truth, the paper's three tests,
+    /// ours by both methods on three simulated tests, and each one's spread.
+    pub fn table(&self) -> Table {
+        let mut table = Table::new(&[
+            "pair",
+            "truth (Table 2)",
+            "paper test 1",
+            "paper test 2",
+            "paper test 3",
+            "paper spread",
+            "ours Allan 1",
+            "ours Allan 2",
+            "ours Allan 3",
+            "Allan spread",
+            "ours eq. 17 1",
+            "ours eq. 17 2",
+            "ours eq. 17 3",
+            "eq. 17 spread",
+        ])
+        .captioned(format!(
+            "Tables 2–4: the paper's three tests against three simulated tests (seeds {}, {}, \
+             {}) of the Table 2 array, estimated with the Allan covariance and with the \
+             paper's method (eqs. 12–17); spread = the sample standard deviation over the \
+             three tests.",
+            self.seeds[0], self.seeds[1], self.seeds[2]
+        ));
+        // An estimate outside [−1, 1] is NaN ([`PairRow`]).
+        let num = |v: f64| {
+            if v.is_finite() {
+                Cell::number(v)
+            } else {
+                Cell::text("not a correlation")
+            }
+        };
+        for p in &self.pairs {
+            let mut row = vec![
+                Cell::text(format!("gyros {}–{}", p.i, p.j)),
+                Cell::printed(p.truth),
+            ];
+            row.extend(p.paper.iter().map(|&v| Cell::printed(v)));
+            row.push(num(p.paper_std));
+            for (three, sd) in [
+                (&p.allan, p.allan_std),
+                (&p.paper_method, p.paper_method_std),
+            ] {
+                row.extend(three.iter().map(|&v| num(v)));
+                row.push(num(sd));
+            }
+            table.row(row);
+        }
+        table
     }
 }
 

@@ -4,28 +4,7 @@
 
 use super::ChartSpec;
 
-/// One CSV line: fields joined by commas, a field with a comma, quote or line break quoted.
-fn row<S: AsRef<str>>(out: &mut String, fields: impl IntoIterator<Item = S>) {
-    let quoted: Vec<String> = fields
-        .into_iter()
-        .map(|f| {
-            let f = f.as_ref();
-            if f.contains([',', '"', '\n']) {
-                format!("\"{}\"", f.replace('"', "\"\""))
-            } else {
-                f.to_string()
-            }
-        })
-        .collect();
-    out.push_str(&quoted.join(","));
-    out.push('\n');
-}
-
-/// A number's field: empty when missing or not finite.
-fn num(v: Option<&f64>) -> String {
-    v.filter(|v| v.is_finite())
-        .map_or_else(String::new, f64::to_string)
-}
+use gyroarray::format::{csv_number as num, csv_row as row};
 
 /// The CSV of `spec`'s data: a column per series against time or frequency, or one tidy
 /// table (a row per curve and point) where the curves have their own abscissae.

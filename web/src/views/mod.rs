@@ -9,7 +9,6 @@ mod hidden;
 mod model;
 pub mod passport;
 pub mod reproduce;
-mod tables;
 #[cfg(test)]
 mod tests;
 mod whatif;
@@ -20,9 +19,9 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 pub use figures::{figure4, gain_views};
+pub use gyroarray::analysis::run::tables::{self, data_summary, monte_carlo};
 pub use gyroarray::format::{Cell, Table};
 pub use model::{model_view, ModelView};
-pub use tables::{data_summary, monte_carlo};
 pub use whatif::{what_if, WhatIfView};
 
 use crate::charts::ChartSpec;

@@ -1,16 +1,16 @@
-//! The page's result tables of a run, from its [`RunAnalysis`].
+//! The result tables of a run, from its [`RunAnalysis`], for the CLI and the page.
 
-use gyroarray::analysis::correlation::MonteCarlo;
-use gyroarray::analysis::correlation::{Estimate, Estimated};
-use gyroarray::analysis::measure::{Basis, Value};
-use gyroarray::analysis::run::{ChannelAnalysis, RunAnalysis};
-use gyroarray::format;
-use gyroarray::fusion::GainReport;
-use gyroarray::io::input::Loaded;
-use gyroarray::io::report::list_some;
-use gyroarray::model::config::PerGyro;
+use crate::analysis::correlation::MonteCarlo;
+use crate::analysis::correlation::{Estimate, Estimated};
+use crate::analysis::measure::Value;
+use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
+use crate::format;
+use crate::fusion::GainReport;
+use crate::io::input::Loaded;
+use crate::io::report::list_some;
+use crate::model::config::PerGyro;
 
-use gyroarray::format::{Cell, Table};
+use crate::format::{Cell, Table};
 
 /// The columns of an output's row after its label: ARW, bias drift, RRW, bias instability,
 /// noise density.
@@ -29,11 +29,7 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
 /// was estimated from the record.
 fn theory_cell(v: Option<f64>, se: Option<f64>) -> Cell {
     match (v, se) {
-        (Some(v), Some(se)) if se > 0.0 => Cell::measured(&Value {
-            value: v,
-            std_err: se,
-            basis: Basis::Mixed,
-        }),
+        (Some(v), Some(se)) if se > 0.0 => Cell::estimate(v, se),
         (v, _) => Cell::maybe(v),
     }
 }
@@ -41,7 +37,7 @@ fn theory_cell(v: Option<f64>, se: Option<f64>) -> Cell {
 /// Table "noise-terms": the single gyro (mean over the array), each combined output and each
 /// gyro: ARW, bias drift (Allan minimum), RRW, bias instability, noise density, RF = RRW ratio
 /// (eq. 28) measured and in theory.
-pub(super) fn noise_terms(run: &RunAnalysis) -> Table {
+pub fn noise_terms(run: &RunAnalysis) -> Table {
     let mut t = Table::new(&[
         "output",
         "ARW (°/√h)",
@@ -100,7 +96,7 @@ pub(super) fn noise_terms(run: &RunAnalysis) -> Table {
 }
 
 /// Table "gain": the steady-state filter's summary.
-pub(super) fn gain(gain: &GainReport) -> Table {
+pub fn gain(gain: &GainReport) -> Table {
     let mut t = Table::new(&["quantity", "value"]);
     let weights = gain
         .weights
@@ -197,11 +193,7 @@ pub fn data_summary(file: &str, loaded: &Loaded, run: &RunAnalysis) -> Table {
         ("samples per channel", Cell::number(r.samples as f64)),
         (
             "sample rate (Hz)",
-            Cell {
-                text: rep.rate_line(),
-                value: Some(r.sample_rate_hz),
-                std_err: None,
-            },
+            Cell::labelled(r.sample_rate_hz, rep.rate_line()),
         ),
         ("duration (s)", Cell::number(r.duration_s)),
     ];
@@ -252,7 +244,7 @@ pub fn data_summary(file: &str, loaded: &Loaded, run: &RunAnalysis) -> Table {
 
 /// Table "correlation": each pair's RRW correlation by both methods, with one standard error
 /// and the 95 % interval, beside the truth of a simulation.
-pub(super) fn correlation(run: &RunAnalysis) -> Option<Table> {
+pub fn correlation(run: &RunAnalysis) -> Option<Table> {
     let c = run.correlation.as_ref()?;
     let names = &run.record.names;
     let mut head = vec!["pair".to_string()];
@@ -287,16 +279,8 @@ pub(super) fn correlation(run: &RunAnalysis) -> Option<Table> {
                     .map(|v| v[i][j])
                     .filter(|v| v[0].is_finite());
                 let value = match se {
-                    Some(se) => Cell::measured(&Value {
-                        value: r,
-                        std_err: se,
-                        basis: Basis::Mixed,
-                    }),
-                    None => Cell {
-                        text: format!("{} (no error)", format::sig(r, 3)),
-                        value: Some(r),
-                        std_err: None,
-                    },
+                    Some(se) => Cell::estimate(r, se),
+                    None => Cell::labelled(r, format!("{} (no error)", format::sig(r, 3))),
                 };
                 let interval = iv.map_or_else(Cell::missing, |[lo, hi]| {
                     Cell::text(format!("[{}, {}]", format::sig(lo, 2), format::sig(hi, 2)))
