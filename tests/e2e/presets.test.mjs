@@ -30,7 +30,8 @@ function rows(name) {
   return page.$$eval(`table[data-result="${name}"] tbody tr`, (trs) => trs.map((tr) => [...tr.children].map((c) => ({ text: c.textContent, value: c.dataset.value === undefined ? null : Number(c.dataset.value) }))));
 }
 
-const se = (text) => Number(text.split('±')[1]);
+// The standard error after "±" (a basis mark such as "(m)" may follow it).
+const se = (text) => parseFloat(text.split('±')[1]);
 
 test('Table 1: the virtual gyro RF matches eq. 27 within 3 standard errors', async () => {
   await preset('table1');

@@ -111,8 +111,8 @@ impl Cell {
 }
 
 /// What [`Cell::measured`]'s marks mean, for a caption or a legend.
-pub const MARKS: &str = "value ± one standard error; (r) = the paper's slope read-out where \
-the weighted least-squares fit does not resolve the term, (m) = from values of mixed bases";
+pub const MARKS: &str = "value ± one standard error; (r) = the paper's slope read-out, used \
+where the weighted least-squares fit leaves the term unresolved, (m) = from values of mixed bases";
 
 /// A table: `head` names the columns (units in the names), every row has one cell per column.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
