@@ -32,7 +32,7 @@ use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::csv::{NonFinite, ReadOptions, TimeColumn};
 use gyroarray::io::log::Unit;
 use gyroarray::model::config::{ArrayConfig, Correlation, FilterConfig, InputProfile, PerGyro};
-use gyroarray::model::{rho_lower_bound, MAX_GYROS, MAX_RECORD_VALUES, PAGE_MAX_RECORD_VALUES};
+use gyroarray::model::{rho_range, MAX_GYROS, MAX_RECORD_VALUES, PAGE_MAX_RECORD_VALUES};
 use gyroarray::record::Record;
 
 /// Validated configs up to this many values (gyros × samples) are also simulated.
@@ -478,7 +478,7 @@ impl<'a> Reader<'a> {
             0 | 1 => Correlation::Constant(self.num()),
             2 => {
                 // Inside (−1/(N−1), 1), edges included by the rounding of the map.
-                let lo = rho_lower_bound(n).max(-1.0);
+                let lo = rho_range(n).lower.max(-1.0);
                 let u = f64::from(self.u16()) / f64::from(u16::MAX);
                 Correlation::Constant(lo + (1.0 - lo) * u)
             }

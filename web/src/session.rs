@@ -8,7 +8,7 @@ use gyroarray::catalogue::{self, Catalogue};
 use gyroarray::fusion::theory;
 use gyroarray::model::config::{ArrayConfig, DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S};
 use gyroarray::model::presets::Preset;
-use gyroarray::model::{rho_lower_bound, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
+use gyroarray::model::{rho_range, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
 use gyroarray::reproduce::{Reproduction, FIGURE4_N_RANGE};
 use gyroarray::{analysis::correlation, io::csv, sim};
 
@@ -103,7 +103,7 @@ pub fn equivalent_rho(gyros: f64, m: f64) -> String {
     } else {
         let n = gyros as usize;
         theory::rho_for_equivalent_uncorrelated(n, m)
-            .and_then(|rho| Ok((n, rho, theory::rho_range(n)?.lower)))
+            .map(|rho| (n, rho, rho_range(n).lower))
             .map_err(|e| e.to_string())
     };
     let v = match answer {
@@ -208,7 +208,7 @@ pub fn limits(gyros: Option<f64>) -> String {
             max: *FIGURE4_N_RANGE.end(),
         },
         sqrt_q_omega_deg_h_rt_s: DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S,
-        rho_lower: n.map(|n| rho_lower_bound(n as usize)),
+        rho_lower: n.map(|n| rho_range(n as usize).lower),
     })
 }
 

@@ -61,7 +61,7 @@ pub(super) fn yes_no(correct_yes: bool) -> Expected {
 }
 
 /// The positive-definite limit: the most negative constant ρ for the config's N gyros,
-/// −1/(N−1) ([`theory::rho_range`]); and, when the config's ρ is a negative constant, the
+/// −1/(N−1) ([`crate::model::rho_range`]); and, when the config's ρ is a negative constant, the
 /// largest array that ρ allows. The config need not be valid (a ρ beyond the limit is the
 /// point of the exercise); only its N must be an array's.
 ///
@@ -74,7 +74,7 @@ pub fn pd_limit(config: &ArrayConfig) -> Result<Answer, ClassroomError> {
             "this exercise needs an array of 2 to {MAX_GYROS} gyros: set gyros N in section 1 (it is {n})"
         )));
     }
-    let lower = theory::rho_range(n).map_err(|e| err(e.to_string()))?.lower;
+    let lower = crate::model::rho_range(n).lower;
     let nf = n as f64;
     let mut parts = vec![number_part(
         "rho",
@@ -269,7 +269,7 @@ fn theory_rfs(model: &ArrayModel) -> Result<(f64, f64, f64), ClassroomError> {
 pub fn table5_claim(model: &ArrayModel) -> Result<Answer, ClassroomError> {
     let n = model.gyros();
     let (arw_rf, bias_rf, rrw_rf) = theory_rfs(model)?;
-    let lower = theory::rho_range(n).map_err(|e| err(e.to_string()))?.lower;
+    let lower = crate::model::rho_range(n).lower;
     // What a drift correlation can lift: the theory with ρ = 0 against a negative ρ halfway
     // to the limit.
     let with_rho = |rho: f64| {

@@ -10,6 +10,7 @@
 //! g = G(1)·c with c the optimal weights and G(1) = q_ω/(q_ω + D_vg) its DC gain
 //! ([`kalman_dc_gain`]); derivation in `kf` tests and [`kalman_dc_weights`].
 
+use crate::model::rho_range;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -79,53 +80,13 @@ pub enum TheoryError {
     },
 }
 
-/// Open interval (lower, upper) of constant ρ for which eq (26) is positive definite.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct RhoRange {
-    /// −1/(N−1); −∞ for N = 1 (ρ does not appear).
-    pub lower: f64,
-    /// 1; +∞ for N = 1.
-    pub upper: f64,
-}
-
-impl RhoRange {
-    /// Whether ρ is strictly inside the range.
-    pub fn contains(&self, rho: f64) -> bool {
-        rho > self.lower && rho < self.upper
-    }
-}
-
-/// Positive-definite range of constant ρ for N gyros: the eigenvalues of eq (26)'s
-/// correlation matrix are 1 + (N−1)ρ (once) and 1 − ρ (N−1 times), so −1/(N−1) < ρ < 1.
-/// For N = 1 the matrix is (1) and any ρ is irrelevant: (−∞, ∞).
-///
-/// ```
-/// let r = gyroarray::fusion::theory::rho_range(8).unwrap();
-/// assert!(r.contains(-0.142) && !r.contains(-0.143));
-/// ```
-///
-/// # Errors
-/// [`TheoryError::ZeroGyros`].
-pub fn rho_range(n: usize) -> Result<RhoRange, TheoryError> {
-    match n {
-        0 => Err(TheoryError::ZeroGyros),
-        1 => Ok(RhoRange {
-            lower: f64::NEG_INFINITY,
-            upper: f64::INFINITY,
-        }),
-        _ => Ok(RhoRange {
-            lower: -1.0 / (n as f64 - 1.0),
-            upper: 1.0,
-        }),
-    }
-}
-
 /// Positive definiteness of eq (26) tested through its eigenvalues: 1 + (N−1)ρ > 0 and
 /// 1 − ρ > 0 (N ≥ 2). Exact at the bound: ρ = −0.1 is rejected for N = 11.
 fn check_rho(n: usize, rho: f64) -> Result<(), TheoryError> {
-    let range = rho_range(n)?;
-    if n == 1 {
-        return Ok(());
+    match n {
+        0 => return Err(TheoryError::ZeroGyros),
+        1 => return Ok(()),
+        _ => {}
     }
     if rho.is_finite() && 1.0 + (n as f64 - 1.0) * rho > 0.0 && rho < 1.0 {
         Ok(())
@@ -133,7 +94,7 @@ fn check_rho(n: usize, rho: f64) -> Result<(), TheoryError> {
         Err(TheoryError::RhoOutOfRange {
             rho,
             n,
-            lower: range.lower,
+            lower: rho_range(n).lower,
         })
     }
 }
@@ -296,7 +257,7 @@ pub struct ArrayTheory {
 /// As [`d_vg`].
 pub fn array_theory(qb: &DMatrix<f64>) -> Result<ArrayTheory, TheoryError> {
     let rf = reduction_factors(qb)?;
-    let range = rho_range(qb.nrows())?;
+    let range = rho_range(qb.nrows());
     let rrw_vg = crate::units::rrw_from_internal(libm::sqrt(rf.d_vg));
     Ok(ArrayTheory {
         gyros: qb.nrows(),
@@ -419,7 +380,7 @@ pub fn rho_for_equivalent_uncorrelated(n: usize, m: f64) -> Result<f64, TheoryEr
     }
     let rho = equivalent_rho_formula(n, m);
     // A very large M puts ρ on the bound −1/(N−1) in floating point: no matrix there.
-    if !rho_range(n)?.contains(rho) {
+    if !rho_range(n).contains(rho) {
         return Err(TheoryError::NoEquivalentRho { n, m });
     }
     Ok(rho)

@@ -1,6 +1,6 @@
 //! Why a configuration was refused.
 
-use super::rho_lower_bound;
+use super::rho_range;
 
 /// Why a configuration was refused. Each message names the field and what is allowed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -44,7 +44,7 @@ pub enum ModelError {
     /// A constant correlation outside the positive-definite range −1/(N−1) < ρ < 1.
     #[error(
         "{field}: ρ = {rho} makes the correlation matrix of {gyros} gyros not positive definite; a constant ρ must satisfy {:.6} < ρ < 1 (−1/(N−1) for N = {gyros})",
-        rho_lower_bound(*.gyros)
+        rho_range(*.gyros).lower
     )]
     RhoOutOfRange {
         /// The field.

@@ -38,13 +38,41 @@ pub mod presets;
 
 pub use error::ModelError;
 
-/// Lower bound of the positive-definite range of a constant correlation for `n` gyros:
-/// −1/(N−1) (−∞ for a single gyro).
-pub fn rho_lower_bound(n: usize) -> f64 {
+/// Open interval (lower, upper) of constant ρ for which eq (26) is positive definite.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RhoRange {
+    /// −1/(N−1); −∞ for N ≤ 1 (ρ does not appear).
+    pub lower: f64,
+    /// 1; +∞ for N ≤ 1.
+    pub upper: f64,
+}
+
+impl RhoRange {
+    /// Whether ρ is strictly inside the range.
+    pub fn contains(&self, rho: f64) -> bool {
+        rho > self.lower && rho < self.upper
+    }
+}
+
+/// Positive-definite range of constant ρ for N gyros: the eigenvalues of eq (26)'s
+/// correlation matrix are 1 + (N−1)ρ (once) and 1 − ρ (N−1 times), so −1/(N−1) < ρ < 1.
+/// For N ≤ 1 no ρ appears: (−∞, ∞).
+///
+/// ```
+/// let r = gyroarray::model::rho_range(8);
+/// assert!(r.contains(-0.142) && !r.contains(-0.143));
+/// ```
+pub fn rho_range(n: usize) -> RhoRange {
     if n <= 1 {
-        f64::NEG_INFINITY
+        RhoRange {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+        }
     } else {
-        -1.0 / (n as f64 - 1.0)
+        RhoRange {
+            lower: -1.0 / (n as f64 - 1.0),
+            upper: 1.0,
+        }
     }
 }
 
@@ -441,7 +469,7 @@ fn correlation_matrix(field: &str, c: &Correlation, n: usize) -> Result<DMatrix<
     match c {
         Correlation::Constant(rho) => {
             let rho = finite(field, *rho)?;
-            if n > 1 && !(rho > rho_lower_bound(n) && rho < 1.0) {
+            if n > 1 && !rho_range(n).contains(rho) {
                 return Err(ModelError::RhoOutOfRange {
                     field: field.to_string(),
                     rho,

@@ -55,7 +55,7 @@ pub fn figure4_text(curves: &[RfCurve]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fusion::theory::rho_range;
+    use crate::model::rho_range;
 
     #[test]
     fn curves_stop_where_the_matrix_stops_being_positive_definite() {
@@ -65,9 +65,9 @@ mod tests {
         assert_eq!(last, vec![10, 20, 30, 30, 30]);
         for c in &curves {
             let n_last = c.points.last().unwrap().0;
-            assert!(rho_range(n_last).unwrap().contains(c.rho));
+            assert!(rho_range(n_last).contains(c.rho));
             if n_last < 30 {
-                assert!(!rho_range(n_last + 1).unwrap().contains(c.rho));
+                assert!(!rho_range(n_last + 1).contains(c.rho));
             }
             for &(n, rf) in &c.points {
                 let eq27 = (n as f64 / (1.0 + (n as f64 - 1.0) * c.rho)).sqrt();

@@ -304,8 +304,7 @@ pub fn figure4(rhos: &[f64], n_max: usize) -> Result<super::Figure4View, String>
         let last = c.points.last();
         let limit = last
             .filter(|p| p.0 > 1)
-            .and_then(|p| theory::rho_range(p.0).ok())
-            .map(|r| r.lower);
+            .map(|p| gyroarray::model::rho_range(p.0).lower);
         table.row(vec![
             Cell::number(c.rho),
             Cell::maybe(last.map(|p| p.0 as f64)),

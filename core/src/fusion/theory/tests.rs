@@ -107,13 +107,13 @@ fn table1_theory_reduction_factors() {
 /// the example of docs/model.md §2 (ρ = −0.142 legal for N = 8, −0.143 not).
 #[test]
 fn rho_range_matches_cholesky() {
-    let r8 = rho_range(8).unwrap();
+    let r8 = rho_range(8);
     assert!(r8.contains(-0.142) && !r8.contains(-0.143));
     assert!(constant_rho_matrix(1.0, 8, -0.143).is_err());
     let e = constant_rho_matrix(1.0, 8, -0.143).unwrap_err().to_string();
     assert!(e.contains("-0.14285714285714285 < rho < 1"), "{e}");
     for n in 2..=30 {
-        let lo = rho_range(n).unwrap().lower;
+        let lo = rho_range(n).lower;
         let inside = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else { lo + 1e-6 });
         let outside = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else { lo - 1e-6 });
         assert!(
@@ -124,10 +124,13 @@ fn rho_range_matches_cholesky() {
             constant_rho_matrix(1.0, n, lo).is_err() && constant_rho_matrix(1.0, n, 1.0).is_err()
         );
     }
-    let r1 = rho_range(1).unwrap();
+    let r1 = rho_range(1);
     assert!(r1.contains(-5.0) && r1.contains(5.0));
     assert_eq!(d_vg_constant_rho(2.0, 1, 42.0).unwrap(), 2.0);
-    assert_eq!(rho_range(0), Err(TheoryError::ZeroGyros));
+    assert_eq!(
+        constant_rho_matrix(1.0, 0, 0.0),
+        Err(TheoryError::ZeroGyros)
+    );
 }
 
 /// c sums to 1, gives cᵀQc = D_vg, and no zero-sum perturbation does better (it is the
@@ -187,7 +190,7 @@ fn equivalent_rho_round_trips() {
     for n in 2..=12 {
         for m in [1.5, 2.0, n as f64, 2.0 * n as f64, 100.0] {
             let rho = rho_for_equivalent_uncorrelated(n, m).unwrap();
-            assert!(rho_range(n).unwrap().contains(rho));
+            assert!(rho_range(n).contains(rho));
             let d = d_vg_constant_rho(1.0, n, rho).unwrap();
             assert!((d - 1.0 / m).abs() <= 1e-12 / m, "N = {n}, M = {m}");
             assert!((equivalent_uncorrelated_count(n, rho).unwrap() - m).abs() <= 1e-12 * m);
