@@ -35,6 +35,7 @@
 //!   of Kalibr, VINS, MATLAB, gnss-ins-sim and ROS.
 //! - [`format`]: numbers and tables as the CLI and the page show them.
 //! - [`catalogue`]: the named choices (presets, results, methods) as enums.
+//! - [`error_kind`]: which input a refusal names, for a form to show it there.
 //! - [`classroom`]: the page's exercises, their answers computed for the settings at hand.
 
 // The core computes; printing is the CLI's job.
@@ -43,6 +44,7 @@
 pub mod analysis;
 pub mod catalogue;
 pub mod classroom;
+pub mod error_kind;
 pub mod format;
 pub mod fusion;
 pub mod io;

@@ -132,7 +132,7 @@ test('an .npy file needs a rate and is then analysed', async () => {
   // the simulation's results; then a longer array analyses.
   let status = await upload(page, npy);
   assert.match(status, /sample rate/);
-  assert.match(await page.textContent('[data-err="rate"]'), /sample rate/);
+  assert.match(await page.textContent('[data-err="sample_rate"]'), /^sample rate: an \.npy file stores no time/);
   await page.fill('#data-rate', '100');
   await clearStatus(page);
   await page.click('#data-analyse');

@@ -70,12 +70,21 @@ test('Figure 4 starts from the paper\'s ρ, and the presets carry labels', async
 /** The module's limits (the core's), for `gyros` gyros. */
 const coreLimits = (gyros) => page.evaluate(async (g) => JSON.parse((await import('./pkg/gyroarray_web.js')).limits(g)), gyros);
 
-test('Figure 4\'s largest N and the ρ slider\'s lower end are the core\'s', async () => {
-  const { figure4_n: n } = await coreLimits();
+test('Figure 4\'s largest N, the ρ slider\'s lower end and the default √q_ω are the core\'s', async () => {
+  const { figure4_n: n, sqrt_q_omega_deg_h_rt_s: sqrtQ } = await coreLimits();
+  assert.equal(Number(await page.inputValue('#f-qw')), sqrtQ);
   const paperN = await page.inputValue('#t-nmax');
-  await page.fill('#t-nmax', String(n.max + 1));
-  assert.equal(await page.textContent('[data-err="nmax"]'), `largest N: a whole number from ${n.min} to ${n.max}`);
+  // The core refuses N outside its range, and the page shows its message beside N.
+  for (const bad of [n.min - 1, n.max + 1, 2.5]) {
+    await page.fill('#t-nmax', String(bad));
+    assert.equal(await page.textContent('[data-err="n_max"]'), `largest N: ${bad}; give a whole number from ${n.min} to ${n.max}`);
+    assert.equal(await page.textContent('[data-err="rhos"]'), '');
+  }
   await page.fill('#t-nmax', paperN);
+  await page.fill('#t-rhos', '0.1, 1');
+  assert.match(await page.textContent('[data-err="rhos"]'), /^ρ values: rho = 1 /);
+  assert.equal(await page.textContent('[data-err="n_max"]'), '');
+  await page.fill('#t-rhos', '-0.1, -0.05, 0, 0.1, 0.3');
   for (const gyros of [5, 12]) {
     await page.fill('#f-gyros', String(gyros));
     const { rho_lower: lower } = await coreLimits(gyros);

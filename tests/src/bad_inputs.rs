@@ -153,7 +153,7 @@ pub const REFUSED: &[(&str, &[u8], Option<f64>, Expect)] = &[
         "a rate that contradicts the time column",
         b"t,g\n0,1\n1,1\n2,1\n",
         Some(10.0),
-        |e| matches!(e, LoadError::Csv(CsvError::Time { .. })),
+        |e| matches!(e, LoadError::Csv(CsvError::RateDisagrees { .. })),
     ),
     ("a negative rate", b"a\n1\n2\n", Some(-5.0), |e| {
         *e == LoadError::Csv(CsvError::BadRate(-5.0))

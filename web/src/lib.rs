@@ -11,6 +11,7 @@
 pub mod charts;
 pub mod data_options;
 pub mod log_analysis;
+pub mod refusal;
 pub mod views;
 
 #[cfg(target_arch = "wasm32")]

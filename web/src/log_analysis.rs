@@ -9,16 +9,17 @@ use gyroarray::io::log::{Quantity, Sensor};
 use gyroarray::record::Record;
 
 use crate::data_options::DataOptions;
+use crate::refusal::Refusal;
 use crate::views;
 
 /// The page's analysis of the file in `source` (`analyseData`, `analyseFile`) with `options`
 /// as JSON [`DataOptions`]; `on_read` is called once the record is read. An error is the
-/// core's message.
+/// core's message, with the input at fault if there is one.
 pub fn analyse_source<S: LogSource>(
     source: &mut S,
     options: &str,
     on_read: impl FnOnce(),
-) -> Result<String, String> {
+) -> Result<String, Refusal> {
     let o = DataOptions::from_json(options)?;
     let opts = o.load_options()?;
     let mut loaded = match input::read(source, &opts) {
@@ -26,7 +27,7 @@ pub fn analyse_source<S: LogSource>(
         Err(LoadFromError::Load(e)) => {
             return refused(&e, || input::csv_channels_from(source, &opts).ok())
         }
-        Err(LoadFromError::Io(e)) => return Err(e.to_string()),
+        Err(LoadFromError::Io(e)) => return Err(e.to_string().into()),
     };
     let accels = accel_record(&mut loaded, &opts, |a| {
         input::read(source, a).map_err(|e| e.to_string())
@@ -41,7 +42,7 @@ fn analysed(
     o: &DataOptions,
     loaded: &input::Loaded,
     accels: Result<Option<gyroarray::record::Record>, String>,
-) -> Result<String, String> {
+) -> Result<String, Refusal> {
     let record = &loaded.record;
     // The accelerometer's terms first, and its samples let go before the run.
     let accel = views::passport::log_accel(accels, record);
@@ -62,13 +63,13 @@ fn analysed(
             let report = &loaded.report;
             return Ok(not_analysed(
                 "analysis",
-                &e.to_string(),
+                &Refusal::new(e.kind(), &e),
                 &report.notes,
                 &report.channels,
                 report.channel_rates(),
             ));
         }
-        Err(e) => return Err(e.to_string()),
+        Err(e) => return Err(Refusal::new(e.kind(), e)),
     };
     let summary = views::data_summary(&o.name, loaded, &run);
     let mut view = views::page_view(record, run)?;
@@ -89,7 +90,7 @@ fn analysed(
 fn refused(
     e: &input::LoadError,
     found: impl FnOnce() -> Option<Vec<gyroarray::io::report::ChannelFound>>,
-) -> Result<String, String> {
+) -> Result<String, Refusal> {
     use gyroarray::io::csv::CsvError;
     use input::LoadError;
     if let Some(question) = topic_question(e) {
@@ -107,26 +108,27 @@ fn refused(
     match if choice_helps { found() } else { None } {
         Some(found) => {
             let rates = vec![None; found.len()];
-            Ok(not_analysed("read", &e.to_string(), &[], &found, rates))
+            let error = Refusal::new(e.kind(), e);
+            Ok(not_analysed("read", &error, &[], &found, rates))
         }
-        None => Err(e.to_string()),
+        None => Err(Refusal::new(e.kind(), e)),
     }
 }
 
 /// What the page shows when a file's channels cannot be analysed as chosen (one of them
 /// cannot be analysed, or the CSV was refused at a value of one): JSON
-/// `{"not_analysed": {"stage": "read" | "analysis", "message": the core's error, "notes": the
-/// read's notes, "read": {"channels": [...]}, "channels": [...in words...], "rates": [...]}}`,
+/// `{"not_analysed": {"stage": "read" | "analysis", "message": the core's error, "kind": the
+/// input at fault or null, "notes": the read's notes, "read": {"channels": [...]}, "channels": [...in words...], "rates": [...]}}`,
 /// so it can list the channels found to untick the one at fault.
 fn not_analysed(
     stage: &str,
-    message: &str,
+    error: &Refusal,
     notes: &[String],
     found: &[gyroarray::io::report::ChannelFound],
     rates: Vec<Option<String>>,
 ) -> String {
     serde_json::json!({"not_analysed": {
-        "stage": stage, "message": message, "notes": notes,
+        "stage": stage, "message": error.message, "kind": error.kind, "notes": notes,
         "read": {"channels": found},
         "channels": gyroarray::io::report::channel_lines(found), "rates": rates}})
     .to_string()
@@ -192,4 +194,57 @@ pub fn accel_record(
         ..opts.clone()
     };
     load(&accel).map(|l| Some(l.record))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gyroarray::error_kind::ErrorKind;
+
+    /// The page's options for `name` with `extra` set (JSON [`DataOptions`]).
+    fn options(name: &str, extra: serde_json::Value) -> String {
+        let mut o = serde_json::json!({"name": name, "rate_hz": null, "drop_rows": false,
+            "sqrt_q_omega": 11500.0, "columns": "", "units": "", "typed_rrw": null});
+        o.as_object_mut()
+            .unwrap()
+            .extend(extra.as_object().unwrap().clone());
+        o.to_string()
+    }
+
+    fn refusal_of(bytes: &[u8], name: &str, extra: serde_json::Value) -> Refusal {
+        match analyse_source(&mut &bytes[..], &options(name, extra), || ()) {
+            Ok(_) => panic!("{name} analysed"),
+            Err(r) => r,
+        }
+    }
+
+    fn refusal(fixture: &str, extra: serde_json::Value) -> Refusal {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/").to_string() + fixture;
+        refusal_of(&std::fs::read(&path).unwrap(), fixture, extra)
+    }
+
+    /// A refusal names the input that mends it by kind (what the page puts the message
+    /// beside); one no input mends names none.
+    #[test]
+    fn a_refusal_names_the_input_at_fault_by_kind() {
+        let npy = "npy/c_order_5x3.npy";
+        let r = refusal(npy, serde_json::json!({}));
+        assert_eq!(r.kind, Some(ErrorKind::SampleRate), "{}", r.message);
+        let euroc = "logs/euroc_imu0.csv";
+        for (key, kind) in [
+            ("tau_min", ErrorKind::TauMin),
+            ("tau_max", ErrorKind::TauMax),
+        ] {
+            let r = refusal(euroc, serde_json::json!({key: -1.0}));
+            assert_eq!(r.kind, Some(kind), "{}", r.message);
+            assert!(r.message.starts_with(kind.name()), "{}", r.message);
+        }
+        // Neither .npy nor text: no input of the form mends it.
+        let r = refusal_of(
+            b"a\n\xff\xfe\n",
+            "bad.csv",
+            serde_json::json!({"rate_hz": 1.0}),
+        );
+        assert_eq!(r.kind, None, "{}", r.message);
+    }
 }

@@ -310,12 +310,14 @@ pub fn what_if(json: &str) -> Result<String, JsError> {
         .map_err(|e| JsError::new(&e))
 }
 
-/// Figure 4 for `rhos` and N up to `n_max`, and the table of where its curves stop.
+/// Figure 4 for `rhos` and N up to `n_max` (a whole number in
+/// [`gyroarray::reproduce::FIGURE4_N_RANGE`]), and the table of where its curves stop; an
+/// error thrown has `kind` `n_max` or `rhos`, the input at fault.
 #[wasm_bindgen(js_name = figure4)]
-pub fn figure4(rhos: Vec<f64>, n_max: usize) -> Result<String, JsError> {
+pub fn figure4(rhos: Vec<f64>, n_max: f64) -> Result<String, JsValue> {
     views::figure4(&rhos, n_max)
         .map(|v| json(&v))
-        .map_err(|e| JsError::new(&e))
+        .map_err(|e| crate::refusal::Refusal::new(Some(e.kind()), e).into())
 }
 
 /// Both correlation estimators over `runs` seeds of `json`'s array: table "monte-carlo".

@@ -38,7 +38,7 @@ function start(l) {
       l.worker = null;
     }
     notify();
-    if (msg.ok) resolve(msg.result); else reject(new Error(msg.error));
+    if (msg.ok) resolve(msg.result); else reject(Object.assign(new Error(msg.error), { kind: msg.kind }));
   };
   l.worker.onerror = (ev) => {
     ev.preventDefault();
@@ -64,7 +64,8 @@ export function cancel(name = 'main') {
 
 /**
  * Runs `job` (`{kind, ...}`) in lane `name`, transferring `transfer`; resolves with its
- * result. `onProgress({stage, fraction})` hears the job's progress, if it reports any.
+ * result, or rejects with an Error whose `kind` is the input the module's refusal names (null
+ * if none). `onProgress({stage, fraction})` hears the job's progress, if it reports any.
  */
 export function run(job, name = 'main', transfer = [], onProgress = null) {
   cancel(name);

@@ -13,12 +13,8 @@ let found = null;
 let topics = null;
 let topicsRead = '';
 
-// Refused before reading: a larger file cannot hold a record within the page's limit of
-// 5·10⁷ values without being mostly padding, and reading it would take the tab's memory.
-export const MAX_FILE_BYTES = 1024 * 1024 * 1024;
-
 async function analyse(form, status) {
-  const err = form.querySelector('[data-err="rate"]');
+  const err = form.querySelector('[data-err="sample_rate"]');
   err.textContent = '';
   const rateText = form.querySelector('#data-rate').value.trim();
   let rate = null;
@@ -107,7 +103,7 @@ async function analyse(form, status) {
       status.classList.add('error');
       const notes = f.notes.length ? ` ${f.notes.join('; ')}.` : '';
       status.textContent = `${file.name}: ${f.message}.${notes} Untick a channel in the list above, or change the options, and analyse again (the results shown before are kept).`;
-      fieldError(form, err, f.message);
+      fieldError(form, f);
       return;
     }
     showAnalysis(r.view, `your file ${file.name}`);
@@ -121,15 +117,13 @@ async function analyse(form, status) {
     bar.hidden = true;
     status.classList.add('error');
     status.textContent = `${file.name}: ${e.message} (the results shown before are kept).`;
-    fieldError(form, err, e.message);
+    fieldError(form, e);
   }
 }
 
-// The core's message beside the field it names (the sample rate, a τ bound), if it names one.
-function fieldError(form, rateErr, message) {
-  if (/sample rate/.test(message)) rateErr.textContent = message;
-  const field = /^tau_(min|max)/.exec(message);
-  if (field) form.querySelector(`[data-err="${field[0]}"]`).textContent = message;
+// The core's message beside the input its kind names (the sample rate, a τ bound), if any.
+function fieldError(form, { kind, message }) {
+  if (kind) form.querySelector(`[data-err="${kind}"]`).textContent = message;
 }
 
 // The channels found, one checkbox each (the gyros only), ticked as analysed; text from the
@@ -191,11 +185,6 @@ export function setup() {
   const button = document.getElementById('data-analyse');
   const take = (f) => {
     if (!f) return;
-    if (f.size > MAX_FILE_BYTES) {
-      status.classList.add('error');
-      status.textContent = `${f.name}: ${(f.size / 2 ** 30).toFixed(2)} GiB is above the page's limit of 1 GiB per file (and 5·10⁷ values per record); split or decimate the log, or use the gyroarray CLI (limit 2.5·10⁸ values). The results shown before are kept.`;
-      return;
-    }
     file = f;
     found = null;
     topics = null;

@@ -1,5 +1,5 @@
 // Page setup: load the wasm module, then wire each section.
-import init from '../pkg/gyroarray_web.js';
+import init, { limits } from '../pkg/gyroarray_web.js';
 import { setup as setupSimulation } from './sim-section.js';
 import { setup as setupTheory } from './theory-section.js';
 import { setup as setupCorrelation } from './correlation-section.js';
@@ -15,6 +15,8 @@ import { setup as setupExercises } from './exercises.js';
 const status = document.getElementById('load-status');
 try {
   await init();
+  // Section 1's √q_ω starts at the core's default, before any section reads the form.
+  document.getElementById('f-qw').value = String(JSON.parse(limits()).sqrt_q_omega_deg_h_rt_s);
   setupTheory();
   setupCorrelation();
   setupData();

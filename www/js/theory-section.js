@@ -1,7 +1,7 @@
 // Section 4: Figure 4 (runs on the main thread: it is a closed form) and the
 // "N gyros as good as M uncorrelated ones" question, N from section 1's form. The formulas,
 // their bounds, the wording of the answer and Figure 4's settings are the core's.
-import { equivalentRho, figure4, limits, reproduce } from '../pkg/gyroarray_web.js';
+import { equivalentRho, figure4, reproduce } from '../pkg/gyroarray_web.js';
 import { draw, table } from './render.js';
 import { onRun } from './sim-section.js';
 
@@ -16,22 +16,13 @@ function fieldError(form, key, message) {
 function drawFigure4(form) {
   const rhos = numbers(form.querySelector('#t-rhos').value);
   const nText = form.querySelector('#t-nmax').value.trim();
-  const nMax = Number(nText);
-  if (rhos.length === 0 || rhos.some((r) => !Number.isFinite(r))) {
-    fieldError(form, 'rhos', 'ρ values: give numbers separated by commas, each between −1 and 1');
-    return;
-  }
-  const n = JSON.parse(limits()).figure4_n;
-  if (!/^\d+$/.test(nText) || nMax < n.min || nMax > n.max) {
-    fieldError(form, 'nmax', `largest N: a whole number from ${n.min} to ${n.max}`);
-    return;
-  }
   try {
-    const v = JSON.parse(figure4(rhos, nMax));
+    const v = JSON.parse(figure4(rhos, nText === '' ? NaN : Number(nText)));
     draw('fig4', v.chart);
     table('fig4', v.table);
   } catch (e) {
-    fieldError(form, 'rhos', e.message);
+    // The core's refusal beside the input its kind names (`rhos` or `n_max`).
+    fieldError(form, e.kind ?? 'rhos', e.message);
   }
 }
 

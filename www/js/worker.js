@@ -52,6 +52,8 @@ self.onmessage = async (ev) => {
     // so the page replaces the worker before the next job.
     const fatal = e instanceof WebAssembly.RuntimeError;
     const message = e instanceof Error ? e.message : String(e);
-    self.postMessage({ id, ok: false, fatal, error: fatal ? `internal error in the module (${message}); please report it` : message });
+    // The input a refusal names (the module's `kind`), or null.
+    const kind = (!fatal && e?.kind) || null;
+    self.postMessage({ id, ok: false, fatal, kind, error: fatal ? `internal error in the module (${message}); please report it` : message });
   }
 };

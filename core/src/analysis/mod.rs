@@ -55,3 +55,15 @@ pub enum AnalysisError {
         error: Box<AnalysisError>,
     },
 }
+
+impl AnalysisError {
+    /// The input the refusal names: an end of the fit's τ range
+    /// ([`run::TauRangeError::kind`]), of the run or of one of its channels.
+    pub fn kind(&self) -> Option<crate::error_kind::ErrorKind> {
+        match self {
+            AnalysisError::TauRange(e) => Some(e.kind()),
+            AnalysisError::Channel { error, .. } => error.kind(),
+            _ => None,
+        }
+    }
+}

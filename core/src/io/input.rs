@@ -9,6 +9,7 @@
 
 use std::io::{self, Read};
 
+use crate::error_kind::ErrorKind;
 use crate::io::assemble::{self, AssembleError, AssembleOptions, StampOrder};
 use crate::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
 use crate::io::choose::{self, ChooseError, ColumnChoice};
@@ -16,6 +17,7 @@ use crate::io::csv::{self, ByteSource, CsvError, NonFinite, ReadOptions, TimeCol
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError, ReadFromError};
 use crate::io::report::{ChannelFound, ReadReport};
+use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
 use crate::record::Record;
 
 /// How to read the file.
@@ -141,6 +143,53 @@ impl LoadError {
     /// Whether the file stores no time and no rate was given: the refusal a rate mends.
     pub fn wants_rate(&self) -> bool {
         matches!(self, LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
+    }
+
+    /// The input the refusal names: the sample rate for a file that needs one
+    /// ([`LoadError::wants_rate`]), a rate that is not allowed, or one its stamps contradict.
+    pub fn kind(&self) -> Option<ErrorKind> {
+        use AssembleError as A;
+        let rate = |a: &A| matches!(a, A::NoRate | A::BadRate(_) | A::RateDisagrees { .. });
+        match self {
+            LoadError::NoRate
+            | LoadError::Csv(
+                CsvError::NoRate | CsvError::BadRate(_) | CsvError::RateDisagrees { .. },
+            )
+            | LoadError::Npy(NpyError::BadRate(_)) => Some(ErrorKind::SampleRate),
+            LoadError::Csv(CsvError::Assemble(a)) | LoadError::Assemble(a) if rate(a) => {
+                Some(ErrorKind::SampleRate)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A file larger than [`PAGE_MAX_FILE_BYTES`], which the page refuses before reading it
+/// ([`check_page_file_size`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "{} GiB is above the page's limit of {} GiB per file (and {} values per record); split or decimate the log, or use the gyroarray CLI (limit {} values)",
+    crate::format::sig(*.bytes as f64 / GIB, 3),
+    crate::format::number(PAGE_MAX_FILE_BYTES as f64 / GIB, 3),
+    crate::format::number(PAGE_MAX_RECORD_VALUES as f64, 3),
+    crate::format::number(MAX_RECORD_VALUES as f64, 3)
+)]
+pub struct FileTooLarge {
+    /// The file's size, bytes.
+    pub bytes: u64,
+}
+
+const GIB: f64 = (1u64 << 30) as f64;
+
+/// Refuses a file of `bytes` above the page's [`PAGE_MAX_FILE_BYTES`].
+///
+/// # Errors
+/// [`FileTooLarge`].
+pub fn check_page_file_size(bytes: u64) -> Result<(), FileTooLarge> {
+    if bytes > PAGE_MAX_FILE_BYTES {
+        Err(FileTooLarge { bytes })
+    } else {
+        Ok(())
     }
 }
 
@@ -457,6 +506,38 @@ mod tests {
             load(b"a\n\xff\xfe\n", &opts(Some(1.0))).unwrap_err(),
             LoadError::NotText { offset: 2 }
         );
+    }
+
+    /// The refusals a sample rate mends, and only those, are of kind `SampleRate`: a file
+    /// without time and no rate, a rate that is not positive, one the stamps contradict.
+    #[test]
+    fn the_refusals_about_the_rate_are_of_its_kind() {
+        let stamped = b"time_s,a\n0,1\n0.5,2\n0.75,3\n";
+        for (bytes, rate) in [
+            (&b"a\n1\n2\n"[..], None),
+            (&b"a\n1\n2\n"[..], Some(-1.0)),
+            (&stamped[..], Some(5.0)),
+        ] {
+            let e = load(bytes, &opts(rate)).unwrap_err();
+            assert_eq!(e.kind(), Some(ErrorKind::SampleRate), "{e}");
+        }
+        for bytes in [&b"a\n\xff\xfe\n"[..], b"time_s,a\n0,x\n1,2\n", b"a\n1\n"] {
+            let e = load(bytes, &opts(Some(1.0))).unwrap_err();
+            assert_eq!(e.kind(), None, "{e}");
+        }
+    }
+
+    #[test]
+    fn the_page_refuses_a_file_above_its_size_limit_and_says_both_limits() {
+        assert_eq!(check_page_file_size(PAGE_MAX_FILE_BYTES), Ok(()));
+        let e = check_page_file_size(3 * PAGE_MAX_FILE_BYTES / 2).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "1.50 GiB is above the page's limit of 1 GiB per file (and 50,000,000 values per \
+             record); split or decimate the log, or use the gyroarray CLI (limit 250,000,000 \
+             values)"
+        );
+        assert!(check_page_file_size(PAGE_MAX_FILE_BYTES + 1).is_err());
     }
 
     /// The channels a read lists, with their rates taken out.

@@ -1,6 +1,7 @@
 //! Figure 4: drift reduction factor against the number of gyros (eq 27).
 
-use crate::fusion::theory::{figure4_curves, RfCurve, FIGURE4_RHOS};
+use crate::error_kind::ErrorKind;
+use crate::fusion::theory::{figure4_curves, RfCurve, TheoryError, FIGURE4_RHOS};
 
 use super::text::{sig, TextTable};
 
@@ -9,6 +10,59 @@ pub const FIGURE4_N_MAX: usize = 20;
 
 /// The range of the largest N the page's Figure 4 is drawn to on request.
 pub const FIGURE4_N_RANGE: core::ops::RangeInclusive<usize> = 2..=200;
+
+/// Why Figure 4 cannot be drawn as asked ([`figure4_for`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Figure4Error {
+    /// A largest N that is not a whole number in [`FIGURE4_N_RANGE`].
+    #[error(
+        "largest N: {}; give a whole number from {} to {}",
+        if .0.is_nan() { "not a number".into() } else { .0.to_string() },
+        FIGURE4_N_RANGE.start(),
+        FIGURE4_N_RANGE.end()
+    )]
+    NMax(f64),
+    /// No ρ at all.
+    #[error("ρ values: give one or more numbers below 1, separated by commas")]
+    NoRhos,
+    /// A ρ that is not finite or not below 1 ([`figure4_curves`]).
+    #[error("ρ values: {0}")]
+    Rho(TheoryError),
+}
+
+impl Figure4Error {
+    /// The input at fault: [`ErrorKind::NMax`] or [`ErrorKind::Rhos`].
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Figure4Error::NMax(_) => ErrorKind::NMax,
+            Figure4Error::NoRhos | Figure4Error::Rho(_) => ErrorKind::Rhos,
+        }
+    }
+}
+
+/// Figure 4 as asked for: the curves of `rhos` (one or more; [`figure4_curves`]) up to
+/// `n_max` gyros, a whole number in [`FIGURE4_N_RANGE`].
+///
+/// ```
+/// use gyroarray::reproduce::{figure4_for, Figure4Error};
+/// assert_eq!(figure4_for(&[0.0], 10.0).unwrap()[0].points.len(), 10);
+/// assert_eq!(figure4_for(&[0.0], 201.0), Err(Figure4Error::NMax(201.0)));
+/// ```
+///
+/// # Errors
+/// [`Figure4Error`]: `n_max` outside the range or not whole, no ρ, or a ρ that is not
+/// finite or not below 1.
+pub fn figure4_for(rhos: &[f64], n_max: f64) -> Result<Vec<RfCurve>, Figure4Error> {
+    // `as` saturates: a negative or huge N lands outside the range too.
+    let n = n_max as usize;
+    if !(n_max.fract() == 0.0 && FIGURE4_N_RANGE.contains(&n)) {
+        return Err(Figure4Error::NMax(n_max));
+    }
+    if rhos.is_empty() {
+        return Err(Figure4Error::NoRhos);
+    }
+    figure4_curves(rhos, n).map_err(Figure4Error::Rho)
+}
 
 /// Figure 4 for N = 1 … `n_max`: one curve per ρ of [`FIGURE4_RHOS`], each stopping at the
 /// last N for which the constant-ρ matrix is positive definite (ρ = −0.1 ends at N = 10).
@@ -73,6 +127,29 @@ mod tests {
                 let eq27 = (n as f64 / (1.0 + (n as f64 - 1.0) * c.rho)).sqrt();
                 assert!((rf - eq27).abs() < 1e-12 * eq27);
             }
+        }
+    }
+
+    /// The ends of the range draw; a whole number past either end, a fraction and a value
+    /// that is no number are refused as the largest N, a ρ of 1 as the ρ values.
+    #[test]
+    fn figure4_for_refuses_an_n_outside_its_range() {
+        let (lo, hi) = (
+            *FIGURE4_N_RANGE.start() as f64,
+            *FIGURE4_N_RANGE.end() as f64,
+        );
+        for n in [lo, hi] {
+            assert_eq!(figure4_for(&[0.0], n).unwrap()[0].points.len(), n as usize);
+        }
+        for n in [lo - 1.0, hi + 1.0, 2.5, -3.0, f64::NAN, f64::INFINITY] {
+            let e = figure4_for(&[0.0], n).unwrap_err();
+            assert_eq!(e.kind(), ErrorKind::NMax, "{n}");
+            assert!(e.to_string().starts_with("largest N: "), "{e}");
+        }
+        for rhos in [&[1.0][..], &[f64::NAN], &[]] {
+            let e = figure4_for(rhos, 10.0).unwrap_err();
+            assert_eq!(e.kind(), ErrorKind::Rhos, "{rhos:?}");
+            assert!(e.to_string().starts_with("ρ values: "), "{e}");
         }
     }
 

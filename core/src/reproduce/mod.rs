@@ -34,7 +34,9 @@ mod tables2_4;
 mod text;
 
 pub use crate::analysis::measure::{Basis, Combined, GyroMean, Output, Value};
-pub use figure4::{figure4, figure4_text, FIGURE4_N_MAX, FIGURE4_N_RANGE};
+pub use figure4::{
+    figure4, figure4_for, figure4_text, Figure4Error, FIGURE4_N_MAX, FIGURE4_N_RANGE,
+};
 pub use filter_figures::{
     figure11, figure2, Figure11, Figure2, FIGURE2_STEPS, PAPER_FIGURE11_BANDWIDTH_HZ,
 };

@@ -4,6 +4,7 @@
 use wasm_bindgen::prelude::*;
 
 use crate::log_analysis::analyse_source;
+use crate::refusal::Refusal;
 
 /// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, ROS bag or ULog), then analyses it
 /// like a simulated run, with `options` as JSON (`DataOptions`: `name`, `rate_hz`,
@@ -16,10 +17,11 @@ use crate::log_analysis::analyse_source;
 /// words...]}`, or `{"choose_topics": ...}` ([`crate::log_analysis`]) for a bag whose IMU topic
 /// must be chosen, or `{"not_analysed": ...}`  for a file read whose
 /// channels cannot be analysed; a file that cannot be read is an error, and the page keeps
-/// what it had.
+/// what it had; an error thrown has the core's message and `kind`, the input at fault or null
+/// ([`crate::refusal::Refusal`]).
 #[wasm_bindgen(js_name = analyseData)]
-pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
-    analyse_source(&mut &bytes[..], options, || ()).map_err(|e| JsError::new(&e))
+pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsValue> {
+    analyse_source(&mut &bytes[..], options, || ()).map_err(JsValue::from)
 }
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
@@ -27,17 +29,19 @@ pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsError> {
 /// `size` is its length, and `progress(stage, fraction)`, if given, hears `("reading",
 /// 0..1)` as the bytes pass and `("analysing", null)` once the record is read. The module's
 /// memory holds the samples and one piece of the file, never the whole file; the record and
-/// the errors are those of `analyseData` of the same bytes.
+/// the errors are those of `analyseData` of the same bytes. A file above the page's size
+/// limit is refused before a byte is read ([`gyroarray::io::input::check_page_file_size`]).
 #[wasm_bindgen(js_name = analyseFile)]
 pub fn analyse_file(
     read: js_sys::Function,
     size: f64,
     options: &str,
     progress: Option<js_sys::Function>,
-) -> Result<String, JsError> {
+) -> Result<String, JsValue> {
+    gyroarray::io::input::check_page_file_size(size as u64)
+        .map_err(|e| JsValue::from(Refusal::from(e.to_string())))?;
     let file = crate::file_source::JsFile::new(read, size as usize, progress);
-    analyse_source(&mut &file, options, || file.report("analysing", None))
-        .map_err(|e| JsError::new(&e))
+    analyse_source(&mut &file, options, || file.report("analysing", None)).map_err(JsValue::from)
 }
 
 /// The angular-rate units the page offers, as JSON `[{"name", "label"}, …]`.

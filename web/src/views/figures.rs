@@ -4,9 +4,10 @@ use gyroarray::analysis::allan;
 use gyroarray::analysis::correlation::Estimate;
 use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RunAnalysis};
 use gyroarray::format;
-use gyroarray::fusion::{self, freq, theory, FusionMethod, GainReport};
+use gyroarray::fusion::{self, freq, FusionMethod, GainReport};
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
+use gyroarray::reproduce::{figure4_for, Figure4Error};
 use gyroarray::units;
 use nalgebra::DMatrix;
 
@@ -279,10 +280,14 @@ pub fn gain_views(model: &ArrayModel) -> Result<super::GainView, String> {
     })
 }
 
-/// Figure 4 for the given ρ values up to `n_max` gyros, and the table of where each curve
-/// stops (the last N at which the constant-ρ matrix is positive definite).
-pub fn figure4(rhos: &[f64], n_max: usize) -> Result<super::Figure4View, String> {
-    let curves = theory::figure4_curves(rhos, n_max).map_err(|e| e.to_string())?;
+/// Figure 4 for the given ρ values up to `n_max` gyros ([`figure4_for`]: a whole number in
+/// its range), and the table of where each curve stops (the last N at which the constant-ρ
+/// matrix is positive definite).
+///
+/// # Errors
+/// As [`figure4_for`].
+pub fn figure4(rhos: &[f64], n_max: f64) -> Result<super::Figure4View, Figure4Error> {
+    let curves = figure4_for(rhos, n_max)?;
     let chart = ChartSpec::Theory(TheoryChart {
         title: "Drift reduction factor against the number of gyros".into(),
         curves: curves

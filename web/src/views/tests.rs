@@ -98,13 +98,22 @@ fn the_noise_table_recovers_the_simulated_single_gyro() {
 
 #[test]
 fn figure4_stops_where_the_matrix_stops_being_positive_definite() {
-    let v = figure4(&[-0.1, 0.3], 20).unwrap();
+    let v = figure4(&[-0.1, 0.3], 20.0).unwrap();
     let last_n: Vec<f64> = v.table.rows.iter().map(|r| r[1].value.unwrap()).collect();
     assert_eq!(last_n, [10.0, 20.0]);
     // −1/(N−1) at N = 10 and N = 20.
     assert_eq!(v.table.rows[0][3].value, Some(-1.0 / 9.0));
     assert_eq!(v.table.rows[1][3].value, Some(-1.0 / 19.0));
     assert_draws_data(&v.chart, "fig4");
+    // N past the core's range, or not whole, is refused as the largest N.
+    for n in [201.0, 1.0, 12.5] {
+        let e = figure4(&[0.0], n).unwrap_err();
+        assert_eq!(e.kind(), gyroarray::error_kind::ErrorKind::NMax, "{n}");
+        assert!(
+            e.to_string().contains("a whole number from 2 to 200"),
+            "{e}"
+        );
+    }
 }
 
 /// No column of a table mixes e-notation with fixed notation among its plain numbers: a

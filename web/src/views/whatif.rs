@@ -64,9 +64,10 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
         Correlation::Constant(r) if n > 1 => Some(*r),
         _ => None,
     };
+    let n_max = n.max(RF_CHART_MIN_N) as f64;
     let rf_chart = match rho {
-        Some(r) if r != 0.0 => Some(figures::figure4(&[r, 0.0], n.max(RF_CHART_MIN_N))?),
-        Some(_) => Some(figures::figure4(&[0.0], n.max(RF_CHART_MIN_N))?),
+        Some(r) if r != 0.0 => Some(figures::figure4(&[r, 0.0], n_max).map_err(|e| e.to_string())?),
+        Some(_) => Some(figures::figure4(&[0.0], n_max).map_err(|e| e.to_string())?),
         None => None,
     };
     let rf = report.rf;

@@ -3,6 +3,7 @@
 //! anything is computed, with a message naming the field at fault.
 
 use crate::analysis::identify::TauRange;
+use crate::error_kind::ErrorKind;
 
 /// Fewest Allan points a fit range must hold (the fit's own limit, [`TauRange::restrict`]).
 pub const MIN_POINTS: usize = 3;
@@ -12,11 +13,12 @@ pub const MIN_POINTS: usize = 3;
 pub enum TauRangeError {
     /// An end that is not a positive number of seconds.
     #[error(
-        "{field}: {value} s; give a positive number of seconds, or leave it empty for no limit"
+        "{}: {value} s; give a positive number of seconds, or leave it empty for no limit",
+        field.name()
     )]
     NotPositive {
-        /// `tau_min` or `tau_max`.
-        field: &'static str,
+        /// [`ErrorKind::TauMin`] or [`ErrorKind::TauMax`].
+        field: ErrorKind,
         /// The value given.
         value: f64,
     },
@@ -58,11 +60,11 @@ pub enum TauRangeError {
 
 impl TauRangeError {
     /// The input at fault: `tau_min` or `tau_max` (`tau_min` when both are).
-    pub fn field(&self) -> &'static str {
+    pub fn kind(&self) -> ErrorKind {
         match self {
-            TauRangeError::NotPositive { field, .. } => field,
-            TauRangeError::BelowCurve { .. } => "tau_max",
-            _ => "tau_min",
+            TauRangeError::NotPositive { field, .. } => *field,
+            TauRangeError::BelowCurve { .. } => ErrorKind::TauMax,
+            _ => ErrorKind::TauMin,
         }
     }
 }
@@ -73,7 +75,10 @@ impl TauRangeError {
 /// An end that is not finite and positive, tau_min ≥ tau_max, an end beyond the curve, or a
 /// range with fewer than [`MIN_POINTS`] points.
 pub fn check(range: TauRange, taus: &[f64]) -> Result<(), TauRangeError> {
-    for (field, end) in [("tau_min", range.min_s), ("tau_max", range.max_s)] {
+    for (field, end) in [
+        (ErrorKind::TauMin, range.min_s),
+        (ErrorKind::TauMax, range.max_s),
+    ] {
         if let Some(value) = end.filter(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(TauRangeError::NotPositive { field, value });
         }
@@ -130,7 +135,7 @@ mod tests {
         ];
         for (r, field) in cases {
             let e = check(r, &TAUS).unwrap_err();
-            assert_eq!(e.field(), field, "{r:?}");
+            assert_eq!(e.kind().name(), field, "{r:?}");
             assert!(e.to_string().starts_with(field), "{e}");
         }
     }

@@ -208,13 +208,23 @@ pub enum CsvError {
     /// The header names only a time column (and perhaps `true_rate`).
     #[error("the header has no gyro column besides time")]
     NoChannels,
-    /// The time column does not increase or disagrees with the given rate.
+    /// The time column does not increase.
     #[error("line {line}: {message}")]
     Time {
         /// 1-based line.
         line: usize,
         /// What is wrong.
         message: String,
+    },
+    /// The time column disagrees with the given rate.
+    #[error("line {line}: the time column gives {stamps_hz} Hz but the sample rate given is {given_hz} Hz")]
+    RateDisagrees {
+        /// 1-based line of the first row.
+        line: usize,
+        /// From the time column.
+        stamps_hz: f64,
+        /// Given.
+        given_hz: f64,
     },
     /// More values than the limit.
     #[error(
@@ -354,11 +364,10 @@ impl CsvError {
             AssembleError::RateDisagrees {
                 stamps_hz,
                 given_hz,
-            } => CsvError::Time {
+            } => CsvError::RateDisagrees {
                 line: first_line,
-                message: format!(
-                    "the time column gives {stamps_hz} Hz but the sample rate given is {given_hz} Hz"
-                ),
+                stamps_hz,
+                given_hz,
             },
             AssembleError::Record(e) => CsvError::Record(e),
             e => CsvError::Assemble(e),

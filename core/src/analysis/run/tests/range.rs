@@ -62,7 +62,7 @@ fn a_bad_range_is_refused_naming_its_field() {
         let range = TauRange { min_s, max_s };
         match analyse_in(&rec, ModelChoice::Simulated(&model), range) {
             Err(AnalysisError::TauRange(e)) => {
-                assert_eq!(e.field(), field, "{range:?}");
+                assert_eq!(e.kind().name(), field, "{range:?}");
                 assert!(e.to_string().starts_with(field), "{e}");
             }
             other => panic!("{range:?}: {other:?}"),

@@ -148,7 +148,7 @@ fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
     };
     assert!(matches!(
         read("t,g\n\n# x\n0,1\n0.1,1\n0.2,1\n", &rate).unwrap_err(),
-        CsvError::Time { line: 4, .. }
+        CsvError::RateDisagrees { line: 4, .. }
     ));
     assert_eq!(
         read("t,g\n0,1\n# x\n0.1,1\n0.2,1\n", &opts(None))
