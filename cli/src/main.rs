@@ -21,6 +21,7 @@ mod io;
 mod plan;
 mod report;
 mod reproduce;
+mod schema;
 mod simulate;
 mod theory;
 
@@ -68,6 +69,8 @@ enum Command {
     /// How long a static log must be to estimate ARW, bias instability, RRW or ρ to a
     /// given standard error (predicted by the estimators the analysis uses).
     Plan(plan::Args),
+    /// The JSON Schema of what a command's --json prints.
+    Schema(schema::Args),
 }
 
 fn main() -> ExitCode {
@@ -89,6 +92,7 @@ fn main() -> ExitCode {
         Command::Psd(args) => analyse::psd(&args),
         Command::Correlate(args) => analyse::correlate(&args),
         Command::Export(args) => export::run(&args),
+        Command::Schema(args) => schema::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,7 +7,7 @@ use gyroarray::model::config::DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S;
 use serde_json::{json, Value};
 
 mod common;
-use common::{gyroarray, json};
+use common::{assert_valid, gyroarray, json, schema_validator};
 
 /// The CLI's document and the page's for `file` (a fixture under `tests/fixtures/logs`), the
 /// CLI given `args` and the page the same options as its JSON `options`.
@@ -28,6 +28,7 @@ fn both(file: &str, args: &[&str], options: &Value) -> (Value, Value) {
 /// The page's document holds the CLI's and more: `view.analysis` is the same `RunAnalysis`
 /// (the rest of `view` is the page's charts and tables made from it), and `read.gaps` the
 /// gaps the CLI puts beside it (`WithGaps`; the rest of `read` the CLI prints on stderr).
+/// Both documents are valid against `gyroarray schema analyse`.
 #[test]
 fn analyse_json_is_the_pages_analysis_of_the_same_file() {
     let cases = [
@@ -52,6 +53,13 @@ fn analyse_json_is_the_pages_analysis_of_the_same_file() {
             .unwrap()
             .extend(opts.as_object().unwrap().clone());
         let (mut cli, page) = both(file, args, &options);
+        let schema = schema_validator("analyse");
+        assert_valid(&schema, &cli, &format!("the CLI's {file}"));
+        let mut pages = page["view"]["analysis"].clone();
+        if !page["read"]["gaps"].as_array().unwrap().is_empty() {
+            pages["gaps"] = page["read"]["gaps"].clone();
+        }
+        assert_valid(&schema, &pages, &format!("the page's {file}"));
         let gaps = cli.as_object_mut().unwrap().remove("gaps");
         assert_eq!(cli, page["view"]["analysis"], "{file}");
         let page_gaps = page["read"]["gaps"].as_array().unwrap();

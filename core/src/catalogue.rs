@@ -78,6 +78,20 @@ macro_rules! name_traits {
                 s.serialize_str($crate::catalogue::Catalogue::name(*self))
             }
         }
+        /// One of the catalogue's names, as serialised.
+        #[cfg(feature = "schema")]
+        impl schemars::JsonSchema for $t {
+            fn schema_name() -> std::borrow::Cow<'static, str> {
+                stringify!($t).into()
+            }
+            fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+                let names: Vec<&str> = <$t as $crate::catalogue::Catalogue>::ALL
+                    .iter()
+                    .map(|e| $crate::catalogue::Catalogue::name(*e))
+                    .collect();
+                schemars::json_schema!({"type": "string", "enum": names})
+            }
+        }
     };
 }
 pub(crate) use name_traits;

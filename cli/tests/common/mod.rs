@@ -46,3 +46,20 @@ pub(crate) fn json(out: &Output) -> serde_json::Value {
     );
     serde_json::from_slice(&out.stdout).expect("JSON on stdout")
 }
+
+/// The validator of the schema `gyroarray schema command` prints.
+#[allow(dead_code)] // not every test binary checks a schema
+pub(crate) fn schema_validator(command: &str) -> jsonschema::Validator {
+    let schema = json(&gyroarray(&["schema", command]));
+    jsonschema::validator_for(&schema).expect("a valid JSON Schema")
+}
+
+/// Asserts that `doc` is valid against `schema`, listing every violation where it is not.
+#[allow(dead_code)]
+pub(crate) fn assert_valid(schema: &jsonschema::Validator, doc: &serde_json::Value, what: &str) {
+    let errors: Vec<String> = schema
+        .iter_errors(doc)
+        .map(|e| format!("{}: {e}", e.instance_path))
+        .collect();
+    assert!(errors.is_empty(), "{what}: {errors:#?}");
+}

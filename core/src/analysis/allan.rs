@@ -79,6 +79,7 @@ pub const ONE_SIGMA_CONFIDENCE: f64 = 0.682_689_492_137_086;
 
 /// An Allan deviation curve with confidence intervals. All vectors have one entry per τ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AllanCurve {
     /// Averaging times actually used, τ = m·τ₀, s.
     pub tau_s: Vec<f64>,

@@ -13,10 +13,15 @@ use crate::record::{OwnedSeries, Record};
 
 /// One result per channel, in the record's order.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(bound = "T: Serialize")]
 pub struct Channels<T> {
     /// Each channel's name and result (serialized as an object keyed by name).
     #[serde(serialize_with = "by_name")]
+    #[cfg_attr(
+        feature = "schema",
+        schemars(with = "std::collections::BTreeMap<String, T>")
+    )]
     pub channels: Vec<(String, T)>,
 }
 
@@ -89,6 +94,7 @@ fn each_given_up<T: Send>(
 
 /// One channel's noise identification and its verdict.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Identified {
     /// The Allan curve, both identifications, the preferred terms and the Allan minimum.
     #[serde(flatten)]
@@ -121,6 +127,7 @@ pub fn identifications(
 
 /// One channel's Welch PSD and noise density.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Spectrum {
     /// The one-sided Welch PSD.
     pub psd: Psd,

@@ -42,6 +42,7 @@ use serde::{Deserialize, Serialize};
 
 /// The five noise terms; `None` where not resolved, explained in `unresolved`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseTerms {
     /// Quantization Q, °.
     pub quantization_deg: Option<Estimate>,
@@ -99,6 +100,7 @@ impl NoiseTerms {
 
 /// Both estimates of the noise terms.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Identification {
     /// The paper's read-outs (N, B, K only).
     pub readout: NoiseTerms,
@@ -164,6 +166,7 @@ impl Identification {
 
 /// The τ range a fit uses (s); `None` ends are open.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TauRange {
     /// Smallest τ fitted, s.
     pub min_s: Option<f64>,

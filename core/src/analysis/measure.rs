@@ -18,6 +18,7 @@ use crate::Catalogue;
 
 /// Which estimate a reported number is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// The weighted least-squares fit of the Allan variance model ([`crate::analysis::identify::fit`]).
@@ -53,6 +54,7 @@ impl Basis {
 
 /// A reported number, its standard error and how it was obtained.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Value {
     /// The number, in the unit of the field that holds it.
     pub value: f64,
@@ -78,6 +80,7 @@ impl Value {
 
 /// One output (a gyro or a combined signal) analysed as in the paper.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Output {
     /// ARW, °/√h: the fit where resolved, else the read-out.
     pub arw_deg_rt_h: Option<Value>,

@@ -123,6 +123,7 @@ const MIN_SAMPLES: usize = 64;
 
 /// A record-length plan.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
     /// The term planned for.
     pub term: PlanTerm,

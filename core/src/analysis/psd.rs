@@ -48,6 +48,7 @@ pub const DEFAULT_NPERSEG: usize = 256;
 
 /// A one-sided power spectral density.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Psd {
     /// Bin frequencies k·f_s/L, k = 0 … ⌊L/2⌋, Hz.
     pub freq_hz: Vec<f64>,

@@ -23,6 +23,7 @@ pub enum SummaryError {
 
 /// The paper's read-outs and the fit, with the preferred value of each term.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChannelSummary {
     /// Overlapping Allan deviation (°/s).
     pub allan: AllanCurve,

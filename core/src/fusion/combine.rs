@@ -26,6 +26,7 @@ pub const ACROSS_GAPS: &str = "the Kalman filter started again from x̂₀ = 0 a
 
 /// How to combine the channels.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Combiner {
     /// Plain average (1/N)Σy_i.
     Mean,

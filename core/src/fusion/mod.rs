@@ -137,6 +137,7 @@ pub fn fuse(
 
 /// What `gyroarray gain` reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GainReport {
     /// Steady-state gain K_s, (N+1) rows × N, from the doubling solver; row N is ω's.
     pub gain: Vec<Vec<f64>>,
@@ -167,6 +168,7 @@ pub struct GainReport {
 
 /// Figure 2: the filter's covariance and gain over the first iterations.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Trace {
     /// Time of each iteration, k·T (s).
     pub time_s: Vec<f64>,

@@ -232,6 +232,7 @@ pub fn reduction_factors(qb: &DMatrix<f64>) -> Result<ReductionFactors, TheoryEr
 
 /// The theory of an array with RRW covariance Q_b, in the paper's units (`gyroarray theory`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ArrayTheory {
     /// Number of gyros N.
     pub gyros: usize,

@@ -33,6 +33,7 @@ pub struct ChannelFound {
 
 /// A gap in the record's stamps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GapFound {
     /// 0-based index, in the record, of the first sample after the gap.
     pub at_sample: usize,
@@ -85,6 +86,7 @@ pub struct ReadReport {
 
 /// A result of a log's record with the gaps the read found (the CLI's `--json`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct WithGaps<T> {
     /// The result.
     #[serde(flatten)]

@@ -23,6 +23,7 @@ pub const DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S: f64 = 11_500.0;
 
 /// A value shared by every gyro, or one value per gyro.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(
     untagged,
     expecting = "expected a number or a list of numbers, one per gyro"
@@ -43,6 +44,7 @@ impl Default for PerGyro {
 /// A correlation structure between the gyros: a constant ρ for every pair (eq. 26) or a
 /// full N×N matrix (eq. 6).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(
     untagged,
     expecting = "expected a number (constant correlation) or an N×N list of lists"
@@ -62,6 +64,7 @@ impl Default for Correlation {
 
 /// The true input angular rate ω(t) applied to every gyro of the array (°/s).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "kind", rename_all = "snake_case", try_from = "RawInput")]
 pub enum InputProfile {
     /// ω = 0: a static (zero-rate) test, as in all of the paper's results.
@@ -137,6 +140,7 @@ pub fn input_rate(profile: &InputProfile, t_s: f64, duration_s: f64) -> f64 {
 /// The `input` object as written: a kind and that kind's fields, so a wrongly typed field is
 /// reported by its own key path and a field of another kind is refused.
 #[derive(Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 struct RawInput {
     kind: String,
@@ -222,6 +226,7 @@ impl TryFrom<RawInput> for InputProfile {
 
 /// The fusion filter's tuning (eq. 3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct FilterConfig {
     /// √q_ω of the rate model ω̇ = n_ω, in °/h/√s (the paper writes "°/h").
@@ -268,6 +273,7 @@ pub const RETIRED_KEYS: &[(&str, &str)] = &[(
 /// | `input` | see [`InputProfile`] | `{"kind": "zero"}` |
 /// | `filter` | see [`FilterConfig`] | √q_ω = 11500 °/h/√s |
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ArrayConfig {
     /// Sample rate of every gyro (Hz).

@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 /// A power-law noise type, by the exponent α of the rate's spectrum S_y(f) ∝ f^α.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum NoiseType {
     /// White phase (angle) noise, α = +2: quantization noise.

@@ -67,6 +67,7 @@ impl PowerLawModel {
 
 /// How the noise type of one τ was chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum NoiseBasis {
     /// Identified at this τ by the lag-1 autocorrelation.

@@ -9,6 +9,7 @@ use super::*;
 
 /// One method's RRW correlation of a record.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Correlated {
     /// The method.
     pub method: CorrelationMethod,

@@ -161,6 +161,7 @@ impl CorrelationMethod {
 
 /// An estimate that could be made, or why not.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Estimated<T> {
     /// The estimate.
@@ -181,6 +182,7 @@ impl<T> Estimated<T> {
 
 /// An estimate of one pair that is not a correlation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct InvalidPair {
     /// 0-based channels, i > j.
     pub i: usize,
@@ -194,6 +196,7 @@ pub struct InvalidPair {
 
 /// An estimated RRW correlation matrix, with its standard errors and what it can be used for.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Estimate {
     /// ρ_ij, N×N, unit diagonal; `None` where the method's number is not a correlation
     /// (see `invalid`).

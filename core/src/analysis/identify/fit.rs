@@ -37,6 +37,7 @@ const SCAN_PER_OCTAVE: usize = 3;
 
 /// Which model a fit is of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum FitModel {
     /// σ²(τ) = 3Q²/τ² + N²/τ + (2 ln 2/π)B² + K²τ/3 + R²τ²/2.
@@ -56,6 +57,7 @@ impl fmt::Display for FitModel {
 
 /// Diagnostics of [`fit`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FitSummary {
     /// The model fitted.
     pub model: FitModel,
@@ -99,6 +101,7 @@ pub struct ModelFit {
 /// The fitted model's Allan deviation at the data's τ, °/s, with a one-standard-error band
 /// from the coefficients' covariance, and the data's residuals in standard errors.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelCurve {
     /// τ, s.
     pub tau_s: Vec<f64>,

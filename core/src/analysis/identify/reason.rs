@@ -7,6 +7,7 @@ use super::*;
 
 /// Why a term is not resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Reason {
     /// The paper's read-out method does not give this term (use [`fit`]).
     FitOnly,
@@ -54,6 +55,7 @@ pub enum Reason {
 
 /// A term that was not resolved, and why.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Unresolved {
     /// Which term.
     pub term: Term,
@@ -126,6 +128,7 @@ fn inadequate(f: &mut fmt::Formatter<'_>, reason: &Reason, unit: &str) -> fmt::R
 
 /// A Gauss–Markov term that was fitted but is not resolved, and why.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GaussMarkovUnresolved(pub Reason);
 
 impl fmt::Display for GaussMarkovUnresolved {

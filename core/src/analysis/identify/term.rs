@@ -10,6 +10,7 @@ pub const BIAS_INSTABILITY_FACTOR: f64 = 0.664_282_082_272_089_4;
 
 /// One of the five noise terms of the model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Term {
     /// Quantization Q, °.
     Quantization,
@@ -94,6 +95,7 @@ impl fmt::Display for Term {
 
 /// How an estimate was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Method {
     /// Read off the curve point at `tau_s`, whose local log-log slope is `slope`.
     SlopeReadout {
@@ -132,6 +134,7 @@ impl fmt::Display for Method {
 
 /// A noise-term estimate in the paper's units ([`Term::unit`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Estimate {
     /// Estimated value.
     pub value: f64,

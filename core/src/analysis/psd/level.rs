@@ -29,6 +29,7 @@ pub const BASIS: &str = "the Welch estimator's equivalent degrees of freedom for
 
 /// The noise density with its standard error.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseDensity {
     /// √(mean PSD over the band), °/s/√Hz.
     pub value: f64,

@@ -27,6 +27,7 @@ pub enum ModelChoice<'a> {
 
 /// Where the model the filter used came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ModelSource {
     /// The model the record was simulated from.
@@ -39,6 +40,7 @@ pub enum ModelSource {
 
 /// The model the combiners used.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelUsed {
     /// Where it came from.
     pub source: ModelSource,
@@ -51,6 +53,7 @@ pub struct ModelUsed {
 
 /// What the optimal combination's weights minimise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum OlcBasis {
     /// The drift: c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) with the model's RRW covariance (Section 4).
@@ -62,6 +65,7 @@ pub enum OlcBasis {
 
 /// What the record is.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RecordFacts {
     /// Channel names, in the record's order.
     pub names: Vec<String>,
@@ -77,6 +81,7 @@ pub struct RecordFacts {
 
 /// One output (a gyro or a combined signal) analysed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChannelAnalysis {
     /// The channel's name (a combined output's label).
     pub name: String,
@@ -96,6 +101,7 @@ pub struct ChannelAnalysis {
 
 /// The single gyro: each term averaged over the array's gyros.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SingleGyro {
     /// Number of gyros averaged.
     pub gyros: usize,
@@ -115,6 +121,7 @@ pub struct SingleGyro {
 
 /// One combiner's output analysed, with its reduction factor.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CombinedAnalysis {
     /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
     pub method: FusionMethod,
@@ -150,6 +157,7 @@ pub struct CombinedAnalysis {
 /// the optimal combination when the weights' covariance is known, the Kalman filter when
 /// there is a model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Combiners {
     /// The plain mean of the gyros.
     pub mean: CombinedAnalysis,
@@ -174,6 +182,7 @@ impl Combiners {
 
 /// The RRW correlation of a record with two or more channels.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CorrelationAnalysis {
     /// The simulated correlation, for a simulated record.
     pub truth: Option<Vec<Vec<f64>>>,
@@ -185,11 +194,16 @@ pub struct CorrelationAnalysis {
 
 /// Everything known about one run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RunAnalysis {
     /// What the record is.
     pub record: RecordFacts,
     /// Each channel analysed, in the record's order (serialized as an object keyed by name).
     #[serde(serialize_with = "by_name")]
+    #[cfg_attr(
+        feature = "schema",
+        schemars(with = "std::collections::BTreeMap<String, ChannelAnalysis>")
+    )]
     pub channels: Vec<ChannelAnalysis>,
     /// Each term averaged over the channels.
     pub single: SingleGyro,

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 /// Options of the iterated solver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SteadyStateOptions {
     /// Stop when max_ij |K_k − K_(k−1)| ≤ `tolerance` · max_ij |K_k| (default 1e-12).
     ///
@@ -42,6 +43,7 @@ impl Default for SteadyStateOptions {
 
 /// How to obtain K_s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum SteadyStateMethod {
     /// Iterate eqs (7)–(9) ([`FusionFilter::steady_state`]).
     Iterate(SteadyStateOptions),
