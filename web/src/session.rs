@@ -8,7 +8,7 @@ use gyroarray::catalogue::{self, Catalogue};
 use gyroarray::fusion::theory;
 use gyroarray::model::config::{ArrayConfig, DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S};
 use gyroarray::model::presets::Preset;
-use gyroarray::model::{rho_lower_bound, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
+use gyroarray::model::{rho_range, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
 use gyroarray::reproduce::{Reproduction, FIGURE4_N_RANGE};
 use gyroarray::{analysis::correlation, io::csv, sim};
 
@@ -103,7 +103,7 @@ pub fn equivalent_rho(gyros: f64, m: f64) -> String {
     } else {
         let n = gyros as usize;
         theory::rho_for_equivalent_uncorrelated(n, m)
-            .and_then(|rho| Ok((n, rho, theory::rho_range(n)?.lower)))
+            .map(|rho| (n, rho, rho_range(n).lower))
             .map_err(|e| e.to_string())
     };
     let v = match answer {
@@ -208,7 +208,7 @@ pub fn limits(gyros: Option<f64>) -> String {
             max: *FIGURE4_N_RANGE.end(),
         },
         sqrt_q_omega_deg_h_rt_s: DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S,
-        rho_lower: n.map(|n| rho_lower_bound(n as usize)),
+        rho_lower: n.map(|n| rho_range(n as usize).lower),
     })
 }
 
@@ -310,12 +310,14 @@ pub fn what_if(json: &str) -> Result<String, JsError> {
         .map_err(|e| JsError::new(&e))
 }
 
-/// Figure 4 for `rhos` and N up to `n_max`, and the table of where its curves stop.
+/// Figure 4 for `rhos` and N up to `n_max` (a whole number in
+/// [`gyroarray::reproduce::FIGURE4_N_RANGE`]), and the table of where its curves stop; an
+/// error thrown has `kind` `n_max` or `rhos`, the input at fault.
 #[wasm_bindgen(js_name = figure4)]
-pub fn figure4(rhos: Vec<f64>, n_max: usize) -> Result<String, JsError> {
+pub fn figure4(rhos: Vec<f64>, n_max: f64) -> Result<String, JsValue> {
     views::figure4(&rhos, n_max)
         .map(|v| json(&v))
-        .map_err(|e| JsError::new(&e))
+        .map_err(|e| crate::refusal::Refusal::new(Some(e.kind()), e).into())
 }
 
 /// Both correlation estimators over `runs` seeds of `json`'s array: table "monte-carlo".

@@ -19,6 +19,10 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
 pub const MAX_RECORD_VALUES: usize = 250_000_000;
 /// Limit on a record's size in the web page, channels × samples: 5·10⁷ values, 400 MB.
 pub const PAGE_MAX_RECORD_VALUES: usize = 50_000_000;
+/// Largest file the web page reads, bytes (1 GiB): a larger one cannot hold a record within
+/// [`PAGE_MAX_RECORD_VALUES`] without being mostly padding, and reading it would take the
+/// tab's memory.
+pub const PAGE_MAX_FILE_BYTES: u64 = 1 << 30;
 /// Largest magnitude of any number in a config, in its key's unit: beyond it the simulation
 /// would overflow, and no gyro comes near it.
 pub const MAX_MAGNITUDE: f64 = 1e9;
@@ -38,13 +42,41 @@ pub mod presets;
 
 pub use error::ModelError;
 
-/// Lower bound of the positive-definite range of a constant correlation for `n` gyros:
-/// −1/(N−1) (−∞ for a single gyro).
-pub fn rho_lower_bound(n: usize) -> f64 {
+/// Open interval (lower, upper) of constant ρ for which eq (26) is positive definite.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RhoRange {
+    /// −1/(N−1); −∞ for N ≤ 1 (ρ does not appear).
+    pub lower: f64,
+    /// 1; +∞ for N ≤ 1.
+    pub upper: f64,
+}
+
+impl RhoRange {
+    /// Whether ρ is strictly inside the range.
+    pub fn contains(&self, rho: f64) -> bool {
+        rho > self.lower && rho < self.upper
+    }
+}
+
+/// Positive-definite range of constant ρ for N gyros: the eigenvalues of eq (26)'s
+/// correlation matrix are 1 + (N−1)ρ (once) and 1 − ρ (N−1 times), so −1/(N−1) < ρ < 1.
+/// For N ≤ 1 no ρ appears: (−∞, ∞).
+///
+/// ```
+/// let r = gyroarray::model::rho_range(8);
+/// assert!(r.contains(-0.142) && !r.contains(-0.143));
+/// ```
+pub fn rho_range(n: usize) -> RhoRange {
     if n <= 1 {
-        f64::NEG_INFINITY
+        RhoRange {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+        }
     } else {
-        -1.0 / (n as f64 - 1.0)
+        RhoRange {
+            lower: -1.0 / (n as f64 - 1.0),
+            upper: 1.0,
+        }
     }
 }
 
@@ -441,7 +473,7 @@ fn correlation_matrix(field: &str, c: &Correlation, n: usize) -> Result<DMatrix<
     match c {
         Correlation::Constant(rho) => {
             let rho = finite(field, *rho)?;
-            if n > 1 && !(rho > rho_lower_bound(n) && rho < 1.0) {
+            if n > 1 && !rho_range(n).contains(rho) {
                 return Err(ModelError::RhoOutOfRange {
                     field: field.to_string(),
                     rho,
