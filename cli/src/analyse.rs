@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use gyroarray::analysis::allan::{Estimator, NoiseBasis, TauGrid};
 use gyroarray::analysis::channels;
 use gyroarray::analysis::correlation::{self, CorrelationMethod, Estimated};
-use gyroarray::analysis::identify::{Estimate, TauRange};
+use gyroarray::analysis::identify::{Estimate, TauRange, Term};
 use gyroarray::io::report::{ReadReport, WithGaps};
 use gyroarray::units;
 use serde::Serialize;
@@ -95,7 +95,8 @@ pub(crate) fn allan(args: &AllanArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn show(label: &str, e: &Option<Estimate>, unit: &str) {
+fn show(term: Term, e: Option<&Estimate>) {
+    let (label, unit) = (term.name(), term.unit());
     match e {
         Some(e) => say!(
             "  {label:<18} {:>12.6} ± {:<10.3e} {unit}  ({})",
@@ -133,14 +134,11 @@ pub(crate) fn identify(args: &IdentifyArgs) -> Result<(), String> {
     for (name, id) in &all.channels {
         let (s, best) = (&id.summary, &id.summary.best);
         say!("{name} (fit where resolved, else the paper's read-out):");
-        show("ARW", &best.arw_deg_rt_h, "°/√h");
-        show("bias instability", &best.bias_instability_deg_h, "°/h");
-        show("RRW", &best.rrw_deg_h_rt_h, "°/h^1.5");
-        show("quantization", &best.quantization_deg, "°");
-        show("rate ramp", &best.rate_ramp_deg_h2, "°/h²");
-        if best.gauss_markov_sigma_deg_h.is_some() {
-            show("Gauss–Markov σ", &best.gauss_markov_sigma_deg_h, "°/h");
-            show("Gauss–Markov τc", &best.gauss_markov_time_s, "s");
+        // The Gauss–Markov pair only when the model that fits holds it.
+        for term in Term::ALL {
+            if Term::POWER_LAW.contains(&term) || best.get(term).is_some() {
+                show(term, best.get(term));
+            }
         }
         say!(
             "  bias drift (Allan minimum) {:.6} °/h at τ = {} s",
@@ -148,10 +146,7 @@ pub(crate) fn identify(args: &IdentifyArgs) -> Result<(), String> {
             s.bias_drift_tau_s
         );
         say!("  {}", id.verdict);
-        for u in &best.unresolved {
-            say!("  note: {u}");
-        }
-        if let Some(u) = &best.gauss_markov_unresolved {
+        for u in best.unresolved() {
             say!("  note: {u}");
         }
     }

@@ -4,7 +4,7 @@
 
 use crate::analysis::allan::TauGrid;
 use crate::analysis::correlation::{self, CorrelationError, Estimate};
-use crate::analysis::identify::{FitPlan, NoiseTerms};
+use crate::analysis::identify::{FitPlan, NoiseTerms, Term};
 use crate::analysis::summary::{summarize, SummaryError};
 use crate::model::config::{ArrayConfig, Correlation, FilterConfig, PerGyro};
 use crate::model::{ArrayModel, ModelError};
@@ -74,13 +74,17 @@ pub fn identified_config(
 
 /// A channel's (ARW, RRW), or which one is not resolved.
 fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
-    let unresolved = |term| FitError::Unresolved {
-        channel: name.to_string(),
-        term,
+    let value = |term, label| match t.get(term) {
+        Some(e) => Ok(e.value),
+        None => Err(FitError::Unresolved {
+            channel: name.to_string(),
+            term: label,
+        }),
     };
-    let arw = t.arw_deg_rt_h.ok_or_else(|| unresolved("ARW"))?.value;
-    let rrw = t.rrw_deg_h_rt_h.ok_or_else(|| unresolved("RRW"))?.value;
-    Ok((arw, rrw))
+    Ok((
+        value(Term::AngleRandomWalk, "ARW")?,
+        value(Term::RateRandomWalk, "RRW")?,
+    ))
 }
 
 /// The config of a record whose channels were identified as `terms` (name and noise terms,
@@ -117,7 +121,10 @@ pub fn completed_config(
         .iter()
         .map(|(name, t)| match (terms_of(name, t), typed_rrw) {
             (Err(FitError::Unresolved { term: "RRW", .. }), Some(k)) => {
-                let arw = t.arw_deg_rt_h.expect("only the RRW is missing").value;
+                let arw = t
+                    .get(Term::AngleRandomWalk)
+                    .expect("only the RRW is missing")
+                    .value;
                 typed_for.push(name.to_string());
                 Ok((arw, k))
             }

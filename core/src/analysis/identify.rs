@@ -14,14 +14,15 @@
 //!
 //! Values are reported in the paper's units (converted with [`crate::units`]):
 //! Q in ° (σ in °/s times τ in s), N in °/√h, B in °/h, K in °/h^1.5, R in °/h².
-//! A term that the data do not determine is `None`, and [`NoiseTerms::unresolved`]
-//! says why; nothing is invented.
+//! The terms are keyed by [`Term`]; one that the data do not determine has no estimate, and
+//! [`NoiseTerms::unresolved`] says why; nothing is invented.
 
 #[cfg(test)]
 mod coverage;
 mod fit;
 mod gls;
 pub mod markov;
+mod noise_terms;
 mod plan;
 mod readout;
 mod reason;
@@ -31,74 +32,17 @@ mod term;
 mod tests;
 
 pub use fit::{fit, FitModel, FitSummary, ModelCurve, ModelFit, ADEQUACY, SIGNIFICANCE};
+pub use noise_terms::NoiseTerms;
 pub use plan::FitPlan;
 pub use readout::{read_out, SLOPE_TOLERANCE};
-pub use reason::{GaussMarkovUnresolved, Reason, Unresolved};
+pub use reason::{Reason, Unresolved};
 pub use term::{Estimate, Method, Term, BIAS_INSTABILITY_FACTOR};
 
 use crate::analysis::allan::AllanCurve;
-use crate::units;
 use serde::{Deserialize, Serialize};
 
-/// The five noise terms; `None` where not resolved, explained in `unresolved`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct NoiseTerms {
-    /// Quantization Q, °.
-    pub quantization_deg: Option<Estimate>,
-    /// Angle random walk N, °/√h.
-    pub arw_deg_rt_h: Option<Estimate>,
-    /// Bias instability B, °/h.
-    pub bias_instability_deg_h: Option<Estimate>,
-    /// Rate random walk K, °/h^1.5.
-    pub rrw_deg_h_rt_h: Option<Estimate>,
-    /// Rate ramp R, °/h².
-    pub rate_ramp_deg_h2: Option<Estimate>,
-    /// σ of a first-order Gauss–Markov rate, °/h, when the model that fits holds one.
-    #[serde(default)]
-    pub gauss_markov_sigma_deg_h: Option<Estimate>,
-    /// Its correlation time τc, s (interval from the error of ln τc).
-    #[serde(default)]
-    pub gauss_markov_time_s: Option<Estimate>,
-    /// Terms that are `None`, with the reason.
-    pub unresolved: Vec<Unresolved>,
-    /// A Gauss–Markov term fitted in a model that does not fit, with its value.
-    #[serde(default)]
-    pub gauss_markov_unresolved: Option<GaussMarkovUnresolved>,
-}
-
-impl NoiseTerms {
-    /// The estimate of `term`.
-    pub fn get(&self, term: Term) -> Option<&Estimate> {
-        match term {
-            Term::Quantization => self.quantization_deg.as_ref(),
-            Term::AngleRandomWalk => self.arw_deg_rt_h.as_ref(),
-            Term::BiasInstability => self.bias_instability_deg_h.as_ref(),
-            Term::RateRandomWalk => self.rrw_deg_h_rt_h.as_ref(),
-            Term::RateRamp => self.rate_ramp_deg_h2.as_ref(),
-        }
-    }
-
-    /// Records `estimate` for `term`, or the reason it is missing.
-    pub(crate) fn set(&mut self, term: Term, result: Result<Estimate, Reason>) {
-        let slot = match term {
-            Term::Quantization => &mut self.quantization_deg,
-            Term::AngleRandomWalk => &mut self.arw_deg_rt_h,
-            Term::BiasInstability => &mut self.bias_instability_deg_h,
-            Term::RateRandomWalk => &mut self.rrw_deg_h_rt_h,
-            Term::RateRamp => &mut self.rate_ramp_deg_h2,
-        };
-        match result {
-            Ok(e) => *slot = Some(e),
-            Err(reason) => {
-                *slot = None;
-                self.unresolved.push(Unresolved { term, reason });
-            }
-        }
-    }
-}
-
 /// Both estimates of the noise terms.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Identification {
     /// The paper's read-outs (N, B, K only).
     pub readout: NoiseTerms,

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use super::AnalysisError;
 use crate::analysis::allan::{oadev_edf, AllanCurve, NoiseType, TauGrid};
-use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange};
+use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange, Term};
 use crate::analysis::summary::{summarize_in, ChannelSummary};
 use crate::fusion::combine::Combiner;
 use crate::fusion::FusionMethod;
@@ -171,11 +171,10 @@ pub(crate) fn analyse_in(
     let drift = summary.bias_drift_deg_h;
     let rrw = summary
         .best
-        .rrw_deg_h_rt_h
-        .as_ref()
+        .get(Term::RateRandomWalk)
         .map(|e| rrw_readout_se(value(e), e, curve, y));
     Ok(Output {
-        arw_deg_rt_h: summary.best.arw_deg_rt_h.as_ref().map(value),
+        arw_deg_rt_h: summary.best.get(Term::AngleRandomWalk).map(value),
         bias_drift_deg_h: Value {
             value: drift,
             std_err: drift * rel,

@@ -25,7 +25,7 @@ use serde::Serialize;
 
 use super::array_fit;
 use super::correlation::{self, CorrelationError, Estimate, Estimated};
-use super::identify::{FitPlan, TauRange};
+use super::identify::{FitPlan, TauRange, Term};
 use super::measure::{self, mean_of, Output, Value};
 use super::psd::{self, Psd};
 use super::AnalysisError;
@@ -66,8 +66,7 @@ fn analyse_channel(
         bias_instability_deg_h: output
             .summary
             .best
-            .bias_instability_deg_h
-            .as_ref()
+            .get(Term::BiasInstability)
             .map(measure::value),
         output,
         noise_density_deg_s_rt_hz: Value {
@@ -459,13 +458,7 @@ pub fn analyse_in(
                 .map(|k| ("virtual gyro", &k.analysis.output)),
         );
     for (name, o) in watched {
-        notes.extend(
-            o.summary
-                .best
-                .unresolved
-                .iter()
-                .map(|u| format!("{name}: {u}")),
-        );
+        notes.extend(o.summary.best.unresolved().map(|u| format!("{name}: {u}")));
     }
     if let Some(c) = &correlation {
         for (method, e) in [("paper method", &c.paper), ("Allan covariance", &c.allan)] {

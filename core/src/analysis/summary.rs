@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::analysis::allan::{oadev, AllanCurve, AllanError, TauGrid};
 use crate::analysis::identify::{
-    identify_in, Estimate, FitPlan, Identification, IdentifyError, NoiseTerms, TauRange,
+    identify_in, FitPlan, Identification, IdentifyError, NoiseTerms, TauRange, Term,
 };
 use crate::units;
 
@@ -55,10 +55,6 @@ impl ChannelSummary {
     }
 }
 
-fn prefer(fit: Option<Estimate>, readout: Option<Estimate>) -> Option<Estimate> {
-    fit.or(readout)
-}
-
 /// Allan deviation of `y` on `grid`, its noise terms and its minimum. `plan` is for series
 /// like `y` ([`FitPlan::for_record`] of its length, period and `grid`), so the channels of one
 /// record share it.
@@ -92,25 +88,16 @@ pub fn summarize_in(
 ) -> Result<ChannelSummary, SummaryError> {
     let allan = oadev(y, grid).map_err(SummaryError::Allan)?;
     let noise = identify_in(&allan, plan, range).map_err(SummaryError::Identify)?;
-    let (f, r) = (&noise.fit, &noise.readout);
-    let mut best = NoiseTerms {
-        quantization_deg: prefer(f.quantization_deg, r.quantization_deg),
-        arw_deg_rt_h: prefer(f.arw_deg_rt_h, r.arw_deg_rt_h),
-        bias_instability_deg_h: f.bias_instability_deg_h,
-        rrw_deg_h_rt_h: prefer(f.rrw_deg_h_rt_h, r.rrw_deg_h_rt_h),
-        rate_ramp_deg_h2: prefer(f.rate_ramp_deg_h2, r.rate_ramp_deg_h2),
-        gauss_markov_sigma_deg_h: f.gauss_markov_sigma_deg_h,
-        gauss_markov_time_s: f.gauss_markov_time_s,
-        unresolved: Vec::new(),
-        gauss_markov_unresolved: f.gauss_markov_unresolved,
-    };
-    // Why each term left out is missing: the fit's reason.
-    best.unresolved = f
-        .unresolved
-        .iter()
-        .filter(|u| best.get(u.term).is_none())
-        .cloned()
-        .collect();
+    // Each term the fit leaves out keeps the fit's reason, unless the read-out resolves it.
+    let mut best = noise.fit.clone();
+    for term in Term::ALL
+        .into_iter()
+        .filter(|&t| t != Term::BiasInstability)
+    {
+        if let (None, Some(e)) = (best.get(term), noise.readout.get(term)) {
+            best.set(term, Ok(*e));
+        }
+    }
     let (k, min) = allan
         .adev
         .iter()

@@ -51,15 +51,9 @@ pub struct TermEntry {
 /// The term's name for `sensor`.
 pub(crate) fn name(sensor: Sensor, term: Term) -> &'static str {
     match (sensor, term) {
-        (Sensor::Gyro, Term::AngleRandomWalk) => "angle random walk",
         (Sensor::Accelerometer, Term::AngleRandomWalk) => "velocity random walk",
-        (_, Term::BiasInstability) => "bias instability",
-        (Sensor::Gyro, Term::RateRandomWalk) => "rate random walk",
         (Sensor::Accelerometer, Term::RateRandomWalk) => "acceleration random walk",
-        (_, t) => match t {
-            Term::Quantization => "quantization",
-            _ => "rate ramp",
-        },
+        (_, t) => t.name(),
     }
 }
 

@@ -2,6 +2,7 @@
 
 use gyroarray::analysis::allan;
 use gyroarray::analysis::correlation::Estimate;
+use gyroarray::analysis::identify::Term;
 use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RunAnalysis};
 use gyroarray::format;
 use gyroarray::fusion::{self, freq, theory, FusionMethod, GainReport};
@@ -133,11 +134,11 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
     if let Some(g) = run.channels.first() {
         // σ(τ) = N/√τ: at τ = 1 s it is N (°/√s → °/h per unit √s); σ(τ) = K√(τ/3): at 3 s, K.
         let best = &g.output.summary.best;
-        if let Some(n) = best.arw_deg_rt_h {
+        if let Some(n) = best.get(Term::AngleRandomWalk) {
             let value = units::bias_from_internal(units::arw_to_internal(n.value));
             guides.push(Guide::arw(1.0, value));
         }
-        if let Some(k) = best.rrw_deg_h_rt_h {
+        if let Some(k) = best.get(Term::RateRandomWalk) {
             let value = units::bias_from_internal(units::rrw_to_internal(k.value));
             guides.push(Guide::rrw(3.0, value));
         }

@@ -2,7 +2,7 @@
 //! noise analysis as the bootstrap's model and the verdict on the RRW.
 
 use crate::analysis::allan::TauGrid;
-use crate::analysis::identify::FitPlan;
+use crate::analysis::identify::{FitPlan, Term};
 use crate::analysis::summary::{summarize, ChannelSummary};
 
 use super::*;
@@ -82,10 +82,11 @@ pub(crate) fn bootstrap_with<'a>(
         .iter()
         .zip(summaries)
         .map(|(name, s)| {
-            let arw = s.best.arw_deg_rt_h.as_ref().ok_or_else(|| {
+            let arw = s.best.get(Term::AngleRandomWalk).ok_or_else(|| {
                 format!("{name}'s ARW is not resolved, so the bootstrap has no model to simulate")
             })?;
-            Ok((arw.value, s.best.rrw_deg_h_rt_h.as_ref().map(|r| r.value)))
+            let rrw = s.best.get(Term::RateRandomWalk).map(|r| r.value);
+            Ok((arw.value, rrw))
         })
         .collect::<Result<Vec<_>, String>>();
     let done = terms.and_then(|terms| {

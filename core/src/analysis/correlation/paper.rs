@@ -2,7 +2,7 @@
 //! output's white part (from its Allan analysis) taken out.
 
 use crate::analysis::allan::{oadev, AllanCurve, TauGrid};
-use crate::analysis::identify::{identify, FitPlan};
+use crate::analysis::identify::{identify, FitPlan, Term};
 use crate::record::{Record, Series};
 use crate::units;
 
@@ -22,8 +22,8 @@ fn white_variance(
     let id = identify(curve, plan).map_err(CorrelationError::Identify)?;
     let arw = id
         .fit
-        .arw_deg_rt_h
-        .or(id.readout.arw_deg_rt_h)
+        .get(Term::AngleRandomWalk)
+        .or(id.readout.get(Term::AngleRandomWalk))
         .ok_or(CorrelationError::ArwNotResolved { channel })?;
     let n = units::arw_to_internal(arw.value);
     Ok(n * n / period_s)

@@ -1,4 +1,5 @@
 use super::*;
+use crate::analysis::identify::Term;
 use crate::model::config::{ArrayConfig, Correlation, PerGyro};
 use crate::sim::simulate;
 
@@ -270,7 +271,7 @@ fn a_correlation_is_resolved_only_where_each_channel_resolves_its_rrw() {
     white.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
     let white = simulate(&white.validate().unwrap());
     let judged = summaries(&white);
-    assert!(judged[0].best.rrw_deg_h_rt_h.is_none());
+    assert!(judged[0].best.get(Term::RateRandomWalk).is_none());
     require_channel_rrw(&mut est, rec.names(), &judged);
     assert!(!est.resolved);
     let why = est.unresolved_reason.unwrap();

@@ -22,12 +22,11 @@ pub fn require_channel_rrw<'a>(
     let unresolved = names
         .iter()
         .zip(summaries)
-        .find(|(_, s)| s.best.rrw_deg_h_rt_h.is_none());
+        .find(|(_, s)| s.best.get(Term::RateRandomWalk).is_none());
     if let Some((name, s)) = unresolved {
         let why = s
             .best
-            .unresolved
-            .iter()
+            .unresolved()
             .find(|u| u.term == Term::RateRandomWalk)
             .map_or_else(
                 || "rate random walk: not resolved".to_string(),

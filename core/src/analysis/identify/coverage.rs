@@ -11,9 +11,6 @@ use crate::model::config::ArrayConfig;
 
 const SEEDS: u64 = 80;
 
-/// Reads one parameter's estimate off the fitted terms.
-type Getter = fn(&NoiseTerms) -> Option<Estimate>;
-
 /// The record of `json` (one gyro) for `seed`, its octave curve and identification.
 fn identify_seed(json: &str, seed: u64) -> Identification {
     let mut cfg = ArrayConfig::from_json(json).expect("a valid test config");
@@ -31,24 +28,24 @@ fn identify_seed(json: &str, seed: u64) -> Identification {
 struct Tally {
     /// Seeds whose five-term model fits.
     adequate: usize,
-    /// Per parameter: (resolved, covered).
-    counts: Vec<(usize, usize)>,
+    /// Per term: (term, resolved, covered).
+    counts: Vec<(Term, usize, usize)>,
 }
 
-/// Identifies `SEEDS` records of `json` and counts, for each `(getter, truth)`, how often
-/// the parameter is resolved and how often its interval holds the truth.
-fn tally(json: &str, params: &[(Getter, f64)]) -> Tally {
+/// Identifies `SEEDS` records of `json` and counts, for each `(term, truth)`, how often
+/// the term is resolved and how often its interval holds the truth.
+fn tally(json: &str, params: &[(Term, f64)]) -> Tally {
     let mut t = Tally {
-        counts: vec![(0, 0); params.len()],
+        counts: params.iter().map(|&(term, _)| (term, 0, 0)).collect(),
         ..Tally::default()
     };
     for seed in 0..SEEDS {
         let id = identify_seed(json, seed);
         t.adequate += usize::from(id.models_tried[0].adequate);
-        for (k, (get, truth)) in params.iter().enumerate() {
-            if let Some(e) = get(&id.fit) {
-                t.counts[k].0 += 1;
-                t.counts[k].1 += usize::from(e.lo <= *truth && *truth <= e.hi);
+        for (k, &(term, truth)) in params.iter().enumerate() {
+            if let Some(e) = id.fit.get(term) {
+                t.counts[k].1 += 1;
+                t.counts[k].2 += usize::from(e.lo <= truth && truth <= e.hi);
             }
         }
     }
@@ -56,8 +53,8 @@ fn tally(json: &str, params: &[(Getter, f64)]) -> Tally {
     t
 }
 
-fn assert_covers(t: &Tally, names: &[&str]) {
-    for (name, &(resolved, covered)) in names.iter().zip(&t.counts) {
+fn assert_covers(t: &Tally) {
+    for &(name, resolved, covered) in &t.counts {
         assert!(
             resolved as u64 * 10 >= SEEDS * 9,
             "{name}: resolved in {resolved} of {SEEDS} seeds"
@@ -79,9 +76,9 @@ fn arw_flicker_and_rrw_round_trip_and_the_five_term_model_fits() {
     let t = tally(
         json,
         &[
-            (|n| n.arw_deg_rt_h, 0.3),
-            (|n| n.bias_instability_deg_h, 8.0),
-            (|n| n.rrw_deg_h_rt_h, 40.0),
+            (Term::AngleRandomWalk, 0.3),
+            (Term::BiasInstability, 8.0),
+            (Term::RateRandomWalk, 40.0),
         ],
     );
     assert!(
@@ -89,7 +86,7 @@ fn arw_flicker_and_rrw_round_trip_and_the_five_term_model_fits() {
         "the five-term model fits {} of {SEEDS} seeds",
         t.adequate
     );
-    assert_covers(&t, &["ARW", "B", "RRW"]);
+    assert_covers(&t);
 }
 
 #[test]
@@ -102,14 +99,14 @@ fn angle_quantization_round_trips() {
         "arw_deg_rt_h": 0.5, "angle_quantization_deg": 1e-4}"#;
     let t = tally(
         json,
-        &[(|n| n.quantization_deg, 1e-4), (|n| n.arw_deg_rt_h, 0.5)],
+        &[(Term::Quantization, 1e-4), (Term::AngleRandomWalk, 0.5)],
     );
     assert!(
         t.adequate as u64 * 100 >= SEEDS * 95,
         "the five-term model fits {} of {SEEDS} seeds",
         t.adequate
     );
-    assert_covers(&t, &["Q", "ARW"]);
+    assert_covers(&t);
 }
 
 #[test]
@@ -119,14 +116,14 @@ fn rate_ramp_round_trips() {
         "arw_deg_rt_h": 0.1, "rate_ramp_deg_h2": 200}"#;
     let t = tally(
         json,
-        &[(|n| n.rate_ramp_deg_h2, 200.0), (|n| n.arw_deg_rt_h, 0.1)],
+        &[(Term::RateRamp, 200.0), (Term::AngleRandomWalk, 0.1)],
     );
     assert!(
         t.adequate as u64 * 100 >= SEEDS * 95,
         "the five-term model fits {} of {SEEDS} seeds",
         t.adequate
     );
-    assert_covers(&t, &["R", "ARW"]);
+    assert_covers(&t);
 }
 
 #[test]
@@ -138,9 +135,9 @@ fn a_gauss_markov_bump_fails_the_five_term_model_and_round_trips() {
     let t = tally(
         json,
         &[
-            (|n| n.gauss_markov_sigma_deg_h, 30.0),
-            (|n| n.gauss_markov_time_s, 40.0),
-            (|n| n.arw_deg_rt_h, 0.1),
+            (Term::GaussMarkovSigma, 30.0),
+            (Term::GaussMarkovTime, 40.0),
+            (Term::AngleRandomWalk, 0.1),
         ],
     );
     assert!(
@@ -148,7 +145,7 @@ fn a_gauss_markov_bump_fails_the_five_term_model_and_round_trips() {
         "the five-term model fits {} of {SEEDS} seeds",
         t.adequate
     );
-    assert_covers(&t, &["Gauss–Markov σ", "Gauss–Markov τc", "ARW"]);
+    assert_covers(&t);
 }
 
 #[test]
@@ -182,7 +179,7 @@ fn low_pass_filtered_white_noise_fails_the_five_term_model_and_fits_as_gauss_mar
             s.model == FitModel::GaussMarkov && s.adequate,
             "seed {seed}: {s:?}"
         );
-        let tc = id.fit.gauss_markov_time_s.expect("τc resolved");
+        let tc = id.fit.get(Term::GaussMarkovTime).expect("τc resolved");
         assert!(
             (tc.value - 5.0 * tau0).abs() < 3.0 * tc.std_err,
             "seed {seed}: {tc:?}"
@@ -199,7 +196,7 @@ fn a_term_below_two_standard_errors_says_so_in_the_numbers_it_prints() {
     let mut seen = 0;
     for seed in 0..10 {
         let id = identify_seed(json, seed);
-        for u in &id.fit.unresolved {
+        for u in id.fit.unresolved() {
             if let Reason::NotSignificant { coef, coef_std_err } = u.reason {
                 seen += 1;
                 assert!(coef < SIGNIFICANCE * coef_std_err, "{u}");

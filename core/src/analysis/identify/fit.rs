@@ -86,7 +86,7 @@ pub struct FitSummary {
 }
 
 /// One model's fit of a curve: its terms, diagnostics, and σ(τ) with its band.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModelFit {
     /// The terms; those of a model that does not fit are not resolved.
     pub terms: NoiseTerms,
@@ -138,12 +138,9 @@ fn estimate(to_paper: impl Fn(f64) -> f64, c: f64, se_c: f64) -> Estimate {
     }
 }
 
-/// Paper units of column `j` (the Gauss–Markov σ in °/h).
+/// Paper units of column `j`.
 fn to_paper(j: usize) -> impl Fn(f64) -> f64 {
-    move |x| match j {
-        GM => crate::units::bias_from_internal(x),
-        _ => Term::ALL[j].to_paper_units(x),
-    }
+    move |x| Term::ALL[j].to_paper_units(x)
 }
 
 /// A fit after backward elimination, before it is turned into terms.
@@ -298,7 +295,7 @@ fn finish(f: Final, data: &Data) -> ModelFit {
         chi2_per_dof: s.chi2_per_dof,
         limit_per_dof: s.chi2_limit_per_dof,
     };
-    for (j, term) in Term::ALL.into_iter().enumerate() {
+    for (j, term) in Term::POWER_LAW.into_iter().enumerate() {
         let result = if f.sol.coef[j] > 0.0 {
             let e = estimate(to_paper(j), f.sol.coef[j], f.se[j]);
             if s.adequate {
@@ -321,12 +318,11 @@ fn finish(f: Final, data: &Data) -> ModelFit {
             hi: tc * libm::exp(se_log),
             method: Method::WeightedFit,
         };
-        terms.gauss_markov_sigma_deg_h = Some(sigma);
-        terms.gauss_markov_time_s = Some(time);
-        if !s.adequate {
-            terms.gauss_markov_sigma_deg_h = None;
-            terms.gauss_markov_time_s = None;
-            terms.gauss_markov_unresolved = Some(super::GaussMarkovUnresolved(inadequate(sigma)));
+        if s.adequate {
+            terms.set(Term::GaussMarkovSigma, Ok(sigma));
+            terms.set(Term::GaussMarkovTime, Ok(time));
+        } else {
+            terms.set(Term::GaussMarkovSigma, Err(inadequate(sigma)));
         }
     }
     let curve = model_curve(&f, data);

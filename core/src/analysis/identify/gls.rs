@@ -6,11 +6,11 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector};
 
-/// Columns of the design: Q², N², B², K², R² (the five power-law terms, in [`super::Term`]
-/// order), then the σ² of a first-order Gauss–Markov term.
+/// Columns of the design: Q², N², B², K², R² (the five power-law terms), then the σ² of a
+/// first-order Gauss–Markov term, in [`super::Term`] order.
 pub(super) const COLUMNS: usize = 6;
 /// Index of the Gauss–Markov σ² among the columns.
-pub(super) const GM: usize = 5;
+pub(super) const GM: usize = super::Term::GaussMarkovSigma as usize;
 /// The five power-law columns.
 pub(super) const POWER_LAW: u32 = 0b01_1111;
 

@@ -95,7 +95,7 @@ fn minimum_readout(curve: &AllanCurve) -> Result<Estimate, Reason> {
 ///
 /// ```
 /// use gyroarray::analysis::allan::{AllanCurve, NoiseBasis, NoiseType};
-/// use gyroarray::analysis::identify::read_out;
+/// use gyroarray::analysis::identify::{read_out, Term};
 /// // An ideal white-noise curve σ = 0.01/√τ: N = 0.01 °/√s = 0.6 °/√h.
 /// let tau_s = vec![0.1, 1.0, 10.0];
 /// let adev: Vec<f64> = tau_s.iter().map(|t: &f64| 0.01 / t.sqrt()).collect();
@@ -106,9 +106,9 @@ fn minimum_readout(curve: &AllanCurve) -> Result<Estimate, Reason> {
 ///     noise: vec![NoiseType::WhiteFm; 3], noise_basis: vec![NoiseBasis::Given; 3],
 /// };
 /// let terms = read_out(&curve).unwrap();
-/// let arw = terms.arw_deg_rt_h.unwrap();
+/// let arw = terms.get(Term::AngleRandomWalk).unwrap();
 /// assert!((arw.value - 0.6).abs() < 1e-12);
-/// assert!(terms.rrw_deg_h_rt_h.is_none());
+/// assert!(terms.get(Term::RateRandomWalk).is_none());
 /// ```
 ///
 /// # Errors
@@ -121,7 +121,7 @@ pub fn read_out(curve: &AllanCurve) -> Result<NoiseTerms, IdentifyError> {
             points: curve.len(),
             needed: 3,
         };
-        for term in Term::ALL {
+        for term in Term::POWER_LAW {
             out.set(term, Err(reason));
         }
         return Ok(out);

@@ -123,14 +123,3 @@ fn inadequate(f: &mut fmt::Formatter<'_>, reason: &Reason, unit: &str) -> fmt::R
         Ok(())
     }
 }
-
-/// A Gauss–Markov term that was fitted but is not resolved, and why.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct GaussMarkovUnresolved(pub Reason);
-
-impl fmt::Display for GaussMarkovUnresolved {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Gauss–Markov σ: ")?;
-        inadequate(f, &self.0, "°/h")
-    }
-}

@@ -3,12 +3,13 @@
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
-use super::*;
+use crate::units;
 
 /// √(2 ln 2/π) ≈ 0.664: σ at the flat bias-instability floor is this times B.
 pub const BIAS_INSTABILITY_FACTOR: f64 = 0.664_282_082_272_089_4;
 
-/// One of the five noise terms of the model.
+/// A noise term of the model: the five power-law terms of σ²(τ) ([`Term::POWER_LAW`]), then
+/// the σ and τc of the fit's first-order Gauss–Markov rate ([`super::markov`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Term {
     /// Quantization Q, °.
@@ -21,11 +22,26 @@ pub enum Term {
     RateRandomWalk,
     /// Rate ramp R, °/h².
     RateRamp,
+    /// Stationary σ of a first-order Gauss–Markov rate, °/h.
+    GaussMarkovSigma,
+    /// Its correlation time τc, s.
+    GaussMarkovTime,
 }
 
 impl Term {
-    /// All terms, in model order.
-    pub const ALL: [Term; 5] = [
+    /// All terms, in model order (the power-law terms, then the Gauss–Markov pair).
+    pub const ALL: [Term; 7] = [
+        Term::Quantization,
+        Term::AngleRandomWalk,
+        Term::BiasInstability,
+        Term::RateRandomWalk,
+        Term::RateRamp,
+        Term::GaussMarkovSigma,
+        Term::GaussMarkovTime,
+    ];
+
+    /// The five power-law terms, in model order: the columns of the five-term fit.
+    pub const POWER_LAW: [Term; 5] = [
         Term::Quantization,
         Term::AngleRandomWalk,
         Term::BiasInstability,
@@ -34,6 +50,10 @@ impl Term {
     ];
 
     /// The term's contribution to σ²(τ) per unit squared coefficient (internal units).
+    ///
+    /// # Panics
+    /// For the Gauss–Markov terms, whose Allan variance depends on τc and τ₀ as well
+    /// ([`super::markov`]).
     pub fn basis(self, tau_s: f64) -> f64 {
         match self {
             Term::Quantization => 3.0 / (tau_s * tau_s),
@@ -41,22 +61,25 @@ impl Term {
             Term::BiasInstability => BIAS_INSTABILITY_FACTOR * BIAS_INSTABILITY_FACTOR,
             Term::RateRandomWalk => tau_s / 3.0,
             Term::RateRamp => 0.5 * tau_s * tau_s,
+            Term::GaussMarkovSigma | Term::GaussMarkovTime => {
+                panic!("{self} has no power-law basis; see identify::markov")
+            }
         }
     }
 
-    /// Internal units (°, °/√s, °/s, °/s/√s, °/s²) → the paper's units. Linear, so it
-    /// also converts standard errors.
+    /// Internal units (°, °/√s, °/s, °/s/√s, °/s², °/s, s) → the paper's units. Linear, so
+    /// it also converts standard errors.
     pub fn to_paper_units(self, internal: f64) -> f64 {
         match self {
-            Term::Quantization => internal,
+            Term::Quantization | Term::GaussMarkovTime => internal,
             Term::AngleRandomWalk => units::arw_from_internal(internal),
-            Term::BiasInstability => units::bias_from_internal(internal),
+            Term::BiasInstability | Term::GaussMarkovSigma => units::bias_from_internal(internal),
             Term::RateRandomWalk => units::rrw_from_internal(internal),
             Term::RateRamp => units::rate_ramp_from_internal(internal),
         }
     }
 
-    /// The term's symbol in IEEE Std 952.
+    /// The term's symbol in IEEE Std 952 (σ and τc for the Gauss–Markov rate).
     pub fn symbol(self) -> &'static str {
         match self {
             Term::Quantization => "Q",
@@ -64,6 +87,8 @@ impl Term {
             Term::BiasInstability => "B",
             Term::RateRandomWalk => "K",
             Term::RateRamp => "R",
+            Term::GaussMarkovSigma => "σ",
+            Term::GaussMarkovTime => "τc",
         }
     }
 
@@ -72,23 +97,43 @@ impl Term {
         match self {
             Term::Quantization => "°",
             Term::AngleRandomWalk => "°/√h",
-            Term::BiasInstability => "°/h",
+            Term::BiasInstability | Term::GaussMarkovSigma => "°/h",
             Term::RateRandomWalk => "°/h^1.5",
             Term::RateRamp => "°/h²",
+            Term::GaussMarkovTime => "s",
+        }
+    }
+
+    /// The term's name in words.
+    pub fn name(self) -> &'static str {
+        match self {
+            Term::Quantization => "quantization",
+            Term::AngleRandomWalk => "angle random walk",
+            Term::BiasInstability => "bias instability",
+            Term::RateRandomWalk => "rate random walk",
+            Term::RateRamp => "rate ramp",
+            Term::GaussMarkovSigma => "Gauss–Markov σ",
+            Term::GaussMarkovTime => "Gauss–Markov τc",
+        }
+    }
+
+    /// Its key in the JSON of [`super::NoiseTerms`], with the unit in the name.
+    pub fn key(self) -> &'static str {
+        match self {
+            Term::Quantization => "quantization_deg",
+            Term::AngleRandomWalk => "arw_deg_rt_h",
+            Term::BiasInstability => "bias_instability_deg_h",
+            Term::RateRandomWalk => "rrw_deg_h_rt_h",
+            Term::RateRamp => "rate_ramp_deg_h2",
+            Term::GaussMarkovSigma => "gauss_markov_sigma_deg_h",
+            Term::GaussMarkovTime => "gauss_markov_time_s",
         }
     }
 }
 
 impl fmt::Display for Term {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let name = match self {
-            Term::Quantization => "quantization",
-            Term::AngleRandomWalk => "angle random walk",
-            Term::BiasInstability => "bias instability",
-            Term::RateRandomWalk => "rate random walk",
-            Term::RateRamp => "rate ramp",
-        };
-        f.write_str(name)
+        f.write_str(self.name())
     }
 }
 

@@ -14,6 +14,7 @@ use crate::analysis::allan::{
 };
 #[allow(unused_imports)]
 use crate::record::{ser, ser_at};
+use crate::units;
 
 const T: f64 = 0.1;
 
@@ -80,7 +81,7 @@ fn noise_free_model_curve_is_recovered_exactly() {
         .iter()
         .map(|&t| {
             libm::sqrt(
-                Term::ALL
+                Term::POWER_LAW
                     .iter()
                     .zip(internal)
                     .map(|(term, p)| p * p * term.basis(t))
@@ -102,7 +103,7 @@ fn noise_free_model_curve_is_recovered_exactly() {
     };
     let (terms, summary) = fit_own_plan(&curve).unwrap();
     assert_eq!(summary.terms, 5);
-    for (term, want) in Term::ALL.into_iter().zip(truth) {
+    for (term, want) in Term::POWER_LAW.into_iter().zip(truth) {
         let got = terms.get(term).unwrap().value;
         assert!((got / want - 1.0).abs() < 1e-6, "{term}: {got} vs {want}");
     }
@@ -218,8 +219,8 @@ fn readout_reports_what_it_cannot_see() {
         m,
     };
     let t = read_out(&curve).unwrap();
-    assert!(t.arw_deg_rt_h.is_some() && t.rrw_deg_h_rt_h.is_none());
-    let reasons: Vec<String> = t.unresolved.iter().map(|u| u.to_string()).collect();
+    assert!(t.get(Term::AngleRandomWalk).is_some() && t.get(Term::RateRandomWalk).is_none());
+    let reasons: Vec<String> = t.unresolved().map(|u| u.to_string()).collect();
     assert!(
         reasons
             .iter()

@@ -12,6 +12,7 @@
 use serde::Serialize;
 
 use super::{plan_in, PlanCache, PlanTerm};
+use crate::analysis::identify::Term;
 use crate::analysis::summary::ChannelSummary;
 use crate::format::sig;
 use crate::model::config::{ArrayConfig, PerGyro};
@@ -72,19 +73,21 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
     let bound = [
         (
             PlanTerm::Arw,
-            best.arw_deg_rt_h.map(|e| (e.value, e.std_err)),
+            best.get(Term::AngleRandomWalk)
+                .map(|e| (e.value, e.std_err)),
             units::arw_from_internal(s0 * libm::sqrt(t0)),
             "from the curve's first point",
         ),
         (
             PlanTerm::BiasInstability,
-            best.bias_instability_deg_h.map(|e| (e.value, e.std_err)),
+            best.get(Term::BiasInstability)
+                .map(|e| (e.value, e.std_err)),
             s.bias_drift_deg_h / FLICKER_FLOOR,
             "from the curve's minimum",
         ),
         (
             PlanTerm::Rrw,
-            best.rrw_deg_h_rt_h.map(|e| (e.value, e.std_err)),
+            best.get(Term::RateRandomWalk).map(|e| (e.value, e.std_err)),
             units::rrw_from_internal(sl * libm::sqrt(3.0 / tl)),
             "from the curve's last point",
         ),
@@ -101,8 +104,9 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
     config.arw_deg_rt_h = shared(planned[0]);
     config.bias_instability_deg_h = shared(planned[1]);
     config.rrw_deg_h_rt_h = shared(planned[2]);
-    config.angle_quantization_deg = shared(best.quantization_deg.map_or(0.0, |e| e.value));
-    config.rate_ramp_deg_h2 = shared(best.rate_ramp_deg_h2.map_or(0.0, |e| e.value));
+    let value = |term| best.get(term).map_or(0.0, |e| e.value);
+    config.angle_quantization_deg = shared(value(Term::Quantization));
+    config.rate_ramp_deg_h2 = shared(value(Term::RateRamp));
     let Ok(model) = config.validate() else {
         return Vec::new();
     };

@@ -54,7 +54,7 @@ pub(super) fn design(data: &Data, tau_c: Option<f64>) -> DMatrix<f64> {
     DMatrix::from_fn(data.tau.len(), COLUMNS, |i, j| match (j, tau_c) {
         (GM, Some(tc)) => markov::avar(data.m[i], data.tau0, tc),
         (GM, None) => 0.0,
-        _ => Term::ALL[j].basis(data.tau[i]),
+        _ => Term::POWER_LAW[j].basis(data.tau[i]),
     })
 }
 
