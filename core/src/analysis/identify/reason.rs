@@ -82,10 +82,19 @@ impl fmt::Display for Unresolved {
                 crate::format::number(coef_std_err, 2),
                 s = self.term.symbol(),
             ),
-            Reason::ModelInadequate { .. } => {
-                write!(f, "{t}: ")?;
-                inadequate(f, &self.reason, u)
-            }
+            Reason::ModelInadequate {
+                value,
+                std_err,
+                chi2_per_dof,
+                limit_per_dof,
+            } => write!(
+                f,
+                "{t}: {} {u} in a model that does not fit the curve (χ²/dof = {} above its {} % limit {}), so not resolved",
+                value_err(value, std_err),
+                crate::format::sig(chi2_per_dof, 3),
+                ADEQUACY * 100.0,
+                crate::format::sig(limit_per_dof, 3),
+            ),
             Reason::TooFewPoints { points, needed } => {
                 write!(f, "{t}: {points} curve points, at least {needed} needed")
             }
@@ -99,27 +108,5 @@ fn value_err(value: f64, std_err: f64) -> String {
         crate::format::value_se(value, std_err, 3)
     } else {
         format!("{value:.3e} ± {std_err:.1e}")
-    }
-}
-
-/// The words of a [`Reason::ModelInadequate`] (nothing for another reason).
-fn inadequate(f: &mut fmt::Formatter<'_>, reason: &Reason, unit: &str) -> fmt::Result {
-    if let Reason::ModelInadequate {
-        value,
-        std_err,
-        chi2_per_dof,
-        limit_per_dof,
-    } = *reason
-    {
-        write!(
-            f,
-            "{} {unit} in a model that does not fit the curve (χ²/dof = {} above its {} % limit {}), so not resolved",
-            value_err(value, std_err),
-            crate::format::sig(chi2_per_dof, 3),
-            ADEQUACY * 100.0,
-            crate::format::sig(limit_per_dof, 3),
-        )
-    } else {
-        Ok(())
     }
 }
