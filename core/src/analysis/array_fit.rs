@@ -23,13 +23,13 @@ pub enum FitError {
     },
     /// A channel's ARW or RRW is not resolved, so the filter has no model for it.
     #[error(
-        "{channel}: its {term} is not resolved by the Allan analysis, so the filter has no model for it (a longer record usually resolves the RRW)"
+        "{channel}: its {term} is not resolved by the Allan analysis, so the filter has no model for it (a longer record usually resolves the rate random walk)"
     )]
     Unresolved {
         /// Channel name.
         channel: String,
-        /// `ARW` or `RRW`.
-        term: &'static str,
+        /// The angle or the rate random walk.
+        term: Term,
     },
     /// The correlation could not be estimated.
     #[error(transparent)]
@@ -74,17 +74,14 @@ pub fn identified_config(
 
 /// A channel's (ARW, RRW), or which one is not resolved.
 fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
-    let value = |term, label| match t.get(term) {
+    let value = |term| match t.get(term) {
         Some(e) => Ok(e.value),
         None => Err(FitError::Unresolved {
             channel: name.to_string(),
-            term: label,
+            term,
         }),
     };
-    Ok((
-        value(Term::AngleRandomWalk, "ARW")?,
-        value(Term::RateRandomWalk, "RRW")?,
-    ))
+    Ok((value(Term::AngleRandomWalk)?, value(Term::RateRandomWalk)?))
 }
 
 /// The config of a record whose channels were identified as `terms` (name and noise terms,
@@ -120,7 +117,7 @@ pub fn completed_config(
     let (arw, rrw): (Vec<f64>, Vec<f64>) = terms
         .iter()
         .map(|(name, t)| match (terms_of(name, t), typed_rrw) {
-            (Err(FitError::Unresolved { term: "RRW", .. }), Some(k)) => {
+            (Err(FitError::Unresolved { term, .. }), Some(k)) if term == Term::RateRandomWalk => {
                 let arw = t
                     .get(Term::AngleRandomWalk)
                     .expect("only the RRW is missing")
@@ -261,6 +258,7 @@ mod tests {
         c.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
         let rec = simulate(&c.validate().unwrap());
         let e = identified_config(&rec, 11_500.0).unwrap_err();
-        assert!(matches!(e, FitError::Unresolved { term: "RRW", .. }), "{e}");
+        let rrw = matches!(e, FitError::Unresolved { term, .. } if term == Term::RateRandomWalk);
+        assert!(rrw, "{e}");
     }
 }
