@@ -77,14 +77,19 @@ impl Catalogue for PlanTerm {
 name_traits!(PlanTerm);
 
 impl PlanTerm {
+    /// The noise term it is (`None` for ρ).
+    pub fn term(self) -> Option<Term> {
+        match self {
+            PlanTerm::Arw => Some(Term::AngleRandomWalk),
+            PlanTerm::BiasInstability => Some(Term::BiasInstability),
+            PlanTerm::Rrw => Some(Term::RateRandomWalk),
+            PlanTerm::Rho => None,
+        }
+    }
+
     /// The unit of the term's value.
     pub fn unit(self) -> &'static str {
-        match self {
-            PlanTerm::Arw => "°/√h",
-            PlanTerm::BiasInstability => "°/h",
-            PlanTerm::Rrw => "°/h^1.5",
-            PlanTerm::Rho => "",
-        }
+        self.term().map_or("", Term::unit)
     }
 
     /// Whether the precision is relative to the value (else absolute).
@@ -229,12 +234,7 @@ fn predicted_std_err_in(
             cache.fits.entry(samples).or_insert(terms)
         }
     };
-    let which = match term {
-        PlanTerm::Arw => Term::AngleRandomWalk,
-        PlanTerm::BiasInstability => Term::BiasInstability,
-        _ => Term::RateRandomWalk,
-    };
-    terms.as_ref()?.get(which).map(|e| e.std_err)
+    terms.as_ref()?.get(term.term()?).map(|e| e.std_err)
 }
 
 /// The Allan-covariance estimator's standard error of ρ₁₂ on the pair's expected curves.

@@ -70,31 +70,27 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
         return Vec::new();
     };
     let (s0, sl) = (curve.adev[0], curve.adev[curve.adev.len() - 1]);
+    let estimate = |term: PlanTerm| term.term().and_then(|t| best.get(t));
     let bound = [
         (
             PlanTerm::Arw,
-            best.get(Term::AngleRandomWalk)
-                .map(|e| (e.value, e.std_err)),
             units::arw_from_internal(s0 * libm::sqrt(t0)),
             "from the curve's first point",
         ),
         (
             PlanTerm::BiasInstability,
-            best.get(Term::BiasInstability)
-                .map(|e| (e.value, e.std_err)),
             s.bias_drift_deg_h / FLICKER_FLOOR,
             "from the curve's minimum",
         ),
         (
             PlanTerm::Rrw,
-            best.get(Term::RateRandomWalk).map(|e| (e.value, e.std_err)),
             units::rrw_from_internal(sl * libm::sqrt(3.0 / tl)),
             "from the curve's last point",
         ),
     ];
     let planned: Vec<f64> = bound
         .iter()
-        .map(|(_, e, b, _)| e.map_or(*b, |e| e.0))
+        .map(|&(term, b, _)| estimate(term).map_or(b, |e| e.value))
         .collect();
     let mut config: ArrayConfig = table1(0.0);
     config.gyros = 1;
@@ -116,7 +112,7 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
     bound
         .iter()
         .zip(&planned)
-        .map(|(&(term, estimate, _, whence), &value)| {
+        .map(|(&(term, _, whence), &value)| {
             let p = plan_in(&model, term, TARGET_PRECISION, &mut cache).ok();
             let duration_s = p.as_ref().and_then(|p| p.duration_s);
             let unit = term.unit();
@@ -124,12 +120,13 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
                 Some(d) => format!("a log of ≈ {} would give {target}", hours(d)),
                 None => format!("no log up to the planner's limit gives {target}"),
             };
-            let relative_std_err = estimate.map(|(v, se)| se / v.abs());
+            let estimate = estimate(term);
+            let relative_std_err = estimate.map(|e| e.std_err / e.value.abs());
             let text = match (estimate, relative_std_err) {
-                (Some((v, _)), Some(r)) => format!(
+                (Some(e), Some(r)) => format!(
                     "{}: resolved, {} {unit} to ±{} %; {would}",
                     name(term),
-                    sig(v, 3),
+                    sig(e.value, 3),
                     sig(100.0 * r, 2)
                 ),
                 _ => format!(
