@@ -41,7 +41,7 @@ pub mod tools;
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis::identify::{Estimate, NoiseTerms, Term, BIAS_INSTABILITY_FACTOR};
+use crate::analysis::identify::{NoiseTerms, Term, BIAS_INSTABILITY_FACTOR};
 use crate::analysis::summary::SummaryError;
 use crate::record::Series;
 
@@ -109,8 +109,8 @@ impl SensorModel {
     ) -> SensorModel {
         // The estimates are in the paper's units of °-based channels; the conversion is
         // linear, so dividing by the factor of 1 internal unit undoes it for any channel.
-        let back = |term: Term, e: Option<&Estimate>| {
-            e.map(|e| {
+        let back = |term: Term| {
+            terms.get(term).map(|e| {
                 let k = 1.0 / term.to_paper_units(1.0);
                 Coefficient {
                     value: e.value * k,
@@ -118,22 +118,20 @@ impl SensorModel {
                 }
             })
         };
-        let white = back(Term::AngleRandomWalk, terms.get(Term::AngleRandomWalk));
-        let bias = back(Term::BiasInstability, terms.get(Term::BiasInstability));
-        let walk = back(Term::RateRandomWalk, terms.get(Term::RateRandomWalk));
-        let mut missing = Vec::new();
-        for (term, got) in [
-            (Term::AngleRandomWalk, white.is_some()),
-            (Term::BiasInstability, bias.is_some()),
-            (Term::RateRandomWalk, walk.is_some()),
-        ] {
-            if !got {
-                missing.push(format!(
-                    "{}: not resolved by the Allan fit of {channel}",
-                    terms::name(sensor, term)
-                ));
-            }
-        }
+        const MODELLED: [Term; 3] = [
+            Term::AngleRandomWalk,
+            Term::BiasInstability,
+            Term::RateRandomWalk,
+        ];
+        let [white, bias, walk] = MODELLED.map(back);
+        let missing = MODELLED
+            .into_iter()
+            .filter(|&term| terms.get(term).is_none())
+            .map(|term| {
+                let name = terms::name(sensor, term);
+                format!("{name}: not resolved by the Allan fit of {channel}")
+            })
+            .collect();
         SensorModel {
             sensor,
             channel: channel.to_string(),
