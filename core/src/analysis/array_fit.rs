@@ -72,6 +72,9 @@ pub fn identified_config(
     )
 }
 
+/// The term a typed RRW stands in for (a pattern below).
+const RRW: Term = Term::RateRandomWalk;
+
 /// A channel's (ARW, RRW), or which one is not resolved.
 fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
     let value = |term| match t.get(term) {
@@ -117,7 +120,7 @@ pub fn completed_config(
     let (arw, rrw): (Vec<f64>, Vec<f64>) = terms
         .iter()
         .map(|(name, t)| match (terms_of(name, t), typed_rrw) {
-            (Err(FitError::Unresolved { term, .. }), Some(k)) if term == Term::RateRandomWalk => {
+            (Err(FitError::Unresolved { term: RRW, .. }), Some(k)) => {
                 let arw = t
                     .get(Term::AngleRandomWalk)
                     .expect("only the RRW is missing")
@@ -258,7 +261,7 @@ mod tests {
         c.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
         let rec = simulate(&c.validate().unwrap());
         let e = identified_config(&rec, 11_500.0).unwrap_err();
-        let rrw = matches!(e, FitError::Unresolved { term, .. } if term == Term::RateRandomWalk);
+        let rrw = matches!(e, FitError::Unresolved { term: RRW, .. });
         assert!(rrw, "{e}");
     }
 }
