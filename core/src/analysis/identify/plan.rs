@@ -14,7 +14,7 @@ use crate::record::Series;
 ///
 /// ```
 /// use gyroarray::analysis::allan::{oadev, TauGrid};
-/// use gyroarray::analysis::identify::{fit, FitPlan};
+/// use gyroarray::analysis::identify::{fit, FitPlan, Term};
 /// let mut config = gyroarray::model::presets::table1(0.0);
 /// config.duration_s = 600.0;
 /// let record = gyroarray::sim::simulate(&config.validate().unwrap());
@@ -24,7 +24,7 @@ use crate::record::Series;
 ///     let curve = oadev(y, &TauGrid::Octave).unwrap();
 ///     assert!(plan.serves(&curve));
 ///     let (terms, _) = fit(&curve, &plan).unwrap();
-///     resolved += usize::from(terms.arw_deg_rt_h.is_some());
+///     resolved += usize::from(terms.get(Term::AngleRandomWalk).is_some());
 /// }
 /// // A term is reported only where the five-term model fits (at 99 %, so about one
 /// // channel in a hundred is refused by chance).
