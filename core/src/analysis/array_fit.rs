@@ -4,7 +4,7 @@
 
 use crate::analysis::allan::TauGrid;
 use crate::analysis::correlation::{self, CorrelationError, Estimate};
-use crate::analysis::identify::{FitPlan, NoiseTerms};
+use crate::analysis::identify::{FitPlan, NoiseTerms, Term};
 use crate::analysis::summary::{summarize, SummaryError};
 use crate::model::config::{ArrayConfig, Correlation, FilterConfig, PerGyro};
 use crate::model::{ArrayModel, ModelError};
@@ -23,13 +23,13 @@ pub enum FitError {
     },
     /// A channel's ARW or RRW is not resolved, so the filter has no model for it.
     #[error(
-        "{channel}: its {term} is not resolved by the Allan analysis, so the filter has no model for it (a longer record usually resolves the RRW)"
+        "{channel}: its {term} is not resolved by the Allan analysis, so the filter has no model for it (a longer record usually resolves the rate random walk)"
     )]
     Unresolved {
         /// Channel name.
         channel: String,
-        /// `ARW` or `RRW`.
-        term: &'static str,
+        /// The angle or the rate random walk.
+        term: Term,
     },
     /// The correlation could not be estimated.
     #[error(transparent)]
@@ -72,15 +72,19 @@ pub fn identified_config(
     )
 }
 
+/// The term a typed RRW stands in for (a pattern below).
+const RRW: Term = Term::RateRandomWalk;
+
 /// A channel's (ARW, RRW), or which one is not resolved.
 fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
-    let unresolved = |term| FitError::Unresolved {
-        channel: name.to_string(),
-        term,
+    let value = |term| match t.get(term) {
+        Some(e) => Ok(e.value),
+        None => Err(FitError::Unresolved {
+            channel: name.to_string(),
+            term,
+        }),
     };
-    let arw = t.arw_deg_rt_h.ok_or_else(|| unresolved("ARW"))?.value;
-    let rrw = t.rrw_deg_h_rt_h.ok_or_else(|| unresolved("RRW"))?.value;
-    Ok((arw, rrw))
+    Ok((value(Term::AngleRandomWalk)?, value(Term::RateRandomWalk)?))
 }
 
 /// The config of a record whose channels were identified as `terms` (name and noise terms,
@@ -116,8 +120,11 @@ pub fn completed_config(
     let (arw, rrw): (Vec<f64>, Vec<f64>) = terms
         .iter()
         .map(|(name, t)| match (terms_of(name, t), typed_rrw) {
-            (Err(FitError::Unresolved { term: "RRW", .. }), Some(k)) => {
-                let arw = t.arw_deg_rt_h.expect("only the RRW is missing").value;
+            (Err(FitError::Unresolved { term: RRW, .. }), Some(k)) => {
+                let arw = t
+                    .get(Term::AngleRandomWalk)
+                    .expect("only the RRW is missing")
+                    .value;
                 typed_for.push(name.to_string());
                 Ok((arw, k))
             }
@@ -254,6 +261,7 @@ mod tests {
         c.rrw_deg_h_rt_h = PerGyro::Shared(0.0);
         let rec = simulate(&c.validate().unwrap());
         let e = identified_config(&rec, 11_500.0).unwrap_err();
-        assert!(matches!(e, FitError::Unresolved { term: "RRW", .. }), "{e}");
+        let rrw = matches!(e, FitError::Unresolved { term: RRW, .. });
+        assert!(rrw, "{e}");
     }
 }

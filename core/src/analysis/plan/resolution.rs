@@ -12,6 +12,7 @@
 use serde::Serialize;
 
 use super::{plan_in, PlanCache, PlanTerm};
+use crate::analysis::identify::Term;
 use crate::analysis::summary::ChannelSummary;
 use crate::format::sig;
 use crate::model::config::{ArrayConfig, PerGyro};
@@ -69,29 +70,27 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
         return Vec::new();
     };
     let (s0, sl) = (curve.adev[0], curve.adev[curve.adev.len() - 1]);
+    let estimate = |term: PlanTerm| term.term().and_then(|t| best.get(t));
     let bound = [
         (
             PlanTerm::Arw,
-            best.arw_deg_rt_h.map(|e| (e.value, e.std_err)),
             units::arw_from_internal(s0 * libm::sqrt(t0)),
             "from the curve's first point",
         ),
         (
             PlanTerm::BiasInstability,
-            best.bias_instability_deg_h.map(|e| (e.value, e.std_err)),
             s.bias_drift_deg_h / FLICKER_FLOOR,
             "from the curve's minimum",
         ),
         (
             PlanTerm::Rrw,
-            best.rrw_deg_h_rt_h.map(|e| (e.value, e.std_err)),
             units::rrw_from_internal(sl * libm::sqrt(3.0 / tl)),
             "from the curve's last point",
         ),
     ];
     let planned: Vec<f64> = bound
         .iter()
-        .map(|(_, e, b, _)| e.map_or(*b, |e| e.0))
+        .map(|&(term, b, _)| estimate(term).map_or(b, |e| e.value))
         .collect();
     let mut config: ArrayConfig = table1(0.0);
     config.gyros = 1;
@@ -101,8 +100,9 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
     config.arw_deg_rt_h = shared(planned[0]);
     config.bias_instability_deg_h = shared(planned[1]);
     config.rrw_deg_h_rt_h = shared(planned[2]);
-    config.angle_quantization_deg = shared(best.quantization_deg.map_or(0.0, |e| e.value));
-    config.rate_ramp_deg_h2 = shared(best.rate_ramp_deg_h2.map_or(0.0, |e| e.value));
+    let value = |term| best.get(term).map_or(0.0, |e| e.value);
+    config.angle_quantization_deg = shared(value(Term::Quantization));
+    config.rate_ramp_deg_h2 = shared(value(Term::RateRamp));
     let Ok(model) = config.validate() else {
         return Vec::new();
     };
@@ -112,7 +112,7 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
     bound
         .iter()
         .zip(&planned)
-        .map(|(&(term, estimate, _, whence), &value)| {
+        .map(|(&(term, _, whence), &value)| {
             let p = plan_in(&model, term, TARGET_PRECISION, &mut cache).ok();
             let duration_s = p.as_ref().and_then(|p| p.duration_s);
             let unit = term.unit();
@@ -120,12 +120,13 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
                 Some(d) => format!("a log of ≈ {} would give {target}", hours(d)),
                 None => format!("no log up to the planner's limit gives {target}"),
             };
-            let relative_std_err = estimate.map(|(v, se)| se / v.abs());
+            let estimate = estimate(term);
+            let relative_std_err = estimate.map(|e| e.std_err / e.value.abs());
             let text = match (estimate, relative_std_err) {
-                (Some((v, _)), Some(r)) => format!(
+                (Some(e), Some(r)) => format!(
                     "{}: resolved, {} {unit} to ±{} %; {would}",
                     name(term),
-                    sig(v, 3),
+                    sig(e.value, 3),
                     sig(100.0 * r, 2)
                 ),
                 _ => format!(
