@@ -24,7 +24,9 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use super::array_fit;
-use super::correlation::{self, CorrelationError, Estimate, Estimated};
+use super::correlation::{
+    self, BootstrapRuns, CorrelationError, CorrelationMethod, Estimate, Estimated,
+};
 use super::identify::{FitPlan, TauRange};
 use super::measure::{self, mean_of, Output, Value};
 use super::psd::{self, Psd};
@@ -183,31 +185,6 @@ fn white_covariance(
     }))
 }
 
-/// The paper method's standard errors by its bootstrap ([`correlation::bootstrap_with`]),
-/// within the run's budget; without them the estimate says why.
-fn bootstrap_paper(
-    record: &Record,
-    est: &mut Estimate,
-    channels: &[ChannelAnalysis],
-    plan: &FitPlan,
-) {
-    let values = record.gyros() * record.len();
-    match correlation::bootstrap_runs_within_budget(values) {
-        Some(runs) => {
-            // A fixed seed: the same record gets the same errors.
-            let seed = 0x5eed_0000 ^ values as u64;
-            let summaries = channels.iter().map(|c| &c.output.summary);
-            correlation::bootstrap_with(record, est, summaries, plan, runs, seed);
-        }
-        None => {
-            est.std_err_basis = format!(
-                "not computed in the page's run: its bootstrap would simulate more than {} values; `gyroarray correlate --method paper` computes it",
-                crate::format::number(correlation::BOOTSTRAP_BUDGET_VALUES as f64, 2)
-            );
-        }
-    }
-}
-
 /// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and
 /// the Kalman filter; without one, the mean and the optimal combination on the white-noise
 /// covariance `white`, if known.
@@ -361,19 +338,20 @@ pub fn analyse_in(
         .map(|(name, y)| analyse_channel(name, y, &plan, range))
         .collect::<Result<_, _>>()?;
     let estimates = (record.gyros() >= 2).then(|| {
-        // The channels' own octave curves: the paper method needs no others.
-        let curves: Vec<_> = channels.iter().map(|c| &c.output.summary.allan).collect();
-        let mut paper = correlation::paper_method_on(record, &curves, &plan);
-        if let Ok(e) = &mut paper {
-            bootstrap_paper(record, e, &channels, &plan);
-        }
-        let mut allan = correlation::allan_method_with(record, &plan);
-        // A correlation of RRWs is an answer only where each channel resolves its own RRW.
-        for e in [paper.as_mut(), allan.as_mut()].into_iter().flatten() {
-            let summaries = channels.iter().map(|c| &c.output.summary);
-            correlation::require_channel_rrw(e, record.names(), summaries);
-        }
-        (paper, allan)
+        let summaries = || Ok(channels.iter().map(|c| &c.output.summary).collect());
+        let estimate = |method| {
+            correlation::estimate_rrw(
+                record,
+                method,
+                summaries(),
+                &plan,
+                BootstrapRuns::WithinBudget,
+            )
+        };
+        (
+            estimate(CorrelationMethod::Paper),
+            estimate(CorrelationMethod::Allan),
+        )
     });
     let allan = estimates.as_ref().map(|(_, a)| a.as_ref());
     let (model, mut fusion_notes) = match choose_model(record, choice, &channels, allan) {

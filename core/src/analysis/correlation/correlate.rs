@@ -1,8 +1,10 @@
-//! One method's RRW correlation of a record (`gyroarray correlate`), with each channel's own
-//! noise analysis as the bootstrap's model and the verdict on the RRW.
+//! One method's RRW correlation of a record, assembled once for `gyroarray correlate` and the
+//! run analysis alike ([`estimate_rrw`]): the estimate, the paper method's bootstrap errors
+//! and the verdict on the RRW from each channel's own noise analysis.
 
 use crate::analysis::allan::TauGrid;
 use crate::analysis::identify::FitPlan;
+use crate::analysis::measure;
 use crate::analysis::summary::{summarize, ChannelSummary};
 
 use super::*;
@@ -19,8 +21,23 @@ pub struct Correlated {
     pub estimate: Estimated<Estimate>,
 }
 
+/// How many replicas the paper method's bootstrap simulates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum BootstrapRuns {
+    /// This many (`gyroarray correlate`).
+    Exactly(usize),
+    /// As many as [`bootstrap_runs_within_budget`] allows for the record (the run analysis);
+    /// none, and the estimate says why, above the budget.
+    WithinBudget,
+}
+
+/// The bootstrap's first seed (its replicas take this seed, the next, …): one choice, so a
+/// record gets the same errors wherever it is estimated.
+pub(crate) const BOOTSTRAP_SEED: u64 = 1;
+
 /// The RRW correlation of `record` by `method`, the paper method's errors from
-/// `bootstrap_runs` replicas (seeds 1, 2, …), checked by [`require_channel_rrw`].
+/// `bootstrap_runs` replicas (seeds [`BOOTSTRAP_SEED`], …), checked by [`require_channel_rrw`]:
+/// [`estimate_rrw`] on each channel's noise analysis over the whole τ range.
 ///
 /// # Errors
 /// Fewer than 8 bootstrap runs, or a refusal other than no drift (too few channels).
@@ -32,28 +49,23 @@ pub fn correlate(
     if method == CorrelationMethod::Paper && bootstrap_runs < MIN_BOOTSTRAP_RUNS {
         return Err(CorrelationError::BootstrapRuns(bootstrap_runs));
     }
-    let plan = paper_method_plan(record.len(), record.period_s());
+    let plan = measure::plan_of(record);
     let summaries = record
         .series()
         .map(|(name, y)| summarize(y, &TauGrid::Octave, &plan).map_err(|e| format!("{name}: {e}")))
         .collect::<Result<Vec<_>, String>>();
-    let estimate = match method {
-        CorrelationMethod::Allan => allan_method_with(record, &plan),
-        CorrelationMethod::Paper => paper_method_with(record, &plan).map(|mut e| {
-            match &summaries {
-                Ok(all) => bootstrap_with(record, &mut e, all, &plan, bootstrap_runs, 1),
-                Err(why) => e.std_err_basis = format!("not computed: {why}"),
-            }
-            e
-        }),
-    };
+    let estimate = estimate_rrw(
+        record,
+        method,
+        summaries
+            .as_ref()
+            .map(|all| all.iter().collect())
+            .map_err(String::as_str),
+        &plan,
+        BootstrapRuns::Exactly(bootstrap_runs),
+    );
     let estimate = match estimate {
-        Ok(mut e) => {
-            if let Ok(all) = &summaries {
-                require_channel_rrw(&mut e, record.names(), all);
-            }
-            Estimated::Estimate(e)
-        }
+        Ok(e) => Estimated::Estimate(e),
         // No drift to correlate is an answer about the record, not bad input.
         Err(e @ (CorrelationError::NoRrw { .. } | CorrelationError::NoDrift { .. })) => {
             Estimated::Failed(e.to_string())
@@ -67,9 +79,60 @@ pub fn correlate(
     })
 }
 
+/// The RRW correlation of `record` by `method` on the fit `plan` of its octave curves
+/// ([`measure::plan_of`]), with each channel's noise analysis `summaries` (in the record's
+/// order; or why there are none): the paper method on their Allan curves with its bootstrap
+/// errors from `runs` replicas (seeds [`BOOTSTRAP_SEED`], …) on their ARW and RRW, and
+/// [`require_channel_rrw`] on their RRW. `gyroarray correlate` and the run analysis both
+/// come here, so on one record they agree.
+///
+/// # Errors
+/// As [`paper_method`] or [`allan_method`].
+pub(crate) fn estimate_rrw(
+    record: &Record,
+    method: CorrelationMethod,
+    summaries: Result<Vec<&ChannelSummary>, &str>,
+    plan: &FitPlan,
+    runs: BootstrapRuns,
+) -> Result<Estimate, CorrelationError> {
+    let mut e = match (method, &summaries) {
+        (CorrelationMethod::Allan, _) => allan_method_with(record, plan)?,
+        (CorrelationMethod::Paper, Ok(all)) => {
+            let curves: Vec<_> = all.iter().map(|s| &s.allan).collect();
+            paper_method_on(record, &curves, plan)?
+        }
+        (CorrelationMethod::Paper, Err(_)) => paper_method_with(record, plan)?,
+    };
+    if method == CorrelationMethod::Paper {
+        match (&summaries, runs) {
+            (Err(why), _) => e.std_err_basis = format!("not computed: {why}"),
+            (Ok(all), BootstrapRuns::Exactly(n)) => {
+                bootstrap_with(record, &mut e, all.iter().copied(), plan, n, BOOTSTRAP_SEED)
+            }
+            (Ok(all), BootstrapRuns::WithinBudget) => {
+                match bootstrap_runs_within_budget(record.gyros() * record.len()) {
+                    Some(n) => {
+                        bootstrap_with(record, &mut e, all.iter().copied(), plan, n, BOOTSTRAP_SEED)
+                    }
+                    None => {
+                        e.std_err_basis = format!(
+                            "not computed in this analysis: its bootstrap would simulate more than {} values",
+                            crate::format::number(BOOTSTRAP_BUDGET_VALUES as f64, 2)
+                        )
+                    }
+                }
+            }
+        }
+    }
+    if let Ok(all) = &summaries {
+        require_channel_rrw(&mut e, record.names(), all.iter().copied());
+    }
+    Ok(e)
+}
+
 /// [`bootstrap_paper_method`] of `est` on each channel's identified ARW and RRW (`summaries`,
 /// in the record's order); where it cannot run, `est.std_err_basis` says why.
-pub(crate) fn bootstrap_with<'a>(
+fn bootstrap_with<'a>(
     record: &Record,
     est: &mut Estimate,
     summaries: impl IntoIterator<Item = &'a ChannelSummary>,

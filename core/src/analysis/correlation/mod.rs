@@ -42,8 +42,8 @@ pub use bootstrap::{
     bootstrap_paper_method, bootstrap_runs_within_budget, BOOTSTRAP_BUDGET_VALUES, BOOTSTRAP_RUNS,
     MIN_BOOTSTRAP_RUNS,
 };
-pub(crate) use correlate::bootstrap_with;
 pub use correlate::{correlate, Correlated};
+pub(crate) use correlate::{estimate_rrw, BootstrapRuns};
 pub use monte_carlo::{check_runs, monte_carlo, MonteCarlo, Spread};
 pub use nearest::nearest_correlation;
 pub use paper::{paper_method, paper_method_on, paper_method_plan, paper_method_with};

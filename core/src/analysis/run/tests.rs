@@ -290,3 +290,28 @@ fn an_identified_theory_rf_has_the_spread_of_its_estimates() {
         .rf_theory_std_err
         .is_none());
 }
+
+/// `gyroarray correlate` and the run analysis assemble the RRW correlation in one place, so
+/// on one record (small enough for the run's budget to give the CLI's default bootstrap runs)
+/// both methods' estimates, bootstrap errors included, are the same.
+#[test]
+fn correlate_and_the_run_give_one_correlation() {
+    use correlation::{correlate, CorrelationMethod, BOOTSTRAP_RUNS};
+    let model = small(-0.1, 3);
+    let rec = simulate(&model);
+    assert_eq!(
+        correlation::bootstrap_runs_within_budget(rec.gyros() * rec.len()),
+        Some(BOOTSTRAP_RUNS)
+    );
+    let run = analyse(&rec, ModelChoice::Simulated(&model)).unwrap();
+    let in_run = run.correlation.unwrap();
+    for (method, estimated) in [
+        (CorrelationMethod::Paper, &in_run.paper),
+        (CorrelationMethod::Allan, &in_run.allan),
+    ] {
+        let alone = correlate(&rec, method, BOOTSTRAP_RUNS).unwrap();
+        assert_eq!(&alone.estimate, estimated, "{method}");
+        let est = estimated.ok().expect("the record resolves an estimate");
+        assert!(est.std_err.is_some(), "{method}: {}", est.std_err_basis);
+    }
+}
