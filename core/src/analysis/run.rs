@@ -32,6 +32,7 @@ use super::measure::{self, mean_of, Output, Value};
 use super::psd::{self, Psd};
 use super::AnalysisError;
 use crate::fusion::combine::{self, Combiner};
+use crate::fusion::freq::FreqError;
 use crate::fusion::{self, theory, FusionError, FusionMethod, GainReport};
 use crate::model::config::ArrayConfig;
 use crate::model::ArrayModel;
@@ -185,12 +186,37 @@ fn white_covariance(
     }))
 }
 
-/// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and
-/// the Kalman filter; without one, the mean and the optimal combination on the white-noise
-/// covariance `white`, if known.
+/// Why the Kalman virtual gyro of `model` is not shown when its filter refused the model
+/// (`e`), in words for a reader: a DC gain below 1/√2 with the √q_ω that would lift it above.
+fn why_no_filter(e: &FusionError, model: &ArrayModel) -> String {
+    let head = "The Kalman virtual gyro is not available";
+    let FusionError::Freq(FreqError::DcGainBelowHalfPower { dc_gain }) = e else {
+        return format!("{head}: its filter cannot be designed for this model ({e}).");
+    };
+    // G(1) = q_ω/(q_ω + D_vg) (docs/model.md §4) reaches 1/√2 at q_ω = D_vg/(√2 − 1).
+    let lift = theory::reduction_factors(&model.rrw_covariance())
+        .map(|rf| {
+            let q = rf.d_vg / (core::f64::consts::SQRT_2 - 1.0);
+            format!(
+                "; a √q_ω above {} °/h/√s gives it a −3 dB bandwidth",
+                crate::format::sig(units::q_omega_from_internal(q), 3)
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "{head}: with this model the filter passes only {} % of a constant rate (DC gain {}, below the −3 dB level 1/√2 ≈ 0.707), so it has no bandwidth and its output would not follow the rate. The rate model's noise √q_ω = {} °/h/√s is too small for the drift of the model's gyros{lift}. The mean and the optimal combination do not depend on it and are shown.",
+        crate::format::sig(100.0 * dc_gain, 2),
+        crate::format::sig(*dc_gain, 2),
+        crate::format::sig(units::q_omega_from_internal(model.q_omega()), 3),
+    )
+}
+
+/// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and,
+/// when its filter could be designed (`gain`), the Kalman filter; without one, the mean and
+/// the optimal combination on the white-noise covariance `white`, if known.
 fn combined(
     record: &Record,
-    model: Option<(&ArrayModel, &GainReport)>,
+    model: Option<(&ArrayModel, Option<&GainReport>)>,
     white: Option<&DMatrix<f64>>,
     estimated: Option<&EstimatedModel>,
     single: &SingleGyro,
@@ -242,15 +268,21 @@ fn combined(
                 }
                 a
             };
-            Ok(Combiners {
-                kalman: Some(with(
+            let rf = theory::reduction_factors(&qb)?.rf_vs_mean;
+            let kalman = match gain {
+                Some(gain) => Some(with(
                     run(FusionMethod::Kalman, "virtual gyro (Kalman)")?,
                     gain.rf,
                     &g,
                 )),
+                None => None,
+            };
+            Ok(Combiners {
+                kalman,
+                kalman_not_available: None,
                 olc: Some(with(
                     run(FusionMethod::Optimal, "optimal combination")?,
-                    gain.rf,
+                    rf,
                     &c,
                 )),
                 olc_basis: OlcBasis::RrwCovariance,
@@ -289,6 +321,7 @@ fn combined(
                 olc,
                 olc_basis: OlcBasis::WhiteNoiseCovariance,
                 kalman: None,
+                kalman_not_available: None,
             })
         }
     }
@@ -354,15 +387,24 @@ pub fn analyse_in(
         )
     });
     let allan = estimates.as_ref().map(|(_, a)| a.as_ref());
-    let (model, mut fusion_notes) = match choose_model(record, choice, &channels, allan) {
-        Ok((m, source, assumed)) => (Some((m, source, assumed)), Vec::new()),
-        Err(note) => (None, vec![note]),
+    let (model, mut no_kalman) = match choose_model(record, choice, &channels, allan) {
+        Ok((m, source, assumed)) => (Some((m, source, assumed)), None),
+        Err(note) => (None, Some(note)),
     };
     let single = single_gyro(&channels, model.as_ref().map(|(m, _, _)| m));
+    // A filter that cannot be designed costs only the filter: the combiners that need no
+    // filter still run on the model.
     let gain = match &model {
-        Some((m, _, _)) => Some(fusion::gain_report(m, GAIN_TRACE_LEN)?),
+        Some((m, _, _)) => match fusion::gain_report(m, GAIN_TRACE_LEN) {
+            Ok(g) => Some(g),
+            Err(e) => {
+                no_kalman = Some(why_no_filter(&e, m));
+                None
+            }
+        },
         None => None,
     };
+    let mut fusion_notes: Vec<String> = no_kalman.iter().cloned().collect();
     // One channel without a model has nothing to combine; with a model it still gets the
     // filter (a one-gyro virtual gyro low-passes its gyro).
     let combined = if record.gyros() < 2 && model.is_none() {
@@ -377,12 +419,9 @@ pub fn analyse_in(
             Some((m, ModelSource::Identified, _)) => estimated_model(&channels, m.config(), allan),
             _ => None,
         };
-        let c = self::combined(
+        let mut c = self::combined(
             record,
-            model
-                .as_ref()
-                .zip(gain.as_ref())
-                .map(|((m, _, _), g)| (m, g)),
+            model.as_ref().map(|(m, _, _)| (m, gain.as_ref())),
             white.as_ref(),
             estimated.as_ref(),
             &single,
@@ -390,6 +429,9 @@ pub fn analyse_in(
             range,
         )?;
         if c.kalman.is_none() {
+            c.kalman_not_available = no_kalman.clone();
+        }
+        if model.is_none() {
             fusion_notes.push(match c.olc {
                 Some(_) => "Without a model of the drift the mean and the optimal combination on the white-noise covariance are shown; type an RRW (a datasheet's) to run the Kalman filter.".into(),
                 None => "Without a model only the mean of the gyros is shown (a gyro's ARW is not resolved either).".into(),

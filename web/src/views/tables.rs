@@ -234,6 +234,9 @@ pub fn data_summary(file: &str, loaded: &Loaded, run: &RunAnalysis) -> Table {
             for a in &m.assumed {
                 rows.push(("filter model: assumed", Cell::text(a.clone())));
             }
+            if let Some(why) = run.combined.as_ref().and_then(|c| c.kalman_not_available.as_ref()) {
+                rows.push(("Kalman virtual gyro", Cell::text(why.clone())));
+            }
         }
         None => rows.push((
             "fusion",

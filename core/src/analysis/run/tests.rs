@@ -132,6 +132,8 @@ fn a_record_without_a_resolved_rrw_still_gets_the_mean_and_the_white_noise_combi
     assert!(run.gain.is_none() && run.model.is_none());
     let c = run.combined.as_ref().unwrap();
     assert!(c.kalman.is_none());
+    let why = c.kalman_not_available.as_deref().unwrap();
+    assert!(why.contains("RRW is not resolved"), "{why}");
     assert_eq!(c.olc_basis, OlcBasis::WhiteNoiseCovariance);
     let olc = c.olc.as_ref().unwrap();
     for o in [&c.mean, olc] {
@@ -314,4 +316,49 @@ fn correlate_and_the_run_give_one_correlation() {
         let est = estimated.ok().expect("the record resolves an estimate");
         assert!(est.std_err.is_some(), "{method}: {}", est.std_err_basis);
     }
+}
+
+/// A filter that cannot be designed costs only the filter: a √q_ω so small that the DC gain
+/// q_ω/(q_ω + D_vg) is below 1/√2 leaves every channel, the mean and the optimal combination,
+/// and says why there is no Kalman virtual gyro, naming the √q_ω from which the filter has a
+/// bandwidth: D_vg/(√2 − 1) for three independent gyros of RRW K is K²/(3(√2 − 1)).
+#[test]
+fn a_filter_without_a_bandwidth_costs_only_the_kalman_virtual_gyro() {
+    let with_sqrt_q = |sqrt_q: f64| {
+        let mut c = crate::model::presets::table1(0.0);
+        c.gyros = 3;
+        c.duration_s = 1200.0;
+        c.arw_deg_rt_h = PerGyro::Shared(0.5);
+        c.filter.sqrt_q_omega_deg_h_rt_s = sqrt_q;
+        c.validate().unwrap()
+    };
+    let k = units::rrw_to_internal(600.0);
+    let lift = units::q_omega_from_internal(k * k / 3.0 / (core::f64::consts::SQRT_2 - 1.0));
+    // Just above it the filter has a bandwidth, just below it has none.
+    assert!(fusion::gain_report(&with_sqrt_q(1.01 * lift), 0).is_ok());
+    let e = fusion::gain_report(&with_sqrt_q(0.99 * lift), 0).unwrap_err();
+    assert!(
+        matches!(e, FusionError::Freq(FreqError::DcGainBelowHalfPower { .. })),
+        "{e}"
+    );
+    let model = with_sqrt_q(0.5 * lift);
+    let rec = simulate(&model);
+    let run = analyse(&rec, ModelChoice::Given(&model)).unwrap();
+    assert_eq!(run.channels.len(), 3);
+    assert!(run.gain.is_none());
+    let c = run.combined.as_ref().unwrap();
+    assert!(c.kalman.is_none() && c.olc.is_some());
+    assert_eq!(c.olc_basis, OlcBasis::RrwCovariance);
+    let why = c.kalman_not_available.as_deref().unwrap();
+    assert!(why.contains("not available"), "{why}");
+    assert!(
+        why.contains(&format!("above {} °/h/√s", crate::format::sig(lift, 3))),
+        "{why}"
+    );
+    // Words for a reader: no config key or internal name.
+    assert!(!why.contains("q_omega") && !why.contains("--"), "{why}");
+    assert!(run.notes.iter().any(|n| n == why), "{:?}", run.notes);
+    // The optimal combination's theory still comes from the model: eq 27 with ρ = 0, √3.
+    let rf = c.olc.as_ref().unwrap().rf_theory.unwrap();
+    assert!((rf - 3f64.sqrt()).abs() < 1e-12, "{rf}");
 }

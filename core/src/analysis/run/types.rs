@@ -157,8 +157,12 @@ pub struct Combiners {
     pub olc: Option<CombinedAnalysis>,
     /// What the optimal combination minimises.
     pub olc_basis: OlcBasis,
-    /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model.
+    /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model or when
+    /// its filter cannot be designed for the model.
     pub kalman: Option<CombinedAnalysis>,
+    /// Why there is no Kalman virtual gyro, in words for a reader, whenever `kalman` is
+    /// `None` (no model, or a filter that cannot be designed, e.g. a DC gain below 1/√2).
+    pub kalman_not_available: Option<String>,
 }
 
 impl Combiners {
