@@ -11,6 +11,7 @@ pub mod channels;
 pub mod correlation;
 pub mod identify;
 pub mod measure;
+pub mod motion;
 pub mod plan;
 pub mod psd;
 pub mod run;

@@ -29,6 +29,7 @@ use super::correlation::{
 };
 use super::identify::{FitPlan, TauRange};
 use super::measure::{self, mean_of, Output, Value};
+use super::motion::{self, NotStatic};
 use super::psd::{self, Psd};
 use super::AnalysisError;
 use crate::fusion::combine::{self, Combiner};
@@ -341,7 +342,7 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
 /// --tau-min/--tau-max` fits; the read-outs, the Allan minimum and the correlation estimates
 /// use the whole curve). An identified model is built from the terms of that fit.
 ///
-/// Notes, in this order: the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
+/// Notes, in this order: the channels that do not look static ([`motion::check`]), the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
 /// of every channel and of the Kalman virtual gyro whose model does not fit, the terms not
 /// resolved for the first channel and for the Kalman virtual gyro, the correlation estimates that failed, why there is no fusion, and, for a
 /// record with gaps, how they were handled (every estimate uses the gap-free stretches; the
@@ -454,7 +455,13 @@ pub fn analyse_in(
             allan: est(allan),
         }
     });
-    let mut notes = Vec::new();
+    // The first thing to know: a record in motion breaks the analysis's premise.
+    let not_static: Vec<NotStatic> = channels
+        .iter()
+        .zip(record.series())
+        .filter_map(|(c, (name, y))| motion::check(name, y, &c.psd))
+        .collect();
+    let mut notes: Vec<String> = not_static.iter().map(|n| n.statement.clone()).collect();
     let kalman = combined
         .as_ref()
         .and_then(|c| c.kalman.as_ref())
@@ -528,6 +535,7 @@ pub fn analyse_in(
             duration_s: record.duration_s(),
         },
         channels,
+        not_static,
         single,
         model: model.map(|(m, source, assumed)| ModelUsed {
             source,

@@ -362,3 +362,26 @@ fn a_filter_without_a_bandwidth_costs_only_the_kalman_virtual_gyro() {
     let rf = c.olc.as_ref().unwrap().rf_theory.unwrap();
     assert!((rf - 3f64.sqrt()).abs() < 1e-12, "{rf}");
 }
+
+/// A record in motion is analysed, and the first notes say that each channel does not look
+/// static and why; the same array at rest gets no such warning.
+#[test]
+fn a_record_in_motion_is_warned_about_first() {
+    let still = small(0.0, 2);
+    let run = analyse(&simulate(&still), ModelChoice::Simulated(&still)).unwrap();
+    assert!(run.not_static.is_empty(), "{:?}", run.not_static);
+    let mut config = still.config().clone();
+    config.input = crate::model::config::InputProfile::Sine {
+        amplitude_deg_s: 30.0,
+        frequency_hz: 0.5,
+        phase_deg: 0.0,
+        offset_deg_s: 0.0,
+    };
+    let moving = config.validate().unwrap();
+    let run = analyse(&simulate(&moving), ModelChoice::Simulated(&moving)).unwrap();
+    assert_eq!(run.not_static.len(), 2);
+    for (n, note) in run.not_static.iter().zip(&run.notes) {
+        assert_eq!(&n.statement, note);
+        assert!(note.contains("Allan analysis assumes a sensor at rest"), "{note}");
+    }
+}

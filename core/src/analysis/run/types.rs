@@ -195,6 +195,9 @@ pub struct RunAnalysis {
     /// Each channel analysed, in the record's order (serialized as an object keyed by name).
     #[serde(serialize_with = "by_name")]
     pub channels: Vec<ChannelAnalysis>,
+    /// The channels that do not look static, with what gave each away (Allan analysis
+    /// assumes a sensor at rest; [`crate::analysis::motion`]); empty for a static record.
+    pub not_static: Vec<crate::analysis::motion::NotStatic>,
     /// Each term averaged over the channels.
     pub single: SingleGyro,
     /// The model the combiners and the filter used, if there was one.
