@@ -512,9 +512,8 @@ pub fn analyse_in(
                     }
                     if est.resolved && !est.positive_definite {
                         notes.push(format!(
-                            "correlation ({method}): the estimated matrix is not positive definite (smallest eigenvalue {:.3}); the nearest positive definite correlation matrix is offered{}",
+                            "correlation ({method}): the estimated matrix is not positive definite (smallest eigenvalue {:.3}); the nearest positive definite correlation matrix is offered beside it, but neither feeds a filter or a combination's weights",
                             est.smallest_eigenvalue,
-                            if method == "Allan covariance" { " and used for an identified model" } else { "" }
                         ));
                     }
                 }

@@ -58,7 +58,7 @@ pub fn bootstrap_paper_method(
         est.std_err_basis = "not computed: there is no model of the drift to simulate".into();
         return Ok(());
     };
-    let (rho, _) = est.for_model();
+    let rho = est.for_simulation();
     // Every other key at its default (no other noise terms, zero input).
     let mut config = ArrayConfig::from_json(&format!(
         r#"{{"sample_rate_hz": {}, "duration_s": {}, "gyros": {n}}}"#,

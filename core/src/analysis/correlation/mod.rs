@@ -21,10 +21,11 @@
 //! the ratio), a parametric bootstrap on the identified model for the paper's method
 //! ([`bootstrap_paper_method`]) — and a verdict: an estimate outside [−1, 1] is not a
 //! correlation and is marked invalid (eq. 17 divides by drift variances that can be smaller
-//! than the covariance); a matrix that is not positive definite cannot feed the filter or
-//! the theory, and the nearest correlation matrix ([`nearest_correlation`], Higham 2002) is
-//! offered in its place and marked as such; a record whose RRW the fit does not resolve
-//! gives `resolved: false` with the reason.
+//! than the covariance); a matrix that is not positive definite is marked so and the nearest
+//! correlation matrix ([`nearest_correlation`], Higham 2002) is offered beside it; a record
+//! whose RRW the fit does not resolve gives `resolved: false` with the reason. Only an
+//! estimate that is resolved, valid and definite feeds a filter or a combination's weights
+//! ([`Estimate::for_model`]); otherwise they take the drifts as independent and say so.
 
 mod allan;
 mod bootstrap;
@@ -296,25 +297,72 @@ impl Estimate {
         self.rrw_correlation[i][j]
     }
 
-    /// A positive definite correlation matrix to use for a model: the estimate itself when
-    /// it is one, else the nearest one, with a sentence saying so.
+    /// Whether the estimate may feed a filter or a combination's weights: resolved, every
+    /// entry a correlation, and positive definite.
+    pub fn usable_for_model(&self) -> bool {
+        self.resolved && self.invalid.is_empty() && self.positive_definite
+    }
+
+    /// The RRW correlation a filter or a combination's weights use (docs/model.md §6): the
+    /// estimate itself when [`Estimate::usable_for_model`], else independence (the identity),
+    /// with a sentence saying why. The nearest definite matrix is not used there: it keeps
+    /// an eigenvalue near 0, so its Q_b is nearly singular, and weights optimal for it run
+    /// far outside [0, 1] on noise (an estimate with a smallest eigenvalue of −0.34 gave
+    /// weights from −0.92 to 1.08 and a theory RF of 1754).
     pub fn for_model(&self) -> (Vec<Vec<f64>>, Option<String>) {
+        let n = self.rrw_correlation.len();
+        if self.usable_for_model() {
+            let m = self
+                .rrw_correlation
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|v| v.expect("a usable estimate has every entry"))
+                        .collect()
+                })
+                .collect();
+            return (m, None);
+        }
+        let why = if !self.resolved {
+            format!(
+                "it is not resolved ({})",
+                self.unresolved_reason
+                    .as_deref()
+                    .unwrap_or("the record does not resolve it")
+            )
+        } else if !self.invalid.is_empty() {
+            format!(
+                "{} outside [−1, 1]",
+                crate::format::count(self.invalid.len(), "entry is", "entries are")
+            )
+        } else {
+            format!(
+                "it is not positive definite (smallest eigenvalue {:.3})",
+                self.smallest_eigenvalue
+            )
+        };
+        let identity = (0..n)
+            .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+            .collect();
+        (
+            identity,
+            Some(format!(
+                "the estimated RRW correlation is not used, as {why}: the gyros' drifts are taken as independent (ρ = 0)"
+            )),
+        )
+    }
+
+    /// A positive definite correlation matrix to simulate records from (the bootstrap's
+    /// replicas): the estimate where it is one, else the nearest one (Higham 2002), entries
+    /// outside [−1, 1] clipped first.
+    pub(crate) fn for_simulation(&self) -> Vec<Vec<f64>> {
         match &self.nearest_positive_definite {
-            None => (
-                self.rrw_correlation
-                    .iter()
-                    .map(|row| row.iter().map(|v| v.unwrap_or(0.0)).collect())
-                    .collect(),
-                None,
-            ),
-            Some(m) => (
-                m.clone(),
-                Some(format!(
-                    "the estimated RRW correlation is not positive definite (smallest eigenvalue {:.3}{}): the nearest positive definite correlation matrix (Higham 2002) is used instead",
-                    self.smallest_eigenvalue,
-                    if self.invalid.is_empty() { "" } else { ", with entries outside [−1, 1] clipped" }
-                )),
-            ),
+            Some(m) => m.clone(),
+            None => self
+                .rrw_correlation
+                .iter()
+                .map(|row| row.iter().map(|v| v.unwrap_or(0.0)).collect())
+                .collect(),
         }
     }
 }

@@ -212,10 +212,19 @@ fn an_estimate_outside_the_unit_interval_is_invalid_and_the_nearest_definite_mat
         e.invalid[0].reason
     );
     assert!(!e.positive_definite);
+    // Offered beside the estimate and simulated from, but no model's.
+    let nearest = e.nearest_positive_definite.as_ref().unwrap();
+    assert!(DMatrix::from_fn(3, 3, |i, j| nearest[i][j])
+        .cholesky()
+        .is_some());
+    assert_eq!(&e.for_simulation(), nearest);
     let (m, note) = e.for_model();
-    assert!(note.unwrap().contains("nearest positive definite"));
-    let m = DMatrix::from_fn(3, 3, |i, j| m[i][j]);
-    assert!(m.cholesky().is_some());
+    assert_eq!(m, identity(3));
+    let note = note.unwrap();
+    assert!(
+        note.contains("1 entry is outside [−1, 1]") && note.contains("independent"),
+        "{note}"
+    );
     // A valid definite estimate is used as it is.
     let ok = Estimate::from_raw(
         vec![vec![1.0, 0.3], vec![0.3, 1.0]],
@@ -310,4 +319,68 @@ fn correlate_bootstraps_the_paper_method_and_answers_no_drift_with_the_reason() 
         "{:?}",
         c.estimate
     );
+}
+
+fn identity(n: usize) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect()
+}
+
+/// The constant-ρ matrix has the eigenvalues 1 + (N − 1)ρ and 1 − ρ (docs/model.md §2): for
+/// N = 3 and ρ = −0.6 every entry is a correlation but one eigenvalue is −0.2. Such an
+/// estimate feeds no model: its drifts are taken as independent, so the optimal weights are
+/// the closed form c_i = K_i⁻² / Σ_j K_j⁻² with D_vg = 1 / Σ_j K_j⁻² (§4 with a diagonal Q_b),
+/// all inside [0, 1].
+#[test]
+fn a_matrix_with_a_negative_eigenvalue_feeds_no_model() {
+    let rho = vec![
+        vec![1.0, -0.6, -0.6],
+        vec![-0.6, 1.0, -0.6],
+        vec![-0.6, -0.6, 1.0],
+    ];
+    let e = Estimate::from_raw(rho, None, String::new(), None, None);
+    assert!(e.invalid.is_empty() && e.resolved);
+    assert!(!e.positive_definite && !e.usable_for_model());
+    assert!(
+        (e.smallest_eigenvalue + 0.2).abs() < 1e-12,
+        "{}",
+        e.smallest_eigenvalue
+    );
+    let (m, note) = e.for_model();
+    assert_eq!(m, identity(3));
+    let note = note.unwrap();
+    assert!(
+        note.contains("smallest eigenvalue -0.200") && note.contains("independent"),
+        "{note}"
+    );
+    let k = [1.0, 2.0, 4.0];
+    let qb = DMatrix::from_fn(3, 3, |i, j| k[i] * k[j] * m[i][j]);
+    let c = crate::fusion::theory::optimal_weights(&qb).unwrap();
+    let sum: f64 = k.iter().map(|k| k.powi(-2)).sum();
+    for (ci, ki) in c.iter().zip(k) {
+        assert!((ci - ki.powi(-2) / sum).abs() < 1e-12, "{c:?}");
+    }
+    let d = crate::fusion::theory::reduction_factors(&qb).unwrap().d_vg;
+    assert!((d - 1.0 / sum).abs() < 1e-12, "{d}");
+}
+
+/// An estimate that is definite but not resolved (a channel resolves no RRW) feeds no model
+/// either, and the reason says why.
+#[test]
+fn an_unresolved_estimate_feeds_no_model() {
+    let mut e = Estimate::from_raw(
+        vec![vec![1.0, 0.3], vec![0.3, 1.0]],
+        None,
+        String::new(),
+        None,
+        None,
+    );
+    assert!(e.usable_for_model());
+    e.resolved = false;
+    e.unresolved_reason = Some("gyro_2's own noise analysis resolves no RRW".into());
+    let (m, note) = e.for_model();
+    assert_eq!(m, identity(2));
+    let note = note.unwrap();
+    assert!(note.contains("not resolved (gyro_2's own"), "{note}");
 }

@@ -382,6 +382,9 @@ fn a_record_in_motion_is_warned_about_first() {
     assert_eq!(run.not_static.len(), 2);
     for (n, note) in run.not_static.iter().zip(&run.notes) {
         assert_eq!(&n.statement, note);
-        assert!(note.contains("Allan analysis assumes a sensor at rest"), "{note}");
+        assert!(
+            note.contains("Allan analysis assumes a sensor at rest"),
+            "{note}"
+        );
     }
 }

@@ -95,7 +95,7 @@ pub(super) fn theory_rfs(
 
 /// The identified model's parameters with their errors: each channel's ARW and RRW (a typed
 /// RRW has no error) and the Allan covariance's ρ (no error where it was assumed, or where
-/// the nearest definite matrix replaced the estimate).
+/// independence replaced an estimate not fit for a model).
 pub(super) fn estimated_model(
     channels: &[ChannelAnalysis],
     config: &ArrayConfig,
@@ -134,11 +134,11 @@ pub(super) fn estimated_model(
             .map(|i| (0..n).map(|j| if i == j { 1.0 } else { *c }).collect())
             .collect(),
     };
-    let se = allan.and_then(|a| a.ok()).and_then(|e| {
-        e.std_err
-            .clone()
-            .filter(|_| e.nearest_positive_definite.is_none())
-    });
+    // The estimate's errors only where the model uses the estimate itself.
+    let se = allan
+        .and_then(|a| a.ok())
+        .filter(|e| e.usable_for_model())
+        .and_then(|e| e.std_err.clone());
     let mut rho = Vec::new();
     for i in 0..n {
         for j in 0..i {
