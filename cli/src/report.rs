@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use gyroarray::analysis::identify::TauRange;
+use gyroarray::analysis::identify::{TauRange, Term};
 use gyroarray::analysis::measure::Value;
 use gyroarray::analysis::run::{self, ChannelAnalysis, ModelChoice, RunAnalysis};
 use gyroarray::format::{number, value_se, TextTable};
@@ -97,8 +97,13 @@ fn terms_row(label: &str, a: &ChannelAnalysis) -> Vec<String> {
         measured(Some(&o.bias_drift_deg_h)),
         measured(o.rrw_deg_h_rt_h.as_ref()),
         measured(a.bias_instability_deg_h.as_ref()),
-        measured(Some(&a.noise_density_deg_s_rt_hz)),
+        measured(Some(&a.noise_density_deg_s_rt_hz)) + if disagrees(a) { " ≠" } else { "" },
     ]
+}
+
+/// Whether the row's noise density disagrees with its Allan terms (marked ≠, the note says how).
+fn disagrees(a: &ChannelAnalysis) -> bool {
+    a.noise_density_check.as_ref().is_some_and(|c| !c.agrees)
 }
 
 /// The analysis as text: what was read, the noise terms of every output, the filter and the
@@ -146,6 +151,15 @@ fn text(a: &RunAnalysis) -> String {
     if let Some(c) = &a.combined {
         for c in c.all() {
             let mut row = terms_row(&c.analysis.name, &c.analysis);
+            // A term the optimal combination measures above the mean's: marked, the note says why.
+            for w in &c.worse_than_mean {
+                let col = if w.term == Term::AngleRandomWalk {
+                    1
+                } else {
+                    3
+                };
+                row[col].push_str(" >mean");
+            }
             let theory = |v: Option<f64>, se: Option<f64>| match (v, se) {
                 (Some(v), Some(se)) if se > 0.0 => value_se(v, se, 3),
                 (Some(v), _) => number(v, 4),
@@ -166,6 +180,12 @@ fn text(a: &RunAnalysis) -> String {
         "(value ± one standard error; the single gyro's errors assume {})\n",
         s.std_err_basis
     ));
+    let rows = a.combined.iter().flat_map(|c| c.all());
+    if rows.clone().any(|c| !c.worse_than_mean.is_empty())
+        || rows.map(|c| &c.analysis).chain(&a.channels).any(disagrees)
+    {
+        out.push_str("(≠: the noise density disagrees with the row's Allan terms; >mean: the optimal combination measures above the mean; the notes say why)\n");
+    }
     if let Some(g) = &a.gain {
         let bw = g.bandwidth_hz.map_or_else(
             || "above Nyquist".into(),

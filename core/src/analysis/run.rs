@@ -44,6 +44,7 @@ use nalgebra::{DMatrix, DVector};
 pub mod range;
 pub use range::TauRangeError;
 
+pub mod checks;
 mod theory_rf;
 mod types;
 
@@ -65,20 +66,29 @@ fn analyse_channel(
     let output = measure::analyse_in(y, plan, range).map_err(channel)?;
     let psd = psd::welch(y, None).map_err(|e| channel(e.into()))?;
     let nd = psd::level::noise_density_with_error(y, &psd, None).map_err(|e| channel(e.into()))?;
+    let bias_instability_deg_h = output
+        .summary
+        .best
+        .bias_instability_deg_h
+        .as_ref()
+        .map(measure::value);
+    let nd = Value {
+        value: nd.value,
+        std_err: nd.std_err,
+        basis: measure::Basis::Welch,
+    };
     Ok(ChannelAnalysis {
         name: name.to_string(),
-        bias_instability_deg_h: output
-            .summary
-            .best
-            .bias_instability_deg_h
-            .as_ref()
-            .map(measure::value),
+        noise_density_check: checks::noise_density_check(
+            name,
+            &output,
+            bias_instability_deg_h.as_ref(),
+            &nd,
+            &psd,
+        ),
+        bias_instability_deg_h,
         output,
-        noise_density_deg_s_rt_hz: Value {
-            value: nd.value,
-            std_err: nd.std_err,
-            basis: measure::Basis::Welch,
-        },
+        noise_density_deg_s_rt_hz: nd,
         psd,
     })
 }
@@ -243,6 +253,7 @@ fn combined(
             arw_rf_theory: None,
             rf_theory_std_err: None,
             arw_rf_theory_std_err: None,
+            worse_than_mean: Vec::new(),
             series,
         })
     };
@@ -343,7 +354,9 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
 /// use the whole curve). An identified model is built from the terms of that fit.
 ///
 /// Notes, in this order: the channels that do not look static ([`motion::check`]), the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
-/// of every channel and of the Kalman virtual gyro whose model does not fit, the terms not
+/// of every channel and of the Kalman virtual gyro whose model does not fit, every row's
+/// cross-checks that fail ([`checks`]: its noise density against its Allan terms, the optimal
+/// combination above the mean), the terms not
 /// resolved for the first channel and for the Kalman virtual gyro, the correlation estimates that failed, why there is no fusion, and, for a
 /// record with gaps, how they were handled (every estimate uses the gap-free stretches; the
 /// combiners' rule is [`combine::ACROSS_GAPS`]).
@@ -432,6 +445,16 @@ pub fn analyse_in(
         if c.kalman.is_none() {
             c.kalman_not_available = no_kalman.clone();
         }
+        if let Combiners {
+            olc: Some(olc),
+            mean,
+            olc_basis,
+            ..
+        } = &mut c
+        {
+            let source = model.as_ref().map(|(_, s, _)| *s);
+            olc.worse_than_mean = checks::versus_mean(olc, mean, *olc_basis, source);
+        }
         if model.is_none() {
             fusion_notes.push(match c.olc {
                 Some(_) => "Without a model of the drift the mean and the optimal combination on the white-noise covariance are shown; type an RRW (a datasheet's) to run the Kalman filter.".into(),
@@ -474,6 +497,17 @@ pub fn analyse_in(
         if !o.summary.noise.fit_summary.adequate {
             notes.push(format!("{name}: {}", o.summary.fit_statement()));
         }
+    }
+    // Every row's cross-checks: its noise density against its Allan terms, and the optimal
+    // combination against the mean.
+    let rows = combined
+        .iter()
+        .flat_map(|c| c.all())
+        .map(|c| &c.analysis)
+        .chain(&channels);
+    notes.extend(rows.filter_map(|r| r.noise_density_check.as_ref()?.statement.clone()));
+    if let Some(olc) = combined.as_ref().and_then(|c| c.olc.as_ref()) {
+        notes.extend(olc.worse_than_mean.iter().map(|w| w.reason.clone()));
     }
     let watched = channels
         .first()

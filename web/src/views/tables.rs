@@ -2,6 +2,7 @@
 
 use gyroarray::analysis::correlation::MonteCarlo;
 use gyroarray::analysis::correlation::{Estimate, Estimated};
+use gyroarray::analysis::identify::Term;
 use gyroarray::analysis::measure::{Basis, Value};
 use gyroarray::analysis::run::{ChannelAnalysis, RunAnalysis};
 use gyroarray::format;
@@ -21,8 +22,20 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
         Cell::measured(&o.bias_drift_deg_h),
         Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
         Cell::maybe_measured(a.bias_instability_deg_h.as_ref()),
-        Cell::measured(&a.noise_density_deg_s_rt_hz),
+        flagged(
+            Cell::measured(&a.noise_density_deg_s_rt_hz),
+            a.noise_density_check.as_ref().is_some_and(|c| !c.agrees),
+            "disagrees with its Allan terms",
+        ),
     ]
+}
+
+/// `cell`, marked with `what` (the notes say why) when `flag`.
+fn flagged(mut cell: Cell, flag: bool, what: &str) -> Cell {
+    if flag {
+        cell.text = format!("{} ({what}: see the notes)", cell.text);
+    }
+    cell
 }
 
 /// A theory value: exact for a given or simulated model, ± its standard error when the model
@@ -71,6 +84,14 @@ pub(super) fn noise_terms(run: &RunAnalysis) -> Table {
         for c in combined.all() {
             let mut row = vec![Cell::text(c.analysis.name.clone())];
             row.extend(terms(&c.analysis));
+            for w in &c.worse_than_mean {
+                let col = if w.term == Term::AngleRandomWalk {
+                    1
+                } else {
+                    3
+                };
+                row[col] = flagged(row[col].clone(), true, "above the mean's");
+            }
             row.push(Cell::maybe_measured(c.rf_measured.as_ref()));
             row.push(theory_cell(c.rf_theory, c.rf_theory_std_err));
             row.push(Cell::maybe_measured(c.arw_rf_measured.as_ref()));

@@ -86,6 +86,9 @@ pub struct ChannelAnalysis {
     pub output: Output,
     /// Bias instability from the weighted fit, °/h, where it resolves it.
     pub bias_instability_deg_h: Option<Value>,
+    /// The noise density set against the one the row's Allan terms predict
+    /// ([`checks::noise_density_check`]); `None` without an ARW.
+    pub noise_density_check: Option<checks::NoiseDensityCheck>,
     /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
     /// with its standard error from the Welch estimator's degrees of freedom
     /// ([`psd::level`]).
@@ -141,6 +144,9 @@ pub struct CombinedAnalysis {
     pub rf_theory_std_err: Option<f64>,
     /// One standard error of `arw_rf_theory`, likewise.
     pub arw_rf_theory_std_err: Option<f64>,
+    /// The optimal combination only: each term it measures above the plain mean, with why
+    /// ([`checks::versus_mean`]); empty otherwise.
+    pub worse_than_mean: Vec<checks::WorseThanMean>,
     /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
     #[serde(skip)]
     pub series: Vec<f64>,

@@ -1,0 +1,185 @@
+//! Verdicts on one row of a run: two estimates of one quantity cross-checked within their
+//! errors ([`noise_density_check`]), and the optimal combination set against the plain mean
+//! ([`versus_mean`]), so that no row shows a number its neighbours deny without a word.
+
+use super::*;
+use crate::analysis::identify::Term;
+
+/// Standard errors beyond which two estimates of one quantity disagree.
+pub const DISAGREE_Z: f64 = 3.0;
+
+/// A row's noise density measured (Welch) and predicted from its Allan terms.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NoiseDensityCheck {
+    /// What the Allan terms predict for the mean one-sided PSD over the Welch band, square
+    /// rooted, °/s/√Hz: √(mean over the band's bins of 2N² + B²/(πf) + K²/(2π²f²)) with the
+    /// row's ARW N, bias instability B (where resolved) and RRW K (where resolved); its error
+    /// from theirs (taken as independent).
+    pub from_terms_deg_s_rt_hz: Value,
+    /// (measured − predicted) / √(se² + se²).
+    pub z: f64,
+    /// |z| ≤ [`DISAGREE_Z`].
+    pub agrees: bool,
+    /// When they disagree, in words.
+    pub statement: Option<String>,
+}
+
+/// [`NoiseDensityCheck`] of the row `name` with its output `o`, bias instability `bi`,
+/// measured noise density `nd` and `psd`; `None` without an ARW.
+pub(super) fn noise_density_check(
+    name: &str,
+    o: &Output,
+    bi: Option<&Value>,
+    nd: &Value,
+    psd: &Psd,
+) -> Option<NoiseDensityCheck> {
+    let arw = o.arw_deg_rt_h?;
+    let bins: Vec<f64> = {
+        let nyquist = psd.freq_hz.last().copied()?;
+        psd.freq_hz
+            .iter()
+            .copied()
+            .filter(|&f| f >= 0.1 * nyquist && f <= 0.4 * nyquist && f > 0.0)
+            .collect()
+    };
+    if bins.is_empty() {
+        return None;
+    }
+    let n_bins = bins.len() as f64;
+    let inv_f = bins.iter().map(|f| 1.0 / f).sum::<f64>() / n_bins;
+    let inv_f2 = bins.iter().map(|f| 1.0 / (f * f)).sum::<f64>() / n_bins;
+    let pi = core::f64::consts::PI;
+    // Internal units: N °/√s, B °/s, K °/s/√s.
+    let n = units::arw_to_internal(arw.value);
+    let n_se = units::arw_to_internal(arw.std_err);
+    let (b, b_se) = bi.map_or((0.0, 0.0), |v| {
+        (
+            units::bias_to_internal(v.value),
+            units::bias_to_internal(v.std_err),
+        )
+    });
+    let (k, k_se) = o.rrw_deg_h_rt_h.map_or((0.0, 0.0), |v| {
+        (
+            units::rrw_to_internal(v.value),
+            units::rrw_to_internal(v.std_err),
+        )
+    });
+    let s = 2.0 * n * n + b * b * inv_f / pi + k * k * inv_f2 / (2.0 * pi * pi);
+    // d S = 4N dN + 2B dB /π ⟨1/f⟩ + K dK/π² ⟨1/f²⟩; √S has half the relative error.
+    let s_se = libm::sqrt(
+        (4.0 * n * n_se).powi(2)
+            + (2.0 * b * b_se * inv_f / pi).powi(2)
+            + (k * k_se * inv_f2 / (pi * pi)).powi(2),
+    );
+    let predicted = Value {
+        value: libm::sqrt(s),
+        std_err: s_se / (2.0 * libm::sqrt(s)),
+        basis: arw.basis,
+    };
+    let z = (nd.value - predicted.value) / libm::hypot(nd.std_err, predicted.std_err);
+    let agrees = z.abs() <= DISAGREE_Z;
+    let statement = (!agrees).then(|| {
+        use crate::format::{sig, value_se};
+        format!(
+            "{name}: the noise density measured, {} °/s/√Hz, and the one its Allan terms predict over the same band, {} °/s/√Hz, differ by {} standard errors: {}",
+            value_se(nd.value, nd.std_err, 2),
+            value_se(predicted.value, predicted.std_err, 2),
+            sig(z.abs(), 2),
+            if z < 0.0 {
+                "the spectrum is below its white noise there, as after a low-pass filter (the sensor's own, or a fusion filter's bandwidth), so the ARW of the Allan curve and the noise density do not measure one white noise"
+            } else {
+                "the spectrum holds more than the Allan terms there (a term the model lacks, or content that is not noise)"
+            }
+        )
+    });
+    Some(NoiseDensityCheck {
+        from_terms_deg_s_rt_hz: predicted,
+        z,
+        agrees,
+        statement,
+    })
+}
+
+/// The optimal combination's term measured above the plain mean's, with why.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WorseThanMean {
+    /// ARW or RRW.
+    pub term: Term,
+    /// (optimal − mean) / √(se² + se²).
+    pub z: f64,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// Each of ARW and RRW where the optimal combination `olc` (weights minimising what `basis`
+/// says) measures above the mean `mean`, with the reason: within their errors; the term its
+/// weights do not minimise; or weights optimal for a covariance that does not describe the
+/// record (`source` says where the covariance came from).
+pub(super) fn versus_mean(
+    olc: &CombinedAnalysis,
+    mean: &CombinedAnalysis,
+    basis: OlcBasis,
+    source: Option<ModelSource>,
+) -> Vec<WorseThanMean> {
+    let pick = |c: &CombinedAnalysis, t: Term| match t {
+        Term::AngleRandomWalk => c.analysis.output.arw_deg_rt_h,
+        _ => c.analysis.output.rrw_deg_h_rt_h,
+    };
+    let minimised = match basis {
+        OlcBasis::RrwCovariance => Term::RateRandomWalk,
+        OlcBasis::WhiteNoiseCovariance => Term::AngleRandomWalk,
+    };
+    let words = |t: Term| match t {
+        Term::AngleRandomWalk => "ARW (white noise)",
+        _ => "RRW (drift)",
+    };
+    let mut out = Vec::new();
+    for term in [Term::AngleRandomWalk, Term::RateRandomWalk] {
+        let (Some(o), Some(m)) = (pick(olc, term), pick(mean, term)) else {
+            continue;
+        };
+        if o.value <= m.value {
+            continue;
+        }
+        let z = (o.value - m.value) / libm::hypot(o.std_err, m.std_err);
+        let reason = if z <= 2.0 {
+            format!(
+                "its {} is above the mean's by {} standard errors, within their errors: on this record the two do not differ",
+                words(term),
+                crate::format::sig(z, 2)
+            )
+        } else if term != minimised {
+            format!(
+                "its {} is above the mean's by {} standard errors: its weights minimise the {}, not the {}, and the mean spreads the white noise most evenly",
+                words(term),
+                crate::format::sig(z, 2),
+                words(minimised),
+                words(term)
+            )
+        } else {
+            let covariance = match basis {
+                OlcBasis::RrwCovariance => "RRW covariance",
+                OlcBasis::WhiteNoiseCovariance => "white-noise covariance",
+            };
+            let whence = match source {
+                Some(ModelSource::Simulated) => "of the simulated model",
+                Some(ModelSource::Given) => "of the given model",
+                _ => "estimated from this record (by fits that may not describe its noise)",
+            };
+            format!(
+                "its {} is above the mean's by {} standard errors: its weights are optimal for the {covariance} {whence}, and the record's own noise is not that",
+                words(term),
+                crate::format::sig(z, 2)
+            )
+        };
+        out.push(WorseThanMean {
+            term,
+            z,
+            reason: format!("The optimal combination: {reason}."),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
