@@ -256,4 +256,47 @@ mod tests {
         let e = identified_config(&rec, 11_500.0).unwrap_err();
         assert!(matches!(e, FitError::Unresolved { term: "RRW", .. }), "{e}");
     }
+
+    /// An RRW correlation the analysis calls not resolved gives the model no correlation: the
+    /// identified config takes the drifts as independent, and its assumptions say why.
+    #[test]
+    fn an_unresolved_correlation_gives_the_model_independent_drifts() {
+        let mut c = crate::model::presets::table1(0.3);
+        c.gyros = 3;
+        c.duration_s = 3600.0;
+        let rec = simulate(&c.validate().unwrap());
+        let plan = FitPlan::for_record(rec.len(), rec.period_s(), &TauGrid::Octave);
+        let summaries: Vec<_> = rec
+            .series()
+            .map(|(_, y)| summarize(y, &TauGrid::Octave, &plan).unwrap())
+            .collect();
+        let terms: Vec<(&str, &NoiseTerms)> = rec
+            .names()
+            .iter()
+            .zip(&summaries)
+            .map(|(n, s)| (n.as_str(), &s.best))
+            .collect();
+        let mut est = correlation::allan_method(&rec).unwrap();
+        assert!(est.usable_for_model(), "{est:?}");
+        let (used, _) = completed_config(&rec, &terms, Some(Ok(&est)), 11_500.0, None).unwrap();
+        let Correlation::Matrix(m) = &used.rrw_correlation else {
+            panic!("{:?}", used.rrw_correlation)
+        };
+        assert!(m[1][0] != 0.0, "a usable estimate is the model's: {m:?}");
+        est.resolved = false;
+        est.unresolved_reason = Some("gyro_2 resolves no RRW".into());
+        let (cfg, assumed) =
+            completed_config(&rec, &terms, Some(Ok(&est)), 11_500.0, None).unwrap();
+        let identity: Vec<Vec<f64>> = (0..3)
+            .map(|i| (0..3).map(|j| if i == j { 1.0 } else { 0.0 }).collect())
+            .collect();
+        assert_eq!(cfg.rrw_correlation, Correlation::Matrix(identity));
+        assert!(
+            assumed
+                .iter()
+                .any(|a| a.contains("not resolved (gyro_2 resolves no RRW)")
+                    && a.contains("independent")),
+            "{assumed:?}"
+        );
+    }
 }
