@@ -79,7 +79,7 @@ pub struct NotStatic {
 /// to compare with, a rate quantized coarser than its noise).
 pub fn check(name: &str, y: Series<'_>, psd: &Psd) -> Option<NotStatic> {
     let white = white_std(y);
-    if !(white > 0.0) {
+    if white <= 0.0 {
         return None;
     }
     let mut signs = Vec::new();
