@@ -24,12 +24,16 @@ use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
 use super::array_fit;
-use super::correlation::{self, CorrelationError, Estimate, Estimated};
+use super::correlation::{
+    self, BootstrapRuns, CorrelationError, CorrelationMethod, Estimate, Estimated,
+};
 use super::identify::{FitPlan, TauRange, Term};
 use super::measure::{self, mean_of, Output, Value};
+use super::motion::{self, NotStatic};
 use super::psd::{self, Psd};
 use super::AnalysisError;
 use crate::fusion::combine::{self, Combiner};
+use crate::fusion::freq::FreqError;
 use crate::fusion::{self, theory, FusionError, FusionMethod, GainReport};
 use crate::model::config::ArrayConfig;
 use crate::model::ArrayModel;
@@ -40,6 +44,7 @@ use nalgebra::{DMatrix, DVector};
 pub mod range;
 pub use range::TauRangeError;
 
+pub mod checks;
 pub mod tables;
 mod theory_rf;
 mod types;
@@ -62,19 +67,28 @@ fn analyse_channel(
     let output = measure::analyse_in(y, plan, range).map_err(channel)?;
     let psd = psd::welch(y, None).map_err(|e| channel(e.into()))?;
     let nd = psd::level::noise_density_with_error(y, &psd, None).map_err(|e| channel(e.into()))?;
+    let bias_instability_deg_h = output
+        .summary
+        .best
+        .get(Term::BiasInstability)
+        .map(measure::value);
+    let nd = Value {
+        value: nd.value,
+        std_err: nd.std_err,
+        basis: measure::Basis::Welch,
+    };
     Ok(ChannelAnalysis {
         name: name.to_string(),
-        bias_instability_deg_h: output
-            .summary
-            .best
-            .get(Term::BiasInstability)
-            .map(measure::value),
+        noise_density_check: checks::noise_density_check(
+            name,
+            &output,
+            bias_instability_deg_h.as_ref(),
+            &nd,
+            &psd,
+        ),
+        bias_instability_deg_h,
         output,
-        noise_density_deg_s_rt_hz: Value {
-            value: nd.value,
-            std_err: nd.std_err,
-            basis: measure::Basis::Welch,
-        },
+        noise_density_deg_s_rt_hz: nd,
         psd,
     })
 }
@@ -183,37 +197,37 @@ fn white_covariance(
     }))
 }
 
-/// The paper method's standard errors by its bootstrap ([`correlation::bootstrap_with`]),
-/// within the run's budget; without them the estimate says why.
-fn bootstrap_paper(
-    record: &Record,
-    est: &mut Estimate,
-    channels: &[ChannelAnalysis],
-    plan: &FitPlan,
-) {
-    let values = record.gyros() * record.len();
-    match correlation::bootstrap_runs_within_budget(values) {
-        Some(runs) => {
-            // A fixed seed: the same record gets the same errors.
-            let seed = 0x5eed_0000 ^ values as u64;
-            let summaries = channels.iter().map(|c| &c.output.summary);
-            correlation::bootstrap_with(record, est, summaries, plan, runs, seed);
-        }
-        None => {
-            est.std_err_basis = format!(
-                "not computed in the page's run: its bootstrap would simulate more than {} values; `gyroarray correlate --method paper` computes it",
-                crate::format::number(correlation::BOOTSTRAP_BUDGET_VALUES as f64, 2)
-            );
-        }
-    }
+/// Why the Kalman virtual gyro of `model` is not shown when its filter refused the model
+/// (`e`), in words for a reader: a DC gain below 1/√2 with the √q_ω that would lift it above.
+fn why_no_filter(e: &FusionError, model: &ArrayModel) -> String {
+    let head = "The Kalman virtual gyro is not available";
+    let FusionError::Freq(FreqError::DcGainBelowHalfPower { dc_gain }) = e else {
+        return format!("{head}: its filter cannot be designed for this model ({e}).");
+    };
+    // G(1) = q_ω/(q_ω + D_vg) (docs/model.md §4) reaches 1/√2 at q_ω = D_vg/(√2 − 1).
+    let lift = theory::reduction_factors(&model.rrw_covariance())
+        .map(|rf| {
+            let q = rf.d_vg / (core::f64::consts::SQRT_2 - 1.0);
+            format!(
+                "; a √q_ω above {} °/h/√s gives it a −3 dB bandwidth",
+                crate::format::sig(units::q_omega_from_internal(q), 3)
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "{head}: with this model the filter passes only {} % of a constant rate (DC gain {}, below the −3 dB level 1/√2 ≈ 0.707), so it has no bandwidth and its output would not follow the rate. The rate model's noise √q_ω = {} °/h/√s is too small for the drift of the model's gyros{lift}. The mean and the optimal combination do not depend on it and are shown.",
+        crate::format::sig(100.0 * dc_gain, 2),
+        crate::format::sig(*dc_gain, 2),
+        crate::format::sig(units::q_omega_from_internal(model.q_omega()), 3),
+    )
 }
 
-/// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and
-/// the Kalman filter; without one, the mean and the optimal combination on the white-noise
-/// covariance `white`, if known.
+/// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and,
+/// when its filter could be designed (`gain`), the Kalman filter; without one, the mean and
+/// the optimal combination on the white-noise covariance `white`, if known.
 fn combined(
     record: &Record,
-    model: Option<(&ArrayModel, &GainReport)>,
+    model: Option<(&ArrayModel, Option<&GainReport>)>,
     white: Option<&DMatrix<f64>>,
     estimated: Option<&EstimatedModel>,
     single: &SingleGyro,
@@ -239,6 +253,7 @@ fn combined(
             arw_rf_theory: None,
             rf_theory_std_err: None,
             arw_rf_theory_std_err: None,
+            worse_than_mean: Vec::new(),
             series,
         })
     };
@@ -265,15 +280,21 @@ fn combined(
                 }
                 a
             };
-            Ok(Combiners {
-                kalman: Some(with(
+            let rf = theory::reduction_factors(&qb)?.rf_vs_mean;
+            let kalman = match gain {
+                Some(gain) => Some(with(
                     run(FusionMethod::Kalman, "virtual gyro (Kalman)")?,
                     gain.rf,
                     &g,
                 )),
+                None => None,
+            };
+            Ok(Combiners {
+                kalman,
+                kalman_not_available: None,
                 olc: Some(with(
                     run(FusionMethod::Optimal, "optimal combination")?,
-                    gain.rf,
+                    rf,
                     &c,
                 )),
                 olc_basis: OlcBasis::RrwCovariance,
@@ -312,6 +333,7 @@ fn combined(
                 olc,
                 olc_basis: OlcBasis::WhiteNoiseCovariance,
                 kalman: None,
+                kalman_not_available: None,
             })
         }
     }
@@ -331,8 +353,10 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
 /// --tau-min/--tau-max` fits; the read-outs, the Allan minimum and the correlation estimates
 /// use the whole curve). An identified model is built from the terms of that fit.
 ///
-/// Notes, in this order: the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
-/// of every channel and of the Kalman virtual gyro whose model does not fit, the terms not
+/// Notes, in this order: the channels that do not look static ([`motion::check`]), the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
+/// of every channel and of the Kalman virtual gyro whose model does not fit, every row's
+/// cross-checks that fail ([`checks`]: its noise density against its Allan terms, the optimal
+/// combination above the mean), the terms not
 /// resolved for the first channel and for the Kalman virtual gyro, the correlation estimates that failed, why there is no fusion, and, for a
 /// record with gaps, how they were handled (every estimate uses the gap-free stretches; the
 /// combiners' rule is [`combine::ACROSS_GAPS`]).
@@ -361,30 +385,40 @@ pub fn analyse_in(
         .map(|(name, y)| analyse_channel(name, y, &plan, range))
         .collect::<Result<_, _>>()?;
     let estimates = (record.gyros() >= 2).then(|| {
-        // The channels' own octave curves: the paper method needs no others.
-        let curves: Vec<_> = channels.iter().map(|c| &c.output.summary.allan).collect();
-        let mut paper = correlation::paper_method_on(record, &curves, &plan);
-        if let Ok(e) = &mut paper {
-            bootstrap_paper(record, e, &channels, &plan);
-        }
-        let mut allan = correlation::allan_method_with(record, &plan);
-        // A correlation of RRWs is an answer only where each channel resolves its own RRW.
-        for e in [paper.as_mut(), allan.as_mut()].into_iter().flatten() {
-            let summaries = channels.iter().map(|c| &c.output.summary);
-            correlation::require_channel_rrw(e, record.names(), summaries);
-        }
-        (paper, allan)
+        let summaries = || Ok(channels.iter().map(|c| &c.output.summary).collect());
+        let estimate = |method| {
+            correlation::estimate_rrw(
+                record,
+                method,
+                summaries(),
+                &plan,
+                BootstrapRuns::WithinBudget,
+            )
+        };
+        (
+            estimate(CorrelationMethod::Paper),
+            estimate(CorrelationMethod::Allan),
+        )
     });
     let allan = estimates.as_ref().map(|(_, a)| a.as_ref());
-    let (model, mut fusion_notes) = match choose_model(record, choice, &channels, allan) {
-        Ok((m, source, assumed)) => (Some((m, source, assumed)), Vec::new()),
-        Err(note) => (None, vec![note]),
+    let (model, mut no_kalman) = match choose_model(record, choice, &channels, allan) {
+        Ok((m, source, assumed)) => (Some((m, source, assumed)), None),
+        Err(note) => (None, Some(note)),
     };
     let single = single_gyro(&channels, model.as_ref().map(|(m, _, _)| m));
+    // A filter that cannot be designed costs only the filter: the combiners that need no
+    // filter still run on the model.
     let gain = match &model {
-        Some((m, _, _)) => Some(fusion::gain_report(m, GAIN_TRACE_LEN)?),
+        Some((m, _, _)) => match fusion::gain_report(m, GAIN_TRACE_LEN) {
+            Ok(g) => Some(g),
+            Err(e) => {
+                no_kalman = Some(why_no_filter(&e, m));
+                None
+            }
+        },
         None => None,
     };
+    let mut fusion_notes: Vec<String> = no_kalman.iter().cloned().collect();
     // One channel without a model has nothing to combine; with a model it still gets the
     // filter (a one-gyro virtual gyro low-passes its gyro).
     let combined = if record.gyros() < 2 && model.is_none() {
@@ -399,12 +433,9 @@ pub fn analyse_in(
             Some((m, ModelSource::Identified, _)) => estimated_model(&channels, m.config(), allan),
             _ => None,
         };
-        let c = self::combined(
+        let mut c = self::combined(
             record,
-            model
-                .as_ref()
-                .zip(gain.as_ref())
-                .map(|((m, _, _), g)| (m, g)),
+            model.as_ref().map(|(m, _, _)| (m, gain.as_ref())),
             white.as_ref(),
             estimated.as_ref(),
             &single,
@@ -412,6 +443,19 @@ pub fn analyse_in(
             range,
         )?;
         if c.kalman.is_none() {
+            c.kalman_not_available = no_kalman.clone();
+        }
+        if let Combiners {
+            olc: Some(olc),
+            mean,
+            olc_basis,
+            ..
+        } = &mut c
+        {
+            let source = model.as_ref().map(|(_, s, _)| *s);
+            olc.worse_than_mean = checks::versus_mean(olc, mean, *olc_basis, source);
+        }
+        if model.is_none() {
             fusion_notes.push(match c.olc {
                 Some(_) => "Without a model of the drift the mean and the optimal combination on the white-noise covariance are shown; type an RRW (a datasheet's) to run the Kalman filter.".into(),
                 None => "Without a model only the mean of the gyros is shown (a gyro's ARW is not resolved either).".into(),
@@ -434,7 +478,13 @@ pub fn analyse_in(
             allan: est(allan),
         }
     });
-    let mut notes = Vec::new();
+    // The first thing to know: a record in motion breaks the analysis's premise.
+    let not_static: Vec<NotStatic> = channels
+        .iter()
+        .zip(record.series())
+        .filter_map(|(c, (name, y))| motion::check(name, y, &c.psd))
+        .collect();
+    let mut notes: Vec<String> = not_static.iter().map(|n| n.statement.clone()).collect();
     let kalman = combined
         .as_ref()
         .and_then(|c| c.kalman.as_ref())
@@ -447,6 +497,17 @@ pub fn analyse_in(
         if !o.summary.noise.fit_summary.adequate {
             notes.push(format!("{name}: {}", o.summary.fit_statement()));
         }
+    }
+    // Every row's cross-checks: its noise density against its Allan terms, and the optimal
+    // combination against the mean.
+    let rows = combined
+        .iter()
+        .flat_map(|c| c.all())
+        .map(|c| &c.analysis)
+        .chain(&channels);
+    notes.extend(rows.filter_map(|r| r.noise_density_check.as_ref()?.statement.clone()));
+    if let Some(olc) = combined.as_ref().and_then(|c| c.olc.as_ref()) {
+        notes.extend(olc.worse_than_mean.iter().map(|w| w.reason.clone()));
     }
     let watched = channels
         .first()
@@ -479,9 +540,8 @@ pub fn analyse_in(
                     }
                     if est.resolved && !est.positive_definite {
                         notes.push(format!(
-                            "correlation ({method}): the estimated matrix is not positive definite (smallest eigenvalue {:.3}); the nearest positive definite correlation matrix is offered{}",
+                            "correlation ({method}): the estimated matrix is not positive definite (smallest eigenvalue {:.3}); the nearest positive definite correlation matrix is offered beside it, but neither feeds a filter or a combination's weights",
                             est.smallest_eigenvalue,
-                            if method == "Allan covariance" { " and used for an identified model" } else { "" }
                         ));
                     }
                 }
@@ -502,6 +562,7 @@ pub fn analyse_in(
             duration_s: record.duration_s(),
         },
         channels,
+        not_static,
         single,
         model: model.map(|(m, source, assumed)| ModelUsed {
             source,

@@ -2,6 +2,7 @@
 
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
+use crate::analysis::identify::Term;
 use crate::analysis::measure::Value;
 use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::format;
@@ -21,8 +22,20 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
         Cell::measured(&o.bias_drift_deg_h),
         Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
         Cell::maybe_measured(a.bias_instability_deg_h.as_ref()),
-        Cell::measured(&a.noise_density_deg_s_rt_hz),
+        flagged(
+            Cell::measured(&a.noise_density_deg_s_rt_hz),
+            a.noise_density_check.as_ref().is_some_and(|c| !c.agrees),
+            "disagrees with its Allan terms",
+        ),
     ]
+}
+
+/// `cell`, marked with `what` (the notes say why) when `flag`.
+fn flagged(mut cell: Cell, flag: bool, what: &str) -> Cell {
+    if flag {
+        cell.text = format!("{} ({what}: see the notes)", cell.text);
+    }
+    cell
 }
 
 /// A theory value: exact for a given or simulated model, ± its standard error when the model
@@ -67,6 +80,14 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
         for c in combined.all() {
             let mut row = vec![Cell::text(c.analysis.name.clone())];
             row.extend(terms(&c.analysis));
+            for w in &c.worse_than_mean {
+                let col = if w.term == Term::AngleRandomWalk {
+                    1
+                } else {
+                    3
+                };
+                row[col] = flagged(row[col].clone(), true, "above the mean's");
+            }
             row.push(Cell::maybe_measured(c.rf_measured.as_ref()));
             row.push(theory_cell(c.rf_theory, c.rf_theory_std_err));
             row.push(Cell::maybe_measured(c.arw_rf_measured.as_ref()));
@@ -225,6 +246,9 @@ pub fn data_summary(file: &str, loaded: &Loaded, run: &RunAnalysis) -> Table {
             ));
             for a in &m.assumed {
                 rows.push(("filter model: assumed", Cell::text(a.clone())));
+            }
+            if let Some(why) = run.combined.as_ref().and_then(|c| c.kalman_not_available.as_ref()) {
+                rows.push(("Kalman virtual gyro", Cell::text(why.clone())));
             }
         }
         None => rows.push((

@@ -91,6 +91,9 @@ pub struct ChannelAnalysis {
     pub output: Output,
     /// Bias instability from the weighted fit, °/h, where it resolves it.
     pub bias_instability_deg_h: Option<Value>,
+    /// The noise density set against the one the row's Allan terms predict
+    /// ([`checks::noise_density_check`]); `None` without an ARW.
+    pub noise_density_check: Option<checks::NoiseDensityCheck>,
     /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
     /// with its standard error from the Welch estimator's degrees of freedom
     /// ([`psd::level`]).
@@ -148,6 +151,9 @@ pub struct CombinedAnalysis {
     pub rf_theory_std_err: Option<f64>,
     /// One standard error of `arw_rf_theory`, likewise.
     pub arw_rf_theory_std_err: Option<f64>,
+    /// The optimal combination only: each term it measures above the plain mean, with why
+    /// ([`checks::versus_mean`]); empty otherwise.
+    pub worse_than_mean: Vec<checks::WorseThanMean>,
     /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
     #[serde(skip)]
     pub series: Vec<f64>,
@@ -165,8 +171,12 @@ pub struct Combiners {
     pub olc: Option<CombinedAnalysis>,
     /// What the optimal combination minimises.
     pub olc_basis: OlcBasis,
-    /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model.
+    /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model or when
+    /// its filter cannot be designed for the model.
     pub kalman: Option<CombinedAnalysis>,
+    /// Why there is no Kalman virtual gyro, in words for a reader, whenever `kalman` is
+    /// `None` (no model, or a filter that cannot be designed, e.g. a DC gain below 1/√2).
+    pub kalman_not_available: Option<String>,
 }
 
 impl Combiners {
@@ -205,6 +215,9 @@ pub struct RunAnalysis {
         schemars(with = "std::collections::BTreeMap<String, ChannelAnalysis>")
     )]
     pub channels: Vec<ChannelAnalysis>,
+    /// The channels that do not look static, with what gave each away (Allan analysis
+    /// assumes a sensor at rest; [`crate::analysis::motion`]); empty for a static record.
+    pub not_static: Vec<crate::analysis::motion::NotStatic>,
     /// Each term averaged over the channels.
     pub single: SingleGyro,
     /// The model the combiners and the filter used, if there was one.
