@@ -5,7 +5,7 @@ WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.
 WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test wasm wasm-test bench-wasm deps deps-browser deps-node clean bench fuzz
+.PHONY: serve test wasm dist wasm-test bench-wasm deps deps-browser deps-node clean bench fuzz
 
 ## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
 serve: wasm
@@ -36,6 +36,11 @@ wasm: deps
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web
 	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $(WASM)
 
+## The page as a static site in dist/, for any host and any sub-path: what index.html loads,
+## content-hashed names (all but index.html), .gz and .br copies. See tools/dist.mjs.
+dist: wasm
+	node tools/dist.mjs www dist
+
 ## The page's module with the exports only the browser tests call (feature test-exports), in
 ## target/e2e-pkg/; tests/e2e/harness.mjs serves it as pkg/ to the tests that need them.
 ## (It overwrites $(WASM): switching between the two builds relinks, about 20 s.)
@@ -52,7 +57,7 @@ bench-wasm: deps
 
 clean:
 	cargo clean
-	rm -rf www/pkg www/bench-pkg tests/e2e/artifacts
+	rm -rf www/pkg www/bench-pkg dist tests/e2e/artifacts
 
 ## Fuzz each target for FUZZ_SECONDS (nightly + cargo-fuzz). New inputs go to tests/fuzz/corpus-new/;
 ## a crash stops that target, is saved in tests/fuzz/artifacts/<target>/ and fails the run at the end.
