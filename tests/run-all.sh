@@ -45,6 +45,9 @@ suite wasm bash -c 'cargo test --target wasm32-unknown-unknown -p gyroarray-web 
 count_cargo "$logs/wasm.log"
 
 suite build make --no-print-directory wasm
+# The published site, dist/, which tests/e2e/dist.test.mjs serves under a sub-path. Built
+# before the test build, which would make cargo relink the page's module.
+suite dist make --no-print-directory dist
 suite build-test make --no-print-directory wasm-test
 # Two test files at a time: each has its own server, browser and page, and a page spends much
 # of its time waiting on its worker or a redraw, so two share the two cores.

@@ -15,14 +15,21 @@ export const ARTIFACTS = join(ROOT, 'tests', 'e2e', 'artifacts');
 export const TEST_PKG = join(ROOT, 'target', 'e2e-pkg');
 
 /**
- * Serves www/ on 127.0.0.1 at a free port; resolves to { url, stop }. With `pkg`, a
- * directory holding another build of the page's module, the page gets that build as pkg/
- * (www/ is served through a temporary directory of links).
+ * Serves www/ (or the directory `site`) on 127.0.0.1 at a free port; resolves to { url, stop }.
+ * With `pkg`, a directory holding another build of the page's module, the page gets that build
+ * as pkg/ (www/ is served through a temporary directory of links). With `at`, a sub-path such
+ * as 'course/gyro', the site is served there and nothing else is (`url` ends with it).
  */
-export function serve({ pkg } = {}) {
-  let root = join(ROOT, 'www');
+export function serve({ pkg, site, at } = {}) {
+  let root = site ?? join(ROOT, 'www');
   let links = null;
-  if (pkg) {
+  if (at && pkg) return Promise.reject(new Error('serve: `at` serves a built site, which brings its own module, not `pkg`'));
+  if (at) {
+    links = mkdtempSync(join(tmpdir(), 'gyroarray-site-'));
+    mkdirSync(dirname(join(links, at)), { recursive: true });
+    symlinkSync(root, join(links, at));
+    root = links;
+  } else if (pkg) {
     if (!existsSync(join(pkg, 'gyroarray_web.js'))) {
       return Promise.reject(new Error(`${pkg} holds no build of the module (make wasm-test builds it)`));
     }
@@ -40,7 +47,7 @@ export function serve({ pkg } = {}) {
       const m = /port (\d+)/.exec(chunk.toString());
       if (m) {
         clearTimeout(timer);
-        resolve({ url: `http://127.0.0.1:${m[1]}/`, stop: () => { proc.kill(); removeLinks(); } });
+        resolve({ url: `http://127.0.0.1:${m[1]}/${at ? at + '/' : ''}`, stop: () => { proc.kill(); removeLinks(); } });
       }
     });
     proc.stderr.on('data', () => {});
@@ -67,17 +74,17 @@ export async function launch() {
 
 /**
  * Opens the page and records console errors, page errors and any request that leaves
- * the page's origin. Waits until the page says it is ready.
+ * the page's directory (its origin, when served at the root). Waits until the page says it is ready.
  */
 export async function openPage(context, url) {
   const page = await context.newPage();
   const problems = [];
-  const origin = new URL(url).origin + '/';
+  const scope = new URL('.', url).href;
   page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
   page.on('pageerror', (e) => problems.push('pageerror: ' + e.message));
   page.on('request', (r) => {
     const u = r.url();
-    if (!u.startsWith(origin) && !u.startsWith('blob:') && !u.startsWith('data:')) problems.push('request left the page: ' + u);
+    if (!u.startsWith(scope) && !u.startsWith('blob:') && !u.startsWith('data:')) problems.push('request left the page: ' + u);
   });
   await page.goto(url);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
