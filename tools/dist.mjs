@@ -31,9 +31,12 @@ class DistError extends Error {}
 function hashedName(file, bytes) {
   const hash = createHash('sha256').update(bytes).digest('hex').slice(0, HASH_LENGTH);
   const ext = extname(file);
-  return join(dirname(file), `${basename(file, ext)}.${hash}${ext}`);
+  return posix.join(posix.dirname(file), `${basename(file, ext)}.${hash}${ext}`);
 }
 
+/** The site's source directory (SRC), set once by main. */
+let SRC = null;
+const isFile = (file) => !file.startsWith('..') && existsSync(join(SRC, file)) && statSync(join(SRC, file)).isFile();
 const isExternal = (spec) => spec === '' || /^[a-z][a-z0-9+.-]*:/i.test(spec) || spec.startsWith('#') || spec.startsWith('?');
 const pathPart = (spec) => spec.split(/[?#]/)[0];
 
@@ -60,26 +63,23 @@ function references(file, text) {
     const taken = new Set(required.map(([i]) => i));
     for (const m of text.matchAll(/(["'`])([\w./-]+\.\w+)\1/g)) if (!taken.has(m.index + 1)) optional.push([m.index + 1, m[2]]);
   }
-  const dir = dirname(file);
+  const dir = posix.dirname(file);
   const refs = [];
   for (const [start, spec] of required) {
     if (isExternal(spec)) continue;
     if (spec.startsWith('/')) throw new DistError(`${join(SRC, file)}: '${spec}' is an absolute path, which breaks the site under a sub-path; make it relative`);
     const target = posix.normalize(posix.join(dir, pathPart(spec)));
-    refs.push({ start, end: start + pathPart(spec).length, target, spec });
+    refs.push({ start, end: start + pathPart(spec).length, target });
   }
   // Any other string naming a file: resolved against the module's directory or the page's
   // (a fetch resolves against the page, or the worker's script in a worker).
   for (const [start, spec] of optional) {
     if (isExternal(spec) || spec.startsWith('/')) continue;
     const target = [posix.join(dir, spec), posix.normalize(spec)].find((t) => isFile(t));
-    if (target) refs.push({ start, end: start + spec.length, target: posix.normalize(target), spec });
+    if (target) refs.push({ start, end: start + spec.length, target: posix.normalize(target) });
   }
   return refs.filter((r) => r.target !== ENTRY);
 }
-
-let SRC = null;
-const isFile = (file) => !file.startsWith('..') && existsSync(join(SRC, file)) && statSync(join(SRC, file)).isFile();
 
 /** Strips `//# sourceMappingURL=` comments: the maps are not shipped. */
 const withoutSourceMaps = (text) => text.replace(/^\/\/[#@] sourceMappingURL=.*$/gm, '');
