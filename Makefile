@@ -37,9 +37,9 @@ wasm: deps
 	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $(WASM)
 
 ## The page as a static site in dist/, for any host and any sub-path: what index.html loads,
-## content-hashed names (all but index.html), .gz and .br copies. See tools/dist.mjs.
+## content-hashed names (all but index.html), .gz and .br copies. See web/dist.mjs.
 dist: wasm
-	node tools/dist.mjs www dist
+	node web/dist.mjs www dist
 
 ## The page's module with the exports only the browser tests call (feature test-exports), in
 ## target/e2e-pkg/; tests/e2e/harness.mjs serves it as pkg/ to the tests that need them.

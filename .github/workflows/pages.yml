@@ -1,4 +1,4 @@
-# Publishes the page to GitHub Pages: `make dist` builds dist/ (see tools/dist.mjs), which is
+# Publishes the page to GitHub Pages: `make dist` builds dist/ (see web/dist.mjs), which is
 # uploaded as the Pages artifact and deployed. Turn it on in Settings → Pages → Source:
 # GitHub Actions.
 name: Pages

@@ -8,7 +8,7 @@ import { createHash } from 'node:crypto';
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { extname, join, relative } from 'node:path';
 import { brotliDecompressSync, gunzipSync } from 'node:zlib';
-import { COMPRESSIBLE, COPIES, HASH_LENGTH } from '../../tools/dist.mjs';
+import { COMPRESSIBLE, COPIES, HASH_LENGTH } from '../../web/dist.mjs';
 import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 const DIST = join(ROOT, 'dist');
