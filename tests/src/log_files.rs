@@ -1,6 +1,6 @@
 //! The binary log readers against files written by other tools (`tests/fixtures/logs/`, see
-//! its README): ROS 1 bags and rosbag2 MCAP by rosbags, MCAP by mcap-ros2-support, ULogs by
-//! pyulog, and a real PX4 flight log. Every stamp and value is checked against what that
+//! its README): ROS 1 bags and rosbag2 MCAP and `.db3` by rosbags, a `.db3` by Python's
+//! sqlite3, MCAP by mcap-ros2-support, ULogs by pyulog, and a real PX4 flight log. Every stamp and value is checked against what that
 //! tool reads back from its own file (the `.json` beside each fixture); each file also
 //! reads the same from a reader that hands it over in small pieces, and every cut of it is
 //! refused as truncated, at the length it was cut to.
@@ -24,7 +24,7 @@ macro_rules! fixture {
 type Fixture = (&'static str, &'static [u8], &'static str);
 
 /// ROS files with one IMU topic, as each writer made them.
-const ROS_ONE_TOPIC: [(Fixture, Format); 8] = [
+const ROS_ONE_TOPIC: [(Fixture, Format); 10] = [
     (fixture!("rosbags_ros1_none.bag"), Format::RosBag),
     (fixture!("rosbags_ros1_static.bag"), Format::RosBag),
     (fixture!("rosbags_ros1_bz2.bag"), Format::RosBag),
@@ -33,12 +33,15 @@ const ROS_ONE_TOPIC: [(Fixture, Format); 8] = [
     (fixture!("mcap_ros2_zstd.mcap"), Format::Mcap),
     (fixture!("mcap_ros2_lz4.mcap"), Format::Mcap),
     (fixture!("mcap_ros2_none.mcap"), Format::Mcap),
+    (fixture!("rosbags_ros2_v8.db3"), Format::Db3),
+    (fixture!("sqlite3_humble_deep.db3"), Format::Db3),
 ];
 /// ROS files with the IMU topics /imu0 and /imu1.
-const ROS_TWO_TOPICS: [(Fixture, Format); 3] = [
+const ROS_TWO_TOPICS: [(Fixture, Format); 4] = [
     (fixture!("rosbags_ros1_two_imus.bag"), Format::RosBag),
     (fixture!("rosbags_ros2_zstd.mcap"), Format::Mcap),
     (fixture!("rosbags_ros2_static_two_imus.mcap"), Format::Mcap),
+    (fixture!("rosbags_ros2_v9_zstd_two_imus.db3"), Format::Db3),
 ];
 const ROS_NO_IMU: Fixture = fixture!("rosbags_ros1_no_imu.bag");
 const ULOGS: [Fixture; 2] = [
@@ -361,7 +364,11 @@ pub fn check_all() -> Result<(), String> {
             return Err(format!("{}: read as {:?}", f.0, log.format));
         }
         check_ros(&log, &want, f.0)?;
-        let magic = if *format == Format::Mcap { 8 } else { 9 };
+        let magic = match format {
+            Format::Mcap => 8,
+            Format::Db3 => 16,
+            _ => 9,
+        };
         cuts_are_truncated(f, *format, magic)?;
     }
     match read_all_ways(&ROS_NO_IMU, TopicChoice::Default)? {
@@ -387,7 +394,36 @@ pub fn check_all() -> Result<(), String> {
         Err(BinLogError::NoGyro { logged: got }) if got == logged => {}
         other => return Err(format!("{}: {other:?}", ULOG_NO_GYRO.0)),
     }
+    db3_pages_are_located()?;
     through_load()
+}
+
+/// Each page of the deep `.db3` (512-byte pages) with its first byte 7 (no b-tree page's
+/// type; an overflow page's pointer to the next far past the file's end): the file still
+/// reads where the page is not read (an index page, the last page of an overflow chain),
+/// else it is refused naming that page and its byte offset; both happen.
+fn db3_pages_are_located() -> Result<(), String> {
+    let f = &ROS_ONE_TOPIC[9].0;
+    let whole = binlog::read(f.1, &opts(TopicChoice::Default)).map_err(|e| e.to_string())?;
+    let (mut read, mut refused) = (0, 0);
+    for k in 2..f.1.len() / 512 {
+        let mut b = f.1.to_vec();
+        b[(k - 1) * 512] = 7;
+        match binlog::read(&b, &opts(TopicChoice::Default)) {
+            Ok(log) if log == whole => read += 1,
+            // A b-tree page's type, or an overflow page's pointer to the next.
+            Err(BinLogError::Corrupt { at, .. })
+                if at.ends_with(&format!("page {k} (byte {})", (k - 1) * 512)) =>
+            {
+                refused += 1
+            }
+            other => return Err(format!("{} with page {k}'s type 7: {other:?}", f.0)),
+        }
+    }
+    if read == 0 || refused == 0 {
+        return Err(format!("{}: {read} pages read, {refused} refused", f.0));
+    }
+    Ok(())
 }
 
 /// The binary logs through the loader the CLI and the page use (`io::input::load`, the

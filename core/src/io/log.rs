@@ -288,6 +288,8 @@ pub enum Format {
     Npy,
     /// ROS 2 bag in MCAP.
     Mcap,
+    /// ROS 2 bag in rosbag2's sqlite3 storage (`.db3`).
+    Db3,
     /// ROS 1 bag.
     RosBag,
     /// PX4 ULog.
@@ -302,6 +304,7 @@ impl Format {
             Format::Euroc => "EuRoC / Kalibr CSV",
             Format::Npy => ".npy",
             Format::Mcap => "ROS 2 bag (MCAP)",
+            Format::Db3 => "ROS 2 bag (sqlite3 .db3)",
             Format::RosBag => "ROS 1 bag",
             Format::Ulog => "PX4 ULog",
         }

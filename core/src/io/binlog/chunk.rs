@@ -59,6 +59,22 @@ pub(crate) fn unpack(
     Ok(())
 }
 
+/// Unpacks the zstd frames of `src` into `out` (cleared first), which may come to at most
+/// `limit` bytes: for data that does not declare its size (rosbag2's per-message zstd).
+///
+/// # Errors
+/// The decoder's complaint, or more than `limit` bytes, in words.
+pub(crate) fn unzstd(src: &[u8], limit: usize, out: &mut Vec<u8>) -> Result<(), String> {
+    out.clear();
+    zstd(src, limit, out)?;
+    if out.len() > limit {
+        return Err(format!(
+            "its zstd data unpacks to more than this reader's limit of {limit} bytes"
+        ));
+    }
+    Ok(())
+}
+
 fn read_all<R: Read>(decoder: R, size: usize, out: &mut Vec<u8>) -> Result<(), String> {
     let limit = u64::try_from(size).map_or(u64::MAX, |s| s.saturating_add(1));
     decoder
@@ -139,6 +155,12 @@ mod tests {
             Err("its zstd data unpacks to more than the 3 bytes the chunk declares".into())
         );
         assert!(unpack(Codec::Zstd, &z[..8], 4, &mut out).is_err());
+        unzstd(&z, 4, &mut out).unwrap();
+        assert_eq!(out, text);
+        assert_eq!(
+            unzstd(&z, 3, &mut out),
+            Err("its zstd data unpacks to more than this reader's limit of 3 bytes".into())
+        );
 
         // LZ4: magic, FLG (version 01, block independence), BD (64 KiB), header checksum byte
         // (xxh32 of FLG BD >> 8), block size with the uncompressed bit, the bytes, end mark.

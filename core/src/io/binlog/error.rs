@@ -9,8 +9,10 @@ use crate::io::log::Format;
 /// Why a binary log was refused.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BinLogError {
-    /// None of MCAP, ROS bag or ULog.
-    #[error("the file is not an MCAP file, a ROS bag or a ULog (none of their magic bytes)")]
+    /// None of MCAP, `.db3`, ROS bag or ULog.
+    #[error(
+        "the file is not an MCAP file, a rosbag2 .db3, a ROS bag or a ULog (none of their magic bytes)"
+    )]
     NotBinary,
     /// The file ends inside a record, a chunk or a message.
     #[error("{}: the file ends at byte {offset}, {part}: it is truncated", label(*.format))]

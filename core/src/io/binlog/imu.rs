@@ -218,8 +218,7 @@ impl Topics {
     }
 
     /// Whether the topic's messages are decoded (else only counted).
-    #[cfg(test)]
-    fn wants(&self, id: TopicId) -> bool {
+    pub(crate) fn wants(&self, id: TopicId) -> bool {
         self.topics[id].series.is_some()
     }
 

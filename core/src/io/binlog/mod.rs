@@ -1,8 +1,8 @@
-//! Binary robot logs read into a [`Log`]: ROS 2 bags in MCAP ([`mcap`]), ROS 1 bags
-//! ([`rosbag`]) and PX4 ULog ([`ulog`]), with no ROS install and no C code, so the same
+//! Binary robot logs read into a [`Log`]: ROS 2 bags in MCAP ([`mcap`]) and in rosbag2's
+//! sqlite3 storage ([`db3`]), ROS 1 bags ([`rosbag`]) and PX4 ULog ([`ulog`]), with no ROS install and no C code, so the same
 //! readers run natively and in the page's wasm build.
 //!
-//! - **ROS (MCAP and bag).** Every `sensor_msgs/Imu` topic is a [`crate::io::log::LogGroup`]
+//! - **ROS (MCAP, .db3 and bag).** Every `sensor_msgs/Imu` topic is a [`crate::io::log::LogGroup`]
 //!   named after the topic, with its stamps from `header.stamp` and six channels:
 //!   `TOPIC:x|y|z` from `angular_velocity` (rad/s) and `TOPIC:linear_acceleration.x|y|z`
 //!   (m/s²), both units fixed by the message definition ([`UnitSource::Format`]). Which
@@ -20,9 +20,11 @@
 //!
 //! Each reader takes a [`Read`] and reads it a piece at a time: a record, a chunk (at most
 //! [`MAX_CHUNK_BYTES`] unpacked) or a ULog message at a time, so memory is the samples kept
-//! plus one chunk. [`read`] takes the file's bytes (the page). Nothing is patched: a cut file,
+//! plus one chunk; a `.db3` is read whole first (an SQLite b-tree is read by page number,
+//! not front to back), so it costs its size in memory too. [`read`] takes the file's bytes (the page). Nothing is patched: a cut file,
 //! a corrupt chunk or an unreadable message is an [`BinLogError`] that says where.
 
+pub mod db3;
 pub mod mcap;
 pub mod rosbag;
 pub mod ulog;
@@ -31,6 +33,7 @@ mod chunk;
 mod error;
 mod imu;
 mod source;
+mod sqlite;
 
 use std::io::{self, Read};
 
@@ -46,8 +49,10 @@ pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 pub const ROSBAG_MAGIC: &[u8] = b"#ROSBAG V";
 /// The first bytes of a PX4 ULog file (before the version byte).
 pub const ULOG_MAGIC: &[u8] = b"ULog\x01\x12\x35";
+/// The first bytes of a rosbag2 `.db3` (an SQLite 3 database).
+pub const DB3_MAGIC: &[u8] = sqlite::MAGIC;
 /// How many leading bytes [`detect`] needs to tell every format apart.
-pub const DETECT_LEN: usize = 9;
+pub const DETECT_LEN: usize = 16;
 
 /// A compressed chunk unpacking to more bytes than this is refused (writers use 0.75–4 MiB),
 /// so a corrupt size cannot take the memory of the machine.
@@ -102,6 +107,8 @@ pub fn detect(prefix: &[u8]) -> Option<Format> {
         Some(Format::RosBag)
     } else if prefix.starts_with(ULOG_MAGIC) {
         Some(Format::Ulog)
+    } else if prefix.starts_with(DB3_MAGIC) {
+        Some(Format::Db3)
     } else {
         None
     }
@@ -120,6 +127,7 @@ pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromE
         Some(Format::Mcap) => mcap::read_source(&mut src, opts),
         Some(Format::RosBag) => rosbag::read_source(&mut src, opts),
         Some(Format::Ulog) => ulog::read_source(&mut src, opts),
+        Some(Format::Db3) => db3::read_source(&mut src, opts),
         _ => Err(BinLogError::NotBinary.into()),
     }
 }
@@ -136,6 +144,7 @@ pub fn read(bytes: &[u8], opts: &BinOptions) -> Result<Log, BinLogError> {
 pub(crate) fn label(format: Format) -> &'static str {
     match format {
         Format::Mcap => "MCAP",
+        Format::Db3 => "rosbag2 .db3",
         Format::RosBag => "ROS bag",
         Format::Ulog => "ULog",
         Format::Csv => "CSV",
@@ -159,6 +168,8 @@ mod tests {
         assert_eq!(detect(b"\x89MCAP0\r\n\x01"), Some(Format::Mcap));
         assert_eq!(detect(b"#ROSBAG V2.0\n"), Some(Format::RosBag));
         assert_eq!(detect(b"ULog\x01\x12\x35\x01"), Some(Format::Ulog));
+        assert_eq!(detect(b"SQLite format 3\0\x10"), Some(Format::Db3));
+        assert_eq!(detect(b"SQLite format 3"), None);
         assert_eq!(detect(b"\x89MCAP"), None);
         assert_eq!(detect(b"time_s,gyro_1\n"), None);
         assert_eq!(detect(b"\x93NUMPY"), None);
