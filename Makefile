@@ -58,7 +58,7 @@ clean:
 ## a crash stops that target, is saved in tests/fuzz/artifacts/<target>/ and fails the run at the end.
 ## Not part of `make test` (the saved corpora are replayed there by tests/fuzz_replay.rs).
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := fuzz_csv fuzz_npy fuzz_config fuzz_allan fuzz_mcap fuzz_rosbag fuzz_ulog
+FUZZ_TARGETS := fuzz_csv fuzz_npy fuzz_config fuzz_allan fuzz_mcap fuzz_db3 fuzz_rosbag fuzz_ulog
 fuzz:
 	@rustup toolchain list | grep -q '^nightly' || rustup toolchain install nightly --profile minimal
 	@command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz

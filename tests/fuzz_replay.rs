@@ -239,6 +239,7 @@ fn write_seeds() {
         ("fuzz_mcap", "mcap_ros2_zstd.mcap"),
         ("fuzz_mcap", "mcap_ros2_lz4.mcap"),
         ("fuzz_mcap", "mcap_imu_json.mcap"),
+        ("fuzz_db3", "sqlite3_humble_small_zstd.db3"),
         ("fuzz_rosbag", "rosbags_ros1_bz2.bag"),
         ("fuzz_rosbag", "rosbags_ros1_lz4.bag"),
         ("fuzz_rosbag", "rosbags_ros1_no_imu.bag"),

@@ -1,4 +1,4 @@
-//! The binary log readers' fuzz checks (`fuzz_mcap`, `fuzz_rosbag`, `fuzz_ulog`), part of
+//! The binary log readers' fuzz checks (`fuzz_mcap`, `fuzz_db3`, `fuzz_rosbag`, `fuzz_ulog`), part of
 //! `fuzz_checks.rs`.
 //!
 //! Input layout: `[topic choice, limit, piece size]`, then the file, given to that format's
@@ -44,6 +44,7 @@ impl Read for Pieces<'_> {
 fn read<R: Read>(format: Format, r: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
     match format {
         Format::Mcap => binlog::mcap::read_from(r, opts),
+        Format::Db3 => binlog::db3::read_from(r, opts),
         Format::RosBag => binlog::rosbag::read_from(r, opts),
         _ => binlog::ulog::read_from(r, opts),
     }
@@ -101,6 +102,11 @@ fn check_log(log: &Log, format: Format, limit: usize) {
 /// `fuzz_mcap`: [`binlog::mcap::read_from`].
 pub(crate) fn check_mcap(data: &[u8]) {
     check_binlog(Format::Mcap, data);
+}
+
+/// `fuzz_db3`: [`binlog::db3::read_from`].
+pub(crate) fn check_db3(data: &[u8]) {
+    check_binlog(Format::Db3, data);
 }
 
 /// `fuzz_rosbag`: [`binlog::rosbag::read_from`].

@@ -20,7 +20,7 @@
 //! - `fuzz_config`: `[mode, limit]`, then for mode 0 the JSON text, for mode 1 bytes that
 //!   [`Reader`] turns into an [`ArrayConfig`] field by field (so the fuzzer reaches
 //!   validated configs and the simulation, which random JSON rarely does);
-//! - `fuzz_mcap`, `fuzz_rosbag`, `fuzz_ulog`: `[topic choice, limit, piece size]`, then the
+//! - `fuzz_mcap`, `fuzz_db3`, `fuzz_rosbag`, `fuzz_ulog`: `[topic choice, limit, piece size]`, then the
 //!   file (see `fuzz_binlog.rs`, which also states their invariants).
 //!
 //! Options are indices into small tables (taken modulo their length) so that a seed file is
@@ -41,18 +41,19 @@ pub(crate) const SIMULATE_MAX_VALUES: usize = 20_000;
 #[path = "fuzz_binlog.rs"]
 mod binlog;
 
-pub(crate) use binlog::{check_mcap, check_rosbag, check_ulog};
+pub(crate) use binlog::{check_db3, check_mcap, check_rosbag, check_ulog};
 
 /// A target's check: panics when an invariant breaks on these bytes.
 pub(crate) type Check = fn(&[u8]);
 
 /// Each target's name (its corpus folder) and check.
-pub(crate) const TARGETS: [(&str, Check); 7] = [
+pub(crate) const TARGETS: [(&str, Check); 8] = [
     ("fuzz_csv", check_csv),
     ("fuzz_npy", check_npy),
     ("fuzz_config", check_config),
     ("fuzz_allan", check_allan),
     ("fuzz_mcap", check_mcap),
+    ("fuzz_db3", check_db3),
     ("fuzz_rosbag", check_rosbag),
     ("fuzz_ulog", check_ulog),
 ];

@@ -24,7 +24,7 @@ macro_rules! fixture {
 type Fixture = (&'static str, &'static [u8], &'static str);
 
 /// ROS files with one IMU topic, as each writer made them.
-const ROS_ONE_TOPIC: [(Fixture, Format); 10] = [
+const ROS_ONE_TOPIC: [(Fixture, Format); 11] = [
     (fixture!("rosbags_ros1_none.bag"), Format::RosBag),
     (fixture!("rosbags_ros1_static.bag"), Format::RosBag),
     (fixture!("rosbags_ros1_bz2.bag"), Format::RosBag),
@@ -35,6 +35,7 @@ const ROS_ONE_TOPIC: [(Fixture, Format); 10] = [
     (fixture!("mcap_ros2_none.mcap"), Format::Mcap),
     (fixture!("rosbags_ros2_v8.db3"), Format::Db3),
     (fixture!("sqlite3_humble_deep.db3"), Format::Db3),
+    (fixture!("sqlite3_humble_small_zstd.db3"), Format::Db3),
 ];
 /// ROS files with the IMU topics /imu0 and /imu1.
 const ROS_TWO_TOPICS: [(Fixture, Format); 4] = [
@@ -403,7 +404,10 @@ pub fn check_all() -> Result<(), String> {
 /// reads where the page is not read (an index page, the last page of an overflow chain),
 /// else it is refused naming that page and its byte offset; both happen.
 fn db3_pages_are_located() -> Result<(), String> {
-    let f = &ROS_ONE_TOPIC[9].0;
+    let (f, _) = ROS_ONE_TOPIC
+        .iter()
+        .find(|(f, _)| f.0 == "sqlite3_humble_deep.db3")
+        .ok_or("no deep .db3")?;
     let whole = binlog::read(f.1, &opts(TopicChoice::Default)).map_err(|e| e.to_string())?;
     let (mut read, mut refused) = (0, 0);
     for k in 2..f.1.len() / 512 {
