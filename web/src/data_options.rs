@@ -23,7 +23,7 @@ pub struct DataOptions {
     pub units: String,
     /// RRW (°/h^1.5) for gyros whose RRW the log does not resolve.
     pub typed_rrw: Option<f64>,
-    /// ROS bags and MCAP: the IMU topics, comma-separated; ULog: the groups; empty (or
+    /// ROS bags, MCAP and `.db3`: the IMU topics, comma-separated; ULog: the groups; empty (or
     /// absent): the file's default.
     #[serde(default)]
     pub topics: String,

@@ -6,7 +6,7 @@ use wasm_bindgen::prelude::*;
 use crate::log_analysis::analyse_source;
 use crate::refusal::Refusal;
 
-/// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, ROS bag or ULog), then analyses it
+/// Reads a user's file's bytes (CSV, EuRoC, `.npy`, MCAP, `.db3`, ROS bag or ULog), then analyses it
 /// like a simulated run, with `options` as JSON (`DataOptions`: `name`, `rate_hz`,
 /// `drop_rows`, `sqrt_q_omega`, `columns`, `units`, `typed_rrw`, `topics`, `tau_min`, `tau_max`: the noise terms' fit range). The filter runs
 /// on a model identified from the record itself (each gyro's ARW and RRW from its Allan
