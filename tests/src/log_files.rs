@@ -427,6 +427,27 @@ fn db3_pages_are_located() -> Result<(), String> {
     if read == 0 || refused == 0 {
         return Err(format!("{}: {read} pages read, {refused} refused", f.0));
     }
+    // Text of the same length swapped in place in sqlite_schema and topics (record bodies
+    // hold a row's texts one after another).
+    let swapped = |from: &[u8], to: &[u8]| {
+        let mut b = f.1.to_vec();
+        let at = b.windows(from.len()).position(|w| w == from);
+        let at = at.ok_or(format!("{}: no {}", f.0, String::from_utf8_lossy(from)))?;
+        b[at..at + to.len()].copy_from_slice(to);
+        Ok::<_, String>(binlog::read(&b, &opts(TopicChoice::Default)))
+    };
+    match swapped(b"tablemessages", b"tablemassages")? {
+        Err(e @ BinLogError::Corrupt { .. })
+            if e.to_string()
+                == "rosbag2 .db3: sqlite_schema (page 1): no table 'messages'; a rosbag2 .db3 \
+                    has the tables topics and messages" => {}
+        other => return Err(format!("{}: no messages table: {other:?}", f.0)),
+    }
+    match swapped(b"sensor_msgs/msg/Imucdr", b"sensor_msgs/msg/Imuxyz")? {
+        Err(BinLogError::Encoding { topic, what, .. })
+            if topic == "/imu/data" && what.contains("serialized as 'xyz'") => {}
+        other => return Err(format!("{}: IMU topic in xyz: {other:?}", f.0)),
+    }
     Ok(())
 }
 
