@@ -19,20 +19,10 @@ function fit(canvas) {
   if (canvas.height !== h) canvas.height = h;
 }
 
-/** Captions that state what the chart shows: Figure 2's number of steps (the trace ends
- * where the gain converged) and Figure 11's −3 dB point or its absence. */
+/** The caption the core wrote for the chart (Figure 2's steps, Figure 11's −3 dB point). */
 function caption(canvas, spec) {
   const cap = canvas.closest('figure')?.querySelector('figcaption');
-  if (!cap) return;
-  if (spec.kind === 'covtrace') {
-    const steps = spec.p[0]?.values.length ?? 0;
-    cap.textContent = `Figure 2: diagonal of P(t) and the ω-row of K(t) over the first ${steps === 1 ? '1 step' : `${steps} steps`}`
-      + ` (${(steps * spec.dt_s).toPrecision(3)} s at T = ${spec.dt_s} s).`;
-  } else if (spec.kind === 'freqresp' && canvas.id === 'fig11') {
-    const bw = spec.curves[0]?.bandwidth_hz;
-    cap.textContent = 'Figure 11: response of ω̂ to a rate common to all gyros, '
-      + (typeof bw === 'number' ? `with its −3 dB point at ${bw.toPrecision(3)} Hz.` : 'which stays above −3 dB up to Nyquist: no −3 dB point to mark.');
-  }
+  if (cap && spec.caption && (spec.kind === 'covtrace' || canvas.id === 'fig11')) cap.textContent = spec.caption;
 }
 
 /** Draws `spec` (object or JSON text) on the canvas with id `id`. */

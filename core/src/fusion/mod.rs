@@ -189,6 +189,25 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 impl GainReport {
+    /// Figure 2's caption: how far its trace of P and K goes, at period `period_s` (s).
+    pub fn trace_caption(&self, period_s: f64) -> String {
+        let steps = self.trace.as_ref().map_or(0, |t| t.time_s.len());
+        format!(
+            "Figure 2: diagonal of P(t) and the ω-row of K(t) over the first {} ({} s at T = {period_s} s).",
+            crate::format::count(steps, "step", "steps"),
+            crate::format::sig(steps as f64 * period_s, 3)
+        )
+    }
+
+    /// Figure 11's caption: the −3 dB point of the response to a common rate, or its absence.
+    pub fn response_caption(bandwidth_hz: Option<f64>) -> String {
+        let tail = bandwidth_hz.map_or_else(
+            || "which stays above −3 dB up to Nyquist: no −3 dB point to mark.".to_string(),
+            |b| format!("with its −3 dB point at {} Hz.", crate::format::sig(b, 3)),
+        );
+        format!("Figure 11: response of ω̂ to a rate common to all gyros, {tail}")
+    }
+
     /// The iteration count in words: "1234", or that it did not converge within the cap.
     pub fn iterations_text(&self) -> String {
         self.iterations.map_or_else(

@@ -25,6 +25,9 @@ pub struct CovTraceChart {
     pub p: Vec<Series>,
     /// Gain entries (dimensionless), drawn in the right panel.
     pub k: Vec<Series>,
+    /// The figure's caption, for the page's figcaption (empty: the page keeps its own).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub caption: String,
 }
 
 /// Draws P (left) and K (right) against time.
@@ -146,6 +149,7 @@ mod tests {
             p_unit: "(°/s)²".into(),
             p: vec![trace("P(ω,ω)", 0, p_ww), trace("P(b₁,b₁)", 1, p_b1)],
             k: vec![trace("K(ω,1)", 0, k_w), trace("K(b₁,1)", 1, k_b)],
+            caption: String::new(),
         };
         let svg = render_ok(|a| draw_covtrace(a, &chart));
         write_preview("covtrace", &svg);
@@ -174,6 +178,7 @@ mod tests {
             p_unit: "(°/s)²".into(),
             p: Vec::new(),
             k: Vec::new(),
+            caption: String::new(),
         };
         let svg = render_ok(|a| draw_covtrace(a, &none));
         assert_eq!(

@@ -39,6 +39,9 @@ pub struct FreqRespChart {
     pub title: String,
     /// The responses, drawn in this order.
     pub curves: Vec<Response>,
+    /// The figure's caption, for the page's figcaption (empty: the page keeps its own).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub caption: String,
 }
 
 const REFERENCE_LOOK: LineLook = LineLook {
@@ -249,6 +252,7 @@ mod tests {
         FreqRespChart {
             title: title.into(),
             curves,
+            caption: String::new(),
         }
     }
 

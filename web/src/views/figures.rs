@@ -235,6 +235,7 @@ pub(super) fn gain(charts: &mut Charts, n: usize, t: f64, gain: &GainReport) -> 
                 p_unit: "(°/s)²".into(),
                 p,
                 k,
+                caption: gain.trace_caption(t),
             }),
         );
     }
@@ -264,6 +265,7 @@ pub(super) fn response(
                 phase_deg: Some(r.phase_rad.iter().map(|p| p.to_degrees()).collect()),
                 bandwidth_hz,
             }],
+            caption: GainReport::response_caption(bandwidth_hz),
         }),
     );
     Ok(())
