@@ -1,4 +1,5 @@
-// Binary robot logs dropped on the page: a ROS 2 bag in MCAP, a ROS 1 bag and a PX4 ULog are
+// Binary robot logs dropped on the page: a ROS 2 bag in MCAP and in sqlite3 (.db3), a ROS 1 bag
+// and a PX4 ULog are
 // read, their channels listed with the source's names, and the x gyro's Allan deviation on
 // the page (Figure 9's CSV export) is `gyroarray allan FILE --json`'s, number for number; a
 // bag with several IMU topics lists them to tick; a cut MCAP gives its exact error and the
@@ -179,4 +180,16 @@ test('a cut MCAP gives the CLI\'s exact error and the page keeps what it had loa
   assert.equal(await inkedPixels(page, '#fig9'), pixels);
   assert.deepEqual(problems, []);
   await page.close();
+});
+
+test('a ROS 2 bag in sqlite3 (.db3, written by rosbags) is read in the page as in the CLI: its channels named after the topic, its x gyro\'s Allan deviation the CLI\'s', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  const file = fixture('rosbags_ros2_v8.db3');
+  assert.match(await upload(page, file), /Read 3 channels/);
+  const labels = await channelLabels(page);
+  assert.ok(labels.some((l) => /^1 \/imu\/data:x \(rad\/s, format; analysed\)/.test(l)), labels.join(' | '));
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /ROS 2 bag \(sqlite3 \.db3\)/);
+  await sameAllan(page, file, '/imu/data:x');
+  assert.deepEqual(problems, []);
 });
