@@ -188,6 +188,21 @@ pub fn value_se(value: f64, std_err: f64, digits: i32) -> String {
     }
 }
 
+/// A duration in milliseconds as people read it: "850 ms" below a second, else "1.2 s".
+///
+/// ```
+/// use gyroarray::format::duration;
+/// assert_eq!(duration(849.6), "850 ms");
+/// assert_eq!(duration(1234.0), "1.2 s");
+/// ```
+pub fn duration(ms: f64) -> String {
+    if ms < 999.5 {
+        format!("{ms:.0} ms")
+    } else {
+        format!("{:.1} s", ms / 1000.0)
+    }
+}
+
 /// `x` rounded to a multiple of 10^`place`.
 fn round_at(x: f64, place: i32) -> f64 {
     let unit = 10f64.powi(place);

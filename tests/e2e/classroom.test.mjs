@@ -29,10 +29,10 @@ test('the first screen has the start panel with three ways in and a chart drawn 
   await page.setViewportSize({ width: 1280, height: 800 });
   // The paper's results: a run time once the default run is done, and one click runs Table 1.
   await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
-  assert.match(await page.textContent('#start-paper-time'), /^About \d+ s here: four runs like the \d+\.\d s one below\.$/);
+  assert.match(await page.textContent('#start-paper-time'), /^About [\d.]+ m?s here: four runs like the [\d.]+ m?s one below\.$/);
   await shots(page, null, 'start');
   await page.click('#start-paper');
-  await page.waitForFunction(() => /computed in \d+ ms/.test(document.querySelector('#paper-status').textContent), null, { timeout: 120000 });
+  await page.waitForFunction(() => /computed in [\d.]+ m?s/.test(document.querySelector('#paper-status').textContent), null, { timeout: 120000 });
   assert.ok(await page.$$eval('table[data-result="table1"] tbody tr', (r) => r.length) >= 20);
   // The other two ways lead to the sliders and to the file chooser.
   assert.equal(await page.getAttribute('#start-whatif', 'href'), '#whatif');

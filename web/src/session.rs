@@ -194,6 +194,19 @@ struct Limits {
     rho_lower: Option<f64>,
 }
 
+/// `x` with `digits` significant digits, thousands separated, as the core formats numbers
+/// (`format::number`): the page's status lines.
+#[wasm_bindgen(js_name = formatNumber)]
+pub fn format_number(x: f64, digits: i32) -> String {
+    gyroarray::format::number(x, digits)
+}
+
+/// A duration in ms as the core words it (`format::duration`): "850 ms", "1.2 s".
+#[wasm_bindgen(js_name = formatDuration)]
+pub fn format_duration(ms: f64) -> String {
+    gyroarray::format::duration(ms)
+}
+
 /// The limits and defaults the page's fields show, from the core: JSON of [`Limits`].
 #[wasm_bindgen]
 pub fn limits(gyros: Option<f64>) -> String {

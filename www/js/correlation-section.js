@@ -1,5 +1,5 @@
 // Section 6: the Monte Carlo of both correlation estimators over many seeds.
-import { limits as coreLimits } from '../pkg/gyroarray_web.js';
+import { formatDuration, limits as coreLimits } from '../pkg/gyroarray_web.js';
 import { currentConfig } from './sim-section.js';
 import { run } from './compute.js';
 import { table } from './render.js';
@@ -29,7 +29,7 @@ export function setup() {
     try {
       table('monte-carlo', await run({ kind: 'montecarlo', config, runs }));
       computed(['monte-carlo'], config);
-      status.textContent = `Done in ${((performance.now() - t0) / 1000).toFixed(1)} s.`;
+      status.textContent = `Done in ${formatDuration(performance.now() - t0)}.`;
     } catch (e) {
       status.textContent = e.cancelled ? 'Cancelled.' : 'Monte Carlo failed: ' + e.message;
     }

@@ -1,6 +1,6 @@
 // Section 2: a user's own file, analysed by the same sections as a simulation. The file is
 // read here and handed to the worker; nothing is sent anywhere.
-import { limits } from '../pkg/gyroarray_web.js';
+import { formatDuration, formatNumber, limits } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
 import { table } from './render.js';
 import { showAnalysis } from './sim-section.js';
@@ -111,7 +111,7 @@ async function analyse(form, status) {
     showResolution(r.view);
     showChannels(form, r.read, r.channels, r.rates);
     const rec = r.view.analysis.record;
-    status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? 'channel' : 'channels'} × ${rec.samples.toLocaleString('en')} samples and analysed them in ${(performance.now() - t0).toFixed(0)} ms.`;
+    status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? 'channel' : 'channels'} × ${formatNumber(rec.samples, 4)} samples and analysed them in ${formatDuration(performance.now() - t0)}.`;
   } catch (e) {
     if (e.cancelled) return; // superseded by a newer job, which reports for itself
     bar.hidden = true;
@@ -157,7 +157,7 @@ function showTopics(form, list) {
     const tick = document.createElement('input');
     tick.type = 'checkbox';
     tick.value = t.name;
-    const count = t.messages === null ? '' : ` (${t.messages.toLocaleString('en')} messages)`;
+    const count = t.messages === null ? '' : ` (${formatNumber(t.messages, 4)} messages)`;
     label.append(tick, ` ${t.name}${count}`);
     box.append(label);
   }

@@ -1,7 +1,7 @@
 // Section 8: one click per result of the paper, computed in the worker, shown beside the
 // paper's numbers; Figures 2, 4 and 11 are drawn in their own sections. The results, their
 // labels and Figure 4's settings come from the core.
-import { reproductions } from '../pkg/gyroarray_web.js';
+import { formatDuration, reproductions } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
 import { draw, table } from './render.js';
 import { showFigure4 } from './theory-section.js';
@@ -35,7 +35,7 @@ export function setup() {
           drawnByPreset(id, `Drawn by section 8's “${label}” button for the paper's settings (${r.table?.caption ?? 'see section 8'}), not section 1's; the gain table of this section is for section 1's settings. Changing section 1 or re-running draws section 1's again.`);
         }
         table(name, r.table);
-        status.textContent = `${label}, computed in ${(performance.now() - t0).toFixed(0)} ms.`;
+        status.textContent = `${label}, computed in ${formatDuration(performance.now() - t0)}.`;
       } catch (e) {
         if (e.cancelled) return;
         status.classList.add('error');

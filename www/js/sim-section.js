@@ -1,6 +1,6 @@
 // Section 1 (the model form) drives every analysis section: a run simulates, fuses and
 // analyses in the worker, then each figure and table is drawn here.
-import { checkConfig, matchingPreset, presetConfig, presets } from '../pkg/gyroarray_web.js';
+import { checkConfig, formatDuration, formatNumber, matchingPreset, presetConfig, presets } from '../pkg/gyroarray_web.js';
 import { clearErrors, formToParams, paramsToForm, readConfig, showError, showInputFields, strayParamsConfig, writeForm } from './state.js';
 import { cancel, onBusy, run } from './compute.js';
 import { download, draw, table } from './render.js';
@@ -90,7 +90,7 @@ export async function runForm() {
     history.replaceState(null, '', '?' + withPageParams(formToParams(form)).toString() + location.hash);
     const s = a.analysis.record;
     const ms = performance.now() - t0;
-    say(`Simulated ${s.gyros} ${s.gyros === 1 ? 'gyro' : 'gyros'} × ${s.samples.toLocaleString('en')} samples at ${s.sample_rate_hz} Hz and analysed them in ${ms.toFixed(0)} ms.`);
+    say(`Simulated ${s.gyros} ${s.gyros === 1 ? 'gyro' : 'gyros'} × ${formatNumber(s.samples, 4)} samples at ${s.sample_rate_hz} Hz and analysed them in ${formatDuration(ms)}.`);
     for (const f of runListeners) f(json, a, ms);
   } catch (e) {
     if (!e.cancelled) say('Run failed: ' + e.message, true);
@@ -163,7 +163,7 @@ export function setup() {
       const { text, sha256 } = await run({ kind: 'csv', config: lastConfig });
       document.getElementById('csv-sha256').textContent = sha256;
       download('gyroarray-run.csv', text, 'text/csv');
-      say(`CSV written (${(text.length / 1e6).toFixed(1)} MB).`);
+      say(`CSV written (${formatNumber(text.length / 1e6, 3)} MB).`);
     } catch (e) {
       if (!e.cancelled) say('CSV export failed: ' + e.message, true);
     }

@@ -2,7 +2,7 @@
 // section 1's fields; each step redraws the theory's RF curve, Figure 11 and the headline
 // numbers from the core's closed forms on the main thread (no simulation, no worker), once
 // per animation frame however fast the slider moves.
-import { limits, whatIf } from '../pkg/gyroarray_web.js';
+import { formatDuration, limits, whatIf } from '../pkg/gyroarray_web.js';
 import { draw } from './render.js';
 import { readConfig } from './state.js';
 import { onRun } from './sim-section.js';
@@ -144,7 +144,7 @@ function setupStart() {
   onRun((json, analysis, ms) => {
     if (estimated || typeof ms !== 'number') return;
     estimated = true;
-    time.textContent = `About ${Math.max(1, Math.round((4 * ms) / 1000))} s here: four runs like the ${(ms / 1000).toFixed(1)} s one below.`;
+    time.textContent = `About ${formatDuration(4 * ms)} here: four runs like the ${formatDuration(ms)} one below.`;
   });
 }
 
