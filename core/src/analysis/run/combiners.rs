@@ -1,0 +1,186 @@
+//! The run's combined outputs: the mean, the optimal combination and the Kalman filter over
+//! the record, the white-noise covariance they fall back on without a model, and why a filter
+//! is not shown when it cannot be designed.
+
+use super::*;
+
+/// The white-noise (ARW) covariance R of the channels, (°/√s)², when there is no model: the
+/// Allan covariance's estimate where it succeeded and is positive definite, else each
+/// channel's identified ARW² on the diagonal (the gyros' white noise taken as independent,
+/// which `assumed` then says). `None` when a channel's ARW is not resolved.
+pub(super) fn white_covariance(
+    channels: &[ChannelAnalysis],
+    allan: Option<Result<&Estimate, &CorrelationError>>,
+    assumed: &mut Vec<String>,
+) -> Option<DMatrix<f64>> {
+    let n = channels.len();
+    if let Some(Ok(est)) = allan {
+        if let Some(r) = &est.arw_covariance {
+            let m = DMatrix::from_fn(n, n, |i, j| r[i][j]);
+            if m.clone().cholesky().is_some() {
+                return Some(m);
+            }
+        }
+    }
+    let arw: Vec<f64> = channels
+        .iter()
+        .map(|c| {
+            c.output
+                .arw_deg_rt_h
+                .map(|v| units::arw_to_internal(v.value))
+        })
+        .collect::<Option<_>>()?;
+    assumed.push(
+        "the gyros' white noise is taken as independent (its covariance could not be estimated)"
+            .into(),
+    );
+    Some(DMatrix::from_fn(n, n, |i, j| {
+        if i == j {
+            arw[i] * arw[i]
+        } else {
+            0.0
+        }
+    }))
+}
+
+/// Why the Kalman virtual gyro of `model` is not shown when its filter refused the model
+/// (`e`), in words for a reader: a DC gain below 1/√2 with the √q_ω that would lift it above.
+pub(super) fn why_no_filter(e: &FusionError, model: &ArrayModel) -> String {
+    let head = "The Kalman virtual gyro is not available";
+    let FusionError::Freq(FreqError::DcGainBelowHalfPower { dc_gain }) = e else {
+        return format!("{head}: its filter cannot be designed for this model ({e}).");
+    };
+    // G(1) = q_ω/(q_ω + D_vg) (docs/model.md §4) reaches 1/√2 at q_ω = D_vg/(√2 − 1).
+    let lift = theory::reduction_factors(&model.rrw_covariance())
+        .map(|rf| {
+            let q = rf.d_vg / (core::f64::consts::SQRT_2 - 1.0);
+            format!(
+                "; a √q_ω above {} °/h/√s gives it a −3 dB bandwidth",
+                crate::format::sig(units::q_omega_from_internal(q), 3)
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "{head}: with this model the filter passes only {} % of a constant rate (DC gain {}, below the −3 dB level 1/√2 ≈ 0.707), so it has no bandwidth and its output would not follow the rate. The rate model's noise √q_ω = {} °/h/√s is too small for the drift of the model's gyros{lift}. The mean and the optimal combination do not depend on it and are shown.",
+        crate::format::sig(100.0 * dc_gain, 2),
+        crate::format::sig(*dc_gain, 2),
+        crate::format::sig(units::q_omega_from_internal(model.q_omega()), 3),
+    )
+}
+
+/// The combiners over `record`: with a model, the mean, the optimal combination (Q_b) and,
+/// when its filter could be designed (`gain`), the Kalman filter; without one, the mean and
+/// the optimal combination on the white-noise covariance `white`, if known.
+pub(super) fn combined(
+    record: &Record,
+    model: Option<(&ArrayModel, Option<&GainReport>)>,
+    white: Option<&DMatrix<f64>>,
+    estimated: Option<&EstimatedModel>,
+    single: &SingleGyro,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<Combiners, AnalysisError> {
+    let rate = record.sample_rate_hz();
+    let n = record.gyros();
+    let analyse_output = |method: FusionMethod, label: &str, series: Vec<f64>| {
+        let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
+        let analysis = analyse_channel(label, y, plan, range)?;
+        let ratio = |s: &Option<Value>, o: &Option<Value>| match (s, o) {
+            (Some(s), Some(v)) if v.value > 0.0 => Some(s.ratio(v)),
+            _ => None,
+        };
+        Ok::<_, AnalysisError>(CombinedAnalysis {
+            method,
+            combiner: method.combiner(),
+            rf_measured: ratio(&single.rrw_deg_h_rt_h, &analysis.output.rrw_deg_h_rt_h),
+            arw_rf_measured: ratio(&single.arw_deg_rt_h, &analysis.output.arw_deg_rt_h),
+            analysis,
+            rf_theory: None,
+            arw_rf_theory: None,
+            rf_theory_std_err: None,
+            arw_rf_theory_std_err: None,
+            worse_than_mean: Vec::new(),
+            series,
+        })
+    };
+    let mean_weights = DVector::from_element(n, 1.0 / n as f64);
+    match model {
+        Some((model, gain)) => {
+            let run = |method: FusionMethod, label: &str| {
+                analyse_output(
+                    method,
+                    label,
+                    fusion::fuse(model, method.combiner(), record)?,
+                )
+            };
+            let (qb, r) = (model.rrw_covariance(), model.arw_covariance());
+            let c = theory::optimal_weights(&qb)?;
+            let g = theory::kalman_dc_weights(&qb, model.q_omega())?;
+            let q_omega = model.q_omega();
+            let with = |mut a: CombinedAnalysis, rrw: f64, w: &DVector<f64>| {
+                a.rf_theory = Some(rrw);
+                a.arw_rf_theory = Some(arw_rf(&r, w));
+                if let Some(e) = estimated {
+                    a.rf_theory_std_err = e.std_err(|m| theory_rfs(a.method, m, q_omega).0);
+                    a.arw_rf_theory_std_err = e.std_err(|m| theory_rfs(a.method, m, q_omega).1);
+                }
+                a
+            };
+            let rf = theory::reduction_factors(&qb)?.rf_vs_mean;
+            let kalman = match gain {
+                Some(gain) => Some(with(
+                    run(FusionMethod::Kalman, "virtual gyro (Kalman)")?,
+                    gain.rf,
+                    &g,
+                )),
+                None => None,
+            };
+            Ok(Combiners {
+                kalman,
+                kalman_not_available: None,
+                olc: Some(with(
+                    run(FusionMethod::Optimal, "optimal combination")?,
+                    rf,
+                    &c,
+                )),
+                olc_basis: OlcBasis::RrwCovariance,
+                mean: with(
+                    run(FusionMethod::Mean, "mean of gyros")?,
+                    theory::mean_reduction_factor(&qb),
+                    &mean_weights,
+                ),
+            })
+        }
+        None => {
+            let weighted = |w: &DVector<f64>| {
+                combine::weighted_sum(w.as_slice(), record).map_err(FusionError::from)
+            };
+            let mut mean = analyse_output(
+                FusionMethod::Mean,
+                "mean of gyros",
+                weighted(&mean_weights)?,
+            )?;
+            let olc = match white {
+                Some(r) => {
+                    mean.arw_rf_theory = Some(arw_rf(r, &mean_weights));
+                    let c = theory::optimal_weights(r)?;
+                    let mut o = analyse_output(
+                        FusionMethod::Optimal,
+                        "optimal combination (white noise)",
+                        weighted(&c)?,
+                    )?;
+                    o.arw_rf_theory = Some(arw_rf(r, &c));
+                    Some(o)
+                }
+                None => None,
+            };
+            Ok(Combiners {
+                mean,
+                olc,
+                olc_basis: OlcBasis::WhiteNoiseCovariance,
+                kalman: None,
+                kalman_not_available: None,
+            })
+        }
+    }
+}
