@@ -372,7 +372,7 @@ pub fn analyse_in(
         notes.extend(assumed.iter().map(|a| format!("Filter model: {a}.")));
     }
     notes.extend(fusion_notes);
-    notes.extend(gap_note(record, combined.is_some()));
+    notes.extend(gap_note(record, combined.as_ref()));
     Ok(RunAnalysis {
         record: RecordFacts {
             names: record.names().to_vec(),
@@ -397,7 +397,7 @@ pub fn analyse_in(
 }
 
 /// What the gaps of `record` changed, if it has any.
-fn gap_note(record: &Record, combined: bool) -> Option<String> {
+fn gap_note(record: &Record, combined: Option<&Combiners>) -> Option<String> {
     let gaps = record.gaps();
     if gaps.is_empty() {
         return None;
@@ -410,9 +410,12 @@ fn gap_note(record: &Record, combined: bool) -> Option<String> {
         crate::format::count(gaps.len(), "gap", "gaps"),
         crate::format::count(missing, "sample", "samples"),
     );
-    if combined {
+    if let Some(c) = combined {
         note.push_str("; ");
-        note.push_str(combine::ACROSS_GAPS);
+        note.push_str(match c.kalman {
+            Some(_) => combine::ACROSS_GAPS,
+            None => combine::ACROSS_GAPS_LINEAR,
+        });
     }
     note.push('.');
     Some(note)

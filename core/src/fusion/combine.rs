@@ -24,6 +24,10 @@ use serde::{Deserialize, Serialize};
 /// What the combiners do at a gap, in words (for a run's notes).
 pub const ACROSS_GAPS: &str = "the Kalman filter started again from x̂₀ = 0 and P₀ = 0 at each gap-free stretch (its state is not carried over a gap), and the mean and the optimal combination, which have no memory, combined each sample as it is";
 
+/// [`ACROSS_GAPS`] for a run without a Kalman filter: the linear combiners' part alone.
+pub const ACROSS_GAPS_LINEAR: &str =
+    "the mean and the optimal combination, which have no memory, combined each sample as it is";
+
 /// How to combine the channels.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]

@@ -73,6 +73,15 @@ fn a_record_with_gaps_is_analysed_stretch_by_stretch() {
         .unwrap_or_else(|| panic!("{:?}", run.notes));
     assert!(note.contains("600 samples missing"), "{note}");
     assert!(note.contains(fusion::combine::ACROSS_GAPS), "{note}");
+    // A run whose filter is not shown says nothing of a Kalman filter restarting.
+    let mut no_kalman = run.combined.clone().unwrap();
+    no_kalman.kalman = None;
+    let linear = gap_note(&rec, Some(&no_kalman)).unwrap();
+    assert!(
+        linear.ends_with(&format!("; {}.", fusion::combine::ACROSS_GAPS_LINEAR))
+            && !linear.contains("Kalman"),
+        "{linear}"
+    );
     // Without gaps there is no such note.
     let plain = analyse(&full, ModelChoice::Simulated(&model)).unwrap();
     assert!(
