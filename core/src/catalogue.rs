@@ -27,11 +27,11 @@ pub trait Catalogue: Copy + Eq + 'static {
 #[error("'{given}' is not a {kind}; choose one of {}", .allowed.join(", "))]
 pub struct UnknownName {
     /// What was looked for ([`Catalogue::KIND`]).
-    pub kind: &'static str,
+    pub(crate) kind: &'static str,
     /// The name given.
-    pub given: String,
+    pub(crate) given: String,
     /// The names allowed.
-    pub allowed: Vec<&'static str>,
+    pub(crate) allowed: Vec<&'static str>,
 }
 
 /// The entry of `T` named `name`.

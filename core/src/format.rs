@@ -210,10 +210,10 @@ fn round_at(x: f64, place: i32) -> f64 {
 }
 
 /// Line width of the prose around the tables.
-pub const WIDTH: usize = 100;
+pub(crate) const WIDTH: usize = 100;
 
 /// `text` word-wrapped at [`WIDTH`] characters, each line ending in a newline.
-pub fn wrap(text: &str) -> String {
+pub(crate) fn wrap(text: &str) -> String {
     let mut out = String::new();
     let mut line = String::new();
     for word in text.split_whitespace() {

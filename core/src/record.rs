@@ -29,10 +29,10 @@ use sum::sum_and_bounded;
 
 /// Largest |rate| accepted, °/s: squared differences of larger values overflow f64. No gyro
 /// comes near it.
-pub const MAX_ABS_RATE: f64 = 1e100;
+pub(crate) const MAX_ABS_RATE: f64 = 1e100;
 
 /// Least samples per channel of a record.
-pub const MIN_SAMPLES: usize = 2;
+pub(crate) const MIN_SAMPLES: usize = 2;
 
 /// Why a record or a series could not be built.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -231,7 +231,7 @@ impl Record {
     }
 
     /// The record with its first sample at `t0_s` (s).
-    pub fn starting_at(mut self, t0_s: f64) -> Record {
+    pub(crate) fn starting_at(mut self, t0_s: f64) -> Record {
         self.t0_s = t0_s;
         self
     }
@@ -321,7 +321,7 @@ impl Record {
     }
 
     /// Every channel with its name, given up (e.g. to estimators that reuse the memory).
-    pub fn into_series(self) -> impl Iterator<Item = (String, OwnedSeries)> {
+    pub(crate) fn into_series(self) -> impl Iterator<Item = (String, OwnedSeries)> {
         let rate_hz = self.sample_rate_hz;
         let gaps = self.gaps;
         self.names

@@ -22,11 +22,11 @@
 //! `quantization_deg_s` are already in internal units.
 
 /// Seconds in one hour.
-pub const SECONDS_PER_HOUR: f64 = 3600.0;
+pub(crate) const SECONDS_PER_HOUR: f64 = 3600.0;
 /// √(seconds per hour): the factor between °/√h and °/√s.
-pub const SQRT_SECONDS_PER_HOUR: f64 = 60.0;
+pub(crate) const SQRT_SECONDS_PER_HOUR: f64 = 60.0;
 /// (seconds per hour)^1.5: the factor between °/h^1.5 and °/s/√s.
-pub const SECONDS_PER_HOUR_POW_1_5: f64 = 216_000.0;
+pub(crate) const SECONDS_PER_HOUR_POW_1_5: f64 = 216_000.0;
 
 /// Angle random walk: °/√h → °/√s.
 ///
@@ -52,7 +52,7 @@ pub fn rrw_to_internal(rrw_deg_h_rt_h: f64) -> f64 {
 }
 
 /// Rate random walk: °/s/√s → °/h^1.5.
-pub fn rrw_from_internal(rrw_deg_s_rt_s: f64) -> f64 {
+pub(crate) fn rrw_from_internal(rrw_deg_s_rt_s: f64) -> f64 {
     rrw_deg_s_rt_s * SECONDS_PER_HOUR_POW_1_5
 }
 
@@ -88,13 +88,15 @@ pub fn rate_ramp_from_internal(ramp_deg_s2: f64) -> f64 {
 
 /// Noise density (square root of the one-sided PSD, °/s/√Hz) of white rate noise
 /// with angle random walk `arw_deg_rt_s` (°/√s): ND = √2 · N.
-pub fn noise_density_from_arw(arw_deg_rt_s: f64) -> f64 {
+#[cfg(test)]
+pub(crate) fn noise_density_from_arw(arw_deg_rt_s: f64) -> f64 {
     core::f64::consts::SQRT_2 * arw_deg_rt_s
 }
 
 /// Angle random walk (°/√s) of white rate noise with one-sided noise density
 /// `nd_deg_s_rt_hz` (°/s/√Hz): N = ND / √2.
-pub fn arw_from_noise_density(nd_deg_s_rt_hz: f64) -> f64 {
+#[cfg(test)]
+pub(crate) fn arw_from_noise_density(nd_deg_s_rt_hz: f64) -> f64 {
     nd_deg_s_rt_hz / core::f64::consts::SQRT_2
 }
 
@@ -110,17 +112,18 @@ pub fn q_omega_to_internal(sqrt_q_omega_deg_h_rt_s: f64) -> f64 {
 }
 
 /// Rate-model noise: q_ω in (°/s)²/s → √q_ω in °/h/√s.
-pub fn q_omega_from_internal(q_omega_deg2_s3: f64) -> f64 {
+pub(crate) fn q_omega_from_internal(q_omega_deg2_s3: f64) -> f64 {
     libm::sqrt(q_omega_deg2_s3) * SECONDS_PER_HOUR
 }
 
 /// Hours → seconds.
-pub fn hours_to_seconds(hours: f64) -> f64 {
+#[cfg(test)]
+pub(crate) fn hours_to_seconds(hours: f64) -> f64 {
     hours * SECONDS_PER_HOUR
 }
 
 /// Degrees → radians (for exports in SI units, e.g. Kalibr's `imu.yaml`).
-pub fn deg_to_rad(deg: f64) -> f64 {
+pub(crate) fn deg_to_rad(deg: f64) -> f64 {
     deg * (core::f64::consts::PI / 180.0)
 }
 
@@ -135,7 +138,7 @@ pub fn mdeg_s_to_deg_s(rate_mdeg_s: f64) -> f64 {
 }
 
 /// Standard gravity, m/s² (an accelerometer's g into m/s²).
-pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
+pub(crate) const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 
 #[cfg(test)]
 mod tests {

@@ -61,7 +61,7 @@ mod tests;
 
 pub use covariance::{allan_covariance, allan_covariance_matrix, AllanCovCurve};
 pub use edf::{edf_overlapping, NoiseType};
-pub use error::AllanError;
+pub(crate) use error::AllanError;
 pub(crate) use greenhall::{edf as greenhall_edf, Stride};
 pub use grid::{TauGrid, MAX_PER_DECADE};
 pub use noise::{EdfNoise, NoiseBasis, PowerLawModel};
@@ -75,7 +75,7 @@ use serde::{Deserialize, Serialize};
 
 /// Probability content of ±1 standard deviation of a normal distribution, erf(1/√2):
 /// the default confidence level (68.3 %).
-pub const ONE_SIGMA_CONFIDENCE: f64 = 0.682_689_492_137_086;
+pub(crate) const ONE_SIGMA_CONFIDENCE: f64 = 0.682_689_492_137_086;
 
 /// An Allan deviation curve with confidence intervals. All vectors have one entry per τ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -103,12 +103,12 @@ pub struct AllanCurve {
 
 /// Options of [`oadev_with`] and [`adev_with`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct AllanOptions {
+pub(crate) struct AllanOptions {
     /// Two-sided confidence level of `lo`..`hi`, strictly between 0 and 1.
-    pub confidence: f64,
+    pub(crate) confidence: f64,
     /// The noise type each τ's EDF assumes: identified from the data at each τ (the
     /// default), fixed, or from a model.
-    pub noise: EdfNoise,
+    pub(crate) noise: EdfNoise,
 }
 
 impl Default for AllanOptions {
@@ -169,7 +169,7 @@ pub fn oadev(y: Series<'_>, grid: &TauGrid) -> Result<AllanCurve, AllanError> {
 /// on `grid`, or `None` where it refuses such a record (fewer than 3 samples, a bad τ₀ or
 /// grid; [`oadev`] says why). Lets a caller prepare for the curves before it has them
 /// ([`crate::analysis::identify::FitPlan::for_record`]).
-pub fn oadev_cluster_sizes(len: usize, tau0_s: f64, grid: &TauGrid) -> Option<Vec<usize>> {
+pub(crate) fn oadev_cluster_sizes(len: usize, tau0_s: f64, grid: &TauGrid) -> Option<Vec<usize>> {
     if len < 3 || !(tau0_s.is_finite() && tau0_s > 0.0) {
         return None;
     }
@@ -179,7 +179,7 @@ pub fn oadev_cluster_sizes(len: usize, tau0_s: f64, grid: &TauGrid) -> Option<Ve
 
 /// The cluster sizes [`oadev`] evaluates for `y` (its length, period and gaps) on `grid`, or
 /// `None` where it refuses `y`.
-pub fn oadev_cluster_sizes_of(y: Series<'_>, grid: &TauGrid) -> Option<Vec<usize>> {
+pub(crate) fn oadev_cluster_sizes_of(y: Series<'_>, grid: &TauGrid) -> Option<Vec<usize>> {
     prepare(Estimator::Overlapping, &y, grid, &AllanOptions::default())
         .ok()
         .map(|(ms, _)| ms)
@@ -190,7 +190,7 @@ pub fn oadev_cluster_sizes_of(y: Series<'_>, grid: &TauGrid) -> Option<Vec<usize
 ///
 /// # Errors
 /// As [`oadev`], plus a confidence level outside (0, 1).
-pub fn oadev_with(
+pub(crate) fn oadev_with(
     y: Series<'_>,
     grid: &TauGrid,
     options: &AllanOptions,
@@ -205,7 +205,8 @@ pub fn oadev_with(
 ///
 /// # Errors
 /// As [`oadev_with`].
-pub fn oadev_owned(
+#[cfg(test)]
+pub(crate) fn oadev_owned(
     y: OwnedSeries,
     grid: &TauGrid,
     options: &AllanOptions,
@@ -217,7 +218,8 @@ pub fn oadev_owned(
 ///
 /// # Errors
 /// As [`adev_with`].
-pub fn adev_owned(
+#[cfg(test)]
+pub(crate) fn adev_owned(
     y: OwnedSeries,
     grid: &TauGrid,
     options: &AllanOptions,
@@ -241,7 +243,7 @@ pub fn adev(y: Series<'_>, grid: &TauGrid) -> Result<AllanCurve, AllanError> {
 ///
 /// # Errors
 /// As [`oadev_with`].
-pub fn adev_with(
+pub(crate) fn adev_with(
     y: Series<'_>,
     grid: &TauGrid,
     options: &AllanOptions,
@@ -298,7 +300,7 @@ pub fn oadev_edf(y: Series<'_>, m: usize, noise: NoiseType) -> f64 {
 /// # Errors
 /// A record [`oadev`] would refuse (fewer than [`MIN_SAMPLES`] samples, a bad τ₀ or grid),
 /// or a model with no term (every coefficient zero).
-pub fn model_curve(
+pub(crate) fn model_curve(
     model: &PowerLawModel,
     len: usize,
     tau0_s: f64,
@@ -348,7 +350,7 @@ pub fn model_curve(
 }
 
 /// Least rate samples the estimators need.
-pub const MIN_SAMPLES: usize = 3;
+pub(crate) const MIN_SAMPLES: usize = 3;
 
 /// Checks that `y` has at least [`MIN_SAMPLES`] samples.
 pub(crate) fn check_len(y: &Series<'_>) -> Result<(), AllanError> {

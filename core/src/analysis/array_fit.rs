@@ -2,18 +2,19 @@
 //! each gyro's ARW and RRW from its Allan curve ([`crate::analysis::summary`]), and the RRW correlation
 //! from the Allan covariance ([`crate::analysis::correlation::allan_method`]).
 
-use crate::analysis::allan::TauGrid;
-use crate::analysis::correlation::{self, CorrelationError, Estimate};
-use crate::analysis::identify::{FitPlan, NoiseTerms, Term};
-use crate::analysis::summary::{summarize, SummaryError};
+use crate::analysis::correlation::{CorrelationError, Estimate};
+use crate::analysis::identify::{NoiseTerms, Term};
+#[cfg(test)]
+use crate::analysis::summary::SummaryError;
 use crate::model::config::{ArrayConfig, Correlation, FilterConfig, PerGyro};
 use crate::model::{ArrayModel, ModelError};
 use crate::record::Record;
 
 /// Why no fusion model could be identified.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum FitError {
+pub(crate) enum FitError {
     /// A channel's Allan analysis failed.
+    #[cfg(test)]
     #[error("{channel}: {error}")]
     Summary {
         /// Channel name.
@@ -40,38 +41,6 @@ pub enum FitError {
     Model(ModelError),
 }
 
-/// The config identified from `record`, with `sqrt_q_omega_deg_h_rt_s` for the filter. One
-/// channel gets no correlation; several get the Allan-covariance estimate.
-pub fn identified_config(
-    record: &Record,
-    sqrt_q_omega_deg_h_rt_s: f64,
-) -> Result<ArrayConfig, FitError> {
-    let mut summaries = Vec::with_capacity(record.gyros());
-    let plan = FitPlan::for_record(record.len(), record.period_s(), &TauGrid::Octave);
-    for (name, y) in record.series() {
-        let s = summarize(y, &TauGrid::Octave, &plan).map_err(|error| FitError::Summary {
-            channel: name.to_string(),
-            error,
-        })?;
-        // A term left unresolved fails here, before the correlation is estimated.
-        terms_of(name, &s.best)?;
-        summaries.push(s);
-    }
-    let correlation = (record.gyros() > 1).then(|| correlation::allan_method(record));
-    let terms: Vec<(&str, &NoiseTerms)> = record
-        .names()
-        .iter()
-        .zip(&summaries)
-        .map(|(n, s)| (n.as_str(), &s.best))
-        .collect();
-    config_from_terms(
-        record,
-        &terms,
-        correlation.as_ref().map(Result::as_ref),
-        sqrt_q_omega_deg_h_rt_s,
-    )
-}
-
 /// The term a typed RRW stands in for (a pattern below).
 const RRW: Term = Term::RateRandomWalk;
 
@@ -87,18 +56,6 @@ fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
     Ok((value(Term::AngleRandomWalk)?, value(Term::RateRandomWalk)?))
 }
 
-/// The config of a record whose channels were identified as `terms` (name and noise terms,
-/// one per channel, in order), with the Allan-covariance `correlation` estimate (`None` for
-/// one channel). A channel's missing ARW or RRW is reported before a failed correlation.
-pub fn config_from_terms(
-    record: &Record,
-    terms: &[(&str, &NoiseTerms)],
-    correlation: Option<Result<&Estimate, &CorrelationError>>,
-    sqrt_q_omega_deg_h_rt_s: f64,
-) -> Result<ArrayConfig, FitError> {
-    completed_config(record, terms, correlation, sqrt_q_omega_deg_h_rt_s, None).map(|(c, _)| c)
-}
-
 /// [`config_from_terms`] where a channel whose RRW is not resolved takes `typed_rrw`
 /// (°/h^1.5, the user's or a datasheet's), and, when the correlation could then not be
 /// estimated, the RRW correlation is taken as 0. Returns the config and what was assumed, in
@@ -108,7 +65,7 @@ pub fn config_from_terms(
 /// # Errors
 /// An unresolved ARW; an unresolved RRW without `typed_rrw`; a failed correlation estimate
 /// when no RRW was typed.
-pub fn completed_config(
+pub(crate) fn completed_config(
     record: &Record,
     terms: &[(&str, &NoiseTerms)],
     correlation: Option<Result<&Estimate, &CorrelationError>>,
@@ -178,20 +135,11 @@ pub fn completed_config(
     Ok((config, assumed))
 }
 
-/// [`identified_config`] validated into a model (no record-size limit: the record exists).
-pub fn identified_model(
-    record: &Record,
-    sqrt_q_omega_deg_h_rt_s: f64,
-) -> Result<ArrayModel, FitError> {
-    let cfg = identified_config(record, sqrt_q_omega_deg_h_rt_s)?;
-    ArrayModel::new(&cfg, usize::MAX).map_err(FitError::Model)
-}
-
 /// [`completed_config`] validated into a model, with what was assumed.
 ///
 /// # Errors
 /// As [`completed_config`], or a config the model refuses.
-pub fn model_from_terms(
+pub(crate) fn model_from_terms(
     record: &Record,
     terms: &[(&str, &NoiseTerms)],
     correlation: Option<Result<&Estimate, &CorrelationError>>,
@@ -212,9 +160,66 @@ pub fn model_from_terms(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+    use crate::analysis::allan::TauGrid;
+    use crate::analysis::identify::FitPlan;
+    use crate::analysis::summary::summarize;
     use crate::sim::simulate;
+
+    /// The config identified from `record`, with `sqrt_q_omega_deg_h_rt_s` for the filter. One
+    /// channel gets no correlation; several get the Allan-covariance estimate.
+    pub(crate) fn identified_config(
+        record: &Record,
+        sqrt_q_omega_deg_h_rt_s: f64,
+    ) -> Result<ArrayConfig, FitError> {
+        let mut summaries = Vec::with_capacity(record.gyros());
+        let plan = FitPlan::for_record(record.len(), record.period_s(), &TauGrid::Octave);
+        for (name, y) in record.series() {
+            let s = summarize(y, &TauGrid::Octave, &plan).map_err(|error| FitError::Summary {
+                channel: name.to_string(),
+                error,
+            })?;
+            // A term left unresolved fails here, before the correlation is estimated.
+            terms_of(name, &s.best)?;
+            summaries.push(s);
+        }
+        let correlation =
+            (record.gyros() > 1).then(|| crate::analysis::correlation::allan_method(record));
+        let terms: Vec<(&str, &NoiseTerms)> = record
+            .names()
+            .iter()
+            .zip(&summaries)
+            .map(|(n, s)| (n.as_str(), &s.best))
+            .collect();
+        config_from_terms(
+            record,
+            &terms,
+            correlation.as_ref().map(Result::as_ref),
+            sqrt_q_omega_deg_h_rt_s,
+        )
+    }
+
+    /// The config of a record whose channels were identified as `terms` (name and noise terms,
+    /// one per channel, in order), with the Allan-covariance `correlation` estimate (`None` for
+    /// one channel). A channel's missing ARW or RRW is reported before a failed correlation.
+    pub(crate) fn config_from_terms(
+        record: &Record,
+        terms: &[(&str, &NoiseTerms)],
+        correlation: Option<Result<&Estimate, &CorrelationError>>,
+        sqrt_q_omega_deg_h_rt_s: f64,
+    ) -> Result<ArrayConfig, FitError> {
+        completed_config(record, terms, correlation, sqrt_q_omega_deg_h_rt_s, None).map(|(c, _)| c)
+    }
+
+    /// [`identified_config`] validated into a model (no record-size limit: the record exists).
+    pub(crate) fn identified_model(
+        record: &Record,
+        sqrt_q_omega_deg_h_rt_s: f64,
+    ) -> Result<ArrayModel, FitError> {
+        let cfg = identified_config(record, sqrt_q_omega_deg_h_rt_s)?;
+        ArrayModel::new(&cfg, usize::MAX).map_err(FitError::Model)
+    }
 
     #[test]
     fn recovers_the_simulated_array_within_its_uncertainty() {
@@ -242,7 +247,10 @@ mod tests {
         let Correlation::Matrix(rho) = &fitted.rrw_correlation else {
             panic!("{:?}", fitted.rrw_correlation)
         };
-        let se = correlation::allan_method(&rec).unwrap().std_err.unwrap();
+        let se = crate::analysis::correlation::allan_method(&rec)
+            .unwrap()
+            .std_err
+            .unwrap();
         for (i, j) in [(0, 1), (0, 2), (1, 2)] {
             let (got, se) = (rho[i][j], se[i][j]);
             assert!(
@@ -284,7 +292,7 @@ mod tests {
             .zip(&summaries)
             .map(|(n, s)| (n.as_str(), &s.best))
             .collect();
-        let mut est = correlation::allan_method(&rec).unwrap();
+        let mut est = crate::analysis::correlation::allan_method(&rec).unwrap();
         assert!(est.usable_for_model(), "{est:?}");
         let (used, _) = completed_config(&rec, &terms, Some(Ok(&est)), 11_500.0, None).unwrap();
         let Correlation::Matrix(m) = &used.rrw_correlation else {

@@ -31,11 +31,12 @@ mod term;
 #[cfg(test)]
 mod tests;
 
-pub use fit::{fit, FitModel, FitSummary, ModelCurve, ModelFit, ADEQUACY, SIGNIFICANCE};
-pub use noise_terms::NoiseTerms;
+pub use fit::{fit, FitSummary, ModelCurve};
+pub(crate) use fit::{ADEQUACY, SIGNIFICANCE};
+pub(crate) use noise_terms::NoiseTerms;
 pub use plan::FitPlan;
-pub use readout::{read_out, SLOPE_TOLERANCE};
-pub use reason::{Reason, Unresolved};
+pub use readout::read_out;
+pub(crate) use reason::{Reason, Unresolved};
 pub use term::{Estimate, Method, Term, BIAS_INSTABILITY_FACTOR};
 
 use crate::analysis::allan::AllanCurve;
@@ -46,17 +47,17 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Identification {
     /// The paper's read-outs (N, B, K only).
-    pub readout: NoiseTerms,
+    pub(crate) readout: NoiseTerms,
     /// The weighted least-squares fit of the model reported ([`fit`]).
-    pub fit: NoiseTerms,
+    pub(crate) fit: NoiseTerms,
     /// Diagnostics of that fit.
     pub fit_summary: FitSummary,
     /// Its Allan deviation at the fitted τ, with band and residuals.
     pub model: ModelCurve,
     /// Every model tried, the five-term model first.
-    pub models_tried: Vec<FitSummary>,
+    pub(crate) models_tried: Vec<FitSummary>,
     /// The τ range fitted.
-    pub tau_range: TauRange,
+    pub(crate) tau_range: TauRange,
     /// When no model fits: the smallest τ from which the five-term model does (the fit's
     /// range cut from below), if any.
     pub suggested_tau_min_s: Option<f64>,
@@ -118,21 +119,8 @@ pub struct TauRange {
 }
 
 impl TauRange {
-    /// Whether it leaves every τ in.
-    pub fn is_full(&self) -> bool {
-        self.min_s.is_none() && self.max_s.is_none()
-    }
-
     fn contains(&self, tau_s: f64) -> bool {
         self.min_s.is_none_or(|lo| tau_s >= lo) && self.max_s.is_none_or(|hi| tau_s <= hi)
-    }
-
-    /// The points of `curve` inside the range.
-    ///
-    /// # Errors
-    /// [`IdentifyError::EmptyRange`] when fewer than 3 points are inside.
-    pub fn restrict(&self, curve: &AllanCurve) -> Result<AllanCurve, IdentifyError> {
-        Ok(pick(curve, &self.inside(curve)?))
     }
 
     /// Indices of the points of `curve` inside the range.
@@ -323,7 +311,7 @@ pub fn identify(curve: &AllanCurve, plan: &FitPlan) -> Result<Identification, Id
 ///
 /// # Panics
 /// If `plan` does not serve `curve` (see [`fit`]).
-pub fn identify_in(
+pub(crate) fn identify_in(
     curve: &AllanCurve,
     plan: &FitPlan,
     range: TauRange,

@@ -20,7 +20,7 @@ use crate::Catalogue;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
-pub enum Basis {
+pub(crate) enum Basis {
     /// The weighted least-squares fit of the Allan variance model ([`crate::analysis::identify::fit`]).
     Fit,
     /// The paper's slope read-out ([`crate::analysis::identify::read_out`]), used where the fit does
@@ -59,15 +59,15 @@ pub struct Value {
     /// The number, in the unit of the field that holds it.
     pub value: f64,
     /// One standard error, same unit.
-    pub std_err: f64,
+    pub(crate) std_err: f64,
     /// How it was obtained.
-    pub basis: Basis,
+    pub(crate) basis: Basis,
 }
 
 impl Value {
     /// `self / other`, with first-order relative errors added in quadrature (the two taken
     /// as uncorrelated).
-    pub fn ratio(&self, other: &Value) -> Value {
+    pub(crate) fn ratio(&self, other: &Value) -> Value {
         let r = self.value / other.value;
         let rel = libm::hypot(self.std_err / self.value, other.std_err / other.value);
         Value {
@@ -83,16 +83,16 @@ impl Value {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Output {
     /// ARW, °/√h: the fit where resolved, else the read-out.
-    pub arw_deg_rt_h: Option<Value>,
+    pub(crate) arw_deg_rt_h: Option<Value>,
     /// The paper's "bias drift": the Allan minimum, °/h. Its standard error is σ_min/√(2ν)
     /// with ν the smaller of the white-FM and random-walk-FM EDFs at that τ (both terms are
     /// equal at the minimum of N²/τ + K²τ/3; the smaller ν is the conservative one).
-    pub bias_drift_deg_h: Value,
+    pub(crate) bias_drift_deg_h: Value,
     /// τ of the Allan minimum, s.
-    pub bias_drift_tau_s: f64,
+    pub(crate) bias_drift_tau_s: f64,
     /// RRW, °/h^1.5: the fit where resolved, else the read-out (its standard error from the
     /// random-walk-FM EDF at the τ read).
-    pub rrw_deg_h_rt_h: Option<Value>,
+    pub(crate) rrw_deg_h_rt_h: Option<Value>,
     /// The Allan curve and both identifications.
     pub summary: ChannelSummary,
 }
@@ -152,16 +152,12 @@ pub(crate) fn plan_for(model: &ArrayModel) -> FitPlan {
 
 /// Allan deviation (octave grid), both identifications and the Allan minimum of `y`, with
 /// `plan` from [`plan`] for its length and period.
-pub(crate) fn analyse(y: Series<'_>, plan: &FitPlan) -> Result<Output, AnalysisError> {
+pub fn analyse(y: Series<'_>, plan: &FitPlan) -> Result<Output, AnalysisError> {
     analyse_in(y, plan, TauRange::default())
 }
 
 /// [`analyse`] with the noise-term fit over the τ of `range` ([`summarize_in`]).
-pub(crate) fn analyse_in(
-    y: Series<'_>,
-    plan: &FitPlan,
-    range: TauRange,
-) -> Result<Output, AnalysisError> {
+pub fn analyse_in(y: Series<'_>, plan: &FitPlan, range: TauRange) -> Result<Output, AnalysisError> {
     let summary = summarize_in(y, &GRID, plan, range)?;
     let curve = &summary.allan;
     let k = curve
@@ -191,15 +187,15 @@ pub(crate) fn analyse_in(
 
 /// The single gyro: each term averaged over the array's gyros.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct GyroMean {
+pub(crate) struct GyroMean {
     /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
-    pub arw_deg_rt_h: Option<Value>,
+    pub(crate) arw_deg_rt_h: Option<Value>,
     /// Mean Allan minimum, °/h.
-    pub bias_drift_deg_h: Value,
+    pub(crate) bias_drift_deg_h: Value,
     /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
-    pub rrw_deg_h_rt_h: Option<Value>,
+    pub(crate) rrw_deg_h_rt_h: Option<Value>,
     /// Each gyro's analysis.
-    pub gyros: Vec<Output>,
+    pub(crate) gyros: Vec<Output>,
 }
 
 /// Mean of per-gyro values. Standard error √(Σ_ij s_i s_j c_ij²)/n: for jointly Gaussian
@@ -251,16 +247,16 @@ impl GyroMean {
 
 /// A combined output: the virtual gyro of one combiner.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Combined {
+pub(crate) struct Combined {
     /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
     #[serde(rename = "name")]
-    pub method: FusionMethod,
+    pub(crate) method: FusionMethod,
     /// The combiner.
-    pub combiner: Combiner,
+    pub(crate) combiner: Combiner,
     /// Its output analysed.
-    pub output: Output,
+    pub(crate) output: Output,
     /// RF = RRW_single / RRW_vg (eq 28), `None` if either RRW is unresolved.
-    pub rf: Option<Value>,
+    pub(crate) rf: Option<Value>,
 }
 
 impl Combined {

@@ -29,10 +29,10 @@ use crate::record::Series;
 
 /// The rate's standard deviation over the white noise's above which a channel does not look
 /// static.
-pub const SPREAD_LIMIT: f64 = 100.0;
+pub(crate) const SPREAD_LIMIT: f64 = 100.0;
 /// How far a spectral line's peak bin must stand above the median of its neighbours on each
 /// side.
-pub const LINE_PROMINENCE: f64 = 10.0;
+pub(crate) const LINE_PROMINENCE: f64 = 10.0;
 /// The bins either side of a peak that hold its main lobe (a periodic Hann window's lobe is
 /// ±2 bins wide).
 const LOBE_BINS: usize = 2;
@@ -45,7 +45,7 @@ const MIN_SIDE_BINS: usize = 3;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "sign", rename_all = "snake_case")]
-pub enum MotionSign {
+pub(crate) enum MotionSign {
     /// The rate spreads far more than its white noise.
     Spread {
         /// The rate's standard deviation, °/s.
@@ -69,11 +69,11 @@ pub enum MotionSign {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NotStatic {
     /// The channel.
-    pub channel: String,
+    pub(crate) channel: String,
     /// What gave it away (one or both signs).
-    pub signs: Vec<MotionSign>,
+    pub(crate) signs: Vec<MotionSign>,
     /// The warning in words.
-    pub statement: String,
+    pub(crate) statement: String,
 }
 
 /// The signs of motion in the channel `name` (rate `y`, °/s) with its Welch `psd`; `None`

@@ -78,7 +78,7 @@ name_traits!(PlanTerm);
 
 impl PlanTerm {
     /// The noise term it is (`None` for ρ).
-    pub fn term(self) -> Option<Term> {
+    pub(crate) fn term(self) -> Option<Term> {
         match self {
             PlanTerm::Arw => Some(Term::AngleRandomWalk),
             PlanTerm::BiasInstability => Some(Term::BiasInstability),
@@ -88,7 +88,7 @@ impl PlanTerm {
     }
 
     /// The unit of the term's value.
-    pub fn unit(self) -> &'static str {
+    pub(crate) fn unit(self) -> &'static str {
         self.term().map_or("", Term::unit)
     }
 
@@ -118,7 +118,7 @@ pub enum PlanError {
 }
 
 /// The most samples a planned record may have (2³¹: a length every build can index).
-pub const MAX_SAMPLES: usize = 1 << 31;
+pub(crate) const MAX_SAMPLES: usize = 1 << 31;
 
 /// The one-sided 95 % normal quantile.
 const Z95_ONE_SIDED: f64 = 1.644_853_626_951_472_2;
@@ -131,7 +131,7 @@ const MIN_SAMPLES: usize = 64;
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
     /// The term planned for.
-    pub term: PlanTerm,
+    pub(crate) term: PlanTerm,
     /// What it is, in words.
     pub label: &'static str,
     /// The term's value in the model, in `unit`.
@@ -175,7 +175,8 @@ fn power_law(model: &ArrayModel, i: usize) -> PowerLawModel {
 /// The standard error of `term` that the analysis of a static record of `samples` samples
 /// of `model` would report, in the term's unit; `None` where the estimator would not resolve
 /// the term at that length (or the record is too short for its grid).
-pub fn predicted_std_err(model: &ArrayModel, term: PlanTerm, samples: usize) -> Option<f64> {
+#[cfg(test)]
+pub(crate) fn predicted_std_err(model: &ArrayModel, term: PlanTerm, samples: usize) -> Option<f64> {
     predicted_std_err_in(model, term, samples, &mut PlanCache::default())
 }
 

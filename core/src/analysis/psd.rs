@@ -44,7 +44,7 @@ use crate::record::Series;
 use serde::{Deserialize, Serialize};
 
 /// Default segment length (scipy's default).
-pub const DEFAULT_NPERSEG: usize = 256;
+pub(crate) const DEFAULT_NPERSEG: usize = 256;
 
 /// A one-sided power spectral density.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -111,7 +111,7 @@ pub enum PsdError {
 }
 
 /// Periodic Hann window of length `n` (scipy `get_window('hann', n)`).
-pub fn hann_periodic(n: usize) -> Vec<f64> {
+pub(crate) fn hann_periodic(n: usize) -> Vec<f64> {
     (0..n)
         .map(|i| 0.5 - 0.5 * libm::cos(2.0 * core::f64::consts::PI * i as f64 / n as f64))
         .collect()
@@ -267,7 +267,7 @@ pub fn noise_density(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<f64, PsdE
 ///
 /// # Errors
 /// As [`noise_density`].
-pub fn band_bins(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<usize, PsdError> {
+pub(crate) fn band_bins(psd: &Psd, band_hz: Option<(f64, f64)>) -> Result<usize, PsdError> {
     band(psd, band_hz).map(|r| r.len())
 }
 

@@ -42,7 +42,7 @@ use crate::units;
 use nalgebra::{DMatrix, DVector};
 
 pub mod range;
-pub use range::TauRangeError;
+pub(crate) use range::TauRangeError;
 
 pub mod checks;
 mod combiners;

@@ -66,7 +66,7 @@ impl ChannelSummary {
 /// # Panics
 /// If `plan` does not serve the channel's Allan curve (see
 /// [`crate::analysis::identify::fit`]).
-pub fn summarize(
+pub(crate) fn summarize(
     y: Series<'_>,
     grid: &TauGrid,
     plan: &FitPlan,
@@ -81,7 +81,7 @@ pub fn summarize(
 ///
 /// # Panics
 /// As [`summarize`].
-pub fn summarize_in(
+pub(crate) fn summarize_in(
     y: Series<'_>,
     grid: &TauGrid,
     plan: &FitPlan,

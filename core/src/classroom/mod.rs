@@ -14,7 +14,6 @@ mod tests;
 use serde::{Deserialize, Serialize};
 
 use crate::catalogue::{name_traits, Catalogue};
-use crate::format::sig;
 
 pub use exercises::{pd_limit, rf_sqrt_n, table5_claim};
 pub use filter::{bandwidth_arw, virtual_gyro_arw};
@@ -137,21 +136,12 @@ pub enum Tolerance {
 
 impl Tolerance {
     /// Whether `response` is within this tolerance of `value`.
-    pub fn accepts(self, value: f64, response: f64) -> bool {
+    pub(crate) fn accepts(self, value: f64, response: f64) -> bool {
         let allowed = match self {
             Tolerance::Relative(r) => r * value.abs(),
             Tolerance::Absolute(a) => a,
         };
         (response - value).abs() <= allowed
-    }
-
-    /// The tolerance in words: "within 1 %", "within ± 0.5".
-    pub fn text(self) -> String {
-        match self {
-            Tolerance::Relative(r) => format!("within {} %", sig(100.0 * r, 2)),
-            Tolerance::Absolute(a) if a < 1e-6 => "exactly".into(),
-            Tolerance::Absolute(a) => format!("within ± {}", sig(a, 2)),
-        }
     }
 }
 
@@ -159,18 +149,18 @@ impl Tolerance {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Mistake {
     /// The wrong value (matched with the part's tolerance).
-    pub value: f64,
+    pub(crate) value: f64,
     /// The hint for it.
-    pub hint: String,
+    pub(crate) hint: String,
 }
 
 /// One option of a choice.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Choice {
     /// Its stable name (the response the page sends).
-    pub name: String,
+    pub(crate) name: String,
     /// What the student reads.
-    pub label: String,
+    pub(crate) label: String,
 }
 
 /// What a part of an exercise expects.
@@ -203,11 +193,11 @@ pub struct Part {
     /// Its key (the page's field name).
     pub key: String,
     /// The question.
-    pub label: String,
+    pub(crate) label: String,
     /// What it expects.
     pub expected: Expected,
     /// The hint for a wrong response that matches no known mistake.
-    pub hint: String,
+    pub(crate) hint: String,
 }
 
 /// An exercise's answer for the settings it was computed for.
@@ -216,7 +206,7 @@ pub struct Answer {
     /// Which exercise.
     pub exercise: Exercise,
     /// The task, for these settings.
-    pub question: String,
+    pub(crate) question: String,
     /// Its parts.
     pub parts: Vec<Part>,
     /// The worked answer, step by step.
@@ -230,13 +220,13 @@ pub struct ClassroomError(pub String);
 
 /// The verdict on one part.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PartVerdict {
+pub(crate) struct PartVerdict {
     /// The part's key.
-    pub key: String,
+    pub(crate) key: String,
     /// Whether the response was right.
-    pub right: bool,
+    pub(crate) right: bool,
     /// What to tell the student: "right.", or what is missing or a hint.
-    pub message: String,
+    pub(crate) message: String,
 }
 
 /// The verdict on a set of responses.
@@ -245,13 +235,13 @@ pub struct Verdict {
     /// Every part right.
     pub right: bool,
     /// Each part's verdict, in the answer's order.
-    pub parts: Vec<PartVerdict>,
+    pub(crate) parts: Vec<PartVerdict>,
     /// The verdict in words.
-    pub text: String,
+    pub(crate) text: String,
 }
 
 /// A typed number: decimal or e-notation, with "−" or "-", or a fraction "a/b".
-pub fn parse_number(text: &str) -> Option<f64> {
+pub(crate) fn parse_number(text: &str) -> Option<f64> {
     let t = text.trim().replace('\u{2212}', "-").replace(' ', "");
     if t.is_empty() {
         return None;

@@ -27,7 +27,7 @@ pub struct Cell {
     pub std_err: Option<f64>,
     /// How a measured value was obtained; a read-out or a mix is marked in the text.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub basis: Option<Basis>,
+    pub(crate) basis: Option<Basis>,
 }
 
 impl Cell {
@@ -57,7 +57,7 @@ impl Cell {
     }
 
     /// A number as a source prints it (the paper's tables): every digit it has.
-    pub fn printed(v: f64) -> Cell {
+    pub(crate) fn printed(v: f64) -> Cell {
         Cell::labelled(v, v.to_string())
     }
 
@@ -68,7 +68,7 @@ impl Cell {
 
     /// A measured value: "value ± standard error", with "(r)" after a paper read-out and
     /// "(m)" after a mix of bases ([`MARKS`] says so in words).
-    pub fn measured(v: &Value) -> Cell {
+    pub(crate) fn measured(v: &Value) -> Cell {
         let mark = match v.basis {
             Basis::Readout => " (r)",
             Basis::Mixed => " (m)",
@@ -87,7 +87,7 @@ impl Cell {
 
     /// An estimate "value ± standard error" of no particular basis (a correlation, a
     /// theory value from estimated inputs).
-    pub fn estimate(value: f64, std_err: f64) -> Cell {
+    pub(crate) fn estimate(value: f64, std_err: f64) -> Cell {
         Cell {
             text: format::value_se(value, std_err, MEASURED_DIGITS),
             value: Some(value),
@@ -97,7 +97,7 @@ impl Cell {
     }
 
     /// A number with the text given (a rate with where it came from, a count in words).
-    pub fn labelled(v: f64, text: impl Into<String>) -> Cell {
+    pub(crate) fn labelled(v: f64, text: impl Into<String>) -> Cell {
         Cell {
             value: Some(v),
             ..Cell::text(text)
@@ -105,7 +105,7 @@ impl Cell {
     }
 
     /// A measured value, or "—".
-    pub fn maybe_measured(v: Option<&Value>) -> Cell {
+    pub(crate) fn maybe_measured(v: Option<&Value>) -> Cell {
         v.map_or_else(Cell::missing, Cell::measured)
     }
 }

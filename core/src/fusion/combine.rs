@@ -22,10 +22,10 @@ use nalgebra::DVector;
 use serde::{Deserialize, Serialize};
 
 /// What the combiners do at a gap, in words (for a run's notes).
-pub const ACROSS_GAPS: &str = "the Kalman filter started again from x̂₀ = 0 and P₀ = 0 at each gap-free stretch (its state is not carried over a gap), and the mean and the optimal combination, which have no memory, combined each sample as it is";
+pub(crate) const ACROSS_GAPS: &str = "the Kalman filter started again from x̂₀ = 0 and P₀ = 0 at each gap-free stretch (its state is not carried over a gap), and the mean and the optimal combination, which have no memory, combined each sample as it is";
 
 /// [`ACROSS_GAPS`] for a run without a Kalman filter: the linear combiners' part alone.
-pub const ACROSS_GAPS_LINEAR: &str =
+pub(crate) const ACROSS_GAPS_LINEAR: &str =
     "the mean and the optimal combination, which have no memory, combined each sample as it is";
 
 /// How to combine the channels.
@@ -66,7 +66,7 @@ pub enum CombineError {
 ///
 /// # Errors
 /// [`CombineError::Theory`] if Q_b fails its Cholesky factorisation.
-pub fn linear_weights(
+pub(crate) fn linear_weights(
     method: Combiner,
     filter: &FusionFilter,
 ) -> Result<Option<DVector<f64>>, CombineError> {
@@ -82,7 +82,7 @@ pub fn linear_weights(
 ///
 /// # Errors
 /// A weight count other than the record's channel count.
-pub fn weighted_sum(weights: &[f64], record: &Record) -> Result<Vec<f64>, CombineError> {
+pub(crate) fn weighted_sum(weights: &[f64], record: &Record) -> Result<Vec<f64>, CombineError> {
     if weights.len() != record.gyros() {
         return Err(CombineError::WeightCount {
             expected: record.gyros(),

@@ -84,7 +84,7 @@ pub struct FrequencyResponse {
     /// Frequencies (Hz).
     pub freq_hz: Vec<f64>,
     /// |G|.
-    pub magnitude: Vec<f64>,
+    pub(crate) magnitude: Vec<f64>,
     /// 20·log10|G| (dB).
     pub magnitude_db: Vec<f64>,
     /// arg G (rad, in (−π, π]).
@@ -118,7 +118,11 @@ fn z_inverse(f_hz: f64, period_s: f64) -> Result<Complex<f64>, FreqError> {
 ///
 /// # Errors
 /// Bad gain, period or frequency (0 ≤ f ≤ 1/(2T)); a singular system.
-pub fn response(gain: &DMatrix<f64>, period_s: f64, f_hz: f64) -> Result<Complex<f64>, FreqError> {
+pub(crate) fn response(
+    gain: &DMatrix<f64>,
+    period_s: f64,
+    f_hz: f64,
+) -> Result<Complex<f64>, FreqError> {
     let n = check(gain, period_s)?;
     let zi = z_inverse(f_hz, period_s)?;
     // HK = K_b + 1 k_ω (rows 0..N plus the ω-row).
@@ -221,7 +225,8 @@ impl Responses {
 ///
 /// # Errors
 /// As [`response`]; [`FreqError::Singular`] at f = 0.
-pub fn response_full(
+#[cfg(test)]
+pub(crate) fn response_full(
     gain: &DMatrix<f64>,
     period_s: f64,
     f_hz: f64,
@@ -304,7 +309,8 @@ fn nyquist_grid(
 ///
 /// # Errors
 /// `n_points` < 2, bad period.
-pub fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
+#[cfg(test)]
+pub(crate) fn linear_grid(period_s: f64, n_points: usize) -> Result<Vec<f64>, FreqError> {
     nyquist_grid(period_s, n_points, |x| x)
 }
 
@@ -323,9 +329,9 @@ pub fn log_grid(period_s: f64, decades: f64, n_points: usize) -> Result<Vec<f64>
 }
 
 /// Decades below Nyquist covered by the bandwidth search grid.
-pub const BANDWIDTH_GRID_DECADES: f64 = 9.0;
+pub(crate) const BANDWIDTH_GRID_DECADES: f64 = 9.0;
 /// Points of the bandwidth search grid.
-pub const BANDWIDTH_GRID_POINTS: usize = 1800;
+pub(crate) const BANDWIDTH_GRID_POINTS: usize = 1800;
 
 /// −3 dB bandwidth: the lowest f with |G(e^{j2πfT})| ≤ 1/√2 (docs/model.md §3).
 ///
@@ -338,7 +344,7 @@ pub const BANDWIDTH_GRID_POINTS: usize = 1800;
 /// [`FreqError::DcGainBelowHalfPower`] if |G(0)| ≤ 1/√2;
 /// [`FreqError::NotReachedBelowNyquist`] if |G| > 1/√2 at every grid point;
 /// bad gain or period.
-pub fn bandwidth_3db(gain: &DMatrix<f64>, period_s: f64) -> Result<f64, FreqError> {
+pub(crate) fn bandwidth_3db(gain: &DMatrix<f64>, period_s: f64) -> Result<f64, FreqError> {
     let mut g_at = Responses::new(gain, period_s)?;
     let mut mag = |f: f64| g_at.at(f).map(|g| libm::hypot(g.re, g.im));
     let dc = mag(0.0)?;

@@ -27,12 +27,11 @@ mod tests;
 #[cfg(test)]
 pub(crate) mod testutil;
 
-pub use run::{FilterOutput, TimeVaryingOutput};
 pub use steady::{SteadyState, SteadyStateMethod, SteadyStateOptions};
 
 /// Relative tolerance for the symmetry check of the input matrices:
 /// |a_ij − a_ji| ≤ `SYMMETRY_TOL` · max(|a_ij|, |a_ji|).
-pub const SYMMETRY_TOL: f64 = 1e-12;
+pub(crate) const SYMMETRY_TOL: f64 = 1e-12;
 
 /// Errors of the fusion filter. Each message names the offending field and what is allowed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -170,7 +169,7 @@ pub struct FusionFilter {
 
 /// One pass of eqs (7)–(9) from P_(k−1).
 #[derive(Debug, Clone, PartialEq)]
-pub struct CovarianceStep {
+pub(crate) struct CovarianceStep {
     /// Predicted covariance P_(k/k−1), eq (7).
     pub P_pred: DMatrix<f64>,
     /// Gain K_k, eq (8), (N+1)×N.
@@ -245,7 +244,8 @@ impl FusionFilter {
     ///
     /// # Errors
     /// Wrong sizes, non-finite entries, an asymmetric or indefinite `P0`.
-    pub fn with_initial_state(
+    #[cfg(test)]
+    pub(crate) fn with_initial_state(
         mut self,
         x0: DVector<f64>,
         P0: DMatrix<f64>,
@@ -282,19 +282,21 @@ impl FusionFilter {
     }
 
     /// Number of gyros N.
-    pub fn n_gyros(&self) -> usize {
+    pub(crate) fn n_gyros(&self) -> usize {
         self.qb.nrows()
     }
     /// Continuous RRW covariance Q_b ((°/s)²/s), eq (6).
-    pub fn qb(&self) -> &DMatrix<f64> {
+    pub(crate) fn qb(&self) -> &DMatrix<f64> {
         &self.qb
     }
     /// Continuous ARW covariance R (°²/s), eq (5).
-    pub fn r(&self) -> &DMatrix<f64> {
+    #[cfg(test)]
+    pub(crate) fn r(&self) -> &DMatrix<f64> {
         &self.r
     }
     /// Rate-model noise q_ω ((°/s)²/s), eq (3).
-    pub fn q_omega(&self) -> f64 {
+    #[cfg(test)]
+    pub(crate) fn q_omega(&self) -> f64 {
         self.q_omega
     }
     /// Sample period T (s).
@@ -302,24 +304,14 @@ impl FusionFilter {
         self.period_s
     }
     /// Measurement matrix H = [I_N | 1_N] (eq 2).
-    pub fn H(&self) -> &DMatrix<f64> {
+    #[cfg(test)]
+    pub(crate) fn H(&self) -> &DMatrix<f64> {
         &self.H
     }
-    /// Discrete process noise Q_d = blkdiag(Q_b·T, q_ω·T).
-    pub fn Qd(&self) -> &DMatrix<f64> {
-        &self.Qd
-    }
-    /// Discrete measurement noise R_d = R/T.
-    pub fn Rd(&self) -> &DMatrix<f64> {
-        &self.Rd
-    }
     /// Initial state x̂₀.
-    pub fn x0(&self) -> &DVector<f64> {
+    #[cfg(test)]
+    pub(crate) fn x0(&self) -> &DVector<f64> {
         &self.x0
-    }
-    /// Initial covariance P₀.
-    pub fn P0(&self) -> &DMatrix<f64> {
-        &self.P0
     }
 
     /// One pass of eqs (7)–(9) from `P_prev` = P_(k−1) (Φ = I):
@@ -330,7 +322,7 @@ impl FusionFilter {
     ///
     /// # Panics
     /// If `P_prev` is not (N+1)×(N+1) (an internal contract).
-    pub fn covariance_step(
+    pub(crate) fn covariance_step(
         &self,
         P_prev: &DMatrix<f64>,
         iteration: usize,
@@ -359,7 +351,7 @@ impl FusionFilter {
     ///
     /// # Errors
     /// [`KfError::ChannelCount`].
-    pub fn check_record(&self, record: &Record) -> Result<usize, KfError> {
+    pub(crate) fn check_record(&self, record: &Record) -> Result<usize, KfError> {
         if record.gyros() != self.n_gyros() {
             return Err(KfError::ChannelCount {
                 expected: self.n_gyros(),

@@ -53,7 +53,7 @@ pub enum FusionError {
 
 /// The filter of eqs (3)–(10) for `model`: Q_b and R from its RRW and ARW covariances, q_ω
 /// from its filter section, x̂₀ = 0 and P₀ = 0.
-pub fn filter_for(model: &ArrayModel) -> Result<FusionFilter, FusionError> {
+pub(crate) fn filter_for(model: &ArrayModel) -> Result<FusionFilter, FusionError> {
     for (field, values) in [
         ("arw_deg_rt_h", model.arw()),
         ("rrw_deg_h_rt_h", model.rrw()),
@@ -144,13 +144,13 @@ pub struct GainReport {
     /// Passes of eqs (7)–(9) until the relative change of K fell below `tolerance`; `None`
     /// when it had not within [`SteadyStateOptions::max_iterations`] (an estimated model with
     /// a slow filter: `gain` is the doubling solver's either way).
-    pub iterations: Option<usize>,
+    pub(crate) iterations: Option<usize>,
     /// The iteration cap.
-    pub max_iterations: usize,
+    pub(crate) max_iterations: usize,
     /// The stopping tolerance of the iteration.
     pub tolerance: f64,
     /// Largest |K_iterated − K_doubling| over all entries, when the iteration converged.
-    pub iterated_vs_doubling: Option<f64>,
+    pub(crate) iterated_vs_doubling: Option<f64>,
     /// −3 dB bandwidth of the common-input response (Hz), if reached below Nyquist.
     pub bandwidth_hz: Option<f64>,
     /// DC gain of the common-input response, q_ω/(q_ω + D_vg).
@@ -171,7 +171,7 @@ pub struct GainReport {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Trace {
     /// Time of each iteration, k·T (s).
-    pub time_s: Vec<f64>,
+    pub(crate) time_s: Vec<f64>,
     /// Diagonal of P_k, one row per iteration ((°/s)²).
     pub p_diag: Vec<Vec<f64>>,
     /// P_k's entry between b_1 and ω, one per iteration ((°/s)²).

@@ -166,7 +166,7 @@ pub fn d_vg(qb: &DMatrix<f64>) -> Result<f64, TheoryError> {
 ///
 /// # Errors
 /// σ_b² not positive, N = 0, ρ outside [`rho_range`].
-pub fn d_vg_constant_rho(sigma_b2: f64, n: usize, rho: f64) -> Result<f64, TheoryError> {
+pub(crate) fn d_vg_constant_rho(sigma_b2: f64, n: usize, rho: f64) -> Result<f64, TheoryError> {
     check_positive("sigma_b2", sigma_b2)?;
     check_rho(n, rho)?;
     let nf = n as f64;
@@ -181,7 +181,7 @@ pub fn d_vg_constant_rho(sigma_b2: f64, n: usize, rho: f64) -> Result<f64, Theor
 ///
 /// # Errors
 /// Either argument not finite and positive.
-pub fn reduction_factor(sigma_b2: f64, d_vg: f64) -> Result<f64, TheoryError> {
+pub(crate) fn reduction_factor(sigma_b2: f64, d_vg: f64) -> Result<f64, TheoryError> {
     check_positive("sigma_b2", sigma_b2)?;
     check_positive("d_vg", d_vg)?;
     Ok(libm::sqrt(sigma_b2 / d_vg))
@@ -191,23 +191,23 @@ pub fn reduction_factor(sigma_b2: f64, d_vg: f64) -> Result<f64, TheoryError> {
 ///
 /// # Errors
 /// N = 0, ρ outside [`rho_range`].
-pub fn reduction_factor_constant_rho(n: usize, rho: f64) -> Result<f64, TheoryError> {
+pub(crate) fn reduction_factor_constant_rho(n: usize, rho: f64) -> Result<f64, TheoryError> {
     reduction_factor(1.0, d_vg_constant_rho(1.0, n, rho)?)
 }
 
 /// Reduction factors for unequal gyros, against two references.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ReductionFactors {
+pub(crate) struct ReductionFactors {
     /// D_vg = 1/(1ᵀQ_b⁻¹1).
-    pub d_vg: f64,
+    pub(crate) d_vg: f64,
     /// Mean single-gyro RRW variance, trace(Q_b)/N.
-    pub mean_variance: f64,
+    pub(crate) mean_variance: f64,
     /// Best (smallest) single-gyro RRW variance, min_i Q_b,ii.
-    pub best_variance: f64,
+    pub(crate) best_variance: f64,
     /// √(mean_variance/D_vg): the paper's RF for equal gyros.
-    pub rf_vs_mean: f64,
+    pub(crate) rf_vs_mean: f64,
     /// √(best_variance/D_vg): gain over simply using the best gyro; ≥ 1 always.
-    pub rf_vs_best: f64,
+    pub(crate) rf_vs_best: f64,
 }
 
 /// RF of eq (28) for any SPD Q_b, against the mean and against the best single gyro (the two
@@ -215,7 +215,7 @@ pub struct ReductionFactors {
 ///
 /// # Errors
 /// As [`d_vg`].
-pub fn reduction_factors(qb: &DMatrix<f64>) -> Result<ReductionFactors, TheoryError> {
+pub(crate) fn reduction_factors(qb: &DMatrix<f64>) -> Result<ReductionFactors, TheoryError> {
     let d = d_vg(qb)?;
     let n = qb.nrows();
     let diag = qb.diagonal();
@@ -249,7 +249,7 @@ pub struct ArrayTheory {
     /// The lower end of a constant ρ's range ([`rho_range`]); `None` for one gyro.
     pub rho_min: Option<f64>,
     /// Its upper end; `None` for one gyro.
-    pub rho_max: Option<f64>,
+    pub(crate) rho_max: Option<f64>,
 }
 
 /// D_vg, RF, the optimal weights and a constant ρ's range of `qb` ((°/s)²/s).
@@ -292,7 +292,7 @@ pub fn mean_reduction_factor(qb: &DMatrix<f64>) -> f64 {
 ///
 /// # Errors
 /// As [`d_vg`].
-pub fn optimal_weights(qb: &DMatrix<f64>) -> Result<DVector<f64>, TheoryError> {
+pub(crate) fn optimal_weights(qb: &DMatrix<f64>) -> Result<DVector<f64>, TheoryError> {
     let y = qb_inv_ones(qb)?;
     let s = y.sum();
     Ok(y / s)
@@ -315,7 +315,7 @@ pub fn optimal_weights(qb: &DMatrix<f64>) -> Result<DVector<f64>, TheoryError> {
 ///
 /// # Errors
 /// As [`d_vg`], and q_ω not finite and positive.
-pub fn kalman_dc_gain(qb: &DMatrix<f64>, q_omega: f64) -> Result<f64, TheoryError> {
+pub(crate) fn kalman_dc_gain(qb: &DMatrix<f64>, q_omega: f64) -> Result<f64, TheoryError> {
     check_positive("q_omega", q_omega)?;
     let d = d_vg(qb)?;
     Ok(q_omega / (q_omega + d))
@@ -327,7 +327,10 @@ pub fn kalman_dc_gain(qb: &DMatrix<f64>, q_omega: f64) -> Result<f64, TheoryErro
 ///
 /// # Errors
 /// As [`kalman_dc_gain`].
-pub fn kalman_dc_weights(qb: &DMatrix<f64>, q_omega: f64) -> Result<DVector<f64>, TheoryError> {
+pub(crate) fn kalman_dc_weights(
+    qb: &DMatrix<f64>,
+    q_omega: f64,
+) -> Result<DVector<f64>, TheoryError> {
     Ok(optimal_weights(qb)? * kalman_dc_gain(qb, q_omega)?)
 }
 
@@ -345,7 +348,7 @@ pub struct RfCurve {
 ///
 /// # Errors
 /// A ρ that is not finite or ≥ 1.
-pub fn figure4_curves(rhos: &[f64], n_max: usize) -> Result<Vec<RfCurve>, TheoryError> {
+pub(crate) fn figure4_curves(rhos: &[f64], n_max: usize) -> Result<Vec<RfCurve>, TheoryError> {
     rhos.iter()
         .map(|&rho| {
             if !rho.is_finite() || rho >= 1.0 {
@@ -430,7 +433,8 @@ fn no_equivalent_rho_reason(n: usize, m: f64) -> String {
 ///
 /// # Errors
 /// N = 0, ρ outside [`rho_range`].
-pub fn equivalent_uncorrelated_count(n: usize, rho: f64) -> Result<f64, TheoryError> {
+#[cfg(test)]
+pub(crate) fn equivalent_uncorrelated_count(n: usize, rho: f64) -> Result<f64, TheoryError> {
     Ok(1.0 / d_vg_constant_rho(1.0, n, rho)?)
 }
 

@@ -26,7 +26,7 @@ use crate::format::number;
 use crate::record::{Record, RecordError};
 
 /// Largest relative difference between a given sample rate and the stamps' rate.
-pub const RATE_TOLERANCE: f64 = 0.01;
+pub(crate) const RATE_TOLERANCE: f64 = 0.01;
 
 /// What to do with samples whose stamp does not come after the one before.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -40,13 +40,13 @@ pub enum StampOrder {
 
 /// How to build the record.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct AssembleOptions {
+pub(crate) struct AssembleOptions {
     /// The sample rate: needed without stamps; with stamps it must agree with them.
-    pub sample_rate_hz: Option<f64>,
+    pub(crate) sample_rate_hz: Option<f64>,
     /// The unit of every chosen channel, overriding what the file says.
-    pub units: Option<Unit>,
+    pub(crate) units: Option<Unit>,
     /// Samples whose stamps do not increase.
-    pub stamp_order: StampOrder,
+    pub(crate) stamp_order: StampOrder,
 }
 
 /// Why the chosen channels do not make a record.
@@ -103,15 +103,15 @@ pub enum AssembleError {
 
 /// The record and what the user is told about it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Assembled {
+pub(crate) struct Assembled {
     /// The record (°/s).
-    pub record: Record,
+    pub(crate) record: Record,
     /// What was read.
-    pub report: ReadReport,
+    pub(crate) report: ReadReport,
 }
 
 /// Where a group's sample is: its line (text) or 1-based message number.
-pub type Locate<'a> = &'a dyn Fn(usize, usize) -> usize;
+pub(crate) type Locate<'a> = &'a dyn Fn(usize, usize) -> usize;
 
 /// One group's part in the record.
 struct Part {
@@ -135,7 +135,7 @@ struct Part {
 /// # Panics
 /// If `chosen` is empty or names a channel that `log` does not have, or a chosen channel's
 /// samples are not one per stamp.
-pub fn assemble(
+pub(crate) fn assemble(
     mut log: Log,
     chosen: &[ChannelRef],
     opts: &AssembleOptions,

@@ -94,11 +94,11 @@ impl fmt::Display for ColumnChoice {
 
 /// A channel of a [`Log`]: group and channel index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct ChannelRef {
+pub(crate) struct ChannelRef {
     /// Index of the group.
-    pub group: usize,
+    pub(crate) group: usize,
     /// Index of the channel in its group.
-    pub channel: usize,
+    pub(crate) channel: usize,
 }
 
 /// Why the channels cannot be chosen.
@@ -198,7 +198,7 @@ pub fn axis(name: &str) -> Option<(&str, usize)> {
 }
 
 /// The channels of `log` numbered as they are listed: `1 w_RS_S_x, 2 w_RS_S_y, …`.
-pub fn numbered(log: &Log) -> String {
+pub(crate) fn numbered(log: &Log) -> String {
     all(log)
         .enumerate()
         .map(|(k, (_, name, _))| format!("{} {name}", k + 1))
@@ -227,7 +227,8 @@ fn all(log: &Log) -> impl Iterator<Item = (ChannelRef, &str, Quantity)> {
 /// # Errors
 /// A name or number that is not a channel, one given twice, an accelerometer or true-rate
 /// channel, or (by default) a log without a gyro channel.
-pub fn resolve(log: &Log, choice: &ColumnChoice) -> Result<Vec<ChannelRef>, ChooseError> {
+#[cfg(test)]
+pub(crate) fn resolve(log: &Log, choice: &ColumnChoice) -> Result<Vec<ChannelRef>, ChooseError> {
     resolve_for(log, choice, Sensor::Gyro)
 }
 
@@ -249,7 +250,7 @@ pub fn on_axis_of<'a>(like: &str, names: impl IntoIterator<Item = &'a str>) -> O
 /// The accelerometer channel a passport pairs with the gyro channel `gyro`: of the default
 /// accelerometer channels ([`resolve_for`]), the one [`on_axis_of`] the gyro; `None` when the
 /// log has none.
-pub fn paired_accelerometer(log: &Log, gyro: ChannelRef) -> Option<ChannelRef> {
+pub(crate) fn paired_accelerometer(log: &Log, gyro: ChannelRef) -> Option<ChannelRef> {
     let accels = resolve_for(log, &ColumnChoice::Default, Sensor::Accelerometer).ok()?;
     let name = |r: &ChannelRef| log.groups[r.group].channels[r.channel].name.as_str();
     on_axis_of(name(&gyro), accels.iter().map(name)).map(|k| accels[k])
@@ -260,7 +261,7 @@ pub fn paired_accelerometer(log: &Log, gyro: ChannelRef) -> Option<ChannelRef> {
 ///
 /// # Errors
 /// As [`resolve`], for the quantity of `sensor`.
-pub fn resolve_for(
+pub(crate) fn resolve_for(
     log: &Log,
     choice: &ColumnChoice,
     sensor: Sensor,
@@ -364,7 +365,7 @@ fn mean_rate(g: &super::log::LogGroup) -> Option<f64> {
 /// What the default choice left out, in words: the groups with gyro channels of which none
 /// was chosen, with their sample counts against the chosen group's; `None` when every group
 /// with a gyro is in.
-pub fn default_note(log: &Log, chosen: &[ChannelRef]) -> Option<String> {
+pub(crate) fn default_note(log: &Log, chosen: &[ChannelRef]) -> Option<String> {
     let count = |g: &super::log::LogGroup| g.channels.first().map_or(0, |c| c.values.len());
     let first = chosen.first().map(|r| &log.groups[r.group])?;
     let out: Vec<String> = log

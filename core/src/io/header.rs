@@ -213,7 +213,7 @@ pub fn column(field: &str) -> Column {
 }
 
 /// A column of a file without a header, named `name`: a gyro in °/s, assumed.
-pub fn unnamed(name: String) -> Column {
+pub(crate) fn unnamed(name: String) -> Column {
     Column {
         name,
         quantity: Quantity::AngularRate,
@@ -223,7 +223,7 @@ pub fn unnamed(name: String) -> Column {
 }
 
 /// Whether a header's names are EuRoC / Kalibr / ASL's (`w_RS_S_x`, …).
-pub fn is_euroc(names: &[Column]) -> bool {
+pub(crate) fn is_euroc(names: &[Column]) -> bool {
     names
         .iter()
         .any(|c| c.name.to_ascii_lowercase().starts_with("w_rs_s_"))

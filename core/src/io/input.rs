@@ -93,7 +93,7 @@ pub struct Loaded {
 
 impl Loaded {
     /// What was read, in words: `.npy`, or `CSV (comma delimiter, with a header)`.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         match &self.report.details {
             Some(d) => format!("{} ({d})", self.report.format.label()),
             None => self.report.format.label().into(),
@@ -169,7 +169,7 @@ impl LoadError {
 )]
 pub struct FileTooLarge {
     /// The file's size, bytes.
-    pub bytes: u64,
+    pub(crate) bytes: u64,
 }
 
 const GIB: f64 = (1u64 << 30) as f64;

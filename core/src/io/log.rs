@@ -56,18 +56,10 @@ impl Sensor {
     }
 
     /// The quantity its channels measure.
-    pub fn quantity(self) -> Quantity {
+    pub(crate) fn quantity(self) -> Quantity {
         match self {
             Sensor::Gyro => Quantity::AngularRate,
             Sensor::Accelerometer => Quantity::Acceleration,
-        }
-    }
-
-    /// Its internal unit: `°/s`, `m/s²`.
-    pub fn unit(self) -> &'static str {
-        match self {
-            Sensor::Gyro => "°/s",
-            Sensor::Accelerometer => "m/s²",
         }
     }
 }
@@ -119,18 +111,9 @@ impl Unit {
         }
     }
 
-    /// What the unit measures (`None` for [`Unit::Unknown`]).
-    pub fn quantity(self) -> Option<Quantity> {
-        match self {
-            Unit::DegPerS | Unit::RadPerS | Unit::MilliDegPerS => Some(Quantity::AngularRate),
-            Unit::MPerS2 | Unit::G | Unit::MilliG => Some(Quantity::Acceleration),
-            Unit::Unknown => None,
-        }
-    }
-
     /// `v` in this unit converted to the internal unit of its quantity (°/s, m/s²); an
     /// unknown unit is left as it is.
-    pub fn to_internal(self, v: f64) -> f64 {
+    pub(crate) fn to_internal(self, v: f64) -> f64 {
         use crate::units;
         match self {
             Unit::DegPerS | Unit::MPerS2 | Unit::Unknown => v,
@@ -184,7 +167,7 @@ impl TimeUnit {
     }
 
     /// Units per second.
-    pub fn per_second(self) -> f64 {
+    pub(crate) fn per_second(self) -> f64 {
         match self {
             TimeUnit::S => 1.0,
             TimeUnit::Ms => 1e3,
@@ -194,7 +177,7 @@ impl TimeUnit {
     }
 
     /// `t` in this unit, in seconds (exact for seconds).
-    pub fn to_seconds(self, t: f64) -> f64 {
+    pub(crate) fn to_seconds(self, t: f64) -> f64 {
         match self {
             TimeUnit::S => t,
             other => t / other.per_second(),
@@ -229,7 +212,7 @@ impl UnitSource {
     }
 
     /// One word: `header`, `format`, `chosen`, `assumed`.
-    pub fn short(self) -> &'static str {
+    pub(crate) fn short(self) -> &'static str {
         match self {
             UnitSource::Header => "header",
             UnitSource::Format => "format",
@@ -269,7 +252,7 @@ pub struct LogGroup {
     /// Kept apart so that float64 keeps the steps of Unix-epoch stamps to the nanosecond
     /// (a Unix time in seconds as one float64 is only good to 0.24 µs).
     #[serde(skip)]
-    pub stamps_origin_s: f64,
+    pub(crate) stamps_origin_s: f64,
     /// Where the stamps come from, in words ("ns stamps", "header.stamp", "µs timestamp").
     pub stamps_from: Option<String>,
     /// The channels.

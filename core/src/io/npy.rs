@@ -159,7 +159,7 @@ fn parse_header(dict: &str) -> Result<Header, NpyError> {
 }
 
 /// The first bytes of every `.npy` file.
-pub const MAGIC: &[u8] = b"\x93NUMPY";
+pub(crate) const MAGIC: &[u8] = b"\x93NUMPY";
 
 /// Bytes [`read_from`] takes from its reader at a time (a multiple of every element size).
 const CHUNK: usize = 1 << 16;

@@ -14,9 +14,9 @@ use crate::format::number;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelFound {
     /// Its 1-based number in the list (what `--columns` takes besides names).
-    pub number: usize,
+    pub(crate) number: usize,
     /// The group it belongs to (a ROS topic, a ULog instance; the file for a CSV).
-    pub group: String,
+    pub(crate) group: String,
     /// Its name in the source.
     pub name: String,
     /// What it measures.
@@ -28,7 +28,7 @@ pub struct ChannelFound {
     /// Whether it is one of the record's channels.
     pub chosen: bool,
     /// Its group's sample rate from the stamps, Hz, where it has stamps.
-    pub rate_hz: Option<f64>,
+    pub(crate) rate_hz: Option<f64>,
 }
 
 /// A gap in the record's stamps.
@@ -38,11 +38,11 @@ pub struct GapFound {
     /// 0-based index, in the record, of the first sample after the gap.
     pub at_sample: usize,
     /// Where the gap starts, s after the first sample.
-    pub at_s: f64,
+    pub(crate) at_s: f64,
     /// Samples missing.
     pub missing: usize,
     /// How long it lasts, s (missing × T).
-    pub duration_s: f64,
+    pub(crate) duration_s: f64,
     /// The line (text logs) or 1-based message number of the first sample after it.
     pub line: usize,
 }
@@ -51,7 +51,7 @@ pub struct GapFound {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RowsDropped {
     /// Why, in words.
-    pub reason: String,
+    pub(crate) reason: String,
     /// Their lines (text logs) or 1-based message numbers.
     pub lines: Vec<usize>,
 }
@@ -62,17 +62,17 @@ pub struct ReadReport {
     /// The format.
     pub format: Format,
     /// Details of the format (`comma delimiter, with a header`).
-    pub details: Option<String>,
+    pub(crate) details: Option<String>,
     /// Every channel found, in listing order.
     pub channels: Vec<ChannelFound>,
     /// The record's sample rate, Hz.
-    pub rate_hz: f64,
+    pub(crate) rate_hz: f64,
     /// Where it came from, in words (`from ns stamps`, `as given`).
-    pub rate_from: String,
+    pub(crate) rate_from: String,
     /// Samples per channel in the record.
     pub samples: usize,
     /// The median step of the stamps, s, where there are stamps.
-    pub period_s: Option<f64>,
+    pub(crate) period_s: Option<f64>,
     /// The jitter of the stamps, where there are stamps.
     pub jitter: Option<Jitter>,
     /// The gaps, in order.
@@ -97,7 +97,7 @@ pub struct WithGaps<T> {
 }
 
 /// `items` joined by `, `, the first `max` of them, then `…` and how many more.
-pub fn list_some(items: &[String], max: usize) -> String {
+pub(crate) fn list_some(items: &[String], max: usize) -> String {
     let mut s = items[..items.len().min(max)].join(", ");
     if items.len() > max {
         s.push_str(&format!(", … ({} more)", items.len() - max));
@@ -126,12 +126,12 @@ impl ReadReport {
     }
 
     /// The rate, in words: `100 Hz, from ns stamps`.
-    pub fn rate_line(&self) -> String {
+    pub(crate) fn rate_line(&self) -> String {
         format!("{} Hz, {}", number(self.rate_hz, 6), self.rate_from)
     }
 
     /// The jitter, in words, where there are stamps.
-    pub fn jitter_line(&self) -> Option<String> {
+    pub(crate) fn jitter_line(&self) -> Option<String> {
         let (j, t) = (self.jitter?, self.period_s?);
         Some(format!(
             "jitter: rms {} s, max {} s ({} % of T = {} s); {} of {} steps off T by more than 1 %",
@@ -145,7 +145,7 @@ impl ReadReport {
     }
 
     /// The gaps, in words: `2 gaps, 5 samples missing: at 12.3 s (line 1234) 3 missing (0.03 s), …`.
-    pub fn gaps_line(&self) -> String {
+    pub(crate) fn gaps_line(&self) -> String {
         if self.gaps.is_empty() {
             return "gaps: none".into();
         }

@@ -8,21 +8,21 @@ use super::report::{list_some, ChannelFound};
 use crate::format::number;
 
 /// Largest |rate| a gyro measures, °/s; beyond it a channel is not a rate in °/s.
-pub const MAX_PLAUSIBLE_DEG_S: f64 = 1e4;
+pub(crate) const MAX_PLAUSIBLE_DEG_S: f64 = 1e4;
 
 /// A channel whose unit is assumed and whose every sample stays within this many °/s looks
 /// like rad/s read as °/s.
-pub const RAD_S_LIKE_DEG_S: f64 = 0.05;
+pub(crate) const RAD_S_LIKE_DEG_S: f64 = 0.05;
 
 /// Samples a channel needs before it is called time-like for increasing at every sample.
-pub const TIME_LIKE_MIN_SAMPLES: usize = 10;
+pub(crate) const TIME_LIKE_MIN_SAMPLES: usize = 10;
 
 /// Sample rates outside this range (Hz) suggest a time column read in the wrong unit.
-pub const PLAUSIBLE_RATE_HZ: (f64, f64) = (1e-3, 1e5);
+pub(crate) const PLAUSIBLE_RATE_HZ: (f64, f64) = (1e-3, 1e5);
 
 /// The notes for the chosen channels `names` with samples `channels` (°/s), described in
 /// `found`, at `rate_hz`.
-pub fn notes(
+pub(crate) fn notes(
     names: &[String],
     channels: &[Vec<f64>],
     found: &[ChannelFound],

@@ -20,7 +20,7 @@ use thiserror::Error;
 use crate::record::Gap;
 
 /// A step this many periods or longer (after rounding) is a gap, not jitter.
-pub const GAP_FACTOR: f64 = 1.5;
+pub(crate) const GAP_FACTOR: f64 = 1.5;
 
 /// Why stamps cannot be put on a grid.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -55,13 +55,13 @@ pub enum TimingError {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Jitter {
     /// Root-mean-square deviation of the steps from T, s.
-    pub rms_s: f64,
+    pub(crate) rms_s: f64,
     /// Largest |step − T|, s.
     pub max_s: f64,
     /// Steps off T by more than 1 %.
     pub off_by_1pct: usize,
     /// Steps counted (all but the gaps).
-    pub steps: usize,
+    pub(crate) steps: usize,
 }
 
 /// Stamps put on a uniform grid.
@@ -70,11 +70,11 @@ pub struct Timing {
     /// Nominal sample rate 1/T, Hz.
     pub rate_hz: f64,
     /// Nominal period T: the median step, s.
-    pub period_s: f64,
+    pub(crate) period_s: f64,
     /// The first stamp, s.
-    pub t0_s: f64,
+    pub(crate) t0_s: f64,
     /// The jitter of the steps.
-    pub jitter: Jitter,
+    pub(crate) jitter: Jitter,
     /// The gaps, in order (sample indices of the stamps given).
     pub gaps: Vec<Gap>,
 }

@@ -105,7 +105,7 @@ pub enum InputProfile {
 }
 
 /// The true input rate of `profile` at time `t_s` for a record of `duration_s` (°/s).
-pub fn input_rate(profile: &InputProfile, t_s: f64, duration_s: f64) -> f64 {
+pub(crate) fn input_rate(profile: &InputProfile, t_s: f64, duration_s: f64) -> f64 {
     use core::f64::consts::TAU;
     match *profile {
         InputProfile::Zero => 0.0,
@@ -243,7 +243,7 @@ impl Default for FilterConfig {
 
 /// Keys a config may still carry from an earlier version of this format, each with what a
 /// user writes instead; [`ArrayConfig::from_json`] refuses them with that advice.
-pub const RETIRED_KEYS: &[(&str, &str)] = &[(
+pub(crate) const RETIRED_KEYS: &[(&str, &str)] = &[(
     "bias_corr_time_s",
     "this key is not read: a first-order Gauss–Markov bias has its own keys \
      gauss_markov_sigma_deg_h (stationary σ, °/h) and gauss_markov_time_s (correlation time, s), \

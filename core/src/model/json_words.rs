@@ -8,7 +8,7 @@
 //! deserializer's own words, already plain) is kept as it is.
 
 /// `message` (serde_json's Display of an error) in plain words, with its line and column.
-pub fn plain(message: &str) -> String {
+pub(crate) fn plain(message: &str) -> String {
     let (what, place) = split_place(message);
     let words = data_words(what)
         .or_else(|| syntax_words(what))

@@ -22,18 +22,18 @@ pub const PAGE_MAX_RECORD_VALUES: usize = 50_000_000;
 /// Largest file the web page reads, bytes (1 GiB): a larger one cannot hold a record within
 /// [`PAGE_MAX_RECORD_VALUES`] without being mostly padding, and reading it would take the
 /// tab's memory.
-pub const PAGE_MAX_FILE_BYTES: u64 = 1 << 30;
+pub(crate) const PAGE_MAX_FILE_BYTES: u64 = 1 << 30;
 /// Largest magnitude of any number in a config, in its key's unit: beyond it the simulation
 /// would overflow, and no gyro comes near it.
-pub const MAX_MAGNITUDE: f64 = 1e9;
+pub(crate) const MAX_MAGNITUDE: f64 = 1e9;
 /// Smallest sample rate accepted (Hz).
-pub const MIN_SAMPLE_RATE_HZ: f64 = 1e-6;
+pub(crate) const MIN_SAMPLE_RATE_HZ: f64 = 1e-6;
 /// Smallest non-zero quantization step (°/s): finer steps overflow y/q.
-pub const MIN_QUANTIZATION_DEG_S: f64 = 1e-12;
+pub(crate) const MIN_QUANTIZATION_DEG_S: f64 = 1e-12;
 /// Smallest non-zero angle quantization Q (°): finer steps overflow θ/step.
-pub const MIN_ANGLE_QUANTIZATION_DEG: f64 = 1e-12;
+pub(crate) const MIN_ANGLE_QUANTIZATION_DEG: f64 = 1e-12;
 /// Tolerance for symmetry and unit diagonal of a given correlation matrix.
-pub const MATRIX_TOLERANCE: f64 = 1e-12;
+pub(crate) const MATRIX_TOLERANCE: f64 = 1e-12;
 
 pub mod config;
 mod error;
@@ -53,7 +53,7 @@ pub struct RhoRange {
     /// −1/(N−1); −∞ for N ≤ 1 (ρ does not appear).
     pub lower: f64,
     /// 1; +∞ for N ≤ 1.
-    pub upper: f64,
+    pub(crate) upper: f64,
 }
 
 impl RhoRange {
@@ -301,47 +301,47 @@ impl ArrayModel {
         &self.bias_instability
     }
     /// Stationary σ of each gyro's Gauss–Markov bias (°/s).
-    pub fn gauss_markov_sigma(&self) -> &[f64] {
+    pub(crate) fn gauss_markov_sigma(&self) -> &[f64] {
         &self.gauss_markov_sigma
     }
     /// Correlation time of each gyro's Gauss–Markov bias (s).
-    pub fn gauss_markov_time_s(&self) -> &[f64] {
+    pub(crate) fn gauss_markov_time_s(&self) -> &[f64] {
         &self.gauss_markov_time_s
     }
     /// Rate ramp R of each gyro (°/s², either sign).
-    pub fn rate_ramp(&self) -> &[f64] {
+    pub(crate) fn rate_ramp(&self) -> &[f64] {
         &self.rate_ramp
     }
     /// Constant bias of each gyro (°/s).
-    pub fn constant_bias(&self) -> &[f64] {
+    pub(crate) fn constant_bias(&self) -> &[f64] {
         &self.constant_bias
     }
     /// Angle quantization Q of each gyro (°; 0 for none): the angle's step is √12·Q.
-    pub fn angle_quantization(&self) -> &[f64] {
+    pub(crate) fn angle_quantization(&self) -> &[f64] {
         &self.angle_quantization
     }
     /// Rate quantization step of each gyro (°/s; 0 for none).
-    pub fn rate_quantization(&self) -> &[f64] {
+    pub(crate) fn rate_quantization(&self) -> &[f64] {
         &self.rate_quantization
     }
     /// Measurement range of each gyro (±°/s), if any.
-    pub fn range(&self) -> Option<&[f64]> {
+    pub(crate) fn range(&self) -> Option<&[f64]> {
         self.range.as_deref()
     }
     /// Correlation matrix ρ of the RRW noises.
-    pub fn rrw_correlation(&self) -> &DMatrix<f64> {
+    pub(crate) fn rrw_correlation(&self) -> &DMatrix<f64> {
         &self.rrw_corr
     }
     /// Correlation matrix C^n of the ARW noises.
-    pub fn arw_correlation(&self) -> &DMatrix<f64> {
+    pub(crate) fn arw_correlation(&self) -> &DMatrix<f64> {
         &self.arw_corr
     }
     /// Lower Cholesky factor L of the RRW correlation (ρ = L Lᵀ).
-    pub fn rrw_cholesky(&self) -> &DMatrix<f64> {
+    pub(crate) fn rrw_cholesky(&self) -> &DMatrix<f64> {
         &self.rrw_chol
     }
     /// Lower Cholesky factor of the ARW correlation.
-    pub fn arw_cholesky(&self) -> &DMatrix<f64> {
+    pub(crate) fn arw_cholesky(&self) -> &DMatrix<f64> {
         &self.arw_chol
     }
     /// Continuous RRW covariance Q_b, entries K_i K_j ρ_ij in (°/s)²/s (eq. 6).
@@ -349,16 +349,12 @@ impl ArrayModel {
         scaled_covariance(&self.rrw, &self.rrw_corr)
     }
     /// Continuous ARW covariance R, entries N_i N_j C^n_ij in °²/s.
-    pub fn arw_covariance(&self) -> DMatrix<f64> {
+    pub(crate) fn arw_covariance(&self) -> DMatrix<f64> {
         scaled_covariance(&self.arw, &self.arw_corr)
     }
     /// q_ω of the filter's rate model, (°/s)²/s.
-    pub fn q_omega(&self) -> f64 {
+    pub(crate) fn q_omega(&self) -> f64 {
         self.q_omega
-    }
-    /// The true input rate profile.
-    pub fn input(&self) -> &InputProfile {
-        &self.config.input
     }
     /// The true input rate ω at time `t_s` (°/s).
     pub fn true_rate(&self, t_s: f64) -> f64 {

@@ -29,7 +29,7 @@ pub enum Table1Rho {
 
 impl Table1Rho {
     /// The four, in the paper's row order.
-    pub const ALL: [Table1Rho; 4] = [
+    pub(crate) const ALL: [Table1Rho; 4] = [
         Table1Rho::Zero,
         Table1Rho::Plus0_2,
         Table1Rho::Minus0_130,
@@ -37,7 +37,7 @@ impl Table1Rho {
     ];
 
     /// The correlation factor ρ.
-    pub fn rho(self) -> f64 {
+    pub(crate) fn rho(self) -> f64 {
         match self {
             Table1Rho::Zero => 0.0,
             Table1Rho::Plus0_2 => 0.2,
@@ -111,7 +111,7 @@ impl Preset {
 }
 
 /// Table 2 (Test 1): measured RRW correlation matrix of the four-gyro array.
-pub const TABLE2_CORRELATION: [[f64; 4]; 4] = [
+pub(crate) const TABLE2_CORRELATION: [[f64; 4]; 4] = [
     [1.0, 0.2761, -0.4165, -0.0209],
     [0.2761, 1.0, -0.0800, 0.0295],
     [-0.4165, -0.0800, 1.0, 0.0864],
@@ -119,12 +119,13 @@ pub const TABLE2_CORRELATION: [[f64; 4]; 4] = [
 ];
 
 /// Single-gyro ARW of the experiment (Table 5), °/√h.
-pub const EXPERIMENT_ARW_DEG_RT_H: f64 = 1.57;
+pub(crate) const EXPERIMENT_ARW_DEG_RT_H: f64 = 1.57;
 /// Single-gyro bias drift (Allan minimum) of the experiment (Table 5), °/h.
-pub const EXPERIMENT_BIAS_DRIFT_DEG_H: f64 = 224.2;
+#[cfg(test)]
+pub(crate) const EXPERIMENT_BIAS_DRIFT_DEG_H: f64 = 224.2;
 /// Single-gyro RRW chosen for the experiment preset, °/h^1.5: √3·B²/(2N) with B and N of
 /// Table 5 in internal units, converted back (see the module docs).
-pub const EXPERIMENT_RRW_DEG_H_RT_H: f64 = 27_727.0;
+pub(crate) const EXPERIMENT_RRW_DEG_H_RT_H: f64 = 27_727.0;
 
 /// The Table 1 configuration for correlation `rho`.
 pub fn table1(rho: f64) -> ArrayConfig {

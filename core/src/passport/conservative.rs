@@ -18,11 +18,11 @@ use crate::analysis::allan::chi2::chi2_quantile;
 
 /// The level and what it does.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Conservative {
+pub(crate) struct Conservative {
     /// One-sided confidence level p (0.5 < p < 1).
-    pub level: f64,
+    pub(crate) level: f64,
     /// The standard normal quantile z_p.
-    pub z: f64,
+    pub(crate) z: f64,
 }
 
 impl Conservative {
@@ -30,7 +30,7 @@ impl Conservative {
     ///
     /// # Errors
     /// A level outside (0.5, 1).
-    pub fn at(level: f64) -> Result<Conservative, PassportError> {
+    pub(crate) fn at(level: f64) -> Result<Conservative, PassportError> {
         if !(level > 0.5 && level < 1.0) {
             return Err(PassportError::BadLevel(level));
         }
@@ -41,7 +41,7 @@ impl Conservative {
     }
 
     /// The upper bound of `c`: √(v² + 2·z·v·s); `c` itself without an error.
-    pub fn bound(&self, c: Coefficient) -> Coefficient {
+    pub(crate) fn bound(&self, c: Coefficient) -> Coefficient {
         match c.std_err {
             Some(s) => Coefficient {
                 value: libm::sqrt(c.value * c.value + 2.0 * self.z * c.value * s),
@@ -52,7 +52,7 @@ impl Conservative {
     }
 
     /// `m` with every term at its bound.
-    pub fn apply(&self, m: &SensorModel) -> SensorModel {
+    pub(crate) fn apply(&self, m: &SensorModel) -> SensorModel {
         SensorModel {
             white: m.white.map(|c| self.bound(c)),
             bias_instability: m.bias_instability.map(|c| self.bound(c)),
@@ -62,7 +62,7 @@ impl Conservative {
     }
 
     /// What was done, in words (written in every file).
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         format!(
             "Conservative values: each estimated term is its one-sided {} % upper confidence bound, √(v² + 2·{}·v·s) for a term v with standard error s (the σ² coefficient v² raised by z = {} of its standard errors 2·v·s; after Lethander & Taylor, NAVIGATION 2023, one term at a time). Terms given without uncertainty are kept as given.",
             crate::format::number(self.level * 100.0, 6),

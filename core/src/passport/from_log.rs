@@ -31,9 +31,9 @@ pub struct Identified {
 #[error("{name}: {error}")]
 pub struct FromLogError {
     /// The channel.
-    pub name: String,
+    pub(crate) name: String,
     /// What the Allan analysis said.
-    pub error: SummaryError,
+    pub(crate) error: SummaryError,
 }
 
 /// The terms of one channel `y` of `sensor` (in its record's unit: °/s or m/s²) and its

@@ -43,21 +43,19 @@ pub mod tools;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::identify::{NoiseTerms, Term, BIAS_INSTABILITY_FACTOR};
-use crate::analysis::summary::SummaryError;
-use crate::record::Series;
 
 pub use crate::io::log::Sensor;
-pub use conservative::Conservative;
-pub use terms::{Num, TermEntry};
+pub(crate) use conservative::Conservative;
+pub(crate) use terms::{Num, TermEntry};
 pub use tools::{Tool, ToolFields};
 
 /// A term's value in internal units and, where it was estimated, its standard error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Coefficient {
     /// The value (internal units, see the module docs).
-    pub value: f64,
+    pub(crate) value: f64,
     /// One standard error, same unit; `None` for a value typed in or read off a datasheet.
-    pub std_err: Option<f64>,
+    pub(crate) std_err: Option<f64>,
 }
 
 impl Coefficient {
@@ -70,7 +68,7 @@ impl Coefficient {
     }
 
     /// `self` times `k` (a linear conversion; the error scales with it).
-    pub fn scaled(self, k: f64) -> Coefficient {
+    pub(crate) fn scaled(self, k: f64) -> Coefficient {
         Coefficient {
             value: self.value * k,
             std_err: self.std_err.map(|s| s * k.abs()),
@@ -102,7 +100,7 @@ impl SensorModel {
     /// [`crate::analysis::summary::summarize`] gives them) of a channel of `sensor`, in the
     /// record's own units: °/s for a gyro, m/s² for an accelerometer. `floor_tau_s` is the τ
     /// of the Allan minimum.
-    pub fn from_terms(
+    pub(crate) fn from_terms(
         sensor: Sensor,
         channel: &str,
         terms: &NoiseTerms,
@@ -143,15 +141,6 @@ impl SensorModel {
             missing,
         }
     }
-}
-
-/// The terms of one channel `y` of `sensor` (in its record's unit: °/s or m/s²), from the
-/// Allan fit on the octave grid, as `gyroarray identify` gives them.
-///
-/// # Errors
-/// The Allan analysis refused the channel.
-pub fn identified(sensor: Sensor, name: &str, y: Series<'_>) -> Result<SensorModel, SummaryError> {
-    from_log::identify(sensor, name, y).map(|i| i.model)
 }
 
 impl SensorModel {
@@ -232,11 +221,11 @@ pub struct Passport {
     /// Where the terms came from, in words.
     pub origin: String,
     /// The log's rate (Hz), where there is a log.
-    pub log_rate_hz: Option<f64>,
+    pub(crate) log_rate_hz: Option<f64>,
     /// The rate the tool fields are for (Hz): the user's, else the log's.
     pub rate_hz: Option<f64>,
     /// The level and method of the conservative values, where asked for.
-    pub conservative: Option<Conservative>,
+    pub(crate) conservative: Option<Conservative>,
     /// Each sensor's terms.
     pub sensors: Vec<SensorTerms>,
     /// Each tool's fields.
@@ -249,13 +238,13 @@ pub struct Passport {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SensorTerms {
     /// Gyro or accelerometer.
-    pub sensor: Sensor,
+    pub(crate) sensor: Sensor,
     /// The channel.
-    pub channel: String,
+    pub(crate) channel: String,
     /// The terms present.
     pub terms: Vec<TermEntry>,
     /// Why terms are missing.
-    pub missing: Vec<String>,
+    pub(crate) missing: Vec<String>,
 }
 
 impl Passport {
@@ -340,7 +329,7 @@ impl Passport {
 
 /// What changes, and what does not, when the filter's rate `rate_hz` differs from the
 /// log's `log_hz` (by more than 0.1 %), in words.
-pub fn discretisation_caveat(log_hz: Option<f64>, rate_hz: Option<f64>) -> Option<String> {
+pub(crate) fn discretisation_caveat(log_hz: Option<f64>, rate_hz: Option<f64>) -> Option<String> {
     let (log, rate) = (log_hz?, rate_hz?);
     if (rate / log - 1.0).abs() <= 1e-3 {
         return None;

@@ -8,18 +8,18 @@ use crate::units;
 
 /// A number with its unit and, where estimated, its standard error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Num {
+pub(crate) struct Num {
     /// The value.
-    pub value: f64,
+    pub(crate) value: f64,
     /// One standard error, same unit (`None`: given without uncertainty).
-    pub std_err: Option<f64>,
+    pub(crate) std_err: Option<f64>,
     /// The unit.
-    pub unit: &'static str,
+    pub(crate) unit: &'static str,
 }
 
 impl Num {
     /// `c` times `k`, in `unit`.
-    pub fn of(c: Coefficient, k: f64, unit: &'static str) -> Num {
+    pub(crate) fn of(c: Coefficient, k: f64, unit: &'static str) -> Num {
         let c = c.scaled(k);
         Num {
             value: c.value,
@@ -33,23 +33,23 @@ impl Num {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TermEntry {
     /// `angle random walk`, `velocity random walk`, `bias instability`, …
-    pub name: &'static str,
+    pub(crate) name: &'static str,
     /// IEEE 952's symbol: N, B or K.
-    pub symbol: &'static str,
+    pub(crate) symbol: &'static str,
     /// In IEEE 952's units (°/√h, °/h, °/h/√h; m/s/√h, mg, m/s²/√s).
-    pub ieee: Num,
+    pub(crate) ieee: Num,
     /// In SI continuous-time units (rad/s/√Hz, rad/s, rad/s²/√Hz; m/s²/√Hz, m/s², m/s³/√Hz).
-    pub si: Num,
+    pub(crate) si: Num,
     /// The per-sample σ at the log's rate (SI; white noise: N·√f, random walk: K/√f).
-    pub per_sample_log: Option<Num>,
+    pub(crate) per_sample_log: Option<Num>,
     /// The per-sample σ at the rate the user gave.
-    pub per_sample_rate: Option<Num>,
+    pub(crate) per_sample_rate: Option<Num>,
     /// How the per-sample σ follows from the term, or why there is none.
-    pub per_sample_formula: &'static str,
+    pub(crate) per_sample_formula: &'static str,
 }
 
 /// The term's name for `sensor`.
-pub(crate) fn name(sensor: Sensor, term: Term) -> &'static str {
+pub(super) fn name(sensor: Sensor, term: Term) -> &'static str {
     match (sensor, term) {
         (Sensor::Accelerometer, Term::AngleRandomWalk) => "velocity random walk",
         (Sensor::Accelerometer, Term::RateRandomWalk) => "acceleration random walk",

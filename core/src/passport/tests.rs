@@ -380,7 +380,7 @@ fn kalibr_values_fed_to_kalibrs_model_identify_back() {
         .map(crate::units::rad_s_to_deg_s)
         .collect();
     let s = crate::record::Series::new("kalibr", &y, dt).unwrap();
-    let m = identified(Sensor::Gyro, "kalibr", s).unwrap();
+    let m = from_log::identify(Sensor::Gyro, "kalibr", s).unwrap().model;
     let model = ImuModel {
         origin: Origin::Log("simulated".into()),
         gyro: Some(m),

@@ -88,7 +88,7 @@ impl Tool {
     }
 
     /// The tool's fields from our terms, for a filter at `rate_hz`.
-    pub fn fields(
+    pub(crate) fn fields(
         self,
         gyro: Option<&SensorModel>,
         accel: Option<&SensorModel>,
@@ -129,22 +129,22 @@ impl core::str::FromStr for Tool {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Field {
     /// The tool's name for it.
-    pub name: &'static str,
+    pub(crate) name: &'static str,
     /// Its value, unit and standard error; `None` where our model lacks the term.
-    pub value: Option<Num>,
+    pub(crate) value: Option<Num>,
     /// How it follows from our terms.
-    pub formula: &'static str,
+    pub(crate) formula: &'static str,
     /// Why it is missing, or what to know.
-    pub note: Option<String>,
+    pub(crate) note: Option<String>,
 }
 
 /// A tool's fields.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ToolFields {
     /// The tool.
-    pub tool: Tool,
+    pub(crate) tool: Tool,
     /// The file its download is saved as.
-    pub file_name: &'static str,
+    pub(crate) file_name: &'static str,
     /// The fields, in the file's order.
     pub fields: Vec<Field>,
 }
@@ -160,14 +160,14 @@ impl ToolFields {
 /// correlation time τc over σ, at x = τ/τc:
 /// σ_A²/σ² = (2x − 3 + 4e^{−x} − e^{−2x})/x² (IEEE Std 952 Annex C, exponentially
 /// correlated noise).
-pub fn gauss_markov_adev_ratio(x: f64) -> f64 {
+pub(crate) fn gauss_markov_adev_ratio(x: f64) -> f64 {
     let v = (2.0 * x - 3.0 + 4.0 * libm::exp(-x) - libm::exp(-2.0 * x)) / (x * x);
     libm::sqrt(v.max(0.0))
 }
 
 /// Where a Gauss–Markov Allan deviation peaks: (τ/τc, σ_A/σ) at its maximum, by a golden
 /// search over 0.5 ≤ τ/τc ≤ 5 (the ratio is unimodal there).
-pub fn gauss_markov_peak() -> (f64, f64) {
+pub(crate) fn gauss_markov_peak() -> (f64, f64) {
     let (mut a, mut b) = (0.5_f64, 5.0_f64);
     let g = 0.5 * (libm::sqrt(5.0) - 1.0);
     for _ in 0..100 {

@@ -82,7 +82,7 @@ impl<'a> Series<'a> {
     }
 
     /// Sample rate, Hz.
-    pub fn rate_hz(&self) -> f64 {
+    pub(crate) fn rate_hz(&self) -> f64 {
         self.rate_hz
     }
 
@@ -145,7 +145,7 @@ impl OwnedSeries {
     }
 
     /// The series borrowed.
-    pub fn as_series(&self) -> Series<'_> {
+    pub(crate) fn as_series(&self) -> Series<'_> {
         Series {
             y: &self.y,
             rate_hz: self.rate_hz,
@@ -156,7 +156,7 @@ impl OwnedSeries {
     }
 
     /// The samples, given up.
-    pub fn into_samples(self) -> Vec<f64> {
+    pub(crate) fn into_samples(self) -> Vec<f64> {
         self.y
     }
 }

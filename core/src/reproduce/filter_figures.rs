@@ -24,22 +24,22 @@ const FIGURE2_TEXT_STRIDE: usize = 10;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figure2 {
     /// The filter's settings.
-    pub setup: Setup,
+    pub(crate) setup: Setup,
     /// Its gain report, with the trace of P_k and K_k over the first [`FIGURE2_STEPS`].
-    pub gain: GainReport,
+    pub(crate) gain: GainReport,
 }
 
 /// Figure 11: the −3 dB bandwidth of the filter of [`presets::experiment`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figure11 {
     /// The filter's settings.
-    pub setup: Setup,
+    pub(crate) setup: Setup,
     /// What the paper reads off its plot, Hz ([`PAPER_FIGURE11_BANDWIDTH_HZ`]).
-    pub paper_bandwidth_hz: f64,
+    pub(crate) paper_bandwidth_hz: f64,
     /// Ours, Hz; `None` if the response stays above −3 dB up to Nyquist.
-    pub bandwidth_hz: Option<f64>,
+    pub(crate) bandwidth_hz: Option<f64>,
     /// DC gain of the common-input response, q_ω/(q_ω + D_vg).
-    pub dc_gain: f64,
+    pub(crate) dc_gain: f64,
 }
 
 /// Figure 2 for the paper's Section 2 settings ([`presets::figure2`]).

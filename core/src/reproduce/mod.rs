@@ -32,7 +32,7 @@ mod table1;
 mod table5;
 mod tables2_4;
 
-pub use crate::analysis::measure::{Basis, Combined, GyroMean, Output, Value};
+pub use crate::analysis::measure::{Output, Value};
 pub use figure4::{
     figure4, figure4_for, figure4_text, Figure4Error, FIGURE4_N_MAX, FIGURE4_N_RANGE,
 };
@@ -40,7 +40,7 @@ pub use filter_figures::{
     figure11, figure2, Figure11, Figure2, FIGURE2_STEPS, PAPER_FIGURE11_BANDWIDTH_HZ,
 };
 pub use reproduction::Reproduction;
-pub use setup::{Setup, TheoryTerms};
+pub(crate) use setup::TheoryTerms;
 pub use table1::{
     table1, table1_with, PaperTable1Row, Table1, Table1Row, Table1Theory, PAPER_TABLE1,
 };

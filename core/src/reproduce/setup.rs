@@ -9,23 +9,23 @@ use crate::units;
 
 /// The run a reproduction used (paper units).
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Setup {
+pub(crate) struct Setup {
     /// Gyros in the array.
-    pub gyros: usize,
+    pub(crate) gyros: usize,
     /// Sample rate, Hz.
-    pub sample_rate_hz: f64,
+    pub(crate) sample_rate_hz: f64,
     /// Record length, s.
-    pub duration_s: f64,
+    pub(crate) duration_s: f64,
     /// Single-gyro ARW, °/√h.
-    pub arw_deg_rt_h: f64,
+    pub(crate) arw_deg_rt_h: f64,
     /// Single-gyro RRW, °/h^1.5.
-    pub rrw_deg_h_rt_h: f64,
+    pub(crate) rrw_deg_h_rt_h: f64,
     /// √q_ω of the fusion filter, °/h/√s.
-    pub sqrt_q_omega_deg_h_rt_s: f64,
+    pub(crate) sqrt_q_omega_deg_h_rt_s: f64,
     /// Seed of the (first) simulation.
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// The full configuration (of the first row, for Table 1).
-    pub config: ArrayConfig,
+    pub(crate) config: ArrayConfig,
 }
 
 fn shared(p: &PerGyro, message: &'static str) -> Result<f64, ReproduceError> {
@@ -74,13 +74,13 @@ impl Setup {
 
 /// What the two-term model σ²(τ) = N²/τ + K²τ/3 gives for an output with ARW N and RRW K.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct TheoryTerms {
+pub(crate) struct TheoryTerms {
     /// N, °/√h.
-    pub arw_deg_rt_h: f64,
+    pub(crate) arw_deg_rt_h: f64,
     /// Allan minimum √(2NK/√3), at τ = √3·N/K, °/h.
-    pub bias_drift_deg_h: f64,
+    pub(crate) bias_drift_deg_h: f64,
     /// K, °/h^1.5.
-    pub rrw_deg_h_rt_h: f64,
+    pub(crate) rrw_deg_h_rt_h: f64,
 }
 
 impl TheoryTerms {

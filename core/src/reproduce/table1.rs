@@ -19,15 +19,15 @@ use crate::sim::simulate;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PaperTable1Row {
     /// Constant correlation ρ.
-    pub rho: f64,
+    pub(crate) rho: f64,
     /// ARW, °/√h.
-    pub arw_deg_rt_h: f64,
+    pub(crate) arw_deg_rt_h: f64,
     /// Bias drift (Allan minimum), °/h.
-    pub bias_drift_deg_h: f64,
+    pub(crate) bias_drift_deg_h: f64,
     /// RRW, °/h^1.5.
-    pub rrw_deg_h_rt_h: f64,
+    pub(crate) rrw_deg_h_rt_h: f64,
     /// RF = 600/RRW (eq 28).
-    pub rf: f64,
+    pub(crate) rf: f64,
 }
 
 /// The paper's Table 1, in its row order.
@@ -66,48 +66,48 @@ pub const PAPER_TABLE1: [PaperTable1Row; 4] = [
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table1Theory {
     /// RF = √(N/(1 + (N−1)ρ)) (eq 27).
-    pub rf: f64,
+    pub(crate) rf: f64,
     /// Single gyro: the simulation's inputs and their two-term Allan minimum.
-    pub single: TheoryTerms,
+    pub(crate) single: TheoryTerms,
     /// Best virtual gyro: RRW σ_b/RF, ARW of the best combination (N_single/√N here, the
     /// gyros' white noise being independent), and their Allan minimum.
-    pub virtual_gyro: TheoryTerms,
+    pub(crate) virtual_gyro: TheoryTerms,
     /// DC gain G(1) = q_ω/(q_ω + D_vg) of the steady Kalman filter
     /// ([`theory::kalman_dc_gain`]); eq 27 assumes G(1) = 1.
-    pub kalman_dc_gain: f64,
+    pub(crate) kalman_dc_gain: f64,
     /// max_i |g_i − c_i| between the Kalman filter's DC weights g = G(1)·c
     /// ([`theory::kalman_dc_weights`]) and the optimal weights c.
-    pub kalman_dc_weight_error: f64,
+    pub(crate) kalman_dc_weight_error: f64,
     /// −3 dB bandwidth of the Kalman filter, Hz; `None` if above Nyquist.
-    pub kalman_bandwidth_hz: Option<f64>,
+    pub(crate) kalman_bandwidth_hz: Option<f64>,
 }
 
 /// One ρ of Table 1: the paper, ours, the theory.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table1Row {
     /// Constant correlation ρ of the RRW (eq 26).
-    pub rho: f64,
+    pub(crate) rho: f64,
     /// The paper's row, if the paper has this ρ.
-    pub paper: Option<PaperTable1Row>,
+    pub(crate) paper: Option<PaperTable1Row>,
     /// Ours: the single gyro (mean over the 8 gyros of each term).
-    pub single: GyroMean,
+    pub(crate) single: GyroMean,
     /// Ours: Kalman virtual gyro, steady gain (eq 10) — the paper's method.
-    pub kalman: Combined,
+    pub(crate) kalman: Combined,
     /// Ours: optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
-    pub optimal: Combined,
+    pub(crate) optimal: Combined,
     /// Ours: plain mean.
-    pub mean: Combined,
+    pub(crate) mean: Combined,
     /// The theory.
-    pub theory: Table1Theory,
+    pub(crate) theory: Table1Theory,
 }
 
 /// Table 1 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table1 {
     /// The simulation (of the first row; rows differ only in ρ).
-    pub setup: Setup,
+    pub(crate) setup: Setup,
     /// One row per ρ.
-    pub rows: Vec<Table1Row>,
+    pub(crate) rows: Vec<Table1Row>,
 }
 
 /// Table 1 for the paper's ρ ∈ {0, 0.2, −0.130, −0.142} with the presets' seed 1
@@ -299,7 +299,7 @@ impl Table1 {
     /// What the rows say, in words: whether the Kalman filter is the q_ω → ∞ filter of
     /// eq (27) at these settings, and where the paper's ARW lies below what any combination
     /// of the gyros can reach.
-    pub fn notes(&self) -> String {
+    pub(crate) fn notes(&self) -> String {
         let mut out = String::new();
         let tight = self.rows.iter().all(|r| {
             1.0 - r.theory.kalman_dc_gain < 1e-6 && r.theory.kalman_bandwidth_hz.is_none()

@@ -42,7 +42,7 @@ pub enum Table5Term {
 
 impl Table5Term {
     /// The four terms in table order.
-    pub const ALL: [Table5Term; 4] = [
+    pub(crate) const ALL: [Table5Term; 4] = [
         Table5Term::NoiseDensity,
         Table5Term::Arw,
         Table5Term::BiasDrift,
@@ -60,7 +60,7 @@ impl Table5Term {
     }
 
     /// Unit of the single- and virtual-gyro values.
-    pub fn unit(self) -> &'static str {
+    pub(crate) fn unit(self) -> &'static str {
         match self {
             Table5Term::NoiseDensity => "°/s/√Hz",
             Table5Term::Arw => "°/√h",
@@ -74,13 +74,13 @@ impl Table5Term {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct PaperTable5Row {
     /// Which term.
-    pub term: Table5Term,
+    pub(crate) term: Table5Term,
     /// Single gyro.
-    pub single: f64,
+    pub(crate) single: f64,
     /// Virtual gyro (KF).
-    pub virtual_gyro: f64,
+    pub(crate) virtual_gyro: f64,
     /// RF as printed.
-    pub rf: f64,
+    pub(crate) rf: f64,
 }
 
 /// The paper's Table 5.
@@ -109,77 +109,77 @@ pub const PAPER_TABLE5: [PaperTable5Row; 3] = [
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table5Row {
     /// Which term.
-    pub term: Table5Term,
+    pub(crate) term: Table5Term,
     /// Its unit.
-    pub unit: &'static str,
+    pub(crate) unit: &'static str,
     /// The paper's values (none for RRW).
-    pub paper: Option<PaperTable5Row>,
+    pub(crate) paper: Option<PaperTable5Row>,
     /// Ours: single gyro, mean over the four.
-    pub single: Option<Value>,
+    pub(crate) single: Option<Value>,
     /// Ours: Kalman virtual gyro.
-    pub virtual_gyro: Option<Value>,
+    pub(crate) virtual_gyro: Option<Value>,
     /// Ours: single / virtual gyro.
-    pub rf: Option<Value>,
+    pub(crate) rf: Option<Value>,
     /// Ours: RF of the optimal linear combination.
-    pub optimal_rf: Option<Value>,
+    pub(crate) optimal_rf: Option<Value>,
     /// Ours: RF of the plain mean.
-    pub mean_rf: Option<Value>,
+    pub(crate) mean_rf: Option<Value>,
     /// The theory's single-gyro value.
-    pub theory_single: f64,
+    pub(crate) theory_single: f64,
     /// The theory's virtual-gyro value.
-    pub theory_virtual_gyro: f64,
+    pub(crate) theory_virtual_gyro: f64,
     /// The theory's RF.
-    pub theory_rf: f64,
+    pub(crate) theory_rf: f64,
     /// What the theory value is.
-    pub theory_basis: &'static str,
+    pub(crate) theory_basis: &'static str,
 }
 
 /// What the model says about the paper's reading of its gain above √N.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Claim {
     /// √N: every RF for N uncorrelated equal gyros.
-    pub uncorrelated_rf: f64,
+    pub(crate) uncorrelated_rf: f64,
     /// RRW RF of the measured correlations, √(mean σ_b²/D_vg) (eq 27/28 with Table 2).
-    pub theory_rrw_rf: f64,
+    pub(crate) theory_rrw_rf: f64,
     /// Largest white-noise (ARW, noise density) RF any combination can reach with the
     /// model's independent white noise: √(mean N² · 1ᵀR⁻¹1).
-    pub white_noise_rf_bound: f64,
+    pub(crate) white_noise_rf_bound: f64,
     /// Largest bias-drift RF of the two-term model: √(white bound · RRW RF).
-    pub bias_drift_rf_bound: f64,
+    pub(crate) bias_drift_rf_bound: f64,
     /// Constant ρ that would make eq (27) give the paper's bias-drift RF as an RRW RF.
-    pub rho_for_paper_rf_as_rrw: Option<f64>,
+    pub(crate) rho_for_paper_rf_as_rrw: Option<f64>,
     /// Constant ρ that would give the paper's bias-drift RF through the two-term model
     /// (RRW RF = RF_B²/white bound).
-    pub rho_for_paper_bias_drift_rf: Option<f64>,
+    pub(crate) rho_for_paper_bias_drift_rf: Option<f64>,
     /// Mean off-diagonal entry of the measured correlation matrix.
-    pub mean_offdiagonal_rho: f64,
+    pub(crate) mean_offdiagonal_rho: f64,
     /// The conclusion, in words, with the numbers.
-    pub summary: String,
+    pub(crate) summary: String,
 }
 
 /// Table 5 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Table5 {
     /// The simulated array.
-    pub setup: Setup,
+    pub(crate) setup: Setup,
     /// Noise-density band, Hz.
-    pub band_hz: (f64, f64),
+    pub(crate) band_hz: (f64, f64),
     /// −3 dB bandwidth of the Kalman filter, Hz.
-    pub kalman_bandwidth_hz: Option<f64>,
+    pub(crate) kalman_bandwidth_hz: Option<f64>,
     /// DC gain G(1) of the Kalman filter.
-    pub kalman_dc_gain: f64,
+    pub(crate) kalman_dc_gain: f64,
     /// Noise density, ARW, bias drift, RRW.
-    pub rows: Vec<Table5Row>,
+    pub(crate) rows: Vec<Table5Row>,
     /// The model against the paper's claim.
-    pub claim: Claim,
+    pub(crate) claim: Claim,
     /// Ours: each gyro and the means.
-    pub single: GyroMean,
+    pub(crate) single: GyroMean,
     /// Ours: noise density of each gyro, °/s/√Hz.
-    pub single_noise_density: Vec<Value>,
+    pub(crate) single_noise_density: Vec<Value>,
     /// Ours: the Kalman virtual gyro, the optimal combination, the mean.
-    pub combined: Vec<Combined>,
+    pub(crate) combined: Vec<Combined>,
     /// Ours: their noise densities, °/s/√Hz.
-    pub combined_noise_density: Vec<Value>,
+    pub(crate) combined_noise_density: Vec<Value>,
 }
 
 /// Table 5 from the experiment preset ([`presets::experiment`]) with `seed`.

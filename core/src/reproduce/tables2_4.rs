@@ -33,42 +33,42 @@ pub const PAPER_TABLE4: [[f64; 4]; 4] = [
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PairRow {
     /// First gyro, 1-based.
-    pub i: usize,
+    pub(crate) i: usize,
     /// Second gyro, 1-based (> `i`).
-    pub j: usize,
+    pub(crate) j: usize,
     /// ρ_ij the array was simulated with (Table 2).
-    pub truth: f64,
+    pub(crate) truth: f64,
     /// The paper's Tables 2, 3, 4.
-    pub paper: [f64; 3],
+    pub(crate) paper: [f64; 3],
     /// Ours, Allan-covariance method, one per seed.
-    pub allan: [f64; 3],
+    pub(crate) allan: [f64; 3],
     /// Ours, the paper's method (eqs 12–17), one per seed.
-    pub paper_method: [f64; 3],
+    pub(crate) paper_method: [f64; 3],
     /// Sample standard deviation (n − 1) of `paper`.
-    pub paper_std: f64,
+    pub(crate) paper_std: f64,
     /// Sample standard deviation of `allan`.
-    pub allan_std: f64,
+    pub(crate) allan_std: f64,
     /// Sample standard deviation of `paper_method`.
-    pub paper_method_std: f64,
+    pub(crate) paper_method_std: f64,
 }
 
 /// Tables 2–4 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Tables24 {
     /// The simulated array (seed of the first test).
-    pub setup: Setup,
+    pub(crate) setup: Setup,
     /// The seeds standing for the three tests.
-    pub seeds: [u64; 3],
+    pub(crate) seeds: [u64; 3],
     /// The RRW correlation the records were simulated with.
-    pub truth: Vec<Vec<f64>>,
+    pub(crate) truth: Vec<Vec<f64>>,
     /// The paper's Tables 2, 3 and 4.
-    pub paper: Vec<Vec<Vec<f64>>>,
+    pub(crate) paper: Vec<Vec<Vec<f64>>>,
     /// Ours, Allan-covariance method (with the R and Q_b it fits), one per seed.
-    pub allan: Vec<Estimate>,
+    pub(crate) allan: Vec<Estimate>,
     /// Ours, the paper's method, one per seed.
-    pub paper_method: Vec<Estimate>,
+    pub(crate) paper_method: Vec<Estimate>,
     /// The off-diagonal entries side by side.
-    pub pairs: Vec<PairRow>,
+    pub(crate) pairs: Vec<PairRow>,
 }
 
 fn rows(m: &[[f64; 4]; 4]) -> Vec<Vec<f64>> {

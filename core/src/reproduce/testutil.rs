@@ -9,13 +9,13 @@ use super::{Table1, Table5};
 pub(crate) const TOLERANCE_SIGMAS: f64 = 3.0;
 
 /// [`super::table1()`] (seed 1), computed once.
-pub(crate) fn table1() -> &'static Table1 {
+pub(super) fn table1() -> &'static Table1 {
     static T: OnceLock<Table1> = OnceLock::new();
     T.get_or_init(super::table1)
 }
 
 /// [`super::table5()`] with seed 1, computed once.
-pub(crate) fn table5() -> &'static Table5 {
+pub(super) fn table5() -> &'static Table5 {
     static T: OnceLock<Table5> = OnceLock::new();
     T.get_or_init(|| super::table5(1))
 }

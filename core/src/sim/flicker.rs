@@ -54,11 +54,11 @@ use rand_distr::{Distribution, StandardNormal};
 use crate::sim::rng::SimRng;
 
 /// Poles per decade of frequency.
-pub const POLES_PER_DECADE: u32 = 2;
+pub(crate) const POLES_PER_DECADE: u32 = 2;
 /// The highest pole's frequency as a fraction of the sample rate.
-pub const TOP_POLE_FRACTION: f64 = 0.25;
+pub(crate) const TOP_POLE_FRACTION: f64 = 0.25;
 /// The lowest pole lies at or below this fraction of 1/T_record.
-pub const BOTTOM_POLE_FRACTION: f64 = 0.01;
+pub(crate) const BOTTOM_POLE_FRACTION: f64 = 0.01;
 
 /// The Gauss–Markov bank that makes flicker noise of unit coefficient B = 1 for one record.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,21 +122,6 @@ impl FlickerBank {
     /// The poles' corner frequencies f_j (Hz), highest first.
     pub fn poles_hz(&self) -> &[f64] {
         &self.poles_hz
-    }
-
-    /// The AR(1) coefficients φ_j, in pole order.
-    pub fn phi(&self) -> &[f64] {
-        &self.phi
-    }
-
-    /// Each process's drive σ_j √(1 − φ_j²) for B = 1, in pole order.
-    pub fn drive(&self) -> &[f64] {
-        &self.drive
-    }
-
-    /// Each process's stationary σ_j for B = 1: √(ln r/π), the same for every pole.
-    pub fn sigma(&self) -> f64 {
-        self.sigma
     }
 
     /// The bank's exact one-sided PSD at `f_hz` for coefficient `b` (°/s): the sum of the
@@ -273,7 +258,7 @@ pub fn ar1_allan_variance(variance: f64, a: f64, m: usize) -> f64 {
 
 /// Below this m·a, [`ar1_allan_variance`] sums its series (truncation error ~ (ma)⁸/9!·…)
 /// rather than the closed form (cancellation error ~ 3ε/(ma)²).
-pub const SERIES_BELOW: f64 = 0.05;
+pub(crate) const SERIES_BELOW: f64 = 0.05;
 
 /// Σ_{n=1}^{8} (−a)ⁿ/n!·P_n(m): m²·σ²(m)/σ² of an AR(1) series for small m·a.
 fn ar1_series(a: f64, m: f64) -> f64 {

@@ -210,7 +210,7 @@ impl<'a> Simulator<'a> {
     }
 
     /// Samples not yet produced.
-    pub fn remaining(&self) -> usize {
+    pub(crate) fn remaining(&self) -> usize {
         self.model.samples() - self.next
     }
 

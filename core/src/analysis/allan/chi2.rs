@@ -88,7 +88,7 @@ pub fn gamma_p(a: f64, x: f64) -> f64 {
 /// computed directly in the upper tail so it keeps its relative accuracy there.
 ///
 /// Returns NaN unless `a > 0` and `x ≥ 0` are finite.
-pub fn gamma_q(a: f64, x: f64) -> f64 {
+pub(crate) fn gamma_q(a: f64, x: f64) -> f64 {
     if !(a > 0.0 && a.is_finite() && x >= 0.0 && x.is_finite()) {
         return f64::NAN;
     }

@@ -12,13 +12,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AllanCovCurve {
     /// Averaging times actually used, τ = m·τ₀, s.
-    pub tau_s: Vec<f64>,
+    pub(crate) tau_s: Vec<f64>,
     /// Samples per cluster.
-    pub m: Vec<usize>,
+    pub(crate) m: Vec<usize>,
     /// Allan covariance, (°/s)².
     pub value: Vec<f64>,
     /// Number of products averaged, M − 2m + 1 (summed over the gap-free stretches).
-    pub n_terms: Vec<usize>,
+    pub(crate) n_terms: Vec<usize>,
 }
 
 /// Overlapping Allan covariance of two channels recorded over the same samples:

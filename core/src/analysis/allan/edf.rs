@@ -38,7 +38,7 @@ pub enum NoiseType {
 
 impl NoiseType {
     /// Every type, from α = +2 down to −2.
-    pub const ALL: [NoiseType; 5] = [
+    pub(crate) const ALL: [NoiseType; 5] = [
         NoiseType::WhitePm,
         NoiseType::FlickerPm,
         NoiseType::WhiteFm,
@@ -47,7 +47,7 @@ impl NoiseType {
     ];
 
     /// α, the exponent of the rate's power spectrum.
-    pub fn alpha(self) -> i32 {
+    pub(crate) fn alpha(self) -> i32 {
         match self {
             NoiseType::WhitePm => 2,
             NoiseType::FlickerPm => 1,
@@ -59,7 +59,7 @@ impl NoiseType {
 
     /// The type of exponent `alpha`, held to +2 … −2: the Allan variance has an EDF for
     /// these only, and an identification can return one step beyond either end.
-    pub fn of_alpha(alpha: i32) -> NoiseType {
+    pub(crate) fn of_alpha(alpha: i32) -> NoiseType {
         NoiseType::ALL[(2 - alpha.clamp(-2, 2)) as usize]
     }
 

@@ -31,22 +31,22 @@ pub enum EdfNoise {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PowerLawModel {
     /// Coefficient of τ⁻² (quantization, white PM), (°/s)²·s².
-    pub quantization: f64,
+    pub(crate) quantization: f64,
     /// Coefficient of τ⁻¹ (angle random walk, white FM), (°/s)²·s.
-    pub white: f64,
+    pub(crate) white: f64,
     /// Constant (bias instability, flicker FM), (°/s)².
-    pub flicker: f64,
+    pub(crate) flicker: f64,
     /// Coefficient of τ (rate random walk, random-walk FM), (°/s)²/s.
-    pub random_walk: f64,
+    pub(crate) random_walk: f64,
     /// Coefficient of τ² (rate ramp), (°/s)²/s².
-    pub ramp: f64,
+    pub(crate) ramp: f64,
 }
 
 impl PowerLawModel {
     /// The noise type of the term that contributes most at `tau_s`, or `None` if every term
     /// is zero. A rate ramp (σ ∝ τ) is not a power-law noise the Allan variance has an EDF
     /// for: it is given random-walk FM's, the most divergent type there is.
-    pub fn dominant(&self, tau_s: f64) -> Option<NoiseType> {
+    pub(crate) fn dominant(&self, tau_s: f64) -> Option<NoiseType> {
         let terms = [
             (self.quantization / (tau_s * tau_s), NoiseType::WhitePm),
             (self.white / tau_s, NoiseType::WhiteFm),

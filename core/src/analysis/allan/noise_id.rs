@@ -34,13 +34,13 @@ const D_MAX: usize = 2;
 pub(crate) struct Lag1 {
     /// α = −round(2δ) − 2d + 2, not yet held to the types that have an EDF (it can be 3 or
     /// −3).
-    pub alpha: i32,
+    pub(crate) alpha: i32,
     /// α = −2(δ + d) + 2 before rounding.
-    pub alpha_real: f64,
+    pub(crate) alpha_real: f64,
     /// Differences taken.
-    pub d: usize,
+    pub(crate) d: usize,
     /// δ = r₁/(1 + r₁) of the last series.
-    pub delta: f64,
+    pub(crate) delta: f64,
 }
 
 /// One stretch's phase at cluster size m, decimated and without its quadratic.
@@ -171,7 +171,7 @@ impl Level {
 /// The noise at cluster size `m` from the centred cumulative sum `s` of the rates (M + 1
 /// values) over the gap-free `stretches` of samples (module docs), or `None` if no stretch
 /// has [`MIN_POINTS`] points or the series has no variation.
-pub(crate) fn identify(s: &[f64], stretches: &[Range<usize>], m: usize) -> Option<Lag1> {
+pub(super) fn identify(s: &[f64], stretches: &[Range<usize>], m: usize) -> Option<Lag1> {
     let parts: Vec<Decimated<'_>> = stretches
         .iter()
         .filter(|r| (r.end - r.start) / m + 1 >= MIN_POINTS)

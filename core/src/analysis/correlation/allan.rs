@@ -43,7 +43,7 @@ fn fit_r_q(tau: &[f64], ac: &[f64], var_scale: &[f64]) -> (f64, f64, Vec<f64>) {
 /// # Errors
 /// Fewer than two channels, a record too short for the grid, or a channel whose fitted RRW
 /// variance is not positive (no ρ can be formed).
-pub fn allan_method(record: &Record) -> Result<Estimate, CorrelationError> {
+pub(crate) fn allan_method(record: &Record) -> Result<Estimate, CorrelationError> {
     allan_method_with(record, &paper_method_plan(record.len(), record.period_s()))
 }
 
@@ -52,7 +52,10 @@ pub fn allan_method(record: &Record) -> Result<Estimate, CorrelationError> {
 ///
 /// # Errors
 /// As [`allan_method`].
-pub fn allan_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, CorrelationError> {
+pub(crate) fn allan_method_with(
+    record: &Record,
+    plan: &FitPlan,
+) -> Result<Estimate, CorrelationError> {
     let n = check(record.channels())?;
     let curves = allan_covariance_matrix(record, &TauGrid::Octave)?;
     allan_method_on(&curves, record.len(), n, plan)
@@ -61,7 +64,7 @@ pub fn allan_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, Co
 /// [`allan_method_with`] on Allan covariance curves already computed (`curves[i][j]`,
 /// j ≤ i) of `n` channels of `len` samples; the record-length planner gives it a model's
 /// own curves to learn the estimator's standard errors.
-pub fn allan_method_on(
+pub(crate) fn allan_method_on(
     curves: &[Vec<AllanCovCurve>],
     len: usize,
     n: usize,
@@ -182,4 +185,4 @@ pub fn allan_method_on(
 const GLS_ROUNDS: usize = 3;
 
 /// An RRW variance counts as resolved when it is at least this many standard errors.
-pub const RESOLVED_SIGMAS: f64 = 2.0;
+pub(crate) const RESOLVED_SIGMAS: f64 = 2.0;

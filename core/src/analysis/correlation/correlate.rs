@@ -14,9 +14,9 @@ use super::*;
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Correlated {
     /// The method.
-    pub method: CorrelationMethod,
+    pub(crate) method: CorrelationMethod,
     /// The channels, in the matrix's order.
-    pub names: Vec<String>,
+    pub(crate) names: Vec<String>,
     /// The estimate, or why the record gives none (a channel with no drift to correlate).
     #[serde(flatten)]
     pub estimate: Estimated<Estimate>,

@@ -38,7 +38,7 @@ mod tests;
 mod uncertainty;
 mod verdict;
 
-pub use allan::{allan_method, allan_method_on, allan_method_with, RESOLVED_SIGMAS};
+pub(crate) use allan::{allan_method, allan_method_on, allan_method_with};
 pub use bootstrap::{
     bootstrap_paper_method, bootstrap_runs_within_budget, BOOTSTRAP_BUDGET_VALUES, BOOTSTRAP_RUNS,
     MIN_BOOTSTRAP_RUNS,
@@ -47,8 +47,10 @@ pub use correlate::{correlate, Correlated};
 pub(crate) use correlate::{estimate_rrw, BootstrapRuns};
 pub use monte_carlo::{check_runs, monte_carlo, MonteCarlo, Spread};
 pub use nearest::nearest_correlation;
-pub use paper::{paper_method, paper_method_on, paper_method_plan, paper_method_with};
-pub use verdict::require_channel_rrw;
+#[cfg(test)]
+pub(crate) use paper::paper_method;
+pub(crate) use paper::{paper_method_on, paper_method_plan, paper_method_with};
+pub(crate) use verdict::require_channel_rrw;
 
 use crate::record::Record;
 use nalgebra::DMatrix;
@@ -152,7 +154,8 @@ impl CorrelationMethod {
     ///
     /// # Errors
     /// As [`paper_method`] or [`allan_method`].
-    pub fn estimate(self, record: &Record) -> Result<Estimate, CorrelationError> {
+    #[cfg(test)]
+    pub(crate) fn estimate(self, record: &Record) -> Result<Estimate, CorrelationError> {
         match self {
             CorrelationMethod::Paper => paper_method(record),
             CorrelationMethod::Allan => allan_method(record),
@@ -190,7 +193,7 @@ pub struct InvalidPair {
     /// The other channel.
     pub j: usize,
     /// The number the method gave.
-    pub value: f64,
+    pub(crate) value: f64,
     /// Why it is not a ρ, in words.
     pub reason: String,
 }
@@ -209,7 +212,7 @@ pub struct Estimate {
     /// 95 % interval of each ρ_ij, [lo, hi] (the diagonal [1, 1]), when known: ρ̂ ± 1.96 se
     /// for the Allan covariance, Fisher's z = atanh ρ ± 1.96 se_z back-transformed for the
     /// paper method's bootstrap (its estimates are bounded and far from normal).
-    pub interval95: Option<Vec<Vec<[f64; 2]>>>,
+    pub(crate) interval95: Option<Vec<Vec<[f64; 2]>>>,
     /// Whether every channel's RRW is resolved, so the estimate means something.
     pub resolved: bool,
     /// Why not, when it is not.
@@ -217,15 +220,15 @@ pub struct Estimate {
     /// The pairs whose number is outside [−1, 1].
     pub invalid: Vec<InvalidPair>,
     /// Whether the matrix (invalid entries clipped to ±1) is positive definite.
-    pub positive_definite: bool,
+    pub(crate) positive_definite: bool,
     /// Its smallest eigenvalue.
     pub smallest_eigenvalue: f64,
     /// The nearest positive definite correlation matrix, offered when it is not.
     pub nearest_positive_definite: Option<Vec<Vec<f64>>>,
     /// Allan method: ARW covariance R (°²/s); paper method: `None`.
-    pub arw_covariance: Option<Vec<Vec<f64>>>,
+    pub(crate) arw_covariance: Option<Vec<Vec<f64>>>,
     /// Allan method: RRW covariance Q_b ((°/s)²/s); paper method: `None`.
-    pub rrw_covariance: Option<Vec<Vec<f64>>>,
+    pub(crate) rrw_covariance: Option<Vec<Vec<f64>>>,
 }
 
 impl Estimate {
@@ -302,7 +305,7 @@ impl Estimate {
 
     /// Whether the estimate may feed a filter or a combination's weights: resolved, every
     /// entry a correlation, and positive definite.
-    pub fn usable_for_model(&self) -> bool {
+    pub(crate) fn usable_for_model(&self) -> bool {
         self.resolved && self.invalid.is_empty() && self.positive_definite
     }
 
@@ -312,7 +315,7 @@ impl Estimate {
     /// an eigenvalue near 0, so its Q_b is nearly singular, and weights optimal for it run
     /// far outside [0, 1] on noise (an estimate with a smallest eigenvalue of −0.34 gave
     /// weights from −0.92 to 1.08 and a theory RF of 1754).
-    pub fn for_model(&self) -> (Vec<Vec<f64>>, Option<String>) {
+    pub(crate) fn for_model(&self) -> (Vec<Vec<f64>>, Option<String>) {
         let n = self.rrw_correlation.len();
         if self.usable_for_model() {
             let m = self

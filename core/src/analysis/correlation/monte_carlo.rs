@@ -10,22 +10,22 @@ use super::*;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Spread {
     /// Mean of ρ_ij.
-    pub mean: Vec<Vec<f64>>,
+    pub(crate) mean: Vec<Vec<f64>>,
     /// Sample standard deviation of ρ_ij (n − 1 in the denominator).
-    pub std: Vec<Vec<f64>>,
+    pub(crate) std: Vec<Vec<f64>>,
     /// Runs that gave an estimate (a run can fail, e.g. when no drift is resolved).
-    pub runs: usize,
+    pub(crate) runs: usize,
 }
 
 /// Both methods over many seeds of one array.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MonteCarlo {
     /// The RRW correlation the array was simulated with.
-    pub truth: Vec<Vec<f64>>,
+    pub(crate) truth: Vec<Vec<f64>>,
     /// The paper's method.
-    pub paper: Spread,
+    pub(crate) paper: Spread,
     /// The Allan-covariance method.
-    pub allan: Spread,
+    pub(crate) allan: Spread,
 }
 
 /// Mean and spread of each entry over the estimates where it is a correlation.

@@ -30,7 +30,7 @@ fn white_variance(
 }
 
 /// The fit plan [`paper_method_with`] needs for records of `len` samples at `period_s`.
-pub fn paper_method_plan(len: usize, period_s: f64) -> FitPlan {
+pub(crate) fn paper_method_plan(len: usize, period_s: f64) -> FitPlan {
     FitPlan::for_record(len, period_s, &PAPER_GRID)
 }
 
@@ -38,7 +38,8 @@ pub fn paper_method_plan(len: usize, period_s: f64) -> FitPlan {
 ///
 /// # Errors
 /// Fewer than two channels, a channel whose Allan analysis fails or has no drift.
-pub fn paper_method(record: &Record) -> Result<Estimate, CorrelationError> {
+#[cfg(test)]
+pub(crate) fn paper_method(record: &Record) -> Result<Estimate, CorrelationError> {
     paper_method_with(record, &paper_method_plan(record.len(), record.period_s()))
 }
 
@@ -51,7 +52,10 @@ pub fn paper_method(record: &Record) -> Result<Estimate, CorrelationError> {
 /// # Panics
 /// If `plan` is for records of another length or period (see
 /// [`crate::analysis::identify::fit`]).
-pub fn paper_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, CorrelationError> {
+pub(crate) fn paper_method_with(
+    record: &Record,
+    plan: &FitPlan,
+) -> Result<Estimate, CorrelationError> {
     paper_method_from(record, |i, y: Series<'_>| {
         white_variance(&oadev(y, &PAPER_GRID)?, y.period_s(), i + 1, plan)
     })
@@ -66,7 +70,7 @@ pub fn paper_method_with(record: &Record, plan: &FitPlan) -> Result<Estimate, Co
 ///
 /// # Panics
 /// As [`paper_method_with`], and if `curves` has fewer entries than the record channels.
-pub fn paper_method_on(
+pub(crate) fn paper_method_on(
     record: &Record,
     curves: &[&AllanCurve],
     plan: &FitPlan,

@@ -24,16 +24,16 @@ use crate::analysis::identify::spectral::{product_index, Acc, SOURCE_ARW, SOURCE
 /// The fitted matrices and what their errors need.
 pub(super) struct Fitted<'a> {
     /// R̂, the white-noise covariance ((°/√s)²).
-    pub r: &'a [Vec<f64>],
+    pub(crate) r: &'a [Vec<f64>],
     /// Q̂, the RRW covariance ((°/s)²/s).
-    pub q: &'a [Vec<f64>],
+    pub(crate) q: &'a [Vec<f64>],
     /// The Q-row of each pair's least-squares operator over the τ points, `ell[i][j]` for
     /// j ≤ i.
-    pub ell: &'a [Vec<Vec<f64>>],
+    pub(crate) ell: &'a [Vec<Vec<f64>>],
     /// Products averaged at each τ point.
-    pub n_terms: &'a [usize],
+    pub(crate) n_terms: &'a [usize],
     /// ∫ g_a g_b p_s p_t for every pair of τ points (row-major, the fit plan's).
-    pub integrals: &'a [Acc],
+    pub(crate) integrals: &'a [Acc],
 }
 
 impl Fitted<'_> {

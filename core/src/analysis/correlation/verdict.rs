@@ -11,7 +11,7 @@ use super::Estimate;
 
 /// Marks `est` not resolved, with the reason, when some channel's summary (in record order,
 /// named by `names`) resolves no RRW; an estimate already not resolved keeps its own reason.
-pub fn require_channel_rrw<'a>(
+pub(crate) fn require_channel_rrw<'a>(
     est: &mut Estimate,
     names: &[String],
     summaries: impl IntoIterator<Item = &'a ChannelSummary>,

@@ -155,6 +155,7 @@ fn low_pass_filtered_white_noise_fails_the_five_term_model_and_fits_as_gauss_mar
     // non-negative sum of the five terms follows. The filtered noise is a first-order
     // Gauss–Markov process of τc = 5τ₀, so that model fits, with τc within 3 of its errors.
     use crate::analysis::allan::testdata::white;
+    use crate::analysis::identify::fit::FitModel;
     let tau0 = 0.01;
     let a = libm::exp(-1.0 / 5.0);
     for seed in 0..10 {

@@ -21,10 +21,10 @@ use serde::{Deserialize, Serialize};
 
 /// A fitted σ² coefficient (Q², N², B², K², R², σ²_GM) counts as resolved when it is at
 /// least this many of its standard errors above zero (and its model fits, [`ADEQUACY`]).
-pub const SIGNIFICANCE: f64 = 2.0;
+pub(crate) const SIGNIFICANCE: f64 = 2.0;
 
 /// A model fits the curve when its generalized χ² is below this quantile of χ²(dof).
-pub const ADEQUACY: f64 = 0.99;
+pub(crate) const ADEQUACY: f64 = 0.99;
 
 /// Weight re-estimation rounds at most.
 const MAX_WEIGHT_ITERATIONS: usize = 30;
@@ -39,7 +39,7 @@ const SCAN_PER_OCTAVE: usize = 3;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
-pub enum FitModel {
+pub(crate) enum FitModel {
     /// σ²(τ) = 3Q²/τ² + N²/τ + (2 ln 2/π)B² + K²τ/3 + R²τ²/2.
     FiveTerm,
     /// The five terms and a first-order Gauss–Markov rate (σ, τc).
@@ -60,42 +60,42 @@ impl fmt::Display for FitModel {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FitSummary {
     /// The model fitted.
-    pub model: FitModel,
+    pub(crate) model: FitModel,
     /// Curve points used.
-    pub points: usize,
+    pub(crate) points: usize,
     /// Parameters in the final fit (after the terms below [`SIGNIFICANCE`] are dropped):
     /// positive coefficients, and τc for a Gauss–Markov term.
-    pub terms: usize,
+    pub(crate) terms: usize,
     /// Degrees of freedom of the model's test: points − the parameters of its fit with every
     /// term allowed.
-    pub dof: usize,
+    pub(crate) dof: usize,
     /// Generalized χ² of that fit's residuals, with the covariance of the Allan variance
     /// estimates across τ (variances 2σ⁴/ν, correlations from the fitted model's spectrum).
     pub chi2: f64,
     /// χ²/dof (NaN when dof = 0).
-    pub chi2_per_dof: f64,
+    pub(crate) chi2_per_dof: f64,
     /// The [`ADEQUACY`] quantile of χ²(dof) over dof: the largest χ²/dof of a model that fits
     /// (NaN when dof = 0).
-    pub chi2_limit_per_dof: f64,
+    pub(crate) chi2_limit_per_dof: f64,
     /// Whether the model fits: dof > 0 and χ²/dof within its limit.
     pub adequate: bool,
     /// Factor applied to the coefficient covariance: 1 for a model that fits (its χ² is
     /// what the covariance predicts, so there is nothing to correct), max(1, χ²/dof) (Birge
     /// ratio squared) for one that does not, 1 when dof = 0.
-    pub error_scale: f64,
+    pub(crate) error_scale: f64,
     /// Weight re-estimation rounds of the final fit.
-    pub weight_iterations: usize,
+    pub(crate) weight_iterations: usize,
 }
 
 /// One model's fit of a curve: its terms, diagnostics, and σ(τ) with its band.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ModelFit {
+pub(crate) struct ModelFit {
     /// The terms; those of a model that does not fit are not resolved.
-    pub terms: NoiseTerms,
+    pub(crate) terms: NoiseTerms,
     /// Diagnostics.
-    pub summary: FitSummary,
+    pub(crate) summary: FitSummary,
     /// The fitted model's Allan deviation at the curve's τ.
-    pub curve: ModelCurve,
+    pub(crate) curve: ModelCurve,
 }
 
 /// The fitted model's Allan deviation at the data's τ, °/s, with a one-standard-error band

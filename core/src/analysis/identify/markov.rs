@@ -31,7 +31,7 @@ pub(super) fn avar_dlog_tau_c(m: usize, tau0_s: f64, tau_c_s: f64) -> f64 {
 
 /// IEEE Std 952's Allan variance of exponentially correlated rate noise of variance
 /// `variance` and correlation time `tau_c_s`, at `tau_s` (the continuous-time form).
-pub fn ieee952_avar(variance: f64, tau_c_s: f64, tau_s: f64) -> f64 {
+pub(crate) fn ieee952_avar(variance: f64, tau_c_s: f64, tau_s: f64) -> f64 {
     let x = tau_s / tau_c_s;
     2.0 * variance / (x * x) * (x - 1.5 + 2.0 * libm::exp(-x) - 0.5 * libm::exp(-2.0 * x))
 }

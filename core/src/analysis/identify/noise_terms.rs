@@ -37,7 +37,7 @@ impl NoiseTerms {
     }
 
     /// Why `term` is not resolved, if it was estimated and is not.
-    pub fn reason(&self, term: Term) -> Option<&Reason> {
+    pub(crate) fn reason(&self, term: Term) -> Option<&Reason> {
         match &self.slots[term as usize] {
             Slot::Unresolved(r) => Some(r),
             _ => None,

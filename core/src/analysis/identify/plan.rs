@@ -95,7 +95,7 @@ impl FitPlan {
 
     /// [`FitPlan::for_record`] of the series `y`, gaps included (with gaps the largest τ is
     /// set by the gap-free stretches).
-    pub fn for_series(y: Series<'_>, grid: &TauGrid) -> FitPlan {
+    pub(crate) fn for_series(y: Series<'_>, grid: &TauGrid) -> FitPlan {
         FitPlan::for_sizes(oadev_cluster_sizes_of(y, grid), y.period_s())
     }
 
@@ -114,7 +114,7 @@ impl FitPlan {
     }
 
     /// The cluster sizes it serves.
-    pub fn cluster_sizes(&self) -> &[usize] {
+    pub(crate) fn cluster_sizes(&self) -> &[usize] {
         &self.m
     }
 

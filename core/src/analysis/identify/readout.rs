@@ -7,7 +7,7 @@ use crate::analysis::allan::AllanCurve;
 
 /// Largest distance between a curve point's local slope and a term's slope for the
 /// read-out to use it: halfway to the neighbouring terms' slopes (which are ½ apart).
-pub const SLOPE_TOLERANCE: f64 = 0.25;
+pub(crate) const SLOPE_TOLERANCE: f64 = 0.25;
 
 /// Local slopes d ln σ / d ln τ: central differences inside, one-sided at the ends.
 fn log_slopes(curve: &AllanCurve) -> Vec<f64> {

@@ -8,7 +8,7 @@ use super::*;
 /// Why a term is not resolved.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub enum Reason {
+pub(crate) enum Reason {
     /// The paper's read-out method does not give this term (use [`fit`]).
     FitOnly,
     /// No curve point has a slope within [`SLOPE_TOLERANCE`] of the term's slope.
@@ -58,9 +58,9 @@ pub enum Reason {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Unresolved {
     /// Which term.
-    pub term: Term,
+    pub(crate) term: Term,
     /// Why.
-    pub reason: Reason,
+    pub(crate) reason: Reason,
 }
 
 impl fmt::Display for Unresolved {

@@ -55,7 +55,7 @@ impl Term {
     /// # Panics
     /// For the Gauss–Markov terms, whose Allan variance depends on τc and τ₀ as well
     /// ([`super::markov`]).
-    pub fn basis(self, tau_s: f64) -> f64 {
+    pub(crate) fn basis(self, tau_s: f64) -> f64 {
         match self {
             Term::Quantization => 3.0 / (tau_s * tau_s),
             Term::AngleRandomWalk => 1.0 / tau_s,
@@ -70,7 +70,7 @@ impl Term {
 
     /// Internal units (°, °/√s, °/s, °/s/√s, °/s², °/s, s) → the paper's units. Linear, so
     /// it also converts standard errors.
-    pub fn to_paper_units(self, internal: f64) -> f64 {
+    pub(crate) fn to_paper_units(self, internal: f64) -> f64 {
         match self {
             Term::Quantization | Term::GaussMarkovTime => internal,
             Term::AngleRandomWalk => units::arw_from_internal(internal),
@@ -81,7 +81,7 @@ impl Term {
     }
 
     /// The term's symbol in IEEE Std 952 (σ and τc for the Gauss–Markov rate).
-    pub fn symbol(self) -> &'static str {
+    pub(crate) fn symbol(self) -> &'static str {
         match self {
             Term::Quantization => "Q",
             Term::AngleRandomWalk => "N",
@@ -119,7 +119,7 @@ impl Term {
     }
 
     /// Its key in the JSON of [`super::NoiseTerms`], with the unit in the name.
-    pub fn key(self) -> &'static str {
+    pub(crate) fn key(self) -> &'static str {
         match self {
             Term::Quantization => "quantization_deg",
             Term::AngleRandomWalk => "arw_deg_rt_h",
@@ -190,9 +190,9 @@ pub struct Estimate {
     /// Lower end of the one-standard-error interval: for the fit, the σ² coefficient's
     /// interval c ± se(c) in the term's parameter (√(c − se(c)), so not symmetric about the
     /// value); for read-outs, the curve's interval.
-    pub lo: f64,
+    pub(crate) lo: f64,
     /// Upper end of the interval.
-    pub hi: f64,
+    pub(crate) hi: f64,
     /// How it was obtained.
     pub method: Method,
 }

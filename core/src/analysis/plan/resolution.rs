@@ -20,7 +20,7 @@ use crate::model::presets::table1;
 use crate::units;
 
 /// The relative standard error the plans are made for.
-pub const TARGET_PRECISION: f64 = 0.1;
+pub(crate) const TARGET_PRECISION: f64 = 0.1;
 
 /// IEEE 952's Allan floor of flicker noise, σ_min = 0.664·B.
 const FLICKER_FLOOR: f64 = 0.664;
@@ -29,15 +29,15 @@ const FLICKER_FLOOR: f64 = 0.664;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TermResolution {
     /// The term.
-    pub term: PlanTerm,
+    pub(crate) term: PlanTerm,
     /// Its relative standard error in this record, if the record resolves it.
-    pub relative_std_err: Option<f64>,
+    pub(crate) relative_std_err: Option<f64>,
     /// The value planned for, in the term's unit: the estimate, or the curve's bound on an
     /// unresolved term.
-    pub planned_value: f64,
+    pub(crate) planned_value: f64,
     /// Record length the planner predicts for [`TARGET_PRECISION`], s; `None` when no length
     /// up to its limit reaches it.
-    pub duration_s: Option<f64>,
+    pub(crate) duration_s: Option<f64>,
     /// All of it in words.
     pub text: String,
 }

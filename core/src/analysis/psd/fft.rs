@@ -24,7 +24,7 @@ impl Complex {
     }
 
     /// e^(iφ).
-    pub fn cis(phi: f64) -> Self {
+    pub(crate) fn cis(phi: f64) -> Self {
         Complex::new(libm::cos(phi), libm::sin(phi))
     }
 
@@ -34,7 +34,7 @@ impl Complex {
     }
 
     /// |z|².
-    pub fn norm_sqr(self) -> f64 {
+    pub(crate) fn norm_sqr(self) -> f64 {
         self.re * self.re + self.im * self.im
     }
 }

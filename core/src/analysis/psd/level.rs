@@ -22,10 +22,7 @@ use super::{hann_periodic, segment_starts, Psd, PsdError};
 use crate::record::Series;
 
 /// The largest bin separation summed for adjacent segments (|V(65)|²/|V(0)|² < 10⁻¹⁰).
-pub const MAX_BIN_LAG: usize = 64;
-
-/// How the noise density's standard error is obtained, in words.
-pub const BASIS: &str = "the Welch estimator's equivalent degrees of freedom for a spectrum flat over the band (Hann window, 50 % overlap: the overlap of adjacent bins and of adjacent segments counted), ν = 2(E S)²/var S, and se(√level)/√level = 1/√(2ν)";
+pub(crate) const MAX_BIN_LAG: usize = 64;
 
 /// The noise density with its standard error.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -42,7 +39,7 @@ pub struct NoiseDensity {
 /// Equivalent degrees of freedom of the mean of `bins` adjacent bins of a Welch PSD with
 /// segments of `nperseg` samples starting at `starts` (adjacent ones `step` apart), for a
 /// spectrum flat over those bins (see the module docs).
-pub fn band_edf(nperseg: usize, starts: &[usize], bins: usize) -> f64 {
+pub(crate) fn band_edf(nperseg: usize, starts: &[usize], bins: usize) -> f64 {
     let n = nperseg;
     let step = n - n / 2;
     let w = hann_periodic(n);
@@ -76,7 +73,7 @@ pub fn band_edf(nperseg: usize, starts: &[usize], bins: usize) -> f64 {
 ///
 /// # Errors
 /// As [`super::noise_density`].
-pub fn noise_density_with_error(
+pub(crate) fn noise_density_with_error(
     y: Series<'_>,
     psd: &Psd,
     band_hz: Option<(f64, f64)>,

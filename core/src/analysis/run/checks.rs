@@ -6,23 +6,23 @@ use super::*;
 use crate::analysis::identify::Term;
 
 /// Standard errors beyond which two estimates of one quantity disagree.
-pub const DISAGREE_Z: f64 = 3.0;
+pub(crate) const DISAGREE_Z: f64 = 3.0;
 
 /// A row's noise density measured (Welch) and predicted from its Allan terms.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct NoiseDensityCheck {
+pub(crate) struct NoiseDensityCheck {
     /// What the Allan terms predict for the mean one-sided PSD over the Welch band, square
     /// rooted, °/s/√Hz: √(mean over the band's bins of 2N² + B²/(πf) + K²/(2π²f²)) with the
     /// row's ARW N, bias instability B (where resolved) and RRW K (where resolved); its error
     /// from theirs (taken as independent).
-    pub from_terms_deg_s_rt_hz: Value,
+    pub(crate) from_terms_deg_s_rt_hz: Value,
     /// (measured − predicted) / √(se² + se²).
-    pub z: f64,
+    pub(crate) z: f64,
     /// |z| ≤ [`DISAGREE_Z`].
-    pub agrees: bool,
+    pub(crate) agrees: bool,
     /// When they disagree, in words.
-    pub statement: Option<String>,
+    pub(crate) statement: Option<String>,
 }
 
 /// [`NoiseDensityCheck`] of the row `name` with its output `o`, bias instability `bi`,
@@ -104,13 +104,13 @@ pub(super) fn noise_density_check(
 /// The optimal combination's term measured above the plain mean's, with why.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct WorseThanMean {
+pub(crate) struct WorseThanMean {
     /// ARW or RRW.
-    pub term: Term,
+    pub(crate) term: Term,
     /// (optimal − mean) / √(se² + se²).
-    pub z: f64,
+    pub(crate) z: f64,
     /// Why, in words.
-    pub reason: String,
+    pub(crate) reason: String,
 }
 
 /// Each of ARW and RRW where the optimal combination `olc` (weights minimising what `basis`

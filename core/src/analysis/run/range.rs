@@ -6,7 +6,7 @@ use crate::analysis::identify::TauRange;
 use crate::error_kind::ErrorKind;
 
 /// Fewest Allan points a fit range must hold (the fit's own limit, [`TauRange::restrict`]).
-pub const MIN_POINTS: usize = 3;
+pub(crate) const MIN_POINTS: usize = 3;
 
 /// Why a τ range cannot be fitted.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -60,7 +60,7 @@ pub enum TauRangeError {
 
 impl TauRangeError {
     /// The input at fault: `tau_min` or `tau_max` (`tau_min` when both are).
-    pub fn kind(&self) -> ErrorKind {
+    pub(crate) fn kind(&self) -> ErrorKind {
         match self {
             TauRangeError::NotPositive { field, .. } => *field,
             TauRangeError::BelowCurve { .. } => ErrorKind::TauMax,

@@ -1,5 +1,5 @@
 use super::*;
-use crate::analysis::array_fit::identified_config;
+use crate::analysis::array_fit::tests::identified_config;
 use crate::model::config::PerGyro;
 use crate::sim::simulate;
 

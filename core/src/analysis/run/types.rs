@@ -45,17 +45,17 @@ pub struct ModelUsed {
     /// Where it came from.
     pub source: ModelSource,
     /// Its config (the paper's units).
-    pub config: ArrayConfig,
+    pub(crate) config: ArrayConfig,
     /// What had to be assumed to complete it, in words (a typed RRW, a correlation taken
     /// as 0); empty when nothing was.
-    pub assumed: Vec<String>,
+    pub(crate) assumed: Vec<String>,
 }
 
 /// What the optimal combination's weights minimise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
-pub enum OlcBasis {
+pub(crate) enum OlcBasis {
     /// The drift: c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) with the model's RRW covariance (Section 4).
     RrwCovariance,
     /// The white noise: c = R⁻¹1/(1ᵀR⁻¹1) with the ARW covariance, when there is no RRW
@@ -90,10 +90,10 @@ pub struct ChannelAnalysis {
     #[serde(flatten)]
     pub output: Output,
     /// Bias instability from the weighted fit, °/h, where it resolves it.
-    pub bias_instability_deg_h: Option<Value>,
+    pub(crate) bias_instability_deg_h: Option<Value>,
     /// The noise density set against the one the row's Allan terms predict
     /// ([`checks::noise_density_check`]); `None` without an ARW.
-    pub noise_density_check: Option<checks::NoiseDensityCheck>,
+    pub(crate) noise_density_check: Option<checks::NoiseDensityCheck>,
     /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
     /// with its standard error from the Welch estimator's degrees of freedom
     /// ([`psd::level`]).
@@ -107,17 +107,17 @@ pub struct ChannelAnalysis {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SingleGyro {
     /// Number of gyros averaged.
-    pub gyros: usize,
+    pub(crate) gyros: usize,
     /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
-    pub arw_deg_rt_h: Option<Value>,
+    pub(crate) arw_deg_rt_h: Option<Value>,
     /// Mean Allan minimum, °/h.
-    pub bias_drift_deg_h: Value,
+    pub(crate) bias_drift_deg_h: Value,
     /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
-    pub rrw_deg_h_rt_h: Option<Value>,
+    pub(crate) rrw_deg_h_rt_h: Option<Value>,
     /// Mean bias instability, °/h (`None` if any gyro's is unresolved).
-    pub bias_instability_deg_h: Option<Value>,
+    pub(crate) bias_instability_deg_h: Option<Value>,
     /// Mean noise density, °/s/√Hz (its standard error with the ARW correlations).
-    pub noise_density_deg_s_rt_hz: Value,
+    pub(crate) noise_density_deg_s_rt_hz: Value,
     /// What the standard errors of the means assume about the gyros' correlation.
     pub std_err_basis: String,
 }
@@ -129,31 +129,31 @@ pub struct CombinedAnalysis {
     /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
     pub method: FusionMethod,
     /// The combiner.
-    pub combiner: Combiner,
+    pub(crate) combiner: Combiner,
     /// Its output analysed (named by the combiner's label).
     #[serde(flatten)]
     pub analysis: ChannelAnalysis,
     /// RF = RRW_single / RRW_output (eq 28), measured; `None` if either RRW is unresolved.
-    pub rf_measured: Option<Value>,
+    pub(crate) rf_measured: Option<Value>,
     /// RF in theory: √(mean σ_b² / D_vg) for the optimal combination and the Kalman filter
     /// (eq 27 in general form), √((tr Q_b/N) / (1ᵀQ_b1/N²)) for the plain mean; `None`
     /// without an RRW model.
     pub rf_theory: Option<f64>,
     /// ARW reduction, ARW_single / ARW_output, measured; `None` if either is unresolved.
-    pub arw_rf_measured: Option<Value>,
+    pub(crate) arw_rf_measured: Option<Value>,
     /// ARW reduction in theory, √((tr R/N) / gᵀRg) with g the output's weights at low
     /// frequency (1/N, c, or the Kalman filter's DC weights G(1)·c) and R the white-noise
     /// covariance used.
-    pub arw_rf_theory: Option<f64>,
+    pub(crate) arw_rf_theory: Option<f64>,
     /// One standard error of `rf_theory` when its model was estimated from the record (the
     /// identified RRWs' and ρ's errors carried through by the delta method); `None` for a
     /// given or simulated model, whose theory is exact.
-    pub rf_theory_std_err: Option<f64>,
+    pub(crate) rf_theory_std_err: Option<f64>,
     /// One standard error of `arw_rf_theory`, likewise.
-    pub arw_rf_theory_std_err: Option<f64>,
+    pub(crate) arw_rf_theory_std_err: Option<f64>,
     /// The optimal combination only: each term it measures above the plain mean, with why
     /// ([`checks::versus_mean`]); empty otherwise.
-    pub worse_than_mean: Vec<checks::WorseThanMean>,
+    pub(crate) worse_than_mean: Vec<checks::WorseThanMean>,
     /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
     #[serde(skip)]
     pub series: Vec<f64>,
@@ -166,17 +166,17 @@ pub struct CombinedAnalysis {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Combiners {
     /// The plain mean of the gyros.
-    pub mean: CombinedAnalysis,
+    pub(crate) mean: CombinedAnalysis,
     /// The optimal linear combination; `None` when a channel's ARW is not resolved either.
-    pub olc: Option<CombinedAnalysis>,
+    pub(crate) olc: Option<CombinedAnalysis>,
     /// What the optimal combination minimises.
-    pub olc_basis: OlcBasis,
+    pub(crate) olc_basis: OlcBasis,
     /// The Kalman virtual gyro, steady-state gain (eq 10); `None` without a model or when
     /// its filter cannot be designed for the model.
     pub kalman: Option<CombinedAnalysis>,
     /// Why there is no Kalman virtual gyro, in words for a reader, whenever `kalman` is
     /// `None` (no model, or a filter that cannot be designed, e.g. a DC gain below 1/√2).
-    pub kalman_not_available: Option<String>,
+    pub(crate) kalman_not_available: Option<String>,
 }
 
 impl Combiners {
@@ -217,7 +217,7 @@ pub struct RunAnalysis {
     pub channels: Vec<ChannelAnalysis>,
     /// The channels that do not look static, with what gave each away (Allan analysis
     /// assumes a sensor at rest; [`crate::analysis::motion`]); empty for a static record.
-    pub not_static: Vec<crate::analysis::motion::NotStatic>,
+    pub(crate) not_static: Vec<crate::analysis::motion::NotStatic>,
     /// Each term averaged over the channels.
     pub single: SingleGyro,
     /// The model the combiners and the filter used, if there was one.

@@ -23,24 +23,25 @@ use nalgebra::{DMatrix, DVector};
 
 /// Output of a steady-gain run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FilterOutput {
+pub(crate) struct FilterOutput {
     /// Virtual-gyro rate ω̂_k (°/s), one per sample.
-    pub omega: Vec<f64>,
+    pub(crate) omega: Vec<f64>,
     /// Bias estimates b̂_i,k (°/s), channel-major; empty unless requested.
-    pub biases: Vec<Vec<f64>>,
+    pub(crate) biases: Vec<Vec<f64>>,
 }
 
 /// Output of a time-varying run (gain K_k from eqs (7)–(9) at every sample).
 #[derive(Debug, Clone, PartialEq)]
-pub struct TimeVaryingOutput {
+#[cfg(test)]
+pub(crate) struct TimeVaryingOutput {
     /// Virtual-gyro rate ω̂_k (°/s).
-    pub omega: Vec<f64>,
+    pub(crate) omega: Vec<f64>,
     /// Bias estimates b̂_i,k (°/s), channel-major.
-    pub biases: Vec<Vec<f64>>,
+    pub(crate) biases: Vec<Vec<f64>>,
     /// Gain K_k at the last sample (P₀ if the record is empty: then the zero matrix).
-    pub final_gain: DMatrix<f64>,
+    pub(crate) final_gain: DMatrix<f64>,
     /// Covariance P_k at the last sample.
-    pub final_covariance: DMatrix<f64>,
+    pub(crate) final_covariance: DMatrix<f64>,
 }
 
 impl FusionFilter {
@@ -51,7 +52,11 @@ impl FusionFilter {
     /// # Errors
     /// Gain of the wrong shape or non-finite; a record with another channel count than the
     /// filter has gyros.
-    pub fn run_steady(&self, gain: &DMatrix<f64>, record: &Record) -> Result<Vec<f64>, KfError> {
+    pub(crate) fn run_steady(
+        &self,
+        gain: &DMatrix<f64>,
+        record: &Record,
+    ) -> Result<Vec<f64>, KfError> {
         Ok(self.run_steady_inner(gain, record, false)?.omega)
     }
 
@@ -59,7 +64,8 @@ impl FusionFilter {
     ///
     /// # Errors
     /// As [`FusionFilter::run_steady`].
-    pub fn run_steady_with_biases(
+    #[cfg(test)]
+    pub(crate) fn run_steady_with_biases(
         &self,
         gain: &DMatrix<f64>,
         record: &Record,
@@ -119,7 +125,7 @@ impl FusionFilter {
     ///
     /// # Errors
     /// As [`FusionFilter::run_time_varying_full`].
-    pub fn run_time_varying(&self, record: &Record) -> Result<Vec<f64>, KfError> {
+    pub(crate) fn run_time_varying(&self, record: &Record) -> Result<Vec<f64>, KfError> {
         let mut omega = Vec::with_capacity(record.len());
         let n = self.n_gyros();
         self.time_varying(record, |x| omega.push(x[n]))?;
@@ -132,7 +138,11 @@ impl FusionFilter {
     /// # Errors
     /// A record with another channel count than the filter has gyros;
     /// [`KfError::InnovationNotPositiveDefinite`].
-    pub fn run_time_varying_full(&self, record: &Record) -> Result<TimeVaryingOutput, KfError> {
+    #[cfg(test)]
+    pub(crate) fn run_time_varying_full(
+        &self,
+        record: &Record,
+    ) -> Result<TimeVaryingOutput, KfError> {
         let n = self.n_gyros();
         let len = record.len();
         let mut omega = Vec::with_capacity(len);

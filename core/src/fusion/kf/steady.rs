@@ -23,12 +23,12 @@ pub struct SteadyStateOptions {
     /// bias-difference gains, down to 1e-6 of max|K| for the paper's 200 Hz array with a
     /// small RRW) can still be far from converged when it stops (1e-2 relative for
     /// RRW 6 °/h^1.5); prefer [`SteadyStateMethod::Doubling`] when they matter.
-    pub tolerance: f64,
+    pub(crate) tolerance: f64,
     /// Iteration cap; reaching it is an error [`KfError::NotConverged`] (default 10⁶).
-    pub max_iterations: usize,
+    pub(crate) max_iterations: usize,
     /// Keep P_k and K_k of the first `trace_len` iterations (default 0: none). Memory is
     /// `trace_len` · ((N+1)² + (N+1)N) f64s.
-    pub trace_len: usize,
+    pub(crate) trace_len: usize,
 }
 
 impl Default for SteadyStateOptions {
@@ -55,22 +55,22 @@ pub enum SteadyStateMethod {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SteadyState {
     /// Steady-state gain K_s, (N+1)×N; row N is the ω-row.
-    pub gain: DMatrix<f64>,
+    pub(crate) gain: DMatrix<f64>,
     /// Number of passes of eqs (7)–(9) done.
-    pub iterations: usize,
+    pub(crate) iterations: usize,
     /// Final max_ij |K_k − K_(k−1)| / max_ij |K_k|.
-    pub relative_change: f64,
+    pub(crate) relative_change: f64,
     /// Estimated remaining relative error of `gain`, c·r/(1 − r) with c the final relative
     /// change and r the ratio of the last two changes (geometric convergence); NaN when the
     /// ratio is not in (0, 1).
-    pub error_estimate: f64,
+    pub(crate) error_estimate: f64,
     /// Updated covariance P_k at the last iteration. Grows linearly along the unobservable
     /// common mode [1 … 1, −1]: expected.
-    pub covariance: DMatrix<f64>,
+    pub(crate) covariance: DMatrix<f64>,
     /// P_k for k = 1 … min(iterations, trace_len) (Figure 2a).
-    pub p_trace: Vec<DMatrix<f64>>,
+    pub(crate) p_trace: Vec<DMatrix<f64>>,
     /// K_k for k = 1 … min(iterations, trace_len) (Figure 2b).
-    pub k_trace: Vec<DMatrix<f64>>,
+    pub(crate) k_trace: Vec<DMatrix<f64>>,
 }
 
 fn max_abs_diff(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
@@ -89,7 +89,7 @@ impl FusionFilter {
     /// # Errors
     /// [`KfError::BadOption`] for a tolerance not in (0, 1) or zero `max_iterations`;
     /// [`KfError::NotConverged`] at the cap; [`KfError::InnovationNotPositiveDefinite`].
-    pub fn steady_state(&self, opts: &SteadyStateOptions) -> Result<SteadyState, KfError> {
+    pub(crate) fn steady_state(&self, opts: &SteadyStateOptions) -> Result<SteadyState, KfError> {
         if !(opts.tolerance > 0.0 && opts.tolerance < 1.0) {
             return Err(KfError::BadOption {
                 field: "tolerance",
@@ -186,7 +186,7 @@ impl FusionFilter {
     /// # Errors
     /// [`KfError::NotPositiveDefinite`] if a factorisation fails; [`KfError::NotConverged`]
     /// after 64 doublings.
-    pub fn steady_gain_doubling(&self) -> Result<DMatrix<f64>, KfError> {
+    pub(crate) fn steady_gain_doubling(&self) -> Result<DMatrix<f64>, KfError> {
         let n = self.n_gyros();
         let T = self.period_s;
         let O = householder_to_last(n);
@@ -228,7 +228,7 @@ impl FusionFilter {
     ///
     /// # Errors
     /// As [`FusionFilter::steady_state`] or [`FusionFilter::steady_gain_doubling`].
-    pub fn steady_gain(&self, method: SteadyStateMethod) -> Result<DMatrix<f64>, KfError> {
+    pub(crate) fn steady_gain(&self, method: SteadyStateMethod) -> Result<DMatrix<f64>, KfError> {
         match method {
             SteadyStateMethod::Iterate(opts) => Ok(self.steady_state(&opts)?.gain),
             SteadyStateMethod::Doubling => self.steady_gain_doubling(),

@@ -20,7 +20,7 @@ pub(crate) enum Codec {
 }
 
 impl Codec {
-    pub(crate) fn name(self) -> &'static str {
+    pub(super) fn name(self) -> &'static str {
         match self {
             Codec::Zstd => "zstd",
             Codec::Lz4 => "lz4",

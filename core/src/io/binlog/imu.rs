@@ -157,7 +157,7 @@ pub(crate) struct Topics {
 pub(crate) type TopicId = usize;
 
 impl Topics {
-    pub(crate) fn new(format: Format, opts: &BinOptions) -> Self {
+    pub(super) fn new(format: Format, opts: &BinOptions) -> Self {
         Topics {
             format,
             choice: opts.topics.clone(),

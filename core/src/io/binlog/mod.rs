@@ -44,19 +44,19 @@ use crate::io::log::UnitSource;
 use crate::io::log::{Format, Log};
 
 /// The first bytes of an MCAP file.
-pub const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
+pub(crate) const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
 /// The first bytes of a ROS 1 bag (any version; the reader takes 2.0).
-pub const ROSBAG_MAGIC: &[u8] = b"#ROSBAG V";
+pub(crate) const ROSBAG_MAGIC: &[u8] = b"#ROSBAG V";
 /// The first bytes of a PX4 ULog file (before the version byte).
-pub const ULOG_MAGIC: &[u8] = b"ULog\x01\x12\x35";
+pub(crate) const ULOG_MAGIC: &[u8] = b"ULog\x01\x12\x35";
 /// The first bytes of a rosbag2 `.db3` (an SQLite 3 database).
-pub const DB3_MAGIC: &[u8] = sqlite::MAGIC;
+pub(crate) const DB3_MAGIC: &[u8] = sqlite::MAGIC;
 /// How many leading bytes [`detect`] needs to tell every format apart.
-pub const DETECT_LEN: usize = 16;
+pub(crate) const DETECT_LEN: usize = 16;
 
 /// A compressed chunk unpacking to more bytes than this is refused (writers use 0.75–4 MiB),
 /// so a corrupt size cannot take the memory of the machine.
-pub const MAX_CHUNK_BYTES: usize = 256 << 20;
+pub(crate) const MAX_CHUNK_BYTES: usize = 256 << 20;
 
 /// Which topics (ROS) or groups (ULog) to read.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -100,7 +100,7 @@ pub struct BinOptions {
 
 /// The binary format `prefix` (the file's first [`DETECT_LEN`] bytes or more) starts with,
 /// by its magic bytes; `None` for anything else (CSV, `.npy`, a cut magic).
-pub fn detect(prefix: &[u8]) -> Option<Format> {
+pub(crate) fn detect(prefix: &[u8]) -> Option<Format> {
     if prefix.starts_with(MCAP_MAGIC) {
         Some(Format::Mcap)
     } else if prefix.starts_with(ROSBAG_MAGIC) {
@@ -141,7 +141,7 @@ pub fn read(bytes: &[u8], opts: &BinOptions) -> Result<Log, BinLogError> {
 }
 
 /// The format's name in messages.
-pub(crate) fn label(format: Format) -> &'static str {
+pub fn label(format: Format) -> &'static str {
     match format {
         Format::Mcap => "MCAP",
         Format::Db3 => "rosbag2 .db3",

@@ -31,7 +31,7 @@ use super::{BinLogError, BinOptions, ReadFromError, MAX_CHUNK_BYTES};
 use crate::io::log::{Format, Log};
 
 /// The version line this reader takes.
-pub const VERSION_LINE: &[u8] = b"#ROSBAG V2.0\n";
+pub(crate) const VERSION_LINE: &[u8] = b"#ROSBAG V2.0\n";
 
 const OP_MESSAGE: u8 = 0x02;
 const OP_BAG_HEADER: u8 = 0x03;

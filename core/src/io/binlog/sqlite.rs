@@ -28,7 +28,7 @@ const INTERIOR_TABLE: u8 = 5;
 
 /// One column's value in a record. Text and blobs borrow from the record's payload.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) enum Value<'a> {
+pub(super) enum Value<'a> {
     Null,
     Int(i64),
     Float(f64),

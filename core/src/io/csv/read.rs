@@ -133,9 +133,9 @@ pub struct CsvData {
     /// The record (rates in °/s).
     pub record: Record,
     /// The delimiter detected.
-    pub delimiter: Delimiter,
+    pub(crate) delimiter: Delimiter,
     /// Whether a header line was present.
-    pub has_header: bool,
+    pub(crate) has_header: bool,
     /// Whether the sample rate came from a time column.
     pub has_time: bool,
     /// Lines left out: NaN or infinity ([`NonFinite::DropRows`]), or time not increasing
@@ -148,7 +148,7 @@ pub struct CsvData {
     /// with [`Sensor::Accelerometer`] would give. `None` where this pass cannot promise that (no such
     /// channel, a row left out or a field refused in either set, a `true_rate` column): read
     /// the file again for them, which also says why they cannot be read.
-    pub accelerometers: Option<Record>,
+    pub(crate) accelerometers: Option<Record>,
 }
 
 /// Why a CSV text was refused.
