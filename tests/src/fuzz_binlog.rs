@@ -41,15 +41,6 @@ impl Read for Pieces<'_> {
     }
 }
 
-fn read<R: Read>(format: Format, r: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
-    match format {
-        Format::Mcap => binlog::mcap::read_from(r, opts),
-        Format::Db3 => binlog::db3::read_from(r, opts),
-        Format::RosBag => binlog::rosbag::read_from(r, opts),
-        _ => binlog::ulog::read_from(r, opts),
-    }
-}
-
 fn check_binlog(format: Format, data: &[u8]) {
     let [c, l, p, file @ ..] = data else {
         return;
@@ -63,9 +54,9 @@ fn check_binlog(format: Format, data: &[u8]) {
         Err(ReadFromError::Log(e)) => Err(e),
         Err(ReadFromError::Io(e)) => panic!("reading bytes failed: {e}"),
     };
-    let whole = no_io(read(format, file, &opts));
+    let whole = no_io(binlog::read_as(format, file, &opts));
     let step = 1 + usize::from(*p) * 37;
-    let pieces = no_io(read(format, Pieces { bytes: file, step }, &opts));
+    let pieces = no_io(binlog::read_as(format, Pieces { bytes: file, step }, &opts));
     assert_eq!(whole, pieces, "read whole and in pieces of {step}");
     match whole {
         Ok(log) => check_log(&log, format, opts.max_values),
@@ -99,22 +90,22 @@ fn check_log(log: &Log, format: Format, limit: usize) {
     assert!(values <= limit, "{values} values over the limit {limit}");
 }
 
-/// `fuzz_mcap`: [`binlog::mcap::read_from`].
+/// `fuzz_mcap`: [`binlog::read_as`].
 pub(crate) fn check_mcap(data: &[u8]) {
     check_binlog(Format::Mcap, data);
 }
 
-/// `fuzz_db3`: [`binlog::db3::read_from`].
+/// `fuzz_db3`: [`binlog::read_as`].
 pub(crate) fn check_db3(data: &[u8]) {
     check_binlog(Format::Db3, data);
 }
 
-/// `fuzz_rosbag`: [`binlog::rosbag::read_from`].
+/// `fuzz_rosbag`: [`binlog::read_as`].
 pub(crate) fn check_rosbag(data: &[u8]) {
     check_binlog(Format::RosBag, data);
 }
 
-/// `fuzz_ulog`: [`binlog::ulog::read_from`].
+/// `fuzz_ulog`: [`binlog::read_as`].
 pub(crate) fn check_ulog(data: &[u8]) {
     check_binlog(Format::Ulog, data);
 }

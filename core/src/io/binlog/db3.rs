@@ -29,15 +29,6 @@ use crate::io::log::{Format, Log};
 /// The first bytes of a zstd frame (RFC 8878 §3.1.1).
 const ZSTD_MAGIC: [u8; 4] = [0x28, 0xb5, 0x2f, 0xfd];
 
-/// Reads a rosbag2 `.db3` from the start of `reader`, whole (see [`super`]).
-///
-/// # Errors
-/// [`ReadFromError::Log`] when the file is refused, [`ReadFromError::Io`] when the reader
-/// fails.
-pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
-    read_source(&mut Source::new(reader), opts)
-}
-
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
     opts: &BinOptions,

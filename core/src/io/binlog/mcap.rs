@@ -37,15 +37,6 @@ const MAX_RECORD_BYTES: usize = MAX_CHUNK_BYTES + (1 << 20);
 /// for more than the file holds).
 const FEED: usize = 1 << 20;
 
-/// Reads a ROS 2 bag in MCAP from the start of `reader`, a piece at a time.
-///
-/// # Errors
-/// [`ReadFromError::Log`] when the file is refused, [`ReadFromError::Io`] when the reader
-/// fails.
-pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
-    read_source(&mut Source::new(reader), opts)
-}
-
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
     opts: &BinOptions,

@@ -122,12 +122,35 @@ pub(crate) fn detect(prefix: &[u8]) -> Option<Format> {
 /// none of these formats), [`ReadFromError::Io`] when the reader fails.
 pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
     let mut src = source::Source::new(reader);
-    let magic = src.peek(DETECT_LEN)?;
-    match detect(magic) {
-        Some(Format::Mcap) => mcap::read_source(&mut src, opts),
-        Some(Format::RosBag) => rosbag::read_source(&mut src, opts),
-        Some(Format::Ulog) => ulog::read_source(&mut src, opts),
-        Some(Format::Db3) => db3::read_source(&mut src, opts),
+    match detect(src.peek(DETECT_LEN)?) {
+        Some(format) => read_source(format, &mut src, opts),
+        None => Err(BinLogError::NotBinary.into()),
+    }
+}
+
+/// Reads `reader` as a log of `format`, whatever its first bytes say (the fuzz targets
+/// feed each reader bytes of any kind).
+///
+/// # Errors
+/// As [`read_from`].
+pub fn read_as<R: Read>(
+    format: Format,
+    reader: R,
+    opts: &BinOptions,
+) -> Result<Log, ReadFromError> {
+    read_source(format, &mut source::Source::new(reader), opts)
+}
+
+fn read_source<R: Read>(
+    format: Format,
+    src: &mut source::Source<R>,
+    opts: &BinOptions,
+) -> Result<Log, ReadFromError> {
+    match format {
+        Format::Mcap => mcap::read_source(src, opts),
+        Format::RosBag => rosbag::read_source(src, opts),
+        Format::Ulog => ulog::read_source(src, opts),
+        Format::Db3 => db3::read_source(src, opts),
         _ => Err(BinLogError::NotBinary.into()),
     }
 }

@@ -43,15 +43,6 @@ const OP_CONNECTION: u8 = 0x07;
 /// What a chunk may be compressed with, in messages.
 const CHUNK_CODECS: &str = "none, bz2 and lz4";
 
-/// Reads a ROS 1 bag from the start of `reader`, a record at a time.
-///
-/// # Errors
-/// [`ReadFromError::Log`] when the bag is refused, [`ReadFromError::Io`] when the reader
-/// fails.
-pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
-    read_source(&mut Source::new(reader), opts)
-}
-
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
     opts: &BinOptions,

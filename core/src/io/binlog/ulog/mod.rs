@@ -28,15 +28,6 @@ use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Unit, UnitSour
 /// The incompatible flag bit this reader knows: data appended at the offsets given.
 const DATA_APPENDED: u8 = 1;
 
-/// Reads a PX4 ULog from the start of `reader`, a message at a time.
-///
-/// # Errors
-/// [`ReadFromError::Log`] when the log is refused, [`ReadFromError::Io`] when the reader
-/// fails.
-pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
-    read_source(&mut Source::new(reader), opts)
-}
-
 fn corrupt(at: impl Into<String>, what: impl Into<String>) -> BinLogError {
     BinLogError::Corrupt {
         format: Format::Ulog,
