@@ -289,7 +289,7 @@ mod tests {
                     name: what.clone(),
                     rate_hz: rate,
                     drop_rows: false,
-                    sqrt_q_omega: 1.0,
+                    sqrt_q_omega: Some(1.0),
                     columns: String::new(),
                     units: String::new(),
                     typed_rrw: None,

@@ -35,9 +35,13 @@ pub fn exercise_spread_answer(config: &str, runs: usize) -> Result<String, JsErr
         .map_err(|e| JsError::new(&e))
 }
 
-/// The real-log exercise's answer for the log `bytes` named `file`, with √q_ω `sqrt_q_omega`.
+/// The real-log exercise's answer for the log `bytes` named `file`, with √q_ω `sqrt_q_omega` (none: the core's default).
 #[wasm_bindgen(js_name = exerciseLogAnswer)]
-pub fn exercise_log_answer(bytes: &[u8], file: &str, sqrt_q_omega: f64) -> Result<String, JsError> {
+pub fn exercise_log_answer(
+    bytes: &[u8],
+    file: &str,
+    sqrt_q_omega: Option<f64>,
+) -> Result<String, JsError> {
     exercises::log_answer(bytes, file, sqrt_q_omega)
         .map(|a| json(&a))
         .map_err(|e| JsError::new(&e))

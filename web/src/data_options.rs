@@ -15,8 +15,9 @@ pub struct DataOptions {
     pub rate_hz: Option<f64>,
     /// Leave out rows with NaN or infinity and rows whose time does not increase.
     pub drop_rows: bool,
-    /// √q_ω of the identified model's filter, °/h/√s.
-    pub sqrt_q_omega: f64,
+    /// √q_ω of the identified model's filter, °/h/√s; empty (absent): the core's default.
+    #[serde(default)]
+    pub sqrt_q_omega: Option<f64>,
     /// The channels: names or 1-based numbers, comma-separated; empty: the default.
     pub columns: String,
     /// Their unit (`deg/s`, `rad/s`, `mdps`); empty: as the file says.

@@ -6,6 +6,7 @@ use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::io::choose::{self, ColumnChoice, ColumnRef};
 use gyroarray::io::input::{self, LoadFromError, LoadOptions, Loaded, LogSource};
 use gyroarray::io::log::{Quantity, Sensor};
+use gyroarray::model::config::sqrt_q_omega_or_default;
 use gyroarray::record::Record;
 
 use crate::data_options::DataOptions;
@@ -47,7 +48,7 @@ fn analysed(
     // The accelerometer's terms first, and its samples let go before the run.
     let accel = views::passport::log_accel(accels, record);
     let choice = ModelChoice::Identify {
-        sqrt_q_omega_deg_h_rt_s: o.sqrt_q_omega,
+        sqrt_q_omega_deg_h_rt_s: sqrt_q_omega_or_default(o.sqrt_q_omega),
         typed_rrw_deg_h_rt_h: o.typed_rrw,
     };
     let range = gyroarray::analysis::identify::TauRange {

@@ -1,6 +1,6 @@
 // Section 2: a user's own file, analysed by the same sections as a simulation. The file is
 // read here and handed to the worker; nothing is sent anywhere.
-import { formatDuration, formatNumber, limits } from '../pkg/gyroarray_web.js';
+import { formatDuration, formatNumber } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
 import { table } from './render.js';
 import { showAnalysis } from './sim-section.js';
@@ -26,7 +26,7 @@ async function analyse(form, status) {
     }
   }
   const qText = document.querySelector('[data-key="filter.sqrt_q_omega_deg_h_rt_s"]').value.trim();
-  const sqrtQ = qText === '' ? JSON.parse(limits()).sqrt_q_omega_deg_h_rt_s : Number(qText);
+  const sqrtQ = qText === '' ? undefined : Number(qText); // empty: the core's default
   const rrwErr = form.querySelector('[data-err="rrw"]');
   rrwErr.textContent = '';
   const rrwText = form.querySelector('#data-rrw').value.trim();

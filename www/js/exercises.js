@@ -3,7 +3,7 @@
 // (recomputed as they change), and Check sends the typed responses with that answer back to
 // the core, which gives the verdict. The Monte Carlo and the real log are answered by the
 // worker, on demand. The "new seed" button draws a seed for a student's own record.
-import { exerciseAnswer, exerciseCheck, exercises, limits, newSeed } from '../pkg/gyroarray_web.js';
+import { exerciseAnswer, exerciseCheck, exercises, newSeed } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
 import { table } from './render.js';
 import { computed } from './stale.js';
@@ -173,7 +173,7 @@ async function prepare(name) {
     if (it.info.source === 'log') {
       const bytes = await sampleBytes();
       const qText = form.querySelector('[data-key="filter.sqrt_q_omega_deg_h_rt_s"]').value.trim();
-      const sqrtQ = qText === '' ? JSON.parse(limits()).sqrt_q_omega_deg_h_rt_s : Number(qText);
+      const sqrtQ = qText === '' ? undefined : Number(qText); // empty: the core's default
       show(name, JSON.stringify(await run({ kind: 'exerciseLog', bytes, file: SAMPLE.name, sqrtQ }, 'exercise', [bytes.buffer])));
     } else {
       const r = await run({ kind: 'exerciseSpread', config: key, runs: runsValue() }, 'exercise');

@@ -21,6 +21,11 @@ use crate::model::ModelError;
 /// √q_ω used when a config has no `filter` section: the paper's Section 5.2.2 value.
 pub const DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S: f64 = 11_500.0;
 
+/// √q_ω as the user typed it, or [`DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S`] when they left it empty.
+pub fn sqrt_q_omega_or_default(typed: Option<f64>) -> f64 {
+    typed.unwrap_or(DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S)
+}
+
 /// A value shared by every gyro, or one value per gyro.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]

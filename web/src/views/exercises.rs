@@ -104,15 +104,15 @@ pub fn spread_answer(json: &str, runs: usize) -> Result<SpreadAnswer, String> {
 
 /// The real-log answer for the log `bytes` (named `file`), read and analysed as section 2
 /// reads a file with the defaults (its channels, units and rate as the file says them) and a
-/// filter of √q_ω `sqrt_q_omega` °/h/√s.
+/// filter of √q_ω `sqrt_q_omega` °/h/√s (none: the core's default).
 ///
 /// # Errors
 /// A file the readers refuse, an analysis that fails, an ARW not resolved.
-pub fn log_answer(bytes: &[u8], file: &str, sqrt_q_omega: f64) -> Result<Answer, String> {
+pub fn log_answer(bytes: &[u8], file: &str, sqrt_q_omega: Option<f64>) -> Result<Answer, String> {
     let loaded = load(bytes, &LoadOptions::new(None, PAGE_MAX_RECORD_VALUES))
         .map_err(|e| format!("{file}: {e}"))?;
     let choice = ModelChoice::Identify {
-        sqrt_q_omega_deg_h_rt_s: sqrt_q_omega,
+        sqrt_q_omega_deg_h_rt_s: gyroarray::model::config::sqrt_q_omega_or_default(sqrt_q_omega),
         typed_rrw_deg_h_rt_h: None,
     };
     let r = run::analyse(&loaded.record, choice).map_err(|e| format!("{file}: {e}"))?;
@@ -153,7 +153,7 @@ mod tests {
                     c.duration_s = 600.0;
                     spread_answer(&c.to_json(), 3).map(|s| s.answer)
                 }
-                _ => log_answer(SAMPLE, "sample.csv", 11_500.0),
+                _ => log_answer(SAMPLE, "sample.csv", None),
             }
             .unwrap_or_else(|e| panic!("{}: {e}", info.name));
             assert_eq!(answer.exercise.name(), info.name);
@@ -166,7 +166,7 @@ mod tests {
 
     #[test]
     fn the_sample_log_resolves_its_arw_but_not_its_rrw() {
-        let a = log_answer(SAMPLE, "sample.csv", 11_500.0).unwrap();
+        let a = log_answer(SAMPLE, "sample.csv", None).unwrap();
         let rrw = a.parts.iter().find(|p| p.key == "rrw_resolved").unwrap();
         assert!(
             matches!(&rrw.expected, classroom::Expected::Choice { correct, .. } if correct == "no")
