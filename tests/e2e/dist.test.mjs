@@ -1,18 +1,23 @@
 // The published site: `make dist`'s dist/, served under a sub-path by a plain static server,
-// loads, simulates and draws fetching only its own files; every file but index.html is named
-// by its content's hash, the compressed copies hold the files, and what the page does not
-// load (the bench page, source maps, the test build's exports) is not there.
+// loads, simulates and draws fetching only its own files; every file but index.html and the
+// service worker is named by its content's hash, the worker lists the others, the compressed
+// copies hold the files, and what the page does not load (the bench page, source maps, the
+// test build's exports) is not there. A build from a source that lacks a file stops with a
+// message that names it. (tests/e2e/offline.test.mjs tests the service worker in the browser.)
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
-import { existsSync, readdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { extname, join, relative } from 'node:path';
 import { brotliDecompressSync, gunzipSync } from 'node:zlib';
-import { COMPRESSIBLE, COPIES, HASH_LENGTH } from '../../web/dist.mjs';
+import { BUILD_LINE, COMPRESSIBLE, COPIES, HASH_LENGTH, WORKER, siteFiles } from '../../web/dist.mjs';
 import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 const DIST = join(ROOT, 'dist');
 const AT = 'course/gyro';
+const UNHASHED = ['index.html', WORKER];
 
 /** dist/'s files as paths relative to it: the site's files and their compressed copies. */
 function files() {
@@ -23,19 +28,34 @@ function files() {
   return { site: all.filter((f) => !isCopy(f)), copies: all.filter(isCopy) };
 }
 
+/** The BUILD the build wrote into a site's service worker. */
+function workerBuild(dir) {
+  const m = /^const BUILD = (\{.*\});$/m.exec(readFileSync(join(dir, WORKER), 'utf8'));
+  assert.ok(m, `${dir}/${WORKER} has no BUILD filled in`);
+  return JSON.parse(m[1]);
+}
+
 const HASHED = new RegExp(`^(.+)\\.([0-9a-f]{${HASH_LENGTH}})(\\.[^.]+)$`);
 /** `js/main.0123456789.js` → `js/main.js`. */
 const unhashed = (f) => f.replace(HASHED, '$1$3');
 
-test('every file but index.html is named by the SHA-256 of its content', () => {
+test('every file but index.html and the service worker is named by the SHA-256 of its content', () => {
   const { site } = files();
-  assert.ok(site.includes('index.html'));
-  for (const f of site.filter((f) => f !== 'index.html')) {
+  for (const f of UNHASHED) assert.ok(site.includes(f), `${f} is not in dist/`);
+  for (const f of site.filter((f) => !UNHASHED.includes(f))) {
     const m = HASHED.exec(f);
     assert.ok(m, `${f} has no hash in its name`);
     const hash = createHash('sha256').update(readFileSync(join(DIST, f))).digest('hex').slice(0, HASH_LENGTH);
     assert.equal(m[2], hash, `${f}: the name's hash is not its content's`);
   }
+});
+
+test('the service worker lists every other file of the site, and index.html by its SHA-256', () => {
+  const build = workerBuild(DIST);
+  assert.deepEqual([...build.files].sort(), siteFiles(DIST).filter((f) => f !== WORKER).sort());
+  assert.equal(build.index, createHash('sha256').update(readFileSync(join(DIST, 'index.html'))).digest('hex'));
+  assert.match(build.version, new RegExp(`^[0-9a-f]{${HASH_LENGTH}}$`));
+  assert.ok(!readFileSync(join(DIST, WORKER), 'utf8').includes(BUILD_LINE), 'the unbuilt line is left');
 });
 
 test('each text and wasm file has .gz and .br copies that decompress to it', () => {
@@ -64,6 +84,52 @@ test('nothing the page does not load: no bench page, no source map, no test-only
   const glue = site.find((f) => unhashed(f) === 'pkg/gyroarray_web.js');
   assert.ok(glue, 'the module\'s glue is in dist/');
   assert.doesNotMatch(readFileSync(join(DIST, glue), 'utf8'), /export function panicForTests/, 'the glue is the test build\'s');
+});
+
+/**
+ * Runs web/dist.mjs on a copy of www/ (links to its files) without the paths `without` and
+ * with the files of `change` (path → text), into OUT, which holds a file from an earlier
+ * build; resolves to { status, stderr, kept }: kept tells that file is still there.
+ */
+function buildFrom({ without = [], change = {} }) {
+  const tmp = mkdtempSync(join(tmpdir(), 'gyroarray-dist-src-'));
+  const mirror = (from, to, rel) => {
+    mkdirSync(to, { recursive: true });
+    for (const d of readdirSync(from, { withFileTypes: true })) {
+      const path = rel ? `${rel}/${d.name}` : d.name;
+      if (without.includes(path) || path in change) continue;
+      if (d.isDirectory()) mirror(join(from, d.name), join(to, d.name), path); else symlinkSync(join(from, d.name), join(to, d.name));
+    }
+  };
+  try {
+    const src = join(tmp, 'www');
+    mirror(join(ROOT, 'www'), src, '');
+    for (const [path, text] of Object.entries(change)) writeFileSync(join(src, path), text);
+    const out = join(tmp, 'dist');
+    mkdirSync(out);
+    writeFileSync(join(out, 'index.html'), 'an earlier build');
+    const r = spawnSync(process.execPath, [join(ROOT, 'web', 'dist.mjs'), src, out], { encoding: 'utf8' });
+    const kept = existsSync(join(out, 'index.html')) && readFileSync(join(out, 'index.html'), 'utf8') === 'an earlier build';
+    return { status: r.status, stderr: r.stderr.replaceAll(tmp, 'TMP'), kept };
+  } finally {
+    rmSync(tmp, { recursive: true, force: true });
+  }
+}
+
+test('a source without the module, a module, the service worker or its BUILD line: dist stops and says what is missing', () => {
+  const cases = [
+    [{ without: ['pkg'] }, /^dist: TMP\/www\/pkg\/gyroarray_web\.js, referenced by TMP\/www\/js\/\S+\.js, is missing \(`make wasm` builds pkg\/\)\n$/],
+    [{ without: ['js/render.js'] }, /^dist: TMP\/www\/js\/render\.js, referenced by TMP\/www\/js\/\S+\.js, is missing\n$/],
+    [{ without: [WORKER] }, /^dist: TMP\/www\/sw\.js, the service worker TMP\/www\/js\/\S+\.js registers, is missing\n$/],
+    [{ change: { [WORKER]: readFileSync(join(ROOT, 'www', WORKER), 'utf8').replace(BUILD_LINE, 'const BUILD = {};') } },
+      /^dist: TMP\/www\/sw\.js must hold the line `const BUILD = null;` once: the build writes the site's files there\n$/],
+  ];
+  for (const [source, message] of cases) {
+    const r = buildFrom(source);
+    assert.equal(r.status, 1, JSON.stringify(source));
+    assert.match(r.stderr, message);
+    assert.ok(r.kept, `${JSON.stringify(source)}: the failed build replaced the earlier one`);
+  }
 });
 
 let server, browser;

@@ -11,6 +11,7 @@ import { setup as setupWhatIf } from './whatif-section.js';
 import { setup as setupStale } from './stale.js';
 import { setup as setupUrlState } from './url-state.js';
 import { setup as setupExercises } from './exercises.js';
+import { setup as setupOffline } from './offline.js';
 
 const status = document.getElementById('load-status');
 try {
@@ -36,3 +37,5 @@ try {
   status.textContent = 'The page could not start: ' + (e instanceof Error ? e.message : String(e));
   status.classList.add('error');
 }
+// Once the first view is drawn (or the page failed to start), the site is cached for offline use.
+setupOffline();
