@@ -9,6 +9,7 @@ import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { appendFileSync, cpSync, existsSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { HASH_LENGTH, WORKER, siteFiles } from '../../web/dist.mjs';
@@ -17,6 +18,7 @@ import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harnes
 const DIST = join(ROOT, 'dist');
 const AT = 'course/gyro';
 const SAMPLE = join(ROOT, 'www', 'data', 'px4-sensor-combined-gyro.csv');
+const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
 const opened = [];
 after(async () => {
@@ -199,6 +201,9 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     await page.waitForSelector('.update-banner button', { timeout: 60000 });
     await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
     await screenshot(page, 'offline-new-version', { fullPage: false });
+    await page.evaluate(AXE);
+    assert.deepEqual(await page.evaluate(async () => (await window.axe.run(document.querySelector('.update-banner'), { resultTypes: ['violations'] }))
+      .violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)), [], 'axe on the banner');
     const beforeAccepting = await recorder.take();
     for (const r of beforeAccepting.responses) {
       assert.ok(r.fromServiceWorker && siteA.includes(r.path), `${r.path}: not deploy A's, from its cache, before accepting B`);
