@@ -51,6 +51,29 @@ fn each_commands_json_is_valid_against_its_schema() {
         let doc = json(&gyroarray(&argv));
         assert_valid(&schema_validator(command), &doc, &argv.join(" "));
     }
+    // The documents whose schema takes more than the command's name.
+    let others: [(&[&str], Vec<&str>); 8] = [
+        (&["reproduce", "table1"], vec!["reproduce", "table1"]),
+        (&["reproduce", "table5"], vec!["reproduce", "table5"]),
+        (&["reproduce", "tables2-4"], vec!["reproduce", "tables2-4"]),
+        (&["reproduce", "fig4"], vec!["reproduce", "fig4"]),
+        (&["reproduce", "fig2"], vec!["reproduce", "fig2"]),
+        (&["reproduce", "fig11"], vec!["reproduce", "fig11"]),
+        (&["export"], vec!["export", &euroc, "--to", "passport"]),
+        (&["export-tool"], vec!["export", &euroc, "--to", "kalibr"]),
+    ];
+    for (schema, mut argv) in others {
+        argv.push("--json");
+        let doc = json(&gyroarray(&argv));
+        let mut schema_argv = vec!["schema"];
+        schema_argv.extend(schema);
+        let validator = jsonschema::validator_for(&json(&gyroarray(&schema_argv))).unwrap();
+        assert_valid(&validator, &doc, &argv.join(" "));
+    }
+    let bare = gyroarray(&["schema", "reproduce"]);
+    assert!(!bare.status.success());
+    let err = String::from_utf8_lossy(&bare.stderr);
+    assert!(err.contains("name the result: one of table1"), "{err}");
 }
 
 /// A wrong type, a missing key and a value outside an enum are each refused, so a document

@@ -187,6 +187,7 @@ pub fn analyse_in(y: Series<'_>, plan: &FitPlan, range: TauRange) -> Result<Outp
 
 /// The single gyro: each term averaged over the array's gyros.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct GyroMean {
     /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
     pub(crate) arw_deg_rt_h: Option<Value>,
@@ -247,6 +248,7 @@ impl GyroMean {
 
 /// A combined output: the virtual gyro of one combiner.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct Combined {
     /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
     #[serde(rename = "name")]

@@ -336,6 +336,7 @@ pub(crate) fn kalman_dc_weights(
 
 /// One curve of Figure 4: RF against N for a constant ρ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RfCurve {
     /// The constant correlation.
     pub rho: f64,

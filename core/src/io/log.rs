@@ -36,6 +36,7 @@ impl Quantity {
 
 /// The kind of sensor a record is made of: the channels chosen from a log are all of one.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Sensor {
     /// Gyros ([`Quantity::AngularRate`]), converted to °/s: what the analyses take.

@@ -18,6 +18,7 @@ use crate::analysis::allan::chi2::chi2_quantile;
 
 /// The level and what it does.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct Conservative {
     /// One-sided confidence level p (0.5 < p < 1).
     pub(crate) level: f64,

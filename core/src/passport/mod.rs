@@ -217,6 +217,7 @@ pub enum PassportError {
 
 /// Everything a user needs to configure a filter from one model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Passport {
     /// Where the terms came from, in words.
     pub origin: String,
@@ -236,6 +237,7 @@ pub struct Passport {
 
 /// One sensor axis in the passport.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SensorTerms {
     /// Gyro or accelerometer.
     pub(crate) sensor: Sensor,

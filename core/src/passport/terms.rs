@@ -8,6 +8,7 @@ use crate::units;
 
 /// A number with its unit and, where estimated, its standard error.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct Num {
     /// The value.
     pub(crate) value: f64,
@@ -31,6 +32,7 @@ impl Num {
 
 /// One term of the passport.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TermEntry {
     /// `angle random walk`, `velocity random walk`, `bias instability`, …
     pub(crate) name: &'static str,

@@ -30,6 +30,7 @@ use crate::units;
 
 /// A tool that reads noise terms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "kebab-case")]
 pub enum Tool {
     /// Kalibr's `imu.yaml` (also OpenVINS's `kalibr_imu_chain.yaml`).
@@ -127,6 +128,7 @@ impl core::str::FromStr for Tool {
 
 /// One field of a tool.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Field {
     /// The tool's name for it.
     pub(crate) name: &'static str,
@@ -140,6 +142,7 @@ pub struct Field {
 
 /// A tool's fields.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ToolFields {
     /// The tool.
     pub(crate) tool: Tool,

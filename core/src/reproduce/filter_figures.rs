@@ -22,6 +22,7 @@ const FIGURE2_TEXT_STRIDE: usize = 10;
 
 /// Figure 2: P(t) and K(t) of the filter of [`presets::figure2`] over [`FIGURE2_STEPS`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Figure2 {
     /// The filter's settings.
     pub(crate) setup: Setup,
@@ -31,6 +32,7 @@ pub struct Figure2 {
 
 /// Figure 11: the −3 dB bandwidth of the filter of [`presets::experiment`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Figure11 {
     /// The filter's settings.
     pub(crate) setup: Setup,

@@ -9,6 +9,7 @@ use crate::units;
 
 /// The run a reproduction used (paper units).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct Setup {
     /// Gyros in the array.
     pub(crate) gyros: usize,
@@ -74,6 +75,7 @@ impl Setup {
 
 /// What the two-term model σ²(τ) = N²/τ + K²τ/3 gives for an output with ARW N and RRW K.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct TheoryTerms {
     /// N, °/√h.
     pub(crate) arw_deg_rt_h: f64,

@@ -17,6 +17,7 @@ use crate::sim::simulate;
 
 /// One row of the paper's Table 1 (the KF virtual gyro).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PaperTable1Row {
     /// Constant correlation ρ.
     pub(crate) rho: f64,
@@ -64,6 +65,7 @@ pub const PAPER_TABLE1: [PaperTable1Row; 4] = [
 
 /// The theory for one ρ (Section 4, q_ω → ∞), and how close the Kalman filter is to it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Table1Theory {
     /// RF = √(N/(1 + (N−1)ρ)) (eq 27).
     pub(crate) rf: f64,
@@ -84,6 +86,7 @@ pub struct Table1Theory {
 
 /// One ρ of Table 1: the paper, ours, the theory.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Table1Row {
     /// Constant correlation ρ of the RRW (eq 26).
     pub(crate) rho: f64,
@@ -103,6 +106,7 @@ pub struct Table1Row {
 
 /// Table 1 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Table1 {
     /// The simulation (of the first row; rows differ only in ρ).
     pub(crate) setup: Setup,

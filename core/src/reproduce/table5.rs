@@ -28,6 +28,7 @@ pub const TABLE5_ND_BAND_HZ: (f64, f64) = (5.0, 10.0);
 
 /// The rows of Table 5, and the RRW row added here.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Table5Term {
     /// Noise density, °/s/√Hz (Welch, [`TABLE5_ND_BAND_HZ`]).
@@ -72,6 +73,7 @@ impl Table5Term {
 
 /// One row of the paper's Table 5.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PaperTable5Row {
     /// Which term.
     pub(crate) term: Table5Term,
@@ -107,6 +109,7 @@ pub const PAPER_TABLE5: [PaperTable5Row; 3] = [
 
 /// One term: the paper, ours, the theory.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Table5Row {
     /// Which term.
     pub(crate) term: Table5Term,
@@ -136,6 +139,7 @@ pub struct Table5Row {
 
 /// What the model says about the paper's reading of its gain above √N.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Claim {
     /// √N: every RF for N uncorrelated equal gyros.
     pub(crate) uncorrelated_rf: f64,
@@ -159,6 +163,7 @@ pub struct Claim {
 
 /// Table 5 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Table5 {
     /// The simulated array.
     pub(crate) setup: Setup,

@@ -31,6 +31,7 @@ pub const PAPER_TABLE4: [[f64; 4]; 4] = [
 
 /// One pair of gyros across the three tests.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PairRow {
     /// First gyro, 1-based.
     pub(crate) i: usize,
@@ -54,6 +55,7 @@ pub struct PairRow {
 
 /// Tables 2–4 reproduced.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Tables24 {
     /// The simulated array (seed of the first test).
     pub(crate) setup: Setup,
