@@ -20,15 +20,15 @@ fn fixture(name: &str) -> String {
 fn each_commands_json_is_valid_against_its_schema() {
     let euroc = fixture("euroc_imu0.csv");
     let bag = fixture("rosbags_ros1_static.bag");
-    let cases: [(&str, Vec<&str>); 10] = [
+    let cases: [(&str, Vec<&str>); 11] = [
         ("analyse", vec![&euroc, "--rrw", "20"]),
         ("analyse", vec![&bag]),
         ("allan", vec![&euroc]),
         ("identify", vec![&euroc]),
         ("psd", vec![&euroc]),
-        // (On euroc_imu0.csv, whose record has gaps, `correlate` panics today: a fit plan of
-        // another curve's τ; see the session's report.)
         ("correlate", vec![&bag]),
+        // A gapped record whose RRW the Allan method cannot estimate: the refusal is a document too.
+        ("correlate", vec![&euroc]),
         ("correlate", vec![&bag, "--method", "paper"]),
         ("theory", vec!["--gyros", "4", "--rho", "-0.1"]),
         (
