@@ -315,6 +315,13 @@ pub fn gain_views(json: &str) -> Result<String, JsError> {
 
 /// The what-if panel's step for `json`: Figures 2 and 11, the gain table, RF against N for
 /// the array's ρ and the headline numbers (`views::WhatIfView`), without simulating.
+/// The what-if sliders for section 1's N `gyros` (see `views::what_if_sliders`), as JSON.
+#[wasm_bindgen(js_name = whatIfSliders)]
+pub fn what_if_sliders(gyros: Option<f64>) -> String {
+    let n = gyros.filter(|g| g.fract() == 0.0 && *g >= 2.0 && *g <= MAX_GYROS as f64);
+    json(&views::what_if_sliders(n.map(|g| g as usize)))
+}
+
 #[wasm_bindgen(js_name = whatIf)]
 pub fn what_if(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;

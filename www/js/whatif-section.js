@@ -2,56 +2,42 @@
 // section 1's fields; each step redraws the theory's RF curve, Figure 11 and the headline
 // numbers from the core's closed forms on the main thread (no simulation, no worker), once
 // per animation frame however fast the slider moves.
-import { formatDuration, limits, whatIf } from '../pkg/gyroarray_web.js';
+import { formatDuration, whatIf, whatIfSliders } from '../pkg/gyroarray_web.js';
 import { draw } from './render.js';
 import { readConfig } from './state.js';
 import { onRun } from './sim-section.js';
 
 const form = document.getElementById('sim-form');
 
-// The sliders: the field they move, their range, and whether the track is logarithmic.
-// N's track stops at 16, where a step still takes well under 50 ms (tests/bench/whatif.mjs);
-// its box takes up to section 1's 64, at a few hundred ms a step beyond 30 gyros.
-const SLIDERS = [
-  { key: 'gyros', label: 'gyros N', min: 1, max: 16, step: 1 },
-  { key: 'rrw_correlation', label: 'RRW correlation ρ', min: -0.99, max: 0.99, step: 0.001 },
-  { key: 'arw_deg_rt_h', label: 'ARW (°/√h)', min: 0.01, max: 10, log: true },
-  { key: 'rrw_deg_h_rt_h', label: 'RRW (°/h^1.5)', min: 1, max: 10000, log: true },
-  { key: 'filter.sqrt_q_omega_deg_h_rt_s', label: '√q_ω (°/h/√s)', min: 10, max: 1e6, log: true },
-];
+// The sliders (the field each moves, its label and track) are the module's: whatIfSliders(N).
+const sliders = (n) => JSON.parse(whatIfSliders(Number(n)));
 const LOG_STEPS = 1000;
 
 const field = (key) => form.querySelector(`[data-key="${CSS.escape(key)}"]`);
 
 function toTrack(s, v) {
-  if (!s.log) return v;
+  if (s.step !== null) return v;
   return (Math.log10(v) - Math.log10(s.min)) / (Math.log10(s.max) - Math.log10(s.min)) * LOG_STEPS;
 }
 
 function fromTrack(s, t) {
-  if (!s.log) return Number(t);
+  if (s.step !== null) return Number(t);
   const v = 10 ** (Math.log10(s.min) + (Number(t) / LOG_STEPS) * (Math.log10(s.max) - Math.log10(s.min)));
   return Number(v.toPrecision(3));
-}
-
-/** ρ's slider stops a step inside the core's positive-definite range of section 1's N. */
-function rhoBounds() {
-  const lower = JSON.parse(limits(Number(field('gyros').value))).rho_lower ?? -0.99;
-  return { min: Math.ceil((lower + 1e-3) * 1000) / 1000, max: 0.99 };
 }
 
 const rows = new Map(); // key -> { range, box, s }
 
 function buildSliders() {
   const holder = document.getElementById('whatif-sliders');
-  for (const s of SLIDERS) {
+  for (const s of sliders(field('gyros').value)) {
     const id = 'wi-' + s.key.replace(/\W/g, '-');
     const row = document.createElement('div');
     row.className = 'slider';
     const label = Object.assign(document.createElement('label'), { htmlFor: id, textContent: s.label });
     const range = Object.assign(document.createElement('input'), { type: 'range', id });
     range.dataset.slider = s.key;
-    if (s.log) Object.assign(range, { min: 0, max: LOG_STEPS, step: 1 });
+    if (s.step === null) Object.assign(range, { min: 0, max: LOG_STEPS, step: 1 });
     else Object.assign(range, { min: s.min, max: s.max, step: s.step });
     const box = Object.assign(document.createElement('input'), { type: 'number', id: id + '-box', step: 'any' });
     box.dataset.sliderBox = s.key;
@@ -76,7 +62,7 @@ function setField(s, value, from = null) {
 /** Puts section 1's values on the sliders; a field holding a list or a matrix leaves its
  * slider where it is, disabled, and says so in its box. */
 function syncFromForm(except = null) {
-  const { min, max } = rhoBounds();
+  const { min, max } = sliders(field('gyros').value).find((s) => s.key === 'rrw_correlation');
   const rho = rows.get('rrw_correlation');
   rho.range.min = String(min);
   rho.range.max = String(max);
@@ -118,11 +104,7 @@ function step() {
   }
   numbers.classList.remove('error');
   if (v.rf_chart) draw('whatif-rf', v.rf_chart.chart);
-  const caption = document.getElementById('whatif-rf-caption');
-  const rho = v.numbers.rho;
-  caption.textContent = rho === null
-    ? 'Drift reduction factor against N (eq. 27) for uncorrelated gyros: section 1 gives ρ as a matrix, which no single curve shows.'
-    : `Drift reduction factor against N (eq. 27) for section 1's ρ = ${rho}${rho === 0 ? '' : ' and for uncorrelated gyros (ρ = 0)'}; the array has ${v.numbers.gyros === 1 ? '1 gyro' : v.numbers.gyros + ' gyros'}.`;
+  document.getElementById('whatif-rf-caption').textContent = v.rf_caption;
   draw('whatif-fig11', v.charts.fig11);
   numbers.textContent = v.numbers.text;
   lastStepMs = performance.now() - t0;

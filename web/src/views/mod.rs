@@ -22,7 +22,7 @@ pub use figures::{figure4, gain_views};
 pub use gyroarray::analysis::run::tables::{self, data_summary, monte_carlo};
 pub use gyroarray::format::{Cell, Table};
 pub use model::{model_view, ModelView};
-pub use whatif::{what_if, WhatIfView};
+pub use whatif::{what_if, what_if_sliders, WhatIfView};
 
 use crate::charts::ChartSpec;
 

@@ -196,3 +196,60 @@ fn an_estimated_heatmap_states_its_standard_errors() {
     let want = (1 - lo.log10().floor() as i32) as usize;
     assert_eq!(*decimals, want, "{title}");
 }
+
+#[test]
+fn the_rho_slider_stops_inside_the_positive_definite_range_of_n() {
+    for n in [2, 3, 8, 15, 64] {
+        let s = what_if_sliders(Some(n));
+        let rho = s.iter().find(|s| s.key == "rrw_correlation").unwrap();
+        let range = gyroarray::model::rho_range(n);
+        assert!(
+            range.contains(rho.min) && (rho.min - range.lower <= 2e-3 || rho.min == -0.99),
+            "N = {n}: {rho:?}"
+        );
+        assert!(range.contains(rho.max), "N = {n}: {rho:?}");
+    }
+    let none = what_if_sliders(None);
+    assert_eq!(
+        none.iter()
+            .find(|s| s.key == "rrw_correlation")
+            .unwrap()
+            .min,
+        -0.99
+    );
+    // Every log track has positive ends; every linear one a step.
+    for s in &none {
+        assert!(s.min < s.max && (s.step.is_some() || s.min > 0.0), "{s:?}");
+    }
+}
+
+#[test]
+fn the_what_if_caption_names_the_curves_the_rf_chart_draws() {
+    let mut c = gyroarray::model::presets::table1(0.3);
+    c.gyros = 4;
+    let v = what_if(&c.validate().unwrap()).unwrap();
+    let labels = serde_json::to_string(&v.rf_chart.as_ref().unwrap().chart).unwrap();
+    assert!(
+        labels.contains(r#""rho":0.3,"#) && labels.contains(r#""rho":0.0,"#),
+        "{labels}"
+    );
+    assert!(
+        v.rf_caption
+            .contains("ρ = 0.3 and for uncorrelated gyros (ρ = 0)"),
+        "{}",
+        v.rf_caption
+    );
+    assert!(
+        v.rf_caption.ends_with("the array has 4 gyros."),
+        "{}",
+        v.rf_caption
+    );
+    c.rrw_correlation = gyroarray::model::config::Correlation::Constant(0.0);
+    let v = what_if(&c.validate().unwrap()).unwrap();
+    assert!(v.rf_chart.is_some());
+    assert!(
+        !v.rf_caption.contains("uncorrelated gyros (ρ = 0)"),
+        "{}",
+        v.rf_caption
+    );
+}

@@ -4,7 +4,7 @@
 //! headline numbers, all without simulating.
 
 use gyroarray::model::config::Correlation;
-use gyroarray::model::ArrayModel;
+use gyroarray::model::{rho_range, ArrayModel};
 use gyroarray::{format, fusion};
 use serde::Serialize;
 
@@ -12,6 +12,65 @@ use super::{figures, Charts, Figure4View};
 
 /// The smallest largest-N of the what-if RF chart.
 const RF_CHART_MIN_N: usize = 16;
+
+/// N's slider stops at 16 gyros, where a step still takes well under 50 ms
+/// (tests/bench/whatif.mjs); its box takes up to section 1's limit, at a few hundred ms a step
+/// beyond 30 gyros.
+const SLIDER_MAX_GYROS: f64 = 16.0;
+
+/// How far inside the positive-definite range of ρ its slider stops.
+const RHO_SLIDER_MARGIN: f64 = 1e-3;
+
+/// A what-if slider: the section-1 field it moves, its label and its track.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Slider {
+    /// The field's `data-key`.
+    pub key: &'static str,
+    /// The label.
+    pub label: &'static str,
+    /// The track's ends, in the field's unit.
+    pub min: f64,
+    /// See `min`.
+    pub max: f64,
+    /// The step of a linear track; `None`: a logarithmic track.
+    pub step: Option<f64>,
+}
+
+/// The what-if sliders for an array of `gyros` (section 1's N; `None` when it is not a
+/// whole number of at least 2): ρ's track stops a step inside the positive-definite range
+/// of that N ([`rho_range`]).
+pub fn what_if_sliders(gyros: Option<usize>) -> Vec<Slider> {
+    let lower = gyros
+        .filter(|&n| n >= 2)
+        .map_or(-1.0, |n| rho_range(n).lower);
+    let rho_min = ((lower + RHO_SLIDER_MARGIN) * 1000.0).ceil() / 1000.0;
+    let slider = |key, label, min, max, step| Slider {
+        key,
+        label,
+        min,
+        max,
+        step,
+    };
+    vec![
+        slider("gyros", "gyros N", 1.0, SLIDER_MAX_GYROS, Some(1.0)),
+        slider(
+            "rrw_correlation",
+            "RRW correlation ρ",
+            rho_min.max(-0.99),
+            0.99,
+            Some(0.001),
+        ),
+        slider("arw_deg_rt_h", "ARW (°/√h)", 0.01, 10.0, None),
+        slider("rrw_deg_h_rt_h", "RRW (°/h^1.5)", 1.0, 10_000.0, None),
+        slider(
+            "filter.sqrt_q_omega_deg_h_rt_s",
+            "√q_ω (°/h/√s)",
+            10.0,
+            1e6,
+            None,
+        ),
+    ]
+}
 
 /// Headline numbers of a what-if step, each from the core.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -43,6 +102,8 @@ pub struct WhatIfView {
     pub rf_chart: Option<Figure4View>,
     /// The headline numbers.
     pub numbers: WhatIfNumbers,
+    /// The RF chart's caption.
+    pub rf_caption: String,
 }
 
 /// The what-if view of `model`.
@@ -91,9 +152,17 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
         format::sig(report.rrw_vg_deg_h_rt_h, 4),
         format::sig(report.dc_gain, 4),
     );
+    let rf_caption = match rho {
+        None => "Drift reduction factor against N (eq. 27) for uncorrelated gyros: section 1 gives ρ as a matrix, which no single curve shows.".to_string(),
+        Some(r) => format!(
+            "Drift reduction factor against N (eq. 27) for section 1's ρ = {r}{}; the array has {gyros}.",
+            if r == 0.0 { "" } else { " and for uncorrelated gyros (ρ = 0)" }
+        ),
+    };
     Ok(WhatIfView {
         charts,
         rf_chart,
+        rf_caption,
         numbers: WhatIfNumbers {
             gyros: n,
             rho,
