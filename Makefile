@@ -5,7 +5,7 @@ WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.
 WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test wasm dist wasm-test bench-wasm deps deps-browser deps-node clean bench fuzz
+.PHONY: serve test wasm dist wasm-test bench-wasm deps deps-browser deps-node deps-wasm-opt clean bench fuzz lighthouse
 
 ## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
 serve: wasm
@@ -30,11 +30,31 @@ deps-browser:
 deps-node:
 	@[ -d tests/e2e/node_modules/playwright-core ] && [ -d tests/e2e/node_modules/axe-core ] || (cd tests/e2e && npm ci --no-audit --no-fund)
 
+## wasm-opt from npm's binaryen (Debian's is broken), project-local in target/binaryen/, run on
+## each module wasm-bindgen writes. It is told the wasm features rustc's wasm32 target emits by
+## default, and simd128 (.cargo/config.toml). -O1, not -Oz or -O3: on rustc's LTO'd opt-level-3
+## output -Oz and -O3 shrink the raw module but make its gzip and brotli copies larger; -O1
+## makes all three smaller, with no speed difference measured (BENCHMARKS.md, "The page").
+BINARYEN_VERSION := 132.0.0
+WASM_OPT := target/binaryen/node_modules/.bin/wasm-opt
+WASM_OPT_LEVEL ?= -O1
+WASM_OPT_FLAGS := $(WASM_OPT_LEVEL) --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int \
+	--enable-sign-ext --enable-reference-types --enable-multivalue --enable-mutable-globals
+deps-wasm-opt:
+	@$(WASM_OPT) --version 2>/dev/null | grep -qF "version $(firstword $(subst ., ,$(BINARYEN_VERSION)))" || \
+		npm install --prefix target/binaryen --no-audit --no-fund --save-exact binaryen@$(BINARYEN_VERSION)
+
 ## The page's module, www/pkg/. Without the name section (function names for stack traces,
 ## 31 KB gzipped, see BENCHMARKS.md): panics still reach the page with their message.
-wasm: deps
+## wasm-bindgen and wasm-opt (about 40 s) run again only when cargo has relinked $(WASM) or
+## this file changed.
+wasm: deps deps-wasm-opt
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web
+	@$(MAKE) --no-print-directory www/pkg/gyroarray_web_bg.wasm
+
+www/pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
 	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $(WASM)
+	$(WASM_OPT) $(WASM_OPT_FLAGS) $@ -o $@ || { rm -f $@; exit 1; }
 
 ## The page as a static site in dist/, for any host and any sub-path: what index.html loads,
 ## content-hashed names (all but index.html), .gz and .br copies. See web/dist.mjs.
@@ -44,16 +64,21 @@ dist: wasm
 ## The page's module with the exports only the browser tests call (feature test-exports), in
 ## target/e2e-pkg/; tests/e2e/harness.mjs serves it as pkg/ to the tests that need them.
 ## (It overwrites $(WASM): switching between the two builds relinks, about 20 s.)
-wasm-test: deps
+wasm-test: deps deps-wasm-opt
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web --features test-exports
+	@$(MAKE) --no-print-directory target/e2e-pkg/gyroarray_web_bg.wasm
+
+target/e2e-pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
 	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir target/e2e-pkg $(WASM)
+	$(WASM_OPT) $(WASM_OPT_FLAGS) $@ -o $@ || { rm -f $@; exit 1; }
 
 ## The bench page's module (tests/bench/web, the operations of tests/bench/harness), in
 ## www/bench-pkg/, which www/bench.html loads. Not part of the page's module.
-bench-wasm: deps
+bench-wasm: deps deps-wasm-opt
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-bench-web
 	wasm-bindgen --target web --no-typescript --out-dir www/bench-pkg \
 		target/wasm32-unknown-unknown/release/gyroarray_bench_web.wasm
+	$(WASM_OPT) $(WASM_OPT_FLAGS) www/bench-pkg/gyroarray_bench_web_bg.wasm -o www/bench-pkg/gyroarray_bench_web_bg.wasm
 
 clean:
 	cargo clean
@@ -88,3 +113,11 @@ bench: wasm bench-wasm deps-browser deps-node
 	target/release/gyroarray-bench --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --save target/bench/native.json
 	node tests/bench/wasm.mjs --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --native target/bench/native.json --out target/bench/wasm.json
 	python3 tests/bench/compare.py --sizes $(BENCH_COMPARE_SIZES) --repeat $(BENCH_REPEAT) --out target/bench/compare.json
+
+## Lighthouse 12.2.3 (tests/bench/lighthouse/, installed there from its package-lock) in its
+## default mobile mode (simulated Slow 4G, 4× CPU slowdown) against `make dist`'s site, served
+## with its .br/.gz copies by tests/bench/lighthouse/serve.mjs. Prints the four scores, LCP,
+## TBT and CLS; reports in target/lighthouse/. A benchmark, not part of `make test`.
+lighthouse: dist deps-browser
+	@[ -x tests/bench/lighthouse/node_modules/.bin/lighthouse ] || (cd tests/bench/lighthouse && npm ci --no-audit --no-fund)
+	CHROME_PATH=/usr/bin/chromium node tests/bench/lighthouse/run.mjs dist target/lighthouse/report
