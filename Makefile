@@ -57,7 +57,7 @@ www/pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
 	$(WASM_OPT) $(WASM_OPT_FLAGS) $@ -o $@ || { rm -f $@; exit 1; }
 
 ## The page as a static site in dist/, for any host and any sub-path: what index.html loads,
-## content-hashed names (all but index.html), .gz and .br copies. See web/dist.mjs.
+## content-hashed names (all but index.html and the service worker sw.js), .gz and .br copies. See web/dist.mjs.
 dist: wasm
 	node web/dist.mjs www dist
 
