@@ -313,8 +313,6 @@ pub fn gain_views(json: &str) -> Result<String, JsError> {
         .map_err(|e| JsError::new(&e))
 }
 
-/// The what-if panel's step for `json`: Figures 2 and 11, the gain table, RF against N for
-/// the array's ρ and the headline numbers (`views::WhatIfView`), without simulating.
 /// The what-if sliders for section 1's N `gyros` (see `views::what_if_sliders`), as JSON.
 #[wasm_bindgen(js_name = whatIfSliders)]
 pub fn what_if_sliders(gyros: Option<f64>) -> String {
@@ -322,6 +320,8 @@ pub fn what_if_sliders(gyros: Option<f64>) -> String {
     json(&views::what_if_sliders(n.map(|g| g as usize)))
 }
 
+/// The what-if panel's step for `json`: Figures 2 and 11, the gain table, RF against N for
+/// the array's ρ and the headline numbers (`views::WhatIfView`), without simulating.
 #[wasm_bindgen(js_name = whatIf)]
 pub fn what_if(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
