@@ -37,6 +37,8 @@
 //! - [`catalogue`]: the named choices (presets, results, methods) as enums.
 //! - [`error_kind`]: which input a refusal names, for a form to show it there.
 //! - [`classroom`]: the page's exercises, their answers computed for the settings at hand.
+//! - `par`: independent work (channels, τ, replicas) on every core with the `parallel`
+//!   feature, one after the other without it; the same bits either way.
 
 // The core computes; printing is the CLI's job.
 #![cfg_attr(not(test), deny(clippy::print_stdout, clippy::print_stderr))]
@@ -49,6 +51,7 @@ pub mod format;
 pub mod fusion;
 pub mod io;
 pub mod model;
+pub(crate) mod par;
 pub mod passport;
 pub mod record;
 pub mod reproduce;

@@ -4,12 +4,13 @@
 use serde::ser::{SerializeMap, Serializer};
 use serde::Serialize;
 
-use super::allan::{allan_curve_owned, AllanCurve, AllanError, AllanOptions, Estimator, TauGrid};
+use super::allan::{allan_curve_owned, AllanCurve, AllanOptions, Estimator, TauGrid};
 use super::identify::TauRange;
 use super::psd::{self, level::NoiseDensity, Psd, PsdError};
 use super::summary::{summarize_in, ChannelSummary, SummaryError};
 use super::{measure, AnalysisError};
-use crate::record::{OwnedSeries, Record};
+use crate::par;
+use crate::record::{OwnedSeries, Record, Series};
 
 /// One result per channel, in the record's order.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -42,17 +43,19 @@ fn of_channel(name: &str, error: AnalysisError) -> AnalysisError {
 }
 
 /// The Allan deviation of each channel of `record` on `grid` by `estimator`, each channel
-/// given up to it (summed in place: the peak memory is the record); a thread each on native.
+/// given up to it (summed in place: the peak memory is the record); the channels on every
+/// core ([`crate::par`]).
 ///
 /// # Errors
-/// The first channel the estimator refuses ([`AllanError`], named).
+/// The first channel the estimator refuses ([`AllanError`](super::allan::AllanError), named).
 pub fn allan_curves(
     record: Record,
     grid: &TauGrid,
     estimator: Estimator,
 ) -> Result<Channels<AllanCurve>, AnalysisError> {
     let curve = |y: OwnedSeries| allan_curve_owned(estimator, y, grid, &AllanOptions::default());
-    each_given_up(record, &curve)
+    let series: Vec<(String, OwnedSeries)> = record.into_series().collect();
+    par::map_owned(series, |(name, y)| (name, curve(y)))
         .into_iter()
         .map(|(name, c)| match c {
             Ok(c) => Ok((name, c)),
@@ -62,34 +65,19 @@ pub fn allan_curves(
         .map(|channels| Channels { channels })
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-fn each_given_up<T: Send>(
-    record: Record,
-    f: &(dyn Fn(OwnedSeries) -> Result<T, AllanError> + Sync),
-) -> Vec<(String, Result<T, AllanError>)> {
-    std::thread::scope(|s| {
-        let running: Vec<_> = record
-            .into_series()
-            .map(|(name, y)| (name, s.spawn(move || f(y))))
-            .collect();
-        running
-            .into_iter()
-            .map(|(name, t)| {
-                (
-                    name,
-                    t.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
-                )
-            })
-            .collect()
-    })
-}
-
-#[cfg(target_arch = "wasm32")]
-fn each_given_up<T: Send>(
-    record: Record,
-    f: &(dyn Fn(OwnedSeries) -> Result<T, AllanError> + Sync),
-) -> Vec<(String, Result<T, AllanError>)> {
-    record.into_series().map(|(name, y)| (name, f(y))).collect()
+/// `f` of each channel of `record` with its name, the channels on every core, in the
+/// record's order: the first error in that order, or every channel's result.
+fn each_channel<T: Send>(
+    record: &Record,
+    f: impl Fn(&str, Series<'_>) -> Result<T, AnalysisError> + Sync + Send,
+) -> Result<Channels<T>, AnalysisError> {
+    let names = record.names();
+    par::map_indexed(record.gyros(), |i| f(&names[i], record.channel(i)))
+        .into_iter()
+        .zip(names)
+        .map(|(t, name)| t.map(|t| (name.clone(), t)))
+        .collect::<Result<_, _>>()
+        .map(|channels| Channels { channels })
 }
 
 /// One channel's noise identification and its verdict.
@@ -113,16 +101,12 @@ pub fn identifications(
     range: TauRange,
 ) -> Result<Channels<Identified>, AnalysisError> {
     let plan = measure::plan_of(record);
-    record
-        .series()
-        .map(|(name, y)| {
-            let summary = summarize_in(y, &TauGrid::Octave, &plan, range)
-                .map_err(|e| of_channel(name, e.into()))?;
-            let verdict = summary.fit_statement();
-            Ok((name.to_string(), Identified { summary, verdict }))
-        })
-        .collect::<Result<_, _>>()
-        .map(|channels| Channels { channels })
+    each_channel(record, |name, y| {
+        let summary = summarize_in(y, &TauGrid::Octave, &plan, range)
+            .map_err(|e| of_channel(name, e.into()))?;
+        let verdict = summary.fit_statement();
+        Ok(Identified { summary, verdict })
+    })
 }
 
 /// One channel's Welch PSD and noise density.
@@ -144,27 +128,22 @@ pub fn spectra(
     record: &Record,
     nperseg: Option<usize>,
 ) -> Result<Channels<Spectrum>, AnalysisError> {
-    record
-        .series()
-        .map(|(name, y)| {
-            let spectrum = psd::welch(y, nperseg).and_then(|psd| {
-                let nd = psd::level::noise_density_with_error(y, &psd, None)?;
-                Ok(Spectrum {
-                    psd,
-                    noise_density_deg_s_rt_hz: nd,
-                })
-            });
-            let spectrum = spectrum.map_err(|e: PsdError| of_channel(name, e.into()))?;
-            Ok((name.to_string(), spectrum))
-        })
-        .collect::<Result<_, _>>()
-        .map(|channels| Channels { channels })
+    each_channel(record, |name, y| {
+        let spectrum = psd::welch(y, nperseg).and_then(|psd| {
+            let nd = psd::level::noise_density_with_error(y, &psd, None)?;
+            Ok(Spectrum {
+                psd,
+                noise_density_deg_s_rt_hz: nd,
+            })
+        });
+        spectrum.map_err(|e: PsdError| of_channel(name, e.into()))
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::allan::{adev, oadev};
+    use crate::analysis::allan::{adev, oadev, AllanError};
     use crate::analysis::summary::summarize_in;
 
     fn record() -> Record {

@@ -200,10 +200,11 @@ pub fn analyse_in(
         .map(|&m| m as f64 * record.period_s())
         .collect();
     range::check(range, &taus)?;
-    let channels: Vec<ChannelAnalysis> = record
-        .series()
-        .map(|(name, y)| analyse_channel(name, y, &plan, range))
-        .collect::<Result<_, _>>()?;
+    let channels: Vec<ChannelAnalysis> = crate::par::map_indexed(record.gyros(), |i| {
+        analyse_channel(&record.names()[i], record.channel(i), &plan, range)
+    })
+    .into_iter()
+    .collect::<Result<_, _>>()?;
     let estimates = (record.gyros() >= 2).then(|| {
         let summaries = || Ok(channels.iter().map(|c| &c.output.summary).collect());
         let estimate = |method| {
@@ -215,9 +216,9 @@ pub fn analyse_in(
                 BootstrapRuns::WithinBudget,
             )
         };
-        (
-            estimate(CorrelationMethod::Paper),
-            estimate(CorrelationMethod::Allan),
+        crate::par::join(
+            || estimate(CorrelationMethod::Paper),
+            || estimate(CorrelationMethod::Allan),
         )
     });
     let allan = estimates.as_ref().map(|(_, a)| a.as_ref());

@@ -117,9 +117,14 @@ pub(crate) fn per_tau(
             })
             .collect(),
         EdfNoise::Identified => {
+            // Each τ on its own (a pass over its decimated points), on every core; the
+            // carrying from shorter τ after, in order.
+            let found =
+                crate::par::map_indexed(ms.len(), |i| noise_id::identify(s, stretches, ms[i]));
             let mut last: Option<NoiseType> = None;
-            ms.iter()
-                .map(|&m| match noise_id::identify(s, stretches, m) {
+            found
+                .into_iter()
+                .map(|found| match found {
                     Some(found) => {
                         let t = NoiseType::of_alpha(found.alpha);
                         last = Some(t);

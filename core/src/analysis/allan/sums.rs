@@ -53,61 +53,78 @@ pub(super) fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
 }
 
 /// Σ_k Π_c d^c_k(m) over the `C` (1 or 2) cumulative sums, for each m of `ms`, as
-/// [`sweeps_portable`]; on x86-64 CPUs with AVX the same code compiled for AVX (256-bit
-/// registers, the same operations in the same order, so the same bits: no FMA).
+/// `sweeps_portable` (the tests' one-thread statement) sums them: its groups of [`LANES`] cluster sizes are independent sweeps, so they
+/// run on every core ([`crate::par`]) and are put together in order; on x86-64 CPUs with AVX
+/// each is the same code compiled for AVX (256-bit registers, the same operations in the
+/// same order, so the same bits: no FMA).
 fn sweeps<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
+    let groups: Vec<&[usize]> = ms.chunks(LANES).collect();
+    crate::par::map_indexed(groups.len(), |g| sweep(s, groups[g]))
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// One group's sweep ([`sweep_portable`]), in AVX where the CPU has it.
+fn sweep<const C: usize>(s: [&[f64]; C], group: &[usize]) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         #[allow(unsafe_code)]
-        // SAFETY: `sweeps_avx` only needs AVX, which the CPU has (checked just above).
-        return unsafe { sweeps_avx(s, ms) };
+        // SAFETY: `sweep_avx` only needs AVX, which the CPU has (checked just above).
+        return unsafe { sweep_avx(s, group) };
     }
-    sweeps_portable(s, ms)
+    sweep_portable(s, group)
 }
 
-/// [`sweeps_portable`] compiled with AVX enabled.
+/// [`sweep_portable`] compiled with AVX enabled.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn sweeps_avx<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
-    sweeps_portable(s, ms)
+fn sweep_avx<const C: usize>(s: [&[f64]; C], group: &[usize]) -> Vec<f64> {
+    sweep_portable(s, group)
 }
 
-/// [`LANES`] cluster sizes share one sweep over the sums (they share the reads of S_k,
-/// and octave neighbours share more: 2m = m′), [`K_LANES`] consecutive k at a time. The
-/// terms that only the smaller m of a group have are summed one m at a time, `tail`.
-#[inline(always)]
+/// Every group's [`sweep_portable`] in turn, on one thread: the statement of the order
+/// [`overlapping_sums`] and [`cross_sums`] keep.
+#[cfg(test)]
 pub(super) fn sweeps_portable<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
+    ms.chunks(LANES)
+        .flat_map(|g| sweep_portable(s, g))
+        .collect()
+}
+
+/// The sums of one group of up to [`LANES`] cluster sizes (ascending), which share one sweep
+/// over the sums (they share the reads of S_k, and octave neighbours share more: 2m = m′),
+/// [`K_LANES`] consecutive k at a time. The terms that only the smaller m of the group have
+/// are summed one m at a time, `tail`.
+#[inline(always)]
+fn sweep_portable<const C: usize>(s: [&[f64]; C], group: &[usize]) -> Vec<f64> {
     let len = s[0].len() - 1;
-    let mut out = Vec::with_capacity(ms.len());
-    for group in ms.chunks(LANES) {
-        // A short last group repeats its largest m; the extra sums are dropped.
-        let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
-        // Terms every m of the group has, in whole blocks of K_LANES.
-        let common = len - 2 * m[LANES - 1] + 1;
-        let whole = common - common % K_LANES;
-        // Slices of exactly `whole` values, so the loop below needs no bounds checks.
-        let s0: [&[f64]; C] = core::array::from_fn(|c| &s[c][..whole]);
-        let s1: [[&[f64]; C]; LANES] =
-            core::array::from_fn(|i| core::array::from_fn(|c| &s[c][m[i]..][..whole]));
-        let s2: [[&[f64]; C]; LANES] =
-            core::array::from_fn(|i| core::array::from_fn(|c| &s[c][2 * m[i]..][..whole]));
-        let mut acc = [EMPTY; LANES];
-        for k0 in (0..whole).step_by(K_LANES) {
-            let x0 = blocks(&s0, k0);
-            // The lanes written out: as a loop over `LANES` the compiler keeps `acc` in
-            // memory for C = 2 (measured 2× slower).
-            let [p0, p1, p2, p3] = &mut acc;
-            add_terms(p0, &x0, &blocks(&s1[0], k0), &blocks(&s2[0], k0));
-            add_terms(p1, &x0, &blocks(&s1[1], k0), &blocks(&s2[1], k0));
-            add_terms(p2, &x0, &blocks(&s1[2], k0), &blocks(&s2[2], k0));
-            add_terms(p3, &x0, &blocks(&s1[3], k0), &blocks(&s2[3], k0));
-        }
-        for (p, &m) in acc.iter_mut().zip(group) {
-            tail(p, s, m, whole, len - 2 * m + 1);
-        }
-        out.extend(acc[..group.len()].iter().map(total));
+    // A short last group repeats its largest m; the extra sums are dropped.
+    let m: [usize; LANES] = core::array::from_fn(|i| group[i.min(group.len() - 1)]);
+    // Terms every m of the group has, in whole blocks of K_LANES.
+    let common = len - 2 * m[LANES - 1] + 1;
+    let whole = common - common % K_LANES;
+    // Slices of exactly `whole` values, so the loop below needs no bounds checks.
+    let s0: [&[f64]; C] = core::array::from_fn(|c| &s[c][..whole]);
+    let s1: [[&[f64]; C]; LANES] =
+        core::array::from_fn(|i| core::array::from_fn(|c| &s[c][m[i]..][..whole]));
+    let s2: [[&[f64]; C]; LANES] =
+        core::array::from_fn(|i| core::array::from_fn(|c| &s[c][2 * m[i]..][..whole]));
+    let mut acc = [EMPTY; LANES];
+    for k0 in (0..whole).step_by(K_LANES) {
+        let x0 = blocks(&s0, k0);
+        // The lanes written out: as a loop over `LANES` the compiler keeps `acc` in
+        // memory for C = 2 (measured 2× slower).
+        let [p0, p1, p2, p3] = &mut acc;
+        add_terms(p0, &x0, &blocks(&s1[0], k0), &blocks(&s2[0], k0));
+        add_terms(p1, &x0, &blocks(&s1[1], k0), &blocks(&s2[1], k0));
+        add_terms(p2, &x0, &blocks(&s1[2], k0), &blocks(&s2[2], k0));
+        add_terms(p3, &x0, &blocks(&s1[3], k0), &blocks(&s2[3], k0));
     }
-    out
+    for (p, &m) in acc.iter_mut().zip(group) {
+        tail(p, s, m, whole, len - 2 * m + 1);
+    }
+    acc[..group.len()].iter().map(total).collect()
 }
 
 /// Adds the terms k = `from` … `to` − 1 of cluster size m to `p` (`from` a multiple of

@@ -27,7 +27,7 @@ pub fn bootstrap_runs_within_budget(values: usize) -> Option<usize> {
 
 /// Standard errors of the paper method's estimate `est` of `record` by a parametric
 /// bootstrap: `runs` records of the same length and rate simulated (seeds `seed`,
-/// `seed + 1`, …) from the identified model — each channel's ARW and RRW (`terms`, °/√h and
+/// `seed + 1`, …, on every core: [`crate::par`]) from the identified model — each channel's ARW and RRW (`terms`, °/√h and
 /// °/h^1.5) and `est`'s correlation (the nearest positive definite one if it is not) — and
 /// estimated again; the standard error of ρ_ij is the spread of those estimates. Sets
 /// `est.std_err` and `est.std_err_basis`, and `est.resolved` false when `terms` has no RRW for
@@ -69,8 +69,8 @@ pub fn bootstrap_paper_method(
     config.arw_deg_rt_h = PerGyro::Each(terms.iter().map(|t| t.0).collect());
     config.rrw_deg_h_rt_h = PerGyro::Each(rrw);
     config.rrw_correlation = Correlation::Matrix(rho);
-    let mut estimates = Vec::with_capacity(runs);
-    for k in 0..runs {
+    // Replica k has its own seed, so the replicas run on every core and are taken in order.
+    let replicas = crate::par::map_indexed(runs, |k| -> Result<_, CorrelationError> {
         let mut cfg = config.clone();
         cfg.seed = seed.wrapping_add(k as u64);
         let model =
@@ -79,7 +79,11 @@ pub fn bootstrap_paper_method(
         let replica = simulate(&model)
             .with_gaps(record.gaps().to_vec())
             .map_err(CorrelationError::Record)?;
-        if let Ok(e) = paper_method_with(&replica, plan) {
+        Ok(paper_method_with(&replica, plan).ok())
+    });
+    let mut estimates = Vec::with_capacity(runs);
+    for replica in replicas {
+        if let Some(e) = replica? {
             estimates.push(e.rrw_correlation);
         }
     }

@@ -51,10 +51,12 @@ pub fn correlate(
         return Err(CorrelationError::BootstrapRuns(bootstrap_runs));
     }
     let plan = measure::plan_of(record);
-    let summaries = record
-        .series()
-        .map(|(name, y)| summarize(y, &TauGrid::Octave, &plan).map_err(|e| format!("{name}: {e}")))
-        .collect::<Result<Vec<_>, String>>();
+    let summaries = crate::par::map_indexed(record.gyros(), |i| {
+        summarize(record.channel(i), &TauGrid::Octave, &plan)
+            .map_err(|e| format!("{}: {e}", record.names()[i]))
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>, String>>();
     let estimate = estimate_rrw(
         record,
         method,

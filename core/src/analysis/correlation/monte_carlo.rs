@@ -65,7 +65,8 @@ pub fn check_runs(runs: usize) -> Result<(), CorrelationError> {
 }
 
 /// Simulates `config` with seeds `config.seed`, `config.seed + 1`, … for `runs` records and
-/// estimates the RRW correlation with both methods each time.
+/// estimates the RRW correlation with both methods each time (the runs on every core:
+/// [`crate::par`]).
 ///
 /// # Errors
 /// A run count outside [`MIN_RUNS`]..=[`MAX_RUNS`] ([`check_runs`]), an invalid config.
@@ -78,18 +79,19 @@ pub fn monte_carlo(config: &ArrayConfig, runs: usize) -> Result<MonteCarlo, Corr
     let truth = (0..n)
         .map(|i| (0..n).map(|j| model.rrw_correlation()[(i, j)]).collect())
         .collect();
-    let (mut paper, mut allan) = (Vec::new(), Vec::new());
-    for k in 0..runs {
+    // Run k has its own seed, so the runs go on every core and are taken in order.
+    let estimates = crate::par::map_indexed(runs, |k| -> Result<_, CorrelationError> {
         let mut cfg = config.clone();
         cfg.seed = config.seed.wrapping_add(k as u64);
         let m = cfg.validate().map_err(CorrelationError::Model)?;
         let rec = simulate(&m);
-        if let Ok(e) = paper_method_with(&rec, &plan) {
-            paper.push(e.rrw_correlation);
-        }
-        if let Ok(e) = allan_method(&rec) {
-            allan.push(e.rrw_correlation);
-        }
+        Ok((paper_method_with(&rec, &plan).ok(), allan_method(&rec).ok()))
+    });
+    let (mut paper, mut allan) = (Vec::new(), Vec::new());
+    for run in estimates {
+        let (p, a) = run?;
+        paper.extend(p.map(|e| e.rrw_correlation));
+        allan.extend(a.map(|e| e.rrw_correlation));
     }
     Ok(MonteCarlo {
         truth,
