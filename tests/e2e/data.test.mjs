@@ -100,13 +100,21 @@ test('a two-minute array with no resolvable RRW gets the mean and the white-nois
   assert.ok(rows.includes('mean of gyros') && rows.includes('optimal combination (white noise)'), rows.join(' | '));
   assert.ok(!rows.includes('virtual gyro (Kalman)'), rows.join(' | '));
   // The mean of 10 gyros has about √10 less ARW (its measured ARW RF within 3 standard errors).
-  const meanRow = await page.$$eval('table[data-result="noise-terms"] tbody tr', (trs) => {
-    const tr = trs.find((r) => r.children[0].textContent === 'mean of gyros');
+  const row = (label) => page.$$eval('table[data-result="noise-terms"] tbody tr', (trs, l) => {
+    const tr = trs.find((r) => r.children[0].textContent === l);
     return [...tr.children].map((c) => c.textContent);
-  });
+  }, label);
+  const meanRow = await row('mean of gyros');
   const [rf, se] = meanRow[8].split('±').map(Number);
   assert.ok(Math.abs(rf - Math.sqrt(10)) < 3 * se, `ARW RF ${meanRow[8]}`);
-  assert.ok(Math.abs(Number(meanRow[9]) - Math.sqrt(10)) < 5e-4, meanRow[9]);
+  // The mean's theory is √10 whatever the gyros' ARWs (their white noise taken as
+  // independent), so it has no error; the optimal combination's weights carry the ARWs'
+  // errors, and its theory shows one. Each is set against its measurement.
+  const meanTheory = meanRow[9].match(/^([\d.]+) \((agrees|differs: see the notes)\)$/);
+  assert.ok(meanTheory, meanRow[9]);
+  assert.ok(Math.abs(Number(meanTheory[1]) - Math.sqrt(10)) < 5e-4, meanRow[9]);
+  const olcTheory = (await row('optimal combination (white noise)'))[9].match(/^([\d.]+) ± ([\d.]+) \((agrees|differs: see the notes)\)$/);
+  assert.ok(olcTheory && Number(olcTheory[2]) > 0, `optimal combination's ARW RF theory ${olcTheory}`);
   assert.match(await page.textContent('#analysis-notes'), /No Kalman filter/);
   // No RRW to resolve: no heatmap of numbers that look like answers, and the table says so.
   assert.equal(await page.getAttribute('#corr-allan', 'data-drawn'), null);

@@ -50,7 +50,9 @@ pub mod tables;
 mod theory_rf;
 mod types;
 
-use theory_rf::{arw_rf, estimated_model, theory_rfs, EstimatedModel};
+use theory_rf::{
+    arw_rf, estimated_model, theory_rfs, EstimatedModel, Spread, WhiteCovariance, WhiteWeights,
+};
 pub use types::*;
 
 /// Allan curve (octave grid), noise terms (fitted over `range`), Allan minimum and Welch noise
@@ -326,6 +328,13 @@ pub fn analyse_in(
         .map(|c| &c.analysis)
         .chain(&channels);
     notes.extend(rows.filter_map(|r| r.noise_density_check.as_ref()?.statement.clone()));
+    // Every reduction factor measured against its theory, where they do not agree.
+    let versus = combined
+        .iter()
+        .flat_map(|c| c.all())
+        .flat_map(|c| [&c.rf_versus_theory, &c.arw_rf_versus_theory])
+        .flatten();
+    notes.extend(versus.filter_map(|v| v.statement.clone()));
     if let Some(olc) = combined.as_ref().and_then(|c| c.olc.as_ref()) {
         notes.extend(olc.worse_than_mean.iter().map(|w| w.reason.clone()));
     }

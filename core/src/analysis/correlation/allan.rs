@@ -12,8 +12,8 @@ use super::*;
 /// var(AC_ij) ≈ (AC_ii AC_jj + AC_ij²)/(M/m), the Gaussian variance of a product mean over
 /// about M/m independent clusters.
 /// Also returns the Q-row of the fit's linear operator, ℓ(k) = w_k e₂ᵀA⁻¹x_k, so that
-/// Q̂ = Σ_k ℓ(k) AC(τ_k) (the weights taken as fixed).
-fn fit_r_q(tau: &[f64], ac: &[f64], var_scale: &[f64]) -> (f64, f64, Vec<f64>) {
+/// Q̂ = Σ_k ℓ(k) AC(τ_k) (the weights taken as fixed), and its R-row (e₁ in place of e₂).
+fn fit_r_q(tau: &[f64], ac: &[f64], var_scale: &[f64]) -> (f64, f64, [Vec<f64>; 2]) {
     let mut a = Matrix2::zeros();
     let mut b = Vector2::zeros();
     for k in 0..tau.len() {
@@ -25,15 +25,17 @@ fn fit_r_q(tau: &[f64], ac: &[f64], var_scale: &[f64]) -> (f64, f64, Vec<f64>) {
     match a.try_inverse() {
         Some(inv) => {
             let c = inv * b;
-            let ell = (0..tau.len())
-                .map(|k| {
-                    let x = Vector2::new(1.0 / tau[k], tau[k] / 3.0);
-                    (inv * x)[1] / var_scale[k]
-                })
-                .collect();
-            (c[0], c[1], ell)
+            let row = |e: usize| {
+                (0..tau.len())
+                    .map(|k| {
+                        let x = Vector2::new(1.0 / tau[k], tau[k] / 3.0);
+                        (inv * x)[e] / var_scale[k]
+                    })
+                    .collect()
+            };
+            (c[0], c[1], [row(1), row(0)])
         }
-        None => (0.0, 0.0, vec![0.0; tau.len()]),
+        None => (0.0, 0.0, [vec![0.0; tau.len()], vec![0.0; tau.len()]]),
     }
 }
 
@@ -75,6 +77,7 @@ pub(crate) fn allan_method_on(
     let mut r = vec![vec![0.0; n]; n];
     let mut q = vec![vec![0.0; n]; n];
     let mut ell: Vec<Vec<Vec<f64>>> = (0..n).map(|i| vec![Vec::new(); i + 1]).collect();
+    let mut ell_r = ell.clone();
     for i in 0..n {
         for j in 0..=i {
             let (cij, cii, cjj) = (get(i, j), get(i, i), get(j, j));
@@ -84,8 +87,9 @@ pub(crate) fn allan_method_on(
                     (cii.value[k] * cjj.value[k] + cij.value[k] * cij.value[k]) / clusters
                 })
                 .collect();
-            let (rij, qij, lij) = fit_r_q(&cij.tau_s, &cij.value, &scale);
+            let (rij, qij, [lij, lrij]) = fit_r_q(&cij.tau_s, &cij.value, &scale);
             ell[i][j] = lij;
+            ell_r[i][j] = lrij;
             r[i][j] = rij;
             r[j][i] = rij;
             q[i][j] = qij;
@@ -107,21 +111,23 @@ pub(crate) fn allan_method_on(
                 r: &r,
                 q: &q,
                 ell: &ell,
+                ell_r: &ell_r,
                 n_terms: &c0.n_terms,
                 integrals: plan.integrals(),
             };
-            let mut next = (r.clone(), q.clone(), ell.clone());
+            let mut next = (r.clone(), q.clone(), ell.clone(), ell_r.clone());
             let mut ok = true;
             for i in 0..n {
                 for j in 0..=i {
                     let c = get(i, j);
                     match f.gls((i, j), &c.tau_s, &c.value) {
-                        Some((rij, qij, lij)) => {
+                        Some((rij, qij, lij, lrij)) => {
                             next.0[i][j] = rij;
                             next.0[j][i] = rij;
                             next.1[i][j] = qij;
                             next.1[j][i] = qij;
                             next.2[i][j] = lij;
+                            next.3[i][j] = lrij;
                         }
                         None => ok = false,
                     }
@@ -130,7 +136,7 @@ pub(crate) fn allan_method_on(
             if !ok || (0..n).any(|i| next.1[i][i] <= 0.0 || next.0[i][i] <= 0.0) {
                 break;
             }
-            (r, q, ell) = next;
+            (r, q, ell, ell_r) = next;
         }
     }
     let rho = (0..n)
@@ -140,11 +146,12 @@ pub(crate) fn allan_method_on(
                 .collect()
         })
         .collect();
-    let (std_err, basis, q_se) = if planned {
+    let (std_err, basis, q_se, r_cov) = if planned {
         let f = uncertainty::Fitted {
             r: &r,
             q: &q,
             ell: &ell,
+            ell_r: &ell_r,
             n_terms: &c0.n_terms,
             integrals: plan.integrals(),
         };
@@ -154,19 +161,27 @@ pub(crate) fn allan_method_on(
         let q_se: Vec<f64> = (0..n)
             .map(|i| libm::sqrt(f.cov_q((i, i), (i, i)).max(0.0)))
             .collect();
+        let pairs = lower_pairs(n);
+        let r_cov = pairs
+            .iter()
+            .map(|&a| pairs.iter().map(|&b| f.cov_r(a, b)).collect())
+            .collect();
         (
             Some(se),
             "analytic: Isserlis' theorem over the fitted model's spectra, the delta method for ρ = Q_ij/√(Q_ii Q_jj)".to_string(),
             Some(q_se),
+            Some(r_cov),
         )
     } else {
         (
             None,
             "not computed: the fit plan is for another τ grid".to_string(),
             None,
+            None,
         )
     };
     let mut est = Estimate::from_raw(rho, std_err, basis, Some(r.clone()), Some(q.clone()));
+    est.arw_covariance_errors = r_cov;
     if let Some(q_se) = q_se {
         if let Some(i) = (0..n).find(|&i| q[i][i] < RESOLVED_SIGMAS * q_se[i]) {
             est.resolved = false;
@@ -179,6 +194,11 @@ pub(crate) fn allan_method_on(
         }
     }
     Ok(est)
+}
+
+/// The pairs (i, j), j ≤ i, row by row: the order of [`Estimate::arw_covariance_errors`].
+pub(crate) fn lower_pairs(n: usize) -> Vec<(usize, usize)> {
+    (0..n).flat_map(|i| (0..=i).map(move |j| (i, j))).collect()
 }
 
 /// Rounds of the generalized least-squares fit of the Allan covariances.

@@ -38,7 +38,7 @@ mod tests;
 mod uncertainty;
 mod verdict;
 
-pub(crate) use allan::{allan_method, allan_method_on, allan_method_with};
+pub(crate) use allan::{allan_method, allan_method_on, allan_method_with, lower_pairs};
 pub use bootstrap::{
     bootstrap_paper_method, bootstrap_runs_within_budget, BOOTSTRAP_BUDGET_VALUES, BOOTSTRAP_RUNS,
     MIN_BOOTSTRAP_RUNS,
@@ -229,6 +229,11 @@ pub struct Estimate {
     pub(crate) arw_covariance: Option<Vec<Vec<f64>>>,
     /// Allan method: RRW covariance Q_b ((°/s)²/s); paper method: `None`.
     pub(crate) rrw_covariance: Option<Vec<Vec<f64>>>,
+    /// Allan method: the covariance of R's entries R_ij, j ≤ i, taken row by row
+    /// ([`lower_pairs`]), analytic ([`uncertainty`]); `None` for the paper method or
+    /// when the standard errors were not computed.
+    #[serde(skip)]
+    pub(crate) arw_covariance_errors: Option<Vec<Vec<f64>>>,
 }
 
 impl Estimate {
@@ -295,6 +300,7 @@ impl Estimate {
             nearest_positive_definite: nearest,
             arw_covariance,
             rrw_covariance,
+            arw_covariance_errors: None,
         }
     }
 

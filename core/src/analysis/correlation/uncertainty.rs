@@ -12,8 +12,10 @@
 //! Var(σ̂²)/σ⁴ = 3/n, the exact value for large n). The integrals ∫ g_a g_b p_s p_t come
 //! from the fit plan. Each fitted Q_ij = Σ_a ℓ_ij(a) AC_ij(a) is linear in the curve (the
 //! weights of the least-squares fit taken as fixed), so Cov(Q̂_ij, Q̂_kl) = ℓ_ijᵀ C ℓ_kl,
-//! and ρ_ij = Q_ij/√(Q_ii Q_jj) gets its error by the delta method. The model in P is the
-//! estimate itself (R̂, Q̂): a plug-in, like the identify fit's weights.
+//! and ρ_ij = Q_ij/√(Q_ii Q_jj) gets its error by the delta method. The fitted R_ij are linear
+//! in the curve alike (their own operator rows), so Cov(R̂_ij, R̂_kl) follows the same way: the
+//! white-noise covariance's errors, which the theory's ARW reduction factor carries. The model
+//! in P is the estimate itself (R̂, Q̂): a plug-in, like the identify fit's weights.
 
 use core::f64::consts::PI;
 
@@ -30,6 +32,8 @@ pub(super) struct Fitted<'a> {
     /// The Q-row of each pair's least-squares operator over the τ points, `ell[i][j]` for
     /// j ≤ i.
     pub(crate) ell: &'a [Vec<Vec<f64>>],
+    /// The R-row of each pair's operator, likewise (R̂_ij = Σ_a ell_r(a) AC_ij(a)).
+    pub(crate) ell_r: &'a [Vec<Vec<f64>>],
     /// Products averaged at each τ point.
     pub(crate) n_terms: &'a [usize],
     /// ∫ g_a g_b p_s p_t for every pair of τ points (row-major, the fit plan's).
@@ -43,6 +47,10 @@ impl Fitted<'_> {
 
     fn ell(&self, i: usize, j: usize) -> &[f64] {
         &self.ell[i.max(j)][i.min(j)]
+    }
+
+    fn ell_r(&self, i: usize, j: usize) -> &[f64] {
+        &self.ell_r[i.max(j)][i.min(j)]
     }
 
     fn coef(&self, source: usize, x: usize, y: usize) -> f64 {
@@ -79,7 +87,16 @@ impl Fitted<'_> {
 
     /// Cov(Q̂_ij, Q̂_kl).
     pub(super) fn cov_q(&self, ij: (usize, usize), kl: (usize, usize)) -> f64 {
-        let (la, lb) = (self.ell(ij.0, ij.1), self.ell(kl.0, kl.1));
+        self.cov_linear(self.ell(ij.0, ij.1), self.ell(kl.0, kl.1), ij, kl)
+    }
+
+    /// Cov(R̂_ij, R̂_kl).
+    pub(super) fn cov_r(&self, ij: (usize, usize), kl: (usize, usize)) -> f64 {
+        self.cov_linear(self.ell_r(ij.0, ij.1), self.ell_r(kl.0, kl.1), ij, kl)
+    }
+
+    /// Cov(Σ_a la(a) AC_ij(a), Σ_b lb(b) AC_kl(b)).
+    fn cov_linear(&self, la: &[f64], lb: &[f64], ij: (usize, usize), kl: (usize, usize)) -> f64 {
         let mut v = 0.0;
         for (a, wa) in la.iter().enumerate() {
             for (b, wb) in lb.iter().enumerate() {
@@ -91,14 +108,14 @@ impl Fitted<'_> {
 
     /// Generalized least squares of AC_ij(τ) = R_ij/τ + Q_ij τ/3 over the curve `ac` (at
     /// `tau`), with the covariance of the curve's points from the current model: returns
-    /// (R_ij, Q_ij) and the Q-row of the fit's operator. `None` if that covariance is not
-    /// positive definite even with a small ridge.
+    /// (R_ij, Q_ij) and the Q- and R-rows of the fit's operator. `None` if that covariance is
+    /// not positive definite even with a small ridge.
     pub(super) fn gls(
         &self,
         (i, j): (usize, usize),
         tau: &[f64],
         ac: &[f64],
-    ) -> Option<(f64, f64, Vec<f64>)> {
+    ) -> Option<(f64, f64, Vec<f64>, Vec<f64>)> {
         let k = tau.len();
         let base = DMatrix::from_fn(k, k, |a, b| self.cov_ac((i, j), (i, j), a, b));
         let scale = base.diagonal().max();
@@ -129,9 +146,15 @@ impl Fitted<'_> {
         let m = Matrix2::new(m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
         let y = DVector::from_column_slice(ac);
         let beta = m * (cx.transpose() * &y).fixed_rows::<2>(0);
-        // Q̂ = e₂ᵀ M XᵀC⁻¹ ac, so its operator row is (C⁻¹X M e₂)ᵀ.
+        // Q̂ = e₂ᵀ M XᵀC⁻¹ ac, so its operator row is (C⁻¹X M e₂)ᵀ; R̂'s is (C⁻¹X M e₁)ᵀ.
         let ell = &cx * m.column(1);
-        Some((beta[0], beta[1], ell.iter().copied().collect()))
+        let ell_r = &cx * m.column(0);
+        Some((
+            beta[0],
+            beta[1],
+            ell.iter().copied().collect(),
+            ell_r.iter().copied().collect(),
+        ))
     }
 
     /// se(ρ̂_ij), ρ = Q_ij/√(Q_ii Q_jj), by the delta method over (Q_ij, Q_ii, Q_jj).
@@ -177,6 +200,7 @@ mod tests {
             r: &r,
             q: &q,
             ell: &ell,
+            ell_r: &ell,
             n_terms: &[n],
             integrals: plan.integrals(),
         };

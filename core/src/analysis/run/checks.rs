@@ -1,5 +1,6 @@
 //! Verdicts on one row of a run: two estimates of one quantity cross-checked within their
-//! errors ([`noise_density_check`]), and the optimal combination set against the plain mean
+//! errors ([`noise_density_check`]), a reduction factor measured against its theory
+//! ([`versus_theory`]), and the optimal combination set against the plain mean
 //! ([`versus_mean`]), so that no row shows a number its neighbours deny without a word.
 
 use super::*;
@@ -98,6 +99,90 @@ pub(super) fn noise_density_check(
         z,
         agrees,
         statement,
+    })
+}
+
+/// Whether a measured value and its theory agree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Verdict {
+    /// Within [`DISAGREE_Z`] standard errors of their difference.
+    Agrees,
+    /// Beyond them.
+    Differs,
+    /// The theory's input has no standard error, so the difference has none.
+    CannotCompare,
+}
+
+/// A value measured on a row set against its theory.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub(crate) struct VersusTheory {
+    /// Agrees, differs, or cannot be compared.
+    pub(crate) verdict: Verdict,
+    /// (measured − theory) / √(se_measured² + se_theory²), se_theory = 0 for an exact
+    /// theory; `None` when it cannot be formed.
+    pub(crate) z: Option<f64>,
+    /// Unless they agree, in words.
+    pub(crate) statement: Option<String>,
+}
+
+/// The `what` of row `name`, `measured` against its `theory` value with `spread`: they agree
+/// when |z| ≤ [`DISAGREE_Z`] with z = (measured − theory)/√(se_m² + se_t²) (the two errors
+/// taken as independent: the theory's come from other estimates than the measurement's);
+/// `None` without both values.
+pub(super) fn versus_theory(
+    name: &str,
+    what: &str,
+    measured: Option<&Value>,
+    theory: Option<f64>,
+    spread: &Spread,
+) -> Option<VersusTheory> {
+    use crate::format::{sig, value_se};
+    let (m, t) = (measured?, theory?);
+    let shown = value_se(m.value, m.std_err, 2);
+    let t_se = match spread {
+        Spread::Exact => 0.0,
+        Spread::StdErr(se) => *se,
+        Spread::Unknown(why) => {
+            return Some(VersusTheory {
+                verdict: Verdict::CannotCompare,
+                z: None,
+                statement: Some(format!(
+                    "{name}: the {what} measured, {shown}, cannot be set against its theory, {}: {why}, so their difference has no error",
+                    sig(t, 4)
+                )),
+            })
+        }
+    };
+    let scale = libm::hypot(m.std_err, t_se);
+    let z = if scale > 0.0 {
+        (m.value - t) / scale
+    } else if m.value == t {
+        0.0
+    } else {
+        f64::INFINITY.copysign(m.value - t)
+    };
+    let agrees = z.abs() <= DISAGREE_Z;
+    let theory_text = match spread {
+        Spread::StdErr(se) => value_se(t, *se, 2),
+        _ => format!("{} (exact for its model)", sig(t, 4)),
+    };
+    Some(VersusTheory {
+        verdict: if agrees {
+            Verdict::Agrees
+        } else {
+            Verdict::Differs
+        },
+        z: Some(z),
+        statement: (!agrees).then(|| {
+            format!(
+                "{name}: the {what} measured, {shown}, and its theory, {theory_text}, differ by {} standard errors: the record's noise is not the model the theory assumes ({} than it predicts)",
+                sig(z.abs(), 2),
+                if z < 0.0 { "less reduction" } else { "more reduction" }
+            )
+        }),
     })
 }
 

@@ -5,42 +5,53 @@
 use super::*;
 
 /// The white-noise (ARW) covariance R of the channels, (°/√s)², when there is no model: the
-/// Allan covariance's estimate where it succeeded and is positive definite, else each
-/// channel's identified ARW² on the diagonal (the gyros' white noise taken as independent,
-/// which `assumed` then says). `None` when a channel's ARW is not resolved.
+/// Allan covariance's estimate where it succeeded and is positive definite, with its analytic
+/// errors, else each channel's identified ARW² on the diagonal, with the errors of the ARWs
+/// (the gyros' white noise taken as independent, exactly, which `assumed` then says). `None`
+/// when a channel's ARW is not resolved.
 pub(super) fn white_covariance(
     channels: &[ChannelAnalysis],
     allan: Option<Result<&Estimate, &CorrelationError>>,
     assumed: &mut Vec<String>,
-) -> Option<DMatrix<f64>> {
+) -> Option<WhiteCovariance> {
     let n = channels.len();
-    if let Some(Ok(est)) = allan {
-        if let Some(r) = &est.arw_covariance {
-            let m = DMatrix::from_fn(n, n, |i, j| r[i][j]);
-            if m.clone().cholesky().is_some() {
-                return Some(m);
-            }
-        }
+    if let Some(w) = allan
+        .and_then(|a| a.ok())
+        .and_then(WhiteCovariance::from_allan)
+    {
+        return Some(w);
     }
-    let arw: Vec<f64> = channels
+    let arw: Vec<(f64, f64)> = channels
         .iter()
         .map(|c| {
-            c.output
-                .arw_deg_rt_h
-                .map(|v| units::arw_to_internal(v.value))
+            c.output.arw_deg_rt_h.map(|v| {
+                (
+                    units::arw_to_internal(v.value),
+                    units::arw_to_internal(v.std_err),
+                )
+            })
         })
         .collect::<Option<_>>()?;
     assumed.push(
         "the gyros' white noise is taken as independent (its covariance could not be estimated)"
             .into(),
     );
-    Some(DMatrix::from_fn(n, n, |i, j| {
-        if i == j {
-            arw[i] * arw[i]
-        } else {
-            0.0
-        }
-    }))
+    // se(N²) = 2N se(N); the zeros off the diagonal are assumed, so exact.
+    let pairs = correlation::lower_pairs(n);
+    let var: Vec<f64> = pairs
+        .iter()
+        .map(|&(i, j)| {
+            if i == j {
+                (2.0 * arw[i].0 * arw[i].1).powi(2)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Some(WhiteCovariance {
+        r: DMatrix::from_fn(n, n, |i, j| if i == j { arw[i].0 * arw[i].0 } else { 0.0 }),
+        errors: Ok(DMatrix::from_diagonal(&DVector::from_vec(var))),
+    })
 }
 
 /// Why the Kalman virtual gyro of `model` is not shown when its filter refused the model
@@ -74,7 +85,7 @@ pub(super) fn why_no_filter(e: &FusionError, model: &ArrayModel) -> String {
 pub(super) fn combined(
     record: &Record,
     model: Option<(&ArrayModel, Option<&GainReport>)>,
-    white: Option<&DMatrix<f64>>,
+    white: Option<&WhiteCovariance>,
     estimated: Option<&EstimatedModel>,
     single: &SingleGyro,
     plan: &FitPlan,
@@ -99,6 +110,8 @@ pub(super) fn combined(
             arw_rf_theory: None,
             rf_theory_std_err: None,
             arw_rf_theory_std_err: None,
+            rf_versus_theory: None,
+            arw_rf_versus_theory: None,
             worse_than_mean: Vec::new(),
             series,
         })
@@ -117,14 +130,15 @@ pub(super) fn combined(
             let c = theory::optimal_weights(&qb)?;
             let g = theory::kalman_dc_weights(&qb, model.q_omega())?;
             let q_omega = model.q_omega();
-            let with = |mut a: CombinedAnalysis, rrw: f64, w: &DVector<f64>| {
-                a.rf_theory = Some(rrw);
-                a.arw_rf_theory = Some(arw_rf(&r, w));
-                if let Some(e) = estimated {
-                    a.rf_theory_std_err = e.std_err(|m| theory_rfs(a.method, m, q_omega).0);
-                    a.arw_rf_theory_std_err = e.std_err(|m| theory_rfs(a.method, m, q_omega).1);
-                }
-                a
+            let with = |a: CombinedAnalysis, rrw: f64, w: &DVector<f64>| {
+                let (rf, arw) = match estimated {
+                    Some(e) => (
+                        e.spread(|m| theory_rfs(a.method, m, q_omega).0),
+                        e.spread(|m| theory_rfs(a.method, m, q_omega).1),
+                    ),
+                    None => (Spread::Exact, Spread::Exact),
+                };
+                with_theory(a, (Some(rrw), rf), (Some(arw_rf(&r, w)), arw))
             };
             let rf = theory::reduction_factors(&qb)?.rf_vs_mean;
             let kalman = match gain {
@@ -160,17 +174,18 @@ pub(super) fn combined(
                 "mean of gyros",
                 weighted(&mean_weights)?,
             )?;
+            let no_rrw = || (None, Spread::Exact);
             let olc = match white {
-                Some(r) => {
-                    mean.arw_rf_theory = Some(arw_rf(r, &mean_weights));
-                    let c = theory::optimal_weights(r)?;
-                    let mut o = analyse_output(
+                Some(w) => {
+                    let theory_of = |k: WhiteWeights| (w.arw_rf(k), w.arw_rf_spread(k));
+                    mean = with_theory(mean, no_rrw(), theory_of(WhiteWeights::Mean));
+                    let c = theory::optimal_weights(&w.r)?;
+                    let o = analyse_output(
                         FusionMethod::Optimal,
                         "optimal combination (white noise)",
                         weighted(&c)?,
                     )?;
-                    o.arw_rf_theory = Some(arw_rf(r, &c));
-                    Some(o)
+                    Some(with_theory(o, no_rrw(), theory_of(WhiteWeights::Optimal)))
                 }
                 None => None,
             };
@@ -183,4 +198,33 @@ pub(super) fn combined(
             })
         }
     }
+}
+
+/// `a` with its theory RFs (RRW, ARW), each with its spread, their standard errors and their
+/// comparisons with the measured RFs ([`checks::versus_theory`]).
+fn with_theory(
+    mut a: CombinedAnalysis,
+    (rf, rf_spread): (Option<f64>, Spread),
+    (arw, arw_spread): (Option<f64>, Spread),
+) -> CombinedAnalysis {
+    let name = a.analysis.name.clone();
+    a.rf_theory = rf;
+    a.rf_theory_std_err = rf_spread.std_err();
+    a.rf_versus_theory = checks::versus_theory(
+        &name,
+        "drift reduction factor (RRW ratio)",
+        a.rf_measured.as_ref(),
+        rf,
+        &rf_spread,
+    );
+    a.arw_rf_theory = arw;
+    a.arw_rf_theory_std_err = arw_spread.std_err();
+    a.arw_rf_versus_theory = checks::versus_theory(
+        &name,
+        "ARW reduction factor",
+        a.arw_rf_measured.as_ref(),
+        arw,
+        &arw_spread,
+    );
+    a
 }

@@ -4,6 +4,7 @@ use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
 use crate::analysis::identify::Term;
 use crate::analysis::measure::Value;
+use crate::analysis::run::checks::{Verdict, VersusTheory};
 use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::format;
 use crate::fusion::GainReport;
@@ -39,11 +40,20 @@ fn flagged(mut cell: Cell, flag: bool, what: &str) -> Cell {
 }
 
 /// A theory value: exact for a given or simulated model, ± its standard error when the model
-/// was estimated from the record.
-fn theory_cell(v: Option<f64>, se: Option<f64>) -> Cell {
-    match (v, se) {
+/// was estimated from the record; with whether the measured value agrees with it.
+fn theory_cell(v: Option<f64>, se: Option<f64>, check: Option<&VersusTheory>) -> Cell {
+    let cell = match (v, se) {
         (Some(v), Some(se)) if se > 0.0 => Cell::estimate(v, se),
         (v, _) => Cell::maybe(v),
+    };
+    match check.map(|c| c.verdict) {
+        Some(Verdict::Agrees) => Cell {
+            text: format!("{} (agrees)", cell.text),
+            ..cell
+        },
+        Some(Verdict::Differs) => flagged(cell, true, "differs"),
+        Some(Verdict::CannotCompare) => flagged(cell, true, "cannot be compared"),
+        None => cell,
     }
 }
 
@@ -89,9 +99,17 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
                 row[col] = flagged(row[col].clone(), true, "above the mean's");
             }
             row.push(Cell::maybe_measured(c.rf_measured.as_ref()));
-            row.push(theory_cell(c.rf_theory, c.rf_theory_std_err));
+            row.push(theory_cell(
+                c.rf_theory,
+                c.rf_theory_std_err,
+                c.rf_versus_theory.as_ref(),
+            ));
             row.push(Cell::maybe_measured(c.arw_rf_measured.as_ref()));
-            row.push(theory_cell(c.arw_rf_theory, c.arw_rf_theory_std_err));
+            row.push(theory_cell(
+                c.arw_rf_theory,
+                c.arw_rf_theory_std_err,
+                c.arw_rf_versus_theory.as_ref(),
+            ));
             t.row(row);
         }
     }

@@ -5,6 +5,7 @@ use crate::sim::simulate;
 
 mod gaps;
 mod range;
+mod theory_rf;
 
 fn small(rho: f64, gyros: usize) -> ArrayModel {
     let mut c = crate::model::presets::table1(rho);
@@ -150,6 +151,16 @@ fn a_record_without_a_resolved_rrw_still_gets_the_mean_and_the_white_noise_combi
         assert!(o.rf_measured.is_none() && o.rf_theory.is_none());
     }
     assert!((c.mean.arw_rf_theory.unwrap() - 10f64.sqrt()).abs() < 1e-12);
+    // With the white noise taken as independent the mean's theory is √N whatever the ARWs,
+    // so it has no error; the optimal combination's weights carry the ARWs' errors. Both are
+    // set against their measurement.
+    assert_eq!(c.mean.arw_rf_theory_std_err, Some(0.0));
+    assert!(olc.arw_rf_theory_std_err.unwrap() > 0.0);
+    for o in [&c.mean, olc] {
+        let v = o.arw_rf_versus_theory.as_ref().unwrap();
+        assert_ne!(v.verdict, checks::Verdict::CannotCompare, "{v:?}");
+        assert!(o.rf_versus_theory.is_none());
+    }
     // The mean is the plain average of the gyros.
     let k = rec.len() / 2;
     let avg = rec.channels().iter().map(|y| y[k]).sum::<f64>() / 10.0;

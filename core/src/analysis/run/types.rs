@@ -147,10 +147,16 @@ pub struct CombinedAnalysis {
     pub(crate) arw_rf_theory: Option<f64>,
     /// One standard error of `rf_theory` when its model was estimated from the record (the
     /// identified RRWs' and ρ's errors carried through by the delta method); `None` for a
-    /// given or simulated model, whose theory is exact.
+    /// given or simulated model, whose theory is exact, or when an input has no error (the
+    /// comparison then says so).
     pub(crate) rf_theory_std_err: Option<f64>,
-    /// One standard error of `arw_rf_theory`, likewise.
+    /// One standard error of `arw_rf_theory`, likewise (without a model: from the white-noise
+    /// covariance's errors, the Allan covariance's analytic ones or the ARWs').
     pub(crate) arw_rf_theory_std_err: Option<f64>,
+    /// `rf_measured` against `rf_theory` ([`checks::versus_theory`]); `None` without both.
+    pub(crate) rf_versus_theory: Option<checks::VersusTheory>,
+    /// `arw_rf_measured` against `arw_rf_theory`, likewise.
+    pub(crate) arw_rf_versus_theory: Option<checks::VersusTheory>,
     /// The optimal combination only: each term it measures above the plain mean, with why
     /// ([`checks::versus_mean`]); empty otherwise.
     pub(crate) worse_than_mean: Vec<checks::WorseThanMean>,

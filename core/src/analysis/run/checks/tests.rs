@@ -105,3 +105,33 @@ fn an_optimal_combination_worse_than_the_mean_says_why() {
     // The mean and the Kalman filter carry no such verdict.
     assert!(combined.mean.worse_than_mean.is_empty());
 }
+
+/// A measured RF of 1.0 ± 0.1 against an exact theory agrees up to three standard errors
+/// away and differs beyond, with a note; against a theory with an error the two errors add
+/// in quadrature; a theory whose inputs have no error cannot be compared, and says why.
+#[test]
+fn a_measured_value_agrees_or_differs_with_its_theory_by_both_errors() {
+    let m = Value {
+        value: 1.0,
+        std_err: 0.1,
+        basis: measure::Basis::Fit,
+    };
+    let check = |t: f64, s: Spread| versus_theory("row", "RF", Some(&m), Some(t), &s).unwrap();
+    let near = check(1.29, Spread::Exact);
+    assert_eq!(near.verdict, Verdict::Agrees);
+    assert!(near.statement.is_none());
+    let far = check(1.31, Spread::Exact);
+    assert_eq!(far.verdict, Verdict::Differs);
+    assert!(far
+        .statement
+        .unwrap()
+        .contains("differ by 3.1 standard errors"));
+    // √(0.1² + 0.1²) = 0.141: 0.41 away is 2.9 of those.
+    assert_eq!(check(1.41, Spread::StdErr(0.1)).verdict, Verdict::Agrees);
+    assert_eq!(check(1.43, Spread::StdErr(0.1)).verdict, Verdict::Differs);
+    let unknown = check(1.0, Spread::Unknown("ρ has no error".into()));
+    assert_eq!(unknown.verdict, Verdict::CannotCompare);
+    assert_eq!(unknown.z, None);
+    assert!(unknown.statement.unwrap().contains("ρ has no error"));
+    assert!(versus_theory("row", "RF", None, Some(1.0), &Spread::Exact).is_none());
+}
