@@ -132,7 +132,7 @@ test('a two-minute array with no resolvable RRW gets the mean and the white-nois
   await page.close();
 });
 
-test('an .npy file needs a rate and is then analysed', async () => {
+test('an .npy file needs a rate and is then analysed, and the next .npy asks for its own', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await ready(page);
   const npy = join(ROOT, 'tests/fixtures/npy/c_order_5x3.npy');
@@ -159,9 +159,24 @@ test('an .npy file needs a rate and is then analysed', async () => {
   for (let k = 0; k < n; k++) for (let c = 0; c < ch; c++) { b[c] += 0.001 * rnd(); buf.writeDoubleLE(b[c] + 0.01 * rnd(), 10 + head.length + 8 * (k * ch + c)); }
   const file = join(dir, 'walk.npy');
   writeFileSync(file, buf);
+  // A second .npy does not take the first one's 100 Hz: the rate field is emptied and the
+  // file asks for its own rate, beside the field, which is marked required.
   status = await upload(page, file);
-  assert.match(status, /Read 2 channels × 20,000 samples/);
-  assert.match(await page.textContent('table[data-result="data-summary"]'), /\.npy/);
+  assert.match(status, /^walk\.npy: sample rate: an \.npy file stores no time/);
+  assert.equal(await page.inputValue('#data-rate'), '');
+  assert.match(await page.textContent('[data-err="sample_rate"]'), /^sample rate: an \.npy file stores no time/);
+  assert.equal(await page.getAttribute('#data-rate', 'aria-invalid'), 'true');
+  assert.equal(await page.$eval('#data-rate', (el) => el.required && document.activeElement === el), true);
+  await page.fill('#data-rate', '50');
+  await clearStatus(page);
+  await page.click('#data-analyse');
+  await page.waitForFunction(() => /kept|Read \d/.test(document.querySelector('#data-status').textContent));
+  assert.match(await page.textContent('#data-status'), /Read 2 channels × 20,000 samples/);
+  const summary = await page.textContent('table[data-result="data-summary"]');
+  assert.match(summary, /\.npy/);
+  assert.match(summary, /\b50 Hz/);
+  assert.equal(await page.textContent('[data-err="sample_rate"]'), '');
+  assert.equal(await page.getAttribute('#data-rate', 'aria-invalid'), null);
   assert.deepEqual(problems, []);
   await page.close();
 });

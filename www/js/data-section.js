@@ -16,6 +16,7 @@ let topicsRead = '';
 async function analyse(form, status) {
   const err = form.querySelector('[data-err="sample_rate"]');
   err.textContent = '';
+  form.querySelector('#data-rate').removeAttribute('aria-invalid');
   const rateText = form.querySelector('#data-rate').value.trim();
   let rate = null;
   if (rateText !== '') {
@@ -121,9 +122,26 @@ async function analyse(form, status) {
   }
 }
 
-// The core's message beside the input its kind names (the sample rate, a τ bound), if any.
+// The core's message beside the input its kind names (the sample rate, a τ bound), if any;
+// a file that needs a rate gets the rate field marked required and focused.
 function fieldError(form, { kind, message }) {
   if (kind) form.querySelector(`[data-err="${kind}"]`).textContent = message;
+  if (kind === 'sample_rate') {
+    const rate = form.querySelector('#data-rate');
+    rate.required = true;
+    rate.setAttribute('aria-invalid', 'true');
+    rate.focus();
+  }
+}
+
+// A new file's rate is its own: the field is emptied, so a file without a time column asks
+// for its rate instead of taking the previous file's.
+function forgetRate(form) {
+  const rate = form.querySelector('#data-rate');
+  rate.value = '';
+  rate.required = false;
+  rate.removeAttribute('aria-invalid');
+  form.querySelector('[data-err="sample_rate"]').textContent = '';
 }
 
 // The channels found, one checkbox each (the gyros only), ticked as analysed; text from the
@@ -191,6 +209,7 @@ export function setup() {
     topicsRead = '';
     form.querySelector('#data-channels').hidden = true;
     form.querySelector('#data-topics').hidden = true;
+    forgetRate(form);
     button.disabled = false;
     analyse(form, status);
   };
