@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use gyroarray::analysis::identify::TauRange;
 use gyroarray::analysis::plan::{self, PlanTerm};
-use gyroarray::format;
 use gyroarray::model::presets::Preset;
 
 use crate::choice::Choice;
@@ -23,6 +23,13 @@ pub(crate) struct Args {
     /// Standard error wanted: relative for arw, bi, rrw (0.05 = 5 %), absolute for rho.
     #[arg(long)]
     precision: f64,
+    /// Fit the noise terms only to the Allan points with τ ≥ this (s), as `analyse --tau-min`
+    /// will (ρ is estimated over every τ).
+    #[arg(long)]
+    tau_min: Option<f64>,
+    /// Fit only the Allan points with τ ≤ this (s), as `analyse --tau-max` will.
+    #[arg(long)]
+    tau_max: Option<f64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -34,49 +41,26 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     }
     let cfg = io::load_config(args.config.as_deref(), args.preset)?;
     let model = cfg.validate().map_err(|e| e.to_string())?;
-    let p = plan::plan(&model, args.term, args.precision).map_err(|e| e.to_string())?;
+    let range = TauRange {
+        min_s: args.tau_min,
+        max_s: args.tau_max,
+    };
+    let p = plan::plan(&model, args.term, args.precision, range).map_err(|e| e.to_string())?;
     if args.json {
         say!("{}", serde_json::to_string_pretty(&p).expect("json"));
         return Ok(());
     }
-    let value = if p.unit.is_empty() {
-        format::sig(p.value, 4)
-    } else {
-        format!("{} {}", format::sig(p.value, 4), p.unit)
-    };
-    let wanted = if args.term.relative() {
-        format!(
-            "{} % (one standard error)",
-            format::sig(100.0 * p.precision, 3)
-        )
-    } else {
-        format!("± {} (one standard error)", format::sig(p.precision, 3))
-    };
-    say!("term: {} = {value}", p.label);
-    say!("precision wanted: {wanted}");
-    match (p.duration_s, p.samples, p.std_err) {
-        (Some(d), Some(n), Some(se)) => {
-            say!(
-                "record needed: {} s ({} h; {n} samples at {} Hz)",
-                format::sig(d, 4),
-                format::sig(d / 3600.0, 3),
-                p.sample_rate_hz
-            );
-            say!(
-                "predicted standard error at that length: {}{}",
-                format::sig(se, 3),
-                if p.unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {}", p.unit)
-                }
-            );
-        }
-        _ => say!("record needed: none found"),
-    }
+    say!("{}", p.text);
+    say!("");
+    say!("{}", p.table().text());
     say!("how: {}", p.basis);
     for n in &p.notes {
         say!("note: {n}");
+    }
+    for o in &p.outputs {
+        for n in &o.notes {
+            say!("note: {}: {n}", o.output);
+        }
     }
     Ok(())
 }

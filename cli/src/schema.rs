@@ -4,7 +4,7 @@
 use gyroarray::analysis::allan::AllanCurve;
 use gyroarray::analysis::channels::{Channels, Identified, Spectrum};
 use gyroarray::analysis::correlation::Correlated;
-use gyroarray::analysis::plan::Plan;
+use gyroarray::analysis::plan::ArrayPlan;
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::fusion::theory::ArrayTheory;
 use gyroarray::fusion::GainReport;
@@ -58,7 +58,7 @@ pub(crate) fn schema(document: Document) -> Schema {
         Document::Psd => of::<WithGaps<Channels<Spectrum>>>(),
         Document::Correlate => of::<WithGaps<Correlated>>(),
         Document::Theory => of::<ArrayTheory>(),
-        Document::Plan => of::<Plan>(),
+        Document::Plan => of::<ArrayPlan>(),
         Document::Gain => of::<GainReport>(),
     }
 }

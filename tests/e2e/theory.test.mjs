@@ -124,7 +124,25 @@ test('the record planner gives the CLI\'s length for section 1\'s model, and say
     assert.equal(shown, cli.duration_s, term);
     assert.match(await page.textContent('#plan-answer'), /^To estimate the .* record at least /);
     assert.ok((await page.textContent('#plan-notes')).startsWith('How: '));
+    // Every output is planned, in the page's table as in the CLI's: the four gyros and the
+    // combined output, or the six pairs.
+    const rows = await page.$$eval('table[data-result="plan"] tbody tr', (trs) => trs.map((tr) => tr.children[0].textContent));
+    assert.deepEqual(rows, cli.outputs.map((o) => o.output), term);
+    assert.equal(rows.length, term === 'rho' ? 6 : 5, rows.join(' | '));
   }
+  // The τ fields are planned for, as the CLI's --tau-min: the ARW fitted from τ = 1 s up.
+  await page.selectOption('#plan-term', 'arw');
+  await page.fill('#plan-precision', '0.05');
+  await page.fill('#plan-tau-min', '1');
+  await page.click('#plan-form button[type=submit]');
+  const ranged = JSON.parse(execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'plan', '--config', file,
+    '--term', 'arw', '--precision', '0.05', '--tau-min', '1', '--json'], { cwd: ROOT }));
+  assert.deepEqual(ranged.tau_range, { min_s: 1, max_s: null });
+  assert.equal(Number(await page.getAttribute('#plan-answer', 'data-duration-s')), ranged.duration_s);
+  await page.fill('#plan-tau-min', 'x');
+  await page.click('#plan-form button[type=submit]');
+  assert.match(await page.textContent('[data-err="plan_tau_min"]'), /a number of seconds/);
+  await page.fill('#plan-tau-min', '');
   await screenshot(page.locator('#plan-form'), 'planner');
   await page.fill('#plan-precision', '2');
   await page.click('#plan-form button[type=submit]');

@@ -143,38 +143,30 @@ pub fn plan_terms() -> String {
 }
 
 /// How long a static log of the model `json` must be to estimate `term` (a
-/// [`gyroarray::analysis::plan::PlanTerm`] name) to standard error `precision`: the core's
-/// `Plan` as JSON, with `text`, the answer in words.
+/// [`gyroarray::analysis::plan::PlanTerm`] name) to standard error `precision` on every
+/// output, fitting over τ from `tau_min` to `tau_max` (s; `None`: open): the core's
+/// `ArrayPlan` as JSON, with `table`, its table "plan".
 #[wasm_bindgen(js_name = planRecord)]
-pub fn plan_record(json: &str, term: &str, precision: f64) -> Result<String, JsError> {
+pub fn plan_record(
+    json: &str,
+    term: &str,
+    precision: f64,
+    tau_min: Option<f64>,
+    tau_max: Option<f64>,
+) -> Result<String, JsError> {
+    use gyroarray::analysis::identify::TauRange;
     use gyroarray::analysis::plan::{plan, PlanTerm};
-    use gyroarray::format::sig;
     let model = ArrayConfig::from_json(json)
         .and_then(|c| c.validate())
         .map_err(|e| model_error(&e))?;
     let term: PlanTerm = term.parse().map_err(js)?;
-    let p = plan(&model, term, precision).map_err(js)?;
-    let wanted = if term.relative() {
-        format!("{} %", sig(100.0 * precision, 3))
-    } else {
-        format!("± {}", sig(precision, 3))
+    let range = TauRange {
+        min_s: tau_min,
+        max_s: tau_max,
     };
-    let text = match (p.duration_s, p.std_err) {
-        (Some(d), Some(se)) => format!(
-            "To estimate the {} ({} {}) to {wanted} (one standard error), record at least {} s ({} h) at {} Hz: the predicted standard error is then {} {}.",
-            term.label().split(" (").next().unwrap_or(""),
-            sig(p.value, 4),
-            p.unit,
-            sig(d, 4),
-            sig(d / 3600.0, 3),
-            p.sample_rate_hz,
-            sig(se, 3),
-            p.unit
-        ),
-        _ => "No record length up to the planner's limit reaches this precision.".to_string(),
-    };
+    let p = plan(&model, term, precision, range).map_err(js)?;
     let mut v = serde_json::to_value(&p).expect("plan serializes");
-    v["text"] = serde_json::Value::String(text);
+    v["table"] = serde_json::to_value(p.table()).expect("table serializes");
     Ok(v.to_string())
 }
 

@@ -1,6 +1,8 @@
-// Section 4's record-length planner: section 1's model, a term and a standard error in; the
-// core's plan (length, predicted error, how, notes) out. The terms and the words are the core's.
+// Section 4's record-length planner: section 1's model, a term, a standard error and a τ range
+// in; the core's plan of every output (length, predicted error, how, notes, its table) out.
+// The terms and the words are the core's.
 import { planRecord, planTerms } from '../pkg/gyroarray_web.js';
+import { table } from './render.js';
 import { validatedConfig } from './sim-section.js';
 
 function answer(form) {
@@ -18,6 +20,20 @@ function answer(form) {
     out.textContent = '';
     return;
   }
+  // The τ range the noise terms are to be fitted over; empty ends are open.
+  const tau = [];
+  for (const key of ['tau_min', 'tau_max']) {
+    const e = form.querySelector(`[data-err="plan_${key}"]`);
+    e.textContent = '';
+    const t = form.querySelector(`#plan-${key.replace('_', '-')}`).value.trim();
+    const v = t === '' ? undefined : Number(t);
+    if (t !== '' && Number.isNaN(v)) {
+      e.textContent = `${key}: a number of seconds, or empty`;
+      out.textContent = '';
+      return;
+    }
+    tau.push(v);
+  }
   const config = validatedConfig();
   if (config === null) {
     out.textContent = 'Section 1\'s model has an error: fix it there first.';
@@ -25,15 +41,18 @@ function answer(form) {
     return;
   }
   try {
-    const p = JSON.parse(planRecord(config, form.querySelector('#plan-term').value, precision));
+    const p = JSON.parse(planRecord(config, form.querySelector('#plan-term').value, precision, ...tau));
     out.textContent = p.text;
+    table('plan', p.table);
     if (p.duration_s !== null) out.dataset.durationS = String(p.duration_s);
-    for (const n of [`How: ${p.basis}.`, ...p.notes]) {
+    const own = p.outputs.flatMap((o) => o.notes.map((n) => `${o.output}: ${n}`));
+    for (const n of [`How: ${p.basis}.`, ...p.notes, ...own]) {
       const li = document.createElement('li');
       li.textContent = n;
       notes.append(li);
     }
   } catch (e) {
+    table('plan', null);
     out.textContent = 'Not possible: ' + (e instanceof Error ? e.message : String(e));
     out.classList.add('error');
   }

@@ -155,6 +155,20 @@ fn pick(curve: &AllanCurve, keep: &[usize]) -> AllanCurve {
     }
 }
 
+/// [`fit`] of the points of `curve` inside `range` (`plan` the whole curve's), as
+/// [`identify_in`] fits them.
+///
+/// # Errors
+/// A range with fewer than 3 points, or as [`fit`].
+pub(crate) fn fit_in(
+    curve: &AllanCurve,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<(NoiseTerms, FitSummary), IdentifyError> {
+    let keep = range.inside(curve)?;
+    fit(&pick(curve, &keep), &plan.subset(&keep))
+}
+
 /// Points the fit keeps at least when it looks for a shorter range that fits.
 const SUGGESTION_MIN_POINTS: usize = 6;
 

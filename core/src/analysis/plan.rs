@@ -1,16 +1,23 @@
 //! Record-length planner: how long a static log must be to estimate a noise term to a
-//! given precision, before any data are taken.
+//! given precision, before any data are taken, for every output of the array ([`plan`]):
+//! each gyro and the combined output for ARW, bias instability and RRW, each pair for ρ.
 //!
 //! The answer uses the estimators the analysis itself uses, on the model's own expected
 //! curves, so that the predicted standard error is the one the analysis will report:
-//! - ARW N, bias instability B and RRW K of gyro 1: the identify fit ([`fit`]) of the
+//! - ARW N, bias instability B and RRW K of an output: the identify fit ([`fit`]) of the
 //!   expected Allan curve of a record of n samples ([`model_curve`]: the model's σ(τ) on the
-//!   octave grid, with Greenhall's EDF for the model's dominant term at each τ). On the exact
+//!   octave grid, with Greenhall's EDF for the model's dominant term at each τ), over the
+//!   points in the τ range asked (as `analyse --tau-min/--tau-max` fits). On the exact
 //!   curve the fit returns the model's terms, and its standard errors are those of the
-//!   weighted least squares, (AᵀΣ⁻¹A)⁻¹ with the Allan estimates' covariance across τ.
-//! - ρ between gyros 1 and 2: the Allan-covariance method ([`allan_method_on`]) on the pair's
+//!   weighted least squares, (AᵀΣ⁻¹A)⁻¹ with the Allan estimates' covariance across τ. The
+//!   combined output is the optimal combination cᵀy, c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) (the Kalman
+//!   virtual gyro's weights at low frequency, docs/model.md §4): its white and RRW variances
+//!   are cᵀRc and cᵀQ_bc, its other terms the c-weighted sums of the gyros' (taken as
+//!   independent; a rate ramp adds linearly).
+//! - ρ of a pair: the Allan-covariance method ([`allan_method_on`]) on the pair's
 //!   expected Allan covariance curves R/τ + Qτ/3 (plus each gyro's own terms on its
-//!   variance), with its analytic standard error (Isserlis' theorem, the delta method).
+//!   variance), with its analytic standard error (Isserlis' theorem, the delta method). The
+//!   analysis estimates ρ over every τ, so the τ range does not apply to it.
 //!
 //! The shortest record whose predicted standard error is at most the precision (relative
 //! for N, B, K; absolute for ρ) is found by doubling the length and then bisecting to 0.5 %.
@@ -26,23 +33,28 @@ use serde::Serialize;
 use crate::analysis::allan::{model_curve, AllanCovCurve, PowerLawModel, TauGrid};
 use crate::analysis::correlation::allan_method_on;
 use crate::analysis::identify::spectral::PairIntegrals;
-use crate::analysis::identify::{fit, FitPlan, NoiseTerms, Term, SIGNIFICANCE};
+use crate::analysis::identify::{fit_in, FitPlan, NoiseTerms, TauRange, Term, SIGNIFICANCE};
 use crate::catalogue::{name_traits, Catalogue};
+use crate::fusion::theory;
 use crate::model::ArrayModel;
 use crate::units;
+use nalgebra::DVector;
 
+mod array;
 pub mod resolution;
+
+pub use array::{plan, ArrayPlan};
 
 /// The term to plan for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PlanTerm {
-    /// Angle random walk N of gyro 1, °/√h (relative precision).
+    /// Angle random walk N of each output, °/√h (relative precision).
     Arw,
-    /// Bias instability B of gyro 1, °/h (relative precision).
+    /// Bias instability B of each output, °/h (relative precision).
     BiasInstability,
-    /// Rate random walk K of gyro 1, °/h^1.5 (relative precision).
+    /// Rate random walk K of each output, °/h^1.5 (relative precision).
     Rrw,
-    /// RRW correlation ρ between gyros 1 and 2 (absolute precision).
+    /// RRW correlation ρ of each pair of gyros (absolute precision).
     Rho,
 }
 
@@ -66,10 +78,10 @@ impl Catalogue for PlanTerm {
 
     fn label(self) -> &'static str {
         match self {
-            PlanTerm::Arw => "angle random walk N of gyro 1 (relative standard error)",
-            PlanTerm::BiasInstability => "bias instability B of gyro 1 (relative standard error)",
-            PlanTerm::Rrw => "rate random walk K of gyro 1 (relative standard error)",
-            PlanTerm::Rho => "RRW correlation ρ of gyros 1 and 2 (absolute standard error)",
+            PlanTerm::Arw => "angle random walk N (relative standard error)",
+            PlanTerm::BiasInstability => "bias instability B (relative standard error)",
+            PlanTerm::Rrw => "rate random walk K (relative standard error)",
+            PlanTerm::Rho => "RRW correlation ρ of a pair (absolute standard error)",
         }
     }
 }
@@ -110,11 +122,50 @@ pub enum PlanError {
         /// The term's name.
         term: PlanTerm,
         /// What is zero, in words.
-        what: &'static str,
+        what: String,
     },
     /// ρ needs two gyros.
     #[error("term rho: the model has {0} gyro; a correlation needs at least 2")]
     OneGyro(usize),
+    /// The τ range is not a range of positive τ.
+    #[error("tau range: τ from {min} s to {max} s is not a range; give 0 < tau-min < tau-max (s), or leave either open")]
+    TauRange {
+        /// Its lower end, s (NaN when open).
+        min: f64,
+        /// Its upper end, s (NaN when open).
+        max: f64,
+    },
+}
+
+/// Which output of the array a plan is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Target {
+    /// Gyro i (0-based).
+    Gyro(usize),
+    /// The optimal combination of every gyro (see the module docs).
+    Combined,
+    /// The pair (i, j), i > j, for ρ.
+    Pair(usize, usize),
+}
+
+impl Target {
+    /// Its name for a reader (gyros counted from 1).
+    pub(crate) fn name(self) -> String {
+        match self {
+            Target::Gyro(i) => format!("gyro {}", i + 1),
+            Target::Combined => "combined (optimal weights)".into(),
+            Target::Pair(i, j) => format!("gyros {}–{}", j + 1, i + 1),
+        }
+    }
+
+    /// The gyros it draws on.
+    fn gyros(self, n: usize) -> Vec<usize> {
+        match self {
+            Target::Gyro(i) => vec![i],
+            Target::Combined => (0..n).collect(),
+            Target::Pair(i, j) => vec![j, i],
+        }
+    }
 }
 
 /// The most samples a planned record may have (2³¹: a length every build can index).
@@ -126,10 +177,13 @@ const Z95_ONE_SIDED: f64 = 1.644_853_626_951_472_2;
 /// Shortest record tried.
 const MIN_SAMPLES: usize = 64;
 
-/// A record-length plan.
+/// A record-length plan for one output.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Plan {
+    /// The output planned for: `gyro 1`, …, `combined (optimal weights)`, or a pair
+    /// `gyros 1–2` for ρ.
+    pub output: String,
     /// The term planned for.
     pub(crate) term: PlanTerm,
     /// What it is, in words.
@@ -155,20 +209,69 @@ pub struct Plan {
     pub notes: Vec<String>,
 }
 
-const BASIS_TERMS: &str = "the identify fit's standard error on the model's expected Allan curve (octave τ grid, Greenhall's EDF for the dominant term at each τ, the estimates' covariance across τ)";
-const BASIS_RHO: &str = "the Allan-covariance method's analytic standard error on the model's expected Allan covariances of gyros 1 and 2 (octave τ grid, Isserlis' theorem, the delta method)";
+const BASIS_TERMS: &str = "the identify fit's standard error on the model's expected Allan curve of each output, over the τ range asked (octave τ grid, Greenhall's EDF for the dominant term at each τ, the estimates' covariance across τ)";
+const BASIS_RHO: &str = "the Allan-covariance method's analytic standard error on the model's expected Allan covariances of each pair (octave τ grid, Isserlis' theorem, the delta method)";
 
 /// Gyro `i`'s terms as a power-law Allan variance model (internal units).
 fn power_law(model: &ArrayModel, i: usize) -> PowerLawModel {
-    let q = model.angle_quantization()[i];
-    let b = model.bias_instability()[i];
-    let r = model.rate_ramp()[i];
-    PowerLawModel {
-        quantization: 3.0 * q * q,
-        white: model.arw()[i] * model.arw()[i],
-        flicker: 2.0 * core::f64::consts::LN_2 / core::f64::consts::PI * b * b,
-        random_walk: model.rrw()[i] * model.rrw()[i] / 3.0,
-        ramp: r * r / 2.0,
+    output_model(model, Target::Gyro(i)).power_law()
+}
+
+/// An output's terms (internal units): ARW N, bias instability B, RRW K, angle quantization
+/// Q, rate ramp R.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct OutputTerms {
+    arw: f64,
+    bi: f64,
+    rrw: f64,
+    quantization: f64,
+    ramp: f64,
+}
+
+impl OutputTerms {
+    fn power_law(&self) -> PowerLawModel {
+        PowerLawModel {
+            quantization: 3.0 * self.quantization * self.quantization,
+            white: self.arw * self.arw,
+            flicker: 2.0 * core::f64::consts::LN_2 / core::f64::consts::PI * self.bi * self.bi,
+            random_walk: self.rrw * self.rrw / 3.0,
+            ramp: self.ramp * self.ramp / 2.0,
+        }
+    }
+}
+
+/// The optimal combination's weights c = Q_b⁻¹1/(1ᵀQ_b⁻¹1); on the white-noise covariance
+/// when the model has no RRW (Q_b = 0), the mean's 1/N if neither is definite.
+fn combined_weights(model: &ArrayModel) -> DVector<f64> {
+    let n = model.gyros();
+    theory::optimal_weights(&model.rrw_covariance())
+        .or_else(|_| theory::optimal_weights(&model.arw_covariance()))
+        .unwrap_or_else(|_| DVector::from_element(n, 1.0 / n as f64))
+}
+
+/// The terms of output `target` (a gyro, or the combined output of the module docs).
+fn output_model(model: &ArrayModel, target: Target) -> OutputTerms {
+    match target {
+        Target::Gyro(i) | Target::Pair(i, _) => OutputTerms {
+            arw: model.arw()[i],
+            bi: model.bias_instability()[i],
+            rrw: model.rrw()[i],
+            quantization: model.angle_quantization()[i],
+            ramp: model.rate_ramp()[i],
+        },
+        Target::Combined => {
+            let c = combined_weights(model);
+            let quad = |m: &nalgebra::DMatrix<f64>| libm::sqrt((c.transpose() * m * &c)[(0, 0)]);
+            let independent =
+                |v: &[f64]| libm::sqrt(c.iter().zip(v).map(|(w, x)| (w * x).powi(2)).sum::<f64>());
+            OutputTerms {
+                arw: quad(&model.arw_covariance()),
+                bi: independent(model.bias_instability()),
+                rrw: quad(&model.rrw_covariance()),
+                quantization: independent(model.angle_quantization()),
+                ramp: c.iter().zip(model.rate_ramp()).map(|(w, r)| w * r).sum(),
+            }
+        }
     }
 }
 
@@ -177,38 +280,53 @@ fn power_law(model: &ArrayModel, i: usize) -> PowerLawModel {
 /// the term at that length (or the record is too short for its grid).
 #[cfg(test)]
 pub(crate) fn predicted_std_err(model: &ArrayModel, term: PlanTerm, samples: usize) -> Option<f64> {
-    predicted_std_err_in(model, term, samples, &mut PlanCache::default())
+    let target = match term {
+        PlanTerm::Rho => Target::Pair(1, 0),
+        _ => Target::Gyro(0),
+    };
+    predicted_std_err_in(
+        model,
+        term,
+        target,
+        samples,
+        TauRange::default(),
+        &mut PlanCache::default(),
+    )
 }
 
-/// What the planner keeps between the lengths it tries and the terms it plans for, for one
-/// model: the fit plans' integrals (by τ₀), and each length's fitted terms (the same fit
-/// serves ARW, bias instability and RRW). The results are the same bits as without it.
+/// What the planner keeps between the lengths it tries and the terms it plans for: the fit
+/// plans' integrals (by τ₀), and each output's fitted terms at each length and τ range (the
+/// same fit serves ARW, bias instability and RRW). The results are the same bits as without
+/// it.
 #[derive(Debug, Default)]
 pub(crate) struct PlanCache {
     integrals: PairIntegrals,
-    /// The model the fits are of: gyro 1's power-law coefficients and τ₀, as bits.
-    model: Option<([u64; 5], u64)>,
-    /// The fitted terms at each length (`None`: no fit).
-    fits: BTreeMap<usize, Option<NoiseTerms>>,
+    /// The fitted terms (`None`: no fit) by the output's power-law coefficients, τ₀, the τ
+    /// range (as bits) and the length.
+    fits: BTreeMap<FitKey, Option<NoiseTerms>>,
 }
+
+type FitKey = ([u64; 5], u64, [Option<u64>; 2], usize);
 
 /// [`predicted_std_err`], with what `cache` keeps.
 fn predicted_std_err_in(
     model: &ArrayModel,
     term: PlanTerm,
+    target: Target,
     samples: usize,
+    range: TauRange,
     cache: &mut PlanCache,
 ) -> Option<f64> {
     let t0 = model.period_s();
     let grid = TauGrid::Octave;
-    if term == PlanTerm::Rho {
+    if let Target::Pair(i, j) = target {
         let plan = FitPlan::for_record_in(samples, t0, &grid, &mut cache.integrals);
         if plan.cluster_sizes().is_empty() {
             return None;
         }
-        return rho_std_err(model, samples, &plan);
+        return rho_std_err(model, (i, j), samples, &plan);
     }
-    let own = power_law(model, 0);
+    let own = output_model(model, target).power_law();
     let key = (
         [
             own.quantization,
@@ -219,32 +337,37 @@ fn predicted_std_err_in(
         ]
         .map(f64::to_bits),
         t0.to_bits(),
+        [range.min_s, range.max_s].map(|v| v.map(f64::to_bits)),
+        samples,
     );
-    if cache.model != Some(key) {
-        cache.model = Some(key);
-        cache.fits.clear();
-    }
-    let terms = match cache.fits.get(&samples) {
+    let terms = match cache.fits.get(&key) {
         Some(terms) => terms,
         None => {
             let plan = FitPlan::for_record_in(samples, t0, &grid, &mut cache.integrals);
             let terms = (!plan.cluster_sizes().is_empty())
                 .then(|| model_curve(&own, samples, t0, &grid).ok())
                 .flatten()
-                .and_then(|curve| fit(&curve, &plan).ok())
+                .and_then(|curve| fit_in(&curve, &plan, range).ok())
                 .map(|(terms, _)| terms);
-            cache.fits.entry(samples).or_insert(terms)
+            cache.fits.entry(key).or_insert(terms)
         }
     };
     terms.as_ref()?.get(term.term()?).map(|e| e.std_err)
 }
 
-/// The Allan-covariance estimator's standard error of ρ₁₂ on the pair's expected curves.
-fn rho_std_err(model: &ArrayModel, samples: usize, plan: &FitPlan) -> Option<f64> {
+/// The Allan-covariance estimator's standard error of ρ_ij on the pair's expected curves.
+fn rho_std_err(
+    model: &ArrayModel,
+    (gi, gj): (usize, usize),
+    samples: usize,
+    plan: &FitPlan,
+) -> Option<f64> {
     let t0 = model.period_s();
-    let r = model.arw_covariance();
-    let q = model.rrw_covariance();
-    let own: Vec<PowerLawModel> = (0..2).map(|i| power_law(model, i)).collect();
+    let idx = [gj, gi];
+    let (full_r, full_q) = (model.arw_covariance(), model.rrw_covariance());
+    let r = |a: usize, b: usize| full_r[(idx[a], idx[b])];
+    let q = |a: usize, b: usize| full_q[(idx[a], idx[b])];
+    let own: Vec<PowerLawModel> = idx.iter().map(|&i| power_law(model, i)).collect();
     let ms = plan.cluster_sizes();
     let curve = |i: usize, j: usize| {
         let tau_s: Vec<f64> = ms.iter().map(|&m| m as f64 * t0).collect();
@@ -253,7 +376,7 @@ fn rho_std_err(model: &ArrayModel, samples: usize, plan: &FitPlan) -> Option<f64
             .map(|&t| {
                 // The white and RRW parts from the covariances (their correlation
                 // included); each gyro's other terms on its own variance only.
-                let mut v = r[(i, j)] / t + q[(i, j)] * t / 3.0;
+                let mut v = r(i, j) / t + q(i, j) * t / 3.0;
                 if i == j {
                     let p = &own[i];
                     v += p.quantization / (t * t) + p.flicker + p.ramp * t * t;
@@ -274,46 +397,43 @@ fn rho_std_err(model: &ArrayModel, samples: usize, plan: &FitPlan) -> Option<f64
 }
 
 /// The shortest static record of `model` (at its sample rate) whose analysis estimates
-/// `term` to standard error `precision` (see the module docs).
+/// `term` of the output `output` to standard error `precision`, fitting over `range` (see
+/// the module docs), with what `cache` keeps ([`PlanCache`]): the search tries some thirty
+/// lengths, whose octave grids share most pairs of cluster sizes, and the terms of one
+/// model try the same lengths.
 ///
 /// # Errors
-/// A precision outside (0, 1), a term the model does not have, ρ of a one-gyro model.
-pub fn plan(model: &ArrayModel, term: PlanTerm, precision: f64) -> Result<Plan, PlanError> {
-    plan_in(model, term, precision, &mut PlanCache::default())
-}
-
-/// [`plan`], with what `cache` keeps ([`PlanCache`]): the search tries some thirty lengths,
-/// whose octave grids share most pairs of cluster sizes, and the terms of one model try the
-/// same lengths.
+/// A precision outside (0, 1), a term the output does not have, ρ of a one-gyro model.
 pub(crate) fn plan_in(
     model: &ArrayModel,
     term: PlanTerm,
+    output: Target,
     precision: f64,
+    range: TauRange,
     cache: &mut PlanCache,
 ) -> Result<Plan, PlanError> {
     if !(precision > 0.0 && precision < 1.0) {
         return Err(PlanError::Precision(precision));
     }
-    let value = match term {
-        PlanTerm::Arw => units::arw_from_internal(model.arw()[0]),
-        PlanTerm::BiasInstability => units::bias_from_internal(model.bias_instability()[0]),
-        PlanTerm::Rrw => units::rrw_from_internal(model.rrw()[0]),
-        PlanTerm::Rho => {
-            if model.gyros() < 2 {
-                return Err(PlanError::OneGyro(model.gyros()));
-            }
-            model.rrw_correlation()[(1, 0)]
-        }
+    let own = output_model(model, output);
+    let value = match (term, output) {
+        (PlanTerm::Rho, Target::Pair(i, j)) => model.rrw_correlation()[(i, j)],
+        (PlanTerm::Rho, _) => return Err(PlanError::OneGyro(model.gyros())),
+        (PlanTerm::Arw, _) => units::arw_from_internal(own.arw),
+        (PlanTerm::BiasInstability, _) => units::bias_from_internal(own.bi),
+        (PlanTerm::Rrw, _) => units::rrw_from_internal(own.rrw),
     };
-    let zero = |what| PlanError::NoTerm { term, what };
-    match term {
-        PlanTerm::Arw if value == 0.0 => return Err(zero("ARW of gyro 1")),
-        PlanTerm::BiasInstability if value == 0.0 => {
-            return Err(zero("bias instability of gyro 1"))
-        }
-        PlanTerm::Rrw if value == 0.0 => return Err(zero("RRW of gyro 1")),
-        PlanTerm::Rho if model.rrw()[0] == 0.0 || model.rrw()[1] == 0.0 => {
-            return Err(zero("RRW of gyro 1 or 2 (ρ correlates the RRW)"))
+    let name = output.name();
+    let zero = |what: &str| PlanError::NoTerm {
+        term,
+        what: format!("{what} of {name}"),
+    };
+    match (term, output) {
+        (PlanTerm::Arw, _) if value == 0.0 => return Err(zero("ARW")),
+        (PlanTerm::BiasInstability, _) if value == 0.0 => return Err(zero("bias instability")),
+        (PlanTerm::Rrw, _) if value == 0.0 => return Err(zero("RRW")),
+        (PlanTerm::Rho, Target::Pair(i, j)) if model.rrw()[i] == 0.0 || model.rrw()[j] == 0.0 => {
+            return Err(zero("RRW (which ρ correlates) of one gyro"))
         }
         _ => {}
     }
@@ -340,13 +460,11 @@ pub(crate) fn plan_in(
             crate::format::sig(resolvable / value.abs(), 3)
         ));
     }
-    let mut meets =
-        |n: usize| predicted_std_err_in(model, term, n, cache).filter(|&se| se <= needed);
-    let gyros_used = if term == PlanTerm::Rho { 2 } else { 1 };
-    if model.gauss_markov_sigma()[..gyros_used]
-        .iter()
-        .any(|&s| s > 0.0)
-    {
+    let mut meets = |n: usize| {
+        predicted_std_err_in(model, term, output, n, range, cache).filter(|&se| se <= needed)
+    };
+    let gm = model.gauss_markov_sigma();
+    if output.gyros(model.gyros()).iter().any(|&i| gm[i] > 0.0) {
         notes.push("the Gauss–Markov bias is not in the prediction (the planner models power-law noise only): a record long against its correlation time is assumed".into());
     }
     // Double until met, then bisect between the last failing and the first meeting length.
@@ -377,6 +495,7 @@ pub(crate) fn plan_in(
         ));
     }
     Ok(Plan {
+        output: name,
         term,
         label: term.label(),
         value,

@@ -11,7 +11,8 @@
 
 use serde::Serialize;
 
-use super::{plan_in, PlanCache, PlanTerm};
+use super::{plan_in, PlanCache, PlanTerm, Target};
+use crate::analysis::identify::TauRange;
 use crate::analysis::identify::Term;
 use crate::analysis::summary::ChannelSummary;
 use crate::format::sig;
@@ -113,7 +114,15 @@ pub fn resolution(s: &ChannelSummary, sample_rate_hz: f64) -> Vec<TermResolution
         .iter()
         .zip(&planned)
         .map(|(&(term, _, whence), &value)| {
-            let p = plan_in(&model, term, TARGET_PRECISION, &mut cache).ok();
+            let p = plan_in(
+                &model,
+                term,
+                Target::Gyro(0),
+                TARGET_PRECISION,
+                TauRange::default(),
+                &mut cache,
+            )
+            .ok();
             let duration_s = p.as_ref().and_then(|p| p.duration_s);
             let unit = term.unit();
             let would = match duration_s {
@@ -184,8 +193,14 @@ mod tests {
         assert!(rrw.planned_value > 3.0, "{}", rrw.planned_value);
         let d = rrw.duration_s.unwrap();
         assert!(d > 1200.0, "{d}");
-        let want = plan(&c.validate().unwrap(), PlanTerm::Rrw, TARGET_PRECISION)
-            .unwrap()
+        let want = plan(
+            &c.validate().unwrap(),
+            PlanTerm::Rrw,
+            TARGET_PRECISION,
+            TauRange::default(),
+        )
+        .unwrap()
+        .outputs[0]
             .duration_s
             .unwrap();
         assert!(d <= want * 1.01, "bound {d} s, truth {want} s");
