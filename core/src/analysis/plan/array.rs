@@ -109,7 +109,12 @@ pub fn plan(
         .iter()
         .map(|p| p.samples.map(|s| (s, p)))
         .collect::<Option<Vec<_>>>()
-        .and_then(|v| v.into_iter().max_by_key(|(s, _)| *s).map(|(_, p)| p));
+        .and_then(|v| {
+            // The first of the longest: equal gyros name gyro 1.
+            v.into_iter()
+                .min_by_key(|(s, _)| std::cmp::Reverse(*s))
+                .map(|(_, p)| p)
+        });
     let text = answer(term, precision, model.sample_rate_hz(), longest, &outputs);
     Ok(ArrayPlan {
         term,

@@ -301,6 +301,22 @@ fn every_output_is_planned_and_the_record_meets_them_all() {
     let pairs: Vec<&str> = rho.outputs.iter().map(|o| o.output.as_str()).collect();
     assert_eq!(pairs, ["gyros 1–2", "gyros 1–3", "gyros 2–3"]);
     assert_eq!(p.table().rows.len(), 4);
+    // Equal pairs need equal lengths, and the first of them is named.
+    let mut eq = config(UNEQUAL);
+    eq.arw_deg_rt_h = crate::model::config::PerGyro::Shared(0.5);
+    eq.rrw_deg_h_rt_h = crate::model::config::PerGyro::Shared(20.0);
+    let rho = plan(
+        &eq.validate().unwrap(),
+        PlanTerm::Rho,
+        0.1,
+        TauRange::default(),
+    )
+    .unwrap();
+    assert!(
+        rho.outputs.iter().all(|o| o.samples == rho.samples),
+        "{rho:?}"
+    );
+    assert_eq!(rho.longest.as_deref(), Some("gyros 1–2"));
 }
 
 /// The combined output's RRW and gyro 3's ARW, planned and then simulated: each record of
