@@ -114,6 +114,7 @@ fn the_delta_method_error_is_the_spread_over_draws_of_the_inputs() {
             (values.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (draws as f64 - 1.0)).sqrt();
         let se = std_err(w.arw_rf_spread(k));
         let tol = 5.0 / (2.0 * draws as f64).sqrt();
+        eprintln!("{k:?}: spread over draws {sd}, delta-method se {se}");
         assert!((sd / se - 1.0).abs() < tol, "{k:?}: spread {sd} vs se {se}");
     }
 }
@@ -146,6 +147,7 @@ fn the_white_noise_theory_has_the_spread_of_its_estimates_across_seeds() {
         let sd = (got.iter().map(|g| (g[idx].0 - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
         let rms = (got.iter().map(|g| g[idx].1.powi(2)).sum::<f64>() / n).sqrt();
         let tol = 5.0 / (2.0 * (n - 1.0)).sqrt();
+        eprintln!("{k:?}: RF {m}, spread {sd}, rms se {rms}");
         assert!(
             (sd / rms - 1.0).abs() < tol,
             "{k:?}: spread {sd} vs se {rms} (RF {m})"
