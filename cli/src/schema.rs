@@ -4,7 +4,7 @@
 use gyroarray::analysis::allan::AllanCurve;
 use gyroarray::analysis::channels::{Channels, Identified, Spectrum};
 use gyroarray::analysis::correlation::Correlated;
-use gyroarray::analysis::plan::Plan;
+use gyroarray::analysis::plan::ArrayPlan;
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::fusion::theory::ArrayTheory;
 use gyroarray::fusion::theory::RfCurve;
@@ -78,7 +78,7 @@ pub(crate) fn schema(document: Document, result: Option<Reproduction>) -> Result
         Document::Psd => of::<WithGaps<Channels<Spectrum>>>(),
         Document::Correlate => of::<WithGaps<Correlated>>(),
         Document::Theory => of::<ArrayTheory>(),
-        Document::Plan => of::<Plan>(),
+        Document::Plan => of::<ArrayPlan>(),
         Document::Gain => of::<GainReport>(),
         Document::Reproduce => match result {
             Some(Reproduction::Table1) => of::<Table1>(),

@@ -100,13 +100,21 @@ test('a two-minute array with no resolvable RRW gets the mean and the white-nois
   assert.ok(rows.includes('mean of gyros') && rows.includes('optimal combination (white noise)'), rows.join(' | '));
   assert.ok(!rows.includes('virtual gyro (Kalman)'), rows.join(' | '));
   // The mean of 10 gyros has about √10 less ARW (its measured ARW RF within 3 standard errors).
-  const meanRow = await page.$$eval('table[data-result="noise-terms"] tbody tr', (trs) => {
-    const tr = trs.find((r) => r.children[0].textContent === 'mean of gyros');
+  const row = (label) => page.$$eval('table[data-result="noise-terms"] tbody tr', (trs, l) => {
+    const tr = trs.find((r) => r.children[0].textContent === l);
     return [...tr.children].map((c) => c.textContent);
-  });
+  }, label);
+  const meanRow = await row('mean of gyros');
   const [rf, se] = meanRow[8].split('±').map(Number);
   assert.ok(Math.abs(rf - Math.sqrt(10)) < 3 * se, `ARW RF ${meanRow[8]}`);
-  assert.ok(Math.abs(Number(meanRow[9]) - Math.sqrt(10)) < 5e-4, meanRow[9]);
+  // The mean's theory is √10 whatever the gyros' ARWs (their white noise taken as
+  // independent), so it has no error; the optimal combination's weights carry the ARWs'
+  // errors, and its theory shows one. Each is set against its measurement.
+  const meanTheory = meanRow[9].match(/^([\d.]+) \((agrees|differs: see the notes)\)$/);
+  assert.ok(meanTheory, meanRow[9]);
+  assert.ok(Math.abs(Number(meanTheory[1]) - Math.sqrt(10)) < 5e-4, meanRow[9]);
+  const olcTheory = (await row('optimal combination (white noise)'))[9].match(/^([\d.]+) ± ([\d.]+) \((agrees|differs: see the notes)\)$/);
+  assert.ok(olcTheory && Number(olcTheory[2]) > 0, `optimal combination's ARW RF theory ${olcTheory}`);
   assert.match(await page.textContent('#analysis-notes'), /No Kalman filter/);
   // No RRW to resolve: no heatmap of numbers that look like answers, and the table says so.
   assert.equal(await page.getAttribute('#corr-allan', 'data-drawn'), null);
@@ -124,7 +132,7 @@ test('a two-minute array with no resolvable RRW gets the mean and the white-nois
   await page.close();
 });
 
-test('an .npy file needs a rate and is then analysed', async () => {
+test('an .npy file needs a rate and is then analysed, and the next .npy asks for its own', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
   await ready(page);
   const npy = join(ROOT, 'tests/fixtures/npy/c_order_5x3.npy');
@@ -151,9 +159,24 @@ test('an .npy file needs a rate and is then analysed', async () => {
   for (let k = 0; k < n; k++) for (let c = 0; c < ch; c++) { b[c] += 0.001 * rnd(); buf.writeDoubleLE(b[c] + 0.01 * rnd(), 10 + head.length + 8 * (k * ch + c)); }
   const file = join(dir, 'walk.npy');
   writeFileSync(file, buf);
+  // A second .npy does not take the first one's 100 Hz: the rate field is emptied and the
+  // file asks for its own rate, beside the field, which is marked required.
   status = await upload(page, file);
-  assert.match(status, /Read 2 channels × 20,000 samples/);
-  assert.match(await page.textContent('table[data-result="data-summary"]'), /\.npy/);
+  assert.match(status, /^walk\.npy: sample rate: an \.npy file stores no time/);
+  assert.equal(await page.inputValue('#data-rate'), '');
+  assert.match(await page.textContent('[data-err="sample_rate"]'), /^sample rate: an \.npy file stores no time/);
+  assert.equal(await page.getAttribute('#data-rate', 'aria-invalid'), 'true');
+  assert.equal(await page.$eval('#data-rate', (el) => el.required && document.activeElement === el), true);
+  await page.fill('#data-rate', '50');
+  await clearStatus(page);
+  await page.click('#data-analyse');
+  await page.waitForFunction(() => /kept|Read \d/.test(document.querySelector('#data-status').textContent));
+  assert.match(await page.textContent('#data-status'), /Read 2 channels × 20,000 samples/);
+  const summary = await page.textContent('table[data-result="data-summary"]');
+  assert.match(summary, /\.npy/);
+  assert.match(summary, /\b50 Hz/);
+  assert.equal(await page.textContent('[data-err="sample_rate"]'), '');
+  assert.equal(await page.getAttribute('#data-rate', 'aria-invalid'), null);
   assert.deepEqual(problems, []);
   await page.close();
 });
