@@ -120,7 +120,7 @@ impl<'a> Series<'a> {
 }
 
 /// An owned [`Series`]: what a caller gives up to an estimator that may reuse its memory
-/// (e.g. [`crate::analysis::allan::oadev_owned`]).
+/// (the Allan curves of a record it gives up, [`crate::analysis::channels`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct OwnedSeries {
     pub(super) y: Vec<f64>,
