@@ -177,6 +177,13 @@ test('an .npy file needs a rate and is then analysed, and the next .npy asks for
   assert.match(summary, /\b50 Hz/);
   assert.equal(await page.textContent('[data-err="sample_rate"]'), '');
   assert.equal(await page.getAttribute('#data-rate', 'aria-invalid'), null);
+  // A rate typed before a file is taken is that file's.
+  const again = join(dir, 'walk-25hz.npy');
+  writeFileSync(again, buf);
+  await page.fill('#data-rate', '25');
+  status = await upload(page, again);
+  assert.match(status, /Read 2 channels × 20,000 samples/);
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /\b25 Hz/);
   assert.deepEqual(problems, []);
   await page.close();
 });

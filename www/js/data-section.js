@@ -12,12 +12,16 @@ let found = null;
 // The IMU topics of a bag that needed a choice, and the choice the channels were read with.
 let topics = null;
 let topicsRead = '';
+// Whether the rate field was typed in since the last analysis used it: a rate typed before a
+// file is taken is that file's; one an earlier file was analysed with is not.
+let rateTyped = false;
 
 async function analyse(form, status) {
   const err = form.querySelector('[data-err="sample_rate"]');
   err.textContent = '';
   form.querySelector('#data-rate').removeAttribute('aria-invalid');
   const rateText = form.querySelector('#data-rate').value.trim();
+  rateTyped = false;
   let rate = null;
   if (rateText !== '') {
     rate = Number(rateText);
@@ -134,8 +138,8 @@ function fieldError(form, { kind, message }) {
   }
 }
 
-// A new file's rate is its own: the field is emptied, so a file without a time column asks
-// for its rate instead of taking the previous file's.
+// A new file's rate is its own: unless typed for it, the field is emptied, so a file without
+// a time column asks for its rate instead of taking the previous file's.
 function forgetRate(form) {
   const rate = form.querySelector('#data-rate');
   rate.value = '';
@@ -209,10 +213,11 @@ export function setup() {
     topicsRead = '';
     form.querySelector('#data-channels').hidden = true;
     form.querySelector('#data-topics').hidden = true;
-    forgetRate(form);
+    if (!rateTyped) forgetRate(form);
     button.disabled = false;
     analyse(form, status);
   };
+  form.querySelector('#data-rate').addEventListener('input', () => { rateTyped = true; });
   input.addEventListener('change', () => take(input.files[0]));
   drop.addEventListener('dragover', (ev) => { ev.preventDefault(); drop.classList.add('over'); });
   drop.addEventListener('dragleave', () => drop.classList.remove('over'));
