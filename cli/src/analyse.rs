@@ -1,6 +1,7 @@
 //! `gyroarray allan | identify | psd | correlate`: the core's analyses of a record, as JSON or
 //! a readable table.
 
+use gyroarray::error_kind::ErrorKind;
 use std::path::PathBuf;
 
 use gyroarray::analysis::allan::{Estimator, NoiseBasis, TauGrid};
@@ -21,7 +22,7 @@ pub(crate) struct Input {
     /// CSV (time_s and gyro columns, any delimiter) or .npy (1-D or 2-D float64).
     data: PathBuf,
     /// Sample rate (Hz) of a file without a time column (always needed for .npy).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::SampleRate))]
     rate: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]
@@ -114,10 +115,10 @@ pub(crate) struct IdentifyArgs {
     #[command(flatten)]
     input: Input,
     /// Fit only the Allan points with τ ≥ this (s).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMin))]
     tau_min: Option<f64>,
     /// Fit only the Allan points with τ ≤ this (s).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMax))]
     tau_max: Option<f64>,
 }
 

@@ -51,3 +51,15 @@ impl<T: Catalogue + Send + Sync> TypedValueParser for Choice<T> {
         Some(Box::new(Self::values()))
     }
 }
+
+/// A clap value parser for a number read by the core's rule for the page's input of the same
+/// meaning ([`ErrorKind::read`]): `#[arg(value_parser = typed(ErrorKind::SampleRate))]`, so
+/// the flag and the field refuse the same text with the same message.
+pub(crate) fn typed(
+    kind: gyroarray::error_kind::ErrorKind,
+) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync + 'static {
+    move |text| {
+        kind.read(text)?
+            .ok_or_else(|| format!("{}: give a value, or leave the flag out", kind.name()))
+    }
+}

@@ -1,6 +1,7 @@
 //! `gyroarray export`: a noise model (identified from a log, typed in a config, or read off
 //! a datasheet) as the file a tool reads, or its whole passport.
 
+use gyroarray::error_kind::ErrorKind;
 use std::path::{Path, PathBuf};
 
 use gyroarray::format::sig;
@@ -46,10 +47,10 @@ pub(crate) struct Args {
     #[arg(long, value_parser = parse_target)]
     to: Target,
     /// The rate the filter runs at (Hz); default the log's (the config's, the datasheet's).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::Rate))]
     rate: Option<f64>,
     /// Sample rate (Hz) of a DATA file that stores no time (.npy, CSV without a time column).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::SampleRate))]
     log_rate: Option<f64>,
     /// The accelerometer channel (a name or 1-based number); default the one on the gyro's
     /// axis.
@@ -57,7 +58,7 @@ pub(crate) struct Args {
     accel_columns: Option<ColumnChoice>,
     /// Raise each estimated term to its one-sided upper confidence bound at this level
     /// (e.g. 0.95); the level is written in the file.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::Conservative))]
     conservative: Option<f64>,
     /// Print JSON (the tool's fields, or the whole passport) instead of the file.
     #[arg(long)]

@@ -1,5 +1,6 @@
 //! `gyroarray fuse`: one virtual-gyro series from an array's record.
 
+use gyroarray::error_kind::ErrorKind;
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -19,7 +20,7 @@ pub(crate) struct Args {
     #[arg(long, default_value = "kalman", value_parser = Choice::<FusionMethod>::new())]
     method: FusionMethod,
     /// Sample rate (Hz) of a file without a time column (default: the config's).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::SampleRate))]
     rate: Option<f64>,
     /// Output CSV (stdout when omitted or '-').
     #[arg(long)]

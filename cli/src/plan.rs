@@ -1,5 +1,6 @@
 //! `gyroarray plan`: how long a static log must be to estimate a term to a precision.
 
+use gyroarray::error_kind::ErrorKind;
 use std::path::PathBuf;
 
 use gyroarray::analysis::identify::TauRange;
@@ -21,14 +22,14 @@ pub(crate) struct Args {
     #[arg(long, value_parser = Choice::<PlanTerm>::new())]
     term: PlanTerm,
     /// Standard error wanted: relative for arw, bi, rrw (0.05 = 5 %), absolute for rho.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::Precision))]
     precision: f64,
     /// Fit the noise terms only to the Allan points with τ ≥ this (s), as `analyse --tau-min`
     /// will (ρ is estimated over every τ).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMin))]
     tau_min: Option<f64>,
     /// Fit only the Allan points with τ ≤ this (s), as `analyse --tau-max` will.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMax))]
     tau_max: Option<f64>,
     /// Print JSON.
     #[arg(long)]

@@ -1,5 +1,6 @@
 //! `gyroarray analyse`: the whole analysis of a record, as the page shows it for that file.
 
+use gyroarray::error_kind::ErrorKind;
 use std::path::PathBuf;
 
 use gyroarray::analysis::identify::TauRange;
@@ -24,17 +25,17 @@ pub(crate) struct Args {
     sqrt_q_omega: f64,
     /// RRW (°/h^1.5, e.g. a datasheet's) for the gyros whose RRW the record does not resolve,
     /// so the identified model is complete and the Kalman filter runs (without --config).
-    #[arg(long, conflicts_with = "config")]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::Rrw), conflicts_with = "config")]
     rrw: Option<f64>,
     /// Sample rate (Hz) of a file without a time column (default: the config's, if given).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::SampleRate))]
     rate: Option<f64>,
     /// Fit every output's noise terms only to the Allan points with τ ≥ this (s), as
     /// `identify --tau-min` does.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMin), allow_negative_numbers = true)]
     tau_min: Option<f64>,
     /// Fit only the Allan points with τ ≤ this (s), as `identify --tau-max` does.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_parser = crate::choice::typed(ErrorKind::TauMax), allow_negative_numbers = true)]
     tau_max: Option<f64>,
     /// Print the analysis as JSON instead of tables.
     #[arg(long)]

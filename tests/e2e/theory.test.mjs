@@ -99,12 +99,12 @@ test('the Monte Carlo refuses run counts outside the core\'s limits', async () =
   for (const runs of ['1', '1001']) {
     await page.fill('#mc-runs', runs);
     await page.click('#mc-form button[type="submit"]');
-    assert.equal(await page.textContent('[data-err="runs"]'), 'runs: a whole number from 2 to 1000', runs);
+    assert.equal(await page.textContent('[data-err="runs"]'), `runs: '${runs}' is not allowed; give a whole number from 2 to 1000`, runs);
   }
 });
 
 test('the record planner gives the CLI\'s length for section 1\'s model, and says why when it cannot', async () => {
-  const { execFileSync } = await import('node:child_process');
+  const { execFileSync, spawnSync } = await import('node:child_process');
   const { mkdtempSync, writeFileSync } = await import('node:fs');
   const { tmpdir } = await import('node:os');
   const { join } = await import('node:path');
@@ -141,7 +141,13 @@ test('the record planner gives the CLI\'s length for section 1\'s model, and say
   assert.equal(Number(await page.getAttribute('#plan-answer', 'data-duration-s')), ranged.duration_s);
   await page.fill('#plan-tau-min', 'x');
   await page.click('#plan-form button[type=submit]');
-  assert.match(await page.textContent('[data-err="plan_tau_min"]'), /a number of seconds/);
+  const refused = await page.textContent('#plan-form [data-err="tau_min"]');
+  assert.match(refused, /^shortest τ: 'x' is not allowed; give a number of seconds/);
+  // The CLI's flag is read by the same rule, with the same words.
+  const cli = spawnSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'plan', '--config', file,
+    '--term', 'arw', '--precision', '0.05', '--tau-min', 'x'], { cwd: ROOT, encoding: 'utf8' });
+  assert.notEqual(cli.status, 0);
+  assert.ok(cli.stderr.includes(`: ${refused}\n`), cli.stderr);
   await page.fill('#plan-tau-min', '');
   await screenshot(page.locator('#plan-form'), 'planner');
   await page.fill('#plan-precision', '2');
@@ -151,5 +157,5 @@ test('the record planner gives the CLI\'s length for section 1\'s model, and say
   assert.equal(await page.getAttribute('#plan-answer', 'data-duration-s'), null);
   await page.fill('#plan-precision', 'abc');
   await page.click('#plan-form button[type=submit]');
-  assert.match(await page.textContent('[data-err="precision"]'), /give a number between 0 and 1/);
+  assert.equal(await page.textContent('[data-err="precision"]'), "standard error: 'abc' is not allowed; give a number, e.g. 0.05 for 5 %");
 });

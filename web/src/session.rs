@@ -5,6 +5,7 @@
 
 use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::catalogue::{self, Catalogue};
+use gyroarray::error_kind::ErrorKind;
 use gyroarray::fusion::theory;
 use gyroarray::model::config::{ArrayConfig, DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S};
 use gyroarray::model::presets::Preset;
@@ -180,7 +181,6 @@ struct Range<T> {
 /// −1/(N−1) for `gyros` (`None` unless a whole number from 2 to [`MAX_GYROS`]).
 #[derive(serde::Serialize)]
 struct Limits {
-    runs: Range<usize>,
     figure4_n: Range<usize>,
     sqrt_q_omega_deg_h_rt_s: f64,
     rho_lower: Option<f64>,
@@ -199,15 +199,22 @@ pub fn format_duration(ms: f64) -> String {
     gyroarray::format::duration(ms)
 }
 
+/// The number typed into the page's input `name` (an [`ErrorKind`] name), read by the core's
+/// rule for it ([`ErrorKind::read`]): the number, null when empty and allowed, or the
+/// core's message thrown with the input's `kind`.
+#[wasm_bindgen(js_name = readInput)]
+pub fn read_input(name: &str, text: &str) -> Result<Option<f64>, JsValue> {
+    let kind = ErrorKind::from_name(name)
+        .ok_or_else(|| crate::refusal::Refusal::from(format!("no input is named '{name}'")))?;
+    kind.read(text)
+        .map_err(|m| crate::refusal::Refusal::new(Some(kind), m).into())
+}
+
 /// The limits and defaults the page's fields show, from the core: JSON of [`Limits`].
 #[wasm_bindgen]
 pub fn limits(gyros: Option<f64>) -> String {
     let n = gyros.filter(|g| g.fract() == 0.0 && (2.0..=MAX_GYROS as f64).contains(g));
     json(&Limits {
-        runs: Range {
-            min: correlation::MIN_RUNS,
-            max: correlation::MAX_RUNS,
-        },
         figure4_n: Range {
             min: *FIGURE4_N_RANGE.start(),
             max: *FIGURE4_N_RANGE.end(),

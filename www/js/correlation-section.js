@@ -1,24 +1,18 @@
 // Section 6: the Monte Carlo of both correlation estimators over many seeds.
-import { formatDuration, limits as coreLimits } from '../pkg/gyroarray_web.js';
+import { formatDuration } from '../pkg/gyroarray_web.js';
 import { currentConfig } from './sim-section.js';
 import { run } from './compute.js';
 import { table } from './render.js';
 import { computed } from './stale.js';
+import { typed } from './state.js';
 
 export function setup() {
-  const limits = JSON.parse(coreLimits()).runs;
   const form = document.getElementById('mc-form');
   const status = document.getElementById('mc-status');
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
-    const err = form.querySelector('[data-err="runs"]');
-    err.textContent = '';
-    const text = form.querySelector('#mc-runs').value.trim();
-    const runs = Number(text);
-    if (!/^\d+$/.test(text) || runs < limits.min || runs > limits.max) {
-      err.textContent = `runs: a whole number from ${limits.min} to ${limits.max}`;
-      return;
-    }
+    const runs = typed(form, 'runs', form.querySelector('#mc-runs'));
+    if (runs === undefined) return;
     const config = currentConfig();
     if (!config) {
       status.textContent = 'Run a simulation first: the Monte Carlo repeats it with other seeds.';

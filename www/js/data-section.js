@@ -5,6 +5,7 @@ import { run } from './compute.js';
 import { table } from './render.js';
 import { showAnalysis } from './sim-section.js';
 import { showResolution } from './model-section.js';
+import { typed } from './state.js';
 
 let file = null;
 // The channels of the file last read, as the core listed them; null until a file is read.
@@ -17,43 +18,16 @@ let topicsRead = '';
 let rateTyped = false;
 
 async function analyse(form, status) {
-  const err = form.querySelector('[data-err="sample_rate"]');
-  err.textContent = '';
-  form.querySelector('#data-rate').removeAttribute('aria-invalid');
-  const rateText = form.querySelector('#data-rate').value.trim();
   rateTyped = false;
-  let rate = null;
-  if (rateText !== '') {
-    rate = Number(rateText);
-    if (!(Number.isFinite(rate) && rate > 0)) {
-      err.textContent = 'sample rate: a positive number of Hz';
-      return;
-    }
-  }
+  const rate = typed(form, 'sample_rate', form.querySelector('#data-rate'));
   const qText = document.querySelector('[data-key="filter.sqrt_q_omega_deg_h_rt_s"]').value.trim();
   const sqrtQ = qText === '' ? undefined : Number(qText); // empty: the core's default
-  const rrwErr = form.querySelector('[data-err="rrw"]');
-  rrwErr.textContent = '';
-  const rrwText = form.querySelector('#data-rrw').value.trim();
-  let rrw = null;
-  if (rrwText !== '') {
-    rrw = Number(rrwText);
-    if (!(Number.isFinite(rrw) && rrw > 0)) {
-      rrwErr.textContent = 'RRW: a positive number of °/h^1.5, or empty';
-      return;
-    }
-  }
-  const tau = {};
-  for (const key of ['tau_min', 'tau_max']) {
-    const e = form.querySelector(`[data-err="${key}"]`);
-    e.textContent = '';
-    const text = form.querySelector(`#data-${key.replace('_', '-')}`).value.trim();
-    tau[key] = text === '' ? null : Number(text);
-    if (text !== '' && Number.isNaN(tau[key])) {
-      e.textContent = `${key}: a number of seconds, or empty`;
-      return;
-    }
-  }
+  const rrw = typed(form, 'rrw', form.querySelector('#data-rrw'));
+  const tau = {
+    tau_min: typed(form, 'tau_min', form.querySelector('#data-tau-min')),
+    tau_max: typed(form, 'tau_max', form.querySelector('#data-tau-max')),
+  };
+  if ([rate, rrw, tau.tau_min, tau.tau_max].includes(undefined)) return;
   let chosenTopics = '';
   if (topics) {
     chosenTopics = [...form.querySelectorAll('#data-topics input:checked')].map((c) => c.value).join(',');

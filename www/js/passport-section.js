@@ -2,7 +2,7 @@
 // table of terms, a table of each tool's fields, one download per tool, and the datasheet's
 // Allan curve over the record's. The module computes everything (passportView); this file
 // reads the forms, shows what comes back and offers the files.
-import { passportView } from '../pkg/gyroarray_web.js';
+import { passportView, readInput } from '../pkg/gyroarray_web.js';
 import { download, draw, table } from './render.js';
 
 const CHARTS = ['passport-gyro', 'passport-accel'];
@@ -32,15 +32,15 @@ function datasheetJson() {
   return d.gyro || d.accel ? JSON.stringify(d) : null;
 }
 
-/** The number typed in `id`, null when empty, or undefined (and a message) when it is not a
- * number. */
-function typedNumber(id, what, errors) {
-  const text = document.getElementById(id).value.trim();
-  if (text === '') return null;
-  const v = Number(text);
-  if (Number.isFinite(v)) return v;
-  errors.push({ field: id === 'passport-rate' ? 'rate' : 'conservative', message: `${what}: '${text}' is not a number` });
-  return undefined;
+/** The number typed in `id` as the core reads input `kind`: null when empty, or undefined
+ * (and the core's message) when it is not a number. */
+function typedNumber(id, kind, errors) {
+  try {
+    return readInput(kind, document.getElementById(id).value) ?? null;
+  } catch (e) {
+    errors.push({ field: kind, message: e.message });
+    return undefined;
+  }
 }
 
 function showErrors(errors) {
@@ -100,8 +100,8 @@ function showCharts(charts) {
 function refresh() {
   if (!source) return;
   const errors = [];
-  const rate = typedNumber('passport-rate', 'filter rate', errors);
-  const level = typedNumber('passport-conservative', 'conservative level', errors);
+  const rate = typedNumber('passport-rate', 'rate', errors);
+  const level = typedNumber('passport-conservative', 'conservative', errors);
   const options = {
     show: document.getElementById('passport-show').value,
     datasheet,

@@ -3,36 +3,21 @@
 // The terms and the words are the core's.
 import { planRecord, planTerms } from '../pkg/gyroarray_web.js';
 import { table } from './render.js';
+import { typed } from './state.js';
 import { validatedConfig } from './sim-section.js';
 
 function answer(form) {
   const out = document.getElementById('plan-answer');
   const notes = document.getElementById('plan-notes');
-  const err = form.querySelector('[data-err="precision"]');
-  err.textContent = '';
   notes.replaceChildren();
   out.classList.remove('error');
   delete out.dataset.durationS;
-  const text = form.querySelector('#plan-precision').value.trim();
-  const precision = Number(text);
-  if (text === '' || !Number.isFinite(precision)) {
-    err.textContent = 'standard error: give a number between 0 and 1, e.g. 0.05 for 5 %';
+  const precision = typed(form, 'precision', form.querySelector('#plan-precision'));
+  // The τ range the noise terms are to be fitted over; empty ends are open.
+  const tau = ['tau_min', 'tau_max'].map((k) => typed(form, k, form.querySelector(`#plan-${k.replace('_', '-')}`)));
+  if ([precision, ...tau].includes(undefined)) {
     out.textContent = '';
     return;
-  }
-  // The τ range the noise terms are to be fitted over; empty ends are open.
-  const tau = [];
-  for (const key of ['tau_min', 'tau_max']) {
-    const e = form.querySelector(`[data-err="plan_${key}"]`);
-    e.textContent = '';
-    const t = form.querySelector(`#plan-${key.replace('_', '-')}`).value.trim();
-    const v = t === '' ? undefined : Number(t);
-    if (t !== '' && Number.isNaN(v)) {
-      e.textContent = `${key}: a number of seconds, or empty`;
-      out.textContent = '';
-      return;
-    }
-    tau.push(v);
   }
   const config = validatedConfig();
   if (config === null) {

@@ -1,6 +1,7 @@
 // The run's config <-> the form. The core validates; this module only carries what the
 // user typed into JSON, unchanged, so every message comes from one place and names its key.
 
+import { readInput } from '../pkg/gyroarray_web.js';
 import { isPageParam } from './url-state.js';
 
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
@@ -135,4 +136,20 @@ export function strayParamsConfig(form, params) {
   const cfg = readConfig(form);
   for (const k of stray) setPath(cfg, k, scalar(params.get(k)));
   return cfg;
+}
+
+/** The number typed into `input`, read by the core's rule for the input named `kind`: null
+ * when empty and allowed; undefined when refused, after the core's message is written into
+ * the form's `[data-err=kind]` and the input is marked invalid. */
+export function typed(form, kind, input) {
+  const slot = form.querySelector(`[data-err="${kind}"]`);
+  slot.textContent = '';
+  input.removeAttribute('aria-invalid');
+  try {
+    return readInput(kind, input.value) ?? null;
+  } catch (e) {
+    slot.textContent = e.message;
+    input.setAttribute('aria-invalid', 'true');
+    return undefined;
+  }
 }

@@ -4,6 +4,7 @@
 import { equivalentRho, figure4, reproduce } from '../pkg/gyroarray_web.js';
 import { draw, table } from './render.js';
 import { onRun } from './sim-section.js';
+import { typed } from './state.js';
 
 function numbers(text) {
   return text.split(/[\s,;]+/).filter(Boolean).map(Number);
@@ -30,10 +31,8 @@ function drawFigure4(form) {
 function answerEquivalent(form) {
   const answer = document.getElementById('theory-answer');
   delete answer.dataset.rho;
-  const mText = form.querySelector('#t-m').value.trim();
-  const m = Number(mText);
-  if (mText === '' || !Number.isFinite(m)) {
-    fieldError(form, 'm', 'give a number of gyros');
+  const m = typed(form, 'm', form.querySelector('#t-m'));
+  if (m === undefined) {
     answer.textContent = '';
     return;
   }
