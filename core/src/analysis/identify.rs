@@ -61,6 +61,9 @@ pub struct Identification {
     /// When no model fits: the smallest τ from which the five-term model does (the fit's
     /// range cut from below), if any.
     pub suggested_tau_min_s: Option<f64>,
+    /// When no range was asked for and no model fits the whole curve: those models, tried
+    /// first; the fit is then over the range the rule of [`identify_in`] chose.
+    pub(crate) whole_curve: Vec<FitSummary>,
 }
 
 impl Identification {
@@ -87,6 +90,16 @@ impl Identification {
             .map(quality)
             .collect::<Vec<_>>()
             .join("; ");
+        if let (Some(t), false) = (self.tau_range.min_s, self.whole_curve.is_empty()) {
+            let whole: Vec<_> = self.whole_curve.iter().map(quality).collect();
+            text = format!(
+                "over the whole curve {}, so the fit starts at τ = {} s, the shortest τ from \
+                 which the five-term model fits (what lies below is most often the sensor's \
+                 own output filter): {text}",
+                whole.join(" and "),
+                crate::format::sig(t, 3),
+            );
+        }
         if self.models_tried.len() == 1 && !self.models_tried[0].adequate {
             text.push_str("; no Gauss–Markov term improves it");
         }
@@ -343,15 +356,31 @@ pub(crate) fn identify_in(
     let keep = range.inside(curve)?;
     let (sub, sub_plan) = (pick(curve, &keep), plan.subset(&keep));
     let fits = fit::fit_models(&sub, &sub_plan)?;
+    let models_tried: Vec<FitSummary> = std::iter::once(fits.five_term.summary)
+        .chain(fits.gauss_markov.as_ref().map(|g| g.summary))
+        .collect();
     let suggested_tau_min_s = if fits.chosen().summary.adequate {
         None
     } else {
         suggest_tau_min(&sub, &sub_plan)
     };
+    // The rule for a range nobody chose: when no model fits the whole curve, the fit starts
+    // at the shortest τ from which the five-term model fits, if that keeps two thirds of the
+    // curve's points (a filter shows at short τ; a cut that drops more hides what it drops).
+    let kept = |t: f64| 3 * sub.tau_s.iter().filter(|&&u| u >= t).count() >= 2 * sub.tau_s.len();
+    if let (true, Some(t)) = (
+        range == TauRange::default(),
+        suggested_tau_min_s.filter(|&t| kept(t)),
+    ) {
+        let cut = TauRange {
+            min_s: Some(t),
+            max_s: None,
+        };
+        let mut id = identify_in(curve, plan, cut)?;
+        id.whole_curve = models_tried;
+        return Ok(id);
+    }
     let chosen = fits.chosen().clone();
-    let models_tried = std::iter::once(fits.five_term.summary)
-        .chain(fits.gauss_markov.as_ref().map(|g| g.summary))
-        .collect();
     Ok(Identification {
         readout,
         fit: chosen.terms,
@@ -360,5 +389,6 @@ pub(crate) fn identify_in(
         models_tried,
         tau_range: range,
         suggested_tau_min_s,
+        whole_curve: Vec::new(),
     })
 }

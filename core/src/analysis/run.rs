@@ -312,12 +312,20 @@ pub fn analyse_in(
         .as_ref()
         .and_then(|c| c.kalman.as_ref())
         .map(|k| ("virtual gyro", &k.analysis.output));
+    // A fit that had to start above the shortest τ: what the record says of a filter.
+    for (c, (_, y)) in channels.iter().zip(record.series()) {
+        let moving = not_static.iter().any(|n| n.channel == c.name);
+        if !(moving || c.output.summary.noise.whole_curve.is_empty()) {
+            notes.extend(checks::output_filter(&c.name, y));
+        }
+    }
     for (name, o) in channels
         .iter()
         .map(|c| (c.name.as_str(), &c.output))
         .chain(kalman)
     {
-        if !o.summary.noise.fit_summary.adequate {
+        let noise = &o.summary.noise;
+        if !noise.fit_summary.adequate || !noise.whole_curve.is_empty() {
             notes.push(format!("{name}: {}", o.summary.fit_statement()));
         }
     }

@@ -270,3 +270,46 @@ pub(super) fn versus_mean(
 
 #[cfg(test)]
 mod tests;
+
+/// Samples per block whose own mean [`output_filter`] removes, so that a drift slower than
+/// a block does not pass for a filter.
+const FILTER_BLOCK: usize = 1024;
+
+/// Why the fit of channel `name` (series `y`) had to start above the shortest τ, in words:
+/// the rate's lag-1 autocorrelation ρ₁ (pairs within blocks of [`FILTER_BLOCK`] samples of a
+/// stretch, each block's mean removed), where white noise gives 0 ± 1/√n, with the
+/// correlation time −τ₀/ln ρ₁ of the first-order low-pass that would give it. `None` unless
+/// ρ₁ stands [`DISAGREE_Z`] standard errors and 0.05 above zero, and the same ρ₁ with the
+/// whole record's mean removed agrees within 10 % (else the drift, not a filter, makes
+/// neighbours alike, and the record cannot tell).
+pub(super) fn output_filter(name: &str, y: Series<'_>) -> Option<String> {
+    let x = y.samples();
+    // (Σ d_k d_{k−1}, Σ d_k², pairs) over blocks of `len` samples, each less its own mean.
+    let lag1 = |len: usize| {
+        let (mut c, mut v, mut n) = (0.0, 0.0, 0usize);
+        for s in y.stretches() {
+            for b in x[s].chunks(len).filter(|b| b.len() > 1) {
+                let m = b.iter().sum::<f64>() / b.len() as f64;
+                v += b.iter().map(|u| (u - m) * (u - m)).sum::<f64>();
+                c += b.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum::<f64>();
+                n += b.len() - 1;
+            }
+        }
+        (c / v, n)
+    };
+    let ((rho, pairs), (whole, _)) = (lag1(FILTER_BLOCK), lag1(x.len()));
+    let se = 1.0 / (pairs as f64).sqrt();
+    let filtered = rho > 0.05 && rho > DISAGREE_Z * se && rho < 1.0;
+    if !(filtered && (whole - rho).abs() <= 0.1 * rho) {
+        return None;
+    }
+    let tau_c_ms = -1e3 * y.period_s() / libm::log(rho);
+    Some(format!(
+        "{name}: output filtered, correlation time ≈ {} ms: neighbouring samples correlate \
+         (lag-1 autocorrelation {} ± {}, where white noise gives 0), as after a first-order \
+         low-pass with that time; the Allan curve's shortest τ show the filter, not the noise",
+        crate::format::sig(tau_c_ms, 2),
+        crate::format::sig(rho, 3),
+        crate::format::sig(se, 1),
+    ))
+}

@@ -131,3 +131,93 @@ fn the_noise_density_carries_its_welch_standard_error() {
         assert!(nd.std_err > 0.0 && nd.std_err < 0.1 * nd.value, "{nd:?}");
     }
 }
+
+/// White noise of σ = 1 °/s at 100 Hz for 30 min averaged over `taps` samples (a moving
+/// average, as the ADIS16405's Bartlett filter; none at 1), plus a random walk of `walk` °/s
+/// per √s, seed `seed`. Its lag-1 autocorrelation is (taps − 1)/taps.
+fn low_passed(taps: usize, walk: f64, seed: u64) -> Record {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+    let (rate, n) = (100.0, 180_000);
+    let mut rng = crate::sim::rng::SimRng::seed_from_u64(seed);
+    let e: Vec<f64> = (0..n + taps)
+        .map(|_| StandardNormal.sample(&mut rng))
+        .collect();
+    let mut w = 0.0;
+    let y = e
+        .windows(taps)
+        .take(n)
+        .map(|x| {
+            let s: f64 = StandardNormal.sample(&mut rng);
+            w += walk * s / libm::sqrt(rate);
+            x.iter().sum::<f64>() / taps as f64 + w
+        })
+        .collect();
+    Record::new(rate, vec!["lp".into()], vec![y]).unwrap()
+}
+
+#[test]
+fn a_filtered_output_gets_a_fit_range_by_the_rule_and_its_filter_named() {
+    let choice = ModelChoice::Identify {
+        sqrt_q_omega_deg_h_rt_s: 11_500.0,
+        typed_rrw_deg_h_rt_h: None,
+    };
+    // Four taps: ρ₁ = 3/4, a first-order filter's with −τ₀/ln ρ₁ ≈ 34.8 ms.
+    let run = analyse(&low_passed(4, 0.0, 7), choice).unwrap();
+    let noise = &run.channels[0].output.summary.noise;
+    assert!(noise.fit_summary.adequate, "{}", noise.verdict());
+    let t = noise
+        .tau_range
+        .min_s
+        .unwrap_or_else(|| panic!("no cut: {}", noise.verdict()));
+    assert!(t > 0.01 && t < 5.0, "{t}");
+    assert_eq!(noise.tau_range.max_s, None);
+    assert!(
+        noise
+            .verdict()
+            .starts_with("over the whole curve the five-term model does not fit"),
+        "{}",
+        noise.verdict()
+    );
+    // What the rule chose is what the same range asked for gives.
+    let asked = analyse_in(&low_passed(4, 0.0, 7), choice, noise.tau_range).unwrap();
+    assert_eq!(asked.channels[0].output.summary.noise.fit, noise.fit);
+    let named: Vec<_> = run
+        .notes
+        .iter()
+        .filter(|n| n.starts_with("lp: output filtered, correlation time ≈ "))
+        .collect();
+    assert_eq!(named.len(), 1, "{:?}", run.notes);
+    let ms: f64 = named[0]["lp: output filtered, correlation time ≈ ".len()..]
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let expected = -10.0 / libm::log(0.75);
+    assert!(
+        (ms - expected).abs() < 0.05 * expected,
+        "{ms} ms, expected {expected}"
+    );
+
+    // White noise: no cut, no filter.
+    let plain = analyse(&low_passed(1, 0.0, 8), choice).unwrap();
+    let noise = &plain.channels[0].output.summary.noise;
+    assert_eq!(noise.tau_range, TauRange::default(), "{}", noise.verdict());
+    assert!(
+        !plain.notes.iter().any(|n| n.contains("output filtered")),
+        "{:?}",
+        plain.notes
+    );
+
+    // The same filter under a drift that makes neighbours alike by itself, slower than a
+    // block or faster: no filter claimed from a statistic the drift dominates.
+    for walk in [0.05, 2.0] {
+        let drifting = analyse(&low_passed(4, walk, 9), choice).unwrap();
+        assert!(
+            !drifting.notes.iter().any(|n| n.contains("output filtered")),
+            "{walk}: {:?}",
+            drifting.notes
+        );
+    }
+}
