@@ -5,11 +5,11 @@ use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
-use gyroarray::io::binlog::TopicChoice;
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::csv::ByteSource;
-use gyroarray::io::input::{self, LoadFromError, LoadOptions, LogSource};
+use gyroarray::io::input::{self, LoadFromError, LoadOptions};
 use gyroarray::io::log::{Sensor, Unit};
+use gyroarray::io::options::TopicChoice;
 use gyroarray::io::report::ReadReport;
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
@@ -154,8 +154,6 @@ impl ByteSource for FileBytes<'_> {
         self.0.metadata().ok().map(|m| m.len())
     }
 }
-
-impl LogSource for FileBytes<'_> {}
 
 #[cfg(test)]
 mod tests {

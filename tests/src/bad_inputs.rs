@@ -4,13 +4,13 @@
 //! reader, `gyroarray::io::binlog::read`, each with its exact message ([`binary_logs`]).
 //! Together with `bad_configs` this is the bad-input corpus.
 
-use gyroarray::io::assemble::StampOrder;
-use gyroarray::io::binlog::{self, BinOptions, TopicChoice};
+use gyroarray::io::binlog;
 use gyroarray::io::choose::ChooseError;
-use gyroarray::io::csv::{CsvError, NonFinite};
+use gyroarray::io::csv::CsvError;
 use gyroarray::io::input::{load, LoadError, LoadOptions};
 use gyroarray::io::log::{Quantity, Unit, UnitSource};
 use gyroarray::io::npy::NpyError;
+use gyroarray::io::options::{NonFinite, StampOrder, TopicChoice};
 use gyroarray::record::Gap;
 
 fn opts(rate: Option<f64>) -> LoadOptions {
@@ -480,9 +480,9 @@ fn binary_cases() -> Vec<(&'static str, Vec<u8>, TopicChoice, String)> {
 /// Every refused binary log gives its message, read whole and from a reader.
 pub fn binary_logs() -> Result<(), String> {
     for (what, bytes, topics, message) in binary_cases() {
-        let opts = BinOptions {
+        let opts = LoadOptions {
             topics,
-            max_values: usize::MAX,
+            ..LoadOptions::new(None, usize::MAX)
         };
         match binlog::read(&bytes, &opts) {
             Ok(_) => return Err(format!("{what}: accepted")),
@@ -495,9 +495,9 @@ pub fn binary_logs() -> Result<(), String> {
         }
     }
     // The value limit: 120 messages of 6 values each are over 600.
-    let opts = BinOptions {
+    let opts = LoadOptions {
         topics: TopicChoice::Default,
-        max_values: 600,
+        ..LoadOptions::new(None, 600)
     };
     let e = binlog::read(log_fixture!("mcap_ros2_lz4.mcap"), &opts).map(|_| ());
     let want = "MCAP: more than 600 values (gyro and accelerometer samples of the topics read); \

@@ -11,8 +11,9 @@
 
 use std::io::{self, Read};
 
-use gyroarray::io::binlog::{self, BinOptions, ReadFromError, TopicChoice};
+use gyroarray::io::binlog::{self, ReadFromError};
 use gyroarray::io::log::{Format, Log};
+use gyroarray::io::options::{LoadOptions, TopicChoice};
 
 use super::{check_message, pick, LIMITS};
 
@@ -45,9 +46,9 @@ fn check_binlog(format: Format, data: &[u8]) {
     let [c, l, p, file @ ..] = data else {
         return;
     };
-    let opts = BinOptions {
+    let opts = LoadOptions {
         topics: topic_choice(*c),
-        max_values: pick(&LIMITS, *l),
+        ..LoadOptions::new(None, pick(&LIMITS, *l))
     };
     let no_io = |r: Result<Log, ReadFromError>| match r {
         Ok(log) => Ok(log),

@@ -27,10 +27,9 @@
 //! easy to write by hand and its meaning is plain.
 
 use gyroarray::analysis::allan::TauGrid;
-use gyroarray::io::assemble::StampOrder;
 use gyroarray::io::choose::ColumnChoice;
-use gyroarray::io::csv::{NonFinite, ReadOptions, TimeColumn};
 use gyroarray::io::log::Unit;
+use gyroarray::io::options::{LoadOptions, NonFinite, StampOrder, TimeColumn};
 use gyroarray::model::config::{ArrayConfig, Correlation, FilterConfig, InputProfile, PerGyro};
 use gyroarray::model::{rho_range, MAX_GYROS, MAX_RECORD_VALUES, PAGE_MAX_RECORD_VALUES};
 use gyroarray::record::Record;
@@ -220,11 +219,11 @@ impl gyroarray::io::csv::ByteSource for Trickle<'_> {
 }
 
 /// The options and text of a `fuzz_csv` input (`None` when shorter than the options).
-pub(crate) fn decode_csv(data: &[u8]) -> Option<(ReadOptions, String)> {
+pub(crate) fn decode_csv(data: &[u8]) -> Option<(LoadOptions, String)> {
     let [t, r, l, u, rest @ ..] = data else {
         return None;
     };
-    let opts = ReadOptions {
+    let opts = LoadOptions {
         sample_rate_hz: pick(&RATES_HZ, *r),
         time_column: pick(&TIME_COLUMNS, *t),
         max_values: pick(&LIMITS, *l),
@@ -234,7 +233,7 @@ pub(crate) fn decode_csv(data: &[u8]) -> Option<(ReadOptions, String)> {
         columns: pick(&COLUMNS, *u / 4)
             .parse::<ColumnChoice>()
             .expect("a column list"),
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     };
     Some((opts, String::from_utf8_lossy(rest).into_owned()))
 }

@@ -7,8 +7,9 @@
 
 use std::io::{self, Read};
 
-use gyroarray::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
+use gyroarray::io::binlog::{self, BinLogError};
 use gyroarray::io::log::{Format, Log, LogGroup, Quantity, Unit, UnitSource};
+use gyroarray::io::options::{LoadOptions, TopicChoice};
 use serde_json::Value;
 
 macro_rules! fixture {
@@ -51,10 +52,10 @@ const ULOGS: [Fixture; 2] = [
 ];
 const ULOG_NO_GYRO: Fixture = fixture!("pyulog_no_gyro.ulg");
 
-fn opts(topics: TopicChoice) -> BinOptions {
-    BinOptions {
+fn opts(topics: TopicChoice) -> LoadOptions {
+    LoadOptions {
         topics,
-        max_values: usize::MAX,
+        ..LoadOptions::new(None, usize::MAX)
     }
 }
 

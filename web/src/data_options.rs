@@ -1,8 +1,8 @@
 //! The page's options for reading a log file (JSON [`DataOptions`]) as the core's
 //! [`LoadOptions`]; native too, so the CLI's tests read each file as the page does.
 
-use gyroarray::io::binlog::TopicChoice;
 use gyroarray::io::input::LoadOptions;
+use gyroarray::io::options::TopicChoice;
 use gyroarray::model::PAGE_MAX_RECORD_VALUES;
 
 /// How the page reads a file: `analyseData`'s options, as JSON.

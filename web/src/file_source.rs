@@ -6,7 +6,6 @@ use std::cell::Cell;
 use std::io::{self, Read};
 
 use gyroarray::io::csv::ByteSource;
-use gyroarray::io::input::LogSource;
 use js_sys::{Function, Uint8Array};
 use wasm_bindgen::JsValue;
 
@@ -124,9 +123,7 @@ impl ByteSource for &JsFile {
     fn size_hint(&self) -> Option<u64> {
         Some(self.size as u64)
     }
-}
 
-impl LogSource for &JsFile {
     fn head(&mut self, n: usize) -> io::Result<Vec<u8>> {
         JsFile::head(self, n)
     }

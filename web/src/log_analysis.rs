@@ -4,7 +4,8 @@
 
 use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::io::choose::{self, ColumnChoice, ColumnRef};
-use gyroarray::io::input::{self, LoadFromError, LoadOptions, Loaded, LogSource};
+use gyroarray::io::csv::ByteSource;
+use gyroarray::io::input::{self, LoadFromError, LoadOptions, Loaded};
 use gyroarray::io::log::{Quantity, Sensor};
 use gyroarray::model::config::sqrt_q_omega_or_default;
 use gyroarray::record::Record;
@@ -16,7 +17,7 @@ use crate::views;
 /// The page's analysis of the file in `source` (`analyseData`, `analyseFile`) with `options`
 /// as JSON [`DataOptions`]; `on_read` is called once the record is read. An error is the
 /// core's message, with the input at fault if there is one.
-pub fn analyse_source<S: LogSource>(
+pub fn analyse_source<S: ByteSource>(
     source: &mut S,
     options: &str,
     on_read: impl FnOnce(),

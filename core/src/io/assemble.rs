@@ -10,7 +10,7 @@
 //! 4. The sample rate is the mean over the record, (samples − 1 + missing) / (last − first
 //!    stamp), or the rate given (which must agree with the stamps within 1 %), or, without
 //!    stamps, the rate given.
-//! 5. Each channel is converted from its unit (or the user's, [`AssembleOptions::units`]) to
+//! 5. Each channel is converted from its unit (or the user's, [`LoadOptions::units`]) to
 //!    the internal unit of its quantity (°/s; m/s² for accelerometers); a `true_rate` channel of the same group becomes the record's true rate.
 //! 6. Sanity notes ([`super::sanity`]) name channels that look like time, are constant, or
 //!    hold implausible rates, with what to do.
@@ -19,6 +19,7 @@ use thiserror::Error;
 
 use super::choose::ChannelRef;
 use super::log::{Log, LogChannel, Quantity, Unit, UnitSource};
+use super::options::{LoadOptions, StampOrder};
 use super::report::{ChannelFound, GapFound, ReadReport, RowsDropped};
 use super::sanity;
 use super::timing::{regularize, Timing, TimingError};
@@ -27,27 +28,6 @@ use crate::record::{Record, RecordError};
 
 /// Largest relative difference between a given sample rate and the stamps' rate.
 pub(crate) const RATE_TOLERANCE: f64 = 0.01;
-
-/// What to do with samples whose stamp does not come after the one before.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum StampOrder {
-    /// Refuse the log at the first such sample (the default).
-    #[default]
-    Refuse,
-    /// Leave such samples out and list them (only on the user's request).
-    DropRows,
-}
-
-/// How to build the record.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct AssembleOptions {
-    /// The sample rate: needed without stamps; with stamps it must agree with them.
-    pub(crate) sample_rate_hz: Option<f64>,
-    /// The unit of every chosen channel, overriding what the file says.
-    pub(crate) units: Option<Unit>,
-    /// Samples whose stamps do not increase.
-    pub(crate) stamp_order: StampOrder,
-}
 
 /// Why the chosen channels do not make a record.
 #[derive(Clone, Debug, PartialEq, Error)]
@@ -138,7 +118,7 @@ struct Part {
 pub(crate) fn assemble(
     mut log: Log,
     chosen: &[ChannelRef],
-    opts: &AssembleOptions,
+    opts: &LoadOptions,
     details: Option<String>,
     locate: Locate<'_>,
 ) -> Result<Assembled, AssembleError> {

@@ -1,82 +1,26 @@
 //! A record from a file: a ROS 2 bag in MCAP, a ROS 1 bag or a PX4 ULog when it starts with
 //! their magic bytes ([`binlog::detect`]), NumPy `.npy` when it starts with the `.npy` magic
 //! number, CSV text (UTF-8, EuRoC among it) otherwise. [`read`] is the one entry the CLI and
-//! the page use: it takes the file as a [`LogSource`] (read a piece at a time, never whole),
+//! the page use: it takes the file as a [`ByteSource`] (read a piece at a time, never whole),
 //! tells its format once, gives a file that stores no time the fallback rate, and returns the
 //! record with a [`ReadReport`] of what was read, or a typed error. Every format ends in the
 //! shared step ([`crate::io::assemble`]): the channels chosen, units converted, stamps on a
 //! grid.
 
-use std::io::{self, Read};
+use std::io;
 
 use crate::error_kind::ErrorKind;
-use crate::io::assemble::{self, AssembleError, AssembleOptions, StampOrder};
-use crate::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
-use crate::io::choose::{self, ChooseError, ColumnChoice};
-use crate::io::csv::{self, ByteSource, CsvError, NonFinite, ReadOptions, TimeColumn};
+use crate::io::assemble::{self, AssembleError};
+use crate::io::binlog::{self, BinLogError};
+use crate::io::choose::{self, ChooseError};
+use crate::io::csv::{self, ByteSource, CsvError};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError, ReadFromError};
 use crate::io::report::{ChannelFound, ReadReport};
 use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
 use crate::record::Record;
 
-/// How to read the file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoadOptions {
-    /// Sample rate for files without time stamps (`.npy`, CSV without a time column).
-    pub sample_rate_hz: Option<f64>,
-    /// The rate for such a file when `sample_rate_hz` is not given (e.g. a config's).
-    pub fallback_rate_hz: Option<f64>,
-    /// What to do with CSV rows holding NaN or infinity.
-    pub non_finite: NonFinite,
-    /// Largest channels × samples accepted.
-    pub max_values: usize,
-    /// The channels to analyse.
-    pub columns: ColumnChoice,
-    /// The unit of the chosen channels, overriding the file.
-    pub units: Option<Unit>,
-    /// Samples whose time does not increase.
-    pub stamp_order: StampOrder,
-    /// ROS bags and MCAP: the IMU topics to read; ULog: the groups (see [`TopicChoice`]).
-    pub topics: TopicChoice,
-    /// The sensor the chosen channels are: gyros (°/s, the default) or accelerometers
-    /// (m/s²), chosen by [`choose::resolve_for`].
-    pub sensor: Sensor,
-    /// CSV and binary logs, with gyros: keep the accelerometer channel paired with the first
-    /// gyro from the same pass ([`Loaded::accelerometers`]; `.npy` leaves it `None`).
-    pub with_accelerometers: bool,
-}
-
-impl LoadOptions {
-    /// Defaults for everything but the rate and the limit.
-    pub fn new(sample_rate_hz: Option<f64>, max_values: usize) -> LoadOptions {
-        LoadOptions {
-            sample_rate_hz,
-            fallback_rate_hz: None,
-            non_finite: NonFinite::Reject,
-            max_values,
-            columns: ColumnChoice::Default,
-            units: None,
-            stamp_order: StampOrder::Refuse,
-            topics: TopicChoice::Default,
-            sensor: Sensor::Gyro,
-            with_accelerometers: false,
-        }
-    }
-
-    /// With `drop`, rows holding NaN or infinity and samples whose time does not increase
-    /// left out (and listed); without, refused.
-    pub fn dropping_rows(self, drop: bool) -> LoadOptions {
-        if !drop {
-            return self;
-        }
-        LoadOptions {
-            non_finite: NonFinite::DropRows,
-            stamp_order: StampOrder::DropRows,
-            ..self
-        }
-    }
-}
+pub use crate::io::options::LoadOptions;
 
 /// The record and how it was read.
 #[derive(Clone, Debug, PartialEq)]
@@ -197,22 +141,6 @@ pub enum LoadFromError {
     Io(io::Error),
 }
 
-/// A file [`read`] reads: its bytes from the start as often as asked ([`ByteSource`]), and
-/// its first bytes, to tell the format by.
-pub trait LogSource: ByteSource {
-    /// The first `n` bytes (fewer if the file is shorter).
-    ///
-    /// # Errors
-    /// The source's own.
-    fn head(&mut self, n: usize) -> io::Result<Vec<u8>> {
-        let mut head = Vec::with_capacity(n);
-        self.open()?.take(n as u64).read_to_end(&mut head)?;
-        Ok(head)
-    }
-}
-
-impl LogSource for &[u8] {}
-
 /// What a file is, by its first [`HEAD_LEN`] bytes.
 #[derive(Clone, Copy)]
 enum Kind {
@@ -244,7 +172,7 @@ fn sniff(head: &[u8]) -> Kind {
 /// # Errors
 /// The file's refusal ([`LoadError`]; [`LoadError::wants_rate`] where a rate would mend
 /// it), or the source's.
-pub fn read<S: LogSource>(source: &mut S, opts: &LoadOptions) -> Result<Loaded, LoadFromError> {
+pub fn read<S: ByteSource>(source: &mut S, opts: &LoadOptions) -> Result<Loaded, LoadFromError> {
     let kind = sniff(&source.head(HEAD_LEN).map_err(LoadFromError::Io)?);
     match (read_as(kind, source, opts), opts.fallback_rate_hz) {
         (Err(LoadFromError::Load(e)), Some(rate)) if e.wants_rate() => {
@@ -266,7 +194,7 @@ pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
     })
 }
 
-fn read_as<S: LogSource>(
+fn read_as<S: ByteSource>(
     kind: Kind,
     source: &mut S,
     opts: &LoadOptions,
@@ -275,7 +203,7 @@ fn read_as<S: LogSource>(
     match kind {
         Kind::Binary => {
             let reader = source.open().map_err(LoadFromError::Io)?;
-            let log = binlog::read_from(reader, &binary_options(opts)).map_err(|e| match e {
+            let log = binlog::read_from(reader, opts).map_err(|e| match e {
                 binlog::ReadFromError::Log(e) => load(LoadError::Binary(e)),
                 binlog::ReadFromError::Io(e) => LoadFromError::Io(e),
             })?;
@@ -291,7 +219,7 @@ fn read_as<S: LogSource>(
                 })?;
             log_loaded(npy_log(record), opts).map_err(load)
         }
-        Kind::Csv => csv::read_source(source, &csv_options(opts))
+        Kind::Csv => csv::read_source(source, opts)
             .map(csv_loaded)
             .map_err(csv_error),
     }
@@ -307,7 +235,7 @@ pub fn csv_channels_from<S: ByteSource>(
     source: &mut S,
     opts: &LoadOptions,
 ) -> Result<Vec<ChannelFound>, LoadFromError> {
-    csv::channels_in(source, &csv_options(opts)).map_err(csv_error)
+    csv::channels_in(source, opts).map_err(csv_error)
 }
 
 fn csv_error(e: csv::ReadError) -> LoadFromError {
@@ -317,13 +245,6 @@ fn csv_error(e: csv::ReadError) -> LoadFromError {
             LoadFromError::Load(LoadError::NotText { offset })
         }
         csv::ReadError::Source(csv::SourceError::Io(e)) => LoadFromError::Io(e),
-    }
-}
-
-fn binary_options(opts: &LoadOptions) -> BinOptions {
-    BinOptions {
-        topics: opts.topics.clone(),
-        max_values: opts.max_values,
     }
 }
 
@@ -340,18 +261,8 @@ fn log_loaded(log: Log, opts: &LoadOptions) -> Result<Loaded, LoadError> {
     let accelerometers = (opts.with_accelerometers && opts.sensor == Sensor::Gyro)
         .then(|| paired_accel_record(&log, chosen[0], opts))
         .flatten();
-    let mut a = assemble::assemble(
-        log,
-        &chosen,
-        &AssembleOptions {
-            sample_rate_hz: opts.sample_rate_hz,
-            units: opts.units,
-            stamp_order: opts.stamp_order,
-        },
-        None,
-        &|_, k| k + 1,
-    )
-    .map_err(LoadError::Assemble)?;
+    let mut a =
+        assemble::assemble(log, &chosen, opts, None, &|_, k| k + 1).map_err(LoadError::Assemble)?;
     a.report.notes.extend(left_out);
     Ok(Loaded {
         record: a.record,
@@ -381,10 +292,9 @@ fn paired_accel_record(log: &Log, gyro: choose::ChannelRef, opts: &LoadOptions) 
         group: 0,
         channel: 0,
     }];
-    let options = AssembleOptions {
-        sample_rate_hz: opts.sample_rate_hz,
+    let options = LoadOptions {
         units: None,
-        stamp_order: opts.stamp_order,
+        ..opts.clone()
     };
     assemble::assemble(one, &only, &options, None, &|_, k| k + 1)
         .ok()
@@ -412,20 +322,6 @@ fn npy_log(record: Record) -> Log {
             stamps_from: None,
             channels,
         }],
-    }
-}
-
-fn csv_options(opts: &LoadOptions) -> ReadOptions {
-    ReadOptions {
-        sample_rate_hz: opts.sample_rate_hz,
-        time_column: TimeColumn::Auto,
-        max_values: opts.max_values,
-        non_finite: opts.non_finite,
-        columns: opts.columns.clone(),
-        units: opts.units,
-        stamp_order: opts.stamp_order,
-        sensor: opts.sensor,
-        with_accelerometers: opts.with_accelerometers,
     }
 }
 

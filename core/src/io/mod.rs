@@ -16,6 +16,7 @@ pub mod header;
 pub mod input;
 pub mod log;
 pub mod npy;
+pub mod options;
 pub mod report;
 pub mod sanity;
 pub mod timing;

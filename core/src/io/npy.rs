@@ -318,16 +318,11 @@ struct Fill {
 }
 
 impl Fill {
-    /// Room for every sample when `present` (the data is known to be all there); else
-    /// room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
+    /// Room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
     /// header calling for more data than the file holds allocates no more than that or
     /// twice what is there (not what the header claims, which could be terabytes).
-    fn new(l: &Layout, present: bool) -> Fill {
-        let room = if present {
-            channel_capacity(l.rows)
-        } else {
-            l.rows.min(FIRST_ROOM)
-        };
+    fn new(l: &Layout) -> Fill {
+        let room = l.rows.min(FIRST_ROOM);
         Fill {
             dtype: l.dtype,
             fortran: l.fortran,
@@ -440,22 +435,10 @@ fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
 /// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
 /// `max_values` values before storing any.
 pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Record, NpyError> {
-    check_rate(sample_rate_hz)?;
-    let mut data = bytes;
-    let dict = read_header(&mut data).map_err(|e| match e {
+    read_from(&mut &bytes[..], sample_rate_hz, max_values).map_err(|e| match e {
         ReadFromError::Npy(e) => e,
         ReadFromError::Io(e) => unreachable!("a slice reads without I/O errors: {e}"),
-    })?;
-    let l = layout(&dict, max_values)?;
-    if data.len() != l.data_bytes {
-        return Err(NpyError::Length {
-            expected: l.data_bytes,
-            got: data.len(),
-        });
-    }
-    let mut fill = Fill::new(&l, true);
-    fill.feed(data);
-    fill.finish(l.data_bytes, data.len(), sample_rate_hz)
+    })
 }
 
 /// [`read`] of an `.npy` file from `reader`, a piece at a time (e.g. a file never held
@@ -477,7 +460,7 @@ pub fn read_from<R: Read + ?Sized>(
     let l = layout(&dict, max_values)?;
     drop(dict);
     let size = l.dtype.size();
-    let mut fill = Fill::new(&l, false);
+    let mut fill = Fill::new(&l);
     let mut buf = vec![0u8; CHUNK];
     // Data bytes read (at most the header's), and those in `buf` not fed yet (part of a value).
     let (mut taken, mut pending) = (0usize, 0usize);

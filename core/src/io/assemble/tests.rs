@@ -25,7 +25,7 @@ fn group(name: &str, stamps: Option<Vec<f64>>, channels: Vec<LogChannel>) -> Log
     }
 }
 
-fn build(log: Log, opts: &AssembleOptions) -> Result<Assembled, AssembleError> {
+fn build(log: Log, opts: &LoadOptions) -> Result<Assembled, AssembleError> {
     let chosen = resolve(&log, &ColumnChoice::Default).unwrap();
     assemble(log, &chosen, opts, None, &|_, k| k + 2)
 }
@@ -51,7 +51,7 @@ fn jitter_is_accepted_gaps_are_kept_and_units_converted() {
             vec![channel("w_x", Unit::RadPerS, values.clone())],
         )],
     };
-    let a = build(log, &AssembleOptions::default()).unwrap();
+    let a = build(log, &LoadOptions::default()).unwrap();
     let r = &a.record;
     assert_eq!(
         r.gaps(),
@@ -95,9 +95,9 @@ fn jitter_is_accepted_gaps_are_kept_and_units_converted() {
             vec![channel("w_x", Unit::RadPerS, values.clone())],
         )],
     };
-    let opts = AssembleOptions {
+    let opts = LoadOptions {
         units: Some(Unit::MilliDegPerS),
-        ..AssembleOptions::default()
+        ..LoadOptions::default()
     };
     let a = build(log, &opts).unwrap();
     assert_eq!(a.record.channels()[0][1], values[1] * 1e-3);
@@ -115,13 +115,13 @@ fn stamps_that_do_not_increase_are_refused_or_dropped_on_request() {
             vec![channel("g", Unit::DegPerS, (0..7).map(f64::from).collect())],
         )],
     };
-    match build(log(), &AssembleOptions::default()).unwrap_err() {
+    match build(log(), &LoadOptions::default()).unwrap_err() {
         AssembleError::Time { sample, line, .. } => assert_eq!((sample, line), (3, 5)),
         e => panic!("{e}"),
     }
-    let opts = AssembleOptions {
+    let opts = LoadOptions {
         stamp_order: StampOrder::DropRows,
-        ..AssembleOptions::default()
+        ..LoadOptions::default()
     };
     let a = build(log(), &opts).unwrap();
     assert_eq!(a.record.channels()[0], vec![0.0, 1.0, 2.0, 4.0, 6.0]);
@@ -148,18 +148,18 @@ fn groups_pair_only_when_their_stamps_agree_within_a_period() {
         ],
     };
     // 3 ms apart and starting 5 samples later: paired over the time both cover.
-    let a = build(two(shifted(0.003, 5)), &AssembleOptions::default()).unwrap();
+    let a = build(two(shifted(0.003, 5)), &LoadOptions::default()).unwrap();
     assert_eq!(a.record.len(), 195);
     assert_eq!(a.record.names(), ["a:x", "b:x"]);
     assert!((a.record.t0_s() - 0.05).abs() < 1e-12);
     // Half a period apart at every sample … still one period or less.
-    assert!(build(two(shifted(0.0049, 0)), &AssembleOptions::default()).is_ok());
+    assert!(build(two(shifted(0.0049, 0)), &LoadOptions::default()).is_ok());
     // A different rate cannot pair (chosen by the user: the default leaves it out).
     let slow: Vec<f64> = (0..100).map(|k| f64::from(k) * 0.02).collect();
     let both: ColumnChoice = "a:x,b:x".parse().unwrap();
     let log = two(slow);
     let chosen = resolve(&log, &both).unwrap();
-    let e = assemble(log, &chosen, &AssembleOptions::default(), None, &|_, k| k).unwrap_err();
+    let e = assemble(log, &chosen, &LoadOptions::default(), None, &|_, k| k).unwrap_err();
     assert!(
         e.to_string()
             .starts_with("a and b cannot be put on one time grid: over the"),
@@ -176,7 +176,7 @@ fn groups_pair_only_when_their_stamps_agree_within_a_period() {
     log.groups[0].stamps_s = Some(drop([100, 101]));
     log.groups[0].channels[0].values.truncate(198);
     let chosen = resolve(&log, &ColumnChoice::Default).unwrap();
-    let e = assemble(log, &chosen, &AssembleOptions::default(), None, &|_, k| k).unwrap_err();
+    let e = assemble(log, &chosen, &LoadOptions::default(), None, &|_, k| k).unwrap_err();
     assert!(e.to_string().contains("more than one period"), "{e}");
 }
 
@@ -191,12 +191,12 @@ fn a_rate_is_needed_without_stamps_and_must_agree_with_them() {
         )],
     };
     assert_eq!(
-        build(log(None), &AssembleOptions::default()).unwrap_err(),
+        build(log(None), &LoadOptions::default()).unwrap_err(),
         AssembleError::NoRate
     );
-    let given = |r| AssembleOptions {
+    let given = |r| LoadOptions {
         sample_rate_hz: Some(r),
-        ..AssembleOptions::default()
+        ..LoadOptions::default()
     };
     let a = build(log(None), &given(4.0)).unwrap();
     assert_eq!(a.record.sample_rate_hz(), 4.0);

@@ -23,22 +23,23 @@ use super::chunk::unzstd;
 use super::imu::{self, Encoding, Topics};
 use super::source::Source;
 use super::sqlite::{corrupt, Db, Value};
-use super::{BinLogError, BinOptions, ReadFromError, MAX_CHUNK_BYTES};
+use super::{BinLogError, ReadFromError, MAX_CHUNK_BYTES};
 use crate::io::log::{Format, Log};
+use crate::io::options::LoadOptions;
 
 /// The first bytes of a zstd frame (RFC 8878 §3.1.1).
 const ZSTD_MAGIC: [u8; 4] = [0x28, 0xb5, 0x2f, 0xfd];
 
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     let mut bytes = Vec::new();
     src.take_into(u64::MAX, &mut bytes)?;
     Ok(read_bytes(&bytes, opts)?)
 }
 
-fn read_bytes(bytes: &[u8], opts: &BinOptions) -> Result<Log, BinLogError> {
+fn read_bytes(bytes: &[u8], opts: &LoadOptions) -> Result<Log, BinLogError> {
     let db = Db::open(bytes)?;
     let root = |name: &str| {
         db.table_root(name)?.ok_or_else(|| {

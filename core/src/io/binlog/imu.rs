@@ -1,5 +1,5 @@
 //! `sensor_msgs/Imu` in both ROS serializations, and the topics of a ROS file: which are
-//! IMU topics, which are kept ([`super::TopicChoice`]), and their samples.
+//! IMU topics, which are kept ([`crate::io::options::TopicChoice`]), and their samples.
 //!
 //! The message (ROS 1 `sensor_msgs/Imu`, ROS 2 `sensor_msgs/msg/Imu`, the same fields):
 //! `std_msgs/Header header` (ROS 1: `uint32 seq`, `time stamp`, `string frame_id`; ROS 2:
@@ -13,8 +13,9 @@
 //!   its size from the end of that header; a time is `int32 sec, uint32 nanosec`; a string is a
 //!   `uint32` length that counts its terminating NUL, then the bytes.
 
-use super::{BinLogError, BinOptions, TopicChoice};
+use super::BinLogError;
 use crate::io::log::{Format, LogChannel, LogGroup, Quantity, Unit, UnitSource};
+use crate::io::options::{LoadOptions, TopicChoice};
 
 /// The ROS 1 message type, and its definition's MD5 sum (`rosmsg md5 sensor_msgs/Imu`).
 pub(crate) const ROS1_IMU: &str = "sensor_msgs/Imu";
@@ -157,7 +158,7 @@ pub(crate) struct Topics {
 pub(crate) type TopicId = usize;
 
 impl Topics {
-    pub(super) fn new(format: Format, opts: &BinOptions) -> Self {
+    pub(super) fn new(format: Format, opts: &LoadOptions) -> Self {
         Topics {
             format,
             choice: opts.topics.clone(),
@@ -470,12 +471,7 @@ mod tests {
         assert!(matches!(decode_ros1(&huge), Err(DecodeError::Short { .. })));
     }
 
-    fn opts(topics: TopicChoice) -> BinOptions {
-        BinOptions {
-            topics,
-            max_values: usize::MAX,
-        }
-    }
+    use crate::io::binlog::tests::opts;
 
     #[test]
     fn keeps_the_only_imu_topic_and_refuses_an_ambiguous_choice() {
@@ -568,13 +564,7 @@ mod tests {
 
     #[test]
     fn stops_at_the_value_limit() {
-        let mut t = Topics::new(
-            Format::RosBag,
-            &BinOptions {
-                topics: TopicChoice::Default,
-                max_values: 12,
-            },
-        );
+        let mut t = Topics::new(Format::RosBag, &LoadOptions::new(None, 12));
         let i = t.add("/imu", ROS1_IMU, Encoding::Ros1, None);
         let m = ros1_message("", 0, 0, [0.0; 3], [0.0; 3]);
         t.message(i, &m).unwrap();

@@ -23,8 +23,9 @@ use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use super::chunk::{unpack, Codec};
 use super::imu::{self, Encoding, TopicId, Topics};
 use super::source::Source;
-use super::{BinLogError, BinOptions, ReadFromError, MAX_CHUNK_BYTES};
+use super::{BinLogError, ReadFromError, MAX_CHUNK_BYTES};
 use crate::io::log::{Format, Log};
+use crate::io::options::LoadOptions;
 
 /// What a chunk may be compressed with, in messages.
 const CHUNK_CODECS: &str = "zstd, lz4 and uncompressed chunks";
@@ -39,7 +40,7 @@ const FEED: usize = 1 << 20;
 
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     let mut reader = LinearReader::new_with_options(
         LinearReaderOptions::default()
@@ -106,7 +107,7 @@ struct File {
 }
 
 impl File {
-    fn new(opts: &BinOptions) -> Self {
+    fn new(opts: &LoadOptions) -> Self {
         File {
             topics: Topics::new(Format::Mcap, opts),
             schemas: HashMap::new(),

@@ -6,12 +6,12 @@
 //!   named after the topic, with its stamps from `header.stamp` and six channels:
 //!   `TOPIC:x|y|z` from `angular_velocity` (rad/s) and `TOPIC:linear_acceleration.x|y|z`
 //!   (m/s²), both units fixed by the message definition ([`UnitSource::Format`]). Which
-//!   topics are read is [`BinOptions::topics`]: by default the only IMU topic; with several
+//!   topics are read is [`LoadOptions::topics`]: by default the only IMU topic; with several
 //!   and none chosen the reader refuses and lists them.
 //! - **ULog.** `sensor_combined` (`gyro_rad[0..2]`, `accelerometer_m_s2[0..2]`) and every
 //!   instance of `sensor_gyro` and `sensor_accel` (`x|y|z`) is a group (`sensor_gyro[1]` and
 //!   channels `sensor_gyro[1]:x`, …): a flight controller's redundant IMUs are an array, so
-//!   all are read unless [`BinOptions::topics`] names some.
+//!   all are read unless [`LoadOptions::topics`] names some.
 //!
 //! Stamps are seconds. ULog's are its µs timestamps (`timestamp_sample` where the message
 //! has it, else `timestamp`) divided by 10⁶. ROS stamps are integer nanoseconds counted
@@ -42,6 +42,9 @@ pub use error::{BinLogError, ReadFromError};
 #[cfg(doc)]
 use crate::io::log::UnitSource;
 use crate::io::log::{Format, Log};
+use crate::io::options::LoadOptions;
+#[cfg(doc)]
+use crate::io::options::TopicChoice;
 
 /// The first bytes of an MCAP file.
 pub(crate) const MCAP_MAGIC: &[u8] = b"\x89MCAP0\r\n";
@@ -57,46 +60,6 @@ pub(crate) const DETECT_LEN: usize = 16;
 /// A compressed chunk unpacking to more bytes than this is refused (writers use 0.75–4 MiB),
 /// so a corrupt size cannot take the memory of the machine.
 pub(crate) const MAX_CHUNK_BYTES: usize = 256 << 20;
-
-/// Which topics (ROS) or groups (ULog) to read.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub enum TopicChoice {
-    /// ROS: the only IMU topic (several are an error that lists them). ULog: every gyro and
-    /// accelerometer group.
-    #[default]
-    Default,
-    /// These topics (ROS: `/imu/data`), or ULog groups (`sensor_gyro[1]`) or messages
-    /// (`sensor_gyro`, every instance), in the file's order.
-    Named(Vec<String>),
-}
-
-impl TopicChoice {
-    /// From a command line's comma-separated list (`/imu0,/imu1`); empty items are dropped,
-    /// and an empty list is [`TopicChoice::Default`].
-    pub fn from_list(list: &str) -> TopicChoice {
-        let names: Vec<String> = list
-            .split(',')
-            .map(str::trim)
-            .filter(|s| !s.is_empty())
-            .map(String::from)
-            .collect();
-        if names.is_empty() {
-            TopicChoice::Default
-        } else {
-            TopicChoice::Named(names)
-        }
-    }
-}
-
-/// How to read a binary log.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct BinOptions {
-    /// The topics or groups to read.
-    pub topics: TopicChoice,
-    /// Largest number of values kept (every kept channel's samples, gyros and
-    /// accelerometers), checked as they are read.
-    pub max_values: usize,
-}
 
 /// The binary format `prefix` (the file's first [`DETECT_LEN`] bytes or more) starts with,
 /// by its magic bytes; `None` for anything else (CSV, `.npy`, a cut magic).
@@ -120,7 +83,7 @@ pub(crate) fn detect(prefix: &[u8]) -> Option<Format> {
 /// # Errors
 /// [`ReadFromError::Log`] when the file is refused ([`BinLogError::NotBinary`] when it is
 /// none of these formats), [`ReadFromError::Io`] when the reader fails.
-pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromError> {
+pub fn read_from<R: Read>(reader: R, opts: &LoadOptions) -> Result<Log, ReadFromError> {
     let mut src = source::Source::new(reader);
     match detect(src.peek(DETECT_LEN)?) {
         Some(format) => read_source(format, &mut src, opts),
@@ -136,7 +99,7 @@ pub fn read_from<R: Read>(reader: R, opts: &BinOptions) -> Result<Log, ReadFromE
 pub fn read_as<R: Read>(
     format: Format,
     reader: R,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     read_source(format, &mut source::Source::new(reader), opts)
 }
@@ -144,7 +107,7 @@ pub fn read_as<R: Read>(
 fn read_source<R: Read>(
     format: Format,
     src: &mut source::Source<R>,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     match format {
         Format::Mcap => mcap::read_source(src, opts),
@@ -159,7 +122,7 @@ fn read_source<R: Read>(
 ///
 /// # Errors
 /// As [`read_from`].
-pub fn read(bytes: &[u8], opts: &BinOptions) -> Result<Log, BinLogError> {
+pub fn read(bytes: &[u8], opts: &LoadOptions) -> Result<Log, BinLogError> {
     read_from(bytes, opts).map_err(ReadFromError::into_log_error)
 }
 
@@ -185,6 +148,7 @@ impl From<io::Error> for ReadFromError {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::options::TopicChoice;
 
     #[test]
     fn formats_are_told_by_their_magic() {
@@ -202,20 +166,10 @@ mod tests {
         );
     }
 
-    #[test]
-    fn topic_lists_from_a_command_line() {
-        assert_eq!(TopicChoice::from_list(""), TopicChoice::Default);
-        assert_eq!(TopicChoice::from_list(" , "), TopicChoice::Default);
-        assert_eq!(
-            TopicChoice::from_list("/imu0, /imu1,"),
-            TopicChoice::Named(vec!["/imu0".into(), "/imu1".into()])
-        );
-    }
-
-    pub(super) fn opts(topics: TopicChoice) -> BinOptions {
-        BinOptions {
+    pub(super) fn opts(topics: TopicChoice) -> LoadOptions {
+        LoadOptions {
             topics,
-            max_values: usize::MAX,
+            ..LoadOptions::new(None, usize::MAX)
         }
     }
 }

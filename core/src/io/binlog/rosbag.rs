@@ -27,8 +27,9 @@ use std::io::Read;
 use super::chunk::{unpack, Codec};
 use super::imu::{self, Encoding, TopicId, Topics};
 use super::source::Source;
-use super::{BinLogError, BinOptions, ReadFromError, MAX_CHUNK_BYTES};
+use super::{BinLogError, ReadFromError, MAX_CHUNK_BYTES};
 use crate::io::log::{Format, Log};
+use crate::io::options::LoadOptions;
 
 /// The version line this reader takes.
 pub(crate) const VERSION_LINE: &[u8] = b"#ROSBAG V2.0\n";
@@ -45,7 +46,7 @@ const CHUNK_CODECS: &str = "none, bz2 and lz4";
 
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     match src.take(VERSION_LINE.len())? {
         Some(line) if line == VERSION_LINE => {}
@@ -283,7 +284,7 @@ struct Bag {
 }
 
 impl Bag {
-    fn new(opts: &BinOptions) -> Self {
+    fn new(opts: &LoadOptions) -> Self {
         Bag {
             topics: Topics::new(Format::RosBag, opts),
             connections: HashMap::new(),

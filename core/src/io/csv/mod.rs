@@ -16,9 +16,6 @@ mod read;
 mod source;
 mod write;
 
-pub use read::{
-    channels_in, read, read_source, CsvData, CsvError, Delimiter, NonFinite, ReadError,
-    ReadOptions, TimeColumn,
-};
+pub use read::{channels_in, read, read_source, CsvData, CsvError, Delimiter, ReadError};
 pub use source::{ByteSource, SourceError};
 pub use write::{to_csv, write_header, write_rows};

@@ -10,12 +10,12 @@
 
 use std::io::{BufRead, BufReader, Read};
 
-use crate::io::assemble::{self, AssembleError, AssembleOptions, Assembled, StampOrder};
-use crate::io::choose::{self, ChannelRef, ChooseError, ColumnChoice};
+use crate::io::assemble::{self, AssembleError, Assembled};
+use crate::io::choose::{self, ChannelRef, ChooseError};
 use crate::io::header::{self, Column};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, TimeUnit, Unit};
+use crate::io::options::{LoadOptions, NonFinite, TimeColumn};
 use crate::io::report::{ReadReport, RowsDropped};
-use crate::model::MAX_RECORD_VALUES;
 use crate::record::{channel_capacity, Record, RecordError};
 
 use super::source::{source_error, ByteSource, LineEnded, SourceError, Utf8Checked};
@@ -59,74 +59,6 @@ impl Delimiter {
     }
 }
 
-/// Whether the first column holds time stamps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum TimeColumn {
-    /// A time column exactly when the header's first name is a time's
-    /// ([`header::time_column`]: `time_s`, `time`, `t`, `timestamp [ns]`, `t_ms`, …); a file
-    /// without a header has none.
-    #[default]
-    Auto,
-    /// The first column is time, header or not (its unit from its name, else from the
-    /// stamps).
-    First,
-    /// Every column is a channel.
-    Absent,
-}
-
-/// What to do with a row that holds NaN or infinity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum NonFinite {
-    /// Refuse the file, naming the line and column (the default).
-    #[default]
-    Reject,
-    /// Leave such rows out and list their lines in [`CsvData::dropped_lines`] (only on the
-    /// user's request: later samples move up by one period each).
-    DropRows,
-}
-
-/// How to read a file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReadOptions {
-    /// The sample rate, required when there is no time column; when there is one, it must
-    /// agree with it within [`assemble::RATE_TOLERANCE`].
-    pub sample_rate_hz: Option<f64>,
-    /// Time column detection.
-    pub time_column: TimeColumn,
-    /// Largest values stored (rows × columns read) accepted, checked before any is stored.
-    pub max_values: usize,
-    /// Rows with NaN or infinity.
-    pub non_finite: NonFinite,
-    /// The channels to analyse.
-    pub columns: ColumnChoice,
-    /// The unit of the chosen channels, overriding the header.
-    pub units: Option<Unit>,
-    /// Rows whose time does not increase.
-    pub stamp_order: StampOrder,
-    /// Gyro or accelerometer channels ([`choose::resolve_for`]).
-    pub sensor: Sensor,
-    /// With gyro channels: read, in the same pass, the accelerometer channel a passport pairs
-    /// with the first gyro ([`choose::paired_accelerometer`], [`CsvData::accelerometers`]),
-    /// so that a caller who needs both reads the file once and keeps one channel more.
-    pub with_accelerometers: bool,
-}
-
-impl Default for ReadOptions {
-    fn default() -> Self {
-        ReadOptions {
-            sample_rate_hz: None,
-            time_column: TimeColumn::Auto,
-            max_values: MAX_RECORD_VALUES,
-            non_finite: NonFinite::Reject,
-            columns: ColumnChoice::Default,
-            units: None,
-            stamp_order: StampOrder::Refuse,
-            sensor: Sensor::Gyro,
-            with_accelerometers: false,
-        }
-    }
-}
-
 /// A parsed file: the record and what the reader saw.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvData {
@@ -139,11 +71,11 @@ pub struct CsvData {
     /// Whether the sample rate came from a time column.
     pub has_time: bool,
     /// Lines left out: NaN or infinity ([`NonFinite::DropRows`]), or time not increasing
-    /// ([`StampOrder::DropRows`]), in order.
+    /// ([`crate::io::options::StampOrder::DropRows`]), in order.
     pub dropped_lines: Vec<usize>,
     /// What was read.
     pub report: ReadReport,
-    /// With [`ReadOptions::with_accelerometers`]: the accelerometer channel paired with the
+    /// With [`LoadOptions::with_accelerometers`]: the accelerometer channel paired with the
     /// first gyro (m/s², the file's units), the very record a read of that channel alone
     /// with [`Sensor::Accelerometer`] would give. `None` where this pass cannot promise that (no such
     /// channel, a row left out or a field refused in either set, a `true_rate` column): read
@@ -264,15 +196,15 @@ impl From<CsvError> for ReadError {
 /// Reads a record from CSV text.
 ///
 /// ```
-/// use gyroarray::io::csv::{read, ReadOptions};
-/// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &ReadOptions::default()).unwrap();
+/// use gyroarray::io::csv::{read, LoadOptions};
+/// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &LoadOptions::default()).unwrap();
 /// assert_eq!(data.record.sample_rate_hz(), 2.0);
 /// assert_eq!(data.record.names(), ["gyro_a".to_string()]);
 /// assert_eq!(data.record.channels()[0], vec![0.5, 0.25, 1.0]);
 /// // EuRoC: the header on a `#` line, ns stamps, rad/s.
 /// let euroc = "#timestamp [ns],w_RS_S_x [rad s^-1],a_RS_S_x [m s^-2]\n\
 ///              1000000000,0.01,9.8\n1010000000,0.02,9.8\n1020000000,0.03,9.8\n";
-/// let d = read(euroc, &ReadOptions::default()).unwrap();
+/// let d = read(euroc, &LoadOptions::default()).unwrap();
 /// assert_eq!(d.record.names(), ["w_RS_S_x".to_string()]);
 /// assert!((d.record.sample_rate_hz() - 100.0).abs() < 1e-9);
 /// assert!((d.record.channels()[0][0] - 0.01f64.to_degrees()).abs() < 1e-15);
@@ -280,7 +212,7 @@ impl From<CsvError> for ReadError {
 ///
 /// # Errors
 /// See [`CsvError`].
-pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
+pub fn read(text: &str, opts: &LoadOptions) -> Result<CsvData, CsvError> {
     read_source(&mut text.as_bytes(), opts).map_err(|e| match e {
         ReadError::Csv(e) => e,
         ReadError::Source(e) => unreachable!("a text in memory is UTF-8 and cannot fail: {e}"),
@@ -293,7 +225,7 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
 ///
 /// # Errors
 /// As [`read`], or the source's.
-pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<CsvData, ReadError> {
+pub fn read_source<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<CsvData, ReadError> {
     let mut parsed = read_log(src, opts)?;
     let log = core::mem::replace(
         &mut parsed.log,
@@ -314,12 +246,7 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
             _ => "without a header",
         }
     ));
-    let options = |units| AssembleOptions {
-        sample_rate_hz: opts.sample_rate_hz,
-        units,
-        stamp_order: opts.stamp_order,
-    };
-    let assembled = assemble::assemble(log, &parsed.chosen, &options(opts.units), details, &locate)
+    let assembled = assemble::assemble(log, &parsed.chosen, opts, details, &locate)
         .map_err(|e| CsvError::from_assemble(e, parsed.first_line))?;
     // The accelerometer in the file's units, as a read of its own would give it.
     let accelerometers = accel.and_then(|accel| accel.on_grid_of(&assembled));
@@ -337,7 +264,7 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
 /// error a read would give.
 pub fn channels_in<S: ByteSource>(
     src: &mut S,
-    opts: &ReadOptions,
+    opts: &LoadOptions,
 ) -> Result<Vec<crate::io::report::ChannelFound>, ReadError> {
     let peek = peek(src)?;
     let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
@@ -418,7 +345,7 @@ struct Parsed {
     accel: Option<AccelLog>,
 }
 
-/// The accelerometer channel of a gyro read ([`ReadOptions::with_accelerometers`]), one
+/// The accelerometer channel of a gyro read ([`LoadOptions::with_accelerometers`]), one
 /// value per row kept.
 struct AccelLog {
     name: String,
@@ -444,7 +371,7 @@ impl AccelLog {
     }
 }
 
-fn read_log<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Parsed, ReadError> {
+fn read_log<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<Parsed, ReadError> {
     let peek = peek(src)?;
     let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
     let size = src.size_hint();

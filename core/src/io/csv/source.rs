@@ -4,8 +4,9 @@
 
 use std::io::{self, Read};
 
-/// Bytes of a CSV file, read from the start as often as asked: the reader reads the first
-/// lines (for the delimiter), then the whole once.
+/// A file's bytes, read from the start as often as asked: [`crate::io::input::read`] reads
+/// its first bytes (for the format), a CSV reader its first lines (for the delimiter), then
+/// the whole once.
 pub trait ByteSource {
     /// A reader from the first byte (rewinding the source).
     ///
@@ -17,6 +18,16 @@ pub trait ByteSource {
     /// estimate only; a wrong one costs memory or copies, never a value).
     fn size_hint(&self) -> Option<u64> {
         None
+    }
+
+    /// The first `n` bytes (fewer if the file is shorter).
+    ///
+    /// # Errors
+    /// The source's own.
+    fn head(&mut self, n: usize) -> io::Result<Vec<u8>> {
+        let mut head = Vec::with_capacity(n);
+        self.open()?.take(n as u64).read_to_end(&mut head)?;
+        Ok(head)
     }
 }
 

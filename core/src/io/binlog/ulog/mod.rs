@@ -22,8 +22,9 @@ use std::io::Read;
 
 use self::format::{FieldAt, Formats, Layout, Prim};
 use super::source::Source;
-use super::{BinLogError, BinOptions, ReadFromError, TopicChoice};
+use super::{BinLogError, ReadFromError};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Unit, UnitSource};
+use crate::io::options::{LoadOptions, TopicChoice};
 
 /// The incompatible flag bit this reader knows: data appended at the offsets given.
 const DATA_APPENDED: u8 = 1;
@@ -47,7 +48,7 @@ fn truncated<R: Read>(src: &mut Source<R>, part: String) -> Result<BinLogError, 
 
 pub(crate) fn read_source<R: Read>(
     src: &mut Source<R>,
-    opts: &BinOptions,
+    opts: &LoadOptions,
 ) -> Result<Log, ReadFromError> {
     match src.take(16)? {
         Some(h) if h.starts_with(super::ULOG_MAGIC) => {}
@@ -225,7 +226,7 @@ fn value_prim(f: &FieldAt, name: &str, message: &str, len: usize) -> Result<Prim
 }
 
 impl Ulog {
-    fn new(opts: &BinOptions) -> Self {
+    fn new(opts: &LoadOptions) -> Self {
         Ulog {
             choice: opts.topics.clone(),
             max_values: opts.max_values,

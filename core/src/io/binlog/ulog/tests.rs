@@ -46,11 +46,8 @@ fn log(flag_bits: Vec<u8>, data: &[Vec<u8>]) -> Vec<u8> {
     f
 }
 
-fn opts() -> BinOptions {
-    BinOptions {
-        topics: TopicChoice::Default,
-        max_values: usize::MAX,
-    }
+fn opts() -> LoadOptions {
+    LoadOptions::new(None, usize::MAX)
 }
 
 #[test]

@@ -15,7 +15,7 @@ pub(super) fn layout(
     peek: &Peek,
     first: Option<&[String]>,
     delimiter: Delimiter,
-    opts: &ReadOptions,
+    opts: &LoadOptions,
 ) -> Result<Layout, CsvError> {
     if let Some(r) = opts.sample_rate_hz {
         if !(r.is_finite() && r > 0.0) {

@@ -45,7 +45,7 @@ struct AccelRows {
 }
 
 impl Rows {
-    pub(super) fn new(l: Layout, opts: &ReadOptions, size: Option<u64>) -> Result<Rows, CsvError> {
+    pub(super) fn new(l: Layout, opts: &LoadOptions, size: Option<u64>) -> Result<Rows, CsvError> {
         let log = l.empty_log();
         let chosen = choose::resolve_for(&log, &opts.columns, opts.sensor)?;
         let skip = usize::from(l.time.is_some());

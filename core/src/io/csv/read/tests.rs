@@ -4,10 +4,10 @@ use super::*;
 use crate::io::csv::to_csv;
 use crate::record::default_names;
 
-fn opts(rate: Option<f64>) -> ReadOptions {
-    ReadOptions {
+fn opts(rate: Option<f64>) -> LoadOptions {
+    LoadOptions {
         sample_rate_hz: rate,
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     }
 }
 
@@ -51,7 +51,7 @@ fn non_finite_rows_are_dropped_only_on_request_and_listed() {
         read(text, &opts(Some(1.0))).unwrap_err(),
         CsvError::NotFinite { line: 3, column: 1 }
     );
-    let drop = ReadOptions {
+    let drop = LoadOptions {
         non_finite: NonFinite::DropRows,
         ..opts(Some(1.0))
     };
@@ -109,7 +109,7 @@ fn errors_name_line_and_column() {
         read("t,g\n0,1\n0.1,1\n0.1,1\n", &opts(None)).unwrap_err(),
         CsvError::Time { line: 4, .. }
     ));
-    let big = ReadOptions {
+    let big = LoadOptions {
         max_values: 3,
         ..opts(Some(1.0))
     };
@@ -124,7 +124,7 @@ fn errors_name_line_and_column() {
 
 #[test]
 fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
-    let drop = ReadOptions {
+    let drop = LoadOptions {
         non_finite: NonFinite::DropRows,
         ..opts(None)
     };
@@ -142,7 +142,7 @@ fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
         CsvError::Time { line: 6, .. }
     ));
     // The rate check names the first row's line.
-    let rate = ReadOptions {
+    let rate = LoadOptions {
         sample_rate_hz: Some(20.0),
         ..drop
     };
@@ -295,7 +295,7 @@ fn units_in_the_header_and_the_users_choice() {
         .notes
         .iter()
         .any(|n| n.starts_with("the channels are in different units")));
-    let chosen = ReadOptions {
+    let chosen = LoadOptions {
         columns: "gy (deg/s),2".parse().unwrap(),
         ..opts(None)
     };
@@ -303,7 +303,7 @@ fn units_in_the_header_and_the_users_choice() {
         matches!(read(text, &chosen), Err(CsvError::Columns(_))),
         "a name with its unit is not the name"
     );
-    let chosen = ReadOptions {
+    let chosen = LoadOptions {
         columns: "gy,1".parse().unwrap(),
         units: Some(crate::io::log::Unit::RadPerS),
         ..opts(None)
@@ -318,26 +318,26 @@ fn the_paired_accelerometer_read_in_the_same_pass_equals_a_read_of_its_own() {
     let euroc = "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],a_RS_S_x [m s^-2],a_RS_S_y [m s^-2]\n\
                  1000000000,0.01,0.02,9.8,0.1\n1010000000,0.02,0.01,9.7,0.2\n\
                  1020000000,0.03,0.00,9.9,0.3\n1040000000,0.01,0.05,9.8,0.1\n";
-    let both = ReadOptions {
+    let both = LoadOptions {
         with_accelerometers: true,
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     };
-    let only = |name: &str| ReadOptions {
+    let only = |name: &str| LoadOptions {
         sensor: Sensor::Accelerometer,
         columns: name.parse().unwrap(),
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     };
     let alone = only("a_RS_S_x");
     let d = read(euroc, &both).unwrap();
     assert_eq!(
         d.record,
-        read(euroc, &ReadOptions::default()).unwrap().record
+        read(euroc, &LoadOptions::default()).unwrap().record
     );
     let want = read(euroc, &alone).unwrap().record;
     assert_eq!(d.accelerometers.as_ref(), Some(&want));
     assert_eq!(want.names(), ["a_RS_S_x".to_string()]);
     // The one on the first gyro's axis: y for a record that starts with w_RS_S_y.
-    let y_first = ReadOptions {
+    let y_first = LoadOptions {
         columns: "w_RS_S_y,w_RS_S_x".parse().unwrap(),
         ..both.clone()
     };
@@ -350,7 +350,7 @@ fn the_paired_accelerometer_read_in_the_same_pass_equals_a_read_of_its_own() {
     assert_eq!(d.accelerometers.unwrap().names(), ["a_RS_S_x".to_string()]);
     // Not asked for, or no accelerometer channel: none.
     assert_eq!(
-        read(euroc, &ReadOptions::default()).unwrap().accelerometers,
+        read(euroc, &LoadOptions::default()).unwrap().accelerometers,
         None
     );
     let gyros_only = "t,g\n0,1\n0.1,2\n0.2,3\n";
@@ -364,7 +364,7 @@ fn the_paired_accelerometer_read_in_the_same_pass_equals_a_read_of_its_own() {
         read(&bad_accel, &alone),
         Err(CsvError::NotANumber { line: 3, .. })
     ));
-    let dropped = ReadOptions {
+    let dropped = LoadOptions {
         non_finite: NonFinite::DropRows,
         ..both.clone()
     };
@@ -439,9 +439,9 @@ fn two_threads_read_what_one_thread_reads_with_the_same_first_error() {
         }
         k += 1;
     }
-    let both = ReadOptions {
+    let both = LoadOptions {
         with_accelerometers: true,
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     };
     let read_both = |bytes: &[u8]| {
         let mut sized = bytes;
