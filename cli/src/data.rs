@@ -110,7 +110,7 @@ pub(crate) fn load_as(
 /// name, and the flag that gives a rate where one would mend it.
 pub(crate) fn message(path: &Path, e: &LoadFromError) -> String {
     match e {
-        LoadFromError::Load(e) if e.wants_rate() => {
+        LoadFromError::File(e) if e.wants_rate() => {
             format!(
                 "{}: the file stores no time; give --rate HZ",
                 path.display()
@@ -168,7 +168,7 @@ mod tests {
         let opts = LoadOptions::new(rate, gyroarray::model::MAX_RECORD_VALUES);
         load(bytes, &opts)
             .map(|l| l.record)
-            .map_err(|e| message(path, &LoadFromError::Load(e)))
+            .map_err(|e| message(path, &LoadFromError::File(e)))
     }
 
     /// Every bad-input case of the corpus, and files with the line-end, BOM, comment and

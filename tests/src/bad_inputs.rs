@@ -162,7 +162,7 @@ pub const REFUSED: &[(&str, &[u8], Option<f64>, Expect)] = &[
         "binary that is not text",
         b"\x00\xff\xfe\x01garbage",
         Some(1.0),
-        |e| matches!(e, LoadError::NotText { .. }),
+        |e| matches!(e, LoadError::Csv(CsvError::NotText { .. })),
     ),
     (
         "an .npy without a rate",
@@ -490,7 +490,7 @@ pub fn binary_logs() -> Result<(), String> {
             Err(e) => return Err(format!("{what}: '{e}', not '{message}'")),
         }
         match binlog::read_from(&bytes[..], &opts) {
-            Err(binlog::ReadFromError::Log(e)) if e.to_string() == message => {}
+            Err(binlog::ReadFromError::File(e)) if e.to_string() == message => {}
             other => return Err(format!("{what} from a reader: {other:?}")),
         }
     }

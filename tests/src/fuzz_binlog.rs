@@ -52,7 +52,7 @@ fn check_binlog(format: Format, data: &[u8]) {
     };
     let no_io = |r: Result<Log, ReadFromError>| match r {
         Ok(log) => Ok(log),
-        Err(ReadFromError::Log(e)) => Err(e),
+        Err(ReadFromError::File(e)) => Err(e),
         Err(ReadFromError::Io(e)) => panic!("reading bytes failed: {e}"),
     };
     let whole = no_io(binlog::read_as(format, file, &opts));

@@ -161,7 +161,7 @@ pub(crate) fn check_csv(data: &[u8]) {
     let streamed = gyroarray::io::csv::read_source(&mut Trickle(text.as_bytes()), &opts);
     match (&result, streamed) {
         (Ok(a), Ok(b)) => assert_eq!(a, &b, "streamed differently"),
-        (Err(a), Err(gyroarray::io::csv::ReadError::Csv(b))) => {
+        (Err(a), Err(gyroarray::io::csv::ReadError::File(b))) => {
             assert_eq!(a, &b, "streamed error differs");
         }
         (a, b) => panic!("in memory {a:?}, streamed {b:?}"),

@@ -267,7 +267,7 @@ fn read_all_ways(f: &Fixture, choice: TopicChoice) -> Result<Result<Log, BinLogE
         };
         let streamed = match binlog::read_from(pieces, &opts(choice.clone())) {
             Ok(log) => Ok(log),
-            Err(binlog::ReadFromError::Log(e)) => Err(e),
+            Err(binlog::ReadFromError::File(e)) => Err(e),
             Err(binlog::ReadFromError::Io(e)) => return Err(format!("{}: {e}", f.0)),
         };
         if streamed != whole {

@@ -26,7 +26,7 @@ pub fn analyse_source<S: ByteSource>(
     let opts = o.load_options()?;
     let mut loaded = match input::read(source, &opts) {
         Ok(loaded) => loaded,
-        Err(LoadFromError::Load(e)) => {
+        Err(LoadFromError::File(e)) => {
             return refused(&e, || input::csv_channels_from(source, &opts).ok())
         }
         Err(LoadFromError::Io(e)) => return Err(e.to_string().into()),

@@ -7,15 +7,13 @@
 //! shared step ([`crate::io::assemble`]): the channels chosen, units converted, stamps on a
 //! grid.
 
-use std::io;
-
 use crate::error_kind::ErrorKind;
 use crate::io::assemble::{self, AssembleError};
 use crate::io::binlog::{self, BinLogError};
 use crate::io::choose::{self, ChooseError};
 use crate::io::csv::{self, ByteSource, CsvError};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
-use crate::io::npy::{self, NpyError, ReadFromError};
+use crate::io::npy::{self, NpyError};
 use crate::io::report::{ChannelFound, ReadReport};
 use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
 use crate::record::Record;
@@ -54,14 +52,6 @@ pub enum LoadError {
     /// The `.npy` reader refused it.
     #[error(transparent)]
     Npy(NpyError),
-    /// Neither `.npy` nor UTF-8 text.
-    #[error(
-        "the file is neither .npy nor text (invalid UTF-8 at byte {offset}); give a CSV or an .npy file"
-    )]
-    NotText {
-        /// Byte offset of the first invalid UTF-8 sequence.
-        offset: usize,
-    },
     /// An `.npy` file without a sample rate.
     #[error("sample rate: an .npy file stores no time; give the sample rate in Hz")]
     NoRate,
@@ -130,16 +120,8 @@ pub fn check_page_file_size(bytes: u64) -> Result<(), FileTooLarge> {
     }
 }
 
-/// Why [`read`] failed: the file or its source.
-#[derive(Debug, thiserror::Error)]
-pub enum LoadFromError {
-    /// The file was read and refused (as [`load`] refuses its bytes).
-    #[error(transparent)]
-    Load(LoadError),
-    /// The source failed.
-    #[error(transparent)]
-    Io(io::Error),
-}
+/// Why [`read`] failed: the file (as [`load`] refuses its bytes) or its source.
+pub type LoadFromError = crate::io::ReadFromError<LoadError>;
 
 /// What a file is, by its first [`HEAD_LEN`] bytes.
 #[derive(Clone, Copy)]
@@ -173,9 +155,9 @@ fn sniff(head: &[u8]) -> Kind {
 /// The file's refusal ([`LoadError`]; [`LoadError::wants_rate`] where a rate would mend
 /// it), or the source's.
 pub fn read<S: ByteSource>(source: &mut S, opts: &LoadOptions) -> Result<Loaded, LoadFromError> {
-    let kind = sniff(&source.head(HEAD_LEN).map_err(LoadFromError::Io)?);
+    let kind = sniff(&source.head(HEAD_LEN)?);
     match (read_as(kind, source, opts), opts.fallback_rate_hz) {
-        (Err(LoadFromError::Load(e)), Some(rate)) if e.wants_rate() => {
+        (Err(LoadFromError::File(e)), Some(rate)) if e.wants_rate() => {
             let opts = LoadOptions {
                 sample_rate_hz: Some(rate),
                 ..opts.clone()
@@ -188,10 +170,7 @@ pub fn read<S: ByteSource>(source: &mut S, opts: &LoadOptions) -> Result<Loaded,
 
 /// [`read`] of a file's bytes.
 pub fn load(bytes: &[u8], opts: &LoadOptions) -> Result<Loaded, LoadError> {
-    read(&mut &bytes[..], opts).map_err(|e| match e {
-        LoadFromError::Load(e) => e,
-        LoadFromError::Io(e) => unreachable!("reading a byte slice failed: {e}"),
-    })
+    read(&mut &bytes[..], opts).map_err(LoadFromError::in_memory)
 }
 
 fn read_as<S: ByteSource>(
@@ -199,29 +178,23 @@ fn read_as<S: ByteSource>(
     source: &mut S,
     opts: &LoadOptions,
 ) -> Result<Loaded, LoadFromError> {
-    let load = LoadFromError::Load;
     match kind {
         Kind::Binary => {
-            let reader = source.open().map_err(LoadFromError::Io)?;
-            let log = binlog::read_from(reader, opts).map_err(|e| match e {
-                binlog::ReadFromError::Log(e) => load(LoadError::Binary(e)),
-                binlog::ReadFromError::Io(e) => LoadFromError::Io(e),
-            })?;
-            log_loaded(log, opts).map_err(load)
+            let log =
+                binlog::read_from(source.open()?, opts).map_err(|e| e.map(LoadError::Binary))?;
+            log_loaded(log, opts).map_err(LoadFromError::File)
         }
         Kind::Npy => {
-            let rate = opts.sample_rate_hz.ok_or(load(LoadError::NoRate))?;
-            let mut reader = source.open().map_err(LoadFromError::Io)?;
-            let record =
-                npy::read_from(&mut reader, rate, opts.max_values).map_err(|e| match e {
-                    ReadFromError::Npy(e) => load(LoadError::Npy(e)),
-                    ReadFromError::Io(e) => LoadFromError::Io(e),
-                })?;
-            log_loaded(npy_log(record), opts).map_err(load)
+            let rate = opts
+                .sample_rate_hz
+                .ok_or(LoadFromError::File(LoadError::NoRate))?;
+            let record = npy::read_from(&mut source.open()?, rate, opts.max_values)
+                .map_err(|e| e.map(LoadError::Npy))?;
+            log_loaded(npy_log(record), opts).map_err(LoadFromError::File)
         }
         Kind::Csv => csv::read_source(source, opts)
             .map(csv_loaded)
-            .map_err(csv_error),
+            .map_err(|e| e.map(LoadError::Csv)),
     }
 }
 
@@ -235,17 +208,7 @@ pub fn csv_channels_from<S: ByteSource>(
     source: &mut S,
     opts: &LoadOptions,
 ) -> Result<Vec<ChannelFound>, LoadFromError> {
-    csv::channels_in(source, opts).map_err(csv_error)
-}
-
-fn csv_error(e: csv::ReadError) -> LoadFromError {
-    match e {
-        csv::ReadError::Csv(e) => LoadFromError::Load(LoadError::Csv(e)),
-        csv::ReadError::Source(csv::SourceError::NotText { offset }) => {
-            LoadFromError::Load(LoadError::NotText { offset })
-        }
-        csv::ReadError::Source(csv::SourceError::Io(e)) => LoadFromError::Io(e),
-    }
+    csv::channels_in(source, opts).map_err(|e| e.map(LoadError::Csv))
 }
 
 /// A binary or `.npy` log through the shared step; a sample is named by its 1-based number.
@@ -387,7 +350,7 @@ mod tests {
             .wants_rate());
         assert_eq!(
             load(b"a\n\xff\xfe\n", &opts(Some(1.0))).unwrap_err(),
-            LoadError::NotText { offset: 2 }
+            LoadError::Csv(CsvError::NotText { offset: 2 })
         );
     }
 
@@ -475,7 +438,7 @@ mod tests {
         // No layout, no list: the read's own error.
         assert!(matches!(
             csv_channels_from(&mut &b"a,b\n1,2\n"[..], &o),
-            Err(LoadFromError::Load(LoadError::Csv(CsvError::NoRate)))
+            Err(LoadFromError::File(LoadError::Csv(CsvError::NoRate)))
         ));
     }
 }

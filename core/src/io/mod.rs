@@ -20,3 +20,36 @@ pub mod options;
 pub mod report;
 pub mod sanity;
 pub mod timing;
+
+/// Why a read from a source failed: the file was read and refused (`E`, the reader's
+/// error), or the source itself failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadFromError<E> {
+    /// The file was read and refused.
+    #[error(transparent)]
+    File(E),
+    /// The source failed.
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+impl<E> ReadFromError<E> {
+    /// The refusal as another error, the source's failure as it is.
+    pub(crate) fn map<F>(self, f: impl FnOnce(E) -> F) -> ReadFromError<F> {
+        match self {
+            ReadFromError::File(e) => ReadFromError::File(f(e)),
+            ReadFromError::Io(e) => ReadFromError::Io(e),
+        }
+    }
+
+    /// The refusal, for a source in memory.
+    ///
+    /// # Panics
+    /// On [`ReadFromError::Io`]: bytes in memory read without failing.
+    pub(crate) fn in_memory(self) -> E {
+        match self {
+            ReadFromError::File(e) => e,
+            ReadFromError::Io(e) => panic!("reading bytes in memory failed: {e}"),
+        }
+    }
+}

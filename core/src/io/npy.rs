@@ -169,14 +169,12 @@ const CHUNK: usize = 1 << 16;
 const FIRST_ROOM: usize = 1 << 12;
 
 /// Why [`read_from`] failed: the file or its reader.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadFromError {
-    /// The bytes were read and refused (as [`read`] refuses them).
-    #[error(transparent)]
-    Npy(#[from] NpyError),
-    /// The reader failed.
-    #[error(transparent)]
-    Io(#[from] io::Error),
+pub type ReadFromError = crate::io::ReadFromError<NpyError>;
+
+impl From<NpyError> for ReadFromError {
+    fn from(e: NpyError) -> Self {
+        ReadFromError::File(e)
+    }
 }
 
 fn check_rate(sample_rate_hz: f64) -> Result<(), NpyError> {
@@ -435,10 +433,7 @@ fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
 /// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
 /// `max_values` values before storing any.
 pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Record, NpyError> {
-    read_from(&mut &bytes[..], sample_rate_hz, max_values).map_err(|e| match e {
-        ReadFromError::Npy(e) => e,
-        ReadFromError::Io(e) => unreachable!("a slice reads without I/O errors: {e}"),
-    })
+    read_from(&mut &bytes[..], sample_rate_hz, max_values).map_err(ReadFromError::in_memory)
 }
 
 /// [`read`] of an `.npy` file from `reader`, a piece at a time (e.g. a file never held

@@ -1,8 +1,6 @@
 //! Why a binary log was refused: each message names the format, the part of the file (a byte
 //! offset, a chunk, a topic, a message) and what is allowed.
 
-use std::io;
-
 use super::label;
 use crate::io::log::Format;
 
@@ -150,26 +148,11 @@ pub enum BinLogError {
 }
 
 /// Why [`super::read_from`] failed: the file or its reader.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadFromError {
-    /// The file was read and refused.
-    #[error(transparent)]
-    Log(#[from] BinLogError),
-    /// The reader failed.
-    #[error(transparent)]
-    Io(io::Error),
-}
+pub type ReadFromError = crate::io::ReadFromError<BinLogError>;
 
-impl ReadFromError {
-    /// The refusal, for a reader that cannot fail (bytes in memory).
-    ///
-    /// # Panics
-    /// On [`ReadFromError::Io`]: reading a slice never fails.
-    pub(crate) fn into_log_error(self) -> BinLogError {
-        match self {
-            ReadFromError::Log(e) => e,
-            ReadFromError::Io(e) => panic!("reading bytes in memory failed: {e}"),
-        }
+impl From<BinLogError> for ReadFromError {
+    fn from(e: BinLogError) -> Self {
+        ReadFromError::File(e)
     }
 }
 

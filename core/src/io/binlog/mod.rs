@@ -35,7 +35,7 @@ mod imu;
 mod source;
 mod sqlite;
 
-use std::io::{self, Read};
+use std::io::Read;
 
 pub use error::{BinLogError, ReadFromError};
 
@@ -81,7 +81,7 @@ pub(crate) fn detect(prefix: &[u8]) -> Option<Format> {
 /// first bytes name ([`detect`]).
 ///
 /// # Errors
-/// [`ReadFromError::Log`] when the file is refused ([`BinLogError::NotBinary`] when it is
+/// [`ReadFromError::File`] when the file is refused ([`BinLogError::NotBinary`] when it is
 /// none of these formats), [`ReadFromError::Io`] when the reader fails.
 pub fn read_from<R: Read>(reader: R, opts: &LoadOptions) -> Result<Log, ReadFromError> {
     let mut src = source::Source::new(reader);
@@ -123,7 +123,7 @@ fn read_source<R: Read>(
 /// # Errors
 /// As [`read_from`].
 pub fn read(bytes: &[u8], opts: &LoadOptions) -> Result<Log, BinLogError> {
-    read_from(bytes, opts).map_err(ReadFromError::into_log_error)
+    read_from(bytes, opts).map_err(ReadFromError::in_memory)
 }
 
 /// The format's name in messages.
@@ -136,12 +136,6 @@ pub fn label(format: Format) -> &'static str {
         Format::Csv => "CSV",
         Format::Euroc => "EuRoC CSV",
         Format::Npy => ".npy",
-    }
-}
-
-impl From<io::Error> for ReadFromError {
-    fn from(e: io::Error) -> Self {
-        ReadFromError::Io(e)
     }
 }
 

@@ -17,5 +17,5 @@ mod source;
 mod write;
 
 pub use read::{channels_in, read, read_source, CsvData, CsvError, Delimiter, ReadError};
-pub use source::{ByteSource, SourceError};
+pub use source::ByteSource;
 pub use write::{to_csv, write_header, write_rows};

@@ -18,7 +18,7 @@ use crate::io::options::{LoadOptions, NonFinite, TimeColumn};
 use crate::io::report::{ReadReport, RowsDropped};
 use crate::record::{channel_capacity, Record, RecordError};
 
-use super::source::{source_error, ByteSource, LineEnded, SourceError, Utf8Checked};
+use super::source::{source_error, ByteSource, LineEnded, Utf8Checked};
 use layout::{layout, Layout};
 use records::{csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek, Row};
 use rows::Rows;
@@ -174,29 +174,29 @@ pub enum CsvError {
     /// The stamps do not make a grid.
     #[error(transparent)]
     Assemble(AssembleError),
+    /// Not UTF-8 text (and, being read as CSV, neither `.npy` nor a binary log).
+    #[error(
+        "the file is neither .npy nor text (invalid UTF-8 at byte {offset}); give a CSV or an .npy file"
+    )]
+    NotText {
+        /// Byte offset of the first invalid UTF-8 sequence.
+        offset: usize,
+    },
 }
 
 /// Why [`read_source`] failed: the CSV or its source.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadError {
-    /// The text was read and refused.
-    #[error(transparent)]
-    Csv(CsvError),
-    /// The source could not be read, or is not UTF-8.
-    #[error(transparent)]
-    Source(SourceError),
-}
+pub type ReadError = crate::io::ReadFromError<CsvError>;
 
 impl From<CsvError> for ReadError {
     fn from(e: CsvError) -> Self {
-        ReadError::Csv(e)
+        ReadError::File(e)
     }
 }
 
 /// Reads a record from CSV text.
 ///
 /// ```
-/// use gyroarray::io::csv::{read, LoadOptions};
+/// use gyroarray::io::{csv::read, options::LoadOptions};
 /// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &LoadOptions::default()).unwrap();
 /// assert_eq!(data.record.sample_rate_hz(), 2.0);
 /// assert_eq!(data.record.names(), ["gyro_a".to_string()]);
@@ -213,10 +213,7 @@ impl From<CsvError> for ReadError {
 /// # Errors
 /// See [`CsvError`].
 pub fn read(text: &str, opts: &LoadOptions) -> Result<CsvData, CsvError> {
-    read_source(&mut text.as_bytes(), opts).map_err(|e| match e {
-        ReadError::Csv(e) => e,
-        ReadError::Source(e) => unreachable!("a text in memory is UTF-8 and cannot fail: {e}"),
-    })
+    read_source(&mut text.as_bytes(), opts).map_err(ReadError::in_memory)
 }
 
 /// [`read`] from any [`ByteSource`], with the same results and the same errors in the same

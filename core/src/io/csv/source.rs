@@ -4,6 +4,8 @@
 
 use std::io::{self, Read};
 
+use super::read::{CsvError, ReadError};
+
 /// A file's bytes, read from the start as often as asked: [`crate::io::input::read`] reads
 /// its first bytes (for the format), a CSV reader its first lines (for the delimiter), then
 /// the whole once.
@@ -41,20 +43,6 @@ impl ByteSource for &[u8] {
     }
 }
 
-/// Why the source could not be read: its own failure, or bytes that are not UTF-8.
-#[derive(Debug, thiserror::Error)]
-pub enum SourceError {
-    /// The source failed.
-    #[error(transparent)]
-    Io(io::Error),
-    /// Invalid UTF-8 at this byte offset.
-    #[error("invalid UTF-8 at byte {offset}")]
-    NotText {
-        /// Offset of the first byte of the first invalid sequence.
-        offset: usize,
-    },
-}
-
 /// The payload of the `io::Error` [`Utf8Checked`] returns for invalid UTF-8.
 #[derive(Debug)]
 pub(super) struct NotUtf8(pub(super) usize);
@@ -67,14 +55,14 @@ impl core::fmt::Display for NotUtf8 {
 
 impl std::error::Error for NotUtf8 {}
 
-/// The [`SourceError`] an `io::Error` from a [`Utf8Checked`] reader stands for.
-pub(super) fn source_error(e: io::Error) -> SourceError {
+/// The [`ReadError`] an `io::Error` from a [`Utf8Checked`] reader stands for.
+pub(super) fn source_error(e: io::Error) -> ReadError {
     match e
         .get_ref()
         .and_then(|inner| inner.downcast_ref::<NotUtf8>())
     {
-        Some(NotUtf8(offset)) => SourceError::NotText { offset: *offset },
-        None => SourceError::Io(e),
+        Some(NotUtf8(offset)) => ReadError::File(CsvError::NotText { offset: *offset }),
+        None => ReadError::Io(e),
     }
 }
 
@@ -231,7 +219,7 @@ mod tests {
         }
     }
 
-    fn through(bytes: &[u8], trickle: bool) -> Result<Vec<u8>, SourceError> {
+    fn through(bytes: &[u8], trickle: bool) -> Result<Vec<u8>, ReadError> {
         let mut out = Vec::new();
         let r = if trickle {
             Utf8Checked::new(Trickle(bytes)).read_to_end(&mut out)
@@ -282,8 +270,8 @@ mod tests {
             };
             for trickle in [false, true] {
                 let got = through(bytes, trickle).map_err(|e| match e {
-                    SourceError::NotText { offset } => offset,
-                    SourceError::Io(e) => panic!("{e}"),
+                    ReadError::File(CsvError::NotText { offset }) => offset,
+                    e => panic!("{e}"),
                 });
                 assert_eq!(got, want, "{bytes:?} trickle {trickle}");
             }

@@ -43,11 +43,8 @@ pub(super) struct Peek {
 }
 
 pub(super) fn peek<S: ByteSource>(src: &mut S) -> Result<Peek, ReadError> {
-    let io = |e| ReadError::Source(source_error(e));
-    let mut r = BufReader::new(Utf8Checked::new(
-        src.open()
-            .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
-    ));
+    let io = source_error;
+    let mut r = BufReader::new(Utf8Checked::new(src.open().map_err(ReadError::Io)?));
     let (mut hash_line, mut first) = (None, true);
     let mut buf = Vec::new();
     loop {
@@ -172,10 +169,7 @@ pub(super) fn each_record<S: ByteSource>(
     f: impl FnMut(usize, u64, &Row<'_>) -> Result<(), CsvError> + Send,
 ) -> Result<(), ReadError> {
     let size = src.size_hint();
-    let input = Utf8Checked::new(
-        src.open()
-            .map_err(|e| ReadError::Source(SourceError::Io(e)))?,
-    );
+    let input = Utf8Checked::new(src.open().map_err(ReadError::Io)?);
     let mut reader = csv_reader(LineEnded::new(input), delimiter);
     #[cfg(not(target_arch = "wasm32"))]
     if size.is_some_and(|s| s >= PARALLEL_FROM) {
@@ -226,10 +220,8 @@ fn after_read<R: Read>(
         Err(e) => {
             let at = e.position().map_or(0, |p| p.byte() as usize);
             Err(match e.into_kind() {
-                csv::ErrorKind::Io(e) => ReadError::Source(source_error(e)),
-                csv::ErrorKind::Utf8 { .. } => {
-                    ReadError::Source(SourceError::NotText { offset: at })
-                }
+                csv::ErrorKind::Io(e) => source_error(e),
+                csv::ErrorKind::Utf8 { .. } => ReadError::File(CsvError::NotText { offset: at }),
                 other => {
                     unreachable!("a flexible reader fails only on I/O or UTF-8: {other:?}")
                 }
@@ -345,7 +337,7 @@ fn split_here_parse_there<R: Read>(
 #[cfg(not(target_arch = "wasm32"))]
 fn not_text(e: csv::FromUtf8Error) -> ReadError {
     let record = e.into_byte_record();
-    ReadError::Source(SourceError::NotText {
+    ReadError::File(CsvError::NotText {
         offset: record.position().map_or(0, |p| p.byte() as usize),
     })
 }

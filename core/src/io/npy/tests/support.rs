@@ -40,7 +40,7 @@ pub(super) fn streamed<R: Read>(
     limit: usize,
 ) -> Result<Record, NpyError> {
     read_from(reader, rate, limit).map_err(|e| match e {
-        ReadFromError::Npy(e) => e,
+        ReadFromError::File(e) => e,
         ReadFromError::Io(e) => panic!("an I/O error from a reader that has none: {e}"),
     })
 }
