@@ -169,16 +169,25 @@ pub(crate) fn check_csv(data: &[u8]) {
     match result {
         Ok(d) => {
             check_record(&d.record);
-            let stored = d.record.len() * (d.record.channels().len() + usize::from(d.has_time));
+            // Timed (by a time column) exactly when the grid's jitter is measured.
+            let has_time = d.report.jitter.is_some();
+            let stored = d.record.len() * (d.record.channels().len() + usize::from(has_time));
             assert!(stored <= opts.max_values, "{stored} values over the limit");
-            if let (Some(given), true) = (opts.sample_rate_hz, !d.has_time) {
+            if let (Some(given), true) = (opts.sample_rate_hz, !has_time) {
                 assert_eq!(d.record.sample_rate_hz(), given, "rate given");
             }
+            let mut dropped: Vec<usize> = d
+                .report
+                .rows_dropped
+                .iter()
+                .flat_map(|r| r.lines.clone())
+                .collect();
+            dropped.sort_unstable();
             if opts.non_finite == NonFinite::Reject && opts.stamp_order == StampOrder::Refuse {
-                assert!(d.dropped_lines.is_empty(), "rows dropped without DropRows");
+                assert!(dropped.is_empty(), "rows dropped without DropRows");
             }
-            let lines = d.dropped_lines.windows(2).all(|w| w[0] < w[1]);
-            assert!(lines, "dropped lines not increasing: {:?}", d.dropped_lines);
+            let lines = dropped.windows(2).all(|w| w[0] < w[1]);
+            assert!(lines, "dropped lines not increasing: {dropped:?}");
             let gaps: Vec<(usize, usize)> = d
                 .report
                 .gaps

@@ -14,34 +14,12 @@ use crate::io::choose::{self, ChooseError};
 use crate::io::csv::{self, ByteSource, CsvError};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError};
-use crate::io::report::{ChannelFound, ReadReport};
+use crate::io::report::ChannelFound;
 use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
 use crate::record::Record;
 
 pub use crate::io::options::LoadOptions;
-
-/// The record and how it was read.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Loaded {
-    /// The record (°/s).
-    pub record: Record,
-    /// What was read, for the user: the format, where the rate came from, the rows left out.
-    pub report: ReadReport,
-    /// With [`LoadOptions::with_accelerometers`], the accelerometer channel paired with the
-    /// first gyro, as a read of it alone would give ([`csv::CsvData::accelerometers`]);
-    /// `None`: read the file again for it.
-    pub accelerometers: Option<Record>,
-}
-
-impl Loaded {
-    /// What was read, in words: `.npy`, or `CSV (comma delimiter, with a header)`.
-    pub(crate) fn describe(&self) -> String {
-        match &self.report.details {
-            Some(d) => format!("{} ({d})", self.report.format.label()),
-            None => self.report.format.label().into(),
-        }
-    }
-}
+pub use crate::io::report::Loaded;
 
 /// Why a file could not be read.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -192,9 +170,7 @@ fn read_as<S: ByteSource>(
                 .map_err(|e| e.map(LoadError::Npy))?;
             log_loaded(npy_log(record), opts).map_err(LoadFromError::File)
         }
-        Kind::Csv => csv::read_source(source, opts)
-            .map(csv_loaded)
-            .map_err(|e| e.map(LoadError::Csv)),
+        Kind::Csv => csv::read_source(source, opts).map_err(|e| e.map(LoadError::Csv)),
     }
 }
 
@@ -285,14 +261,6 @@ fn npy_log(record: Record) -> Log {
             stamps_from: None,
             channels,
         }],
-    }
-}
-
-fn csv_loaded(d: csv::CsvData) -> Loaded {
-    Loaded {
-        record: d.record,
-        report: d.report,
-        accelerometers: d.accelerometers,
     }
 }
 

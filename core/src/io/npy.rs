@@ -195,36 +195,25 @@ fn read_some<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usi
     }
 }
 
-/// Fills `buf` from the start as far as the reader goes; the bytes read (fewer at the end).
-fn read_full<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usize> {
-    let mut n = 0;
-    while n < buf.len() {
-        match read_some(reader, &mut buf[n..])? {
-            0 => break,
-            k => n += k,
-        }
-    }
-    Ok(n)
-}
-
 /// Reads the magic number, version, header length and header dict, leaving the reader at
 /// the first data byte. The checks and messages are those of the file read whole: a file
 /// under 10 bytes or without the magic is "not an .npy file", version 2 or 3 needs 12 bytes
 /// before its version counts as known, and a header longer than the rest is "cut short"
 /// (read as it arrives, so a header length the file does not have is never allocated).
 fn read_header<R: Read + ?Sized>(reader: &mut R) -> Result<String, ReadFromError> {
-    let mut head = [0u8; 10];
-    if read_full(reader, &mut head)? < 10 || &head[..6] != MAGIC {
+    let mut head = Vec::with_capacity(12);
+    Read::take(&mut *reader, 10).read_to_end(&mut head)?;
+    if head.len() < 10 || &head[..6] != MAGIC {
         return Err(NpyError::Header(
             "not an .npy file (it does not start with \\x93NUMPY)".into(),
         )
         .into());
     }
-    let mut wide = [0u8; 2];
-    let (len, start) = match head[6] {
+    let version = head[6];
+    let (len, start) = match version {
         1 => (u16::from_le_bytes([head[8], head[9]]) as usize, 10usize),
-        2 | 3 if read_full(reader, &mut wide)? == 2 => (
-            u32::from_le_bytes([head[8], head[9], wide[0], wide[1]]) as usize,
+        2 | 3 if Read::take(&mut *reader, 2).read_to_end(&mut head)? == 2 => (
+            u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as usize,
             12,
         ),
         // Also 2 or 3 with fewer than 12 bytes, as for the file read whole.

@@ -36,8 +36,8 @@ pub enum NonFinite {
     /// Refuse the file, naming the line and column (the default).
     #[default]
     Reject,
-    /// Leave such rows out and list their lines in [`super::csv::CsvData::dropped_lines`] (only on the
-    /// user's request: later samples move up by one period each).
+    /// Leave such rows out and list their lines in [`super::report::ReadReport::rows_dropped`]
+    /// (only on the user's request: later samples move up by one period each).
     DropRows,
 }
 
@@ -97,7 +97,7 @@ pub struct LoadOptions {
     /// (m/s²), chosen by [`super::choose::resolve_for`].
     pub sensor: Sensor,
     /// CSV and binary logs, with gyros: keep the accelerometer channel paired with the first
-    /// gyro from the same pass ([`super::input::Loaded::accelerometers`]; `.npy` leaves it `None`).
+    /// gyro from the same pass ([`super::report::Loaded::accelerometers`]; `.npy` leaves it `None`).
     pub with_accelerometers: bool,
 }
 

@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::log::{Format, Quantity, Unit, UnitSource};
 use super::timing::Jitter;
 use crate::format::number;
+use crate::record::Record;
 
 /// A channel found in the log.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -226,4 +227,28 @@ pub fn channel_lines(channels: &[ChannelFound]) -> Vec<String> {
             )
         })
         .collect()
+}
+/// The record and how it was read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    /// The record (°/s).
+    pub record: Record,
+    /// What was read, for the user: the format, where the rate came from, the rows left out.
+    pub report: ReadReport,
+    /// With [`super::options::LoadOptions::with_accelerometers`]: the accelerometer channel
+    /// paired with the first gyro (m/s², the file's units), the very record a read of that
+    /// channel alone would give. `None` where one pass cannot promise that (no such
+    /// channel, a row left out or a field refused in either set, a `true_rate` column,
+    /// `.npy`): read the file again for it, which also says why it cannot be read.
+    pub accelerometers: Option<Record>,
+}
+
+impl Loaded {
+    /// What was read, in words: `.npy`, or `CSV (comma delimiter, with a header)`.
+    pub(crate) fn describe(&self) -> String {
+        match &self.report.details {
+            Some(d) => format!("{} ({d})", self.report.format.label()),
+            None => self.report.format.label().into(),
+        }
+    }
 }

@@ -16,6 +16,6 @@ mod read;
 mod source;
 mod write;
 
-pub use read::{channels_in, read, read_source, CsvData, CsvError, Delimiter, ReadError};
+pub use read::{channels_in, read, read_source, CsvError, Delimiter, ReadError};
 pub use source::ByteSource;
 pub use write::{to_csv, write_header, write_rows};

@@ -15,7 +15,7 @@ use crate::io::choose::{self, ChannelRef, ChooseError};
 use crate::io::header::{self, Column};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, TimeUnit, Unit};
 use crate::io::options::{LoadOptions, NonFinite, TimeColumn};
-use crate::io::report::{ReadReport, RowsDropped};
+use crate::io::report::{Loaded, RowsDropped};
 use crate::record::{channel_capacity, Record, RecordError};
 
 use super::source::{source_error, ByteSource, LineEnded, Utf8Checked};
@@ -57,30 +57,6 @@ impl Delimiter {
             Delimiter::Whitespace => b' ',
         }
     }
-}
-
-/// A parsed file: the record and what the reader saw.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CsvData {
-    /// The record (rates in °/s).
-    pub record: Record,
-    /// The delimiter detected.
-    pub(crate) delimiter: Delimiter,
-    /// Whether a header line was present.
-    pub(crate) has_header: bool,
-    /// Whether the sample rate came from a time column.
-    pub has_time: bool,
-    /// Lines left out: NaN or infinity ([`NonFinite::DropRows`]), or time not increasing
-    /// ([`crate::io::options::StampOrder::DropRows`]), in order.
-    pub dropped_lines: Vec<usize>,
-    /// What was read.
-    pub report: ReadReport,
-    /// With [`LoadOptions::with_accelerometers`]: the accelerometer channel paired with the
-    /// first gyro (m/s², the file's units), the very record a read of that channel alone
-    /// with [`Sensor::Accelerometer`] would give. `None` where this pass cannot promise that (no such
-    /// channel, a row left out or a field refused in either set, a `true_rate` column): read
-    /// the file again for them, which also says why they cannot be read.
-    pub(crate) accelerometers: Option<Record>,
 }
 
 /// Why a CSV text was refused.
@@ -212,7 +188,7 @@ impl From<CsvError> for ReadError {
 ///
 /// # Errors
 /// See [`CsvError`].
-pub fn read(text: &str, opts: &LoadOptions) -> Result<CsvData, CsvError> {
+pub fn read(text: &str, opts: &LoadOptions) -> Result<Loaded, CsvError> {
     read_source(&mut text.as_bytes(), opts).map_err(ReadError::in_memory)
 }
 
@@ -222,7 +198,7 @@ pub fn read(text: &str, opts: &LoadOptions) -> Result<CsvData, CsvError> {
 ///
 /// # Errors
 /// As [`read`], or the source's.
-pub fn read_source<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<CsvData, ReadError> {
+pub fn read_source<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<Loaded, ReadError> {
     let mut parsed = read_log(src, opts)?;
     let log = core::mem::replace(
         &mut parsed.log,
@@ -299,28 +275,15 @@ impl CsvError {
     }
 }
 
-fn finish(parsed: Parsed, a: Assembled) -> CsvData {
+fn finish(parsed: Parsed, a: Assembled) -> Loaded {
     let mut report = a.report;
-    let mut dropped = parsed.dropped_lines;
-    if !dropped.is_empty() {
-        report.rows_dropped.insert(
-            0,
-            RowsDropped {
-                reason: "NaN or infinity".into(),
-                lines: dropped.clone(),
-            },
-        );
+    if !parsed.dropped_lines.is_empty() {
+        let lines = parsed.dropped_lines;
+        let reason = "NaN or infinity".into();
+        report.rows_dropped.insert(0, RowsDropped { reason, lines });
     }
-    for d in &report.rows_dropped[usize::from(!dropped.is_empty())..] {
-        dropped.extend(&d.lines);
-    }
-    dropped.sort_unstable();
-    CsvData {
+    Loaded {
         record: a.record,
-        delimiter: parsed.delimiter,
-        has_header: parsed.has_header,
-        has_time: parsed.time.is_some(),
-        dropped_lines: dropped,
         report,
         accelerometers: None,
     }
@@ -333,7 +296,6 @@ struct Parsed {
     delimiter: Delimiter,
     has_header: bool,
     hash_header: bool,
-    time: Option<TimeUnit>,
     stamps: TimeStamps,
     dropped_lines: Vec<usize>,
     /// The line of the first data row.

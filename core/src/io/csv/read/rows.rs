@@ -34,7 +34,7 @@ pub(super) struct Rows {
     size: Option<u64>,
     pub(super) data_start: u64,
     /// The accelerometer channel also read; dropped at the first row that would make it
-    /// differ from a read of its own ([`CsvData::accelerometers`]).
+    /// differ from a read of its own ([`Loaded::accelerometers`]).
     accel: Option<AccelRows>,
 }
 
@@ -220,32 +220,27 @@ impl Rows {
         for ((_, ch), values) in self.stored.iter().zip(self.columns) {
             group.channels[*ch].values = values;
         }
-        let time = match self.l.time {
-            Some(named) => {
-                let origin = self.stamps.origin();
-                let (unit, how) = match named {
-                    Some(u) => (u, format!("the header says {}", u.label())),
-                    None => infer_time_unit(origin, self.stamps.values()),
-                };
-                let raw = self.stamps.take_values();
-                group.stamps_s = Some(if unit == TimeUnit::S {
-                    raw
-                } else {
-                    raw.into_iter().map(|t| unit.to_seconds(t)).collect()
-                });
-                group.stamps_origin_s = unit.to_seconds(origin);
-                group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
-                Some(unit)
-            }
-            None => None,
-        };
+        if let Some(named) = self.l.time {
+            let origin = self.stamps.origin();
+            let (unit, how) = match named {
+                Some(u) => (u, format!("the header says {}", u.label())),
+                None => infer_time_unit(origin, self.stamps.values()),
+            };
+            let raw = self.stamps.take_values();
+            group.stamps_s = Some(if unit == TimeUnit::S {
+                raw
+            } else {
+                raw.into_iter().map(|t| unit.to_seconds(t)).collect()
+            });
+            group.stamps_origin_s = unit.to_seconds(origin);
+            group.stamps_from = Some(format!("{} stamps ({how})", unit.label()));
+        }
         Ok(Parsed {
             log: self.log,
             chosen: self.chosen,
             delimiter,
             has_header: self.l.has_header,
             hash_header: self.l.hash_header,
-            time,
             stamps: if self.skip == 1 {
                 self.stamps
             } else {

@@ -23,7 +23,11 @@ fn round_trip_of_written_csv() {
     .unwrap();
     let back = read(&to_csv(&rec), &opts(None)).unwrap();
     assert_eq!(back.record, rec);
-    assert!(back.has_time && back.has_header);
+    assert!(back.report.jitter.is_some(), "timed by its time column");
+    assert_eq!(
+        back.report.details.as_deref(),
+        Some("comma delimiter, with a header")
+    );
 }
 
 #[test]
@@ -56,7 +60,7 @@ fn non_finite_rows_are_dropped_only_on_request_and_listed() {
         ..opts(Some(1.0))
     };
     let d = read(text, &drop).unwrap();
-    assert_eq!(d.dropped_lines, vec![3, 4]);
+    assert_eq!(d.report.rows_dropped[0].lines, vec![3, 4]);
     assert_eq!(d.record.channels(), vec![vec![1.0, 7.0], vec![2.0, 8.0]]);
     // A text that is not a number is still refused.
     assert!(matches!(
@@ -202,7 +206,7 @@ fn rfc4180_quotes_delimiters_and_line_ends_inside_fields() {
 fn a_lone_quote_in_a_header_unit_or_a_comment_is_a_character() {
     let text = "x [\"/s],y [\"/s]\n# x,\"y\n1,2\n  # by hand\n3,4\n# \"\n5,6";
     let d = read(text, &opts(Some(1.0))).unwrap();
-    assert_eq!(d.delimiter, Delimiter::Comma);
+    assert!(d.report.details.unwrap().starts_with("comma delimiter"));
     assert_eq!(d.record.names(), ["x [\"/s]", "y [\"/s]"]);
     assert_eq!(
         d.record.channels(),
@@ -370,7 +374,7 @@ fn the_paired_accelerometer_read_in_the_same_pass_equals_a_read_of_its_own() {
     };
     let nan_gyro = euroc.replace("0.02,0.01", "nan,0.01");
     let d = read(&nan_gyro, &dropped).unwrap();
-    assert_eq!(d.dropped_lines, vec![3]);
+    assert_eq!(d.report.rows_dropped[0].lines, vec![3]);
     assert_eq!(d.accelerometers, None);
 }
 
