@@ -5,11 +5,11 @@ use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
-use gyroarray::io::binlog::TopicChoice;
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::csv::ByteSource;
-use gyroarray::io::input::{self, LoadFromError, LoadOptions, LogSource};
+use gyroarray::io::input::{self, LoadFromError, LoadOptions};
 use gyroarray::io::log::{Sensor, Unit};
+use gyroarray::io::options::TopicChoice;
 use gyroarray::io::report::ReadReport;
 use gyroarray::model::ArrayModel;
 use gyroarray::record::Record;
@@ -110,7 +110,7 @@ pub(crate) fn load_as(
 /// name, and the flag that gives a rate where one would mend it.
 pub(crate) fn message(path: &Path, e: &LoadFromError) -> String {
     match e {
-        LoadFromError::Load(e) if e.wants_rate() => {
+        LoadFromError::File(e) if e.wants_rate() => {
             format!(
                 "{}: the file stores no time; give --rate HZ",
                 path.display()
@@ -155,8 +155,6 @@ impl ByteSource for FileBytes<'_> {
     }
 }
 
-impl LogSource for FileBytes<'_> {}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,7 +168,7 @@ mod tests {
         let opts = LoadOptions::new(rate, gyroarray::model::MAX_RECORD_VALUES);
         load(bytes, &opts)
             .map(|l| l.record)
-            .map_err(|e| message(path, &LoadFromError::Load(e)))
+            .map_err(|e| message(path, &LoadFromError::File(e)))
     }
 
     /// Every bad-input case of the corpus, and files with the line-end, BOM, comment and

@@ -27,10 +27,9 @@
 //! easy to write by hand and its meaning is plain.
 
 use gyroarray::analysis::allan::TauGrid;
-use gyroarray::io::assemble::StampOrder;
 use gyroarray::io::choose::ColumnChoice;
-use gyroarray::io::csv::{NonFinite, ReadOptions, TimeColumn};
 use gyroarray::io::log::Unit;
+use gyroarray::io::options::{LoadOptions, NonFinite, StampOrder, TimeColumn};
 use gyroarray::model::config::{ArrayConfig, Correlation, FilterConfig, InputProfile, PerGyro};
 use gyroarray::model::{rho_range, MAX_GYROS, MAX_RECORD_VALUES, PAGE_MAX_RECORD_VALUES};
 use gyroarray::record::Record;
@@ -162,7 +161,7 @@ pub(crate) fn check_csv(data: &[u8]) {
     let streamed = gyroarray::io::csv::read_source(&mut Trickle(text.as_bytes()), &opts);
     match (&result, streamed) {
         (Ok(a), Ok(b)) => assert_eq!(a, &b, "streamed differently"),
-        (Err(a), Err(gyroarray::io::csv::ReadError::Csv(b))) => {
+        (Err(a), Err(gyroarray::io::csv::ReadError::File(b))) => {
             assert_eq!(a, &b, "streamed error differs");
         }
         (a, b) => panic!("in memory {a:?}, streamed {b:?}"),
@@ -170,16 +169,25 @@ pub(crate) fn check_csv(data: &[u8]) {
     match result {
         Ok(d) => {
             check_record(&d.record);
-            let stored = d.record.len() * (d.record.channels().len() + usize::from(d.has_time));
+            // Timed (by a time column) exactly when the grid's jitter is measured.
+            let has_time = d.report.jitter.is_some();
+            let stored = d.record.len() * (d.record.channels().len() + usize::from(has_time));
             assert!(stored <= opts.max_values, "{stored} values over the limit");
-            if let (Some(given), true) = (opts.sample_rate_hz, !d.has_time) {
+            if let (Some(given), true) = (opts.sample_rate_hz, !has_time) {
                 assert_eq!(d.record.sample_rate_hz(), given, "rate given");
             }
+            let mut dropped: Vec<usize> = d
+                .report
+                .rows_dropped
+                .iter()
+                .flat_map(|r| r.lines.clone())
+                .collect();
+            dropped.sort_unstable();
             if opts.non_finite == NonFinite::Reject && opts.stamp_order == StampOrder::Refuse {
-                assert!(d.dropped_lines.is_empty(), "rows dropped without DropRows");
+                assert!(dropped.is_empty(), "rows dropped without DropRows");
             }
-            let lines = d.dropped_lines.windows(2).all(|w| w[0] < w[1]);
-            assert!(lines, "dropped lines not increasing: {:?}", d.dropped_lines);
+            let lines = dropped.windows(2).all(|w| w[0] < w[1]);
+            assert!(lines, "dropped lines not increasing: {dropped:?}");
             let gaps: Vec<(usize, usize)> = d
                 .report
                 .gaps
@@ -220,11 +228,11 @@ impl gyroarray::io::csv::ByteSource for Trickle<'_> {
 }
 
 /// The options and text of a `fuzz_csv` input (`None` when shorter than the options).
-pub(crate) fn decode_csv(data: &[u8]) -> Option<(ReadOptions, String)> {
+pub(crate) fn decode_csv(data: &[u8]) -> Option<(LoadOptions, String)> {
     let [t, r, l, u, rest @ ..] = data else {
         return None;
     };
-    let opts = ReadOptions {
+    let opts = LoadOptions {
         sample_rate_hz: pick(&RATES_HZ, *r),
         time_column: pick(&TIME_COLUMNS, *t),
         max_values: pick(&LIMITS, *l),
@@ -234,7 +242,7 @@ pub(crate) fn decode_csv(data: &[u8]) -> Option<(ReadOptions, String)> {
         columns: pick(&COLUMNS, *u / 4)
             .parse::<ColumnChoice>()
             .expect("a column list"),
-        ..ReadOptions::default()
+        ..LoadOptions::default()
     };
     Some((opts, String::from_utf8_lossy(rest).into_owned()))
 }

@@ -7,8 +7,9 @@
 
 use std::io::{self, Read};
 
-use gyroarray::io::binlog::{self, BinLogError, BinOptions, TopicChoice};
+use gyroarray::io::binlog::{self, BinLogError};
 use gyroarray::io::log::{Format, Log, LogGroup, Quantity, Unit, UnitSource};
+use gyroarray::io::options::{LoadOptions, TopicChoice};
 use serde_json::Value;
 
 macro_rules! fixture {
@@ -51,10 +52,10 @@ const ULOGS: [Fixture; 2] = [
 ];
 const ULOG_NO_GYRO: Fixture = fixture!("pyulog_no_gyro.ulg");
 
-fn opts(topics: TopicChoice) -> BinOptions {
-    BinOptions {
+fn opts(topics: TopicChoice) -> LoadOptions {
+    LoadOptions {
         topics,
-        max_values: usize::MAX,
+        ..LoadOptions::new(None, usize::MAX)
     }
 }
 
@@ -266,7 +267,7 @@ fn read_all_ways(f: &Fixture, choice: TopicChoice) -> Result<Result<Log, BinLogE
         };
         let streamed = match binlog::read_from(pieces, &opts(choice.clone())) {
             Ok(log) => Ok(log),
-            Err(binlog::ReadFromError::Log(e)) => Err(e),
+            Err(binlog::ReadFromError::File(e)) => Err(e),
             Err(binlog::ReadFromError::Io(e)) => return Err(format!("{}: {e}", f.0)),
         };
         if streamed != whole {

@@ -169,14 +169,12 @@ const CHUNK: usize = 1 << 16;
 const FIRST_ROOM: usize = 1 << 12;
 
 /// Why [`read_from`] failed: the file or its reader.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadFromError {
-    /// The bytes were read and refused (as [`read`] refuses them).
-    #[error(transparent)]
-    Npy(#[from] NpyError),
-    /// The reader failed.
-    #[error(transparent)]
-    Io(#[from] io::Error),
+pub type ReadFromError = crate::io::ReadFromError<NpyError>;
+
+impl From<NpyError> for ReadFromError {
+    fn from(e: NpyError) -> Self {
+        ReadFromError::File(e)
+    }
 }
 
 fn check_rate(sample_rate_hz: f64) -> Result<(), NpyError> {
@@ -197,36 +195,25 @@ fn read_some<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usi
     }
 }
 
-/// Fills `buf` from the start as far as the reader goes; the bytes read (fewer at the end).
-fn read_full<R: Read + ?Sized>(reader: &mut R, buf: &mut [u8]) -> io::Result<usize> {
-    let mut n = 0;
-    while n < buf.len() {
-        match read_some(reader, &mut buf[n..])? {
-            0 => break,
-            k => n += k,
-        }
-    }
-    Ok(n)
-}
-
 /// Reads the magic number, version, header length and header dict, leaving the reader at
 /// the first data byte. The checks and messages are those of the file read whole: a file
 /// under 10 bytes or without the magic is "not an .npy file", version 2 or 3 needs 12 bytes
 /// before its version counts as known, and a header longer than the rest is "cut short"
 /// (read as it arrives, so a header length the file does not have is never allocated).
 fn read_header<R: Read + ?Sized>(reader: &mut R) -> Result<String, ReadFromError> {
-    let mut head = [0u8; 10];
-    if read_full(reader, &mut head)? < 10 || &head[..6] != MAGIC {
+    let mut head = Vec::with_capacity(12);
+    Read::take(&mut *reader, 10).read_to_end(&mut head)?;
+    if head.len() < 10 || &head[..6] != MAGIC {
         return Err(NpyError::Header(
             "not an .npy file (it does not start with \\x93NUMPY)".into(),
         )
         .into());
     }
-    let mut wide = [0u8; 2];
-    let (len, start) = match head[6] {
+    let version = head[6];
+    let (len, start) = match version {
         1 => (u16::from_le_bytes([head[8], head[9]]) as usize, 10usize),
-        2 | 3 if read_full(reader, &mut wide)? == 2 => (
-            u32::from_le_bytes([head[8], head[9], wide[0], wide[1]]) as usize,
+        2 | 3 if Read::take(&mut *reader, 2).read_to_end(&mut head)? == 2 => (
+            u32::from_le_bytes([head[8], head[9], head[10], head[11]]) as usize,
             12,
         ),
         // Also 2 or 3 with fewer than 12 bytes, as for the file read whole.
@@ -318,16 +305,11 @@ struct Fill {
 }
 
 impl Fill {
-    /// Room for every sample when `present` (the data is known to be all there); else
-    /// room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
+    /// Room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
     /// header calling for more data than the file holds allocates no more than that or
     /// twice what is there (not what the header claims, which could be terabytes).
-    fn new(l: &Layout, present: bool) -> Fill {
-        let room = if present {
-            channel_capacity(l.rows)
-        } else {
-            l.rows.min(FIRST_ROOM)
-        };
+    fn new(l: &Layout) -> Fill {
+        let room = l.rows.min(FIRST_ROOM);
         Fill {
             dtype: l.dtype,
             fortran: l.fortran,
@@ -440,22 +422,7 @@ fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
 /// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
 /// `max_values` values before storing any.
 pub fn read(bytes: &[u8], sample_rate_hz: f64, max_values: usize) -> Result<Record, NpyError> {
-    check_rate(sample_rate_hz)?;
-    let mut data = bytes;
-    let dict = read_header(&mut data).map_err(|e| match e {
-        ReadFromError::Npy(e) => e,
-        ReadFromError::Io(e) => unreachable!("a slice reads without I/O errors: {e}"),
-    })?;
-    let l = layout(&dict, max_values)?;
-    if data.len() != l.data_bytes {
-        return Err(NpyError::Length {
-            expected: l.data_bytes,
-            got: data.len(),
-        });
-    }
-    let mut fill = Fill::new(&l, true);
-    fill.feed(data);
-    fill.finish(l.data_bytes, data.len(), sample_rate_hz)
+    read_from(&mut &bytes[..], sample_rate_hz, max_values).map_err(ReadFromError::in_memory)
 }
 
 /// [`read`] of an `.npy` file from `reader`, a piece at a time (e.g. a file never held
@@ -477,7 +444,7 @@ pub fn read_from<R: Read + ?Sized>(
     let l = layout(&dict, max_values)?;
     drop(dict);
     let size = l.dtype.size();
-    let mut fill = Fill::new(&l, false);
+    let mut fill = Fill::new(&l);
     let mut buf = vec![0u8; CHUNK];
     // Data bytes read (at most the header's), and those in `buf` not fed yet (part of a value).
     let (mut taken, mut pending) = (0usize, 0usize);

@@ -10,15 +10,15 @@
 
 use std::io::{BufRead, BufReader, Read};
 
-use crate::io::assemble::{self, AssembleError, AssembleOptions, Assembled, StampOrder};
-use crate::io::choose::{self, ChannelRef, ChooseError, ColumnChoice};
+use crate::io::assemble::{self, AssembleError, Assembled};
+use crate::io::choose::{self, ChannelRef, ChooseError};
 use crate::io::header::{self, Column};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, TimeUnit, Unit};
-use crate::io::report::{ReadReport, RowsDropped};
-use crate::model::MAX_RECORD_VALUES;
+use crate::io::options::{LoadOptions, NonFinite, TimeColumn};
+use crate::io::report::{Loaded, RowsDropped};
 use crate::record::{channel_capacity, Record, RecordError};
 
-use super::source::{source_error, ByteSource, LineEnded, SourceError, Utf8Checked};
+use super::source::{source_error, ByteSource, LineEnded, Utf8Checked};
 use layout::{layout, Layout};
 use records::{csv_reader, detect, each_record, fields_all, is_number, number, peek, Peek, Row};
 use rows::Rows;
@@ -57,98 +57,6 @@ impl Delimiter {
             Delimiter::Whitespace => b' ',
         }
     }
-}
-
-/// Whether the first column holds time stamps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum TimeColumn {
-    /// A time column exactly when the header's first name is a time's
-    /// ([`header::time_column`]: `time_s`, `time`, `t`, `timestamp [ns]`, `t_ms`, …); a file
-    /// without a header has none.
-    #[default]
-    Auto,
-    /// The first column is time, header or not (its unit from its name, else from the
-    /// stamps).
-    First,
-    /// Every column is a channel.
-    Absent,
-}
-
-/// What to do with a row that holds NaN or infinity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum NonFinite {
-    /// Refuse the file, naming the line and column (the default).
-    #[default]
-    Reject,
-    /// Leave such rows out and list their lines in [`CsvData::dropped_lines`] (only on the
-    /// user's request: later samples move up by one period each).
-    DropRows,
-}
-
-/// How to read a file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReadOptions {
-    /// The sample rate, required when there is no time column; when there is one, it must
-    /// agree with it within [`assemble::RATE_TOLERANCE`].
-    pub sample_rate_hz: Option<f64>,
-    /// Time column detection.
-    pub time_column: TimeColumn,
-    /// Largest values stored (rows × columns read) accepted, checked before any is stored.
-    pub max_values: usize,
-    /// Rows with NaN or infinity.
-    pub non_finite: NonFinite,
-    /// The channels to analyse.
-    pub columns: ColumnChoice,
-    /// The unit of the chosen channels, overriding the header.
-    pub units: Option<Unit>,
-    /// Rows whose time does not increase.
-    pub stamp_order: StampOrder,
-    /// Gyro or accelerometer channels ([`choose::resolve_for`]).
-    pub sensor: Sensor,
-    /// With gyro channels: read, in the same pass, the accelerometer channel a passport pairs
-    /// with the first gyro ([`choose::paired_accelerometer`], [`CsvData::accelerometers`]),
-    /// so that a caller who needs both reads the file once and keeps one channel more.
-    pub with_accelerometers: bool,
-}
-
-impl Default for ReadOptions {
-    fn default() -> Self {
-        ReadOptions {
-            sample_rate_hz: None,
-            time_column: TimeColumn::Auto,
-            max_values: MAX_RECORD_VALUES,
-            non_finite: NonFinite::Reject,
-            columns: ColumnChoice::Default,
-            units: None,
-            stamp_order: StampOrder::Refuse,
-            sensor: Sensor::Gyro,
-            with_accelerometers: false,
-        }
-    }
-}
-
-/// A parsed file: the record and what the reader saw.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CsvData {
-    /// The record (rates in °/s).
-    pub record: Record,
-    /// The delimiter detected.
-    pub(crate) delimiter: Delimiter,
-    /// Whether a header line was present.
-    pub(crate) has_header: bool,
-    /// Whether the sample rate came from a time column.
-    pub has_time: bool,
-    /// Lines left out: NaN or infinity ([`NonFinite::DropRows`]), or time not increasing
-    /// ([`StampOrder::DropRows`]), in order.
-    pub dropped_lines: Vec<usize>,
-    /// What was read.
-    pub report: ReadReport,
-    /// With [`ReadOptions::with_accelerometers`]: the accelerometer channel paired with the
-    /// first gyro (m/s², the file's units), the very record a read of that channel alone
-    /// with [`Sensor::Accelerometer`] would give. `None` where this pass cannot promise that (no such
-    /// channel, a row left out or a field refused in either set, a `true_rate` column): read
-    /// the file again for them, which also says why they cannot be read.
-    pub(crate) accelerometers: Option<Record>,
 }
 
 /// Why a CSV text was refused.
@@ -242,37 +150,37 @@ pub enum CsvError {
     /// The stamps do not make a grid.
     #[error(transparent)]
     Assemble(AssembleError),
+    /// Not UTF-8 text (and, being read as CSV, neither `.npy` nor a binary log).
+    #[error(
+        "the file is neither .npy nor text (invalid UTF-8 at byte {offset}); give a CSV or an .npy file"
+    )]
+    NotText {
+        /// Byte offset of the first invalid UTF-8 sequence.
+        offset: usize,
+    },
 }
 
 /// Why [`read_source`] failed: the CSV or its source.
-#[derive(Debug, thiserror::Error)]
-pub enum ReadError {
-    /// The text was read and refused.
-    #[error(transparent)]
-    Csv(CsvError),
-    /// The source could not be read, or is not UTF-8.
-    #[error(transparent)]
-    Source(SourceError),
-}
+pub type ReadError = crate::io::ReadFromError<CsvError>;
 
 impl From<CsvError> for ReadError {
     fn from(e: CsvError) -> Self {
-        ReadError::Csv(e)
+        ReadError::File(e)
     }
 }
 
 /// Reads a record from CSV text.
 ///
 /// ```
-/// use gyroarray::io::csv::{read, ReadOptions};
-/// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &ReadOptions::default()).unwrap();
+/// use gyroarray::io::{csv::read, options::LoadOptions};
+/// let data = read("time_s;gyro_a\n0;0.5\n0.5;0.25\n1;1\n", &LoadOptions::default()).unwrap();
 /// assert_eq!(data.record.sample_rate_hz(), 2.0);
 /// assert_eq!(data.record.names(), ["gyro_a".to_string()]);
 /// assert_eq!(data.record.channels()[0], vec![0.5, 0.25, 1.0]);
 /// // EuRoC: the header on a `#` line, ns stamps, rad/s.
 /// let euroc = "#timestamp [ns],w_RS_S_x [rad s^-1],a_RS_S_x [m s^-2]\n\
 ///              1000000000,0.01,9.8\n1010000000,0.02,9.8\n1020000000,0.03,9.8\n";
-/// let d = read(euroc, &ReadOptions::default()).unwrap();
+/// let d = read(euroc, &LoadOptions::default()).unwrap();
 /// assert_eq!(d.record.names(), ["w_RS_S_x".to_string()]);
 /// assert!((d.record.sample_rate_hz() - 100.0).abs() < 1e-9);
 /// assert!((d.record.channels()[0][0] - 0.01f64.to_degrees()).abs() < 1e-15);
@@ -280,11 +188,8 @@ impl From<CsvError> for ReadError {
 ///
 /// # Errors
 /// See [`CsvError`].
-pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
-    read_source(&mut text.as_bytes(), opts).map_err(|e| match e {
-        ReadError::Csv(e) => e,
-        ReadError::Source(e) => unreachable!("a text in memory is UTF-8 and cannot fail: {e}"),
-    })
+pub fn read(text: &str, opts: &LoadOptions) -> Result<Loaded, CsvError> {
+    read_source(&mut text.as_bytes(), opts).map_err(ReadError::in_memory)
 }
 
 /// [`read`] from any [`ByteSource`], with the same results and the same errors in the same
@@ -293,7 +198,7 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<CsvData, CsvError> {
 ///
 /// # Errors
 /// As [`read`], or the source's.
-pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<CsvData, ReadError> {
+pub fn read_source<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<Loaded, ReadError> {
     let mut parsed = read_log(src, opts)?;
     let log = core::mem::replace(
         &mut parsed.log,
@@ -314,12 +219,7 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
             _ => "without a header",
         }
     ));
-    let options = |units| AssembleOptions {
-        sample_rate_hz: opts.sample_rate_hz,
-        units,
-        stamp_order: opts.stamp_order,
-    };
-    let assembled = assemble::assemble(log, &parsed.chosen, &options(opts.units), details, &locate)
+    let assembled = assemble::assemble(log, &parsed.chosen, opts, details, &locate)
         .map_err(|e| CsvError::from_assemble(e, parsed.first_line))?;
     // The accelerometer in the file's units, as a read of its own would give it.
     let accelerometers = accel.and_then(|accel| accel.on_grid_of(&assembled));
@@ -337,7 +237,7 @@ pub fn read_source<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Csv
 /// error a read would give.
 pub fn channels_in<S: ByteSource>(
     src: &mut S,
-    opts: &ReadOptions,
+    opts: &LoadOptions,
 ) -> Result<Vec<crate::io::report::ChannelFound>, ReadError> {
     let peek = peek(src)?;
     let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
@@ -375,28 +275,15 @@ impl CsvError {
     }
 }
 
-fn finish(parsed: Parsed, a: Assembled) -> CsvData {
+fn finish(parsed: Parsed, a: Assembled) -> Loaded {
     let mut report = a.report;
-    let mut dropped = parsed.dropped_lines;
-    if !dropped.is_empty() {
-        report.rows_dropped.insert(
-            0,
-            RowsDropped {
-                reason: "NaN or infinity".into(),
-                lines: dropped.clone(),
-            },
-        );
+    if !parsed.dropped_lines.is_empty() {
+        let lines = parsed.dropped_lines;
+        let reason = "NaN or infinity".into();
+        report.rows_dropped.insert(0, RowsDropped { reason, lines });
     }
-    for d in &report.rows_dropped[usize::from(!dropped.is_empty())..] {
-        dropped.extend(&d.lines);
-    }
-    dropped.sort_unstable();
-    CsvData {
+    Loaded {
         record: a.record,
-        delimiter: parsed.delimiter,
-        has_header: parsed.has_header,
-        has_time: parsed.time.is_some(),
-        dropped_lines: dropped,
         report,
         accelerometers: None,
     }
@@ -409,7 +296,6 @@ struct Parsed {
     delimiter: Delimiter,
     has_header: bool,
     hash_header: bool,
-    time: Option<TimeUnit>,
     stamps: TimeStamps,
     dropped_lines: Vec<usize>,
     /// The line of the first data row.
@@ -418,7 +304,7 @@ struct Parsed {
     accel: Option<AccelLog>,
 }
 
-/// The accelerometer channel of a gyro read ([`ReadOptions::with_accelerometers`]), one
+/// The accelerometer channel of a gyro read ([`LoadOptions::with_accelerometers`]), one
 /// value per row kept.
 struct AccelLog {
     name: String,
@@ -444,7 +330,7 @@ impl AccelLog {
     }
 }
 
-fn read_log<S: ByteSource>(src: &mut S, opts: &ReadOptions) -> Result<Parsed, ReadError> {
+fn read_log<S: ByteSource>(src: &mut S, opts: &LoadOptions) -> Result<Parsed, ReadError> {
     let peek = peek(src)?;
     let delimiter = peek.content.as_deref().map_or(Delimiter::Comma, detect);
     let size = src.size_hint();

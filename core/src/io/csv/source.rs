@@ -4,8 +4,11 @@
 
 use std::io::{self, Read};
 
-/// Bytes of a CSV file, read from the start as often as asked: the reader reads the first
-/// lines (for the delimiter), then the whole once.
+use super::read::{CsvError, ReadError};
+
+/// A file's bytes, read from the start as often as asked: [`crate::io::input::read`] reads
+/// its first bytes (for the format), a CSV reader its first lines (for the delimiter), then
+/// the whole once.
 pub trait ByteSource {
     /// A reader from the first byte (rewinding the source).
     ///
@@ -18,6 +21,16 @@ pub trait ByteSource {
     fn size_hint(&self) -> Option<u64> {
         None
     }
+
+    /// The first `n` bytes (fewer if the file is shorter).
+    ///
+    /// # Errors
+    /// The source's own.
+    fn head(&mut self, n: usize) -> io::Result<Vec<u8>> {
+        let mut head = Vec::with_capacity(n);
+        self.open()?.take(n as u64).read_to_end(&mut head)?;
+        Ok(head)
+    }
 }
 
 impl ByteSource for &[u8] {
@@ -28,20 +41,6 @@ impl ByteSource for &[u8] {
     fn size_hint(&self) -> Option<u64> {
         Some(self.len() as u64)
     }
-}
-
-/// Why the source could not be read: its own failure, or bytes that are not UTF-8.
-#[derive(Debug, thiserror::Error)]
-pub enum SourceError {
-    /// The source failed.
-    #[error(transparent)]
-    Io(io::Error),
-    /// Invalid UTF-8 at this byte offset.
-    #[error("invalid UTF-8 at byte {offset}")]
-    NotText {
-        /// Offset of the first byte of the first invalid sequence.
-        offset: usize,
-    },
 }
 
 /// The payload of the `io::Error` [`Utf8Checked`] returns for invalid UTF-8.
@@ -56,14 +55,14 @@ impl core::fmt::Display for NotUtf8 {
 
 impl std::error::Error for NotUtf8 {}
 
-/// The [`SourceError`] an `io::Error` from a [`Utf8Checked`] reader stands for.
-pub(super) fn source_error(e: io::Error) -> SourceError {
+/// The [`ReadError`] an `io::Error` from a [`Utf8Checked`] reader stands for.
+pub(super) fn source_error(e: io::Error) -> ReadError {
     match e
         .get_ref()
         .and_then(|inner| inner.downcast_ref::<NotUtf8>())
     {
-        Some(NotUtf8(offset)) => SourceError::NotText { offset: *offset },
-        None => SourceError::Io(e),
+        Some(NotUtf8(offset)) => ReadError::File(CsvError::NotText { offset: *offset }),
+        None => ReadError::Io(e),
     }
 }
 
@@ -220,7 +219,7 @@ mod tests {
         }
     }
 
-    fn through(bytes: &[u8], trickle: bool) -> Result<Vec<u8>, SourceError> {
+    fn through(bytes: &[u8], trickle: bool) -> Result<Vec<u8>, ReadError> {
         let mut out = Vec::new();
         let r = if trickle {
             Utf8Checked::new(Trickle(bytes)).read_to_end(&mut out)
@@ -271,8 +270,8 @@ mod tests {
             };
             for trickle in [false, true] {
                 let got = through(bytes, trickle).map_err(|e| match e {
-                    SourceError::NotText { offset } => offset,
-                    SourceError::Io(e) => panic!("{e}"),
+                    ReadError::File(CsvError::NotText { offset }) => offset,
+                    e => panic!("{e}"),
                 });
                 assert_eq!(got, want, "{bytes:?} trickle {trickle}");
             }
