@@ -526,13 +526,15 @@ fn curve_of(
     tau0_s: f64,
     options: &AllanOptions,
 ) -> AllanCurve {
-    let sums = match estimator {
-        Estimator::Overlapping => {
-            sums_over(stretches, ms, |r, ms| sums::overlapping_sums(&s[r], ms))
-        }
-        Estimator::NonOverlapping => Vec::new(),
-    };
-    let noise = noise::per_tau(&options.noise, s, stretches.ranges(), ms, tau0_s);
+    let (sums, noise) = crate::par::join(
+        || match estimator {
+            Estimator::Overlapping => {
+                sums_over(stretches, ms, |r, ms| sums::overlapping_sums(&s[r], ms))
+            }
+            Estimator::NonOverlapping => Vec::new(),
+        },
+        || noise::per_tau(&options.noise, s, stretches.ranges(), ms, tau0_s),
+    );
     let mut curve = AllanCurve::with_capacity(ms.len());
     for (i, (&m, &(noise, basis))) in ms.iter().zip(&noise).enumerate() {
         let n_terms = stretches.n_terms(estimator, m);

@@ -117,10 +117,12 @@ pub(crate) fn per_tau(
             })
             .collect(),
         EdfNoise::Identified => {
-            // Each τ on its own (a pass over its decimated points), on every core; the
-            // carrying from shorter τ after, in order.
-            let found =
-                crate::par::map_indexed(ms.len(), |i| noise_id::identify(s, stretches, ms[i]));
+            // The shortest τ (on the octave grid as many points as all others) on one core,
+            // the others together on another; the carrying from shorter τ after, in order.
+            let groups = [&ms[..ms.len().min(1)], &ms[ms.len().min(1)..]];
+            let found: Vec<_> =
+                crate::par::map_indexed(2, |g| noise_id::identify_all(s, stretches, groups[g]))
+                    .concat();
             let mut last: Option<NoiseType> = None;
             found
                 .into_iter()

@@ -18,10 +18,15 @@
 //! random-walk rate over 10 to 15 points looked like white phase noise (measured), whose
 //! EDF was 580 times larger. With one stretch this is the published method.
 //!
-//! The sums run in a fixed order over the decimated points, so native and wasm agree to the
-//! bit; nothing the length of the record is allocated.
+//! Sums in [`crate::record::sum`]'s order (native and wasm agree to the bit), all m per pass.
 
 use core::ops::Range;
+
+use super::sums::{with_avx, Kernel};
+use crate::record::sum::{total, Partials, EMPTY, K_LANES};
+
+/// Points taken at a time (a multiple of [`K_LANES`]).
+const BLOCK: usize = 256;
 
 /// Points the identification needs at one τ, in each stretch it uses (Riley and Greenhall).
 pub(crate) const MIN_POINTS: usize = 30;
@@ -32,8 +37,7 @@ const D_MAX: usize = 2;
 /// What the identification found at one τ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Lag1 {
-    /// α = −round(2δ) − 2d + 2, not yet held to the types that have an EDF (it can be 3 or
-    /// −3).
+    /// α = −round(2δ) − 2d + 2, not yet held to the types with an EDF (it can be ±3).
     pub(crate) alpha: i32,
     /// α = −2(δ + d) + 2 before rounding.
     pub(crate) alpha_real: f64,
@@ -55,132 +59,293 @@ struct Decimated<'a> {
 }
 
 impl<'a> Decimated<'a> {
-    /// The phase points s[a], s[a + m], … of the stretch `samples` (its cumulative sum runs
-    /// over s[a ..= b]), and their quadratic by projection on the polynomials 1, t and
-    /// t² − mean(t²) in t = j − (n − 1)/2, which are orthogonal on the points.
+    /// The points s[a], s[a + m], … of the stretch `samples` (its sum over s[a ..= b]); their
+    /// quadratic projects on 1, t, t² − mean(t²), t = j − (n − 1)/2 ([`abscissa_moments`]).
     fn new(s: &'a [f64], samples: &Range<usize>, m: usize) -> Decimated<'a> {
         let n = (samples.end - samples.start) / m + 1;
-        let mid = 0.5 * (n - 1) as f64;
-        let mut p2_offset = 0.0;
-        for j in 0..n {
-            let t = j as f64 - mid;
-            p2_offset += t * t;
-        }
-        p2_offset /= n as f64;
-        let mut d = Decimated {
+        Decimated {
             s,
             start: samples.start,
             m,
             n,
-            mid,
+            mid: 0.5 * (n as f64 - 1.0),
             c: [0.0; 3],
-            p2_offset,
-        };
-        let (mut sx, mut sx1, mut sx2, mut s11, mut s22) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for j in 0..n {
-            let (x, [p1, p2]) = (d.x(j), d.p(j));
-            sx += x;
-            sx1 += x * p1;
-            sx2 += x * p2;
-            s11 += p1 * p1;
-            s22 += p2 * p2;
+            p2_offset: abscissa_moments(n)[0],
         }
+    }
+
+    fn set_fit(&mut self, [sx, sx1, sx2]: [f64; 3]) {
+        let [_, s11, s22] = abscissa_moments(self.n);
         let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { 0.0 };
-        d.c = [sx / n as f64, ratio(sx1, s11), ratio(sx2, s22)];
-        d
+        self.c = [sx / self.n as f64, ratio(sx1, s11), ratio(sx2, s22)];
     }
 
     fn x(&self, j: usize) -> f64 {
         self.s[self.start + j * self.m]
     }
 
-    /// The first- and second-degree polynomials at point j.
-    fn p(&self, j: usize) -> [f64; 2] {
-        let t = j as f64 - self.mid;
-        [t, t * t - self.p2_offset]
+    fn t(&self, j: usize) -> f64 {
+        j as f64 - self.mid
     }
 
-    /// The detrended phase at point j.
-    fn residual(&self, j: usize) -> f64 {
-        let [p1, p2] = self.p(j);
-        self.x(j) - self.c[0] - self.c[1] * p1 - self.c[2] * p2
-    }
-
-    /// (Σ lag-1 products, Σ squares) of the residuals differenced d = 0, 1 and 2 times (as
-    /// numpy's `diff`), each about its own mean, entry d: one pass over the points, each
-    /// residual computed once. Each level's sums take its values in order, as a pass of its
-    /// own would ([`Level`]), so they have the bits of `lag1_sums_one` in the tests.
-    fn lag1_sums(&self) -> [(f64, f64); D_MAX + 1] {
-        let mut levels = [Level::default(); D_MAX + 1];
-        let (mut e0, mut e1) = (0.0, 0.0);
-        for j in 0..self.n {
-            let e2 = self.residual(j);
-            levels[0].add(e2);
-            if j >= 1 {
-                levels[1].add(e2 - e1);
-            }
-            if j >= 2 {
-                levels[2].add((e2 - e1) - (e1 - e0));
-            }
-            (e0, e1) = (e1, e2);
-        }
-        levels.map(|l| l.sums())
-    }
-}
-
-/// The running sums of one differenced series for [`Decimated::lag1_sums`]: with S = Σv,
-/// Q = Σv², P = Σ v_j v_{j−1} over `len` values, Σ(v − μ)² = Q − μS and
-/// Σ(v_j − μ)(v_{j−1} − μ) = P − μ(2S − v_first − v_last) + (len − 1)μ². The residuals'
-/// mean is small against their spread (a constant is fitted, and differences of residuals
-/// telescope), so little cancels.
-#[derive(Clone, Copy, Default)]
-struct Level {
-    sum: f64,
-    squares: f64,
-    products: f64,
-    first: f64,
-    last: f64,
-    len: usize,
-}
-
-impl Level {
+    /// t at the K_LANES points from j0 on; + K_LANES gives the next ones exactly.
     #[inline(always)]
-    fn add(&mut self, v: f64) {
-        self.sum += v;
-        self.squares += v * v;
-        if self.len == 0 {
-            self.first = v;
-        } else {
-            self.products += self.last * v;
-        }
-        self.last = v;
-        self.len += 1;
+    fn t_lanes(&self, j0: usize) -> [f64; K_LANES] {
+        core::array::from_fn(|l| self.t(j0 + l))
     }
 
-    /// (Σ lag-1 products, Σ squares) about the mean.
-    fn sums(&self) -> (f64, f64) {
-        let mean = self.sum / self.len as f64;
-        (
-            self.products - mean * (2.0 * self.sum - self.first - self.last)
-                + (self.len - 1) as f64 * mean * mean,
-            self.squares - mean * self.sum,
-        )
+    #[inline(always)]
+    fn residual(&self, x: f64, t: f64) -> f64 {
+        x - self.c[0] - self.c[1] * t - self.c[2] * (t * t - self.p2_offset)
+    }
+
+    fn sample_of(&self, j0: usize) -> usize {
+        self.start + j0 * self.m
+    }
+
+    /// The points j0, j0 + 1, … (up to [`BLOCK`]): in place at m = 1, else copied to `buf`.
+    #[inline(always)]
+    fn block<'b>(&'b self, j0: usize, buf: &'b mut [f64; BLOCK]) -> &'b [f64] {
+        let len = BLOCK.min(self.n - j0);
+        let from = self.sample_of(j0);
+        if self.m == 1 {
+            return &self.s[from..][..len];
+        }
+        for (b, &x) in buf[..len]
+            .iter_mut()
+            .zip(self.s[from..].iter().step_by(self.m))
+        {
+            *b = x;
+        }
+        &buf[..len]
+    }
+
+    /// Adds the block from point j0 to the fit's sums Σ x, Σ x·t, Σ x·(t² − mean(t²)).
+    #[inline(always)]
+    fn fit_block(&self, j0: usize, p: &mut [Partials; 3]) {
+        let off = self.p2_offset;
+        let mut buf = [0.0; BLOCK];
+        let x = self.block(j0, &mut buf);
+        let mut t = self.t_lanes(j0);
+        let mut chunks = x.chunks_exact(K_LANES);
+        for c in &mut chunks {
+            for l in 0..K_LANES {
+                add_fit(p, l, c[l], t[l], off);
+            }
+            t = t.map(|t| t + K_LANES as f64);
+        }
+        for (l, &x) in chunks.remainder().iter().enumerate() {
+            add_fit(p, l, x, t[l], off);
+        }
+    }
+
+    /// Adds the block from j0 to each level's Σv, Σv², Σ v_j v_{j−1}; `carry`: the last 3 e.
+    #[inline(always)]
+    fn lag1_block(&self, j0: usize, acc: &mut [[Partials; 3]; D_MAX + 1], carry: &mut [f64; 3]) {
+        let mut buf = [0.0; BLOCK];
+        let x = self.block(j0, &mut buf);
+        let mut e = [0.0; BLOCK + 3];
+        e[..3].copy_from_slice(carry);
+        let mut t = self.t_lanes(j0);
+        let mut chunks = x.chunks_exact(K_LANES);
+        for (c, e) in (&mut chunks).zip(e[3..].chunks_exact_mut(K_LANES)) {
+            for l in 0..K_LANES {
+                e[l] = self.residual(c[l], t[l]);
+            }
+            t = t.map(|t| t + K_LANES as f64);
+        }
+        let done = x.len() - chunks.remainder().len();
+        for (l, &x) in chunks.remainder().iter().enumerate() {
+            e[3 + done + l] = self.residual(x, t[l]);
+        }
+        let head = if j0 == 0 { K_LANES.min(x.len()) } else { 0 };
+        let whole = head + (x.len() - head) / K_LANES * K_LANES;
+        for i in 0..head {
+            add_point(acc, i, j0 + i, &e[i..i + 4]);
+        }
+        for i in (head..whole).step_by(K_LANES) {
+            add_block(acc, &e[i..i + K_LANES + 3]);
+        }
+        for i in whole..x.len() {
+            add_point(acc, i % K_LANES, j0 + i, &e[i..i + 4]);
+        }
+        carry.copy_from_slice(&e[x.len()..x.len() + 3]);
+    }
+
+    /// (Σ lag-1 products, Σ squares) about the mean of the residuals differenced d times, entry
+    /// d, from [`Self::lag1_block`]'s sums (terms at j ≥ d, j > d): `lag1_sums_plain`'s bits.
+    fn lag1_sums(&self, acc: &[[Partials; 3]; D_MAX + 1]) -> [(f64, f64); D_MAX + 1] {
+        let n = self.n;
+        debug_assert!(n > D_MAX);
+        let r: Vec<f64> = [0, 1, 2, n - 3, n - 2, n - 1]
+            .iter()
+            .map(|&j| self.residual(self.x(j), self.t(j)))
+            .collect();
+        let ends = [
+            (r[0], r[5]),
+            (r[1] - r[0], r[5] - r[4]),
+            ((r[2] - r[1]) - (r[1] - r[0]), (r[5] - r[4]) - (r[4] - r[3])),
+        ];
+        core::array::from_fn(|d| {
+            let [sum, squares, products] = acc[d].map(|p| total(&p));
+            let (first, last) = ends[d];
+            let len = (n - d) as f64;
+            let mean = sum / len;
+            (
+                products - mean * (2.0 * sum - first - last) + (len - 1.0) * mean * mean,
+                squares - mean * sum,
+            )
+        })
     }
 }
 
-/// The noise at cluster size `m` from the centred cumulative sum `s` of the rates (M + 1
-/// values) over the gap-free `stretches` of samples (module docs), or `None` if no stretch
-/// has [`MIN_POINTS`] points or the series has no variation.
-pub(super) fn identify(s: &[f64], stretches: &[Range<usize>], m: usize) -> Option<Lag1> {
-    let parts: Vec<Decimated<'_>> = stretches
+enum Block<'p, 'a> {
+    Fit(&'p Decimated<'a>, usize, &'p mut [Partials; 3]),
+    Lag1(
+        &'p Decimated<'a>,
+        usize,
+        &'p mut [[Partials; 3]; D_MAX + 1],
+        &'p mut [f64; 3],
+    ),
+}
+
+impl Kernel for Block<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        match self {
+            Block::Fit(d, j0, p) => d.fit_block(j0, p),
+            Block::Lag1(d, j0, acc, carry) => d.lag1_block(j0, acc, carry),
+        }
+    }
+}
+
+const CHUNK: usize = 1 << 14;
+
+/// `block(i, j0)` for each part's blocks in order, those in one [`CHUNK`] of samples together.
+fn stream(parts: &[Decimated<'_>], mut block: impl FnMut(usize, usize)) {
+    let mut next = vec![0; parts.len()];
+    let mut end = 0;
+    while next.iter().zip(parts).any(|(&j0, d)| j0 < d.n) {
+        end += CHUNK;
+        for (i, d) in parts.iter().enumerate() {
+            while next[i] < d.n && d.sample_of(next[i]) < end {
+                block(i, next[i]);
+                next[i] += BLOCK;
+            }
+        }
+    }
+}
+
+/// [`Decimated::lag1_sums`] of each of `parts` (their fits set on the way), in two passes.
+fn sums_of(parts: &mut [Decimated<'_>]) -> Vec<[(f64, f64); D_MAX + 1]> {
+    let mut fit = vec![[EMPTY; 3]; parts.len()];
+    stream(parts, |i, j0| {
+        with_avx(Block::Fit(&parts[i], j0, &mut fit[i]))
+    });
+    for (d, p) in parts.iter_mut().zip(&fit) {
+        d.set_fit(p.map(|p| total(&p)));
+    }
+    let mut lag1 = vec![([[EMPTY; 3]; D_MAX + 1], [0.0; 3]); parts.len()];
+    stream(parts, |i, j0| {
+        let (acc, carry) = &mut lag1[i];
+        with_avx(Block::Lag1(&parts[i], j0, acc, carry));
+    });
+    parts
         .iter()
-        .filter(|r| (r.end - r.start) / m + 1 >= MIN_POINTS)
-        .map(|r| Decimated::new(s, r, m))
+        .zip(&lag1)
+        .map(|(d, (acc, _))| d.lag1_sums(acc))
+        .collect()
+}
+
+/// [mean(t²), Σt², Σ(t² − mean(t²))²] over n points: (n²−1)/12, n(n²−1)/12, n(n²−1)(n²−4)/180.
+fn abscissa_moments(n: usize) -> [f64; 3] {
+    let (nf, n2) = (n as f64, n as f64 * n as f64);
+    let mean = (n2 - 1.0) / 12.0;
+    [mean, nf * mean, nf * (n2 - 1.0) * (n2 - 4.0) / 180.0]
+}
+
+#[inline(always)]
+fn add_fit(p: &mut [Partials; 3], l: usize, x: f64, t: f64, p2_offset: f64) {
+    p[0][l] += x;
+    p[1][l] += x * t;
+    p[2][l] += x * (t * t - p2_offset);
+}
+
+/// Each level's (v_j, v_{j−1}) from the residuals `w` = e_{j−3} … e_j.
+#[inline(always)]
+fn levels(w: &[f64]) -> [(f64, f64); D_MAX + 1] {
+    let (e3, e2, e1, e0) = (w[0], w[1], w[2], w[3]);
+    let (v1, v1p, v1pp) = (e0 - e1, e1 - e2, e2 - e3);
+    [(e0, e1), (v1, v1p), (v1 - v1p, v1p - v1pp)]
+}
+
+/// Adds point j's defined terms to lane `l`; `w` = e_{j−3} … e_j.
+fn add_point(acc: &mut [[Partials; 3]; D_MAX + 1], l: usize, j: usize, w: &[f64]) {
+    for (d, (a, (v, prev))) in acc.iter_mut().zip(levels(w)).enumerate() {
+        if j >= d {
+            a[0][l] += v;
+            a[1][l] += v * v;
+        }
+        if j > d {
+            a[2][l] += prev * v;
+        }
+    }
+}
+
+/// Adds [`K_LANES`] points' terms, all defined; `w` = e from three before the first on.
+#[inline(always)]
+fn add_block(acc: &mut [[Partials; 3]; D_MAX + 1], w: &[f64]) {
+    let lv: [[(f64, f64); D_MAX + 1]; K_LANES] = core::array::from_fn(|l| levels(&w[l..l + 4]));
+    for (d, a) in acc.iter_mut().enumerate() {
+        for (l, lv) in lv.iter().enumerate() {
+            let (v, prev) = lv[d];
+            a[0][l] += v;
+            a[1][l] += v * v;
+            a[2][l] += prev * v;
+        }
+    }
+}
+
+/// The noise at each m of `ms`, as alone, from the centred cumulative sum `s` over `stretches`:
+/// `None` where no stretch has [`MIN_POINTS`] points or the series has no variation.
+pub(super) fn identify_all(
+    s: &[f64],
+    stretches: &[Range<usize>],
+    ms: &[usize],
+) -> Vec<Option<Lag1>> {
+    let mut parts: Vec<Decimated<'_>> = ms
+        .iter()
+        .flat_map(|&m| {
+            stretches
+                .iter()
+                .filter(move |r| (r.end - r.start) / m + 1 >= MIN_POINTS)
+                .map(move |r| Decimated::new(s, r, m))
+        })
         .collect();
-    if parts.is_empty() {
+    let sums = sums_of(&mut parts);
+    ms.iter()
+        .map(|&m| {
+            let of_m: Vec<_> = parts
+                .iter()
+                .zip(&sums)
+                .filter(|(d, _)| d.m == m)
+                .map(|(_, s)| *s)
+                .collect();
+            lag1_of(&of_m)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+pub(super) fn identify(s: &[f64], stretches: &[Range<usize>], m: usize) -> Option<Lag1> {
+    identify_all(s, stretches, &[m])[0]
+}
+
+fn lag1_of(sums: &[[(f64, f64); D_MAX + 1]]) -> Option<Lag1> {
+    if sums.is_empty() {
         return None;
     }
-    let sums: Vec<[(f64, f64); D_MAX + 1]> = parts.iter().map(Decimated::lag1_sums).collect();
     for d in 0..=D_MAX {
         let (products, squares) = sums.iter().fold((0.0, 0.0), |(a, b), p| {
             let (pa, pb) = p[d];
@@ -213,61 +378,101 @@ mod tests {
     use super::*;
     use crate::analysis::allan::sums::centred_cumsum;
     use crate::analysis::allan::testdata::{random_walk, white};
+    use crate::record::sum::lane_sum_of;
 
     fn id(y: &[f64], m: usize) -> Option<Lag1> {
         let mean = y.iter().sum::<f64>() / y.len() as f64;
         identify(&centred_cumsum(y, mean), &[0..y.len()], m)
     }
 
-    /// One level's sums in a pass of its own, as the identification ran before the passes
-    /// were fused: the reference for [`Decimated::lag1_sums`].
-    fn lag1_sums_one(p: &Decimated<'_>, d: usize) -> (f64, f64) {
-        let e: Vec<f64> = (0..p.n).map(|j| p.residual(j)).collect();
-        let v: Vec<f64> = match d {
-            0 => e,
-            1 => e.windows(2).map(|w| w[1] - w[0]).collect(),
-            _ => e
-                .windows(3)
-                .map(|w| (w[2] - w[1]) - (w[1] - w[0]))
-                .collect(),
+    /// [`Decimated::lag1_sums`] at level d one term at a time (−0.0 adds nothing).
+    fn lag1_sums_plain(p: &Decimated<'_>, d: usize) -> (f64, f64) {
+        let e: Vec<f64> = (0..p.n).map(|j| p.residual(p.x(j), p.t(j))).collect();
+        let v = |j: usize| match d {
+            0 => e[j],
+            1 => e[j] - e[j - 1],
+            _ => (e[j] - e[j - 1]) - (e[j - 1] - e[j - 2]),
         };
-        let (mut sum, mut squares, mut products) = (0.0, 0.0, 0.0);
-        for (j, &x) in v.iter().enumerate() {
-            sum += x;
-            squares += x * x;
-            if j > 0 {
-                products += v[j - 1] * x;
-            }
-        }
-        let (first, last, len) = (v[0], v[v.len() - 1], v.len());
-        let mean = sum / len as f64;
+        let sum = lane_sum_of(p.n, |j| if j >= d { v(j) } else { -0.0 });
+        let squares = lane_sum_of(p.n, |j| if j >= d { v(j) * v(j) } else { -0.0 });
+        let products = lane_sum_of(p.n, |j| if j > d { v(j - 1) * v(j) } else { -0.0 });
+        let (first, last, len) = (v(d), v(p.n - 1), (p.n - d) as f64);
+        let mean = sum / len;
         (
-            products - mean * (2.0 * sum - first - last) + (len - 1) as f64 * mean * mean,
+            products - mean * (2.0 * sum - first - last) + (len - 1.0) * mean * mean,
             squares - mean * sum,
         )
     }
 
     #[test]
-    fn one_pass_gives_each_levels_own_pass_to_the_bit() {
-        for (y, stretch) in [
-            (white(5_000, 1.0, 21), 0..5_000),
-            (random_walk(5_000, 1.0, 22), 0..5_000),
-            (random_walk(5_000, 1.0, 23), 1_234..4_321),
+    fn fast_sums_give_the_plain_ones_to_the_bit() {
+        // Lengths about the block and lane sizes; m = 1 is read in place, larger m copied.
+        let y = random_walk(5_000, 1.0, 22);
+        let mean = y.iter().sum::<f64>() / y.len() as f64;
+        let s = centred_cumsum(&y, mean);
+        for (stretch, ms) in [
+            (0..5_000, &[1, 2, 7, 64, 100][..]),
+            (1_234..4_321, &[1, 3][..]),
+            (0..29, &[1][..]),
+            (7..7 + BLOCK, &[1][..]),
+            (0..BLOCK + 2, &[1, 2][..]),
+            (0..BLOCK * 2 + 1, &[1][..]),
         ] {
-            let mean = y.iter().sum::<f64>() / y.len() as f64;
-            let s = centred_cumsum(&y, mean);
-            for m in [1, 2, 7, 64, 100] {
-                let p = Decimated::new(&s, &stretch, m);
-                let fused = p.lag1_sums();
-                for (d, &got) in fused.iter().enumerate() {
-                    let want = lag1_sums_one(&p, d);
+            for &m in ms {
+                let mut parts = [Decimated::new(&s, &stretch, m)];
+                let sums = sums_of(&mut parts)[0];
+                let p = &parts[0];
+                let mut plain = Decimated::new(&s, &stretch, m);
+                plain.set_fit([
+                    lane_sum_of(p.n, |j| p.x(j)),
+                    lane_sum_of(p.n, |j| p.x(j) * p.t(j)),
+                    lane_sum_of(p.n, |j| p.x(j) * (p.t(j) * p.t(j) - p.p2_offset)),
+                ]);
+                assert_eq!(
+                    p.c.map(f64::to_bits),
+                    plain.c.map(f64::to_bits),
+                    "{stretch:?} m {m}"
+                );
+                for (d, &got) in sums.iter().enumerate() {
+                    let want = lag1_sums_plain(p, d);
                     assert_eq!(
                         (got.0.to_bits(), got.1.to_bits()),
                         (want.0.to_bits(), want.1.to_bits()),
-                        "m {m} d {d}"
+                        "{stretch:?} m {m} d {d}"
                     );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn cluster_sizes_found_together_are_each_found_alone() {
+        let y = white(40_000, 1.0, 31);
+        let s = centred_cumsum(&y, y.iter().sum::<f64>() / y.len() as f64);
+        let ms = [1, 2, 3, 4, 8, 16, 32, 64, 100, 128, 256, 512, 1024];
+        for stretches in [vec![0..40_000], vec![0..9_000, 9_000..9_500, 9_500..40_000]] {
+            let all = identify_all(&s, &stretches, &ms);
+            for (&m, got) in ms.iter().zip(&all) {
+                assert_eq!(*got, identify(&s, &stretches, m), "m {m} {stretches:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn closed_forms_are_the_sums_over_the_points() {
+        // Exact in i128 with u = (2j − n + 1)² = 4t²: 4Σt² = Σu, 144Σp₂² = Σ(3u − n² + 1)².
+        for n in [3i128, 4, 30, 31, 1_000, 99_999, 1 << 20] {
+            let (mut t2, mut p22) = (0i128, 0i128);
+            for j in 0..n {
+                let u = (2 * j - n + 1) * (2 * j - n + 1);
+                t2 += u;
+                p22 += (3 * u - n * n + 1) * (3 * u - n * n + 1);
+            }
+            let (t2, p22) = (t2 as f64 / 4.0, p22 as f64 / 144.0);
+            let [_, s11, s22] = abscissa_moments(n as usize);
+            let rel = |a: f64, b: f64| ((a - b) / b).abs();
+            assert!(rel(s11, t2) < 4.0 * f64::EPSILON, "Σt² n {n}");
+            assert!(rel(s22, p22) < 4.0 * f64::EPSILON, "Σp₂² n {n}");
         }
     }
 

@@ -54,9 +54,8 @@ pub(super) fn cross_sums(s1: &[f64], s2: &[f64], ms: &[usize]) -> Vec<f64> {
 
 /// Σ_k Π_c d^c_k(m) over the `C` (1 or 2) cumulative sums, for each m of `ms`, as
 /// `sweeps_portable` (the tests' one-thread statement) sums them: its groups of [`LANES`] cluster sizes are independent sweeps, so they
-/// run on every core ([`crate::par`]) and are put together in order; on x86-64 CPUs with AVX
-/// each is the same code compiled for AVX (256-bit registers, the same operations in the
-/// same order, so the same bits: no FMA).
+/// run on every core ([`crate::par`]) and are put together in order, each in AVX where the
+/// CPU has it ([`with_avx`]).
 fn sweeps<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
     let groups: Vec<&[usize]> = ms.chunks(LANES).collect();
     crate::par::map_indexed(groups.len(), |g| sweep(s, groups[g]))
@@ -67,20 +66,39 @@ fn sweeps<const C: usize>(s: [&[f64]; C], ms: &[usize]) -> Vec<f64> {
 
 /// One group's sweep ([`sweep_portable`]), in AVX where the CPU has it.
 fn sweep<const C: usize>(s: [&[f64]; C], group: &[usize]) -> Vec<f64> {
+    struct Sweep<'a, const C: usize>([&'a [f64]; C], &'a [usize]);
+    impl<const C: usize> Kernel for Sweep<'_, C> {
+        type Output = Vec<f64>;
+        #[inline(always)]
+        fn run(self) -> Vec<f64> {
+            sweep_portable(self.0, self.1)
+        }
+    }
+    with_avx(Sweep(s, group))
+}
+
+/// Work for [`with_avx`]: `run`, `#[inline(always)]`, compiles into the AVX code (a closure not).
+pub(super) trait Kernel {
+    type Output;
+    fn run(self) -> Self::Output;
+}
+
+/// `k.run()`, compiled for AVX on x86-64 CPUs with it (the same operations, so bits: no FMA).
+pub(super) fn with_avx<K: Kernel>(k: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         #[allow(unsafe_code)]
-        // SAFETY: `sweep_avx` only needs AVX, which the CPU has (checked just above).
-        return unsafe { sweep_avx(s, group) };
+        // SAFETY: `avx` only needs AVX, which the CPU has (checked just above).
+        return unsafe { avx(k) };
     }
-    sweep_portable(s, group)
+    k.run()
 }
 
-/// [`sweep_portable`] compiled with AVX enabled.
+/// `k.run()` compiled with AVX enabled.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn sweep_avx<const C: usize>(s: [&[f64]; C], group: &[usize]) -> Vec<f64> {
-    sweep_portable(s, group)
+fn avx<K: Kernel>(k: K) -> K::Output {
+    k.run()
 }
 
 /// Every group's [`sweep_portable`] in turn, on one thread: the statement of the order
