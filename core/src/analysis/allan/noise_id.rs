@@ -372,9 +372,9 @@ fn lag1_of(sums: &[[(f64, f64); D_MAX + 1]]) -> Option<Lag1> {
 }
 
 #[cfg(test)]
-// Lists of one stretch, `[0..len]`, are meant.
-#[allow(clippy::single_range_in_vec_init)]
 mod tests {
+    // Lists of one stretch, `[0..len]`, are meant.
+    #![allow(clippy::single_range_in_vec_init)]
     use super::*;
     use crate::analysis::allan::sums::centred_cumsum;
     use crate::analysis::allan::testdata::{random_walk, white};
