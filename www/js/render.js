@@ -22,7 +22,7 @@ function fit(canvas) {
 /** The caption the core wrote for the chart (Figure 2's steps, Figure 11's −3 dB point). */
 function caption(canvas, spec) {
   const cap = canvas.closest('figure')?.querySelector('figcaption');
-  if (cap && spec.caption && (spec.kind === 'covtrace' || canvas.id === 'fig11')) cap.textContent = spec.caption;
+  if (cap && spec.caption && (canvas.id === 'fig2' || canvas.id === 'fig11')) cap.textContent = spec.caption;
 }
 
 /** Draws `spec` (object or JSON text) on the canvas with id `id`. */

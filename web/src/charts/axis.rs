@@ -49,10 +49,6 @@ impl Bounds {
         }
     }
 
-    pub(crate) fn add_all(&mut self, values: &[f64]) {
-        values.iter().for_each(|&v| self.add(v));
-    }
-
     /// The accepted extremes, if any value was accepted.
     pub(crate) fn get(&self) -> Option<(f64, f64)> {
         (self.lo <= self.hi).then_some((self.lo, self.hi))
@@ -414,7 +410,9 @@ mod tests {
     #[test]
     fn bounds_skip_what_the_scale_rejects() {
         let mut b = Bounds::new(Scale::Log);
-        b.add_all(&[f64::NAN, -1.0, 0.0, 3.0, f64::INFINITY, 0.5]);
+        for v in [f64::NAN, -1.0, 0.0, 3.0, f64::INFINITY, 0.5] {
+            b.add(v);
+        }
         assert_eq!(b.get(), Some((0.5, 3.0)));
         let mut b = Bounds::new(Scale::Linear);
         b.add(f64::NAN);

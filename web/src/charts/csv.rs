@@ -2,98 +2,23 @@
 //! Numbers are written unrounded (Rust's shortest round-trip form); a value that is missing
 //! or not finite is an empty field.
 
+use super::xy::{Abscissa, Curve, Panel};
 use super::ChartSpec;
 
 use gyroarray::format::{csv_number as num, csv_row as row};
 
-/// The CSV of `spec`'s data: a column per series against time or frequency, or one tidy
-/// table (a row per curve and point) where the curves have their own abscissae.
+/// The CSV of `spec`'s data: a table per panel, separated by an empty line; a column per
+/// curve against time for time series, else one tidy table (a row per curve and point, with
+/// the band and the number of terms where a curve has them).
 pub fn csv(spec: &ChartSpec) -> String {
     let mut out = String::new();
     match spec {
-        ChartSpec::Timeseries(c) => {
-            row(
-                &mut out,
-                ["time_s"]
-                    .into_iter()
-                    .chain(c.series.iter().map(|s| s.label.as_str())),
-            );
-            let len = c.series.iter().map(|s| s.values.len()).max().unwrap_or(0);
-            for k in 0..len {
-                let t = c.t0_s + k as f64 * c.dt_s;
-                let values = c.series.iter().map(|s| num(s.values.get(k)));
-                row(&mut out, std::iter::once(num(Some(&t))).chain(values));
-            }
-        }
-        // n: the number of terms averaged; lo and hi empty for a curve drawn without a band.
-        ChartSpec::Allan(c) => {
-            row(&mut out, ["column", "tau_s", "adev", "lo", "hi", "n"]);
-            for curve in &c.curves {
-                for (k, t) in curve.tau_s.iter().enumerate() {
-                    let n = curve.n.get(k).map_or_else(String::new, usize::to_string);
-                    let values = [&curve.adev, &curve.lo, &curve.hi].map(|v| num(v.get(k)));
-                    let label = curve.label.clone();
-                    row(
-                        &mut out,
-                        [label, num(Some(t))].into_iter().chain(values).chain([n]),
-                    );
-                }
-            }
-        }
-        ChartSpec::Psd(c) => {
-            let heads = c.curves.iter().map(|s| format!("{} ({})", s.label, c.unit));
-            row(
-                &mut out,
-                std::iter::once("freq_hz".to_string()).chain(heads),
-            );
-            let freqs = c.curves.first().map_or(&[][..], |s| &s.freq_hz);
-            for (k, f) in freqs.iter().enumerate() {
-                let values = c.curves.iter().map(|s| num(s.density.get(k)));
-                row(&mut out, std::iter::once(num(Some(f))).chain(values));
-            }
-        }
-        // One table per curve, separated by an empty line.
-        ChartSpec::Freqresp(c) => {
-            for (i, curve) in c.curves.iter().enumerate() {
+        ChartSpec::Xy(c) => {
+            for (i, p) in c.panels.iter().enumerate() {
                 if i > 0 {
                     out.push('\n');
                 }
-                row(&mut out, ["freq_hz", "magnitude_db", "phase_deg"]);
-                for (k, f) in curve.freq_hz.iter().enumerate() {
-                    let phase = curve.phase_deg.as_ref().and_then(|p| p.get(k));
-                    row(
-                        &mut out,
-                        [num(Some(f)), num(curve.magnitude_db.get(k)), num(phase)],
-                    );
-                }
-            }
-        }
-        ChartSpec::Covtrace(c) => {
-            let traces: Vec<_> = c.p.iter().chain(&c.k).collect();
-            let heads = traces.iter().map(|s| s.label.as_str());
-            row(&mut out, std::iter::once("time_s").chain(heads));
-            let len = c.p.first().map_or(0, |s| s.values.len());
-            for k in 0..len {
-                let t = (k + 1) as f64 * c.dt_s;
-                let values = traces.iter().map(|s| num(s.values.get(k)));
-                row(&mut out, std::iter::once(num(Some(&t))).chain(values));
-            }
-        }
-        ChartSpec::Theory(c) => {
-            row(&mut out, ["rho", "N", "RF"]);
-            for curve in &c.curves {
-                for (n, rf) in curve.n.iter().zip(&curve.rf) {
-                    row(
-                        &mut out,
-                        [num(Some(&curve.rho)), n.to_string(), num(Some(rf))],
-                    );
-                }
-            }
-        }
-        ChartSpec::Residuals(c) => {
-            row(&mut out, ["tau_s", "residual_sigma"]);
-            for (t, r) in c.tau_s.iter().zip(&c.residual_sigma) {
-                row(&mut out, [num(Some(t)), num(Some(r))]);
+                panel(&mut out, &c.x.column, p);
             }
         }
         ChartSpec::Heatmap(c) => {
@@ -105,12 +30,43 @@ pub fn csv(spec: &ChartSpec) -> String {
     out
 }
 
+fn panel(out: &mut String, x: &str, p: &Panel) {
+    let steps = |c: &Curve| matches!(c.x, Abscissa::Steps { .. });
+    if let Some(first) = p.curves.first().filter(|_| p.curves.iter().all(steps)) {
+        let heads = p.curves.iter().map(|c| c.label.as_str());
+        row(out, std::iter::once(x).chain(heads));
+        let len = p.curves.iter().map(|c| c.y.len()).max().unwrap_or(0);
+        for k in 0..len {
+            let values = p.curves.iter().map(|c| num(c.y.get(k)));
+            row(
+                out,
+                std::iter::once(num(Some(&first.x_at(k)))).chain(values),
+            );
+        }
+        return;
+    }
+    // lo and hi empty for a curve drawn without a band.
+    let extra = p.curves.iter().any(|c| !c.lo.is_empty() || !c.n.is_empty());
+    let more: &[&str] = if extra { &["lo", "hi", "n"] } else { &[] };
+    row(out, ["column", x, &p.y.column].iter().chain(more));
+    for c in &p.curves {
+        for k in 0..c.y.len() {
+            let head = [c.label.clone(), num(Some(&c.x_at(k))), num(c.y.get(k))];
+            let n = c.n.get(k).map_or_else(String::new, usize::to_string);
+            let band = [num(c.lo.get(k)), num(c.hi.get(k)), n];
+            row(
+                out,
+                head.into_iter().chain(band.into_iter().filter(|_| extra)),
+            );
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::allan::{AllanChart, AllanCurve};
-    use crate::charts::timeseries::TimeseriesChart;
-    use crate::charts::{Role, Series};
+    use crate::charts::xy::{AxisKind, AxisSpec, Layout, XyChart};
+    use crate::charts::Role;
 
     fn lines(csv: &str) -> Vec<Vec<&str>> {
         csv.lines().map(|l| l.split(',').collect()).collect()
@@ -118,11 +74,7 @@ mod tests {
 
     #[test]
     fn the_allan_csv_has_a_row_per_curve_and_tau_with_the_charts_numbers() {
-        let curve = |label: &str, band: bool| AllanCurve {
-            label: label.into(),
-            role: Role::Gyro(0),
-            tau_s: vec![0.1, 0.2, 0.4],
-            adev: vec![3.0, 2.5e-7, f64::NAN],
+        let curve = |label: &str, band: bool| Curve {
             lo: if band {
                 vec![2.0, 1e-7, 1.0]
             } else {
@@ -134,31 +86,36 @@ mod tests {
                 Vec::new()
             },
             n: vec![99, 49, 24],
+            ..Curve::new(
+                label,
+                Role::Gyro(0),
+                vec![0.1, 0.2, 0.4],
+                vec![3.0, 2.5e-7, f64::NAN],
+            )
         };
-        let spec = ChartSpec::Allan(AllanChart {
-            title: "A".into(),
-            unit: "°/h".into(),
-            curves: vec![curve("gyro_1", true), curve("mean", false)],
-            guides: Vec::new(),
-        });
+        let curves = vec![curve("gyro_1", true), curve("mean", false)];
+        let tau = AxisSpec::new(AxisKind::Log, "τ (s)", "tau_s");
+        let adev = AxisSpec::new(AxisKind::Log, "Allan deviation (°/h)", "adev");
+        let spec = ChartSpec::Xy(XyChart::single("A", tau, adev, curves, Vec::new()));
         let text = csv(&spec);
         let rows = lines(&text);
         assert_eq!(rows[0], ["column", "tau_s", "adev", "lo", "hi", "n"]);
         assert_eq!(rows.len(), 1 + 6);
-        let ChartSpec::Allan(a) = &spec else {
+        let ChartSpec::Xy(a) = &spec else {
             unreachable!()
         };
+        let all = a.panels[0].curves.iter();
         for (r, (c, k)) in rows[1..]
             .iter()
-            .zip(a.curves.iter().flat_map(|c| (0..3).map(move |k| (c, k))))
+            .zip(all.flat_map(|c| (0..3).map(move |k| (c, k))))
         {
             assert_eq!(r.len(), 6);
             assert_eq!(r[0], c.label);
             let parsed = |i: usize| r[i].parse::<f64>().ok();
-            assert_eq!(parsed(1), Some(c.tau_s[k]));
+            assert_eq!(parsed(1), Some(c.x_at(k)));
             assert_eq!(
                 parsed(2),
-                Some(c.adev[k]).filter(|v| v.is_finite()),
+                Some(c.y[k]).filter(|v| v.is_finite()),
                 "NaN is empty"
             );
             assert_eq!(parsed(3), c.lo.get(k).copied(), "no band: empty");
@@ -169,17 +126,12 @@ mod tests {
 
     #[test]
     fn a_time_series_csv_has_the_time_and_a_quoted_column_per_series() {
-        let s = |label: &str, values: Vec<f64>| Series {
-            label: label.into(),
-            role: Role::Gyro(0),
-            values,
-        };
-        let spec = ChartSpec::Timeseries(TimeseriesChart {
-            title: "T".into(),
-            t0_s: 5.0,
-            dt_s: 0.25,
-            series: vec![s("gyro \"x\", 1", vec![1.0, 2.0, 3.0]), s("g2", vec![4.0])],
-        });
+        let s =
+            |label: &str, values: Vec<f64>| Curve::steps(label, Role::Gyro(0), 5.0, 0.25, values);
+        let time = AxisSpec::new(AxisKind::Linear, "time (s)", "time_s");
+        let rate = AxisSpec::new(AxisKind::Linear, "rate (°/s)", "rate");
+        let series = vec![s("gyro \"x\", 1", vec![1.0, 2.0, 3.0]), s("g2", vec![4.0])];
+        let spec = ChartSpec::Xy(XyChart::single("T", time, rate, series, Vec::new()));
         let text = csv(&spec);
         let mut rows = text.lines();
         assert_eq!(rows.next(), Some("time_s,\"gyro \"\"x\"\", 1\",g2"));
@@ -190,5 +142,42 @@ mod tests {
             assert_eq!(r[1].parse::<f64>().ok(), Some(1.0 + k as f64));
             assert_eq!(r[2].is_empty(), k > 0, "the shorter series ends");
         }
+    }
+
+    /// Two panels give two tables, each with its own y column, separated by an empty line;
+    /// curves without bands or counts get no lo, hi or n column.
+    #[test]
+    fn each_panel_is_a_table() {
+        let f = AxisSpec::new(AxisKind::Log, "frequency (Hz)", "freq_hz");
+        let mut chart = XyChart::single(
+            "F",
+            f,
+            AxisSpec::new(AxisKind::Linear, "magnitude (dB)", "magnitude_db"),
+            vec![Curve::new(
+                "|G|",
+                Role::Kalman,
+                vec![1.0, 2.0],
+                vec![0.0, -3.5],
+            )],
+            Vec::new(),
+        );
+        let mut phase = chart.panels[0].clone();
+        phase.y.column = "phase_deg".into();
+        phase.curves[0].y = vec![-1.0, -2.0];
+        chart.panels.push(phase);
+        chart.layout = Layout::Stacked;
+        let text = csv(&ChartSpec::Xy(chart));
+        let tables: Vec<&str> = text.split("\n\n").collect();
+        assert_eq!(tables.len(), 2, "{text}");
+        assert_eq!(
+            lines(tables[0]),
+            [
+                vec!["column", "freq_hz", "magnitude_db"],
+                vec!["|G|", "1", "0"],
+                vec!["|G|", "2", "-3.5"]
+            ]
+        );
+        assert_eq!(lines(tables[1])[0], ["column", "freq_hz", "phase_deg"]);
+        assert_eq!(lines(tables[1])[2], ["|G|", "2", "-2"]);
     }
 }

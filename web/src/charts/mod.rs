@@ -1,8 +1,8 @@
 //! Charts of the gyroarray page, one module per figure of the paper.
 //!
 //! Every chart is a function generic over plotters' [`DrawingBackend`](plotters::prelude::DrawingBackend)
-//! that takes a `&DrawingArea<DB, Shift>` and its chart's data: an owned, serializable struct
-//! defined in the chart's module, one variant of [`ChartSpec`]. The worker builds the specs
+//! that takes a `&DrawingArea<DB, Shift>` and its chart's data: an owned, serializable struct,
+//! one variant of [`ChartSpec`]: every line chart is an [`xy::XyChart`], a matrix a heatmap. The worker builds the specs
 //! (see [`crate::views`]) and sends them to the main thread as JSON; [`render`] draws one with
 //! `plotters-canvas` on the page and with `plotters-svg` for the SVG export and the tests.
 //! Long time series arrive already reduced to a min/max envelope ([`timeseries::envelope`]),
@@ -10,8 +10,7 @@
 //!
 //! # Conventions
 //! - Values arrive already in the unit they are displayed in; every axis label carries its unit
-//!   (°/s for rates, s for time and τ, Hz for frequency; the Allan and noise-density charts take
-//!   the unit string as a parameter).
+//!   (°/s for rates, s for time and τ, Hz for frequency), written by the view that builds it.
 //! - Colours and fonts come from [`style`]: a [`Role`] picks a series' colour, so the virtual
 //!   gyro (Kalman) has the same colour in every chart.
 //! - Series are drawn in order of their role (single gyros first, the virtual gyro and theory
@@ -38,15 +37,10 @@ mod axis;
 mod frame;
 pub mod style;
 
-pub mod allan;
-pub mod covtrace;
 mod csv;
-pub mod freqresp;
 pub mod heatmap;
-pub mod psd;
-pub mod residuals;
-pub mod theory;
 pub mod timeseries;
+pub mod xy;
 
 #[cfg(test)]
 pub(crate) mod testutil;
@@ -56,38 +50,16 @@ use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
+pub(crate) use axis::typographic_minus;
 pub use csv::csv;
 pub use style::Role;
-
-/// A named series of values: a gyro's rate, an entry of P or K.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Series {
-    /// Legend text (empty: no legend entry).
-    pub label: String,
-    /// What the series is, which fixes its colour and line.
-    pub role: Role,
-    /// The values.
-    pub values: Vec<f64>,
-}
 
 /// Every chart the page draws.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ChartSpec {
-    /// Rate against time (Figures 5–8).
-    Timeseries(timeseries::TimeseriesChart),
-    /// Allan deviation, log–log (Figures 9, 13).
-    Allan(allan::AllanChart),
-    /// Noise density, log–log (Figure 12).
-    Psd(psd::PsdChart),
-    /// Filter frequency response (Figure 11).
-    Freqresp(freqresp::FreqRespChart),
-    /// P(t) and K(t) (Figure 2).
-    Covtrace(covtrace::CovTraceChart),
-    /// RF against N (Figure 4).
-    Theory(theory::TheoryChart),
-    /// A fit's residuals in standard errors against τ, with the ±2 lines.
-    Residuals(residuals::ResidualChart),
+    /// Curves against a shared abscissa, in one or more panels.
+    Xy(xy::XyChart),
     /// A correlation matrix with its numbers.
     Heatmap(heatmap::HeatmapChart),
 }
@@ -102,13 +74,7 @@ pub fn render<DB: DrawingBackend>(
 ) -> Result<(), ChartError> {
     area.fill(&WHITE)?;
     match spec {
-        ChartSpec::Timeseries(c) => timeseries::draw_timeseries(area, c),
-        ChartSpec::Allan(c) => allan::draw_allan(area, c),
-        ChartSpec::Psd(c) => psd::draw_psd(area, c),
-        ChartSpec::Freqresp(c) => freqresp::draw_freqresp(area, c),
-        ChartSpec::Covtrace(c) => covtrace::draw_covtrace(area, c),
-        ChartSpec::Theory(c) => theory::draw_theory(area, c),
-        ChartSpec::Residuals(c) => residuals::draw_residuals(area, c),
+        ChartSpec::Xy(c) => xy::draw_xy(area, c),
         ChartSpec::Heatmap(c) => heatmap::draw_heatmap(area, c),
     }
 }
@@ -187,17 +153,40 @@ mod tests {
     /// Every kind, read from JSON as the page sends it, draws its title and its data.
     #[test]
     fn every_kind_draws_its_data_from_json() {
+        let tau = r#"{"kind":"log","label":"τ (s)","column":"tau_s"}"#;
+        let lin = r#"{"kind":"linear","label":"y (u)","column":"y"}"#;
+        let xy = |x: &str, panels: &str, extra: &str| {
+            format!(r#"{{"kind":"xy","title":"X","x":{x},"panels":[{panels}]{extra}}}"#)
+        };
+        let panel = |y: &str, curves: &str, marks: &str| {
+            format!(r#"{{"y":{y},"curves":[{curves}],"marks":[{marks}]}}"#)
+        };
+        let steps =
+            r#"{"label":"g","role":{"gyro":0},"x":{"steps":{"first":0,"step":0.1}},"y":[1,2,3]}"#;
+        let banded = r#"{"label":"k","role":"kalman","x":{"values":[1,2,4]},"y":[3,2,1],"lo":[2.5,1.5,0.5],"hi":[3.5,2.5,1.5],"n":[9,4,2]}"#;
+        let dots = r#"{"label":"r","role":{"series":1},"x":{"values":[1,2,3]},"y":[1,1.5,1.9],"dots":"on_line"}"#;
+        let slope = r#"{"slope":{"slope":-0.5,"x":1,"y":3,"label":"−½ ARW"}}"#;
+        let level = r#"{"level":{"y":2,"label":"l","role":"guide","left":true}}"#;
+        let vertical = r#"{"vertical":{"x":2,"label_y":2,"label":"v","role":"kalman"}}"#;
+        let count = r#"{"kind":"count","label":"N","column":"N"}"#;
         let specs = [
-            r#"{"kind":"timeseries","title":"T","t0_s":0,"dt_s":0.1,"series":[{"label":"gyro 1","role":{"gyro":0},"values":[1,2,3]}]}"#,
-            r#"{"kind":"allan","title":"A","unit":"°/h","curves":[{"label":"k","role":"kalman","tau_s":[1,2,4],"adev":[3,2,1],"lo":[2.5,1.5,0.5],"hi":[3.5,2.5,1.5]}],"guides":[{"slope":-0.5,"tau_s":1,"value":3,"label":"−½ ARW"}]}"#,
-            r#"{"kind":"psd","title":"P","unit":"°/s/√Hz","curves":[{"label":"g","role":{"gyro":1},"freq_hz":[1,2,3],"density":[0.1,0.2,0.1]}],"levels":[{"value":0.1,"label":"0.1","role":"theory"}]}"#,
-            r#"{"kind":"freqresp","title":"F","curves":[{"label":"K","role":"kalman","freq_hz":[1,10,100],"magnitude_db":[0,-1,-6],"bandwidth_hz":40}]}"#,
-            r#"{"kind":"covtrace","title":"C","dt_s":0.01,"p_unit":"(°/s)²","p":[{"label":"P11","role":{"series":0},"values":[1,2,3]}],"k":[{"label":"K1","role":{"series":1},"values":[0.5,0.4,0.4]}]}"#,
-            r#"{"kind":"theory","title":"Th","curves":[{"rho":-0.1,"n":[1,2,3],"rf":[1,1.5,1.9]}]}"#,
-            r#"{"kind":"heatmap","title":"H","n":2,"values":[1,0.3,0.3,1],"decimals":2}"#,
-            r#"{"kind":"residuals","title":"R","label":"g","role":{"gyro":0},"tau_s":[0.1,0.2,0.4],"residual_sigma":[0.5,-1,2.5]}"#,
+            xy(lin, &panel(lin, steps, ""), ""),
+            xy(tau, &panel(tau, banded, slope), ""),
+            xy(
+                tau,
+                &(panel(lin, banded, level) + "," + &panel(lin, dots, vertical)),
+                "",
+            ),
+            xy(
+                lin,
+                &(panel(lin, steps, "") + "," + &panel(lin, steps, "")),
+                r#","layout":"side_by_side","caption":"c""#,
+            ),
+            xy(count, &panel(lin, dots, ""), ""),
+            r#"{"kind":"heatmap","title":"H","n":2,"values":[1,0.3,0.3,1],"decimals":2}"#
+                .to_string(),
         ];
-        for json in specs {
+        for json in &specs {
             let spec: ChartSpec = serde_json::from_str(json).expect(json);
             let svg = render((640, 360), |a| super::render(a, &spec)).expect(json);
             let title = serde_json::from_str::<serde_json::Value>(json).unwrap()["title"].clone();

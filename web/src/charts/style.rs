@@ -27,6 +27,8 @@ pub enum Role {
     Theory,
     /// A generic series, numbered from 0 (strong categorical colours, cycle after 8).
     Series(usize),
+    /// A guide or reference line (thin, dashed, grey).
+    Guide,
 }
 
 /// How a series' line is drawn.
@@ -72,6 +74,8 @@ pub const OPTIMAL_COLOR: RGBColor = RGBColor(0x08, 0x45, 0x94);
 pub const MEAN_COLOR: RGBColor = RGBColor(0x00, 0x6D, 0x2C);
 /// Theory curves.
 pub const THEORY_COLOR: RGBColor = BLACK;
+/// Guide and reference lines.
+pub const GUIDE_COLOR: RGBColor = RGBColor(0x55, 0x55, 0x55);
 
 /// Major grid lines.
 pub const GRID_BOLD: RGBColor = RGBColor(0xD9, 0xD9, 0xD9);
@@ -105,6 +109,7 @@ pub fn look(role: Role) -> LineLook {
         Role::Optimal => (OPTIMAL_COLOR, 2, false),
         Role::Kalman => (KALMAN_COLOR, 2, false),
         Role::Theory => (THEORY_COLOR, 2, true),
+        Role::Guide => (GUIDE_COLOR, 1, true),
     };
     LineLook {
         color,
@@ -122,6 +127,7 @@ pub(crate) fn z_order(role: Role) -> u8 {
         Role::Optimal => 3,
         Role::Kalman => 4,
         Role::Theory => 5,
+        Role::Guide => 6,
     }
 }
 

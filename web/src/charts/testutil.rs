@@ -5,7 +5,7 @@ use plotters::prelude::*;
 use plotters::style::RGBColor;
 use plotters_svg::SVGBackend;
 
-use super::style::{self, look, Role};
+use super::style::{self, look};
 use super::{ChartError, ChartSpec};
 
 /// Canvas size of the page's charts.
@@ -90,45 +90,16 @@ pub(crate) fn count_long(svg: &str, color: RGBColor, min_points: usize) -> usize
 }
 
 /// Asserts that `spec` draws its data, not only its frame: drawn with its legend texts
-/// blanked (so no legend swatch is drawn, except the RF chart's, one line and one dot a
-/// curve), each series leaves a mark in its role's colour, a heatmap outlines every cell, and
-/// nothing says "no data".
+/// blanked (so no legend swatch is drawn), each curve leaves a mark in its role's colour, a
+/// heatmap outlines every cell, and nothing says "no data".
 pub(crate) fn assert_draws_data(spec: &ChartSpec, what: &str) {
     let mut spec = spec.clone();
     let mut roles = Vec::new();
-    let mut blank = |label: &mut String, role: Role| {
-        label.clear();
-        roles.push(role);
-    };
-    let mut legend_marks = 0;
-    match &mut spec {
-        ChartSpec::Timeseries(c) => c
-            .series
-            .iter_mut()
-            .for_each(|s| blank(&mut s.label, s.role)),
-        ChartSpec::Allan(c) => c
-            .curves
-            .iter_mut()
-            .for_each(|s| blank(&mut s.label, s.role)),
-        ChartSpec::Psd(c) => c
-            .curves
-            .iter_mut()
-            .for_each(|s| blank(&mut s.label, s.role)),
-        ChartSpec::Freqresp(c) => c
-            .curves
-            .iter_mut()
-            .for_each(|s| blank(&mut s.label, s.role)),
-        ChartSpec::Covtrace(c) => {
-            c.p.iter_mut()
-                .chain(&mut c.k)
-                .for_each(|s| blank(&mut s.label, s.role))
+    if let ChartSpec::Xy(c) = &mut spec {
+        for curve in c.panels.iter_mut().flat_map(|p| &mut p.curves) {
+            curve.label.clear();
+            roles.push(curve.role);
         }
-        ChartSpec::Residuals(c) => blank(&mut c.label, c.role),
-        ChartSpec::Theory(c) => {
-            roles.extend((0..c.curves.len()).map(Role::Series));
-            legend_marks = 2;
-        }
-        ChartSpec::Heatmap(_) => {}
     }
     let svg = render(SIZE, |a| super::render(a, &spec)).expect(what);
     assert!(
@@ -145,7 +116,7 @@ pub(crate) fn assert_draws_data(spec: &ChartSpec, what: &str) {
             .iter()
             .map(|tag| count(&svg, tag, color))
             .sum();
-        assert!(marks > legend_marks, "{what}: nothing drawn for {role:?}");
+        assert!(marks > 0, "{what}: nothing drawn for {role:?}");
     }
 }
 

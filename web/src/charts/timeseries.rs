@@ -1,31 +1,6 @@
-//! Rate against time for several named series: the component gyros' outputs and the combined
-//! output against them (paper, Figure 5(a)/(b)).
-//!
-//! Long records are decimated before drawing: each pixel column shows the minimum and the
-//! maximum of the samples that fall in it ([`decimate_minmax`]), joined into one polyline per
-//! series, so the drawing cost is O(pixels) whatever the record length, and no spike is lost.
-
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use super::axis::{Axis, Bounds, Scale};
-use super::frame::{self, LegendEntry, Panel};
-use super::style;
-use super::{ChartError, Series};
-use serde::{Deserialize, Serialize};
-
-/// Everything the time-series chart shows.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TimeseriesChart {
-    /// Title above the plot (empty: none).
-    pub title: String,
-    /// Time of each series' first value, s.
-    pub t0_s: f64,
-    /// Time between values, s.
-    pub dt_s: f64,
-    /// The series in °/s (they may differ in length).
-    pub series: Vec<Series>,
-}
+//! Long time series reduced for drawing: the worker's min/max [`envelope`] of a record, and
+//! the drawing's decimation to pixel columns ([`decimate_minmax`]), joined into one polyline
+//! per series.
 
 /// Minimum and maximum of the finite samples `first..end` (one pixel column).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,83 +80,6 @@ pub(crate) fn envelope_runs(
     runs
 }
 
-/// Draws rate against time, one line per series, decimated to the plot's pixel columns.
-///
-/// Sample `i` of a series is at `t0_s + i·dt_s`. An empty `series`, or series without finite
-/// values, draw the frame and "no data". Series without finite values get no legend entry.
-///
-/// # Errors
-/// [`ChartError::InvalidInput`] if `dt_s` is not positive and finite or `t0_s` is not
-/// finite; [`ChartError::Backend`] if drawing fails.
-pub fn draw_timeseries<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &TimeseriesChart,
-) -> Result<(), ChartError> {
-    let (t0_s, dt_s, series) = (chart.t0_s, chart.dt_s, &chart.series);
-    if !(dt_s > 0.0 && dt_s.is_finite() && t0_s.is_finite()) {
-        return Err(ChartError::InvalidInput(format!(
-            "time series: t0 = {t0_s} s, dt = {dt_s} s (dt must be positive, both finite)"
-        )));
-    }
-    let order = frame::draw_order(series, |s| s.role);
-    let mut yb = Bounds::new(Scale::Linear);
-    let mut legend = Vec::new();
-    let mut longest = 0;
-    for &i in &order {
-        let s = &series[i];
-        yb.add_all(&s.values);
-        if s.values.iter().any(|v| v.is_finite()) {
-            longest = longest.max(s.values.len());
-            if !s.label.is_empty() {
-                legend.push(LegendEntry::new(&s.label, style::look(s.role)));
-            }
-        }
-    }
-    let empty = yb.get().is_none();
-    let x = time_axis(t0_s, dt_s, longest, 10);
-    let panel = Panel {
-        title: chart.title.clone(),
-        title_px: style::TITLE_PX,
-        legend,
-        x,
-        y: Axis::fit(&yb, 7),
-        x_desc: "time (s)".into(),
-        y_desc: "rate (°/s)".into(),
-        empty,
-        y_label_px: None,
-    };
-    frame::draw_panel(area, panel, |ctx| {
-        let width = ctx.plotting_area().dim_in_pixel().0 as usize;
-        for &i in &order {
-            let s = &series[i];
-            // In u64: width·len passes a 32-bit usize (wasm32) for long series.
-            let columns = (width as u64 * s.values.len() as u64)
-                .div_ceil(longest.max(1) as u64)
-                .max(1) as usize;
-            let bins = decimate_minmax(&s.values, columns);
-            for run in envelope_runs(&bins, |k| t0_s + k * dt_s) {
-                frame::draw_run(ctx, &run, style::look(s.role))?;
-            }
-        }
-        Ok(())
-    })
-}
-
-/// The time axis of `len` samples with at most `max_ticks` labels; one sample gets a padded
-/// range, none a unit range from `t0_s`.
-pub(crate) fn time_axis(t0_s: f64, dt_s: f64, len: usize, max_ticks: usize) -> Axis {
-    let t1 = t0_s + dt_s * len.saturating_sub(1) as f64;
-    if len >= 2 && t1 > t0_s {
-        Axis::linear(t0_s, t1, max_ticks, 0.0)
-    } else if len == 0 {
-        Axis::linear(t0_s, t0_s + 1.0, max_ticks, 0.0)
-    } else {
-        let mut b = Bounds::new(Scale::Linear);
-        b.add(t0_s);
-        Axis::fit(&b, max_ticks)
-    }
-}
-
 /// The min/max envelope of `values` in `buckets` equal parts: for each part its minimum and
 /// maximum in the order they occur, 2·buckets values in all (the values themselves when
 /// there are at most 2·buckets). Drawn at spacing duration/(2·buckets), it looks the same as
@@ -223,8 +121,6 @@ pub fn part_edge(b: usize, len: usize, parts: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::charts::testutil::{assert_texts, count, gyro_like, render_ok, write_preview};
-    use crate::charts::Role;
 
     /// The obvious implementation: per bin, scan the bin.
     fn brute_force(values: &[f64], columns: usize) -> Vec<MinMax> {
@@ -309,90 +205,6 @@ mod tests {
         assert_eq!(bins.len(), 2);
         let runs = envelope_runs(&bins, |k| k);
         assert_eq!(runs.len(), 2);
-    }
-
-    fn series(label: &str, values: &[f64], role: Role) -> Series {
-        Series {
-            label: label.into(),
-            role,
-            values: values.to_vec(),
-        }
-    }
-
-    fn chart(title: &str, t0_s: f64, dt_s: f64, series: Vec<Series>) -> TimeseriesChart {
-        TimeseriesChart {
-            title: title.into(),
-            t0_s,
-            dt_s,
-            series,
-        }
-    }
-
-    #[test]
-    fn draws_labels_legend_and_one_path_per_series() {
-        let g1 = gyro_like(100_000, 1, 0.05, 0.002);
-        let g2 = gyro_like(100_000, 2, 0.05, 0.002);
-        let kf: Vec<f64> = g1
-            .iter()
-            .zip(&g2)
-            .map(|(a, b)| 0.5 * (a + b) * 0.3)
-            .collect();
-        let all = vec![
-            series("virtual gyro (Kalman)", &kf, Role::Kalman),
-            series("gyro 1", &g1, Role::Gyro(0)),
-            series("gyro 2", &g2, Role::Gyro(1)),
-        ];
-        let svg = render_ok(|a| draw_timeseries(a, &chart("Combined output", 0.0, 0.01, all)));
-        write_preview("timeseries", &svg);
-        assert_texts(
-            &svg,
-            &[
-                "Combined output",
-                "rate (°/s)",
-                "time (s)",
-                "gyro 1",
-                "gyro 2",
-                "virtual gyro (Kalman)",
-            ],
-        );
-        assert_eq!(count(&svg, "polyline", style::KALMAN_COLOR), 1);
-        assert_eq!(count(&svg, "polyline", style::GYRO_COLORS[0]), 1);
-        assert_eq!(count(&svg, "polyline", style::GYRO_COLORS[1]), 1);
-        // Decimated: at most two points per pixel column.
-        let longest = svg
-            .split("<polyline")
-            .skip(1)
-            .map(|p| p.split("points=\"").nth(1).unwrap_or("").split(' ').count())
-            .max()
-            .unwrap_or(0);
-        assert!(longest <= 2 * 900 + 2, "{longest} points in one polyline");
-    }
-
-    #[test]
-    fn edge_cases_draw_without_error() {
-        let svg = render_ok(|a| draw_timeseries(a, &chart("", 0.0, 0.1, Vec::new())));
-        write_preview("timeseries_empty", &svg);
-        assert_texts(&svg, &["no data", "rate (°/s)"]);
-        let nan = [f64::NAN; 10];
-        let one = [2.5];
-        let flat = [1.0; 50];
-        let mixed = [1.0, f64::NAN, f64::INFINITY, 2.0, 3.0];
-        for values in [&nan[..], &one[..], &flat[..], &mixed[..], &[][..]] {
-            let s = vec![series("g", values, Role::Gyro(0))];
-            render_ok(|a| draw_timeseries(a, &chart("t", 5.0, 0.1, s)));
-        }
-        let s = vec![series("g", &mixed, Role::Gyro(0))];
-        let svg = render_ok(|a| draw_timeseries(a, &chart("", 0.0, 0.1, s)));
-        assert_eq!(
-            count(&svg, "polyline", style::GYRO_COLORS[0]),
-            1,
-            "1.0 alone is a dot"
-        );
-        let s = vec![series("g", &flat, Role::Gyro(0))];
-        let err = crate::charts::testutil::render((900, 420), |a| {
-            draw_timeseries(a, &chart("", 0.0, 0.0, s))
-        });
-        assert!(matches!(err, Err(ChartError::InvalidInput(_))));
     }
 
     #[test]

@@ -13,14 +13,10 @@ use gyroarray::units;
 use nalgebra::DMatrix;
 
 use super::{Charts, Figure, ENVELOPE_BUCKETS};
-use crate::charts::allan::{AllanChart, AllanCurve, Guide};
-use crate::charts::covtrace::CovTraceChart;
-use crate::charts::freqresp::{FreqRespChart, Response};
 use crate::charts::heatmap::HeatmapChart;
-use crate::charts::psd::{Level, PsdChart, PsdCurve};
-use crate::charts::theory::{RfCurve, TheoryChart};
-use crate::charts::timeseries::{envelope, TimeseriesChart};
-use crate::charts::{ChartSpec, Role, Series};
+use crate::charts::timeseries::envelope;
+use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Layout, Mark, Panel, XyChart};
+use crate::charts::{ChartSpec, Role};
 use gyroarray::format::{Cell, Table};
 
 /// A combined output's role in the charts' style.
@@ -40,46 +36,30 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     } else {
         record.period_s()
     };
-    let gyros: Vec<Series> = record
-        .channels()
-        .iter()
-        .zip(record.names())
-        .enumerate()
-        .map(|(i, (y, name))| Series {
-            label: name.clone(),
-            role: Role::Gyro(i),
-            values: envelope(y, ENVELOPE_BUCKETS),
-        })
-        .collect();
     let t0 = record.t0_s();
+    let series = |label: &str, role, y: &[f64]| {
+        Curve::steps(label, role, t0, dt, envelope(y, ENVELOPE_BUCKETS))
+    };
+    let mut curves: Vec<Curve> = (record.channels().iter().zip(record.names()).enumerate())
+        .map(|(i, (y, name))| series(name, Role::Gyro(i), y))
+        .collect();
+    let chart = |title: &str, curves| {
+        let time = AxisSpec::new(AxisKind::Linear, "time (s)", "time_s");
+        let rate = AxisSpec::new(AxisKind::Linear, "rate (°/s)", "rate_deg_s");
+        ChartSpec::Xy(XyChart::single(title, time, rate, curves, Vec::new()))
+    };
     charts.put(
         Figure::Fig5a,
-        ChartSpec::Timeseries(TimeseriesChart {
-            title: "Component gyro outputs".into(),
-            t0_s: t0,
-            dt_s: dt,
-            series: gyros.clone(),
-        }),
+        chart("Component gyro outputs", curves.clone()),
     );
     let Some(combined) = &run.combined else {
         return;
     };
-    let mut series = gyros;
-    series.extend(combined.all().into_iter().map(|c| Series {
-        label: c.analysis.name.clone(),
-        role: role_of(c),
-        values: envelope(&c.series, ENVELOPE_BUCKETS),
-    }));
-    super::hidden::series(&mut series);
-    charts.put(
-        Figure::Fig5b,
-        ChartSpec::Timeseries(TimeseriesChart {
-            title: "Combined output against the component gyros".into(),
-            t0_s: t0,
-            dt_s: dt,
-            series,
-        }),
-    );
+    let all = combined.all().into_iter();
+    curves.extend(all.map(|c| series(&c.analysis.name, role_of(c), &c.series)));
+    super::hidden::series(&mut curves);
+    let title = "Combined output against the component gyros";
+    charts.put(Figure::Fig5b, chart(title, curves));
 }
 
 /// Deviations in °/s, in °/h.
@@ -95,21 +75,35 @@ pub(super) fn allan_curve(
     c: &allan::AllanCurve,
     scale: f64,
     band: bool,
-) -> AllanCurve {
+) -> Curve {
     let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect();
-    AllanCurve {
-        label,
-        role,
-        tau_s: c.tau_s.clone(),
-        adev: scaled(&c.adev),
+    Curve {
         lo: if band { scaled(&c.lo) } else { Vec::new() },
         hi: if band { scaled(&c.hi) } else { Vec::new() },
         n: c.n_terms.clone(),
+        ..Curve::new(label, role, c.tau_s.clone(), scaled(&c.adev))
     }
 }
 
+/// The τ axis of Allan deviations and residuals.
+pub(super) fn tau_axis() -> AxisSpec {
+    AxisSpec::new(AxisKind::Log, "τ (s)", "tau_s")
+}
+
+/// An Allan deviation chart, its deviations in `unit`.
+pub(super) fn allan_chart(
+    title: &str,
+    unit: &str,
+    curves: Vec<Curve>,
+    guides: Vec<Mark>,
+) -> ChartSpec {
+    let label = format!("Allan deviation ({unit})");
+    let y = AxisSpec::new(AxisKind::Log, &label, "adev");
+    ChartSpec::Xy(XyChart::single(title, tau_axis(), y, curves, guides))
+}
+
 /// `a`'s Allan curve in °/h.
-fn channel_curve(a: &ChannelAnalysis, role: Role, band: bool) -> AllanCurve {
+fn channel_curve(a: &ChannelAnalysis, role: Role, band: bool) -> Curve {
     let deg_h = units::bias_from_internal(1.0);
     allan_curve(a.name.clone(), role, &a.output.summary.allan, deg_h, band)
 }
@@ -117,19 +111,12 @@ fn channel_curve(a: &ChannelAnalysis, role: Role, band: bool) -> AllanCurve {
 /// Figures 9/13: Allan deviation of every gyro and of the combined outputs, in °/h, with
 /// −½ and +½ guides through the first gyro's identified ARW and RRW.
 pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
-    let mut curves: Vec<AllanCurve> = run
-        .channels
-        .iter()
-        .enumerate()
+    let mut curves: Vec<Curve> = (run.channels.iter().enumerate())
         .map(|(i, g)| channel_curve(g, Role::Gyro(i), false))
         .collect();
     if let Some(combined) = &run.combined {
-        curves.extend(
-            combined
-                .all()
-                .into_iter()
-                .map(|c| channel_curve(&c.analysis, role_of(c), true)),
-        );
+        let all = combined.all().into_iter();
+        curves.extend(all.map(|c| channel_curve(&c.analysis, role_of(c), true)));
     }
     let mut guides = Vec::new();
     if let Some(g) = run.channels.first() {
@@ -137,72 +124,61 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
         let best = &g.output.summary.best;
         if let Some(n) = best.get(Term::AngleRandomWalk) {
             let value = units::bias_from_internal(units::arw_to_internal(n.value));
-            guides.push(Guide::arw(1.0, value));
+            guides.push(Mark::arw(1.0, value));
         }
         if let Some(k) = best.get(Term::RateRandomWalk) {
             let value = units::bias_from_internal(units::rrw_to_internal(k.value));
-            guides.push(Guide::rrw(3.0, value));
+            guides.push(Mark::rrw(3.0, value));
         }
     }
     super::hidden::allan(&mut curves);
     charts.put(
         Figure::Fig9,
-        ChartSpec::Allan(AllanChart {
-            title: "Allan deviation".into(),
-            unit: "°/h".into(),
-            curves,
-            guides,
-        }),
+        allan_chart("Allan deviation", "°/h", curves, guides),
     );
 }
 
 /// Figure 12: noise density √PSD of every gyro and of the combined outputs.
 pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
-    let curve = |a: &ChannelAnalysis, role: Role| PsdCurve {
-        label: a.name.clone(),
-        role,
-        freq_hz: a.psd.freq_hz.clone(),
-        density: a.psd.psd.iter().map(|p| libm::sqrt(*p)).collect(),
+    let curve = |a: &ChannelAnalysis, role: Role| {
+        let density = a.psd.psd.iter().map(|p| libm::sqrt(*p)).collect();
+        Curve::new(a.name.clone(), role, a.psd.freq_hz.clone(), density)
     };
-    let mut curves: Vec<_> = run
-        .channels
-        .iter()
-        .enumerate()
+    let mut curves: Vec<_> = (run.channels.iter().enumerate())
         .map(|(i, g)| curve(g, Role::Gyro(i)))
         .collect();
     let mut levels = Vec::new();
     if let Some(g) = run.channels.first() {
-        levels.push(Level {
-            value: g.noise_density_deg_s_rt_hz.value,
-            label: format!("{}: {:.4}", g.name, g.noise_density_deg_s_rt_hz.value),
-            role: Role::Gyro(0),
-        });
+        let nd = g.noise_density_deg_s_rt_hz.value;
+        levels.push(Mark::level(
+            nd,
+            format!("{}: {nd:.4}", g.name),
+            Role::Gyro(0),
+        ));
     }
     if let Some(combined) = &run.combined {
-        curves.extend(
-            combined
-                .all()
-                .into_iter()
-                .map(|c| curve(&c.analysis, role_of(c))),
-        );
+        let all = combined.all().into_iter();
+        curves.extend(all.map(|c| curve(&c.analysis, role_of(c))));
         if let Some(k) = &combined.kalman {
             let nd = k.analysis.noise_density_deg_s_rt_hz.value;
-            levels.push(Level {
-                value: nd,
-                label: format!("virtual gyro: {nd:.4}"),
-                role: Role::Kalman,
-            });
+            levels.push(Mark::level(
+                nd,
+                format!("virtual gyro: {nd:.4}"),
+                Role::Kalman,
+            ));
         }
     }
-    charts.put(
-        Figure::Fig12,
-        ChartSpec::Psd(PsdChart {
-            title: "Noise density".into(),
-            unit: "°/s/√Hz".into(),
-            curves,
-            levels,
-        }),
+    let y = AxisSpec::new(
+        AxisKind::Log,
+        "noise density (°/s/√Hz)",
+        "density_deg_s_rt_hz",
     );
+    let chart = XyChart::single("Noise density", freq_axis(), y, curves, levels);
+    charts.put(Figure::Fig12, ChartSpec::Xy(chart));
+}
+
+fn freq_axis() -> AxisSpec {
+    AxisSpec::new(AxisKind::Log, "frequency (Hz)", "freq_hz")
 }
 
 /// Figures 2 and 11 for the filter of `n` gyros at period `t` (s) with its `gain` report.
@@ -210,34 +186,39 @@ pub(super) fn gain(charts: &mut Charts, n: usize, t: f64, gain: &GainReport) -> 
     if let Some(trace) = &gain.trace {
         // Gyro 1's entries stand for all: the paper's Figure 2 plots a few components.
         let column = |rows: &[Vec<f64>], j: usize| rows.iter().map(|r| r[j]).collect::<Vec<f64>>();
-        let series = |label: &str, role, values| Series {
-            label: label.into(),
-            role,
-            values,
-        };
+        // Sample i is step i + 1 of the recursion, at (i + 1)·t.
+        let trace_of = |label: &str, role, y| Curve::steps(label, role, t, t, y);
         let p = vec![
-            series("P b1,b1", Role::Gyro(0), column(&trace.p_diag, 0)),
-            series("P ω,ω", Role::Kalman, column(&trace.p_diag, n)),
-            series("P b1,ω", Role::Series(2), trace.p_b1_omega.clone()),
+            trace_of("P b1,b1", Role::Gyro(0), column(&trace.p_diag, 0)),
+            trace_of("P ω,ω", Role::Kalman, column(&trace.p_diag, n)),
+            trace_of("P b1,ω", Role::Series(2), trace.p_b1_omega.clone()),
         ];
         let mut k = vec![
-            series("K ω,1", Role::Kalman, column(&trace.k_omega, 0)),
-            series("K b1,1", Role::Gyro(0), column(&trace.k_b1, 0)),
+            trace_of("K ω,1", Role::Kalman, column(&trace.k_omega, 0)),
+            trace_of("K b1,1", Role::Gyro(0), column(&trace.k_b1, 0)),
         ];
         if n > 1 {
-            k.push(series("K b1,2", Role::Series(2), column(&trace.k_b1, 1)));
+            k.push(trace_of("K b1,2", Role::Series(2), column(&trace.k_b1, 1)));
         }
-        charts.put(
-            Figure::Fig2,
-            ChartSpec::Covtrace(CovTraceChart {
-                title: "Covariance P(t) and gain K(t)".into(),
-                dt_s: t,
-                p_unit: "(°/s)²".into(),
-                p,
-                k,
-                caption: gain.trace_caption(t),
-            }),
-        );
+        let panel = |title: &str, y: AxisSpec, curves| Panel {
+            title: title.into(),
+            y,
+            curves,
+            marks: Vec::new(),
+        };
+        let p_axis = AxisSpec::new(AxisKind::Linear, "P ((°/s)²)", "p");
+        let k_axis = AxisSpec::new(AxisKind::Linear, "K (dimensionless)", "k");
+        let chart = XyChart {
+            title: "Covariance P(t) and gain K(t)".into(),
+            x: AxisSpec::new(AxisKind::Linear, "time (s)", "time_s"),
+            panels: vec![
+                panel("(a) covariance P", p_axis, p),
+                panel("(b) gain K", k_axis, k),
+            ],
+            layout: Layout::SideBySide,
+            caption: gain.trace_caption(t),
+        };
+        charts.put(Figure::Fig2, ChartSpec::Xy(chart));
     }
     response(charts, n, t, &gain.gain, gain.bandwidth_hz)
 }
@@ -253,21 +234,50 @@ pub(super) fn response(
     let k = DMatrix::from_fn(n + 1, n, |i, j| gain[i][j]);
     let freqs = freq::log_grid(t, 4.0, 400).map_err(|e| e.to_string())?;
     let r = freq::frequency_response(&k, t, &freqs).map_err(|e| e.to_string())?;
-    charts.put(
-        Figure::Fig11,
-        ChartSpec::Freqresp(FreqRespChart {
-            title: "Frequency response of the Kalman virtual gyro".into(),
-            curves: vec![Response {
-                label: "|G(f)|".into(),
-                role: Role::Kalman,
-                freq_hz: r.freq_hz,
-                magnitude_db: r.magnitude_db,
-                phase_deg: Some(r.phase_rad.iter().map(|p| p.to_degrees()).collect()),
-                bandwidth_hz,
-            }],
-            caption: GainReport::response_caption(bandwidth_hz),
-        }),
-    );
+    let label = "|G(f)|";
+    let mut marks = vec![Mark::Level {
+        y: -3.0,
+        label: "−3 dB".into(),
+        role: Role::Guide,
+        solid: false,
+        left: true,
+    }];
+    if let Some(bw) = bandwidth_hz {
+        marks.push(Mark::Vertical {
+            x: bw,
+            label_y: -3.0,
+            label: format!("−3 dB at {} Hz", format::sig(bw, 3)),
+            role: Role::Kalman,
+        });
+    }
+    let magnitude = Panel {
+        title: String::new(),
+        y: AxisSpec::new(AxisKind::Linear, "magnitude (dB)", "magnitude_db").including(&[-3.0]),
+        curves: vec![Curve::new(
+            label,
+            Role::Kalman,
+            r.freq_hz.clone(),
+            r.magnitude_db,
+        )],
+        marks,
+    };
+    // The phase axis spans at least 0 to −10 °: a lag of 10⁻⁴ ° is drawn as the flat line it
+    // is, not blown up on an axis of 10⁻⁴ ° ticks.
+    let degrees = r.phase_rad.iter().map(|p| p.to_degrees()).collect();
+    let phase = Panel {
+        title: String::new(),
+        y: AxisSpec::new(AxisKind::Linear, "phase (°)", "phase_deg").including(&[0.0, -10.0]),
+        curves: vec![Curve::new(label, Role::Kalman, r.freq_hz, degrees)],
+        marks: Vec::new(),
+    };
+    let chart = XyChart {
+        title: "Frequency response of the Kalman virtual gyro".into(),
+        x: freq_axis(),
+        panels: vec![magnitude, phase],
+        layout: Layout::Stacked,
+        caption: GainReport::response_caption(bandwidth_hz),
+    };
+    charts.put(Figure::Fig11, ChartSpec::Xy(chart));
     Ok(())
 }
 
@@ -291,17 +301,19 @@ pub fn gain_views(model: &ArrayModel) -> Result<super::GainView, String> {
 /// As [`figure4_for`].
 pub fn figure4(rhos: &[f64], n_max: f64) -> Result<super::Figure4View, Figure4Error> {
     let curves = figure4_for(rhos, n_max)?;
-    let chart = ChartSpec::Theory(TheoryChart {
-        title: "Drift reduction factor against the number of gyros".into(),
-        curves: curves
-            .iter()
-            .map(|c| RfCurve {
-                rho: c.rho,
-                n: c.points.iter().map(|p| p.0).collect(),
-                rf: c.points.iter().map(|p| p.1).collect(),
-            })
-            .collect(),
-    });
+    let rf_curve = |(i, c): (usize, &gyroarray::fusion::theory::RfCurve)| {
+        let (n, rf) = c.points.iter().map(|p| (p.0 as f64, p.1)).unzip();
+        Curve {
+            dots: Dots::OnLine,
+            ..Curve::new(rho_label(c.rho), Role::Series(i), n, rf)
+        }
+    };
+    let n = AxisSpec::new(AxisKind::Count, "number of gyros N (count)", "N");
+    // Short: the rotated description must fit a phone-height panel; the title says the rest.
+    let rf = AxisSpec::new(AxisKind::Linear, "RF (×)", "RF").including(&[0.0]);
+    let title = "Drift reduction factor against the number of gyros";
+    let drawn = curves.iter().enumerate().map(rf_curve).collect();
+    let chart = ChartSpec::Xy(XyChart::single(title, n, rf, drawn, Vec::new()));
     let mut table = Table::new(&[
         "ρ",
         "last positive-definite N",
@@ -321,6 +333,12 @@ pub fn figure4(rhos: &[f64], n_max: f64) -> Result<super::Figure4View, Figure4Er
         ]);
     }
     Ok(super::Figure4View { chart, table })
+}
+
+/// "ρ = −0.1", "ρ = 0", "ρ = 0.3".
+fn rho_label(rho: f64) -> String {
+    let v = if rho == 0.0 { 0.0 } else { rho };
+    crate::charts::typographic_minus(format!("ρ = {v}"))
 }
 
 fn heatmap(title: &str, m: &[Vec<f64>], decimals: usize) -> ChartSpec {
@@ -394,5 +412,16 @@ pub(super) fn correlation(charts: &mut Charts, run: &RunAnalysis) {
             let (title, decimals) = estimate_title(title, e);
             charts.put(figure, heatmap(&title, &m, decimals));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rho_labels() {
+        assert_eq!(super::rho_label(-0.1), "ρ = −0.1");
+        assert_eq!(super::rho_label(-0.0), "ρ = 0");
+        assert_eq!(super::rho_label(0.3), "ρ = 0.3");
+        assert_eq!(super::rho_label(-0.142), "ρ = −0.142");
     }
 }

@@ -3,9 +3,8 @@
 //! a missing result. The drawing order is the charts' ([`crate::charts::style::z_order`] of
 //! the roles: gyros, then the mean, the optimal combination, the Kalman filter on top).
 
-use crate::charts::allan::AllanCurve;
 use crate::charts::style::z_order;
-use crate::charts::{Role, Series};
+use crate::charts::xy::Curve;
 
 /// Two Allan curves within this ratio at every τ are one line on a log–log chart (a 2 px
 /// line on a few decades over a few hundred pixels spans about 3 %).
@@ -15,49 +14,43 @@ const ALLAN_RATIO: f64 = 1.03;
 /// line.
 const SERIES_FRACTION: f64 = 0.01;
 
-/// The topmost of the curves drawn after `i` that cover it (`covers(i, j)`); equal roles
-/// are drawn in their order.
-fn cover<T>(
-    items: &[T],
-    role_of: impl Fn(&T) -> Role,
-    covers: impl Fn(&T, &T) -> bool,
-    i: usize,
-) -> Option<usize> {
-    let z = |k: usize| (z_order(role_of(&items[k])), k);
-    (0..items.len())
-        .filter(|&j| z(j) > z(i) && covers(&items[i], &items[j]))
-        .max_by_key(|&j| z(j))
-}
-
-/// Marks each Allan curve that a later-drawn one covers (same τ, within [`ALLAN_RATIO`]).
-pub(super) fn allan(curves: &mut [AllanCurve]) {
-    let covers = |a: &AllanCurve, b: &AllanCurve| {
-        !a.adev.is_empty()
-            && a.tau_s == b.tau_s
-            && a.adev
-                .iter()
-                .zip(&b.adev)
-                .all(|(&x, &y)| x > 0.0 && y > 0.0 && x / y <= ALLAN_RATIO && y / x <= ALLAN_RATIO)
-    };
+/// Marks each curve that a topmost later-drawn one covers (`covers(a, b)`, equal roles drawn
+/// in their order): "`label` (under `top`, within `how`)".
+fn mark_covered(curves: &mut [Curve], covers: impl Fn(&Curve, &Curve) -> bool, how: &str) {
+    let z = |k: usize| (z_order(curves[k].role), k);
     let under: Vec<Option<usize>> = (0..curves.len())
-        .map(|i| cover(curves, |c| c.role, covers, i))
+        .map(|i| {
+            (0..curves.len())
+                .filter(|&j| z(j) > z(i) && covers(&curves[i], &curves[j]))
+                .max_by_key(|&j| z(j))
+        })
         .collect();
     for (i, j) in under.into_iter().enumerate() {
         if let Some(j) = j {
             let top = curves[j].label.clone();
-            curves[i].label = format!(
-                "{} (under {top}, within {} %)",
-                curves[i].label,
-                libm::round((ALLAN_RATIO - 1.0) * 100.0)
-            );
+            curves[i].label = format!("{} (under {top}, within {how})", curves[i].label);
         }
     }
 }
 
+/// Marks each Allan curve that a later-drawn one covers (same τ, within [`ALLAN_RATIO`]).
+pub(super) fn allan(curves: &mut [Curve]) {
+    let covers = |a: &Curve, b: &Curve| {
+        !a.y.is_empty()
+            && a.x == b.x
+            && a.y
+                .iter()
+                .zip(&b.y)
+                .all(|(&x, &y)| x > 0.0 && y > 0.0 && x / y <= ALLAN_RATIO && y / x <= ALLAN_RATIO)
+    };
+    let how = format!("{} %", libm::round((ALLAN_RATIO - 1.0) * 100.0));
+    mark_covered(curves, covers, &how);
+}
+
 /// Marks each time series that a later-drawn one covers (same length, within
 /// [`SERIES_FRACTION`] of the range of all the series).
-pub(super) fn series(series: &mut [Series]) {
-    let all = series.iter().flat_map(|s| s.values.iter().copied());
+pub(super) fn series(series: &mut [Curve]) {
+    let all = series.iter().flat_map(|s| s.y.iter().copied());
     let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
         (l.min(v), h.max(v))
     });
@@ -65,43 +58,26 @@ pub(super) fn series(series: &mut [Series]) {
     if tolerance.is_nan() || tolerance <= 0.0 {
         return;
     }
-    let covers = |a: &Series, b: &Series| {
-        !a.values.is_empty()
-            && a.values.len() == b.values.len()
-            && a.values
+    let covers = |a: &Curve, b: &Curve| {
+        !a.y.is_empty()
+            && a.y.len() == b.y.len()
+            && a.y
                 .iter()
-                .zip(&b.values)
+                .zip(&b.y)
                 .all(|(x, y)| (x - y).abs() <= tolerance)
     };
-    let under: Vec<Option<usize>> = (0..series.len())
-        .map(|i| cover(series, |s| s.role, covers, i))
-        .collect();
-    for (i, j) in under.into_iter().enumerate() {
-        if let Some(j) = j {
-            let top = series[j].label.clone();
-            series[i].label = format!(
-                "{} (under {top}, within {} % of the range)",
-                series[i].label,
-                libm::round(SERIES_FRACTION * 100.0)
-            );
-        }
-    }
+    let how = format!("{} % of the range", libm::round(SERIES_FRACTION * 100.0));
+    mark_covered(series, covers, &how);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::charts::Role;
 
-    fn curve(label: &str, role: Role, adev: &[f64]) -> AllanCurve {
-        AllanCurve {
-            label: label.into(),
-            role,
-            tau_s: (0..adev.len()).map(|k| f64::from(1u32 << k)).collect(),
-            adev: adev.to_vec(),
-            lo: Vec::new(),
-            hi: Vec::new(),
-            n: vec![10; adev.len()],
-        }
+    fn curve(label: &str, role: Role, adev: &[f64]) -> Curve {
+        let tau = (0..adev.len()).map(|k| f64::from(1u32 << k)).collect();
+        Curve::new(label, role, tau, adev.to_vec())
     }
 
     /// The mean, 1 % from the Kalman curve everywhere, is under it (the Kalman curve is drawn
@@ -130,11 +106,7 @@ mod tests {
 
     #[test]
     fn series_under_another_say_so() {
-        let s = |label: &str, role, values: Vec<f64>| Series {
-            label: label.into(),
-            role,
-            values,
-        };
+        let s = |label: &str, role, values: Vec<f64>| Curve::steps(label, role, 0.0, 1.0, values);
         let mut all = vec![
             s("gyro_1", Role::Gyro(0), vec![-100.0, 100.0, -90.0, 95.0]),
             s("mean of gyros", Role::Mean, vec![-1.0, 1.0, -0.5, 0.6]),

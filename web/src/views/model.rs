@@ -11,9 +11,8 @@ use gyroarray::format;
 use gyroarray::units;
 use serde::Serialize;
 
-use super::figures::{allan_curve, deg_h};
-use crate::charts::allan::{AllanChart, AllanCurve};
-use crate::charts::residuals::ResidualChart;
+use super::figures::{allan_chart, allan_curve, deg_h, tau_axis};
+use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Mark, XyChart};
 use crate::charts::{ChartSpec, Role};
 use gyroarray::format::{Cell, Table};
 
@@ -48,36 +47,26 @@ pub struct ModelView {
 fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
     let (data, model) = (&s.allan, &s.noise.model);
     let role = Role::Gyro(i);
-    let fit = ChartSpec::Allan(AllanChart {
-        title: format!("{name}: data and fitted model"),
-        unit: "°/h".into(),
-        curves: vec![
-            allan_curve(
-                format!("{name} (68 % band)"),
-                role,
-                data,
-                units::bias_from_internal(1.0),
-                true,
-            ),
-            AllanCurve {
-                label: "fitted model (±1 standard error)".into(),
-                role: Role::Theory,
-                tau_s: model.tau_s.clone(),
-                adev: deg_h(&model.adev),
-                lo: deg_h(&model.lo),
-                hi: deg_h(&model.hi),
-                n: Vec::new(),
-            },
-        ],
-        guides: Vec::new(),
-    });
-    let residuals = ChartSpec::Residuals(ResidualChart {
-        title: format!("{name}: residuals"),
-        label: name.to_string(),
+    let data_curve = allan_curve(
+        format!("{name} (68 % band)"),
         role,
-        tau_s: model.tau_s.clone(),
-        residual_sigma: model.residual_sigma.clone(),
-    });
+        data,
+        units::bias_from_internal(1.0),
+        true,
+    );
+    let model_curve = Curve {
+        lo: deg_h(&model.lo),
+        hi: deg_h(&model.hi),
+        ..Curve::new(
+            "fitted model (±1 standard error)",
+            Role::Theory,
+            model.tau_s.clone(),
+            deg_h(&model.adev),
+        )
+    };
+    let title = format!("{name}: data and fitted model");
+    let fit = allan_chart(&title, "°/h", vec![data_curve, model_curve], Vec::new());
+    let residuals = residual_chart(name, role, &model.tau_s, &model.residual_sigma);
     let mut caption = format!("{name}: {}.", s.fit_statement());
     // The verdict says where a range is chosen; the field's own words, where one fits.
     if let (false, Some(t)) = (s.noise.fit_summary.adequate, s.noise.suggested_tau_min_s) {
@@ -114,6 +103,38 @@ fn fit_of(i: usize, name: &str, s: &ChannelSummary) -> ModelFit {
         caption,
         table,
     }
+}
+
+/// Where most residuals of a model that fits lie: within ± this many standard errors.
+const BAND_SIGMA: f64 = 2.0;
+
+/// A fit's residuals in standard errors against τ, as dots on a thin line, with a solid line
+/// at 0 and dashed ones at ±[`BAND_SIGMA`]; the axis spans at least ±3, so they stay in view.
+fn residual_chart(name: &str, role: Role, tau_s: &[f64], sigma: &[f64]) -> ChartSpec {
+    let curve = Curve {
+        dots: Dots::OnThinLine,
+        ..Curve::new(name, role, tau_s.to_vec(), sigma.to_vec())
+    };
+    let level = |y: f64, label: &str, solid| Mark::Level {
+        y,
+        label: label.into(),
+        role: Role::Guide,
+        solid,
+        left: false,
+    };
+    let marks = vec![
+        level(0.0, "", true),
+        level(BAND_SIGMA, "+2", false),
+        level(-BAND_SIGMA, "−2", false),
+    ];
+    let y = AxisSpec::new(
+        AxisKind::Linear,
+        "residual (standard errors)",
+        "residual_sigma",
+    )
+    .including(&[-(BAND_SIGMA + 1.0), BAND_SIGMA + 1.0]);
+    let title = format!("{name}: residuals");
+    ChartSpec::Xy(XyChart::single(&title, tau_axis(), y, vec![curve], marks))
 }
 
 /// The model view of `run`.
@@ -154,19 +175,23 @@ mod tests {
         assert_eq!(v.fits.len(), 2);
         for (f, ch) in v.fits.iter().zip(&run.channels) {
             let m = &ch.output.summary.noise.model;
-            let ChartSpec::Allan(AllanChart { curves, .. }) = &f.fit else {
+            let ChartSpec::Xy(XyChart { panels, .. }) = &f.fit else {
                 panic!("an Allan chart")
             };
-            assert_eq!(curves[1].tau_s, m.tau_s);
-            assert_eq!(curves[1].adev, deg_h(&m.adev));
+            let curves = &panels[0].curves;
+            assert_eq!(
+                curves[1].x,
+                crate::charts::xy::Abscissa::Values(m.tau_s.clone())
+            );
+            assert_eq!(curves[1].y, deg_h(&m.adev));
             assert_eq!(
                 (&curves[1].lo, &curves[1].hi),
                 (&deg_h(&m.lo), &deg_h(&m.hi))
             );
-            let ChartSpec::Residuals(ResidualChart { residual_sigma, .. }) = &f.residuals else {
+            let ChartSpec::Xy(XyChart { panels, .. }) = &f.residuals else {
                 panic!("a residual chart")
             };
-            assert_eq!(residual_sigma, &m.residual_sigma);
+            assert_eq!(panels[0].curves[0].y, m.residual_sigma);
             assert!(f.caption.contains(&ch.output.summary.noise.verdict()));
             assert_eq!(f.table.rows.len(), m.tau_s.len());
         }

@@ -16,7 +16,7 @@ use gyroarray::units;
 use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
-use crate::charts::allan::{AllanChart, AllanCurve};
+use crate::charts::xy::Curve;
 use crate::charts::{ChartSpec, Role};
 use gyroarray::format::Table;
 
@@ -26,7 +26,7 @@ pub struct RecordCurve {
     /// The sensor the curve is of.
     pub sensor: Sensor,
     /// The curve, in the chart's unit ([`chart_unit`]).
-    pub curve: AllanCurve,
+    pub curve: Curve,
 }
 
 /// What a run gives the passport: its model, the virtual gyro's terms, the curves, and
@@ -381,24 +381,18 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
             Sensor::Gyro => d.model.gyro.as_ref(),
             Sensor::Accelerometer => d.model.accel.as_ref(),
         });
-        let mut curves: Vec<AllanCurve> = record.map(|c| c.curve.clone()).into_iter().collect();
+        let mut curves: Vec<Curve> = record.map(|c| c.curve.clone()).into_iter().collect();
         if let Some(m) =
             model.filter(|m| m.white.or(m.bias_instability).or(m.random_walk).is_some())
         {
-            let tau_s = record.map_or_else(default_taus, |c| c.curve.tau_s.clone());
+            let tau_s = record.map_or_else(default_taus, |c| c.curve.xs());
             let name = match &sheet.map(|d| &d.model.origin) {
                 Some(Origin::Datasheet(n)) => n.clone(),
                 _ => String::new(),
             };
-            curves.push(AllanCurve {
-                label: format!("datasheet ({name})"),
-                role: Role::Theory,
-                adev: tau_s.iter().map(|&t| m.adev(t) * k).collect(),
-                tau_s,
-                lo: Vec::new(),
-                hi: Vec::new(),
-                n: Vec::new(),
-            });
+            let adev = tau_s.iter().map(|&t| m.adev(t) * k).collect();
+            let label = format!("datasheet ({name})");
+            curves.push(Curve::new(label, Role::Theory, tau_s, adev));
         }
         if curves.is_empty() {
             continue;
@@ -407,15 +401,8 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
             Sensor::Gyro => "Gyro Allan deviation",
             Sensor::Accelerometer => "Accelerometer Allan deviation",
         };
-        out.0.push((
-            id,
-            ChartSpec::Allan(AllanChart {
-                title: title.into(),
-                unit: unit.into(),
-                curves,
-                guides: Vec::new(),
-            }),
-        ));
+        let chart = super::figures::allan_chart(title, unit, curves, Vec::new());
+        out.0.push((id, chart));
     }
     out
 }

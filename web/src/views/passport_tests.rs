@@ -3,6 +3,7 @@ use gyroarray::model::config::{ArrayConfig, PerGyro};
 use gyroarray::sim::simulate;
 
 use super::*;
+use crate::charts::xy::XyChart;
 
 fn source() -> PassportSource {
     let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.1);
@@ -72,15 +73,16 @@ fn a_datasheet_gives_its_passport_and_its_curve_over_the_records() {
     let p = v.passport.unwrap();
     assert_eq!(p.rate_hz, Some(200.0));
     assert!(p.origin.contains("ADIS16448"));
-    let ChartSpec::Allan(AllanChart { curves, .. }) = &v.charts.0[0].1 else {
+    let ChartSpec::Xy(XyChart { panels, .. }) = &v.charts.0[0].1 else {
         panic!("an Allan chart")
     };
+    let curves = &panels[0].curves;
     assert_eq!(curves.len(), 2);
     let sheet = &curves[1];
     assert_eq!(sheet.label, "datasheet (ADIS16448)");
-    assert_eq!(sheet.tau_s, curves[0].tau_s);
+    assert_eq!(sheet.x, curves[0].x);
     // √(N²/τ + (0.664·B)²) in °/h: N = 0.66 °/√h = 39.6 °/h·√s, the floor 14.5 °/h.
-    for (t, a) in sheet.tau_s.iter().zip(&sheet.adev) {
+    for (t, a) in sheet.xs().iter().zip(&sheet.y) {
         let want = (39.6f64 * 39.6 / t + 14.5 * 14.5).sqrt();
         assert!((a / want - 1.0).abs() < 1e-12, "τ {t}: {a} vs {want}");
     }

@@ -32,12 +32,12 @@ fn every_figure_is_built_and_renders() {
         assert_draws_data(spec, figure.id());
     }
     // Long series arrive as envelopes, not whole records.
-    let Some(ChartSpec::Timeseries(c)) = v.charts.get(Figure::Fig5a) else {
-        panic!("fig5a is a time series")
+    let Some(ChartSpec::Xy(c)) = v.charts.get(Figure::Fig5a) else {
+        panic!("fig5a is an x-y chart")
     };
-    assert_eq!(c.series.len(), 4);
-    for s in &c.series {
-        assert_eq!(s.values.len(), 2 * ENVELOPE_BUCKETS);
+    assert_eq!(c.panels[0].curves.len(), 4);
+    for s in &c.panels[0].curves {
+        assert_eq!(s.y.len(), 2 * ENVELOPE_BUCKETS);
     }
     // The JSON keys the charts by canvas id.
     let json = serde_json::to_value(&v).unwrap();
@@ -231,7 +231,7 @@ fn the_what_if_caption_names_the_curves_the_rf_chart_draws() {
     let v = what_if(&c.validate().unwrap()).unwrap();
     let labels = serde_json::to_string(&v.rf_chart.as_ref().unwrap().chart).unwrap();
     assert!(
-        labels.contains(r#""rho":0.3,"#) && labels.contains(r#""rho":0.0,"#),
+        labels.contains(r#""label":"ρ = 0.3""#) && labels.contains(r#""label":"ρ = 0""#),
         "{labels}"
     );
     assert!(
@@ -252,5 +252,98 @@ fn the_what_if_caption_names_the_curves_the_rf_chart_draws() {
         !v.rf_caption.contains("uncorrelated gyros (ρ = 0)"),
         "{}",
         v.rf_caption
+    );
+}
+
+/// The figures' own words, as the page draws them: axis labels with units, panel titles,
+/// guide and read-out labels; Figure 11 of the paper's experiment, whose phase lag is about
+/// 10⁻⁴ °, on a phase axis of whole degrees from 0 to −10.
+#[test]
+fn each_figure_draws_its_labels() {
+    use crate::charts::testutil::{assert_texts, render_ok, texts};
+    let svg = |spec: &ChartSpec| render_ok(|a| crate::charts::render(a, spec));
+    let v = view_of(&small());
+    let wanted: [(Figure, &[&str]); 6] = [
+        (Figure::Fig5b, &["time (s)", "rate (°/s)", "gyro_1"]),
+        (
+            Figure::Fig2,
+            &[
+                "(a) covariance P",
+                "(b) gain K",
+                "P ((°/s)²)",
+                "K (dimensionless)",
+                "P ω,ω",
+                "K b1,1",
+            ],
+        ),
+        (
+            Figure::Fig11,
+            &[
+                "frequency (Hz)",
+                "magnitude (dB)",
+                "phase (°)",
+                "−3 dB",
+                "|G(f)|",
+            ],
+        ),
+        (
+            Figure::Fig9,
+            &["τ (s)", "Allan deviation (°/h)", "−½ ARW", "+½ RRW"],
+        ),
+        (
+            Figure::Fig12,
+            &["frequency (Hz)", "noise density (°/s/√Hz)"],
+        ),
+        (Figure::CorrAllan, &["ρ"]),
+    ];
+    for (figure, texts) in wanted {
+        assert_texts(&svg(v.charts.get(figure).unwrap()), texts);
+    }
+    let fig12 = texts(&svg(v.charts.get(Figure::Fig12).unwrap()));
+    assert!(
+        fig12.iter().any(|t| t.starts_with("virtual gyro: ")),
+        "{fig12:?}"
+    );
+    let fit = &v.model.fits[0];
+    assert_texts(
+        &svg(&fit.fit),
+        &[
+            "gyro_1: data and fitted model",
+            "fitted model (±1 standard error)",
+        ],
+    );
+    assert_texts(
+        &svg(&fit.residuals),
+        &["τ (s)", "residual (standard errors)", "+2", "−2"],
+    );
+    let fig4 = figure4(&[-0.1, 0.0], 12.0).unwrap().chart;
+    assert_texts(
+        &svg(&fig4),
+        &["number of gyros N (count)", "RF (×)", "ρ = −0.1", "ρ = 0"],
+    );
+
+    let experiment = gyroarray::model::presets::experiment().validate().unwrap();
+    let charts = gain_views(&experiment).unwrap().charts;
+    let fig11 = charts.get(Figure::Fig11).unwrap();
+    let t = texts(&svg(fig11));
+    assert!(
+        t.iter()
+            .any(|s| s.starts_with("−3 dB at ") && s.ends_with(" Hz")),
+        "{t:?}"
+    );
+    // The phase panel alone: its ticks.
+    let ChartSpec::Xy(mut phase) = fig11.clone() else {
+        panic!("an x-y chart")
+    };
+    phase.panels.remove(0);
+    let t = texts(&svg(&ChartSpec::Xy(phase)));
+    assert_texts(&svg(fig11), &["phase (°)"]);
+    assert!(
+        t.iter().any(|s| s == "0") && t.iter().any(|s| s == "−10"),
+        "{t:?}"
+    );
+    assert!(
+        !t.iter().any(|s| s.contains("e-") || s.contains("0.0001")),
+        "{t:?}"
     );
 }
