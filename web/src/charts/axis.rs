@@ -197,12 +197,7 @@ pub(crate) fn nice_step(raw: f64) -> f64 {
     if !(raw > 0.0 && raw.is_finite()) {
         return 1.0;
     }
-    let decade = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * decade)
-        .find(|&s| s >= raw * (1.0 - 1e-9))
-        .unwrap_or(10.0 * decade)
+    one_two_five_at_or_above(raw, 1e-9)
 }
 
 /// Pads a linear range by 5 % on each side. A range narrower than a millionth of its values
@@ -223,10 +218,10 @@ pub(crate) fn pad_linear(lo: f64, hi: f64) -> (f64, f64) {
 /// the values on either side.
 pub(crate) fn pad_log(lo: f64, hi: f64) -> (f64, f64) {
     let mut a = one_two_five_at_or_below(lo);
-    let mut b = one_two_five_at_or_above(hi);
+    let mut b = one_two_five_at_or_above(hi, 1e-12);
     if a >= b {
         a = one_two_five_at_or_below(lo * 0.999);
-        b = one_two_five_at_or_above(hi * 1.001);
+        b = one_two_five_at_or_above(hi * 1.001, 1e-12);
     }
     (a, b)
 }
@@ -240,12 +235,13 @@ fn one_two_five_at_or_below(v: f64) -> f64 {
         .unwrap_or(decade)
 }
 
-fn one_two_five_at_or_above(v: f64) -> f64 {
+/// The smallest 1, 2 or 5 × 10ᵏ at least `v` (`v > 0`), within a relative `tolerance`.
+fn one_two_five_at_or_above(v: f64, tolerance: f64) -> f64 {
     let decade = 10f64.powf(v.log10().floor());
     [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|m| m * decade)
-        .find(|&c| c >= v * (1.0 - 1e-12))
+        .find(|&c| c >= v * (1.0 - tolerance))
         .unwrap_or(10.0 * decade)
 }
 
@@ -287,22 +283,10 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
 
 /// Writes an exponent in superscript digits.
 fn superscript(e: i32) -> String {
-    e.to_string()
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            _ => '⁹',
-        })
-        .collect()
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let digits = e.unsigned_abs().to_string();
+    let digits = digits.bytes().map(|b| DIGITS[usize::from(b - b'0')]);
+    (e < 0).then_some('⁻').into_iter().chain(digits).collect()
 }
 
 /// Replaces the ASCII hyphen of a formatted number by a typographic minus sign.

@@ -5,6 +5,8 @@
 //! The legend is drawn outside the plotting area, as a row (or rows) of swatches and labels
 //! between the title and the plot, so it never hides data.
 
+use std::ops::Range;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -74,13 +76,7 @@ where
     } else {
         style::TICK_PX + style::AXIS_LABEL_PX + 20.0
     };
-    let mut rest = area.clone();
-    if !panel.title.is_empty() {
-        let title_h = (panel.title_px * 1.6).round() as u32;
-        let (top, below) = rest.split_vertically(title_h);
-        draw_title(&top, &panel.title, panel.title_px)?;
-        rest = below;
-    }
+    let mut rest = title_strip(area, &panel.title, panel.title_px)?;
     if !panel.legend.is_empty() {
         let left = (MARGIN + y_label_px) as i32;
         let rows = legend_rows(&rest, &panel.legend, left)?;
@@ -106,21 +102,41 @@ where
         .axis_style(style::INK)
         .draw()?;
     if panel.empty {
-        let pa = chart.plotting_area().strip_coord_spec();
-        let (w, h) = pa.dim_in_pixel();
-        pa.draw(&Text::new(
-            "no data",
-            (w as i32 / 2, h as i32 / 2),
-            font(style::AXIS_LABEL_PX)
-                .color(&style::GYRO_COLORS[7])
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
+        no_data(&chart.plotting_area().strip_coord_spec())?;
     }
     plot(&mut chart)
 }
 
+/// Writes "no data" in the middle of `area`.
+pub(crate) fn no_data<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> Result<(), ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        "no data",
+        (w as i32 / 2, h as i32 / 2),
+        font(style::AXIS_LABEL_PX)
+            .color(&style::GYRO_COLORS[7])
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+    ))?;
+    Ok(())
+}
+
+/// Writes `title` in a strip at the top of `area` and returns the area below it (`area`
+/// itself for an empty title).
+pub(crate) fn title_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    px: f64,
+) -> Result<DrawingArea<DB, Shift>, ChartError> {
+    if title.is_empty() {
+        return Ok(area.clone());
+    }
+    let (top, below) = area.split_vertically((px * 1.6).round() as u32);
+    draw_title(&top, title, px)?;
+    Ok(below)
+}
+
 /// Writes `title` centred in `area` (a strip above a panel).
-pub(crate) fn draw_title<DB: DrawingBackend>(
+fn draw_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     px: f64,
@@ -244,21 +260,25 @@ pub(crate) fn axes<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> (Axis, Axis) {
 }
 
 /// Splits points into runs of consecutive points that both axes can show.
-pub(crate) fn runs<I>(points: I, x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>>
-where
-    I: IntoIterator<Item = (f64, f64)>,
-{
-    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut current = Vec::new();
-    for (px, py) in points {
-        if x.scale().accepts(px) && y.scale().accepts(py) {
-            current.push((px, py));
-        } else if !current.is_empty() {
-            out.push(std::mem::take(&mut current));
+pub(crate) fn runs(points: &[(f64, f64)], x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>> {
+    let shown = |&(px, py): &(f64, f64)| x.scale().accepts(px) && y.scale().accepts(py);
+    let ranges = valid_runs(points.len(), |k| shown(&points[k]));
+    ranges.into_iter().map(|r| points[r].to_vec()).collect()
+}
+
+/// The maximal ranges of consecutive indices below `len` where `valid` holds.
+pub(crate) fn valid_runs(len: usize, valid: impl Fn(usize) -> bool) -> Vec<Range<usize>> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < len {
+        let start = k;
+        while k < len && valid(k) {
+            k += 1;
         }
-    }
-    if !current.is_empty() {
-        out.push(current);
+        if k > start {
+            out.push(start..k);
+        }
+        k += 1;
     }
     out
 }

@@ -74,22 +74,11 @@ pub fn draw_heatmap<DB: DrawingBackend>(
             chart.title, chart.decimals
         )));
     }
-    let mut area = area.clone();
-    if !chart.title.is_empty() {
-        let h = (style::TITLE_PX * 1.6).round() as u32;
-        let (top, below) = area.split_vertically(h);
-        frame::draw_title(&top, &chart.title, style::TITLE_PX)?;
-        area = below;
+    let area = frame::title_strip(area, &chart.title, style::TITLE_PX)?;
+    if n == 0 {
+        return frame::no_data(&area);
     }
     let (w, h) = area.dim_in_pixel();
-    if n == 0 {
-        area.draw(&Text::new(
-            "no data",
-            (w as i32 / 2, h as i32 / 2),
-            font(style::AXIS_LABEL_PX).pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
-        return Ok(());
-    }
     let layout = Layout::new(w as i32, h as i32, chart);
     draw_cells(&area, chart, &layout)?;
     draw_labels(&area, n, &layout)?;

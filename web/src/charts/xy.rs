@@ -465,26 +465,16 @@ pub fn draw_xy<DB: DrawingBackend>(
     let axes: Vec<_> = (chart.panels.iter().enumerate())
         .map(|(i, p)| y_axis(p, x.scale(), y_ticks(i)))
         .collect();
-    let mut area = area.clone();
     let areas = if side {
-        if !chart.title.is_empty() {
-            let h = (style::TITLE_PX * 1.6).round() as u32;
-            let (top, below) = area.split_vertically(h);
-            frame::draw_title(&top, &chart.title, style::TITLE_PX)?;
-            area = below;
-        }
-        area.split_evenly((1, n))
+        frame::title_strip(area, &chart.title, style::TITLE_PX)?.split_evenly((1, n))
+    } else if n > 1 {
+        let h = (f64::from(area.dim_in_pixel().1) * FIRST_SHARE).round() as u32;
+        let (top, rest) = area.split_vertically(h);
+        std::iter::once(top)
+            .chain(rest.split_evenly((n - 1, 1)))
+            .collect()
     } else {
-        let mut areas = Vec::new();
-        if n > 1 {
-            let h = (f64::from(area.dim_in_pixel().1) * FIRST_SHARE).round() as u32;
-            let (top, rest) = area.split_vertically(h);
-            areas.push(top);
-            areas.extend(rest.split_evenly((n - 1, 1)));
-        } else {
-            areas.push(area);
-        }
-        areas
+        vec![area.clone()]
     };
     // Stacked panels share the width of the y label area, so their plots line up.
     let shared_y_px = (!side && n > 1).then(|| {
@@ -543,8 +533,8 @@ fn draw_data<DB: DrawingBackend>(ctx: &mut Chart<'_, DB>, p: &Panel) -> Result<(
                 }
             }
             Abscissa::Values(ref xs) => {
-                let pts = xs.iter().copied().zip(c.y.iter().copied());
-                for run in frame::runs(pts, &x, &y) {
+                let pts: Vec<_> = xs.iter().copied().zip(c.y.iter().copied()).collect();
+                for run in frame::runs(&pts, &x, &y) {
                     frame::draw_run(ctx, &run, look)?;
                     if c.dots != Dots::None {
                         frame::draw_markers(ctx, &run, style::look(c.role))?;
@@ -573,18 +563,9 @@ fn draw_band<DB: DrawingBackend>(
     let (xs, ys) = (x.scale(), y.scale());
     let valid = |k: usize| xs.accepts(c.x_at(k)) && ys.accepts(lo[k]) && ys.accepts(hi[k]);
     let fill = style::look(c.role).color.mix(style::BAND_OPACITY).filled();
-    let mut k = 0;
-    while k < c.y.len() {
-        if !valid(k) {
-            k += 1;
-            continue;
-        }
-        let start = k;
-        while k < c.y.len() && valid(k) {
-            k += 1;
-        }
-        let upper = (start..k).map(|j| (c.x_at(j), hi[j]));
-        let lower = (start..k).rev().map(|j| (c.x_at(j), lo[j]));
+    for run in frame::valid_runs(c.y.len(), valid) {
+        let upper = run.clone().map(|j| (c.x_at(j), hi[j]));
+        let lower = run.rev().map(|j| (c.x_at(j), lo[j]));
         let outline: Vec<(f64, f64)> = upper.chain(lower).collect();
         ctx.draw_series(std::iter::once(Polygon::new(outline, fill)))?;
     }
