@@ -29,8 +29,9 @@ use crate::charts::ChartSpec;
 /// Buckets of the min/max envelope of drawn time series (≥ the canvas width in pixels).
 pub const ENVELOPE_BUCKETS: usize = 2048;
 
-/// The page's canvases that show a run, by the element id they are drawn on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The page's canvases that show a run, serialized as the element id they are drawn on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Figure {
     /// Figure 5(a): the component gyros' outputs.
     Fig5a,
@@ -52,58 +53,35 @@ pub enum Figure {
     CorrAllan,
 }
 
-impl Figure {
-    /// Every figure a run can draw.
-    pub const ALL: [Figure; 9] = [
-        Figure::Fig5a,
-        Figure::Fig5b,
-        Figure::Fig2,
-        Figure::Fig11,
-        Figure::Fig9,
-        Figure::Fig12,
-        Figure::CorrTruth,
-        Figure::CorrPaper,
-        Figure::CorrAllan,
-    ];
+/// Chart specs by canvas (a [`Figure`], or a passport chart's id), serialized as an object
+/// keyed by canvas id.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Charts<K = Figure>(Vec<(K, ChartSpec)>);
 
-    /// The id of the page's canvas.
-    pub fn id(self) -> &'static str {
-        match self {
-            Figure::Fig5a => "fig5a",
-            Figure::Fig5b => "fig5b",
-            Figure::Fig2 => "fig2",
-            Figure::Fig11 => "fig11",
-            Figure::Fig9 => "fig9",
-            Figure::Fig12 => "fig12",
-            Figure::CorrTruth => "corr-truth",
-            Figure::CorrPaper => "corr-paper",
-            Figure::CorrAllan => "corr-allan",
-        }
+impl<K> Default for Charts<K> {
+    fn default() -> Self {
+        Charts(Vec::new())
     }
 }
 
-/// Chart specs by figure, serialized as an object keyed by canvas id.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Charts(Vec<(Figure, ChartSpec)>);
-
-impl Charts {
-    /// Sets the spec of `figure`.
-    pub fn put(&mut self, figure: Figure, spec: ChartSpec) {
-        self.0.retain(|(f, _)| *f != figure);
-        self.0.push((figure, spec));
+impl<K: Copy + PartialEq> Charts<K> {
+    /// Sets the spec of `canvas`.
+    pub fn put(&mut self, canvas: K, spec: ChartSpec) {
+        self.0.retain(|(f, _)| *f != canvas);
+        self.0.push((canvas, spec));
     }
 
-    /// The spec of `figure`, if drawn.
-    pub fn get(&self, figure: Figure) -> Option<&ChartSpec> {
-        self.0.iter().find(|(f, _)| *f == figure).map(|(_, s)| s)
+    /// The spec of `canvas`, if drawn.
+    pub fn get(&self, canvas: K) -> Option<&ChartSpec> {
+        self.0.iter().find(|(f, _)| *f == canvas).map(|(_, s)| s)
     }
 }
 
-impl Serialize for Charts {
+impl<K: Serialize> Serialize for Charts<K> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (figure, spec) in &self.0 {
-            map.serialize_entry(figure.id(), spec)?;
+        for (canvas, spec) in &self.0 {
+            map.serialize_entry(canvas, spec)?;
         }
         map.end()
     }

@@ -13,11 +13,10 @@ use gyroarray::passport::{
 };
 use gyroarray::record::Record;
 use gyroarray::units;
-use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
 use crate::charts::xy::Curve;
-use crate::charts::{ChartSpec, Role};
+use crate::charts::Role;
 use gyroarray::format::Table;
 
 /// A record's Allan curve, for the chart the datasheet's curve is drawn over.
@@ -207,20 +206,6 @@ pub struct FieldError {
     pub message: String,
 }
 
-/// The passport's charts by canvas id.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PassportCharts(pub Vec<(&'static str, ChartSpec)>);
-
-impl Serialize for PassportCharts {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (id, spec) in &self.0 {
-            map.serialize_entry(id, spec)?;
-        }
-        map.end()
-    }
-}
-
 /// What the passport part of the page shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PassportView {
@@ -237,7 +222,7 @@ pub struct PassportView {
     /// What to keep in mind: the source's notes, then the passport's caveats.
     pub caveats: Vec<String>,
     /// The record's and the datasheet's Allan curves, one chart per sensor.
-    pub charts: PassportCharts,
+    pub charts: super::Charts<&'static str>,
     /// What is wrong with the form, by field.
     pub errors: Vec<FieldError>,
 }
@@ -369,8 +354,11 @@ fn default_taus() -> Vec<f64> {
 
 /// One Allan chart per sensor that the record or the datasheet has: the record's curve with
 /// its band, and the datasheet's implied curve √(N²/τ + (0.664·B)² + K²·τ/3) over it.
-fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> PassportCharts {
-    let mut out = PassportCharts::default();
+fn charts(
+    source: &PassportSource,
+    sheet: Option<&datasheet::Datasheet>,
+) -> super::Charts<&'static str> {
+    let mut out = super::Charts::default();
     for (id, sensor) in [
         ("passport-gyro", Sensor::Gyro),
         ("passport-accel", Sensor::Accelerometer),
@@ -402,7 +390,7 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
             Sensor::Accelerometer => "Accelerometer Allan deviation",
         };
         let chart = super::figures::allan_chart(title, unit, curves, Vec::new());
-        out.0.push((id, chart));
+        out.put(id, chart);
     }
     out
 }

@@ -3,7 +3,7 @@ use gyroarray::model::config::{ArrayConfig, PerGyro};
 use gyroarray::sim::simulate;
 
 use super::*;
-use crate::charts::xy::XyChart;
+use crate::charts::{xy::XyChart, ChartSpec};
 
 fn source() -> PassportSource {
     let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.1);

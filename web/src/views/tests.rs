@@ -21,15 +21,52 @@ fn view_of(model: &ArrayModel) -> PageView {
     page_view(&rec, run).unwrap()
 }
 
+/// Every figure a run can draw.
+const ALL: [Figure; 9] = [
+    Figure::Fig5a,
+    Figure::Fig5b,
+    Figure::Fig2,
+    Figure::Fig11,
+    Figure::Fig9,
+    Figure::Fig12,
+    Figure::CorrTruth,
+    Figure::CorrPaper,
+    Figure::CorrAllan,
+];
+
+/// The id of a figure's canvas.
+fn id(figure: Figure) -> String {
+    serde_json::to_value(figure)
+        .unwrap()
+        .as_str()
+        .unwrap()
+        .to_string()
+}
+
 #[test]
 fn every_figure_is_built_and_renders() {
+    let ids: Vec<String> = ALL.into_iter().map(id).collect();
+    assert_eq!(
+        ids,
+        [
+            "fig5a",
+            "fig5b",
+            "fig2",
+            "fig11",
+            "fig9",
+            "fig12",
+            "corr-truth",
+            "corr-paper",
+            "corr-allan"
+        ]
+    );
     let v = view_of(&small());
-    for figure in Figure::ALL {
+    for figure in ALL {
         let spec = v
             .charts
             .get(figure)
-            .unwrap_or_else(|| panic!("{} missing: notes {:?}", figure.id(), v.analysis.notes));
-        assert_draws_data(spec, figure.id());
+            .unwrap_or_else(|| panic!("{} missing: notes {:?}", id(figure), v.analysis.notes));
+        assert_draws_data(spec, &id(figure));
     }
     // Long series arrive as envelopes, not whole records.
     let Some(ChartSpec::Xy(c)) = v.charts.get(Figure::Fig5a) else {
@@ -41,8 +78,8 @@ fn every_figure_is_built_and_renders() {
     }
     // The JSON keys the charts by canvas id.
     let json = serde_json::to_value(&v).unwrap();
-    for figure in Figure::ALL {
-        assert!(json["charts"][figure.id()].is_object(), "{}", figure.id());
+    for figure in ALL {
+        assert!(json["charts"][id(figure)].is_object(), "{}", id(figure));
     }
 }
 
