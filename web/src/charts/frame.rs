@@ -332,6 +332,9 @@ pub(crate) fn draw_note<DB: DrawingBackend>(
     anchor: Pos,
     color: RGBColor,
 ) -> Result<(), ChartError> {
+    if text.is_empty() {
+        return Ok(());
+    }
     let pa = chart.plotting_area();
     let (bx, by) = pa.get_base_pixel();
     let (px, py) = chart.backend_coord(&at);

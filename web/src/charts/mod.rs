@@ -165,9 +165,9 @@ mod tests {
             r#"{"label":"g","role":{"gyro":0},"x":{"steps":{"first":0,"step":0.1}},"y":[1,2,3]}"#;
         let banded = r#"{"label":"k","role":"kalman","x":{"values":[1,2,4]},"y":[3,2,1],"lo":[2.5,1.5,0.5],"hi":[3.5,2.5,1.5],"n":[9,4,2]}"#;
         let dots = r#"{"label":"r","role":{"series":1},"x":{"values":[1,2,3]},"y":[1,1.5,1.9],"dots":"on_line"}"#;
-        let slope = r#"{"slope":{"slope":-0.5,"x":1,"y":3,"label":"−½ ARW"}}"#;
-        let level = r#"{"level":{"y":2,"label":"l","role":"guide","left":true}}"#;
-        let vertical = r#"{"vertical":{"x":2,"label_y":2,"label":"v","role":"kalman"}}"#;
+        let slope = r#"{"line":{"slope":-0.5},"x":1,"y":3,"label":"−½ ARW","role":"guide"}"#;
+        let level = r#"{"line":{"slope":0},"x":1,"y":2,"label":"l","role":"guide","solid":true}"#;
+        let vertical = r#"{"line":"vertical","x":2,"y":2,"label":"v","role":"kalman"}"#;
         let count = r#"{"kind":"count","label":"N","column":"N"}"#;
         let specs = [
             xy(lin, &panel(lin, steps, ""), ""),

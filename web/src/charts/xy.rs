@@ -184,81 +184,46 @@ impl Curve {
     }
 }
 
-/// A line drawn over the data.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Which way a mark's line runs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Mark {
-    /// A straight guide of log–log slope `slope` through (`x`, `y`), labelled there (−½ for
-    /// angle random walk, +½ for rate random walk), grey and dashed.
-    Slope {
-        /// Log–log slope.
-        slope: f64,
-        /// x of the point the line goes through.
-        x: f64,
-        /// y there.
-        y: f64,
-        /// Text written at that point.
-        label: String,
-    },
-    /// A horizontal line at `y` across the plot, thin, in the role's colour, labelled at its
-    /// right end (the left with `left`).
-    Level {
-        /// Height.
-        y: f64,
-        /// Text at the line's end (empty: none).
-        label: String,
-        /// Colour.
-        role: Role,
-        /// Solid instead of dashed.
-        #[serde(default)]
-        solid: bool,
-        /// The label at the left end.
-        #[serde(default)]
-        left: bool,
-    },
-    /// A vertical dashed line at `x` over the plot's height, in the role's colour, labelled
-    /// beside it below height `label_y` (a filter's bandwidth).
-    Vertical {
-        /// Position.
-        x: f64,
-        /// Height of the label.
-        label_y: f64,
-        /// Text.
-        label: String,
-        /// Colour.
-        role: Role,
-    },
+pub enum Line {
+    /// Straight, of log–log slope `s` (0: horizontal on any axis).
+    Slope(f64),
+    /// Vertical, over the plot's height.
+    Vertical,
+}
+
+/// A thin dashed line over the data through (`x`, `y`): a slope guide labelled at that point
+/// (−½ for angle random walk, +½ for rate random walk), a level labelled above the end of
+/// the line nearer `x`, or a vertical marker labelled beside it below `y` (a bandwidth).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mark {
+    /// Which way the line runs.
+    pub line: Line,
+    /// x of the point.
+    pub x: f64,
+    /// y of the point.
+    pub y: f64,
+    /// The label (empty: none).
+    pub label: String,
+    /// The colour ([`Role::Guide`]: grey).
+    pub role: Role,
+    /// Solid instead of dashed.
+    #[serde(default)]
+    pub solid: bool,
 }
 
 impl Mark {
-    /// The −½ slope of angle random walk through (τ, σ), e.g. the ARW read-out at τ = 1 s.
-    pub fn arw(tau_s: f64, value: f64) -> Self {
-        Mark::Slope {
-            slope: -0.5,
-            x: tau_s,
-            y: value,
-            label: "−½ ARW".into(),
-        }
-    }
-
-    /// The +½ slope of rate random walk through (τ, σ), e.g. the RRW read-out at τ = 3 s.
-    pub fn rrw(tau_s: f64, value: f64) -> Self {
-        Mark::Slope {
-            slope: 0.5,
-            x: tau_s,
-            y: value,
-            label: "+½ RRW".into(),
-        }
-    }
-
-    /// A dashed level at `y` in `role`'s colour, labelled at its right end.
-    pub fn level(y: f64, label: impl Into<String>, role: Role) -> Self {
-        Mark::Level {
+    /// A dashed mark.
+    pub fn new(line: Line, x: f64, y: f64, label: impl Into<String>, role: Role) -> Self {
+        Mark {
+            line,
+            x,
             y,
             label: label.into(),
             role,
             solid: false,
-            left: false,
         }
     }
 }
@@ -373,11 +338,14 @@ fn x_axis(chart: &XyChart, max_ticks: usize) -> Axis {
                 Abscissa::Values(_) => c.valid(scale, ys).for_each(|(_, x, _)| xb.add(x)),
             }
         }
-        for m in &p.marks {
-            if let Mark::Slope { x, y, .. } = m {
-                if ys.accepts(*y) {
-                    xb.add(*x);
-                }
+        // A guide's point, not a level's or a marker's.
+        for m in p
+            .marks
+            .iter()
+            .filter(|m| matches!(m.line, Line::Slope(s) if s != 0.0))
+        {
+            if ys.accepts(m.y) {
+                xb.add(m.x);
             }
         }
     }
@@ -425,11 +393,9 @@ fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<LegendEntry>, boo
             });
         }
     }
-    for m in &p.marks {
-        match m {
-            Mark::Slope { x: at, y, .. } if x.accepts(*at) => yb.add(*y),
-            Mark::Level { y, .. } => yb.add(*y),
-            _ => {}
+    for m in p.marks.iter().filter(|m| m.line != Line::Vertical) {
+        if x.accepts(m.x) {
+            yb.add(m.y);
         }
     }
     if !empty {
@@ -579,71 +545,15 @@ fn draw_mark<DB: DrawingBackend>(
     y: &Axis,
     verticals: &mut i32,
 ) -> Result<(), ChartError> {
-    let thin = |role: Role, dashed: bool| LineLook {
+    let look = LineLook {
         width: 1,
-        dashed,
-        ..style::look(role)
+        dashed: !m.solid,
+        ..style::look(m.role)
     };
-    match m {
-        Mark::Slope {
-            slope,
-            x: at,
-            y: value,
-            label,
-        } => {
-            let (xs, ys) = (x.scale(), y.scale());
-            if !(xs.accepts(*at) && ys.accepts(*value) && slope.is_finite()) {
-                return Ok(());
-            }
-            let point = |t: f64| (t, value * (t / at).powf(*slope));
-            let Some((a, b)) = frame::clip_line(x, y, point(x.lo()), point(x.hi())) else {
-                return Ok(());
-            };
-            let look = style::look(Role::Guide);
-            frame::draw_run(ctx, &[a, b], look)?;
-            let (offset, h) = if *slope < 0.0 {
-                ((8, -6), HPos::Left)
-            } else {
-                ((-8, -6), HPos::Right)
-            };
-            let anchor = Pos::new(h, VPos::Bottom);
-            frame::draw_note(ctx, label, (*at, *value), offset, anchor, look.color)
-        }
-        Mark::Level {
-            y: value,
-            label,
-            role,
-            solid,
-            left,
-        } => {
-            if !y.shows(*value) {
-                return Ok(());
-            }
-            let look = thin(*role, !solid);
-            frame::draw_run(ctx, &[(x.lo(), *value), (x.hi(), *value)], look)?;
-            if label.is_empty() {
-                return Ok(());
-            }
-            let (at, dx, h) = if *left {
-                (x.lo(), 6, HPos::Left)
-            } else {
-                (x.hi(), -6, HPos::Right)
-            };
-            let anchor = Pos::new(h, VPos::Bottom);
-            frame::draw_note(ctx, label, (at, *value), (dx, -3), anchor, look.color)
-        }
-        Mark::Vertical {
-            x: at,
-            label_y,
-            label,
-            role,
-        } => {
-            if !x.shows(*at) {
-                return Ok(());
-            }
-            let look = thin(*role, true);
-            frame::draw_run(ctx, &[(*at, y.lo()), (*at, y.hi())], look)?;
-            let (dx, h) = if x.fraction(*at) > 0.7 {
+    let slope = match m.line {
+        Line::Vertical if x.shows(m.x) => {
+            frame::draw_run(ctx, &[(m.x, y.lo()), (m.x, y.hi())], look)?;
+            let (dx, h) = if x.fraction(m.x) > 0.7 {
                 (-8, HPos::Right)
             } else {
                 (6, HPos::Left)
@@ -651,9 +561,24 @@ fn draw_mark<DB: DrawingBackend>(
             let dy = 8 + 18 * *verticals;
             *verticals += 1;
             let anchor = Pos::new(h, VPos::Top);
-            frame::draw_note(ctx, label, (*at, *label_y), (dx, dy), anchor, look.color)
+            return frame::draw_note(ctx, &m.label, (m.x, m.y), (dx, dy), anchor, look.color);
         }
-    }
+        Line::Slope(s) if x.scale().accepts(m.x) && y.scale().accepts(m.y) && s.is_finite() => s,
+        _ => return Ok(()),
+    };
+    let point = |t: f64| (t, m.y * (t / m.x).powf(slope));
+    let Some((a, b)) = frame::clip_line(x, y, point(x.lo()), point(x.hi())) else {
+        return Ok(());
+    };
+    frame::draw_run(ctx, &[a, b], look)?;
+    let (at, offset, h) = match slope {
+        s if s < 0.0 => (m.x, (8, -6), HPos::Left),
+        s if s > 0.0 => (m.x, (-8, -6), HPos::Right),
+        _ if x.fraction(m.x) > 0.5 => (x.hi(), (-6, -3), HPos::Right),
+        _ => (x.lo(), (6, -3), HPos::Left),
+    };
+    let anchor = Pos::new(h, VPos::Bottom);
+    frame::draw_note(ctx, &m.label, (at, m.y), offset, anchor, look.color)
 }
 
 #[cfg(test)]
@@ -713,7 +638,10 @@ mod tests {
                 model("gyro 1", Role::Gyro(0), 100.0, 20.0, true),
                 model("theory", Role::Theory, 25.0, 4.0, false),
             ],
-            vec![Mark::arw(1.0, 100.0), Mark::rrw(3.0, 20.0)],
+            vec![
+                Mark::new(Line::Slope(-0.5), 1.0, 100.0, "−½ ARW", Role::Guide),
+                Mark::new(Line::Slope(0.5), 3.0, 20.0, "+½ RRW", Role::Guide),
+            ],
         );
         let svg = render_ok(|a| draw_xy(a, &chart));
         write_preview("allan", &svg);
@@ -769,9 +697,9 @@ mod tests {
         let err = render((900, 420), |a| draw_xy(a, &with(short_band)));
         assert!(matches!(err, Err(ChartError::InvalidInput(m)) if m.contains("band (lo)")));
         let marks = vec![
-            Mark::arw(-1.0, 3.0),
-            Mark::rrw(1.0, f64::NAN),
-            Mark::level(-1.0, "neg", Role::Theory),
+            Mark::new(Line::Slope(-0.5), -1.0, 3.0, "a", Role::Guide),
+            Mark::new(Line::Slope(0.5), 1.0, f64::NAN, "b", Role::Guide),
+            Mark::new(Line::Slope(0.0), 1.0, -1.0, "neg", Role::Theory),
         ];
         let svg = render_ok(|a| draw_xy(a, &allan(Vec::new(), marks)));
         assert_texts(&svg, &["no data"]);
@@ -806,8 +734,20 @@ mod tests {
                 density("gyro 1", Role::Gyro(0), 0.040, 0.5),
             ],
             vec![
-                Mark::level(0.040, "0.040 °/s/√Hz", Role::Gyro(0)),
-                Mark::level(0.009, "0.009 °/s/√Hz", Role::Kalman),
+                Mark::new(
+                    Line::Slope(0.0),
+                    100.0,
+                    0.040,
+                    "0.040 °/s/√Hz",
+                    Role::Gyro(0),
+                ),
+                Mark::new(
+                    Line::Slope(0.0),
+                    100.0,
+                    0.009,
+                    "0.009 °/s/√Hz",
+                    Role::Kalman,
+                ),
             ],
         );
         let svg = render_ok(|a| draw_xy(a, &chart));
@@ -960,12 +900,13 @@ mod tests {
             curves: vec![curve],
             marks,
         };
-        let marks = vec![Mark::Vertical {
-            x: 40.0,
-            label_y: -3.0,
-            label: "at 40 Hz".into(),
-            role: Role::Kalman,
-        }];
+        let marks = vec![Mark::new(
+            Line::Vertical,
+            40.0,
+            -3.0,
+            "at 40 Hz",
+            Role::Kalman,
+        )];
         let chart = XyChart {
             title: "Response".into(),
             x: log("frequency (Hz)"),

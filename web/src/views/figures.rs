@@ -15,7 +15,7 @@ use nalgebra::DMatrix;
 use super::{Charts, Figure, ENVELOPE_BUCKETS};
 use crate::charts::heatmap::HeatmapChart;
 use crate::charts::timeseries::envelope;
-use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Layout, Mark, Panel, XyChart};
+use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Layout, Line, Mark, Panel, XyChart};
 use crate::charts::{ChartSpec, Role};
 use gyroarray::format::{Cell, Table};
 
@@ -122,13 +122,16 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
     if let Some(g) = run.channels.first() {
         // σ(τ) = N/√τ: at τ = 1 s it is N (°/√s → °/h per unit √s); σ(τ) = K√(τ/3): at 3 s, K.
         let best = &g.output.summary.best;
+        let guide = |slope, tau, value, label| {
+            Mark::new(Line::Slope(slope), tau, value, label, Role::Guide)
+        };
         if let Some(n) = best.get(Term::AngleRandomWalk) {
             let value = units::bias_from_internal(units::arw_to_internal(n.value));
-            guides.push(Mark::arw(1.0, value));
+            guides.push(guide(-0.5, 1.0, value, "−½ ARW"));
         }
         if let Some(k) = best.get(Term::RateRandomWalk) {
             let value = units::bias_from_internal(units::rrw_to_internal(k.value));
-            guides.push(Mark::rrw(3.0, value));
+            guides.push(guide(0.5, 3.0, value, "+½ RRW"));
         }
     }
     super::hidden::allan(&mut curves);
@@ -147,25 +150,23 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
     let mut curves: Vec<_> = (run.channels.iter().enumerate())
         .map(|(i, g)| curve(g, Role::Gyro(i)))
         .collect();
+    // Read-out levels, labelled at the right end.
+    let level = |nd, label| Mark::new(Line::Slope(0.0), f64::MAX, nd, label, Role::Gyro(0));
     let mut levels = Vec::new();
     if let Some(g) = run.channels.first() {
         let nd = g.noise_density_deg_s_rt_hz.value;
-        levels.push(Mark::level(
-            nd,
-            format!("{}: {nd:.4}", g.name),
-            Role::Gyro(0),
-        ));
+        levels.push(level(nd, format!("{}: {nd:.4}", g.name)));
     }
     if let Some(combined) = &run.combined {
         let all = combined.all().into_iter();
         curves.extend(all.map(|c| curve(&c.analysis, role_of(c))));
         if let Some(k) = &combined.kalman {
             let nd = k.analysis.noise_density_deg_s_rt_hz.value;
-            levels.push(Mark::level(
-                nd,
-                format!("virtual gyro: {nd:.4}"),
-                Role::Kalman,
-            ));
+            let label = format!("virtual gyro: {nd:.4}");
+            levels.push(Mark {
+                role: Role::Kalman,
+                ..level(nd, label)
+            });
         }
     }
     let y = AxisSpec::new(
@@ -235,20 +236,17 @@ pub(super) fn response(
     let freqs = freq::log_grid(t, 4.0, 400).map_err(|e| e.to_string())?;
     let r = freq::frequency_response(&k, t, &freqs).map_err(|e| e.to_string())?;
     let label = "|G(f)|";
-    let mut marks = vec![Mark::Level {
-        y: -3.0,
-        label: "−3 dB".into(),
-        role: Role::Guide,
-        solid: false,
-        left: true,
-    }];
+    // −3 dB labelled at the left end of its line; the bandwidth below it.
+    let mut marks = vec![Mark::new(
+        Line::Slope(0.0),
+        f64::MIN_POSITIVE,
+        -3.0,
+        "−3 dB",
+        Role::Guide,
+    )];
     if let Some(bw) = bandwidth_hz {
-        marks.push(Mark::Vertical {
-            x: bw,
-            label_y: -3.0,
-            label: format!("−3 dB at {} Hz", format::sig(bw, 3)),
-            role: Role::Kalman,
-        });
+        let label = format!("−3 dB at {} Hz", format::sig(bw, 3));
+        marks.push(Mark::new(Line::Vertical, bw, -3.0, label, Role::Kalman));
     }
     let magnitude = Panel {
         title: String::new(),

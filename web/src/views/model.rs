@@ -12,7 +12,7 @@ use gyroarray::units;
 use serde::Serialize;
 
 use super::figures::{allan_chart, allan_curve, deg_h, tau_axis};
-use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Mark, XyChart};
+use crate::charts::xy::{AxisKind, AxisSpec, Curve, Dots, Line, Mark, XyChart};
 use crate::charts::{ChartSpec, Role};
 use gyroarray::format::{Cell, Table};
 
@@ -115,17 +115,15 @@ fn residual_chart(name: &str, role: Role, tau_s: &[f64], sigma: &[f64]) -> Chart
         dots: Dots::OnThinLine,
         ..Curve::new(name, role, tau_s.to_vec(), sigma.to_vec())
     };
-    let level = |y: f64, label: &str, solid| Mark::Level {
-        y,
-        label: label.into(),
-        role: Role::Guide,
-        solid,
-        left: false,
-    };
+    // Labelled at the right end.
+    let level = |y, label| Mark::new(Line::Slope(0.0), f64::MAX, y, label, Role::Guide);
     let marks = vec![
-        level(0.0, "", true),
-        level(BAND_SIGMA, "+2", false),
-        level(-BAND_SIGMA, "−2", false),
+        Mark {
+            solid: true,
+            ..level(0.0, "")
+        },
+        level(BAND_SIGMA, "+2"),
+        level(-BAND_SIGMA, "−2"),
     ];
     let y = AxisSpec::new(
         AxisKind::Linear,
