@@ -243,6 +243,18 @@ pub struct Panel {
     pub marks: Vec<Mark>,
 }
 
+impl Panel {
+    /// A panel of `curves` on `y`, untitled, without marks.
+    pub fn new(y: AxisSpec, curves: Vec<Curve>) -> Self {
+        Panel {
+            title: String::new(),
+            y,
+            curves,
+            marks: Vec::new(),
+        }
+    }
+}
+
 /// Where the panels of a chart go.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -284,10 +296,8 @@ impl XyChart {
             title: title.into(),
             x,
             panels: vec![Panel {
-                title: String::new(),
-                y,
-                curves,
                 marks,
+                ..Panel::new(y, curves)
             }],
             layout: Layout::Stacked,
             caption: String::new(),

@@ -28,6 +28,15 @@ fn role_of(c: &CombinedAnalysis) -> Role {
     }
 }
 
+/// A curve per gyro of `run`, then per combined output: `f(analysis, role, combined)`.
+fn each_output(run: &RunAnalysis, f: impl Fn(&ChannelAnalysis, Role, bool) -> Curve) -> Vec<Curve> {
+    let gyros = (run.channels.iter().enumerate()).map(|(i, g)| f(g, Role::Gyro(i), false));
+    let combined = run.combined.iter().flat_map(|c| c.all());
+    gyros
+        .chain(combined.map(|c| f(&c.analysis, role_of(c), true)))
+        .collect()
+}
+
 /// Figures 5(a) and 5(b): the component outputs, and the combined ones over them.
 pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis) {
     // The envelope has 2·ENVELOPE_BUCKETS values spread over the record when it is longer.
@@ -111,13 +120,7 @@ fn channel_curve(a: &ChannelAnalysis, role: Role, band: bool) -> Curve {
 /// Figures 9/13: Allan deviation of every gyro and of the combined outputs, in °/h, with
 /// −½ and +½ guides through the first gyro's identified ARW and RRW.
 pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
-    let mut curves: Vec<Curve> = (run.channels.iter().enumerate())
-        .map(|(i, g)| channel_curve(g, Role::Gyro(i), false))
-        .collect();
-    if let Some(combined) = &run.combined {
-        let all = combined.all().into_iter();
-        curves.extend(all.map(|c| channel_curve(&c.analysis, role_of(c), true)));
-    }
+    let mut curves = each_output(run, channel_curve);
     let mut guides = Vec::new();
     if let Some(g) = run.channels.first() {
         // σ(τ) = N/√τ: at τ = 1 s it is N (°/√s → °/h per unit √s); σ(τ) = K√(τ/3): at 3 s, K.
@@ -143,32 +146,29 @@ pub(super) fn allan(charts: &mut Charts, run: &RunAnalysis) {
 
 /// Figure 12: noise density √PSD of every gyro and of the combined outputs.
 pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
-    let curve = |a: &ChannelAnalysis, role: Role| {
+    let curve = |a: &ChannelAnalysis, role: Role, _| {
         let density = a.psd.psd.iter().map(|p| libm::sqrt(*p)).collect();
         Curve::new(a.name.clone(), role, a.psd.freq_hz.clone(), density)
     };
-    let mut curves: Vec<_> = (run.channels.iter().enumerate())
-        .map(|(i, g)| curve(g, Role::Gyro(i)))
-        .collect();
-    // Read-out levels, labelled at the right end.
-    let level = |nd, label| Mark::new(Line::Slope(0.0), f64::MAX, nd, label, Role::Gyro(0));
-    let mut levels = Vec::new();
-    if let Some(g) = run.channels.first() {
-        let nd = g.noise_density_deg_s_rt_hz.value;
-        levels.push(level(nd, format!("{}: {nd:.4}", g.name)));
-    }
-    if let Some(combined) = &run.combined {
-        let all = combined.all().into_iter();
-        curves.extend(all.map(|c| curve(&c.analysis, role_of(c))));
-        if let Some(k) = &combined.kalman {
-            let nd = k.analysis.noise_density_deg_s_rt_hz.value;
-            let label = format!("virtual gyro: {nd:.4}");
-            levels.push(Mark {
-                role: Role::Kalman,
-                ..level(nd, label)
-            });
-        }
-    }
+    let curves = each_output(run, curve);
+    // Read-out levels of the first gyro and the virtual gyro, labelled at the right end.
+    let level = |a: &ChannelAnalysis, name: &str, role| {
+        let nd = a.noise_density_deg_s_rt_hz.value;
+        Mark::new(
+            Line::Slope(0.0),
+            f64::MAX,
+            nd,
+            format!("{name}: {nd:.4}"),
+            role,
+        )
+    };
+    let first = run
+        .channels
+        .first()
+        .map(|g| level(g, &g.name, Role::Gyro(0)));
+    let kalman = run.combined.as_ref().and_then(|c| c.kalman.as_ref());
+    let kalman = kalman.map(|k| level(&k.analysis, "virtual gyro", Role::Kalman));
+    let levels = first.into_iter().chain(kalman).collect();
     let y = AxisSpec::new(
         AxisKind::Log,
         "noise density (°/s/√Hz)",
@@ -201,11 +201,9 @@ pub(super) fn gain(charts: &mut Charts, n: usize, t: f64, gain: &GainReport) -> 
         if n > 1 {
             k.push(trace_of("K b1,2", Role::Series(2), column(&trace.k_b1, 1)));
         }
-        let panel = |title: &str, y: AxisSpec, curves| Panel {
+        let panel = |title: &str, y, curves| Panel {
             title: title.into(),
-            y,
-            curves,
-            marks: Vec::new(),
+            ..Panel::new(y, curves)
         };
         let p_axis = AxisSpec::new(AxisKind::Linear, "P ((°/s)²)", "p");
         let k_axis = AxisSpec::new(AxisKind::Linear, "K (dimensionless)", "k");
@@ -235,7 +233,6 @@ pub(super) fn response(
     let k = DMatrix::from_fn(n + 1, n, |i, j| gain[i][j]);
     let freqs = freq::log_grid(t, 4.0, 400).map_err(|e| e.to_string())?;
     let r = freq::frequency_response(&k, t, &freqs).map_err(|e| e.to_string())?;
-    let label = "|G(f)|";
     // −3 dB labelled at the left end of its line; the bandwidth below it.
     let mut marks = vec![Mark::new(
         Line::Slope(0.0),
@@ -248,26 +245,19 @@ pub(super) fn response(
         let label = format!("−3 dB at {} Hz", format::sig(bw, 3));
         marks.push(Mark::new(Line::Vertical, bw, -3.0, label, Role::Kalman));
     }
+    let curve = |y| vec![Curve::new("|G(f)|", Role::Kalman, r.freq_hz.clone(), y)];
     let magnitude = Panel {
-        title: String::new(),
-        y: AxisSpec::new(AxisKind::Linear, "magnitude (dB)", "magnitude_db").including(&[-3.0]),
-        curves: vec![Curve::new(
-            label,
-            Role::Kalman,
-            r.freq_hz.clone(),
-            r.magnitude_db,
-        )],
         marks,
+        ..Panel::new(
+            AxisSpec::new(AxisKind::Linear, "magnitude (dB)", "magnitude_db").including(&[-3.0]),
+            curve(r.magnitude_db.clone()),
+        )
     };
     // The phase axis spans at least 0 to −10 °: a lag of 10⁻⁴ ° is drawn as the flat line it
     // is, not blown up on an axis of 10⁻⁴ ° ticks.
     let degrees = r.phase_rad.iter().map(|p| p.to_degrees()).collect();
-    let phase = Panel {
-        title: String::new(),
-        y: AxisSpec::new(AxisKind::Linear, "phase (°)", "phase_deg").including(&[0.0, -10.0]),
-        curves: vec![Curve::new(label, Role::Kalman, r.freq_hz, degrees)],
-        marks: Vec::new(),
-    };
+    let phase_axis = AxisSpec::new(AxisKind::Linear, "phase (°)", "phase_deg");
+    let phase = Panel::new(phase_axis.including(&[0.0, -10.0]), curve(degrees));
     let chart = XyChart {
         title: "Frequency response of the Kalman virtual gyro".into(),
         x: freq_axis(),
