@@ -35,13 +35,9 @@ pub fn decimate_minmax(values: &[f64], columns: usize) -> Vec<MinMax> {
     (0..n)
         .filter_map(|b| {
             let (first, end) = (edge(b), edge(b + 1));
-            let (min, max) = values[first..end]
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-                    (lo.min(v), hi.max(v))
-                });
-            (min <= max).then_some(MinMax {
+            let (lo, hi) = extremes(&values[first..end])?;
+            let (min, max) = (values[first + lo], values[first + hi]);
+            Some(MinMax {
                 first,
                 end,
                 min,
@@ -49,6 +45,19 @@ pub fn decimate_minmax(values: &[f64], columns: usize) -> Vec<MinMax> {
             })
         })
         .collect()
+}
+
+/// The indices of the first smallest and the first largest finite value of `part`.
+fn extremes(part: &[f64]) -> Option<(usize, usize)> {
+    let mut finite = part.iter().enumerate().filter(|(_, v)| v.is_finite());
+    let first = finite.next()?;
+    let (lo, hi) = finite.fold((first, first), |(lo, hi), p| {
+        (
+            if p.1 < lo.1 { p } else { lo },
+            if p.1 > hi.1 { p } else { hi },
+        )
+    });
+    Some((lo.0, hi.0))
 }
 
 /// Polylines (split at missing bins) through the bins' extremes, at the time of each bin's
@@ -96,18 +105,10 @@ pub fn envelope(values: &[f64], buckets: usize) -> Vec<f64> {
             part_edge(b + 1, values.len(), buckets),
         );
         let part = &values[start..end];
-        let (mut lo, mut hi) = (0, 0);
-        for (i, v) in part.iter().enumerate() {
-            if *v < part[lo] {
-                lo = i;
-            }
-            if *v > part[hi] {
-                hi = i;
-            }
-        }
-        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
-        out.push(part[a]);
-        out.push(part[b]);
+        // A part without a finite value keeps its place (its first value twice).
+        let (lo, hi) = extremes(part).unwrap_or((0, 0));
+        out.push(part[lo.min(hi)]);
+        out.push(part[lo.max(hi)]);
     }
     out
 }
