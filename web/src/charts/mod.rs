@@ -96,22 +96,6 @@ impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for Chart
     }
 }
 
-/// Checks that two slices that pair up point by point have the same length.
-pub(crate) fn check_same_len(
-    what: &str,
-    label: &str,
-    a: usize,
-    b: usize,
-) -> Result<(), ChartError> {
-    if a == b {
-        Ok(())
-    } else {
-        Err(ChartError::InvalidInput(format!(
-            "{what} \"{label}\": {a} x values but {b} y values (they must pair up)"
-        )))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::style::{self, font};

@@ -19,7 +19,7 @@ use super::axis::{Axis, Bounds, Scale};
 use super::frame::{self, Chart, LegendEntry};
 use super::style::{self, LineLook, Role};
 use super::timeseries::{decimate_minmax, envelope_runs};
-use super::{check_same_len, ChartError};
+use super::ChartError;
 
 /// How an axis places its values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -307,6 +307,17 @@ impl XyChart {
 
 /// Share of the height the first of stacked panels takes.
 const FIRST_SHARE: f64 = 0.6;
+
+/// Checks that two slices that pair up point by point have the same length.
+fn check_same_len(what: &str, label: &str, a: usize, b: usize) -> Result<(), ChartError> {
+    if a == b {
+        Ok(())
+    } else {
+        Err(ChartError::InvalidInput(format!(
+            "{what} \"{label}\": {a} x values but {b} y values (they must pair up)"
+        )))
+    }
+}
 
 /// Checks that every curve's abscissae, values and band pair up, and that a step is usable.
 fn check(chart: &XyChart) -> Result<(), ChartError> {

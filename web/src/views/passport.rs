@@ -227,6 +227,20 @@ pub struct PassportView {
     pub errors: Vec<FieldError>,
 }
 
+impl Download {
+    /// A text file `file` offered as "`label` (`file`)".
+    fn new(id: &str, file: &str, label: &str, about: &str, text: String) -> Self {
+        Download {
+            id: id.into(),
+            file: file.into(),
+            label: format!("{label} ({file})"),
+            about: about.into(),
+            mime: "text/plain",
+            text,
+        }
+    }
+}
+
 /// One sentence on what each tool's file is for.
 fn about(tool: Tool) -> &'static str {
     match tool {
@@ -299,22 +313,13 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
     if let Some(p) = &passport {
         caveats.extend(p.caveats.iter().cloned());
         for tool in Tool::ALL {
-            downloads.push(Download {
-                id: tool.name().into(),
-                file: tool.file_name().into(),
-                label: format!("{} ({})", tool.label(), tool.file_name()),
-                about: about(tool).into(),
-                mime: "text/plain",
-                text: tools::file(p, tool),
-            });
+            let (name, file) = (tool.name(), tool.file_name());
+            let text = tools::file(p, tool);
+            downloads.push(Download::new(name, file, tool.label(), about(tool), text));
         }
         downloads.push(Download {
-            id: "passport".into(),
-            file: "passport.json".into(),
-            label: "Passport JSON (passport.json)".into(),
-            about: "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.".into(),
             mime: "application/json",
-            text: json(p),
+            ..Download::new("passport", "passport.json", "Passport JSON", "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.", json(p))
         });
     }
     if let (Shown::Record, Some(v), Some(m)) = (shown, &source.virtual_gyro, &source.model) {
@@ -323,14 +328,7 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
             ..m.clone()
         };
         if let Ok(p) = Passport::new(&vm, &popts) {
-            downloads.push(Download {
-                id: "virtual-kalibr".into(),
-                file: "imu-virtual-gyro.yaml".into(),
-                label: "Kalibr imu.yaml of the virtual gyro (imu-virtual-gyro.yaml)".into(),
-                about: "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.".into(),
-                mime: "text/plain",
-                text: tools::file(&p, Tool::Kalibr),
-            });
+            downloads.push(Download::new("virtual-kalibr", "imu-virtual-gyro.yaml", "Kalibr imu.yaml of the virtual gyro", "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.", tools::file(&p, Tool::Kalibr)));
         }
     }
     PassportView {

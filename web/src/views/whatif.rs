@@ -126,11 +126,9 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
         _ => None,
     };
     let n_max = n.max(RF_CHART_MIN_N) as f64;
-    let rf_chart = match rho {
-        Some(r) if r != 0.0 => Some(figures::figure4(&[r, 0.0], n_max).map_err(|e| e.to_string())?),
-        Some(_) => Some(figures::figure4(&[0.0], n_max).map_err(|e| e.to_string())?),
-        None => None,
-    };
+    let rhos = |r: f64| if r == 0.0 { vec![0.0] } else { vec![r, 0.0] };
+    let rf_chart = rho.map(|r| figures::figure4(&rhos(r), n_max));
+    let rf_chart = rf_chart.transpose().map_err(|e| e.to_string())?;
     let rf = report.rf;
     let bandwidth = match report.bandwidth_hz {
         Some(b) => format!("{} Hz", format::sig(b, 3)),
