@@ -58,9 +58,9 @@ impl Bounds {
 /// An axis: its range, scale, major ("bold") and minor ("light") ticks.
 #[derive(Debug, Clone)]
 pub(crate) struct Axis {
-    lo: f64,
-    hi: f64,
-    scale: Scale,
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) scale: Scale,
     bold: Vec<f64>,
     light: Vec<f64>,
     /// Linear axes: the major tick step, which fixes the decimals of the labels.
@@ -113,18 +113,6 @@ impl Axis {
             light,
             step: 0.0,
         }
-    }
-
-    pub(crate) fn lo(&self) -> f64 {
-        self.lo
-    }
-
-    pub(crate) fn hi(&self) -> f64 {
-        self.hi
-    }
-
-    pub(crate) fn scale(&self) -> Scale {
-        self.scale
     }
 
     /// Position of `v` along the axis: 0 at `lo`, 1 at `hi` (log-linear on a log axis).
@@ -406,8 +394,8 @@ mod tests {
     #[test]
     fn map_is_monotone_on_both_scales() {
         for a in [Axis::linear(-2.0, 5.0, 7, 0.0), Axis::log(0.1, 100.0)] {
-            assert_eq!(a.map(&a.lo(), (0, 500)), 0);
-            assert_eq!(a.map(&a.hi(), (0, 500)), 500);
+            assert_eq!(a.map(&a.lo, (0, 500)), 0);
+            assert_eq!(a.map(&a.hi, (0, 500)), 500);
             assert_eq!(a.map(&a.at_fraction(0.5), (0, 500)), 250);
         }
     }

@@ -13,38 +13,22 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::Axis;
 use super::style::{self, font, LineLook, Role};
+use super::xy::{Curve, Dots};
 use super::ChartError;
 
 /// A chart panel's plotting context.
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
 
-/// One legend entry: a line swatch (with a dot when the series has markers) and its label.
-#[derive(Debug, Clone)]
-pub(crate) struct LegendEntry {
-    pub label: String,
-    pub look: LineLook,
-    pub marker: bool,
-}
-
-impl LegendEntry {
-    pub(crate) fn new(label: &str, look: LineLook) -> Self {
-        LegendEntry {
-            label: label.to_string(),
-            look,
-            marker: false,
-        }
-    }
-}
-
 /// What a panel shows around its data.
-pub(crate) struct Panel {
-    pub title: String,
+pub(crate) struct Panel<'a> {
+    pub title: &'a str,
     pub title_px: f64,
-    pub legend: Vec<LegendEntry>,
+    /// The curves in the legend: a line swatch (with a dot when the curve has dots) and the label.
+    pub legend: Vec<&'a Curve>,
     pub x: Axis,
     pub y: Axis,
-    pub x_desc: String,
-    pub y_desc: String,
+    pub x_desc: &'a str,
+    pub y_desc: &'a str,
     /// Nothing drawable: write "no data" in the plotting area.
     pub empty: bool,
     /// Width of the y label area; `None` fits the y tick labels. Stacked panels pass the
@@ -60,7 +44,7 @@ const SWATCH_PX: i32 = 24;
 /// Draws the panel's title, legend and axes on `area`, then calls `plot` to draw the data.
 pub(crate) fn draw_panel<DB, F>(
     area: &DrawingArea<DB, Shift>,
-    panel: Panel,
+    panel: Panel<'_>,
     plot: F,
 ) -> Result<(), ChartError>
 where
@@ -76,7 +60,7 @@ where
     } else {
         style::TICK_PX + style::AXIS_LABEL_PX + 20.0
     };
-    let mut rest = title_strip(area, &panel.title, panel.title_px)?;
+    let mut rest = title_strip(area, panel.title, panel.title_px)?;
     if !panel.legend.is_empty() {
         let left = (MARGIN + y_label_px) as i32;
         let rows = legend_rows(&rest, &panel.legend, left)?;
@@ -171,7 +155,7 @@ pub(crate) fn title_px(title: &str, px: f64, width: u32) -> f64 {
 
 /// Width of the y label area: the widest tick label plus the rotated axis description.
 pub(crate) fn y_label_area_px(y: &Axis) -> u32 {
-    let widest = [y.lo(), y.hi()]
+    let widest = [y.lo, y.hi]
         .into_iter()
         .chain(plotters::coord::ranged1d::Ranged::key_points(y, 100usize))
         .map(|v| y.label(v).chars().count())
@@ -184,7 +168,7 @@ pub(crate) fn y_label_area_px(y: &Axis) -> u32 {
 /// Returns, for each row, the entries' x positions and indices.
 fn legend_rows<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[LegendEntry],
+    entries: &[&Curve],
     left: i32,
 ) -> Result<Vec<Vec<(i32, usize)>>, ChartError> {
     let (w, _) = area.dim_in_pixel();
@@ -210,7 +194,7 @@ fn legend_rows<DB: DrawingBackend>(
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[LegendEntry],
+    entries: &[&Curve],
     rows: &[Vec<(i32, usize)>],
 ) -> Result<(), ChartError> {
     for (r, row) in rows.iter().enumerate() {
@@ -232,11 +216,12 @@ fn draw_legend<DB: DrawingBackend>(
 fn draw_swatch<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
-    e: &LegendEntry,
+    e: &Curve,
 ) -> Result<(), ChartError> {
-    let half = (e.look.width as i32 + 1) / 2;
-    let fill = e.look.color.filled();
-    let pieces: &[(i32, i32)] = if e.look.dashed {
+    let look = style::look(e.role);
+    let half = (look.width as i32 + 1) / 2;
+    let fill = look.color.filled();
+    let pieces: &[(i32, i32)] = if look.dashed {
         &[(0, 6), (9, 15), (18, 24)]
     } else {
         &[(0, SWATCH_PX)]
@@ -247,7 +232,7 @@ fn draw_swatch<DB: DrawingBackend>(
             fill,
         ))?;
     }
-    if e.marker {
+    if e.dots != Dots::None {
         area.draw(&Circle::new((x + SWATCH_PX / 2, y), 3, fill))?;
     }
     Ok(())
@@ -261,7 +246,7 @@ pub(crate) fn axes<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> (Axis, Axis) {
 
 /// Splits points into runs of consecutive points that both axes can show.
 pub(crate) fn runs(points: &[(f64, f64)], x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>> {
-    let shown = |&(px, py): &(f64, f64)| x.scale().accepts(px) && y.scale().accepts(py);
+    let shown = |&(px, py): &(f64, f64)| x.scale.accepts(px) && y.scale.accepts(py);
     let ranges = valid_runs(points.len(), |k| shown(&points[k]));
     ranges.into_iter().map(|r| points[r].to_vec()).collect()
 }

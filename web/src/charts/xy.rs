@@ -16,7 +16,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
 use super::axis::{Axis, Bounds, Scale};
-use super::frame::{self, Chart, LegendEntry};
+use super::frame::{self, Chart};
 use super::style::{self, LineLook, Role};
 use super::timeseries::{decimate_minmax, envelope_runs};
 use super::ChartError;
@@ -387,7 +387,7 @@ fn x_axis(chart: &XyChart, max_ticks: usize) -> Axis {
 }
 
 /// A panel's y axis, legend and whether it has nothing to draw.
-fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<LegendEntry>, bool) {
+fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<&Curve>, bool) {
     let ys = p.y.scale();
     let mut yb = Bounds::new(ys);
     let mut legend = Vec::new();
@@ -407,11 +407,7 @@ fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<LegendEntry>, boo
         }
         empty &= !any;
         if any && !c.label.is_empty() {
-            let marker = c.dots != Dots::None;
-            legend.push(LegendEntry {
-                marker,
-                ..LegendEntry::new(&c.label, c.look())
-            });
+            legend.push(c);
         }
     }
     for m in p.marks.iter().filter(|m| m.line != Line::Vertical) {
@@ -450,7 +446,7 @@ pub fn draw_xy<DB: DrawingBackend>(
         _ => 4,
     };
     let axes: Vec<_> = (chart.panels.iter().enumerate())
-        .map(|(i, p)| y_axis(p, x.scale(), y_ticks(i)))
+        .map(|(i, p)| y_axis(p, x.scale, y_ticks(i)))
         .collect();
     let areas = if side {
         frame::title_strip(area, &chart.title, style::TITLE_PX)?.split_evenly((1, n))
@@ -471,23 +467,23 @@ pub fn draw_xy<DB: DrawingBackend>(
             .unwrap_or(0)
     });
     for (i, ((p, (y, legend, empty)), a)) in chart.panels.iter().zip(axes).zip(&areas).enumerate() {
-        let (title, title_px) = match (side, i) {
-            (true, _) => (p.title.clone(), style::AXIS_LABEL_PX),
-            (false, 0) => (chart.title.clone(), style::TITLE_PX),
-            (false, _) => (p.title.clone(), style::TITLE_PX),
-        };
+        let first = !side && i == 0;
         let panel = frame::Panel {
-            title,
-            title_px,
+            title: if first { &chart.title } else { &p.title },
+            title_px: if side {
+                style::AXIS_LABEL_PX
+            } else {
+                style::TITLE_PX
+            },
             legend: if side || i == 0 { legend } else { Vec::new() },
             x: x.clone(),
             y,
             x_desc: if side || i + 1 == n {
-                chart.x.label.clone()
+                &chart.x.label
             } else {
-                String::new()
+                ""
             },
-            y_desc: p.y.label.clone(),
+            y_desc: &p.y.label,
             empty,
             y_label_px: shared_y_px,
         };
@@ -547,7 +543,7 @@ fn draw_band<DB: DrawingBackend>(
     let Some((lo, hi)) = c.band() else {
         return Ok(());
     };
-    let (xs, ys) = (x.scale(), y.scale());
+    let (xs, ys) = (x.scale, y.scale);
     let valid = |k: usize| xs.accepts(c.x_at(k)) && ys.accepts(lo[k]) && ys.accepts(hi[k]);
     let fill = style::look(c.role).color.mix(style::BAND_OPACITY).filled();
     for run in frame::valid_runs(c.y.len(), valid) {
@@ -573,7 +569,7 @@ fn draw_mark<DB: DrawingBackend>(
     };
     let slope = match m.line {
         Line::Vertical if x.shows(m.x) => {
-            frame::draw_run(ctx, &[(m.x, y.lo()), (m.x, y.hi())], look)?;
+            frame::draw_run(ctx, &[(m.x, y.lo), (m.x, y.hi)], look)?;
             let (dx, h) = if x.fraction(m.x) > 0.7 {
                 (-8, HPos::Right)
             } else {
@@ -584,19 +580,19 @@ fn draw_mark<DB: DrawingBackend>(
             let anchor = Pos::new(h, VPos::Top);
             return frame::draw_note(ctx, &m.label, (m.x, m.y), (dx, dy), anchor, look.color);
         }
-        Line::Slope(s) if x.scale().accepts(m.x) && y.scale().accepts(m.y) && s.is_finite() => s,
+        Line::Slope(s) if x.scale.accepts(m.x) && y.scale.accepts(m.y) && s.is_finite() => s,
         _ => return Ok(()),
     };
     let point = |t: f64| (t, m.y * (t / m.x).powf(slope));
-    let Some((a, b)) = frame::clip_line(x, y, point(x.lo()), point(x.hi())) else {
+    let Some((a, b)) = frame::clip_line(x, y, point(x.lo), point(x.hi)) else {
         return Ok(());
     };
     frame::draw_run(ctx, &[a, b], look)?;
     let (at, offset, h) = match slope {
         s if s < 0.0 => (m.x, (8, -6), HPos::Left),
         s if s > 0.0 => (m.x, (-8, -6), HPos::Right),
-        _ if x.fraction(m.x) > 0.5 => (x.hi(), (-6, -3), HPos::Right),
-        _ => (x.lo(), (6, -3), HPos::Left),
+        _ if x.fraction(m.x) > 0.5 => (x.hi, (-6, -3), HPos::Right),
+        _ => (x.lo, (6, -3), HPos::Left),
     };
     let anchor = Pos::new(h, VPos::Bottom);
     frame::draw_note(ctx, &m.label, (at, m.y), offset, anchor, look.color)
