@@ -245,20 +245,19 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
             .collect()
     };
     let decades = with_multiples(&[1.0]);
-    let bold = if decades.len() >= 4 {
-        let every = decades.len().div_ceil(8);
-        let keep: Vec<f64> = decades.iter().copied().step_by(every).collect();
-        keep
-    } else {
-        let candidates = with_multiples(&[1.0, 2.0, 5.0]);
-        if candidates.len() >= 2 {
-            candidates
-        } else {
-            with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
-        }
+    let every_integer = || with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    let one_two_five = with_multiples(&[1.0, 2.0, 5.0]);
+    let bold = match decades.len() {
+        4.. => decades
+            .iter()
+            .copied()
+            .step_by(decades.len().div_ceil(8))
+            .collect(),
+        _ if one_two_five.len() >= 2 => one_two_five,
+        _ => every_integer(),
     };
     let light = if decades.len() <= 7 {
-        with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+        every_integer()
     } else {
         decades
     };

@@ -102,33 +102,30 @@ pub const NOTE_PX: f64 = 13.0;
 
 /// The line look of a role.
 pub fn look(role: Role) -> LineLook {
-    let (color, width, dashed) = match role {
-        Role::Gyro(i) => (GYRO_COLORS[i % GYRO_COLORS.len()], 1, false),
-        Role::Series(i) => (SERIES_COLORS[i % SERIES_COLORS.len()], 2, false),
-        Role::Mean => (MEAN_COLOR, 2, false),
-        Role::Optimal => (OPTIMAL_COLOR, 2, false),
-        Role::Kalman => (KALMAN_COLOR, 2, false),
-        Role::Theory => (THEORY_COLOR, 2, true),
-        Role::Guide => (GUIDE_COLOR, 1, true),
-    };
-    LineLook {
-        color,
-        width,
-        dashed,
-    }
+    look_and_order(role).0
 }
 
 /// Drawing order of roles: lower first, so the combined signals end up on top.
 pub(crate) fn z_order(role: Role) -> u8 {
-    match role {
-        Role::Gyro(_) => 0,
-        Role::Series(_) => 1,
-        Role::Mean => 2,
-        Role::Optimal => 3,
-        Role::Kalman => 4,
-        Role::Theory => 5,
-        Role::Guide => 6,
-    }
+    look_and_order(role).1
+}
+
+fn look_and_order(role: Role) -> (LineLook, u8) {
+    let (color, width, dashed, z) = match role {
+        Role::Gyro(i) => (GYRO_COLORS[i % GYRO_COLORS.len()], 1, false, 0),
+        Role::Series(i) => (SERIES_COLORS[i % SERIES_COLORS.len()], 2, false, 1),
+        Role::Mean => (MEAN_COLOR, 2, false, 2),
+        Role::Optimal => (OPTIMAL_COLOR, 2, false, 3),
+        Role::Kalman => (KALMAN_COLOR, 2, false, 4),
+        Role::Theory => (THEORY_COLOR, 2, true, 5),
+        Role::Guide => (GUIDE_COLOR, 1, true, 6),
+    };
+    let look = LineLook {
+        color,
+        width,
+        dashed,
+    };
+    (look, z)
 }
 
 impl LineLook {

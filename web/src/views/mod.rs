@@ -15,7 +15,7 @@ mod whatif;
 
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::record::Record;
-use serde::ser::{SerializeMap, Serializer};
+use serde::ser::Serializer;
 use serde::Serialize;
 
 pub use figures::{figure4, gain_views};
@@ -79,11 +79,7 @@ impl<K: Copy + PartialEq> Charts<K> {
 
 impl<K: Serialize> Serialize for Charts<K> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (canvas, spec) in &self.0 {
-            map.serialize_entry(canvas, spec)?;
-        }
-        map.end()
+        s.collect_map(self.0.iter().map(|(canvas, spec)| (canvas, spec)))
     }
 }
 
