@@ -357,9 +357,9 @@ fn charts(
     sheet: Option<&datasheet::Datasheet>,
 ) -> super::Charts<&'static str> {
     let mut out = super::Charts::default();
-    for (id, sensor) in [
-        ("passport-gyro", Sensor::Gyro),
-        ("passport-accel", Sensor::Accelerometer),
+    for (id, sensor, title) in [
+        ("passport-gyro", Sensor::Gyro, "Gyro Allan deviation"),
+        ("passport-accel", Sensor::Accelerometer, "Accelerometer Allan deviation"),
     ] {
         let (unit, k) = chart_unit(sensor);
         let record = source.curves.iter().find(|c| c.sensor == sensor);
@@ -383,10 +383,6 @@ fn charts(
         if curves.is_empty() {
             continue;
         }
-        let title = match sensor {
-            Sensor::Gyro => "Gyro Allan deviation",
-            Sensor::Accelerometer => "Accelerometer Allan deviation",
-        };
         let chart = super::figures::allan_chart(title, unit, curves, Vec::new());
         out.put(id, chart);
     }
