@@ -53,9 +53,14 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
         .map(|(i, (y, name))| series(name, Role::Gyro(i), y))
         .collect();
     let chart = |title: &str, curves| {
-        let time = AxisSpec::new(AxisKind::Linear, "time (s)", "time_s");
         let rate = AxisSpec::new(AxisKind::Linear, "rate (°/s)", "rate_deg_s");
-        ChartSpec::Xy(XyChart::single(title, time, rate, curves, Vec::new()))
+        ChartSpec::Xy(XyChart::single(
+            title,
+            time_axis(),
+            rate,
+            curves,
+            Vec::new(),
+        ))
     };
     charts.put(
         Figure::Fig5a,
@@ -92,6 +97,11 @@ pub(super) fn allan_curve(
         n: c.n_terms.clone(),
         ..Curve::new(label, role, c.tau_s.clone(), scaled(&c.adev))
     }
+}
+
+/// The time axis of records and the filter's traces.
+fn time_axis() -> AxisSpec {
+    AxisSpec::new(AxisKind::Linear, "time (s)", "time_s")
 }
 
 /// The τ axis of Allan deviations and residuals.
@@ -209,7 +219,7 @@ pub(super) fn gain(charts: &mut Charts, n: usize, t: f64, gain: &GainReport) -> 
         let k_axis = AxisSpec::new(AxisKind::Linear, "K (dimensionless)", "k");
         let chart = XyChart {
             title: "Covariance P(t) and gain K(t)".into(),
-            x: AxisSpec::new(AxisKind::Linear, "time (s)", "time_s"),
+            x: time_axis(),
             panels: vec![
                 panel("(a) covariance P", p_axis, p),
                 panel("(b) gain K", k_axis, k),

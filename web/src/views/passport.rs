@@ -359,7 +359,11 @@ fn charts(
     let mut out = super::Charts::default();
     for (id, sensor, title) in [
         ("passport-gyro", Sensor::Gyro, "Gyro Allan deviation"),
-        ("passport-accel", Sensor::Accelerometer, "Accelerometer Allan deviation"),
+        (
+            "passport-accel",
+            Sensor::Accelerometer,
+            "Accelerometer Allan deviation",
+        ),
     ] {
         let (unit, k) = chart_unit(sensor);
         let record = source.curves.iter().find(|c| c.sensor == sensor);
