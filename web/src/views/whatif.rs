@@ -137,11 +137,7 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
         }
         None => "above Nyquist".to_string(),
     };
-    let gyros = if n == 1 {
-        "1 gyro".to_string()
-    } else {
-        format!("{n} gyros")
-    };
+    let gyros = format::count(n, "gyro", "gyros");
     let text = format!(
         "{gyros}: drift reduction factor {} (theory), worth {} uncorrelated gyros; \
          virtual gyro RRW {} °/h^1.5; −3 dB bandwidth {bandwidth}; DC gain {}.",
