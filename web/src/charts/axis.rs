@@ -49,10 +49,6 @@ impl Bounds {
         }
     }
 
-    pub(crate) fn add_all(&mut self, values: &[f64]) {
-        values.iter().for_each(|&v| self.add(v));
-    }
-
     /// The accepted extremes, if any value was accepted.
     pub(crate) fn get(&self) -> Option<(f64, f64)> {
         (self.lo <= self.hi).then_some((self.lo, self.hi))
@@ -62,9 +58,9 @@ impl Bounds {
 /// An axis: its range, scale, major ("bold") and minor ("light") ticks.
 #[derive(Debug, Clone)]
 pub(crate) struct Axis {
-    lo: f64,
-    hi: f64,
-    scale: Scale,
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+    pub(crate) scale: Scale,
     bold: Vec<f64>,
     light: Vec<f64>,
     /// Linear axes: the major tick step, which fixes the decimals of the labels.
@@ -117,18 +113,6 @@ impl Axis {
             light,
             step: 0.0,
         }
-    }
-
-    pub(crate) fn lo(&self) -> f64 {
-        self.lo
-    }
-
-    pub(crate) fn hi(&self) -> f64 {
-        self.hi
-    }
-
-    pub(crate) fn scale(&self) -> Scale {
-        self.scale
     }
 
     /// Position of `v` along the axis: 0 at `lo`, 1 at `hi` (log-linear on a log axis).
@@ -201,12 +185,7 @@ pub(crate) fn nice_step(raw: f64) -> f64 {
     if !(raw > 0.0 && raw.is_finite()) {
         return 1.0;
     }
-    let decade = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * decade)
-        .find(|&s| s >= raw * (1.0 - 1e-9))
-        .unwrap_or(10.0 * decade)
+    one_two_five_at_or_above(raw, 1e-9)
 }
 
 /// Pads a linear range by 5 % on each side. A range narrower than a millionth of its values
@@ -227,10 +206,10 @@ pub(crate) fn pad_linear(lo: f64, hi: f64) -> (f64, f64) {
 /// the values on either side.
 pub(crate) fn pad_log(lo: f64, hi: f64) -> (f64, f64) {
     let mut a = one_two_five_at_or_below(lo);
-    let mut b = one_two_five_at_or_above(hi);
+    let mut b = one_two_five_at_or_above(hi, 1e-12);
     if a >= b {
         a = one_two_five_at_or_below(lo * 0.999);
-        b = one_two_five_at_or_above(hi * 1.001);
+        b = one_two_five_at_or_above(hi * 1.001, 1e-12);
     }
     (a, b)
 }
@@ -244,12 +223,13 @@ fn one_two_five_at_or_below(v: f64) -> f64 {
         .unwrap_or(decade)
 }
 
-fn one_two_five_at_or_above(v: f64) -> f64 {
+/// The smallest 1, 2 or 5 × 10ᵏ at least `v` (`v > 0`), within a relative `tolerance`.
+fn one_two_five_at_or_above(v: f64, tolerance: f64) -> f64 {
     let decade = 10f64.powf(v.log10().floor());
     [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|m| m * decade)
-        .find(|&c| c >= v * (1.0 - 1e-12))
+        .find(|&c| c >= v * (1.0 - tolerance))
         .unwrap_or(10.0 * decade)
 }
 
@@ -265,20 +245,19 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
             .collect()
     };
     let decades = with_multiples(&[1.0]);
-    let bold = if decades.len() >= 4 {
-        let every = decades.len().div_ceil(8);
-        let keep: Vec<f64> = decades.iter().copied().step_by(every).collect();
-        keep
-    } else {
-        let candidates = with_multiples(&[1.0, 2.0, 5.0]);
-        if candidates.len() >= 2 {
-            candidates
-        } else {
-            with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
-        }
+    let every_integer = || with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+    let one_two_five = with_multiples(&[1.0, 2.0, 5.0]);
+    let bold = match decades.len() {
+        4.. => decades
+            .iter()
+            .copied()
+            .step_by(decades.len().div_ceil(8))
+            .collect(),
+        _ if one_two_five.len() >= 2 => one_two_five,
+        _ => every_integer(),
     };
     let light = if decades.len() <= 7 {
-        with_multiples(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+        every_integer()
     } else {
         decades
     };
@@ -291,22 +270,10 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
 
 /// Writes an exponent in superscript digits.
 fn superscript(e: i32) -> String {
-    e.to_string()
-        .chars()
-        .map(|c| match c {
-            '-' => '⁻',
-            '0' => '⁰',
-            '1' => '¹',
-            '2' => '²',
-            '3' => '³',
-            '4' => '⁴',
-            '5' => '⁵',
-            '6' => '⁶',
-            '7' => '⁷',
-            '8' => '⁸',
-            _ => '⁹',
-        })
-        .collect()
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let digits = e.unsigned_abs().to_string();
+    let digits = digits.bytes().map(|b| DIGITS[usize::from(b - b'0')]);
+    (e < 0).then_some('⁻').into_iter().chain(digits).collect()
 }
 
 /// Replaces the ASCII hyphen of a formatted number by a typographic minus sign.
@@ -414,7 +381,9 @@ mod tests {
     #[test]
     fn bounds_skip_what_the_scale_rejects() {
         let mut b = Bounds::new(Scale::Log);
-        b.add_all(&[f64::NAN, -1.0, 0.0, 3.0, f64::INFINITY, 0.5]);
+        for v in [f64::NAN, -1.0, 0.0, 3.0, f64::INFINITY, 0.5] {
+            b.add(v);
+        }
         assert_eq!(b.get(), Some((0.5, 3.0)));
         let mut b = Bounds::new(Scale::Linear);
         b.add(f64::NAN);
@@ -424,8 +393,8 @@ mod tests {
     #[test]
     fn map_is_monotone_on_both_scales() {
         for a in [Axis::linear(-2.0, 5.0, 7, 0.0), Axis::log(0.1, 100.0)] {
-            assert_eq!(a.map(&a.lo(), (0, 500)), 0);
-            assert_eq!(a.map(&a.hi(), (0, 500)), 500);
+            assert_eq!(a.map(&a.lo, (0, 500)), 0);
+            assert_eq!(a.map(&a.hi, (0, 500)), 500);
             assert_eq!(a.map(&a.at_fraction(0.5), (0, 500)), 250);
         }
     }

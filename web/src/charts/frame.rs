@@ -5,44 +5,30 @@
 //! The legend is drawn outside the plotting area, as a row (or rows) of swatches and labels
 //! between the title and the plot, so it never hides data.
 
+use std::ops::Range;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::axis::Axis;
 use super::style::{self, font, LineLook, Role};
+use super::xy::{Curve, Dots};
 use super::ChartError;
 
 /// A chart panel's plotting context.
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<Axis, Axis>>;
 
-/// One legend entry: a line swatch (with a dot when the series has markers) and its label.
-#[derive(Debug, Clone)]
-pub(crate) struct LegendEntry {
-    pub label: String,
-    pub look: LineLook,
-    pub marker: bool,
-}
-
-impl LegendEntry {
-    pub(crate) fn new(label: &str, look: LineLook) -> Self {
-        LegendEntry {
-            label: label.to_string(),
-            look,
-            marker: false,
-        }
-    }
-}
-
 /// What a panel shows around its data.
-pub(crate) struct Panel {
-    pub title: String,
+pub(crate) struct Panel<'a> {
+    pub title: &'a str,
     pub title_px: f64,
-    pub legend: Vec<LegendEntry>,
+    /// The curves in the legend: a line swatch (with a dot when the curve has dots) and the label.
+    pub legend: Vec<&'a Curve>,
     pub x: Axis,
     pub y: Axis,
-    pub x_desc: String,
-    pub y_desc: String,
+    pub x_desc: &'a str,
+    pub y_desc: &'a str,
     /// Nothing drawable: write "no data" in the plotting area.
     pub empty: bool,
     /// Width of the y label area; `None` fits the y tick labels. Stacked panels pass the
@@ -58,7 +44,7 @@ const SWATCH_PX: i32 = 24;
 /// Draws the panel's title, legend and axes on `area`, then calls `plot` to draw the data.
 pub(crate) fn draw_panel<DB, F>(
     area: &DrawingArea<DB, Shift>,
-    panel: Panel,
+    panel: Panel<'_>,
     plot: F,
 ) -> Result<(), ChartError>
 where
@@ -74,13 +60,7 @@ where
     } else {
         style::TICK_PX + style::AXIS_LABEL_PX + 20.0
     };
-    let mut rest = area.clone();
-    if !panel.title.is_empty() {
-        let title_h = (panel.title_px * 1.6).round() as u32;
-        let (top, below) = rest.split_vertically(title_h);
-        draw_title(&top, &panel.title, panel.title_px)?;
-        rest = below;
-    }
+    let mut rest = title_strip(area, panel.title, panel.title_px)?;
     if !panel.legend.is_empty() {
         let left = (MARGIN + y_label_px) as i32;
         let rows = legend_rows(&rest, &panel.legend, left)?;
@@ -106,21 +86,41 @@ where
         .axis_style(style::INK)
         .draw()?;
     if panel.empty {
-        let pa = chart.plotting_area().strip_coord_spec();
-        let (w, h) = pa.dim_in_pixel();
-        pa.draw(&Text::new(
-            "no data",
-            (w as i32 / 2, h as i32 / 2),
-            font(style::AXIS_LABEL_PX)
-                .color(&style::GYRO_COLORS[7])
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-        ))?;
+        no_data(&chart.plotting_area().strip_coord_spec())?;
     }
     plot(&mut chart)
 }
 
+/// Writes "no data" in the middle of `area`.
+pub(crate) fn no_data<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> Result<(), ChartError> {
+    let (w, h) = area.dim_in_pixel();
+    area.draw(&Text::new(
+        "no data",
+        (w as i32 / 2, h as i32 / 2),
+        font(style::AXIS_LABEL_PX)
+            .color(&style::GYRO_COLORS[7])
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+    ))?;
+    Ok(())
+}
+
+/// Writes `title` in a strip at the top of `area` and returns the area below it (`area`
+/// itself for an empty title).
+pub(crate) fn title_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    px: f64,
+) -> Result<DrawingArea<DB, Shift>, ChartError> {
+    if title.is_empty() {
+        return Ok(area.clone());
+    }
+    let (top, below) = area.split_vertically((px * 1.6).round() as u32);
+    draw_title(&top, title, px)?;
+    Ok(below)
+}
+
 /// Writes `title` centred in `area` (a strip above a panel).
-pub(crate) fn draw_title<DB: DrawingBackend>(
+fn draw_title<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     px: f64,
@@ -155,7 +155,7 @@ pub(crate) fn title_px(title: &str, px: f64, width: u32) -> f64 {
 
 /// Width of the y label area: the widest tick label plus the rotated axis description.
 pub(crate) fn y_label_area_px(y: &Axis) -> u32 {
-    let widest = [y.lo(), y.hi()]
+    let widest = [y.lo, y.hi]
         .into_iter()
         .chain(plotters::coord::ranged1d::Ranged::key_points(y, 100usize))
         .map(|v| y.label(v).chars().count())
@@ -168,7 +168,7 @@ pub(crate) fn y_label_area_px(y: &Axis) -> u32 {
 /// Returns, for each row, the entries' x positions and indices.
 fn legend_rows<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[LegendEntry],
+    entries: &[&Curve],
     left: i32,
 ) -> Result<Vec<Vec<(i32, usize)>>, ChartError> {
     let (w, _) = area.dim_in_pixel();
@@ -194,7 +194,7 @@ fn legend_rows<DB: DrawingBackend>(
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[LegendEntry],
+    entries: &[&Curve],
     rows: &[Vec<(i32, usize)>],
 ) -> Result<(), ChartError> {
     for (r, row) in rows.iter().enumerate() {
@@ -216,11 +216,12 @@ fn draw_legend<DB: DrawingBackend>(
 fn draw_swatch<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     (x, y): (i32, i32),
-    e: &LegendEntry,
+    e: &Curve,
 ) -> Result<(), ChartError> {
-    let half = (e.look.width as i32 + 1) / 2;
-    let fill = e.look.color.filled();
-    let pieces: &[(i32, i32)] = if e.look.dashed {
+    let look = style::look(e.role);
+    let half = (look.width as i32 + 1) / 2;
+    let fill = look.color.filled();
+    let pieces: &[(i32, i32)] = if look.dashed {
         &[(0, 6), (9, 15), (18, 24)]
     } else {
         &[(0, SWATCH_PX)]
@@ -231,7 +232,7 @@ fn draw_swatch<DB: DrawingBackend>(
             fill,
         ))?;
     }
-    if e.marker {
+    if e.dots != Dots::None {
         area.draw(&Circle::new((x + SWATCH_PX / 2, y), 3, fill))?;
     }
     Ok(())
@@ -244,21 +245,25 @@ pub(crate) fn axes<DB: DrawingBackend>(chart: &Chart<'_, DB>) -> (Axis, Axis) {
 }
 
 /// Splits points into runs of consecutive points that both axes can show.
-pub(crate) fn runs<I>(points: I, x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>>
-where
-    I: IntoIterator<Item = (f64, f64)>,
-{
-    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut current = Vec::new();
-    for (px, py) in points {
-        if x.scale().accepts(px) && y.scale().accepts(py) {
-            current.push((px, py));
-        } else if !current.is_empty() {
-            out.push(std::mem::take(&mut current));
+pub(crate) fn runs(points: &[(f64, f64)], x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>> {
+    let shown = |&(px, py): &(f64, f64)| x.scale.accepts(px) && y.scale.accepts(py);
+    let ranges = valid_runs(points.len(), |k| shown(&points[k]));
+    ranges.into_iter().map(|r| points[r].to_vec()).collect()
+}
+
+/// The maximal ranges of consecutive indices below `len` where `valid` holds.
+pub(crate) fn valid_runs(len: usize, valid: impl Fn(usize) -> bool) -> Vec<Range<usize>> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while k < len {
+        let start = k;
+        while k < len && valid(k) {
+            k += 1;
         }
-    }
-    if !current.is_empty() {
-        out.push(current);
+        if k > start {
+            out.push(start..k);
+        }
+        k += 1;
     }
     out
 }
@@ -312,6 +317,9 @@ pub(crate) fn draw_note<DB: DrawingBackend>(
     anchor: Pos,
     color: RGBColor,
 ) -> Result<(), ChartError> {
+    if text.is_empty() {
+        return Ok(());
+    }
     let pa = chart.plotting_area();
     let (bx, by) = pa.get_base_pixel();
     let (px, py) = chart.backend_coord(&at);

@@ -27,6 +27,8 @@ pub enum Role {
     Theory,
     /// A generic series, numbered from 0 (strong categorical colours, cycle after 8).
     Series(usize),
+    /// A guide or reference line (thin, dashed, grey).
+    Guide,
 }
 
 /// How a series' line is drawn.
@@ -72,6 +74,8 @@ pub const OPTIMAL_COLOR: RGBColor = RGBColor(0x08, 0x45, 0x94);
 pub const MEAN_COLOR: RGBColor = RGBColor(0x00, 0x6D, 0x2C);
 /// Theory curves.
 pub const THEORY_COLOR: RGBColor = BLACK;
+/// Guide and reference lines.
+pub const GUIDE_COLOR: RGBColor = RGBColor(0x55, 0x55, 0x55);
 
 /// Major grid lines.
 pub const GRID_BOLD: RGBColor = RGBColor(0xD9, 0xD9, 0xD9);
@@ -98,31 +102,30 @@ pub const NOTE_PX: f64 = 13.0;
 
 /// The line look of a role.
 pub fn look(role: Role) -> LineLook {
-    let (color, width, dashed) = match role {
-        Role::Gyro(i) => (GYRO_COLORS[i % GYRO_COLORS.len()], 1, false),
-        Role::Series(i) => (SERIES_COLORS[i % SERIES_COLORS.len()], 2, false),
-        Role::Mean => (MEAN_COLOR, 2, false),
-        Role::Optimal => (OPTIMAL_COLOR, 2, false),
-        Role::Kalman => (KALMAN_COLOR, 2, false),
-        Role::Theory => (THEORY_COLOR, 2, true),
-    };
-    LineLook {
-        color,
-        width,
-        dashed,
-    }
+    look_and_order(role).0
 }
 
 /// Drawing order of roles: lower first, so the combined signals end up on top.
 pub(crate) fn z_order(role: Role) -> u8 {
-    match role {
-        Role::Gyro(_) => 0,
-        Role::Series(_) => 1,
-        Role::Mean => 2,
-        Role::Optimal => 3,
-        Role::Kalman => 4,
-        Role::Theory => 5,
-    }
+    look_and_order(role).1
+}
+
+fn look_and_order(role: Role) -> (LineLook, u8) {
+    let (color, width, dashed, z) = match role {
+        Role::Gyro(i) => (GYRO_COLORS[i % GYRO_COLORS.len()], 1, false, 0),
+        Role::Series(i) => (SERIES_COLORS[i % SERIES_COLORS.len()], 2, false, 1),
+        Role::Mean => (MEAN_COLOR, 2, false, 2),
+        Role::Optimal => (OPTIMAL_COLOR, 2, false, 3),
+        Role::Kalman => (KALMAN_COLOR, 2, false, 4),
+        Role::Theory => (THEORY_COLOR, 2, true, 5),
+        Role::Guide => (GUIDE_COLOR, 1, true, 6),
+    };
+    let look = LineLook {
+        color,
+        width,
+        dashed,
+    };
+    (look, z)
 }
 
 impl LineLook {

@@ -13,11 +13,10 @@ use gyroarray::passport::{
 };
 use gyroarray::record::Record;
 use gyroarray::units;
-use serde::ser::{SerializeMap, Serializer};
 use serde::{Deserialize, Serialize};
 
-use crate::charts::allan::{AllanChart, AllanCurve};
-use crate::charts::{ChartSpec, Role};
+use crate::charts::xy::Curve;
+use crate::charts::Role;
 use gyroarray::format::Table;
 
 /// A record's Allan curve, for the chart the datasheet's curve is drawn over.
@@ -26,7 +25,7 @@ pub struct RecordCurve {
     /// The sensor the curve is of.
     pub sensor: Sensor,
     /// The curve, in the chart's unit ([`chart_unit`]).
-    pub curve: AllanCurve,
+    pub curve: Curve,
 }
 
 /// What a run gives the passport: its model, the virtual gyro's terms, the curves, and
@@ -207,20 +206,6 @@ pub struct FieldError {
     pub message: String,
 }
 
-/// The passport's charts by canvas id.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct PassportCharts(pub Vec<(&'static str, ChartSpec)>);
-
-impl Serialize for PassportCharts {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut map = s.serialize_map(Some(self.0.len()))?;
-        for (id, spec) in &self.0 {
-            map.serialize_entry(id, spec)?;
-        }
-        map.end()
-    }
-}
-
 /// What the passport part of the page shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PassportView {
@@ -237,9 +222,23 @@ pub struct PassportView {
     /// What to keep in mind: the source's notes, then the passport's caveats.
     pub caveats: Vec<String>,
     /// The record's and the datasheet's Allan curves, one chart per sensor.
-    pub charts: PassportCharts,
+    pub charts: super::Charts<&'static str>,
     /// What is wrong with the form, by field.
     pub errors: Vec<FieldError>,
+}
+
+impl Download {
+    /// A text file `file` offered as "`label` (`file`)".
+    fn new(id: &str, file: &str, label: &str, about: &str, text: String) -> Self {
+        Download {
+            id: id.into(),
+            file: file.into(),
+            label: format!("{label} ({file})"),
+            about: about.into(),
+            mime: "text/plain",
+            text,
+        }
+    }
 }
 
 /// One sentence on what each tool's file is for.
@@ -314,22 +313,13 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
     if let Some(p) = &passport {
         caveats.extend(p.caveats.iter().cloned());
         for tool in Tool::ALL {
-            downloads.push(Download {
-                id: tool.name().into(),
-                file: tool.file_name().into(),
-                label: format!("{} ({})", tool.label(), tool.file_name()),
-                about: about(tool).into(),
-                mime: "text/plain",
-                text: tools::file(p, tool),
-            });
+            let (name, file) = (tool.name(), tool.file_name());
+            let text = tools::file(p, tool);
+            downloads.push(Download::new(name, file, tool.label(), about(tool), text));
         }
         downloads.push(Download {
-            id: "passport".into(),
-            file: "passport.json".into(),
-            label: "Passport JSON (passport.json)".into(),
-            about: "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.".into(),
             mime: "application/json",
-            text: json(p),
+            ..Download::new("passport", "passport.json", "Passport JSON", "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.", json(p))
         });
     }
     if let (Shown::Record, Some(v), Some(m)) = (shown, &source.virtual_gyro, &source.model) {
@@ -338,14 +328,7 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
             ..m.clone()
         };
         if let Ok(p) = Passport::new(&vm, &popts) {
-            downloads.push(Download {
-                id: "virtual-kalibr".into(),
-                file: "imu-virtual-gyro.yaml".into(),
-                label: "Kalibr imu.yaml of the virtual gyro (imu-virtual-gyro.yaml)".into(),
-                about: "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.".into(),
-                mime: "text/plain",
-                text: tools::file(&p, Tool::Kalibr),
-            });
+            downloads.push(Download::new("virtual-kalibr", "imu-virtual-gyro.yaml", "Kalibr imu.yaml of the virtual gyro", "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.", tools::file(&p, Tool::Kalibr)));
         }
     }
     PassportView {
@@ -369,11 +352,18 @@ fn default_taus() -> Vec<f64> {
 
 /// One Allan chart per sensor that the record or the datasheet has: the record's curve with
 /// its band, and the datasheet's implied curve √(N²/τ + (0.664·B)² + K²·τ/3) over it.
-fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> PassportCharts {
-    let mut out = PassportCharts::default();
-    for (id, sensor) in [
-        ("passport-gyro", Sensor::Gyro),
-        ("passport-accel", Sensor::Accelerometer),
+fn charts(
+    source: &PassportSource,
+    sheet: Option<&datasheet::Datasheet>,
+) -> super::Charts<&'static str> {
+    let mut out = super::Charts::default();
+    for (id, sensor, title) in [
+        ("passport-gyro", Sensor::Gyro, "Gyro Allan deviation"),
+        (
+            "passport-accel",
+            Sensor::Accelerometer,
+            "Accelerometer Allan deviation",
+        ),
     ] {
         let (unit, k) = chart_unit(sensor);
         let record = source.curves.iter().find(|c| c.sensor == sensor);
@@ -381,41 +371,24 @@ fn charts(source: &PassportSource, sheet: Option<&datasheet::Datasheet>) -> Pass
             Sensor::Gyro => d.model.gyro.as_ref(),
             Sensor::Accelerometer => d.model.accel.as_ref(),
         });
-        let mut curves: Vec<AllanCurve> = record.map(|c| c.curve.clone()).into_iter().collect();
+        let mut curves: Vec<Curve> = record.map(|c| c.curve.clone()).into_iter().collect();
         if let Some(m) =
             model.filter(|m| m.white.or(m.bias_instability).or(m.random_walk).is_some())
         {
-            let tau_s = record.map_or_else(default_taus, |c| c.curve.tau_s.clone());
+            let tau_s = record.map_or_else(default_taus, |c| c.curve.xs());
             let name = match &sheet.map(|d| &d.model.origin) {
                 Some(Origin::Datasheet(n)) => n.clone(),
                 _ => String::new(),
             };
-            curves.push(AllanCurve {
-                label: format!("datasheet ({name})"),
-                role: Role::Theory,
-                adev: tau_s.iter().map(|&t| m.adev(t) * k).collect(),
-                tau_s,
-                lo: Vec::new(),
-                hi: Vec::new(),
-                n: Vec::new(),
-            });
+            let adev = tau_s.iter().map(|&t| m.adev(t) * k).collect();
+            let label = format!("datasheet ({name})");
+            curves.push(Curve::new(label, Role::Theory, tau_s, adev));
         }
         if curves.is_empty() {
             continue;
         }
-        let title = match sensor {
-            Sensor::Gyro => "Gyro Allan deviation",
-            Sensor::Accelerometer => "Accelerometer Allan deviation",
-        };
-        out.0.push((
-            id,
-            ChartSpec::Allan(AllanChart {
-                title: title.into(),
-                unit: unit.into(),
-                curves,
-                guides: Vec::new(),
-            }),
-        ));
+        let chart = super::figures::allan_chart(title, unit, curves, Vec::new());
+        out.put(id, chart);
     }
     out
 }
