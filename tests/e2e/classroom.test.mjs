@@ -110,9 +110,10 @@ async function fig11CaptionMatchesItsCurve(page) {
   await page.waitForSelector('figure[data-chart="fig11"]:not([data-stale="true"])');
   const cap11 = await page.textContent('figure[data-chart="fig11"] figcaption');
   const [d11] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig11"]:nth-child(3)')]);
-  // The magnitude panel's table (column, freq_hz, magnitude_db), before the phase's.
-  const [, ...rows] = readFileSync(await d11.path(), 'utf8').trim().split('\n\n')[0].trim().split('\n');
-  const curve = rows.map((r) => r.split(',').slice(1).map(Number));
+  // One table over the frequency grid: freq_hz, the magnitude, the phase.
+  const [head, ...rows] = readFileSync(await d11.path(), 'utf8').trim().split('\n');
+  assert.equal(head, 'freq_hz,|G(f)|: magnitude_db,|G(f)|: phase_deg');
+  const curve = rows.map((r) => r.split(',').map(Number));
   const k = curve.findIndex(([, mag]) => mag <= -3);
   const at = /with its −3 dB point at ([0-9.e+−-]+) Hz/.exec(cap11);
   if (at === null) {
@@ -137,8 +138,9 @@ test('Figure 2 and Figure 11 captions state what the charts show', async () => {
   // The trace's own length: the P b1,b1 series of the drawn spec, read back from the CSV export.
   const { readFileSync } = await import('node:fs');
   const [d] = await Promise.all([page.waitForEvent('download'), page.click('[data-export-chart="fig2"]:nth-child(3)')]);
-  // The P panel's table (time_s and a column per entry), before the K panel's.
-  const lines = readFileSync(await d.path(), 'utf8').trim().split('\n\n')[0].split('\n');
+  // One table: time_s and a column per entry of P and of K.
+  const lines = readFileSync(await d.path(), 'utf8').trim().split('\n');
+  assert.ok(!lines.includes(''), 'one table');
   assert.equal(lines.length - 1, n, cap2);
   await fig11CaptionMatchesItsCurve(page);
   await shots(page, 'figure[data-chart="fig2"]', 'caption-fig2');

@@ -7,12 +7,20 @@ use super::ChartSpec;
 
 use gyroarray::format::{csv_number as num, csv_row as row};
 
-/// The CSV of `spec`'s data: a table per panel, separated by an empty line; a column per
-/// curve against time for time series, else one tidy table (a row per curve and point, with
-/// the band and the number of terms where a curve has them).
+/// The CSV of `spec`'s data, one table a spreadsheet or `pandas.read_csv` loads: where every
+/// curve of the chart has the same abscissae (time series, panels over one frequency grid),
+/// a column per curve (named by its label, with its panel's column where labels repeat);
+/// else, for one panel, a tidy table (a row per curve and point, with the band and the
+/// number of terms where a curve has them). Panels over different abscissae are tables of
+/// their own, separated by an empty line.
 pub fn csv(spec: &ChartSpec) -> String {
     let mut out = String::new();
     match spec {
+        ChartSpec::Xy(c)
+            if c.panels.len() > 1 && shared_x(c.panels.iter().flat_map(|p| &p.curves)) =>
+        {
+            wide(&mut out, &c.x.column, &c.panels);
+        }
         ChartSpec::Xy(c) => {
             for (i, p) in c.panels.iter().enumerate() {
                 if i > 0 {
@@ -30,20 +38,45 @@ pub fn csv(spec: &ChartSpec) -> String {
     out
 }
 
-fn panel(out: &mut String, x: &str, p: &Panel) {
+/// Whether `curves` are time series, or all have one list of abscissae.
+fn shared_x<'a>(curves: impl Iterator<Item = &'a Curve> + Clone) -> bool {
     let steps = |c: &Curve| matches!(c.x, Abscissa::Steps { .. });
-    if let Some(first) = p.curves.first().filter(|_| p.curves.iter().all(steps)) {
-        let heads = p.curves.iter().map(|c| c.label.as_str());
-        row(out, std::iter::once(x).chain(heads));
-        let len = p.curves.iter().map(|c| c.y.len()).max().unwrap_or(0);
-        for k in 0..len {
-            let values = p.curves.iter().map(|c| num(c.y.get(k)));
-            row(
-                out,
-                std::iter::once(num(Some(&first.x_at(k)))).chain(values),
-            );
-        }
+    let mut first = curves.clone().map(|c| &c.x);
+    let one = first.next().is_some_and(|x0| first.all(|x| x == x0));
+    curves.clone().all(steps) || one
+}
+
+/// A column per curve of `panels` against the first curve's abscissae.
+fn wide(out: &mut String, x: &str, panels: &[Panel]) {
+    let curves: Vec<(&Panel, &Curve)> = panels
+        .iter()
+        .flat_map(|p| p.curves.iter().map(move |c| (p, c)))
+        .collect();
+    let repeated = |c: &Curve| curves.iter().filter(|(_, d)| d.label == c.label).count() > 1;
+    let heads = curves.iter().map(|(p, c)| match repeated(c) {
+        true => format!("{}: {}", c.label, p.y.column),
+        false => c.label.clone(),
+    });
+    row(out, std::iter::once(x.to_string()).chain(heads));
+    let Some((_, first)) = curves.first() else {
         return;
+    };
+    let len = curves.iter().map(|(_, c)| c.y.len()).max().unwrap_or(0);
+    for k in 0..len {
+        let values = curves.iter().map(|(_, c)| num(c.y.get(k)));
+        row(
+            out,
+            std::iter::once(num(Some(&first.x_at(k)))).chain(values),
+        );
+    }
+}
+
+fn panel(out: &mut String, x: &str, p: &Panel) {
+    if !p.curves.is_empty()
+        && shared_x(p.curves.iter())
+        && p.curves.iter().all(|c| c.lo.is_empty() && c.n.is_empty())
+    {
+        return wide(out, x, std::slice::from_ref(p));
     }
     // lo and hi empty for a curve drawn without a band.
     let extra = p.curves.iter().any(|c| !c.lo.is_empty() || !c.n.is_empty());
@@ -144,10 +177,11 @@ mod tests {
         }
     }
 
-    /// Two panels give two tables, each with its own y column, separated by an empty line;
-    /// curves without bands or counts get no lo, hi or n column.
+    /// Two panels over one grid give one table, a column per curve, named with its panel's
+    /// column where labels repeat; over different grids, a table each, separated by an empty
+    /// line, and curves without bands or counts get no lo, hi or n column.
     #[test]
-    fn each_panel_is_a_table() {
+    fn panels_over_one_grid_are_one_table_and_others_a_table_each() {
         let f = AxisSpec::new(AxisKind::Log, "frequency (Hz)", "freq_hz");
         let mut chart = XyChart::single(
             "F",
@@ -166,18 +200,33 @@ mod tests {
         phase.curves[0].y = vec![-1.0, -2.0];
         chart.panels.push(phase);
         chart.layout = Layout::Stacked;
+        let text = csv(&ChartSpec::Xy(chart.clone()));
+        assert_eq!(
+            lines(&text),
+            [
+                vec!["freq_hz", "|G|: magnitude_db", "|G|: phase_deg"],
+                vec!["1", "0", "-1"],
+                vec!["2", "-3.5", "-2"]
+            ]
+        );
+        chart.panels[1].curves[0].x = Abscissa::Values(vec![1.0, 4.0]);
+        chart.panels[1]
+            .curves
+            .push(Curve::new("H", Role::Mean, vec![1.0, 4.0], vec![5.0, 6.0]));
         let text = csv(&ChartSpec::Xy(chart));
         let tables: Vec<&str> = text.split("\n\n").collect();
         assert_eq!(tables.len(), 2, "{text}");
         assert_eq!(
             lines(tables[0]),
+            [vec!["freq_hz", "|G|"], vec!["1", "0"], vec!["2", "-3.5"]]
+        );
+        assert_eq!(
+            lines(tables[1]),
             [
-                vec!["column", "freq_hz", "magnitude_db"],
-                vec!["|G|", "1", "0"],
-                vec!["|G|", "2", "-3.5"]
+                vec!["freq_hz", "|G|", "H"],
+                vec!["1", "-1", "5"],
+                vec!["4", "-2", "6"]
             ]
         );
-        assert_eq!(lines(tables[1])[0], ["column", "freq_hz", "phase_deg"]);
-        assert_eq!(lines(tables[1])[2], ["|G|", "2", "-2"]);
     }
 }
