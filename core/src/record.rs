@@ -146,56 +146,6 @@ fn checked_mean(name: &str, y: &[f64]) -> Result<f64, RecordError> {
     })
 }
 
-/// The checks of [`Record::new`] in its order, then each channel's mean.
-fn checked_means(
-    sample_rate_hz: f64,
-    names: &[String],
-    channels: &[Vec<f64>],
-) -> Result<Vec<f64>, RecordError> {
-    if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
-        return Err(RecordError::InvalidRate {
-            rate_hz: sample_rate_hz,
-        });
-    }
-    if channels.is_empty() {
-        return Err(RecordError::NoChannels);
-    }
-    if names.len() != channels.len() {
-        return Err(RecordError::NameCount {
-            names: names.len(),
-            channels: channels.len(),
-        });
-    }
-    for (j, name) in names.iter().enumerate() {
-        if let Some(i) = names[..j].iter().position(|n| n == name) {
-            return Err(RecordError::DuplicateName {
-                name: name.clone(),
-                first: i + 1,
-                second: j + 1,
-            });
-        }
-    }
-    let expected = channels[0].len();
-    for (name, c) in names.iter().zip(channels) {
-        if c.len() != expected {
-            return Err(RecordError::LengthMismatch {
-                name: name.clone(),
-                len: c.len(),
-                first: names[0].clone(),
-                expected,
-            });
-        }
-    }
-    if expected < MIN_SAMPLES {
-        return Err(RecordError::TooFewSamples { len: expected });
-    }
-    names
-        .iter()
-        .zip(channels)
-        .map(|(name, c)| checked_mean(name, c))
-        .collect()
-}
-
 /// Rate samples of one or more gyros (°/s), channel-major, at a fixed period; checked when
 /// built (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
@@ -227,27 +177,57 @@ impl Record {
         names: Vec<String>,
         channels: Vec<Vec<f64>>,
     ) -> Result<Record, RecordError> {
-        Record::new_or_return(sample_rate_hz, names, channels).map_err(|(e, _)| e)
-    }
-
-    /// [`Record::new`], handing the channels back with its refusal (for the reader's own error).
-    pub(crate) fn new_or_return(
-        sample_rate_hz: f64,
-        names: Vec<String>,
-        channels: Vec<Vec<f64>>,
-    ) -> Result<Record, (RecordError, Vec<Vec<f64>>)> {
-        match checked_means(sample_rate_hz, &names, &channels) {
-            Ok(means) => Ok(Record {
-                sample_rate_hz,
-                t0_s: 0.0,
-                names,
-                channels,
-                means,
-                true_rate: None,
-                gaps: Vec::new(),
-            }),
-            Err(e) => Err((e, channels)),
+        if !(sample_rate_hz.is_finite() && sample_rate_hz > 0.0) {
+            return Err(RecordError::InvalidRate {
+                rate_hz: sample_rate_hz,
+            });
         }
+        if channels.is_empty() {
+            return Err(RecordError::NoChannels);
+        }
+        if names.len() != channels.len() {
+            return Err(RecordError::NameCount {
+                names: names.len(),
+                channels: channels.len(),
+            });
+        }
+        for (j, name) in names.iter().enumerate() {
+            if let Some(i) = names[..j].iter().position(|n| n == name) {
+                return Err(RecordError::DuplicateName {
+                    name: name.clone(),
+                    first: i + 1,
+                    second: j + 1,
+                });
+            }
+        }
+        let expected = channels[0].len();
+        for (name, c) in names.iter().zip(&channels) {
+            if c.len() != expected {
+                return Err(RecordError::LengthMismatch {
+                    name: name.clone(),
+                    len: c.len(),
+                    first: names[0].clone(),
+                    expected,
+                });
+            }
+        }
+        if expected < MIN_SAMPLES {
+            return Err(RecordError::TooFewSamples { len: expected });
+        }
+        let means = names
+            .iter()
+            .zip(&channels)
+            .map(|(name, c)| checked_mean(name, c))
+            .collect::<Result<_, _>>()?;
+        Ok(Record {
+            sample_rate_hz,
+            t0_s: 0.0,
+            names,
+            channels,
+            means,
+            true_rate: None,
+            gaps: Vec::new(),
+        })
     }
 
     /// The record with its first sample at `t0_s` (s).

@@ -222,6 +222,7 @@ fn read_header<R: Read + ?Sized>(reader: &mut R) -> Result<String, ReadFromError
     let cut = || NpyError::Header("the header is cut short".into());
     start.checked_add(len).ok_or_else(cut)?;
     let mut dict = Vec::new();
+    // Grows as bytes arrive, so a length the file does not have is never allocated.
     Read::take(&mut *reader, len as u64).read_to_end(&mut dict)?;
     if dict.len() < len {
         return Err(cut().into());
@@ -286,22 +287,27 @@ fn layout(dict: &str, max_values: usize) -> Result<Layout, NpyError> {
     })
 }
 
-/// The channels filled from the data bytes in file order (C order row by row, Fortran order
-/// channel by channel); a NaN or infinity is looked for only if the record refuses them.
+/// The channels filled from the data bytes in file order (C order row by row, Fortran
+/// order channel by channel), with the first NaN or infinity of each channel noted rather
+/// than returned, so that [`Fill::finish`] can report the one [`read`] reports (the lowest
+/// channel, then the lowest sample in it) and a length error before it.
 struct Fill {
     dtype: Dtype,
     fortran: bool,
     rows: usize,
     cols: usize,
     channels: Vec<Vec<f64>>,
+    /// The first non-finite row of each channel (0-based).
+    bad: Vec<Option<usize>>,
     /// Row and channel of the next value.
     row: usize,
     col: usize,
 }
 
 impl Fill {
-    /// Room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive: a header that
-    /// claims more than the file holds allocates at most that or twice what is there.
+    /// Room for [`FIRST_ROOM`] samples per channel, doubled as samples arrive, so that a
+    /// header calling for more data than the file holds allocates no more than that or
+    /// twice what is there (not what the header claims, which could be terabytes).
     fn new(l: &Layout) -> Fill {
         let room = l.rows.min(FIRST_ROOM);
         Fill {
@@ -310,6 +316,7 @@ impl Fill {
             rows: l.rows,
             cols: l.cols,
             channels: (0..l.cols).map(|_| Vec::with_capacity(room)).collect(),
+            bad: vec![None; l.cols],
             row: 0,
             col: 0,
         }
@@ -335,7 +342,13 @@ impl Fill {
                 let (now, later) = rest.split_at(take * N);
                 let ch = &mut self.channels[self.col];
                 reserve(ch, take, rows);
-                ch.extend(now.chunks_exact(N).map(&value));
+                for (i, b) in now.chunks_exact(N).enumerate() {
+                    let v = value(b);
+                    if !v.is_finite() && self.bad[self.col].is_none() {
+                        self.bad[self.col] = Some(self.row + i);
+                    }
+                    ch.push(v);
+                }
                 self.row += take;
                 if self.row == rows {
                     self.row = 0;
@@ -352,7 +365,11 @@ impl Fill {
                 reserve(ch, ahead, rows);
             }
             for b in data.chunks_exact(N) {
-                self.channels[col].push(value(b));
+                let v = value(b);
+                if !v.is_finite() && self.bad[col].is_none() {
+                    self.bad[col] = Some(row);
+                }
+                self.channels[col].push(v);
                 col += 1;
                 if col == cols {
                     col = 0;
@@ -364,74 +381,34 @@ impl Fill {
         }
     }
 
-    /// Whether the channels lie one after another as 8-byte values ([`Fill::read_straight`]).
-    fn straight(&self) -> bool {
-        matches!(self.dtype, Dtype::F8Le | Dtype::F8Be) && (self.cols == 1 || self.fortran)
-    }
-
-    /// Reads a [`Fill::straight`] layout into the channels (grown by [`reserve`]); bytes read.
-    fn read_straight<R: Read + ?Sized>(&mut self, reader: &mut R) -> io::Result<usize> {
-        let (rows, per_channel) = (self.rows, self.rows.saturating_mul(8));
-        let mut taken = 0;
-        for ch in &mut self.channels {
-            let mut got = 0;
-            while got < per_channel {
-                if got == ch.len() * 8 {
-                    let next = ch.len().saturating_mul(2).clamp(rows.min(FIRST_ROOM), rows);
-                    reserve(ch, next - ch.len(), rows);
-                    ch.resize(next, 0.0);
-                }
-                let n = read_some(reader, &mut as_bytes_mut(ch)[got..])?;
-                if n == 0 {
-                    break;
-                }
-                got += n;
-            }
-            ch.truncate(got / 8);
-            taken += got;
-            if got < per_channel {
-                break;
-            }
-        }
-        let dtype = self.dtype;
-        if !matches!(dtype, Dtype::F8Le if cfg!(target_endian = "little")) {
-            for x in self.channels.iter_mut().flatten() {
-                *x = dtype.value(&x.to_ne_bytes());
-            }
-        }
-        Ok(taken)
-    }
-
-    /// The record, or a wrong length, the first non-finite value by channel, the record's refusal.
+    /// The record, or why not: a length other than the header's first, then the first
+    /// non-finite value in channel-major order.
     fn finish(self, expected: usize, got: usize, sample_rate_hz: f64) -> Result<Record, NpyError> {
         if got != expected {
             return Err(NpyError::Length { expected, got });
         }
-        Record::new_or_return(sample_rate_hz, default_names(self.cols), self.channels).map_err(
-            |(e, channels)| {
-                channels
-                    .iter()
-                    .enumerate()
-                    .find_map(|(c, ch)| ch.iter().position(|v| !v.is_finite()).map(|r| (c, r)))
-                    .map_or(e.into(), |(c, r)| NpyError::NotFinite {
-                        sample: r + 1,
-                        channel: c + 1,
-                    })
-            },
-        )
-    }
-}
-
-fn as_bytes_mut(v: &mut [f64]) -> &mut [u8] {
-    #[allow(unsafe_code)]
-    // SAFETY: `v`'s own bytes, borrowed as `v` is; u8 needs no alignment, any 8 bytes are an f64.
-    unsafe {
-        std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<u8>(), std::mem::size_of_val(v))
+        if let Some((c, r)) = self
+            .bad
+            .iter()
+            .enumerate()
+            .find_map(|(c, b)| b.map(|r| (c, r)))
+        {
+            return Err(NpyError::NotFinite {
+                sample: r + 1,
+                channel: c + 1,
+            });
+        }
+        Ok(Record::new(
+            sample_rate_hz,
+            default_names(self.cols),
+            self.channels,
+        )?)
     }
 }
 
 /// Room in `ch` for `more` samples (at most up to `rows`), doubling it when short, so a
-/// channel ends with [`channel_capacity`] exactly when all its samples come ([`Fill::new`]).
+/// channel ends with [`channel_capacity`] exactly when all its samples come (see
+/// [`Fill::new`]).
 fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
     let full = channel_capacity(rows);
     let need = ch.len() + more;
@@ -440,32 +417,6 @@ fn reserve(ch: &mut Vec<f64>, more: usize, rows: usize) {
         let target = need.max(ch.capacity().saturating_mul(2)).min(full);
         ch.reserve_exact(target - ch.len());
     }
-}
-
-/// Reads up to `data_bytes` into `fill` through a buffer of [`CHUNK`] bytes; returns those read.
-fn read_chunked<R: Read + ?Sized>(
-    reader: &mut R,
-    fill: &mut Fill,
-    data_bytes: usize,
-) -> io::Result<usize> {
-    let size = fill.dtype.size();
-    let mut buf = vec![0u8; CHUNK];
-    // Data bytes read (at most the header's), and those in `buf` not fed yet (part of a value).
-    let (mut taken, mut pending) = (0usize, 0usize);
-    while taken < data_bytes {
-        let room = (CHUNK - pending).min(data_bytes - taken);
-        let n = read_some(reader, &mut buf[pending..pending + room])?;
-        if n == 0 {
-            break;
-        }
-        taken += n;
-        pending += n;
-        let whole = pending - pending % size;
-        fill.feed(&buf[..whole]);
-        buf.copy_within(whole..pending, 0);
-        pending -= whole;
-    }
-    Ok(taken)
 }
 
 /// Reads an `.npy` file's bytes into a record at `sample_rate_hz`, refusing more than
@@ -492,12 +443,24 @@ pub fn read_from<R: Read + ?Sized>(
     let dict = read_header(reader)?;
     let l = layout(&dict, max_values)?;
     drop(dict);
+    let size = l.dtype.size();
     let mut fill = Fill::new(&l);
-    let taken = if fill.straight() {
-        fill.read_straight(reader)?
-    } else {
-        read_chunked(reader, &mut fill, l.data_bytes)?
-    };
+    let mut buf = vec![0u8; CHUNK];
+    // Data bytes read (at most the header's), and those in `buf` not fed yet (part of a value).
+    let (mut taken, mut pending) = (0usize, 0usize);
+    while taken < l.data_bytes {
+        let room = (CHUNK - pending).min(l.data_bytes - taken);
+        let n = read_some(reader, &mut buf[pending..pending + room])?;
+        if n == 0 {
+            break;
+        }
+        taken += n;
+        pending += n;
+        let whole = pending - pending % size;
+        fill.feed(&buf[..whole]);
+        buf.copy_within(whole..pending, 0);
+        pending -= whole;
+    }
     // A file longer than the header says: its extra bytes are counted, not kept.
     let extra = if taken == l.data_bytes {
         io::copy(reader, &mut io::sink())?
