@@ -103,16 +103,19 @@ fuzz:
 
 ## Benchmarks, not part of `make test` (about 13 min): native `gyroarray-bench` (tests/bench/native), the same
 ## operations in wasm in headless Chromium beside native (and the page's own timings),
-## allantools/scipy on the same data. Tables on stdout, JSON in target/bench/; see BENCHMARKS.md.
+## allantools/scipy on the same data, and `gyroarray allan` against allantools as whole processes
+## (tests/bench/allan_process.py, on compare.py's 10⁷-sample file). Tables on stdout, JSON in
+## target/bench/; see BENCHMARKS.md.
 BENCH_SIZES ?= 1e5,1e6,1e7
 BENCH_REPEAT ?= 5
 BENCH_COMPARE_SIZES ?= 1e6,1e7
 bench: wasm bench-wasm deps-browser deps-node
-	cargo build --release -p gyroarray-bench-native
+	cargo build --release -p gyroarray-bench-native -p gyroarray-cli
 	@mkdir -p target/bench
 	target/release/gyroarray-bench --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --save target/bench/native.json
 	node tests/bench/wasm.mjs --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --native target/bench/native.json --out target/bench/wasm.json
 	python3 tests/bench/compare.py --sizes $(BENCH_COMPARE_SIZES) --repeat $(BENCH_REPEAT) --out target/bench/compare.json
+	python3 tests/bench/allan_process.py --repeat $(BENCH_REPEAT)
 
 ## Lighthouse 12.2.3 (tests/bench/lighthouse/, installed there from its package-lock) in its
 ## default mobile mode (simulated Slow 4G, 4× CPU slowdown) against `make dist`'s site, served
