@@ -5,16 +5,15 @@ import { chartCsv, chartSvg, drawChart, tableCsv } from '../pkg/gyroarray_web.js
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
 /** Sizes `canvas` to the width its box has on the page (at most the width it was written
- * with), so chart text keeps its size in pixels on a phone; a narrow chart keeps at least
- * 65 % of its written height so its plot is not squashed. */
+ * with), so chart text keeps its size in pixels on a phone; a narrow chart keeps its
+ * written height, which its legend, wrapped into more rows, and its plot share. */
 function fit(canvas) {
   canvas.dataset.w ??= String(canvas.width);
   canvas.dataset.h ??= String(canvas.height);
   const w0 = Number(canvas.dataset.w);
-  const h0 = Number(canvas.dataset.h);
+  const h = Number(canvas.dataset.h);
   const box = canvas.parentElement.clientWidth;
   const w = box > 0 ? Math.min(w0, Math.round(box)) : w0;
-  const h = Math.round(h0 * Math.max(w / w0, 0.65));
   if (canvas.width !== w) canvas.width = w;
   if (canvas.height !== h) canvas.height = h;
 }

@@ -170,41 +170,83 @@ fn legend_rows<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[&Curve],
     left: i32,
-) -> Result<Vec<Vec<(i32, usize)>>, ChartError> {
+) -> Result<Vec<Vec<LegendItem>>, ChartError> {
     let (w, _) = area.dim_in_pixel();
     let right = w as i32 - MARGIN_RIGHT as i32;
     let style = font(style::LEGEND_PX);
-    let mut rows: Vec<Vec<(i32, usize)>> = vec![Vec::new()];
+    let text_px = |t: &str| area.estimate_text_size(t, &style).map(|(tw, _)| tw as i32);
+    let mut rows: Vec<Vec<LegendItem>> = vec![Vec::new()];
     let mut x = left;
     for (i, e) in entries.iter().enumerate() {
-        let (tw, _) = area.estimate_text_size(&e.label, &style)?;
-        let width = SWATCH_PX + 6 + tw as i32;
+        let width = SWATCH_PX + 6 + text_px(&e.label)?;
         let row_is_empty = rows.last().is_none_or(|r| r.is_empty());
         if x + width > right && !row_is_empty {
             rows.push(Vec::new());
             x = left;
         }
-        if let Some(row) = rows.last_mut() {
-            row.push((x, i));
+        // A label wider than the chart is broken at spaces into rows of its own.
+        let room = right - x - SWATCH_PX - 6;
+        let mut lines = vec![String::new()];
+        for word in e.label.split(' ') {
+            let last = lines.last_mut().expect("one line");
+            let joined = if last.is_empty() {
+                word.to_string()
+            } else {
+                format!("{last} {word}")
+            };
+            if text_px(&joined)? > room && !last.is_empty() {
+                lines.push(word.to_string());
+            } else {
+                *last = joined;
+            }
         }
-        x += width + 18;
+        let wrapped = lines.len() > 1;
+        for (k, text) in lines.into_iter().enumerate() {
+            if k > 0 {
+                rows.push(Vec::new());
+            }
+            if let Some(row) = rows.last_mut() {
+                row.push(LegendItem {
+                    x,
+                    entry: i,
+                    text,
+                    swatch: k == 0,
+                });
+            }
+        }
+        if wrapped {
+            rows.push(Vec::new());
+            x = left;
+        } else {
+            x += width + 18;
+        }
     }
+    rows.retain(|r| !r.is_empty());
     Ok(rows)
+}
+
+/// One piece of a legend row: an entry's swatch and label, or a further line of its label.
+struct LegendItem {
+    x: i32,
+    entry: usize,
+    text: String,
+    swatch: bool,
 }
 
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[&Curve],
-    rows: &[Vec<(i32, usize)>],
+    rows: &[Vec<LegendItem>],
 ) -> Result<(), ChartError> {
     for (r, row) in rows.iter().enumerate() {
         let y = LEGEND_ROW_PX as i32 * r as i32 + LEGEND_ROW_PX as i32 / 2 + 2;
-        for &(x, i) in row {
-            let e = &entries[i];
-            draw_swatch(area, (x, y), e)?;
+        for item in row {
+            if item.swatch {
+                draw_swatch(area, (item.x, y), entries[item.entry])?;
+            }
             area.draw(&Text::new(
-                e.label.clone(),
-                (x + SWATCH_PX + 6, y),
+                item.text.clone(),
+                (item.x + SWATCH_PX + 6, y),
                 font(style::LEGEND_PX).pos(Pos::new(HPos::Left, VPos::Center)),
             ))?;
         }

@@ -430,6 +430,9 @@ fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<&Curve>, bool) {
 ///
 /// # Errors
 /// [`ChartError::InvalidInput`] if a curve's abscissae, values and band differ in length, or
+/// Narrowest drawing area, px, whose panels are drawn side by side when asked to be.
+const SIDE_BY_SIDE_MIN_PX: u32 = 600;
+
 /// its step is not positive and finite; [`ChartError::Backend`] if drawing fails.
 pub fn draw_xy<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -437,13 +440,16 @@ pub fn draw_xy<DB: DrawingBackend>(
 ) -> Result<(), ChartError> {
     check(chart)?;
     let n = chart.panels.len();
-    let side = chart.layout == Layout::SideBySide && n > 1;
+    let (width, height) = area.dim_in_pixel();
+    // Panels side by side need the width of two plots; on a phone they are stacked.
+    let side = chart.layout == Layout::SideBySide && n > 1 && width >= SIDE_BY_SIDE_MIN_PX;
     let x = x_axis(chart, if side { 6 } else { 10 });
+    // About one y tick per 65 px of the chart's height, so a short plot's labels do not touch.
+    let most = (height / 65).clamp(3, 7) as usize;
     let y_ticks = |i: usize| match (side, n, i) {
-        (true, _, _) => 6,
-        (false, 1, _) => 7,
-        (false, _, 0) => 6,
-        _ => 4,
+        (true, _, _) | (false, 1, _) => most.min(6 + usize::from(!side)),
+        (false, _, 0) => most.min(6),
+        _ => most.min(4),
     };
     let axes: Vec<_> = (chart.panels.iter().enumerate())
         .map(|(i, p)| y_axis(p, x.scale, y_ticks(i)))
@@ -451,7 +457,12 @@ pub fn draw_xy<DB: DrawingBackend>(
     let areas = if side {
         frame::title_strip(area, &chart.title, style::TITLE_PX)?.split_evenly((1, n))
     } else if n > 1 {
-        let h = (f64::from(area.dim_in_pixel().1) * FIRST_SHARE).round() as u32;
+        // Panels meant to stand side by side each carry a legend: they share the height.
+        let share = match chart.layout {
+            Layout::SideBySide => 1.0 / n as f64,
+            Layout::Stacked => FIRST_SHARE,
+        };
+        let h = (f64::from(height) * share).round() as u32;
         let (top, rest) = area.split_vertically(h);
         std::iter::once(top)
             .chain(rest.split_evenly((n - 1, 1)))
@@ -475,7 +486,11 @@ pub fn draw_xy<DB: DrawingBackend>(
             } else {
                 style::TITLE_PX
             },
-            legend: if side || i == 0 { legend } else { Vec::new() },
+            legend: if chart.layout == Layout::SideBySide || i == 0 {
+                legend
+            } else {
+                Vec::new()
+            },
             x: x.clone(),
             y,
             x_desc: if side || i + 1 == n {
@@ -898,6 +913,59 @@ mod tests {
         assert_eq!(count(&svg, "polyline", style::SERIES_COLORS[1]), 2);
         let svg = render_ok(|a| draw_xy(a, &side_by_side(Vec::new(), Vec::new())));
         assert_eq!(texts(&svg).iter().filter(|t| *t == "no data").count(), 2);
+    }
+
+    /// On a phone's width panels meant to stand side by side are stacked, each with its own
+    /// legend, and a legend label wider than the chart is broken into lines.
+    #[test]
+    fn a_narrow_chart_stacks_its_side_by_side_panels_and_wraps_long_labels() {
+        let t = |label: &str, i, y: Vec<f64>| Curve::steps(label, Role::Series(i), 0.01, 0.01, y);
+        let y: Vec<f64> = (0..50).map(f64::from).collect();
+        let long = "mean of gyros (under virtual gyro (Kalman), within 3 %)";
+        let chart = side_by_side(vec![t(long, 0, y.clone())], vec![t("K(ω,1)", 1, y.clone())]);
+        let svg = crate::charts::testutil::render((340, 480), |a| draw_xy(a, &chart)).unwrap();
+        let words = texts(&svg);
+        assert!(words.iter().all(|w| w != long), "{words:?}");
+        let pieces: Vec<_> = words
+            .iter()
+            .filter(|w| long.contains(w.as_str()) && w.len() > 3)
+            .collect();
+        assert!(pieces.len() >= 2, "{words:?}");
+        assert_eq!(
+            pieces
+                .iter()
+                .map(|w| w.as_str())
+                .collect::<Vec<_>>()
+                .join(" "),
+            long
+        );
+        assert!(words.iter().any(|w| w == "K(ω,1)"), "{words:?}");
+        let wide = crate::charts::testutil::render((960, 480), |a| draw_xy(a, &chart)).unwrap();
+        assert!(
+            texts(&wide).iter().any(|w| w == long),
+            "one line where it fits"
+        );
+        // Stacked: the second panel's legend below the first panel; side by side, beside it.
+        let y_of = |svg: &str, text: &str| -> f64 {
+            let t = svg
+                .split("<text")
+                .find(|t| {
+                    let inner = t.split_once('>').map(|(_, r)| r.split("</text>").next());
+                    inner.flatten().map(str::trim) == Some(text)
+                })
+                .unwrap();
+            t.split("y=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        let first = pieces[0].as_str();
+        assert!(y_of(&svg, "K(ω,1)") - y_of(&svg, first) > 150.0);
+        assert!((y_of(&wide, "K(ω,1)") - y_of(&wide, long)).abs() < 1.0);
     }
 
     /// Stacked panels: the legend and title over the first, the x label under the last only.
