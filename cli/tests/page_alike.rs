@@ -72,3 +72,139 @@ fn analyse_json_is_the_pages_analysis_of_the_same_file() {
         assert_eq!(cli["model"].is_null(), args.is_empty(), "{file}");
     }
 }
+
+/// What the CLI and the page make of `path` read with `args` (CLI) and `options` (page, the
+/// same choices): the same analysis with the same channels, or, for a file refused (or a
+/// channel that cannot be analysed, or topics to choose from), the CLI's error is the page's
+/// message on that file.
+fn same_reading(path: &Path, args: &[&str], options: &Value) {
+    let what = path.display().to_string();
+    let mut cli_args = vec!["analyse", path.to_str().unwrap(), "--json"];
+    cli_args.extend(args);
+    let cli = gyroarray(&cli_args);
+    let bytes = std::fs::read(path).unwrap();
+    let page =
+        gyroarray_web::log_analysis::analyse_source(&mut &bytes[..], &options.to_string(), || ());
+    let refusal = match &page {
+        Ok(doc) => {
+            let doc: Value = serde_json::from_str(doc).unwrap();
+            match doc.get("not_analysed").or(doc.get("choose_topics")) {
+                Some(n) => n["message"].as_str().unwrap().to_string(),
+                None => {
+                    let mut cli = json(&cli);
+                    cli.as_object_mut().unwrap().remove("gaps");
+                    let page = &doc["view"]["analysis"];
+                    let names = |v: &Value| -> Vec<String> {
+                        v["channels"].as_object().unwrap().keys().cloned().collect()
+                    };
+                    assert!(!names(&cli).is_empty(), "{what}: no channel");
+                    assert_eq!(names(&cli), names(page), "{what}: the channels");
+                    assert_eq!(&cli, page, "{what}");
+                    return;
+                }
+            }
+        }
+        Err(r) => r.message.clone(),
+    };
+    let stderr = String::from_utf8_lossy(&cli.stderr);
+    assert!(
+        !cli.status.success(),
+        "{what}: the CLI reads what the page refuses"
+    );
+    assert!(
+        stderr.contains(&format!("{what}: {refusal}")),
+        "{what}: the CLI says\n{stderr}\nthe page says\n{refusal}"
+    );
+}
+
+/// An `.npy` file of `rows` × 3 little-endian float64 samples (a fixed pseudo-random walk).
+fn npy(rows: usize) -> Vec<u8> {
+    let dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, 3), }}");
+    let mut header = dict.into_bytes();
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(b' ');
+    }
+    header.push(b'\n');
+    let mut out = b"\x93NUMPY\x01\x00".to_vec();
+    out.extend((header.len() as u16).to_le_bytes());
+    out.extend(header);
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    for _ in 0..rows * 3 {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        out.extend(((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5).to_le_bytes());
+    }
+    out
+}
+
+/// Every fixture format (CSV variants, `.npy`, ROS 1 bags, MCAP plain, zstd and lz4, ULog,
+/// rosbag2 `.db3`) read by the CLI and by the page's reading path: the same channels and the
+/// same analysis, and for each bad file (cut, no IMU topic, no gyro, a bad `.npy` header)
+/// the same error.
+#[test]
+fn every_format_reads_alike_in_the_cli_and_the_page() {
+    let logs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/logs");
+    let dir = std::env::temp_dir().join(format!("gyroarray-formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let options = |rate: Value, topics: &str| {
+        json!({"name": "f", "rate_hz": rate, "drop_rows": false, "columns": "", "units": "",
+            "topics": topics, "typed_rrw": null, "sqrt_q_omega": DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S})
+    };
+    let good = [
+        "euroc_imu0.csv",
+        "numpy_savetxt.txt",
+        "pandas_quoted.csv",
+        "rosbags_ros1_none.bag",
+        "rosbags_ros1_bz2.bag",
+        "rosbags_ros1_lz4.bag",
+        "rosbags_ros2_none.mcap",
+        "mcap_ros2_none.mcap",
+        "mcap_ros2_zstd.mcap",
+        "mcap_ros2_lz4.mcap",
+        "px4_sample_log_small.ulg",
+        "rosbags_ros2_v8.db3",
+        "sqlite3_humble_small_zstd.db3",
+        // Refused as they are, or asking which of two IMU topics.
+        "rosbags_ros1_no_imu.bag",
+        "pyulog_no_gyro.ulg",
+        "rosbags_ros2_static_two_imus.mcap",
+    ];
+    for file in good {
+        same_reading(&logs.join(file), &[], &options(Value::Null, ""));
+    }
+    // Topics chosen: one of two, one that is not there, one of a zstd MCAP's two.
+    for (file, topic) in [
+        ("rosbags_ros2_static_two_imus.mcap", "/imu0"),
+        ("rosbags_ros2_static_two_imus.mcap", "/imu9"),
+        ("rosbags_ros2_zstd.mcap", "/imu1"),
+    ] {
+        let args = ["--topic", topic];
+        same_reading(&logs.join(file), &args, &options(Value::Null, topic));
+    }
+    let npy_path = dir.join("walk.npy");
+    std::fs::write(&npy_path, npy(4000)).unwrap();
+    same_reading(&npy_path, &["--rate", "100"], &options(json!(100.0), ""));
+    // Bad files: every binary format cut in half, and an `.npy` with a dtype it does not read.
+    let cut = [
+        "rosbags_ros1_none.bag",
+        "rosbags_ros2_zstd.mcap",
+        "mcap_ros2_lz4.mcap",
+        "px4_sample_log_small.ulg",
+        "rosbags_ros2_v8.db3",
+    ];
+    for file in cut {
+        let bytes = std::fs::read(logs.join(file)).unwrap();
+        let path = dir.join(format!("cut_{file}"));
+        std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+        same_reading(&path, &[], &options(Value::Null, ""));
+    }
+    let bad_npy = dir.join("bad.npy");
+    let bytes = npy(10);
+    let at = bytes.windows(3).position(|w| w == b"<f8").unwrap();
+    let mut bad = bytes.clone();
+    bad[at..at + 3].copy_from_slice(b"<c8");
+    std::fs::write(&bad_npy, bad).unwrap();
+    same_reading(&bad_npy, &["--rate", "100"], &options(json!(100.0), ""));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
