@@ -10,7 +10,7 @@ use gyroarray::io::csv::CsvError;
 use gyroarray::io::input::{load, LoadError, LoadOptions};
 use gyroarray::io::log::{Quantity, Unit, UnitSource};
 use gyroarray::io::npy::NpyError;
-use gyroarray::io::options::{NonFinite, StampOrder, TopicChoice};
+use gyroarray::io::options::{NonFinite, RateError, StampOrder, TopicChoice};
 use gyroarray::record::Gap;
 
 fn opts(rate: Option<f64>) -> LoadOptions {
@@ -40,7 +40,7 @@ pub const REFUSED: &[(&str, &[u8], Option<f64>, Expect)] = &[
         "no time column and no rate",
         b"a,b\n1,2\n3,4\n",
         None,
-        |e| *e == LoadError::Csv(CsvError::NoRate),
+        |e| matches!(e, LoadError::Csv(CsvError::Rate(RateError::Missing(_)))),
     ),
     ("a time column only", b"time_s\n0\n1\n", None, |e| {
         *e == LoadError::Csv(CsvError::NoChannels)
@@ -153,10 +153,15 @@ pub const REFUSED: &[(&str, &[u8], Option<f64>, Expect)] = &[
         "a rate that contradicts the time column",
         b"t,g\n0,1\n1,1\n2,1\n",
         Some(10.0),
-        |e| matches!(e, LoadError::Csv(CsvError::RateDisagrees { .. })),
+        |e| {
+            matches!(
+                e,
+                LoadError::Csv(CsvError::Rate(RateError::Disagrees { .. }))
+            )
+        },
     ),
     ("a negative rate", b"a\n1\n2\n", Some(-5.0), |e| {
-        *e == LoadError::Csv(CsvError::BadRate(-5.0))
+        *e == LoadError::Csv(CsvError::Rate(RateError::NotAllowed(-5.0)))
     }),
     (
         "binary that is not text",
@@ -168,7 +173,7 @@ pub const REFUSED: &[(&str, &[u8], Option<f64>, Expect)] = &[
         "an .npy without a rate",
         b"\x93NUMPY\x01\x00\x10\x00{'descr': '<f8'}",
         None,
-        |e| *e == LoadError::NoRate,
+        |e| matches!(e, LoadError::Rate(RateError::Missing(_))),
     ),
     (
         "a cut .npy header",

@@ -1,6 +1,7 @@
 //! The `.npy` reader against files written by NumPy (`tests/fixtures/npy/`, see its README).
 
 use gyroarray::io::npy::{read, NpyError};
+use gyroarray::io::options::RateError;
 
 macro_rules! fixture {
     ($name:literal) => {
@@ -94,7 +95,7 @@ pub fn check_all() -> Result<(), String> {
         other => return Err(format!("limit: {other:?}")),
     }
     match read(fixture!("c_order_5x3.npy"), 0.0, usize::MAX) {
-        Err(NpyError::BadRate(_)) => Ok(()),
+        Err(NpyError::Rate(RateError::NotAllowed(_))) => Ok(()),
         other => Err(format!("rate 0: {other:?}")),
     }
 }

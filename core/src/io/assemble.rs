@@ -19,7 +19,7 @@ use thiserror::Error;
 
 use super::choose::ChannelRef;
 use super::log::{Log, LogChannel, Quantity, Unit, UnitSource};
-use super::options::{LoadOptions, StampOrder};
+use super::options::{check_rate, LoadOptions, RateError, StampOrder};
 use super::report::{ChannelFound, GapFound, ReadReport, RowsDropped};
 use super::sanity;
 use super::timing::{regularize, Timing, TimingError};
@@ -44,20 +44,9 @@ pub enum AssembleError {
         /// What is wrong.
         message: String,
     },
-    /// No stamps and no rate.
-    #[error("sample rate: the file stores no time; give the sample rate in Hz")]
-    NoRate,
-    /// A rate that is not a positive finite number.
-    #[error("sample rate: {0} is not allowed; it must be a positive number of Hz")]
-    BadRate(f64),
-    /// The rate given disagrees with the stamps.
-    #[error("the time stamps give {stamps_hz} Hz but the sample rate given is {given_hz} Hz")]
-    RateDisagrees {
-        /// From the stamps.
-        stamps_hz: f64,
-        /// Given.
-        given_hz: f64,
-    },
+    /// No stamps and no rate, a rate that is not allowed, or one the stamps contradict.
+    #[error(transparent)]
+    Rate(#[from] RateError),
     /// Stamps that cannot be put on a grid (too few).
     #[error("{group}: {source}")]
     Timing {
@@ -123,11 +112,7 @@ pub(crate) fn assemble(
     locate: Locate<'_>,
 ) -> Result<Assembled, AssembleError> {
     assert!(!chosen.is_empty(), "no channel chosen");
-    if let Some(r) = opts.sample_rate_hz {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(AssembleError::BadRate(r));
-        }
-    }
+    opts.sample_rate_hz.map(check_rate).transpose()?;
     let mut parts = parts_of(&log, chosen);
     let mut dropped = Vec::new();
     for p in &mut parts {
@@ -194,17 +179,19 @@ pub(crate) fn assemble(
                 .unwrap_or_else(|| "stamps".into());
             match given {
                 Some(g) if (g - mean).abs() > RATE_TOLERANCE * mean => {
-                    return Err(AssembleError::RateDisagrees {
+                    return Err(RateError::Disagrees {
+                        line: None,
                         stamps_hz: mean,
                         given_hz: g,
-                    })
+                    }
+                    .into())
                 }
                 Some(g) => (g, t0, Some(t), format!("as given (the {from} agree)")),
                 None => (mean, t0, Some(t), format!("from {from}")),
             }
         }
         (None, Some(g)) => (g, 0.0, None, "as given (the file stores no time)".into()),
-        (None, None) => return Err(AssembleError::NoRate),
+        (None, None) => return Err(RateError::Missing("the file stores no time").into()),
     };
     let found = channels_found(&log, chosen, &parts, opts.units, rate_hz);
     let mut names = Vec::with_capacity(chosen.len());

@@ -14,6 +14,7 @@ use crate::io::choose::{self, ChooseError};
 use crate::io::csv::{self, ByteSource, CsvError};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, Unit, UnitSource};
 use crate::io::npy::{self, NpyError};
+use crate::io::options::RateError;
 use crate::io::report::ChannelFound;
 use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
 use crate::record::Record;
@@ -31,8 +32,8 @@ pub enum LoadError {
     #[error(transparent)]
     Npy(NpyError),
     /// An `.npy` file without a sample rate.
-    #[error("sample rate: an .npy file stores no time; give the sample rate in Hz")]
-    NoRate,
+    #[error(transparent)]
+    Rate(RateError),
     /// The channels asked for are not in the file.
     #[error(transparent)]
     Columns(ChooseError),
@@ -45,27 +46,25 @@ pub enum LoadError {
 }
 
 impl LoadError {
+    fn rate(&self) -> Option<&RateError> {
+        match self {
+            LoadError::Rate(r)
+            | LoadError::Csv(CsvError::Rate(r))
+            | LoadError::Npy(NpyError::Rate(r))
+            | LoadError::Assemble(AssembleError::Rate(r)) => Some(r),
+            _ => None,
+        }
+    }
+
     /// Whether the file stores no time and no rate was given: the refusal a rate mends.
     pub fn wants_rate(&self) -> bool {
-        matches!(self, LoadError::NoRate | LoadError::Csv(CsvError::NoRate))
+        matches!(self.rate(), Some(RateError::Missing(_)))
     }
 
     /// The input the refusal names: the sample rate for a file that needs one
     /// ([`LoadError::wants_rate`]), a rate that is not allowed, or one its stamps contradict.
     pub fn kind(&self) -> Option<ErrorKind> {
-        use AssembleError as A;
-        let rate = |a: &A| matches!(a, A::NoRate | A::BadRate(_) | A::RateDisagrees { .. });
-        match self {
-            LoadError::NoRate
-            | LoadError::Csv(
-                CsvError::NoRate | CsvError::BadRate(_) | CsvError::RateDisagrees { .. },
-            )
-            | LoadError::Npy(NpyError::BadRate(_)) => Some(ErrorKind::SampleRate),
-            LoadError::Csv(CsvError::Assemble(a)) | LoadError::Assemble(a) if rate(a) => {
-                Some(ErrorKind::SampleRate)
-            }
-            _ => None,
-        }
+        self.rate().map(|_| ErrorKind::SampleRate)
     }
 }
 
@@ -165,7 +164,9 @@ fn read_as<S: ByteSource>(
         Kind::Npy => {
             let rate = opts
                 .sample_rate_hz
-                .ok_or(LoadFromError::File(LoadError::NoRate))?;
+                .ok_or(LoadFromError::File(LoadError::Rate(RateError::Missing(
+                    "an .npy file stores no time",
+                ))))?;
             let record = npy::read_from(&mut source.open()?, rate, opts.max_values)
                 .map_err(|e| e.map(LoadError::Npy))?;
             log_loaded(npy_log(record), opts).map_err(LoadFromError::File)
@@ -294,7 +295,10 @@ mod tests {
         for v in [1.0f64, 2.0] {
             npy.extend_from_slice(&v.to_le_bytes());
         }
-        assert_eq!(load(&npy, &opts(None)).unwrap_err(), LoadError::NoRate);
+        assert!(matches!(
+            load(&npy, &opts(None)).unwrap_err(),
+            LoadError::Rate(RateError::Missing(_))
+        ));
         assert_eq!(
             load(&npy, &opts(Some(5.0))).unwrap().report.format,
             Format::Npy
@@ -406,7 +410,9 @@ mod tests {
         // No layout, no list: the read's own error.
         assert!(matches!(
             csv_channels_from(&mut &b"a,b\n1,2\n"[..], &o),
-            Err(LoadFromError::File(LoadError::Csv(CsvError::NoRate)))
+            Err(LoadFromError::File(LoadError::Csv(CsvError::Rate(
+                RateError::Missing(_)
+            ))))
         ));
     }
 }

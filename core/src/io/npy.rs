@@ -22,6 +22,7 @@
 
 use std::io::{self, Read};
 
+use crate::io::options::{check_rate, RateError};
 use crate::model::MAX_GYROS;
 use crate::record::{channel_capacity, default_names, Record, RecordError};
 
@@ -63,8 +64,8 @@ pub enum NpyError {
         channel: usize,
     },
     /// The sample rate is not a positive finite number.
-    #[error("sample rate: {0} is not allowed; it must be a positive number of Hz")]
-    BadRate(f64),
+    #[error(transparent)]
+    Rate(#[from] RateError),
     /// More values than the limit.
     #[error(
         "npy data: {values} values is above the limit of {limit}; split the log or decimate it"
@@ -174,14 +175,6 @@ pub type ReadFromError = crate::io::ReadFromError<NpyError>;
 impl From<NpyError> for ReadFromError {
     fn from(e: NpyError) -> Self {
         ReadFromError::File(e)
-    }
-}
-
-fn check_rate(sample_rate_hz: f64) -> Result<(), NpyError> {
-    if sample_rate_hz.is_finite() && sample_rate_hz > 0.0 {
-        Ok(())
-    } else {
-        Err(NpyError::BadRate(sample_rate_hz))
     }
 }
 
@@ -439,7 +432,7 @@ pub fn read_from<R: Read + ?Sized>(
     sample_rate_hz: f64,
     max_values: usize,
 ) -> Result<Record, ReadFromError> {
-    check_rate(sample_rate_hz)?;
+    check_rate(sample_rate_hz).map_err(NpyError::from)?;
     let dict = read_header(reader)?;
     let l = layout(&dict, max_values)?;
     drop(dict);

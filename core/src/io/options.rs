@@ -5,6 +5,39 @@ use super::choose::ColumnChoice;
 use super::log::{Sensor, Unit};
 use crate::model::MAX_RECORD_VALUES;
 
+/// Why a log's sample rate is refused, by whichever reader: the one set of rate errors.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RateError {
+    /// The file stores no time (the reader says so in words) and no rate is given.
+    #[error("sample rate: {0}; give the sample rate in Hz")]
+    Missing(&'static str),
+    /// A rate that is not a positive finite number.
+    #[error("sample rate: {0} is not allowed; it must be a positive number of Hz")]
+    NotAllowed(f64),
+    /// The rate given disagrees with the stamps.
+    #[error(
+        "{} {stamps_hz} Hz but the sample rate given is {given_hz} Hz",
+        line.map_or("the time stamps give".into(), |l| format!("line {l}: the time column gives"))
+    )]
+    Disagrees {
+        /// A CSV's 1-based line of the first row.
+        line: Option<usize>,
+        /// From the stamps.
+        stamps_hz: f64,
+        /// Given.
+        given_hz: f64,
+    },
+}
+
+/// `rate_hz` when it is a positive finite number, else [`RateError::NotAllowed`].
+pub(crate) fn check_rate(rate_hz: f64) -> Result<f64, RateError> {
+    if rate_hz.is_finite() && rate_hz > 0.0 {
+        Ok(rate_hz)
+    } else {
+        Err(RateError::NotAllowed(rate_hz))
+    }
+}
+
 /// What to do with samples whose stamp does not come after the one before.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum StampOrder {

@@ -190,10 +190,10 @@ fn a_rate_is_needed_without_stamps_and_must_agree_with_them() {
             vec![channel("g", Unit::DegPerS, vec![1.0, 2.0, 3.0])],
         )],
     };
-    assert_eq!(
+    assert!(matches!(
         build(log(None), &LoadOptions::default()).unwrap_err(),
-        AssembleError::NoRate
-    );
+        AssembleError::Rate(RateError::Missing(_))
+    ));
     let given = |r| LoadOptions {
         sample_rate_hz: Some(r),
         ..LoadOptions::default()
@@ -204,7 +204,7 @@ fn a_rate_is_needed_without_stamps_and_must_agree_with_them() {
     let stamps = Some(vec![0.0, 0.1, 0.2]);
     assert!(matches!(
         build(log(stamps.clone()), &given(20.0)).unwrap_err(),
-        AssembleError::RateDisagrees { .. }
+        AssembleError::Rate(RateError::Disagrees { .. })
     ));
     assert_eq!(
         build(log(stamps), &given(10.05))
@@ -215,6 +215,6 @@ fn a_rate_is_needed_without_stamps_and_must_agree_with_them() {
     );
     assert_eq!(
         build(log(None), &given(-1.0)).unwrap_err(),
-        AssembleError::BadRate(-1.0)
+        AssembleError::Rate(RateError::NotAllowed(-1.0))
     );
 }

@@ -14,7 +14,7 @@ use crate::io::assemble::{self, AssembleError, Assembled};
 use crate::io::choose::{self, ChannelRef, ChooseError};
 use crate::io::header::{self, Column};
 use crate::io::log::{Format, Log, LogChannel, LogGroup, Quantity, Sensor, TimeUnit, Unit};
-use crate::io::options::{LoadOptions, NonFinite, TimeColumn};
+use crate::io::options::{check_rate, LoadOptions, NonFinite, RateError, TimeColumn};
 use crate::io::report::{Loaded, RowsDropped};
 use crate::record::{channel_capacity, Record, RecordError};
 
@@ -101,12 +101,9 @@ pub enum CsvError {
         /// Fields in this row.
         got: usize,
     },
-    /// No time column and no sample rate given.
-    #[error("sample rate: the file has no time column; give the sample rate in Hz")]
-    NoRate,
-    /// The given sample rate is not a positive finite number.
-    #[error("sample rate: {0} is not allowed; it must be a positive number of Hz")]
-    BadRate(f64),
+    /// No time column and no rate, a rate not allowed, or one the time column contradicts.
+    #[error(transparent)]
+    Rate(#[from] RateError),
     /// Fewer than two samples.
     #[error(
         "the file has {}; a record needs at least 2",
@@ -123,16 +120,6 @@ pub enum CsvError {
         line: usize,
         /// What is wrong.
         message: String,
-    },
-    /// The time column disagrees with the given rate.
-    #[error("line {line}: the time column gives {stamps_hz} Hz but the sample rate given is {given_hz} Hz")]
-    RateDisagrees {
-        /// 1-based line of the first row.
-        line: usize,
-        /// From the time column.
-        stamps_hz: f64,
-        /// Given.
-        given_hz: f64,
     },
     /// More values than the limit.
     #[error(
@@ -259,16 +246,16 @@ impl CsvError {
     fn from_assemble(e: AssembleError, first_line: usize) -> CsvError {
         match e {
             AssembleError::Time { line, message, .. } => CsvError::Time { line, message },
-            AssembleError::NoRate => CsvError::NoRate,
-            AssembleError::BadRate(r) => CsvError::BadRate(r),
-            AssembleError::RateDisagrees {
+            AssembleError::Rate(RateError::Disagrees {
                 stamps_hz,
                 given_hz,
-            } => CsvError::RateDisagrees {
-                line: first_line,
+                ..
+            }) => CsvError::Rate(RateError::Disagrees {
+                line: Some(first_line),
                 stamps_hz,
                 given_hz,
-            },
+            }),
+            AssembleError::Rate(r) => CsvError::Rate(r),
             AssembleError::Record(e) => CsvError::Record(e),
             e => CsvError::Assemble(e),
         }

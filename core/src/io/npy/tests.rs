@@ -470,7 +470,9 @@ fn reader_failures_come_back_as_io_errors() {
     // The rate is checked before anything is read, a refused header before the data.
     assert!(matches!(
         read_from(&mut FailsAfter(&[]), 0.0, usize::MAX),
-        Err(ReadFromError::File(NpyError::BadRate(_)))
+        Err(ReadFromError::File(NpyError::Rate(RateError::NotAllowed(
+            _
+        ))))
     ));
     let ints = npy(1, &dict("<i8", false, "(2,)"), &[]);
     assert!(matches!(

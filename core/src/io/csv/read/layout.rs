@@ -17,11 +17,7 @@ pub(super) fn layout(
     delimiter: Delimiter,
     opts: &LoadOptions,
 ) -> Result<Layout, CsvError> {
-    if let Some(r) = opts.sample_rate_hz {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(CsvError::BadRate(r));
-        }
-    }
+    opts.sample_rate_hz.map(check_rate).transpose()?;
     let first = first.ok_or(CsvError::Empty)?;
     let in_data = first.iter().any(|f| !is_number(f));
     let hash: Option<Vec<String>> = match (&peek.hash_line, in_data) {
@@ -58,7 +54,7 @@ pub(super) fn layout(
         return Err(CsvError::NoChannels);
     }
     if time.is_none() && opts.sample_rate_hz.is_none() {
-        return Err(CsvError::NoRate);
+        return Err(RateError::Missing("the file has no time column").into());
     }
     Ok(Layout {
         width,

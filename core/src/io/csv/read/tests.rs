@@ -93,10 +93,10 @@ fn errors_name_line_and_column() {
             got: 1
         }
     );
-    assert_eq!(
+    assert!(matches!(
         read("a,b\n1,2\n3,4\n", &opts(None)).unwrap_err(),
-        CsvError::NoRate
-    );
+        CsvError::Rate(RateError::Missing(_))
+    ));
     assert_eq!(read("\n\n", &opts(None)).unwrap_err(), CsvError::Empty);
     assert_eq!(
         read("a\n1\n", &opts(Some(1.0))).unwrap_err(),
@@ -152,7 +152,7 @@ fn time_errors_name_their_line_past_comments_blanks_and_dropped_rows() {
     };
     assert!(matches!(
         read("t,g\n\n# x\n0,1\n0.1,1\n0.2,1\n", &rate).unwrap_err(),
-        CsvError::RateDisagrees { line: 4, .. }
+        CsvError::Rate(RateError::Disagrees { line: Some(4), .. })
     ));
     assert_eq!(
         read("t,g\n0,1\n# x\n0.1,1\n0.2,1\n", &opts(None))

@@ -85,7 +85,7 @@ pub(super) fn same_everywhere(bytes: &[u8], what: &str) -> bool {
     for rate in [0.0, -1.0, f64::NAN, f64::INFINITY] {
         let got = alike(bytes, rate, usize::MAX, what);
         assert!(
-            matches!(got, Err(NpyError::BadRate(_))),
+            matches!(got, Err(NpyError::Rate(RateError::NotAllowed(_)))),
             "{what}, rate {rate}"
         );
     }
