@@ -293,6 +293,19 @@ impl Format {
             Format::Ulog => "PX4 ULog",
         }
     }
+
+    /// The format's name at the head of its reader's messages: `MCAP`, `ROS bag`, `ULog`, ….
+    pub fn short(self) -> &'static str {
+        match self {
+            Format::Mcap => "MCAP",
+            Format::Db3 => "rosbag2 .db3",
+            Format::RosBag => "ROS bag",
+            Format::Ulog => "ULog",
+            Format::Csv => "CSV",
+            Format::Euroc => "EuRoC CSV",
+            Format::Npy => ".npy",
+        }
+    }
 }
 
 /// Everything a reader found.

@@ -1,7 +1,6 @@
 //! Why a binary log was refused: each message names the format, the part of the file (a byte
 //! offset, a chunk, a topic, a message) and what is allowed.
 
-use super::label;
 use crate::io::log::Format;
 
 /// Why a binary log was refused.
@@ -13,7 +12,7 @@ pub enum BinLogError {
     )]
     NotBinary,
     /// The file ends inside a record, a chunk or a message.
-    #[error("{}: the file ends at byte {offset}, {part}: it is truncated", label(*.format))]
+    #[error("{}: the file ends at byte {offset}, {part}: it is truncated", .format.short())]
     Truncated {
         /// The format.
         format: Format,
@@ -23,7 +22,7 @@ pub enum BinLogError {
         part: String,
     },
     /// A structure of the format is malformed.
-    #[error("{}: {at}: {what}", label(*.format))]
+    #[error("{}: {at}: {what}", .format.short())]
     Corrupt {
         /// The format.
         format: Format,
@@ -35,7 +34,7 @@ pub enum BinLogError {
     /// A chunk compressed in a way this build does not decode.
     #[error(
         "{}: {at} is compressed with '{compression}', which this build cannot decode; it reads {allowed}",
-        label(*.format)
+        .format.short()
     )]
     Compression {
         /// The format.
@@ -50,7 +49,7 @@ pub enum BinLogError {
     /// A ROS file with no `sensor_msgs/Imu` topic.
     #[error(
         "{}: no IMU topic: {}; gyro data must be sensor_msgs/Imu messages",
-        label(*.format),
+        .format.short(),
         topic_list(.topics)
     )]
     NoImuTopic {
@@ -62,7 +61,7 @@ pub enum BinLogError {
     /// A chosen topic whose messages are not `sensor_msgs/Imu`.
     #[error(
         "{}: topic {topic} holds {type_name} messages, not sensor_msgs/Imu; {}",
-        label(*.format),
+        .format.short(),
         imu_list(.imu_topics)
     )]
     NotImu {
@@ -76,7 +75,7 @@ pub enum BinLogError {
         imu_topics: Vec<String>,
     },
     /// A chosen topic that is not in the file.
-    #[error("{}: there is no topic {topic}; {}", label(*.format), imu_list(.imu_topics))]
+    #[error("{}: there is no topic {topic}; {}", .format.short(), imu_list(.imu_topics))]
     NoSuchTopic {
         /// The format.
         format: Format,
@@ -88,7 +87,7 @@ pub enum BinLogError {
     /// Several IMU topics and none chosen.
     #[error(
         "{}: {} IMU topics: {}; choose one or more (--topic NAME, or several separated by commas)",
-        label(*.format),
+        .format.short(),
         .topics.len(),
         .topics.iter().map(|(t, n)| format!("{t} ({n} messages)")).collect::<Vec<_>>().join(", ")
     )]
@@ -99,7 +98,7 @@ pub enum BinLogError {
         topics: Vec<(String, u64)>,
     },
     /// An IMU topic in an encoding this reader does not decode.
-    #[error("{}: topic {topic}: {what}", label(*.format))]
+    #[error("{}: topic {topic}: {what}", .format.short())]
     Encoding {
         /// The format.
         format: Format,
@@ -111,7 +110,7 @@ pub enum BinLogError {
     /// An IMU message too short for its definition.
     #[error(
         "{}: message {index} on {topic} has {len} bytes; a sensor_msgs/Imu with its frame_id needs {need}",
-        label(*.format)
+        .format.short()
     )]
     ShortMessage {
         /// The format.
@@ -137,7 +136,7 @@ pub enum BinLogError {
     /// More values than the limit.
     #[error(
         "{}: more than {limit} values (gyro and accelerometer samples of the topics read); read fewer topics, split the log or decimate it",
-        label(*.format)
+        .format.short()
     )]
     TooLarge {
         /// The format.

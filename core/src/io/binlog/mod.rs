@@ -126,19 +126,6 @@ pub fn read(bytes: &[u8], opts: &LoadOptions) -> Result<Log, BinLogError> {
     read_from(bytes, opts).map_err(ReadFromError::in_memory)
 }
 
-/// The format's name in messages.
-pub fn label(format: Format) -> &'static str {
-    match format {
-        Format::Mcap => "MCAP",
-        Format::Db3 => "rosbag2 .db3",
-        Format::RosBag => "ROS bag",
-        Format::Ulog => "ULog",
-        Format::Csv => "CSV",
-        Format::Euroc => "EuRoC CSV",
-        Format::Npy => ".npy",
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
