@@ -58,6 +58,37 @@ pub fn parse<T: Catalogue>(name: &str) -> Result<T, UnknownName> {
         })
 }
 
+/// Declares a catalogue enum: its variants, each with its name and label, deriving
+/// `Clone, Copy, Debug, PartialEq, Eq, Hash`, with [`Catalogue`] (`ALL` in the order given)
+/// and the [`name_traits`].
+macro_rules! catalogue {
+    ($(#[$m:meta])* $vis:vis enum $t:ident: $kind:literal {
+        $($(#[$vm:meta])* $v:ident => $name:literal, $label:literal;)*
+    }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        $vis enum $t {
+            $($(#[$vm])* $v,)*
+        }
+        impl $crate::catalogue::Catalogue for $t {
+            const KIND: &'static str = $kind;
+            const ALL: &'static [$t] = &[$($t::$v),*];
+            fn name(self) -> &'static str {
+                match self {
+                    $($t::$v => $name,)*
+                }
+            }
+            fn label(self) -> &'static str {
+                match self {
+                    $($t::$v => $label,)*
+                }
+            }
+        }
+        $crate::catalogue::name_traits!($t);
+    };
+}
+pub(crate) use catalogue;
+
 /// `FromStr` (by [`parse`]), `Display` (the name) and `Serialize` (the name as a string) for
 /// a type that implements [`Catalogue`].
 macro_rules! name_traits {

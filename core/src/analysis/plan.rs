@@ -34,7 +34,7 @@ use crate::analysis::allan::{model_curve, AllanCovCurve, PowerLawModel, TauGrid}
 use crate::analysis::correlation::allan_method_on;
 use crate::analysis::identify::spectral::PairIntegrals;
 use crate::analysis::identify::{fit_in, FitPlan, NoiseTerms, TauRange, Term, SIGNIFICANCE};
-use crate::catalogue::{name_traits, Catalogue};
+use crate::catalogue::{catalogue, Catalogue};
 use crate::fusion::theory;
 use crate::model::ArrayModel;
 use crate::units;
@@ -45,48 +45,19 @@ pub mod resolution;
 
 pub use array::{plan, ArrayPlan};
 
-/// The term to plan for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum PlanTerm {
-    /// Angle random walk N of each output, °/√h (relative precision).
-    Arw,
-    /// Bias instability B of each output, °/h (relative precision).
-    BiasInstability,
-    /// Rate random walk K of each output, °/h^1.5 (relative precision).
-    Rrw,
-    /// RRW correlation ρ of each pair of gyros (absolute precision).
-    Rho,
-}
-
-impl Catalogue for PlanTerm {
-    const KIND: &'static str = "term";
-    const ALL: &'static [PlanTerm] = &[
-        PlanTerm::Arw,
-        PlanTerm::BiasInstability,
-        PlanTerm::Rrw,
-        PlanTerm::Rho,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            PlanTerm::Arw => "arw",
-            PlanTerm::BiasInstability => "bi",
-            PlanTerm::Rrw => "rrw",
-            PlanTerm::Rho => "rho",
-        }
-    }
-
-    fn label(self) -> &'static str {
-        match self {
-            PlanTerm::Arw => "angle random walk N (relative standard error)",
-            PlanTerm::BiasInstability => "bias instability B (relative standard error)",
-            PlanTerm::Rrw => "rate random walk K (relative standard error)",
-            PlanTerm::Rho => "RRW correlation ρ of a pair (absolute standard error)",
-        }
+catalogue! {
+    /// The term to plan for.
+    pub enum PlanTerm: "term" {
+        /// Angle random walk N of each output, °/√h (relative precision).
+        Arw => "arw", "angle random walk N (relative standard error)";
+        /// Bias instability B of each output, °/h (relative precision).
+        BiasInstability => "bi", "bias instability B (relative standard error)";
+        /// Rate random walk K of each output, °/h^1.5 (relative precision).
+        Rrw => "rrw", "rate random walk K (relative standard error)";
+        /// RRW correlation ρ of each pair of gyros (absolute precision).
+        Rho => "rho", "RRW correlation ρ of a pair (absolute standard error)";
     }
 }
-
-name_traits!(PlanTerm);
 
 impl PlanTerm {
     /// The noise term it is (`None` for ρ).

@@ -13,64 +13,29 @@ mod tests;
 
 use serde::{Deserialize, Serialize};
 
-use crate::catalogue::{name_traits, Catalogue};
+use crate::catalogue::catalogue;
 
 pub use exercises::{pd_limit, rf_sqrt_n, table5_claim};
 pub use filter::{bandwidth_arw, virtual_gyro_arw};
 pub use measured::{estimator_spread, real_log, MC_PAIR, REAL_LOG_CHANNEL};
 
-/// The exercises, in the order the page offers them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Exercise {
-    /// The positive-definite limit of a constant ρ.
-    PdLimit,
-    /// The drift reduction factor against √N, with and without correlation.
-    RfSqrtN,
-    /// How far the two estimators of ρ scatter over seeds (Monte Carlo).
-    EstimatorSpread,
-    /// The filter's bandwidth against the virtual gyro's ARW.
-    BandwidthArw,
-    /// Noise terms of a real log.
-    RealLog,
-    /// The paper's claim that negative correlations explain Table 5.
-    Table5Claim,
-}
-
-impl Catalogue for Exercise {
-    const KIND: &'static str = "exercise";
-    const ALL: &'static [Exercise] = &[
-        Exercise::PdLimit,
-        Exercise::RfSqrtN,
-        Exercise::EstimatorSpread,
-        Exercise::BandwidthArw,
-        Exercise::RealLog,
-        Exercise::Table5Claim,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            Exercise::PdLimit => "pd-limit",
-            Exercise::RfSqrtN => "rf-sqrt-n",
-            Exercise::EstimatorSpread => "estimator-spread",
-            Exercise::BandwidthArw => "bandwidth-arw",
-            Exercise::RealLog => "real-log",
-            Exercise::Table5Claim => "table5-claim",
-        }
-    }
-
-    fn label(self) -> &'static str {
-        match self {
-            Exercise::PdLimit => "How negative can ρ be?",
-            Exercise::RfSqrtN => "Drift reduction against √N",
-            Exercise::EstimatorSpread => "How far does each estimator of ρ scatter?",
-            Exercise::BandwidthArw => "Bandwidth against ARW",
-            Exercise::RealLog => "A real gyro's log",
-            Exercise::Table5Claim => "Can correlation explain Table 5?",
-        }
+catalogue! {
+    /// The exercises, in the order the page offers them.
+    pub enum Exercise: "exercise" {
+        /// The positive-definite limit of a constant ρ.
+        PdLimit => "pd-limit", "How negative can ρ be?";
+        /// The drift reduction factor against √N, with and without correlation.
+        RfSqrtN => "rf-sqrt-n", "Drift reduction against √N";
+        /// How far the two estimators of ρ scatter over seeds (Monte Carlo).
+        EstimatorSpread => "estimator-spread", "How far does each estimator of ρ scatter?";
+        /// The filter's bandwidth against the virtual gyro's ARW.
+        BandwidthArw => "bandwidth-arw", "Bandwidth against ARW";
+        /// Noise terms of a real log.
+        RealLog => "real-log", "A real gyro's log";
+        /// The paper's claim that negative correlations explain Table 5.
+        Table5Claim => "table5-claim", "Can correlation explain Table 5?";
     }
 }
-
-name_traits!(Exercise);
 
 impl<'de> Deserialize<'de> for Exercise {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {

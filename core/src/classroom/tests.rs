@@ -3,7 +3,7 @@ use crate::analysis::correlation::{MonteCarlo, Spread};
 use crate::analysis::run::{self, ModelChoice};
 use crate::model::config::{ArrayConfig, Correlation, PerGyro};
 use crate::model::presets;
-use crate::{fusion, sim, units};
+use crate::{fusion, sim, units, Catalogue};
 
 fn number_of(a: &Answer, key: &str) -> f64 {
     match &a

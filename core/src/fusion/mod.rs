@@ -15,7 +15,7 @@ pub mod theory;
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use crate::catalogue::{name_traits, Catalogue};
+use crate::catalogue::catalogue;
 use crate::model::ArrayModel;
 use crate::record::Record;
 use crate::units;
@@ -70,48 +70,19 @@ pub(crate) fn filter_for(model: &ArrayModel) -> Result<FusionFilter, FusionError
     )?)
 }
 
-/// The ways to fuse a record into one virtual gyro, by name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum FusionMethod {
-    /// The Kalman virtual gyro with its steady-state gain (eq 10), from the doubling solver.
-    Kalman,
-    /// The Kalman virtual gyro with the time-varying gain K_k (eqs 7–10).
-    KalmanTimeVarying,
-    /// The optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
-    Optimal,
-    /// The plain mean of the gyros.
-    Mean,
-}
-
-impl Catalogue for FusionMethod {
-    const KIND: &'static str = "method";
-    const ALL: &'static [FusionMethod] = &[
-        FusionMethod::Kalman,
-        FusionMethod::KalmanTimeVarying,
-        FusionMethod::Optimal,
-        FusionMethod::Mean,
-    ];
-
-    fn name(self) -> &'static str {
-        match self {
-            FusionMethod::Kalman => "kalman",
-            FusionMethod::KalmanTimeVarying => "kalman-tv",
-            FusionMethod::Optimal => "olc",
-            FusionMethod::Mean => "mean",
-        }
-    }
-
-    fn label(self) -> &'static str {
-        match self {
-            FusionMethod::Kalman => "Kalman virtual gyro, steady-state gain",
-            FusionMethod::KalmanTimeVarying => "Kalman virtual gyro, time-varying gain",
-            FusionMethod::Optimal => "optimal linear combination",
-            FusionMethod::Mean => "mean of the gyros",
-        }
+catalogue! {
+    /// The ways to fuse a record into one virtual gyro, by name.
+    pub enum FusionMethod: "method" {
+        /// The Kalman virtual gyro with its steady-state gain (eq 10), from the doubling solver.
+        Kalman => "kalman", "Kalman virtual gyro, steady-state gain";
+        /// The Kalman virtual gyro with the time-varying gain K_k (eqs 7–10).
+        KalmanTimeVarying => "kalman-tv", "Kalman virtual gyro, time-varying gain";
+        /// The optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
+        Optimal => "olc", "optimal linear combination";
+        /// The plain mean of the gyros.
+        Mean => "mean", "mean of the gyros";
     }
 }
-
-name_traits!(FusionMethod);
 
 impl FusionMethod {
     /// The combiner that runs this method.
@@ -332,6 +303,7 @@ pub fn gain_report(model: &ArrayModel, trace_len: usize) -> Result<GainReport, F
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Catalogue;
 
     #[test]
     fn method_names_parse() {
