@@ -44,19 +44,26 @@ pub(super) fn mistake(value: f64, hint: &str) -> Mistake {
     }
 }
 
-pub(super) fn yes_no(correct_yes: bool) -> Expected {
-    Expected::Choice {
-        options: vec![
-            Choice {
-                name: "yes".into(),
-                label: "yes".into(),
-            },
-            Choice {
-                name: "no".into(),
-                label: "no".into(),
-            },
-        ],
-        correct: if correct_yes { "yes" } else { "no" }.into(),
+/// A part that asks to pick one of `options` (name, label).
+pub(super) fn choice_part(
+    key: &str,
+    label: String,
+    options: &[(&str, &str)],
+    correct: &str,
+    hint: &str,
+) -> Part {
+    let options = options.iter().map(|&(name, label)| Choice {
+        name: name.into(),
+        label: label.into(),
+    });
+    Part {
+        key: key.into(),
+        label,
+        expected: Expected::Choice {
+            options: options.collect(),
+            correct: correct.into(),
+        },
+        hint: hint.into(),
     }
 }
 
@@ -311,31 +318,20 @@ pub fn table5_claim(model: &ArrayModel) -> Result<Answer, ClassroomError> {
         ));
     }
     let parts = vec![
-        Part {
-            key: "which".into(),
-            label: format!(
+        choice_part(
+            "which",
+            format!(
                 "In the model, which terms can a negative drift correlation lift above the white-noise bound {}?",
                 sig(arw_rf, 3)
             ),
-            expected: Expected::Choice {
-                options: vec![
-                    Choice {
-                        name: "all".into(),
-                        label: "all four: noise density, ARW, bias drift and RRW".into(),
-                    },
-                    Choice {
-                        name: "drift".into(),
-                        label: "the drift terms only: the RRW, and the bias drift through it".into(),
-                    },
-                    Choice {
-                        name: "none".into(),
-                        label: "none of them".into(),
-                    },
-                ],
-                correct: correct.into(),
-            },
-            hint: "ρ is the correlation of the RRW's driving noise (eq. 6); the white noise n is independent between gyros in the paper's model.".into(),
-        },
+            &[
+                ("all", "all four: noise density, ARW, bias drift and RRW"),
+                ("drift", "the drift terms only: the RRW, and the bias drift through it"),
+                ("none", "none of them"),
+            ],
+            correct,
+            "ρ is the correlation of the RRW's driving noise (eq. 6); the white noise n is independent between gyros in the paper's model.",
+        ),
         number_part(
             "rho",
             format!("The constant ρ that would give {n} gyros the paper's bias-drift factor {paper_b}:"),

@@ -1,8 +1,8 @@
 //! The exercises on measured data: the Monte Carlo of both correlation estimators and the
 //! analysis of a real log.
 
-use super::exercises::{err, mistake, number_part, yes_no};
-use super::{Answer, Choice, ClassroomError, Exercise, Expected, Part, Tolerance};
+use super::exercises::{choice_part, err, mistake, number_part};
+use super::{Answer, ClassroomError, Exercise, Tolerance};
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::run::RunAnalysis;
 use crate::format::{number, sig};
@@ -43,24 +43,16 @@ pub fn estimator_spread(mc: &MonteCarlo, seed: u64) -> Result<Answer, ClassroomE
     let pair = format!("ρ{}{}", i + 1, j + 1);
     let better = if arms <= prms { "allan" } else { "paper" };
     let parts = vec![
-        Part {
-            key: "better".into(),
-            label: format!("Which estimator of {pair} lands nearer the truth over the runs?"),
-            expected: Expected::Choice {
-                options: vec![
-                    Choice {
-                        name: "paper".into(),
-                        label: "the paper's method (eqs. 12–17)".into(),
-                    },
-                    Choice {
-                        name: "allan".into(),
-                        label: "the Allan covariance".into(),
-                    },
-                ],
-                correct: better.into(),
-            },
-            hint: "compare √(bias² + spread²) of the two, with bias = mean − truth.".into(),
-        },
+        choice_part(
+            "better",
+            format!("Which estimator of {pair} lands nearer the truth over the runs?"),
+            &[
+                ("paper", "the paper's method (eqs. 12–17)"),
+                ("allan", "the Allan covariance"),
+            ],
+            better,
+            "compare √(bias² + spread²) of the two, with bias = mean − truth.",
+        ),
         number_part(
             "rms",
             format!("The paper method's root-mean-square error of {pair}:"),
@@ -154,12 +146,13 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
             ],
             "on the −½ slope of the Allan curve, N = σ(τ)·√τ; at τ = 1 s read σ in °/h and divide by 60 (√h = 60 √s).",
         ),
-        Part {
-            key: "rrw_resolved".into(),
-            label: format!("Does this {}-second log resolve the RRW of {}?", sig(duration, 2), c.name),
-            expected: yes_no(rrw.is_some()),
-            hint: "the RRW shows as a +½ slope at long τ: does the Allan curve of this log reach one?".into(),
-        },
+        choice_part(
+            "rrw_resolved",
+            format!("Does this {}-second log resolve the RRW of {}?", sig(duration, 2), c.name),
+            &[("yes", "yes"), ("no", "no")],
+            if rrw.is_some() { "yes" } else { "no" },
+            "the RRW shows as a +½ slope at long τ: does the Allan curve of this log reach one?",
+        ),
     ];
     let steps = vec![
         format!(
