@@ -71,8 +71,16 @@ pub fn terms(p: &Passport) -> Table {
 
 /// Table "passport-tools": a row per tool and field.
 pub fn tools(p: &Passport) -> Table {
-    let mut t = Table::new(&["field", "tool", "value", "unit", "from our terms", "note"])
-        .captioned("Tool fields: each from the terms above by the formula given.");
+    let mut t = Table::new(&[
+        "field",
+        "tool",
+        "value",
+        "unit",
+        "from our terms",
+        "note",
+        "file",
+    ])
+    .captioned("Tool fields: each from the terms above by the formula given.");
     for tf in &p.tools {
         for f in &tf.fields {
             t.row(vec![
@@ -82,6 +90,7 @@ pub fn tools(p: &Passport) -> Table {
                 unit_cell(f.value.as_ref()),
                 Cell::text(f.formula),
                 Cell::text(f.note.clone().unwrap_or_default()),
+                Cell::text(tf.file_name),
             ]);
         }
     }
