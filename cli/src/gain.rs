@@ -47,10 +47,10 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         r.tolerance,
         r.iterations_text()
     );
-    match r.bandwidth_hz {
-        Some(f) => say!("-3 dB bandwidth: {f:.3} Hz"),
-        None => say!("-3 dB bandwidth: not reached below Nyquist"),
-    }
+    say!(
+        "-3 dB bandwidth: {}",
+        gyroarray::format::bandwidth(r.bandwidth_hz)
+    );
     say!("DC gain: {:.9}", r.dc_gain);
     say!(
         "optimal weights: {}",

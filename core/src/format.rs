@@ -99,6 +99,12 @@ pub fn number(x: f64, digits: i32) -> String {
     }
 }
 
+/// A −3 dB bandwidth: "40.3 Hz", or "above Nyquist" for `None` or a value that is not finite.
+pub fn bandwidth(hz: Option<f64>) -> String {
+    hz.filter(|b| b.is_finite())
+        .map_or("above Nyquist".into(), |b| format!("{} Hz", sig(b, 3)))
+}
+
 /// `x` in e-notation with `digits` significant digits ("6.966e-4", "2.790e4"), "—" if not
 /// finite.
 pub fn sci(x: f64, digits: i32) -> String {

@@ -5,7 +5,7 @@ use nalgebra::DMatrix;
 
 use super::exercises::{err, mistake, number_part};
 use super::{Answer, ClassroomError, Exercise, Mistake, Tolerance};
-use crate::format::{number, sig};
+use crate::format::{bandwidth, number, sig};
 use crate::fusion::{self, freq, theory};
 use crate::model::config::ArrayConfig;
 use crate::model::ArrayModel;
@@ -103,13 +103,6 @@ pub fn bandwidth_arw(model: &ArrayModel) -> Result<Answer, ClassroomError> {
             .map_err(|e| err(e.to_string()))
     };
     let (amp_now, amp_new) = (amp(&gain_now)?, amp(&gain)?);
-    let bw_text = |b: f64| {
-        if b.is_finite() {
-            format!("{} Hz", sig(b, 3))
-        } else {
-            "above Nyquist".into()
-        }
-    };
     let n = model.gyros();
     let parts = vec![
         number_part(
@@ -135,14 +128,14 @@ pub fn bandwidth_arw(model: &ArrayModel) -> Result<Answer, ClassroomError> {
         format!(
             "Now: √q_ω = {} °/h/√s gives a −3 dB bandwidth of {} at {} Hz sampling.",
             number(config.filter.sqrt_q_omega_deg_h_rt_s, 4),
-            bw_text(bw_now),
+            bandwidth(Some(bw_now)),
             number(rate, 4)
         ),
         format!(
             "The bandwidth rises with q_ω; searching √q_ω for {} Hz gives √q_ω = {} °/h/√s (bandwidth {}).",
             sig(target, 3),
             number(sqrt_q, 4),
-            bw_text(bw)
+            bandwidth(Some(bw))
         ),
         format!(
             "Below the bandwidth the filter weighs the gyros with g = G(1)·c, G(1) = q_ω/(q_ω + D_vg): \

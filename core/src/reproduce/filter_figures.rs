@@ -91,10 +91,7 @@ impl fmt::Display for Figure2 {
              iterations; −3 dB bandwidth {}.",
             self.gain.tolerance,
             self.gain.iterations_text(),
-            self.gain.bandwidth_hz.map_or_else(
-                || "not reached below Nyquist".into(),
-                |b| format!("{b:.1} Hz")
-            )
+            crate::format::bandwidth(self.gain.bandwidth_hz)
         )))?;
         let Some(trace) = &self.gain.trace else {
             return Ok(());

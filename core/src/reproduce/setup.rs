@@ -3,9 +3,12 @@
 use serde::Serialize;
 
 use super::ReproduceError;
+use crate::fusion::freq::{bandwidth_3db, FreqError};
+use crate::fusion::{filter_for, FusionError, FusionMethod};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::ArrayModel;
 use crate::units;
+use nalgebra::DMatrix;
 
 /// The run a reproduction used (paper units).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -113,4 +116,26 @@ impl TheoryTerms {
             TheoryTerms::two_term(n_vg, k_vg),
         ))
     }
+}
+
+/// The combiners the tables set side by side, the paper's Kalman virtual gyro first.
+pub(crate) const COMBINERS: [FusionMethod; 3] = [
+    FusionMethod::Kalman,
+    FusionMethod::Optimal,
+    FusionMethod::Mean,
+];
+
+/// The steady Kalman gain of `model`'s filter and its −3 dB bandwidth, Hz (`None` > Nyquist).
+pub(crate) fn kalman_gain(
+    model: &ArrayModel,
+) -> Result<(DMatrix<f64>, Option<f64>), ReproduceError> {
+    let gain = filter_for(model)?
+        .steady_gain_doubling()
+        .map_err(FusionError::from)?;
+    let bandwidth = match bandwidth_3db(&gain, model.period_s()) {
+        Ok(f) => Some(f),
+        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
+        Err(e) => return Err(FusionError::from(e).into()),
+    };
+    Ok((gain, bandwidth))
 }

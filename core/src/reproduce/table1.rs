@@ -4,14 +4,12 @@ use core::fmt;
 
 use serde::Serialize;
 
-use super::setup::{Setup, TheoryTerms};
+use super::setup::{kalman_gain, Setup, TheoryTerms, COMBINERS};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::measure::{plan_for, Combined, GyroMean};
-use crate::format::{wrap, Cell, Table, MARKS};
-use crate::fusion::freq::{self, FreqError};
+use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
-use crate::fusion::{filter_for, FusionMethod};
 use crate::model::presets::{self, Table1Rho};
 use crate::sim::simulate;
 
@@ -149,20 +147,16 @@ fn row(rho: f64, seed: u64, plan: &FitPlan) -> Result<Table1Row, ReproduceError>
     let model = cfg.validate()?;
     let rec = simulate(&model);
     let single = GyroMean::measure(&rec, &model, plan)?;
-    let measure = |method| Combined::measure(method, &model, &rec, &single, plan).map(|r| r.0);
-    let (kalman, optimal, mean) = (
-        measure(FusionMethod::Kalman)?,
-        measure(FusionMethod::Optimal)?,
-        measure(FusionMethod::Mean)?,
-    );
+    let [kalman, optimal, mean] =
+        COMBINERS.map(|method| Combined::measure(method, &model, &rec, &single, plan).map(|r| r.0));
     Ok(Table1Row {
         rho,
         paper: PAPER_TABLE1.iter().find(|p| p.rho == rho).copied(),
         theory: theory_row(&model, rho)?,
         single,
-        kalman,
-        optimal,
-        mean,
+        kalman: kalman?,
+        optimal: optimal?,
+        mean: mean?,
     })
 }
 
@@ -171,14 +165,7 @@ fn theory_row(model: &crate::model::ArrayModel, rho: f64) -> Result<Table1Theory
     let (single, virtual_gyro) = TheoryTerms::single_and_best(model)?;
     let c = theory::optimal_weights(&qb)?;
     let g = theory::kalman_dc_weights(&qb, model.q_omega())?;
-    let gain = filter_for(model)?
-        .steady_gain_doubling()
-        .map_err(crate::fusion::FusionError::from)?;
-    let kalman_bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
-        Err(e) => return Err(crate::fusion::FusionError::from(e).into()),
-    };
+    let (_, kalman_bandwidth_hz) = kalman_gain(model)?;
     Ok(Table1Theory {
         rf: theory::reduction_factor_constant_rho(model.gyros(), rho)?,
         single,
@@ -202,9 +189,7 @@ impl fmt::Display for Table1 {
         f.write_str(&self.table().text())?;
         for r in &self.rows {
             let t = &r.theory;
-            let bw = t
-                .kalman_bandwidth_hz
-                .map_or("above Nyquist".to_string(), |b| format!("{b:.1} Hz"));
+            let bw = bandwidth(t.kalman_bandwidth_hz);
             writeln!(
                 f,
                 "ρ = {}: Kalman DC gain 1 − {:.1e}, max |g − c| = {:.1e}, −3 dB bandwidth {bw}",

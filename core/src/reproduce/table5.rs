@@ -7,13 +7,11 @@ use core::fmt;
 
 use serde::Serialize;
 
-use super::setup::{Setup, TheoryTerms};
+use super::setup::{kalman_gain, Setup, TheoryTerms, COMBINERS};
 use super::ReproduceError;
 use crate::analysis::measure::{plan_for, Basis, Combined, GyroMean, Value};
-use crate::format::{wrap, Cell, Table, MARKS};
-use crate::fusion::freq::{self, FreqError};
+use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
-use crate::fusion::{filter_for, FusionError, FusionMethod};
 use crate::model::config::ArrayConfig;
 use crate::model::presets;
 use crate::model::ArrayModel;
@@ -220,23 +218,12 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     }
     let mut combined = Vec::new();
     let mut combined_nd = Vec::new();
-    for method in [
-        FusionMethod::Kalman,
-        FusionMethod::Optimal,
-        FusionMethod::Mean,
-    ] {
+    for method in COMBINERS {
         let (c, y) = Combined::measure(method, &model, &rec, &single, &plan)?;
         combined.push(c);
         combined_nd.push(nd(Series::at_rate(method.name(), &y, fs)?)?.0);
     }
-    let gain = filter_for(&model)?
-        .steady_gain_doubling()
-        .map_err(FusionError::from)?;
-    let kalman_bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
-        Err(e) => return Err(FusionError::from(e).into()),
-    };
+    let (gain, kalman_bandwidth_hz) = kalman_gain(&model)?;
     let nd_theory = theory_noise_density(&model, &gain, &bins);
     let (th_single, th_vg) = TheoryTerms::single_and_best(&model)?;
     let mean_nd = |v: &[Value]| {
@@ -251,28 +238,28 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     let rows = Table5Term::ALL
         .iter()
         .map(|&term| {
-            let pick = |o: &crate::analysis::measure::Output| match term {
+            let pick = |arw: Option<Value>, drift: Value, rrw: Option<Value>| match term {
                 Table5Term::NoiseDensity => None,
-                Table5Term::Arw => o.arw_deg_rt_h,
-                Table5Term::BiasDrift => Some(o.bias_drift_deg_h),
-                Table5Term::Rrw => o.rrw_deg_h_rt_h,
+                Table5Term::Arw => arw,
+                Table5Term::BiasDrift => Some(drift),
+                Table5Term::Rrw => rrw,
             };
             let (s, vals): (Option<Value>, Vec<Option<Value>>) = match term {
                 Table5Term::NoiseDensity => (
                     Some(single_nd_mean),
                     combined_nd.iter().copied().map(Some).collect(),
                 ),
-                Table5Term::Arw => (
-                    single.arw_deg_rt_h,
-                    combined.iter().map(|c| pick(&c.output)).collect(),
-                ),
-                Table5Term::BiasDrift => (
-                    Some(single.bias_drift_deg_h),
-                    combined.iter().map(|c| pick(&c.output)).collect(),
-                ),
-                Table5Term::Rrw => (
-                    single.rrw_deg_h_rt_h,
-                    combined.iter().map(|c| pick(&c.output)).collect(),
+                _ => (
+                    pick(
+                        single.arw_deg_rt_h,
+                        single.bias_drift_deg_h,
+                        single.rrw_deg_h_rt_h,
+                    ),
+                    combined
+                        .iter()
+                        .map(|c| &c.output)
+                        .map(|o| pick(o.arw_deg_rt_h, o.bias_drift_deg_h, o.rrw_deg_h_rt_h))
+                        .collect(),
                 ),
             };
             let rf = |v: &Option<Value>| match (&s, v) {
@@ -401,9 +388,7 @@ impl fmt::Display for Table5 {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "Table 5 — drift test of the four-gyro array, in silico")?;
         writeln!(f, "simulation: {}", self.setup.line())?;
-        let bw = self
-            .kalman_bandwidth_hz
-            .map_or("above Nyquist".into(), |b| format!("{b:.1} Hz"));
+        let bw = bandwidth(self.kalman_bandwidth_hz);
         writeln!(
             f,
             "Kalman virtual gyro: −3 dB bandwidth {bw}, DC gain 1 − {:.1e}; noise density = \
