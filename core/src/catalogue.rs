@@ -58,9 +58,9 @@ pub fn parse<T: Catalogue>(name: &str) -> Result<T, UnknownName> {
         })
 }
 
-/// Declares a catalogue enum: its variants, each with its name and label, deriving
-/// `Clone, Copy, Debug, PartialEq, Eq, Hash`, with [`Catalogue`] (`ALL` in the order given)
-/// and the [`name_traits`].
+/// Declares a catalogue enum: its variants, each with its name and label (also its doc),
+/// deriving `Clone, Copy, Debug, PartialEq, Eq, Hash`, with [`Catalogue`] (`ALL` in the order
+/// given) and the [`name_traits`].
 macro_rules! catalogue {
     ($(#[$m:meta])* $vis:vis enum $t:ident: $kind:literal {
         $($(#[$vm:meta])* $v:ident => $name:literal, $label:literal;)*
@@ -68,7 +68,7 @@ macro_rules! catalogue {
         $(#[$m])*
         #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
         $vis enum $t {
-            $($(#[$vm])* $v,)*
+            $($(#[$vm])* #[doc = $label] $v,)*
         }
         impl $crate::catalogue::Catalogue for $t {
             const KIND: &'static str = $kind;

@@ -48,13 +48,9 @@ pub use array::{plan, ArrayPlan};
 catalogue! {
     /// The term to plan for.
     pub enum PlanTerm: "term" {
-        /// Angle random walk N of each output, °/√h (relative precision).
         Arw => "arw", "angle random walk N (relative standard error)";
-        /// Bias instability B of each output, °/h (relative precision).
         BiasInstability => "bi", "bias instability B (relative standard error)";
-        /// Rate random walk K of each output, °/h^1.5 (relative precision).
         Rrw => "rrw", "rate random walk K (relative standard error)";
-        /// RRW correlation ρ of each pair of gyros (absolute precision).
         Rho => "rho", "RRW correlation ρ of a pair (absolute standard error)";
     }
 }

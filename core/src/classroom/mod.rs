@@ -22,17 +22,11 @@ pub use measured::{estimator_spread, real_log, MC_PAIR, REAL_LOG_CHANNEL};
 catalogue! {
     /// The exercises, in the order the page offers them.
     pub enum Exercise: "exercise" {
-        /// The positive-definite limit of a constant ρ.
         PdLimit => "pd-limit", "How negative can ρ be?";
-        /// The drift reduction factor against √N, with and without correlation.
         RfSqrtN => "rf-sqrt-n", "Drift reduction against √N";
-        /// How far the two estimators of ρ scatter over seeds (Monte Carlo).
         EstimatorSpread => "estimator-spread", "How far does each estimator of ρ scatter?";
-        /// The filter's bandwidth against the virtual gyro's ARW.
         BandwidthArw => "bandwidth-arw", "Bandwidth against ARW";
-        /// Noise terms of a real log.
         RealLog => "real-log", "A real gyro's log";
-        /// The paper's claim that negative correlations explain Table 5.
         Table5Claim => "table5-claim", "Can correlation explain Table 5?";
     }
 }

@@ -71,15 +71,13 @@ pub(crate) fn filter_for(model: &ArrayModel) -> Result<FusionFilter, FusionError
 }
 
 catalogue! {
-    /// The ways to fuse a record into one virtual gyro, by name.
+    /// The ways to fuse a record into one virtual gyro, by name: the Kalman virtual gyro with
+    /// its steady-state gain (eq 10, from the doubling solver) or the time-varying K_k (eqs
+    /// 7–10), the optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1), the plain mean.
     pub enum FusionMethod: "method" {
-        /// The Kalman virtual gyro with its steady-state gain (eq 10), from the doubling solver.
         Kalman => "kalman", "Kalman virtual gyro, steady-state gain";
-        /// The Kalman virtual gyro with the time-varying gain K_k (eqs 7–10).
         KalmanTimeVarying => "kalman-tv", "Kalman virtual gyro, time-varying gain";
-        /// The optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
         Optimal => "olc", "optimal linear combination";
-        /// The plain mean of the gyros.
         Mean => "mean", "mean of the gyros";
     }
 }

@@ -6,17 +6,11 @@ use crate::catalogue::catalogue;
 catalogue! {
     /// One of the paper's results.
     pub enum Reproduction: "result" {
-        /// Table 1 ([`super::table1`]).
         Table1 => "table1", "Table 1: eight simulated gyros, four ρ";
-        /// Table 5 in silico ([`super::table5`]).
         Table5 => "table5", "Table 5: the four-gyro experiment in silico";
-        /// Tables 2–4 ([`super::tables2_4`]).
         Tables2To4 => "tables2-4", "Tables 2–4: the RRW correlation estimated back";
-        /// Figure 4 ([`super::figure4`]).
         Figure4 => "fig4", "Figure 4: RF against the number of gyros";
-        /// Figure 2 ([`super::figure2`]).
         Figure2 => "fig2", "Figure 2: the filter's P(t) and K(t)";
-        /// Figure 11 ([`super::figure11`]).
         Figure11 => "fig11", "Figure 11: the filter's frequency response";
     }
 }
