@@ -52,14 +52,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         gyroarray::format::bandwidth(r.bandwidth_hz)
     );
     say!("DC gain: {:.9}", r.dc_gain);
-    say!(
-        "optimal weights: {}",
-        r.weights
-            .iter()
-            .map(|w| format!("{w:.4}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    );
+    say!("optimal weights: {}", crate::theory::weights(&r.weights));
     say!(
         "virtual gyro RRW (theory): {:.4} °/h^1.5, RF {:.4}",
         r.rrw_vg_deg_h_rt_h,

@@ -65,18 +65,17 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
             t.rf,
             t.rf_vs_best
         );
-        say!(
-            "optimal weights: {}",
-            t.weights
-                .iter()
-                .map(|w| format!("{w:.4}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
+        say!("optimal weights: {}", weights(&t.weights));
         say!(
             "positive-definite range of a constant ρ: {:.6} < ρ < 1",
             t.rho_min.unwrap_or(f64::NEG_INFINITY)
         );
     }
     Ok(())
+}
+
+/// The optimal weights, four decimals each (`gyroarray theory` and `gyroarray gain`).
+pub(crate) fn weights(w: &[f64]) -> String {
+    let w: Vec<String> = w.iter().map(|w| format!("{w:.4}")).collect();
+    w.join(", ")
 }
