@@ -47,19 +47,12 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         r.tolerance,
         r.iterations_text()
     );
-    match r.bandwidth_hz {
-        Some(f) => say!("-3 dB bandwidth: {f:.3} Hz"),
-        None => say!("-3 dB bandwidth: not reached below Nyquist"),
-    }
-    say!("DC gain: {:.9}", r.dc_gain);
     say!(
-        "optimal weights: {}",
-        r.weights
-            .iter()
-            .map(|w| format!("{w:.4}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        "-3 dB bandwidth: {}",
+        gyroarray::format::bandwidth(r.bandwidth_hz)
     );
+    say!("DC gain: {:.9}", r.dc_gain);
+    say!("optimal weights: {}", crate::theory::weights(&r.weights));
     say!(
         "virtual gyro RRW (theory): {:.4} °/h^1.5, RF {:.4}",
         r.rrw_vg_deg_h_rt_h,
