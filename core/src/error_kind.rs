@@ -3,33 +3,34 @@
 //! input says which through its `kind()` ([`crate::io::input::LoadError::kind`],
 //! [`crate::analysis::AnalysisError::kind`], [`crate::reproduce::Figure4Error::kind`]).
 
-/// The input a refusal names. Serialised as its [`ErrorKind::name`], the input's name in
-/// the CLI's flags and the page's forms.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ErrorKind {
-    /// A log's sample rate: missing for a file that stores no time, not a positive number,
-    /// or contradicted by the file's time stamps.
-    SampleRate,
-    /// The lower end of the noise terms' fit range.
-    TauMin,
-    /// Its upper end.
-    TauMax,
-    /// Figure 4's largest N.
-    NMax,
-    /// Figure 4's ρ values.
-    Rhos,
-    /// The RRW typed for the gyros whose RRW a record does not resolve.
-    Rrw,
-    /// The Monte Carlo's number of runs.
-    Runs,
-    /// The standard error the record-length planner is asked for.
-    Precision,
-    /// The number M of uncorrelated gyros an array is to match.
-    M,
-    /// The passport's filter rate.
-    Rate,
-    /// The passport's conservative level.
-    Conservative,
+crate::catalogue::catalogue! {
+    /// The input a refusal names, or a number is typed into. Serialised as its name, the
+    /// input's name in the page's forms; its label names it in messages.
+    pub enum ErrorKind: "input" {
+        /// Missing for a file that stores no time, not a positive number, or contradicted by
+        /// the file's time stamps.
+        SampleRate => "sample_rate", "sample rate";
+        /// The lower end of the noise terms' fit range.
+        TauMin => "tau_min", "shortest τ";
+        /// The upper end of the noise terms' fit range.
+        TauMax => "tau_max", "longest τ";
+        /// Figure 4's.
+        NMax => "n_max", "largest N";
+        /// Figure 4's correlations.
+        Rhos => "rhos", "ρ";
+        /// The RRW typed, °/h^1.5, for the gyros whose RRW a record does not resolve.
+        Rrw => "rrw", "RRW";
+        /// The Monte Carlo's number of runs.
+        Runs => "runs", "runs";
+        /// The record-length planner's.
+        Precision => "precision", "standard error";
+        /// The number of uncorrelated gyros an array is to match.
+        M => "m", "M";
+        /// The passport's.
+        Rate => "rate", "filter rate";
+        /// The passport's.
+        Conservative => "conservative", "conservative level";
+    }
 }
 
 /// What an input takes, for [`ErrorKind::read`].
@@ -42,44 +43,9 @@ enum Takes {
     Whole(usize, usize),
 }
 
+use crate::Catalogue;
+
 impl ErrorKind {
-    /// The input's name: `sample_rate`, `tau_min`, `tau_max`, `n_max`, `rhos`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ErrorKind::SampleRate => "sample_rate",
-            ErrorKind::TauMin => "tau_min",
-            ErrorKind::TauMax => "tau_max",
-            ErrorKind::NMax => "n_max",
-            ErrorKind::Rhos => "rhos",
-            ErrorKind::Rrw => "rrw",
-            ErrorKind::Runs => "runs",
-            ErrorKind::Precision => "precision",
-            ErrorKind::M => "m",
-            ErrorKind::Rate => "rate",
-            ErrorKind::Conservative => "conservative",
-        }
-    }
-
-    /// The input named `name` ([`ErrorKind::name`]), if there is one.
-    pub fn from_name(name: &str) -> Option<ErrorKind> {
-        use ErrorKind::*;
-        [
-            SampleRate,
-            TauMin,
-            TauMax,
-            NMax,
-            Rhos,
-            Rrw,
-            Runs,
-            Precision,
-            M,
-            Rate,
-            Conservative,
-        ]
-        .into_iter()
-        .find(|k| k.name() == name)
-    }
-
     /// The number typed into this input (space around it ignored), as the CLI's flag and the
     /// page's field both read it: `Ok(None)` when it is empty and may be, else a message that
     /// names the input, what was typed and what it takes. What the number must be beyond its
@@ -89,47 +55,32 @@ impl ErrorKind {
     /// Text that is not a number of the kind the input takes; an empty required input.
     pub fn read(self, text: &str) -> Result<Option<f64>, String> {
         use crate::analysis::correlation::{MAX_RUNS, MIN_RUNS};
-        let (what, takes, optional) = match self {
-            ErrorKind::SampleRate => (
-                "sample rate",
-                Takes::Positive("a positive number of Hz, or nothing for a file with time stamps"),
-                true,
-            ),
-            ErrorKind::TauMin => (
-                "shortest τ",
-                Takes::Number("a number of seconds, or nothing"),
-                true,
-            ),
-            ErrorKind::TauMax => (
-                "longest τ",
-                Takes::Number("a number of seconds, or nothing"),
-                true,
-            ),
-            ErrorKind::NMax => ("largest N", Takes::Number("a whole number of gyros"), false),
-            ErrorKind::Rhos => ("ρ", Takes::Number("a number"), false),
-            ErrorKind::Rrw => (
-                "RRW",
-                Takes::Positive("a positive number of °/h^1.5, or nothing"),
-                true,
-            ),
-            ErrorKind::Runs => ("runs", Takes::Whole(MIN_RUNS, MAX_RUNS), false),
-            ErrorKind::Precision => (
-                "standard error",
-                Takes::Number("a number, e.g. 0.05 for 5 %"),
-                false,
-            ),
-            ErrorKind::M => ("M", Takes::Number("a number of gyros"), false),
-            ErrorKind::Rate => (
-                "filter rate",
-                Takes::Number("a number of Hz, or nothing"),
-                true,
-            ),
-            ErrorKind::Conservative => (
-                "conservative level",
-                Takes::Number("a number, or nothing"),
-                true,
-            ),
+        let takes = match self {
+            ErrorKind::SampleRate => {
+                Takes::Positive("a positive number of Hz, or nothing for a file with time stamps")
+            }
+            ErrorKind::TauMin | ErrorKind::TauMax => {
+                Takes::Number("a number of seconds, or nothing")
+            }
+            ErrorKind::NMax => Takes::Number("a whole number of gyros"),
+            ErrorKind::Rhos => Takes::Number("a number"),
+            ErrorKind::Rrw => Takes::Positive("a positive number of °/h^1.5, or nothing"),
+            ErrorKind::Runs => Takes::Whole(MIN_RUNS, MAX_RUNS),
+            ErrorKind::Precision => Takes::Number("a number, e.g. 0.05 for 5 %"),
+            ErrorKind::M => Takes::Number("a number of gyros"),
+            ErrorKind::Rate => Takes::Number("a number of Hz, or nothing"),
+            ErrorKind::Conservative => Takes::Number("a number, or nothing"),
         };
+        let what = self.label();
+        let optional = matches!(
+            self,
+            ErrorKind::SampleRate
+                | ErrorKind::TauMin
+                | ErrorKind::TauMax
+                | ErrorKind::Rrw
+                | ErrorKind::Rate
+                | ErrorKind::Conservative
+        );
         let text = text.trim();
         if text.is_empty() && optional {
             return Ok(None);
@@ -151,40 +102,22 @@ impl ErrorKind {
     }
 }
 
-impl serde::Serialize for ErrorKind {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.serialize_str(self.name())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::ErrorKind::{self, *};
     use crate::analysis::correlation::{MAX_RUNS, MIN_RUNS};
+    use crate::Catalogue;
 
     #[test]
     fn every_name_reads_back_to_its_input() {
-        let all = [
-            SampleRate,
-            TauMin,
-            TauMax,
-            NMax,
-            Rhos,
-            Rrw,
-            Runs,
-            Precision,
-            M,
-            Rate,
-            Conservative,
-        ];
-        for k in all {
-            assert_eq!(ErrorKind::from_name(k.name()), Some(k));
+        for &k in ErrorKind::ALL {
+            assert_eq!(k.name().parse::<ErrorKind>(), Ok(k));
         }
-        let mut names: Vec<_> = all.iter().map(|k| k.name()).collect();
+        let mut names: Vec<_> = ErrorKind::ALL.iter().map(|k| k.name()).collect();
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), all.len(), "two inputs share a name");
-        assert_eq!(ErrorKind::from_name("sample rate"), None);
+        assert_eq!(names.len(), ErrorKind::ALL.len(), "two inputs share a name");
+        assert!("sample rate".parse::<ErrorKind>().is_err());
     }
 
     #[test]

@@ -202,6 +202,7 @@ pub fn accel_record(
 mod tests {
     use super::*;
     use gyroarray::error_kind::ErrorKind;
+    use gyroarray::Catalogue;
 
     /// The page's options for `name` with `extra` set (JSON [`DataOptions`]).
     fn options(name: &str, extra: serde_json::Value) -> String {

@@ -38,9 +38,9 @@ impl From<String> for Refusal {
 impl From<Refusal> for wasm_bindgen::JsValue {
     fn from(r: Refusal) -> wasm_bindgen::JsValue {
         let e = js_sys::Error::new(&r.message);
-        let kind = r
-            .kind
-            .map_or(wasm_bindgen::JsValue::NULL, |k| k.name().into());
+        let kind = r.kind.map_or(wasm_bindgen::JsValue::NULL, |k| {
+            gyroarray::Catalogue::name(k).into()
+        });
         js_sys::Reflect::set(&e, &"kind".into(), &kind).expect("an Error takes a property");
         e.into()
     }

@@ -204,8 +204,11 @@ pub fn format_duration(ms: f64) -> String {
 /// core's message thrown with the input's `kind`.
 #[wasm_bindgen(js_name = readInput)]
 pub fn read_input(name: &str, text: &str) -> Result<Option<f64>, JsValue> {
-    let kind = ErrorKind::from_name(name)
-        .ok_or_else(|| crate::refusal::Refusal::from(format!("no input is named '{name}'")))?;
+    let kind: ErrorKind = name
+        .parse()
+        .map_err(|e: gyroarray::catalogue::UnknownName| {
+            crate::refusal::Refusal::from(e.to_string())
+        })?;
     kind.read(text)
         .map_err(|m| crate::refusal::Refusal::new(Some(kind), m).into())
 }

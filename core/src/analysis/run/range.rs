@@ -4,6 +4,7 @@
 
 use crate::analysis::identify::TauRange;
 use crate::error_kind::ErrorKind;
+use crate::Catalogue;
 
 /// Fewest Allan points a fit range must hold (the fit's own limit, [`TauRange::restrict`]).
 pub(crate) const MIN_POINTS: usize = 3;

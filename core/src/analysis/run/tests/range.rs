@@ -4,6 +4,7 @@
 use super::*;
 use crate::analysis::allan::{oadev, TauGrid};
 use crate::analysis::identify::identify_in;
+use crate::Catalogue;
 
 /// White rate noise with a sinusoid of period 20 s on it: an Allan curve with a bump the
 /// five-term model cannot follow (nor a Gauss–Markov term), at 10 Hz for 2 h.
