@@ -275,41 +275,62 @@ mod tests;
 /// a block does not pass for a filter.
 const FILTER_BLOCK: usize = 1024;
 
+/// Fewest blocks of [`FILTER_BLOCK`] samples from whose spread [`output_filter`] measures
+/// its estimate's standard error (a shorter record cannot tell).
+const FILTER_MIN_BLOCKS: usize = 8;
+
 /// Why the fit of channel `name` (series `y`) had to start above the shortest τ, in words:
 /// the rate's lag-1 autocorrelation ρ₁ (pairs within blocks of [`FILTER_BLOCK`] samples of a
 /// stretch, each block's mean removed), where white noise gives 0 ± 1/√n, with the
 /// correlation time −τ₀/ln ρ₁ of the first-order low-pass that would give it. `None` unless
 /// ρ₁ stands [`DISAGREE_Z`] standard errors and 0.05 above zero, and the same ρ₁ with the
 /// whole record's mean removed agrees within 10 % (else the drift, not a filter, makes
-/// neighbours alike, and the record cannot tell).
+/// neighbours alike, and the record cannot tell), and there are [`FILTER_MIN_BLOCKS`]
+/// blocks to measure the estimate's own standard error by.
+///
+/// That error is the ratio estimator's: ρ₁ = Σc_b/Σv_b over blocks b (c_b the block's sum
+/// of neighbour products, v_b its sum of squares), so var ρ₁ ≈ B/(B−1)·Σ(c_b − ρ₁v_b)²/(Σv_b)²,
+/// from the blocks' own spread whatever the filter; τ_c's follows by the delta method,
+/// se(τ_c) = τ₀·se(ρ₁)/(ρ₁·ln²ρ₁).
 pub(super) fn output_filter(name: &str, y: Series<'_>) -> Option<String> {
     let x = y.samples();
-    // (Σ d_k d_{k−1}, Σ d_k², pairs) over blocks of `len` samples, each less its own mean.
-    let lag1 = |len: usize| {
-        let (mut c, mut v, mut n) = (0.0, 0.0, 0usize);
-        for s in y.stretches() {
-            for b in x[s].chunks(len).filter(|b| b.len() > 1) {
+    // (c_b, v_b, pairs) of each block of `len` samples, each less its own mean.
+    let blocks = |len: usize| -> Vec<(f64, f64, usize)> {
+        y.stretches()
+            .flat_map(|s| x[s].chunks(len).filter(|b| b.len() > 1))
+            .map(|b| {
                 let m = b.iter().sum::<f64>() / b.len() as f64;
-                v += b.iter().map(|u| (u - m) * (u - m)).sum::<f64>();
-                c += b.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum::<f64>();
-                n += b.len() - 1;
-            }
-        }
-        (c / v, n)
+                let v = b.iter().map(|u| (u - m) * (u - m)).sum::<f64>();
+                let c = b.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum::<f64>();
+                (c, v, b.len() - 1)
+            })
+            .collect()
     };
-    let ((rho, pairs), (whole, _)) = (lag1(FILTER_BLOCK), lag1(x.len()));
-    let se = 1.0 / (pairs as f64).sqrt();
-    let filtered = rho > 0.05 && rho > DISAGREE_Z * se && rho < 1.0;
-    if !(filtered && (whole - rho).abs() <= 0.1 * rho) {
+    let ratio = |bs: &[(f64, f64, usize)]| {
+        let (c, v) = bs.iter().fold((0.0, 0.0), |(c, v), b| (c + b.0, v + b.1));
+        (c / v, v)
+    };
+    let (parts, whole) = (blocks(FILTER_BLOCK), ratio(&blocks(x.len())).0);
+    let ((rho, v), pairs) = (ratio(&parts), parts.iter().map(|b| b.2).sum::<usize>());
+    let null_se = 1.0 / (pairs as f64).sqrt();
+    let filtered = rho > 0.05 && rho > DISAGREE_Z * null_se && rho < 1.0;
+    let b = parts.len();
+    if !(filtered && (whole - rho).abs() <= 0.1 * rho && b >= FILTER_MIN_BLOCKS) {
         return None;
     }
-    let tau_c_ms = -1e3 * y.period_s() / libm::log(rho);
+    let spread = parts.iter().map(|p| (p.0 - rho * p.1).powi(2)).sum::<f64>();
+    let se = libm::sqrt(spread * b as f64 / (b - 1) as f64) / v;
+    let ln = libm::log(rho);
+    let (tau_c_ms, tau_c_se) = (
+        -1e3 * y.period_s() / ln,
+        1e3 * y.period_s() * se / (rho * ln * ln),
+    );
     Some(format!(
         "{name}: output filtered, correlation time ≈ {} ms: neighbouring samples correlate \
-         (lag-1 autocorrelation {} ± {}, where white noise gives 0), as after a first-order \
+         (lag-1 autocorrelation {}, where white noise gives 0 ± {}), as after a first-order \
          low-pass with that time; the Allan curve's shortest τ show the filter, not the noise",
-        crate::format::sig(tau_c_ms, 2),
-        crate::format::sig(rho, 3),
-        crate::format::sig(se, 1),
+        crate::format::value_se(tau_c_ms, tau_c_se, 2),
+        crate::format::value_se(rho, se, 3),
+        crate::format::sig(null_se, 1),
     ))
 }

@@ -189,16 +189,11 @@ fn a_filtered_output_gets_a_fit_range_by_the_rule_and_its_filter_named() {
         .filter(|n| n.starts_with("lp: output filtered, correlation time ≈ "))
         .collect();
     assert_eq!(named.len(), 1, "{:?}", run.notes);
-    let ms: f64 = named[0]["lp: output filtered, correlation time ≈ ".len()..]
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let (ms, se) = correlation_time(named[0]);
     let expected = -10.0 / libm::log(0.75);
     assert!(
-        (ms - expected).abs() < 0.05 * expected,
-        "{ms} ms, expected {expected}"
+        (ms - expected).abs() < 4.0 * se && se < 0.05 * expected,
+        "{ms} ± {se} ms, expected {expected}"
     );
 
     // White noise: no cut, no filter.
@@ -221,4 +216,32 @@ fn a_filtered_output_gets_a_fit_range_by_the_rule_and_its_filter_named() {
             drifting.notes
         );
     }
+}
+
+/// The correlation time and its standard error, in ms, of an "output filtered" note.
+fn correlation_time(note: &str) -> (f64, f64) {
+    let (_, rest) = note.split_once("correlation time ≈ ").unwrap();
+    let (value, rest) = rest.split_once(" ± ").unwrap();
+    let (se, _) = rest.split_once(" ms").unwrap();
+    (value.parse().unwrap(), se.parse().unwrap())
+}
+
+#[test]
+fn the_correlation_times_standard_error_is_the_spread_of_its_estimates_over_seeds() {
+    // Forty 30-min records of one filter: the standard deviation of their correlation times
+    // is what each note's standard error claims (within the 11 % a 40-seed spread can tell,
+    // and 2.5 times that).
+    let (times, errors): (Vec<f64>, Vec<f64>) = (0..40)
+        .map(|seed| {
+            let r = low_passed(4, 0.0, 100 + seed);
+            correlation_time(&super::super::checks::output_filter("lp", r.channel(0)).unwrap())
+        })
+        .unzip();
+    let mean = times.iter().sum::<f64>() / 40.0;
+    let sd = libm::sqrt(times.iter().map(|t| (t - mean) * (t - mean)).sum::<f64>() / 39.0);
+    let claimed = errors.iter().sum::<f64>() / 40.0;
+    assert!(
+        (sd / claimed - 1.0).abs() < 0.28,
+        "spread {sd} ms, claimed {claimed} ms"
+    );
 }
