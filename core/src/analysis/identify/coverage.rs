@@ -222,3 +222,53 @@ fn methods_are_named_in_words() {
     );
     assert_eq!(Method::WeightedFit.to_string(), "weighted fit");
 }
+
+#[test]
+fn on_white_and_flicker_records_the_model_curve_and_the_truth_lie_inside_the_95_intervals() {
+    // Issue 25 saw the identified model curve inside the data's 95 % intervals at only
+    // 55–75 % of τ on white + flicker records. Over 30 seeds each of an ARW-led, a flicker-led
+    // and a 1 kHz record, both the exact curve of what was simulated (white N²/τ plus the
+    // flicker bank's own Allan variance) and the fitted model must lie inside at ≥ 92 % of
+    // the (seed, τ) points: a 95 % interval misses 5 %, and 570 points tell 92 % from 95 %.
+    use crate::analysis::allan::confidence_interval;
+    use crate::model::config::PerGyro;
+    use crate::sim::flicker::FlickerBank;
+    for (rate, secs, arw, bi) in [
+        (100.0, 3600.0, 0.3, 8.0),
+        (100.0, 7200.0, 0.05, 8.0),
+        (1000.0, 600.0, 0.3, 8.0),
+    ] {
+        let json = format!(
+            r#"{{"sample_rate_hz": {rate}, "duration_s": {secs}, "gyros": 1,
+            "arw_deg_rt_h": {arw}, "bias_instability_deg_h": {bi}}}"#
+        );
+        let (n, b) = (
+            crate::units::arw_to_internal(arw),
+            crate::units::bias_to_internal(bi),
+        );
+        let (mut points, mut truth_in, mut model_in) = (0usize, 0usize, 0usize);
+        for seed in 0..30 {
+            let mut cfg = ArrayConfig::from_json(&json).unwrap();
+            cfg.seed = seed;
+            assert_eq!(cfg.arw_deg_rt_h, PerGyro::Shared(arw));
+            let record = crate::sim::simulate(&cfg.validate().unwrap());
+            let curve = oadev(record.channel(0), &TauGrid::Octave).unwrap();
+            let id = identify(&curve, &FitPlan::for_curve(&curve).unwrap()).unwrap();
+            let bank = FlickerBank::new(rate, record.len());
+            for (k, &tau) in curve.tau_s.iter().enumerate() {
+                let (lo, hi) = confidence_interval(curve.adev[k], curve.edf[k], 0.95);
+                let truth = libm::sqrt(n * n / tau + bank.allan_variance(b, curve.m[k]));
+                let j = id.model.tau_s.iter().position(|&t| t == tau).unwrap();
+                points += 1;
+                truth_in += usize::from(lo <= truth && truth <= hi);
+                model_in += usize::from(lo <= id.model.adev[j] && id.model.adev[j] <= hi);
+            }
+        }
+        for (what, inside) in [("the truth", truth_in), ("the model", model_in)] {
+            assert!(
+                inside * 100 >= points * 92,
+                "{json}: {what} inside the 95 % interval at {inside} of {points} points"
+            );
+        }
+    }
+}
