@@ -5,6 +5,7 @@
 // worker, on demand. The "new seed" button draws a seed for a student's own record.
 import { exerciseAnswer, exerciseCheck, exercises, newSeed } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
+import { printButton } from './print.js';
 import { table } from './render.js';
 import { computed } from './stale.js';
 import { formToParams, readConfig } from './state.js';
@@ -45,7 +46,7 @@ function build(info, index) {
     actions.prepend(make('button', { type: 'button', className: 'ex-run-mc', textContent: 'Run the Monte Carlo for this exercise' }));
   }
   const teacher = make('button', { type: 'button', className: 'ex-teacher', textContent: 'Teacher’s link to this exercise' });
-  actions.append(teacher);
+  actions.append(teacher, printButton('Print this exercise', `[data-exercise="${info.name}"]`));
   const exForm = make('form', { className: 'ex-form', noValidate: true }, fields, actions);
   exForm.setAttribute('aria-label', `Answer to exercise ${index + 1}`);
   const link = make('p', { className: 'ex-link', hidden: true });

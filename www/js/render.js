@@ -1,18 +1,19 @@
 // Drawing chart specs, filling result tables, and the export buttons under each figure.
 // Text from data (labels, column names) is always set with textContent, never as HTML.
 import { chartCsv, chartSvg, drawChart, tableCsv } from '../pkg/gyroarray_web.js';
+import { printButton } from './print.js';
 
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
-/** Sizes `canvas` to the width its box has on the page (at most the width it was written
- * with), so chart text keeps its size in pixels on a phone; a narrow chart keeps its
- * written height, which its legend, wrapped into more rows, and its plot share. */
-function fit(canvas) {
+/** Sizes `canvas` to the width its box has on the page, or `widthPx` when given (at most the
+ * width it was written with), so chart text keeps its size in pixels on a phone; a narrow
+ * chart keeps its written height, which its legend, wrapped into more rows, and its plot share. */
+function fit(canvas, widthPx) {
   canvas.dataset.w ??= String(canvas.width);
   canvas.dataset.h ??= String(canvas.height);
   const w0 = Number(canvas.dataset.w);
   const h = Number(canvas.dataset.h);
-  const box = canvas.parentElement.clientWidth;
+  const box = widthPx ?? canvas.parentElement.clientWidth;
   const w = box > 0 ? Math.min(w0, Math.round(box)) : w0;
   if (canvas.width !== w) canvas.width = w;
   if (canvas.height !== h) canvas.height = h;
@@ -39,16 +40,19 @@ export function draw(id, spec) {
   if (fig && !fig.querySelector('.exports')) addExports(fig, id);
 }
 
+/** Draws every chart again at its box's width, or at most `widthPx` wide (a printed page's). */
+export function redraw(widthPx) {
+  for (const [id, json] of specs) {
+    const canvas = document.getElementById(id);
+    if (canvas?.dataset.drawn === 'true') { fit(canvas, widthPx); drawChart(canvas, json); }
+  }
+}
+
 // Charts follow their box's width: redrawn after the window is resized.
 let resizeTimer = null;
 addEventListener('resize', () => {
   clearTimeout(resizeTimer);
-  resizeTimer = setTimeout(() => {
-    for (const [id, json] of specs) {
-      const canvas = document.getElementById(id);
-      if (canvas?.dataset.drawn === 'true') { fit(canvas); drawChart(canvas, json); }
-    }
-  }, 150);
+  resizeTimer = setTimeout(() => redraw(), 150);
 });
 
 /** The scrolling, focusable region around a result table (made on first use), so a wide
@@ -176,6 +180,6 @@ function addTableExport(box, name, data) {
   const text = title.startsWith('the ') ? `T${title.slice(1)}` : title;
   const b = button(`${text} as CSV`, () => download(`${name}.csv`, tableCsv(JSON.stringify(data)), 'text/csv'));
   b.dataset.exportTable = name;
-  bar.replaceChildren(b);
+  bar.replaceChildren(b, printButton(`Print ${title}`, `table[data-result="${name}"]`));
 }
 
