@@ -75,10 +75,21 @@ test('Tables 2–4: the Allan-covariance estimates land near the Table 2 truth',
   }
 });
 
+/** Whether the element `selector` lies within the window, at least half of it. */
+const inView = (selector) => page.$eval(selector, (el) => {
+  const r = el.getBoundingClientRect();
+  return Math.min(r.bottom, innerHeight) - Math.max(r.top, 0) >= r.height / 2;
+});
+
 test('Figures 2, 4 and 11 are drawn and Figure 11 lands near 40 Hz', async () => {
   await preset('fig2');
   assert.ok(await inkedPixels(page, '#fig2') > 3000);
+  // Drawn in section 3, far above the button: scrolled to and named in the status.
+  assert.ok(await inView('#fig2'), 'Figure 2 is scrolled into view');
+  assert.match(await page.textContent('#paper-status'), /drawn in section “3\. Fusion filter/);
+  await page.evaluate(() => document.querySelector('[data-preset="fig11"]').scrollIntoView());
   await preset('fig11');
+  assert.ok(await inView('#fig11'), 'Figure 11 is scrolled into view');
   const r = await rows('fig11');
   const ours = r.find((row) => row[0].text.startsWith('ours'))[1].value;
   assert.ok(ours > 36 && ours < 44, `bandwidth ${ours}`);

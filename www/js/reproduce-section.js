@@ -35,7 +35,13 @@ export function setup() {
           drawnByPreset(id, `Drawn by section 8's “${label}” button for the paper's settings (${r.table?.caption ?? 'see section 8'}), not section 1's; the gain table of this section is for section 1's settings. Changing section 1 or re-running draws section 1's again.`);
         }
         table(name, r.table);
-        status.textContent = `${label}, computed in ${formatDuration(performance.now() - t0)}.`;
+        // A result drawn in another section is scrolled to (its own chart, of those drawn) and
+        // named; a table is shown here.
+        const ids = Object.keys(r.charts ?? {});
+        const chart = document.getElementById(ids.includes(name) ? name : ids[0])?.closest('figure');
+        const where = chart?.closest('section')?.querySelector('h2')?.textContent;
+        status.textContent = `${label}, computed in ${formatDuration(performance.now() - t0)}` + (where ? `, drawn in section “${where}”.` : '.');
+        (chart ?? document.querySelector(`table[data-result="${name}"]`))?.scrollIntoView({ block: chart ? 'center' : 'nearest' });
       } catch (e) {
         if (e.cancelled) return;
         status.classList.add('error');
