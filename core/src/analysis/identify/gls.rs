@@ -151,6 +151,10 @@ fn solve_subset(sys: &System, mask: u32) -> Option<Solution> {
 
 /// Non-negative least squares by enumeration: the NNLS optimum is the unconstrained
 /// optimum on its own support, so the best feasible subset of `allowed` is it.
+///
+/// The subsets are tried largest first, and a subset of one already found feasible is
+/// skipped: least squares on fewer columns never leaves a smaller residual, so it cannot be
+/// the best. (When every allowed term fits positive, that one solve is the answer.)
 pub(super) fn best_subset(sys: &System, allowed: u32) -> Solution {
     let mut best = Solution {
         coef: [0.0; COLUMNS],
@@ -158,12 +162,82 @@ pub(super) fn best_subset(sys: &System, allowed: u32) -> Solution {
         ssr: sys.b.norm_squared(),
         terms: 0,
     };
-    for mask in (1..(1u32 << COLUMNS)).filter(|m| m & !allowed == 0) {
+    let mut masks: Vec<u32> = (1..(1u32 << COLUMNS))
+        .filter(|m| m & !allowed == 0)
+        .collect();
+    masks.sort_by_key(|m| std::cmp::Reverse(m.count_ones()));
+    let mut feasible: Vec<u32> = Vec::new();
+    for mask in masks {
+        if feasible.iter().any(|&f| mask & !f == 0) {
+            continue;
+        }
         if let Some(s) = solve_subset(sys, mask) {
+            feasible.push(mask);
             if s.ssr < best.ssr {
                 best = s;
             }
         }
     }
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// Every feasible subset tried, the smallest residual kept: the enumeration
+    /// [`best_subset`] prunes.
+    fn exhaustive(sys: &System, allowed: u32) -> Option<Solution> {
+        (1..(1u32 << COLUMNS))
+            .filter(|m| m & !allowed == 0)
+            .filter_map(|m| solve_subset(sys, m))
+            .min_by(|a, b| a.ssr.total_cmp(&b.ssr))
+    }
+
+    #[test]
+    fn the_pruned_enumeration_finds_the_exhaustive_optimum() {
+        // Octave τ from 0.1 s, the power-law bases and a Gauss–Markov-like bump; data from
+        // random non-negative terms (some zero) with noise, so that the full fit is often
+        // infeasible and the optimum sits on a smaller support.
+        let mut rng = crate::sim::rng::SimRng::seed_from_u64(5);
+        let tau: Vec<f64> = (0..15).map(|k| 0.1 * f64::from(1u32 << k)).collect();
+        let design = DMatrix::from_fn(15, COLUMNS, |i, j| match j {
+            GM => tau[i] / (1.0 + tau[i] * tau[i] / 100.0),
+            _ => super::super::Term::POWER_LAW[j].basis(tau[i]),
+        });
+        let mut on_smaller_support = 0;
+        for case in 0..300 {
+            let truth: Vec<f64> = (0..COLUMNS)
+                .map(|j| {
+                    if (case >> j) & 1 == 1 {
+                        libm::exp(StandardNormal.sample(&mut rng))
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let avar: Vec<f64> = (0..15)
+                .map(|i| {
+                    let clean: f64 = (0..COLUMNS).map(|j| design[(i, j)] * truth[j]).sum();
+                    let e: f64 = StandardNormal.sample(&mut rng);
+                    clean.max(1e-3) * (1.0 + 0.3 * e).abs()
+                })
+                .collect();
+            let sd: Vec<f64> = avar.iter().map(|a| 0.3 * a).collect();
+            let sys = System::new(&design, &avar, &sd, None);
+            for allowed in [POWER_LAW, POWER_LAW | (1 << GM)] {
+                let fast = best_subset(&sys, allowed);
+                let slow = exhaustive(&sys, allowed).expect("a one-term fit is feasible");
+                assert_eq!(fast.coef, slow.coef, "case {case}, columns {allowed:b}");
+                assert_eq!(fast.ssr, slow.ssr);
+                on_smaller_support += usize::from(fast.terms < allowed.count_ones() as usize);
+            }
+        }
+        assert!(
+            on_smaller_support > 300,
+            "{on_smaller_support} of 600 optima off the full support"
+        );
+    }
 }
