@@ -42,21 +42,6 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
                 .join(" ")
         );
     }
-    say!(
-        "iterations to converge (relative change < {:e}): {}",
-        r.tolerance,
-        r.iterations_text()
-    );
-    say!(
-        "-3 dB bandwidth: {}",
-        gyroarray::format::bandwidth(r.bandwidth_hz)
-    );
-    say!("DC gain: {:.9}", r.dc_gain);
-    say!("optimal weights: {}", crate::theory::weights(&r.weights));
-    say!(
-        "virtual gyro RRW (theory): {:.4} °/h^1.5, RF {:.4}",
-        r.rrw_vg_deg_h_rt_h,
-        r.rf
-    );
+    say!("{}", gyroarray::analysis::run::tables::gain(&r).text());
     Ok(())
 }

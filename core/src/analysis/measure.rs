@@ -78,6 +78,15 @@ impl Value {
     }
 }
 
+/// `a / b` by [`Value::ratio`] (a reduction factor), `None` unless both are resolved and `b`
+/// is positive.
+pub(crate) fn ratio_of(a: Option<&Value>, b: Option<&Value>) -> Option<Value> {
+    match (a, b) {
+        (Some(a), Some(b)) if b.value > 0.0 => Some(a.ratio(b)),
+        _ => None,
+    }
+}
+
 /// One output (a gyro or a combined signal) analysed as in the paper.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -275,18 +284,16 @@ impl Combined {
         let series = Series::at_rate(method.name(), &y, record.sample_rate_hz())?
             .with_gaps(record.gaps())?;
         let output = analyse(series, plan)?;
-        let rf = match (&single.rrw_deg_h_rt_h, &output.rrw_deg_h_rt_h) {
-            (Some(s), Some(v)) => Some(s.ratio(v)),
-            _ => None,
+        let rf = ratio_of(
+            single.rrw_deg_h_rt_h.as_ref(),
+            output.rrw_deg_h_rt_h.as_ref(),
+        );
+        let c = Combined {
+            method,
+            combiner,
+            output,
+            rf,
         };
-        Ok((
-            Combined {
-                method,
-                combiner,
-                output,
-                rf,
-            },
-            y,
-        ))
+        Ok((c, y))
     }
 }

@@ -333,6 +333,18 @@ pub(crate) const BANDWIDTH_GRID_DECADES: f64 = 9.0;
 /// Points of the bandwidth search grid.
 pub(crate) const BANDWIDTH_GRID_POINTS: usize = 1800;
 
+/// [`bandwidth_3db`], `None` where it errs only by staying above −3 dB up to Nyquist.
+pub(crate) fn bandwidth_below_nyquist(
+    gain: &DMatrix<f64>,
+    period_s: f64,
+) -> Result<Option<f64>, FreqError> {
+    match bandwidth_3db(gain, period_s) {
+        Ok(f) => Ok(Some(f)),
+        Err(FreqError::NotReachedBelowNyquist { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
 /// −3 dB bandwidth: the lowest f with |G(e^{j2πfT})| ≤ 1/√2 (docs/model.md §3).
 ///
 /// The first crossing is bracketed on a log grid of [`BANDWIDTH_GRID_POINTS`] points over

@@ -213,12 +213,9 @@ pub struct SteadySummary {
 pub fn steady_summary(model: &ArrayModel) -> Result<SteadySummary, FusionError> {
     let filter = filter_for(model)?;
     let gain = filter.steady_gain_doubling()?;
-    let bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. } | FreqError::DcGainBelowHalfPower { .. }) => {
-            None
-        }
-        Err(e) => return Err(e.into()),
+    let bandwidth_hz = match freq::bandwidth_below_nyquist(&gain, model.period_s()) {
+        Err(FreqError::DcGainBelowHalfPower { .. }) => None,
+        b => b?,
     };
     let qb = model.rrw_covariance();
     let rf = theory::reduction_factors(&qb)?;
@@ -251,11 +248,7 @@ pub fn gain_report(model: &ArrayModel, trace_len: usize) -> Result<GainReport, F
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max)
     });
-    let bandwidth_hz = match freq::bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
-        Err(e) => return Err(e.into()),
-    };
+    let bandwidth_hz = freq::bandwidth_below_nyquist(&gain, model.period_s())?;
     let qb = model.rrw_covariance();
     let rf = theory::reduction_factors(&qb)?;
     let n = model.gyros();

@@ -3,10 +3,14 @@
 use serde::Serialize;
 
 use super::ReproduceError;
-use crate::fusion::freq::{bandwidth_3db, FreqError};
+use crate::analysis::identify::FitPlan;
+use crate::analysis::measure::{Combined, GyroMean};
+use crate::fusion::freq::bandwidth_below_nyquist;
 use crate::fusion::{filter_for, FusionError, FusionMethod};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::ArrayModel;
+use crate::record::Record;
+use crate::sim::simulate;
 use crate::units;
 use nalgebra::DMatrix;
 
@@ -125,6 +129,23 @@ pub(crate) const COMBINERS: [FusionMethod; 3] = [
     FusionMethod::Mean,
 ];
 
+type Fused = (Record, GyroMean, Vec<(Combined, Vec<f64>)>);
+
+/// `model` simulated, each gyro analysed and the mean taken, and the record fused by each of
+/// [`COMBINERS`] (with the fused series), every output fitted with `plan`.
+pub(crate) fn simulate_and_fuse(
+    model: &ArrayModel,
+    plan: &FitPlan,
+) -> Result<Fused, ReproduceError> {
+    let rec = simulate(model);
+    let single = GyroMean::measure(&rec, model, plan)?;
+    let fused = COMBINERS
+        .iter()
+        .map(|&m| Combined::measure(m, model, &rec, &single, plan))
+        .collect::<Result<_, _>>()?;
+    Ok((rec, single, fused))
+}
+
 /// The steady Kalman gain of `model`'s filter and its −3 dB bandwidth, Hz (`None` > Nyquist).
 pub(crate) fn kalman_gain(
     model: &ArrayModel,
@@ -132,10 +153,6 @@ pub(crate) fn kalman_gain(
     let gain = filter_for(model)?
         .steady_gain_doubling()
         .map_err(FusionError::from)?;
-    let bandwidth = match bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
-        Err(e) => return Err(FusionError::from(e).into()),
-    };
+    let bandwidth = bandwidth_below_nyquist(&gain, model.period_s()).map_err(FusionError::from)?;
     Ok((gain, bandwidth))
 }

@@ -4,14 +4,13 @@ use core::fmt;
 
 use serde::Serialize;
 
-use super::setup::{kalman_gain, Setup, TheoryTerms, COMBINERS};
+use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::measure::{plan_for, Combined, GyroMean};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::presets::{self, Table1Rho};
-use crate::sim::simulate;
 
 /// One row of the paper's Table 1 (the KF virtual gyro).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -92,12 +91,9 @@ pub struct Table1Row {
     pub(crate) paper: Option<PaperTable1Row>,
     /// Ours: the single gyro (mean over the 8 gyros of each term).
     pub(crate) single: GyroMean,
-    /// Ours: Kalman virtual gyro, steady gain (eq 10) — the paper's method.
-    pub(crate) kalman: Combined,
-    /// Ours: optimal linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
-    pub(crate) optimal: Combined,
-    /// Ours: plain mean.
-    pub(crate) mean: Combined,
+    /// Ours: the Kalman virtual gyro (steady gain, eq 10, the paper's method), the optimal
+    /// linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) and the plain mean.
+    pub(crate) combined: Vec<Combined>,
     /// The theory.
     pub(crate) theory: Table1Theory,
 }
@@ -145,18 +141,13 @@ fn row(rho: f64, seed: u64, plan: &FitPlan) -> Result<Table1Row, ReproduceError>
     let mut cfg = presets::table1(rho);
     cfg.seed = seed;
     let model = cfg.validate()?;
-    let rec = simulate(&model);
-    let single = GyroMean::measure(&rec, &model, plan)?;
-    let [kalman, optimal, mean] =
-        COMBINERS.map(|method| Combined::measure(method, &model, &rec, &single, plan).map(|r| r.0));
+    let (_, single, fused) = simulate_and_fuse(&model, plan)?;
     Ok(Table1Row {
         rho,
         paper: PAPER_TABLE1.iter().find(|p| p.rho == rho).copied(),
         theory: theory_row(&model, rho)?,
         single,
-        kalman: kalman?,
-        optimal: optimal?,
-        mean: mean?,
+        combined: fused.into_iter().map(|(c, _)| c).collect(),
     })
 }
 
@@ -206,7 +197,6 @@ impl Table1 {
     /// The table, for the CLI and the page: per ρ the paper's row, ours (single gyro, Kalman,
     /// optimal combination, mean) and the theory's, with the bias drift's τ.
     pub fn table(&self) -> Table {
-        let s = &self.setup;
         let mut table = Table::new(&[
             "row",
             "ARW (°/√h)",
@@ -216,16 +206,9 @@ impl Table1 {
             "RF (eq. 28)",
         ])
         .captioned(format!(
-            "Table 1: N = {}, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, \
-             seed {}. Ours: {MARKS}; bias drift = the Allan minimum (octave τ); RF = RRW of the \
-             single gyro / RRW of the output. {}",
-            s.gyros,
-            s.sample_rate_hz,
-            s.duration_s,
-            s.arw_deg_rt_h,
-            s.rrw_deg_h_rt_h,
-            s.sqrt_q_omega_deg_h_rt_s,
-            s.seed,
+            "Table 1: {}. Ours: {MARKS}; bias drift = the Allan minimum (octave τ); RF = RRW of \
+             the single gyro / RRW of the output. {}",
+            self.setup.line(),
             self.notes()
         ));
         for r in &self.rows {
@@ -252,11 +235,12 @@ impl Table1 {
                 Cell::maybe_measured(g.rrw_deg_h_rt_h.as_ref()),
                 Cell::number(1.0),
             ]);
-            for (label, c) in [
-                ("Kalman virtual gyro (steady gain)", &r.kalman),
-                ("optimal combination", &r.optimal),
-                ("mean", &r.mean),
-            ] {
+            let labels = [
+                "Kalman virtual gyro (steady gain)",
+                "optimal combination",
+                "mean",
+            ];
+            for (label, c) in labels.iter().zip(&r.combined) {
                 let o = &c.output;
                 table.row(vec![
                     Cell::text(format!("{rho}: ours, {label}")),
@@ -351,12 +335,12 @@ mod tests {
             );
             assert!(r.theory.kalman_dc_weight_error < 1e-6);
             // The Kalman output is the optimal combination up to O(1 − G(1)) ≈ 10⁻⁷.
-            let (k, o) = (
-                r.kalman.output.rrw_deg_h_rt_h,
-                r.optimal.output.rrw_deg_h_rt_h,
-            );
+            let [kalman, optimal, _] = &r.combined[..] else {
+                panic!("three combiners")
+            };
+            let (k, o) = (kalman.output.rrw_deg_h_rt_h, optimal.output.rrw_deg_h_rt_h);
             assert!((k.unwrap().value / o.unwrap().value - 1.0).abs() < 1e-4);
-            for c in [&r.kalman, &r.optimal] {
+            for c in [kalman, optimal] {
                 let rf = c.rf.expect("RRW resolved");
                 let z = (rf.value - r.theory.rf) / rf.std_err;
                 assert!(
@@ -423,7 +407,7 @@ mod tests {
             let z: Vec<f64> = (0..runs)
                 .map(|k| {
                     let r = &table1_with(&[rho], 1000 + k).unwrap().rows[0];
-                    let rf = r.optimal.rf.unwrap();
+                    let rf = r.combined[1].rf.unwrap();
                     (rf.value - r.theory.rf) / rf.std_err
                 })
                 .collect();

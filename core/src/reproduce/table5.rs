@@ -7,16 +7,16 @@ use core::fmt;
 
 use serde::Serialize;
 
-use super::setup::{kalman_gain, Setup, TheoryTerms, COMBINERS};
+use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
-use crate::analysis::measure::{plan_for, Basis, Combined, GyroMean, Value};
+use crate::analysis::measure::{mean_of, plan_for, ratio_of, Combined, GyroMean, Value};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::config::ArrayConfig;
 use crate::model::presets;
 use crate::model::ArrayModel;
-use crate::sim::simulate;
 use crate::Catalogue;
+use nalgebra::DMatrix;
 use spectrum::{band_bins, nd, theory_noise_density};
 
 /// Band (Hz) over which the noise density is averaged: above the single gyro's RRW corner
@@ -48,24 +48,24 @@ impl Table5Term {
         Table5Term::Rrw,
     ];
 
+    /// Of one thing per term, this term's.
+    fn pick<T>(self, noise_density: T, arw: T, bias_drift: T, rrw: T) -> T {
+        match self {
+            Table5Term::NoiseDensity => noise_density,
+            Table5Term::Arw => arw,
+            Table5Term::BiasDrift => bias_drift,
+            Table5Term::Rrw => rrw,
+        }
+    }
+
     /// Row label.
     pub fn label(self) -> &'static str {
-        match self {
-            Table5Term::NoiseDensity => "noise density",
-            Table5Term::Arw => "ARW",
-            Table5Term::BiasDrift => "bias drift (Allan min)",
-            Table5Term::Rrw => "RRW",
-        }
+        self.pick("noise density", "ARW", "bias drift (Allan min)", "RRW")
     }
 
     /// Unit of the single- and virtual-gyro values.
     pub(crate) fn unit(self) -> &'static str {
-        match self {
-            Table5Term::NoiseDensity => "°/s/√Hz",
-            Table5Term::Arw => "°/√h",
-            Table5Term::BiasDrift => "°/h",
-            Table5Term::Rrw => "°/h^1.5",
-        }
+        self.pick("°/s/√Hz", "°/√h", "°/h", "°/h^1.5")
     }
 }
 
@@ -205,10 +205,8 @@ pub fn table5(seed: u64) -> Table5 {
 pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     let setup = Setup::of(config)?;
     let model = config.validate()?;
-    let rec = simulate(&model);
+    let (rec, single, fused) = simulate_and_fuse(&model, &plan_for(&model))?;
     let fs = model.sample_rate_hz();
-    let plan = plan_for(&model);
-    let single = GyroMean::measure(&rec, &model, &plan)?;
     let mut single_nd = Vec::new();
     let mut bins = Vec::new();
     for (_, y) in rec.series() {
@@ -218,76 +216,45 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     }
     let mut combined = Vec::new();
     let mut combined_nd = Vec::new();
-    for method in COMBINERS {
-        let (c, y) = Combined::measure(method, &model, &rec, &single, &plan)?;
+    for (c, y) in fused {
+        combined_nd.push(nd(Series::at_rate(c.method.name(), &y, fs)?)?.0);
         combined.push(c);
-        combined_nd.push(nd(Series::at_rate(method.name(), &y, fs)?)?.0);
     }
     let (gain, kalman_bandwidth_hz) = kalman_gain(&model)?;
     let nd_theory = theory_noise_density(&model, &gain, &bins);
     let (th_single, th_vg) = TheoryTerms::single_and_best(&model)?;
-    let mean_nd = |v: &[Value]| {
-        let n = v.len() as f64;
-        Value {
-            value: v.iter().map(|x| x.value).sum::<f64>() / n,
-            std_err: libm::sqrt(v.iter().map(|x| x.std_err * x.std_err).sum::<f64>()) / n,
-            basis: Basis::Welch,
-        }
-    };
-    let single_nd_mean = mean_nd(&single_nd);
+    let n = model.gyros();
+    let single_nd_mean = mean_of(
+        &single_nd.iter().copied().map(Some).collect::<Vec<_>>(),
+        &DMatrix::identity(n, n),
+    );
     let rows = Table5Term::ALL
         .iter()
         .map(|&term| {
-            let pick = |arw: Option<Value>, drift: Value, rrw: Option<Value>| match term {
-                Table5Term::NoiseDensity => None,
-                Table5Term::Arw => arw,
-                Table5Term::BiasDrift => Some(drift),
-                Table5Term::Rrw => rrw,
+            let s = term.pick(
+                single_nd_mean,
+                single.arw_deg_rt_h,
+                Some(single.bias_drift_deg_h),
+                single.rrw_deg_h_rt_h,
+            );
+            let vals: Vec<Option<Value>> = combined
+                .iter()
+                .zip(&combined_nd)
+                .map(|(c, &nd)| {
+                    let o = &c.output;
+                    term.pick(
+                        Some(nd),
+                        o.arw_deg_rt_h,
+                        Some(o.bias_drift_deg_h),
+                        o.rrw_deg_h_rt_h,
+                    )
+                })
+                .collect();
+            let rf = |v: &Option<Value>| ratio_of(s.as_ref(), v.as_ref());
+            let theory = |t: &TheoryTerms, nd: f64| {
+                term.pick(nd, t.arw_deg_rt_h, t.bias_drift_deg_h, t.rrw_deg_h_rt_h)
             };
-            let (s, vals): (Option<Value>, Vec<Option<Value>>) = match term {
-                Table5Term::NoiseDensity => (
-                    Some(single_nd_mean),
-                    combined_nd.iter().copied().map(Some).collect(),
-                ),
-                _ => (
-                    pick(
-                        single.arw_deg_rt_h,
-                        single.bias_drift_deg_h,
-                        single.rrw_deg_h_rt_h,
-                    ),
-                    combined
-                        .iter()
-                        .map(|c| &c.output)
-                        .map(|o| pick(o.arw_deg_rt_h, o.bias_drift_deg_h, o.rrw_deg_h_rt_h))
-                        .collect(),
-                ),
-            };
-            let rf = |v: &Option<Value>| match (&s, v) {
-                (Some(a), Some(b)) => Some(a.ratio(b)),
-                _ => None,
-            };
-            let (ts, tv, basis) = match term {
-                Table5Term::NoiseDensity => (
-                    nd_theory.0,
-                    nd_theory.1,
-                    "steady Kalman filter's output PSD, same band",
-                ),
-                Table5Term::Arw => (
-                    th_single.arw_deg_rt_h,
-                    th_vg.arw_deg_rt_h,
-                    "bound: best linear combination, 1/√(1ᵀR⁻¹1)",
-                ),
-                Table5Term::BiasDrift => (
-                    th_single.bias_drift_deg_h,
-                    th_vg.bias_drift_deg_h,
-                    "two-term model √(2NK/√3) with the ARW bound and √D_vg",
-                ),
-                Table5Term::Rrw => (
-                    th_single.rrw_deg_h_rt_h,
-                    th_vg.rrw_deg_h_rt_h,
-                    "eq (27)/(28) with Q_b of Table 2: √D_vg",
-                ),
-            };
+            let (ts, tv) = (theory(&th_single, nd_theory.0), theory(&th_vg, nd_theory.1));
             Table5Row {
                 term,
                 unit: term.unit(),
@@ -300,7 +267,12 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
                 theory_single: ts,
                 theory_virtual_gyro: tv,
                 theory_rf: ts / tv,
-                theory_basis: basis,
+                theory_basis: term.pick(
+                    "steady Kalman filter's output PSD, same band",
+                    "bound: best linear combination, 1/√(1ᵀR⁻¹1)",
+                    "two-term model √(2NK/√3) with the ARW bound and √D_vg",
+                    "eq (27)/(28) with Q_b of Table 2: √D_vg",
+                ),
             }
         })
         .collect::<Vec<_>>();

@@ -3,6 +3,7 @@
 //! is not shown when it cannot be designed.
 
 use super::*;
+use crate::analysis::measure::ratio_of;
 
 /// The white-noise (ARW) covariance R of the channels, (°/√s)², when there is no model: the
 /// Allan covariance's estimate where it succeeded and is positive definite, with its analytic
@@ -93,25 +94,43 @@ pub(super) fn combined(
 ) -> Result<Combiners, AnalysisError> {
     let rate = record.sample_rate_hz();
     let n = record.gyros();
-    let analyse_output = |method: FusionMethod, label: &str, series: Vec<f64>| {
+    // The output of `method` analysed, with its theory RFs (RRW, ARW) and their spreads, set
+    // against the measured RFs ([`checks::versus_theory`]).
+    let analyse_output = |method: FusionMethod,
+                          label: &str,
+                          series: Vec<f64>,
+                          (rf, rf_spread): (Option<f64>, Spread),
+                          (arw, arw_spread): (Option<f64>, Spread)| {
         let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
         let analysis = analyse_channel(label, y, plan, range)?;
-        let ratio = |s: &Option<Value>, o: &Option<Value>| match (s, o) {
-            (Some(s), Some(v)) if v.value > 0.0 => Some(s.ratio(v)),
-            _ => None,
+        let o = &analysis.output;
+        let rf_measured = ratio_of(single.rrw_deg_h_rt_h.as_ref(), o.rrw_deg_h_rt_h.as_ref());
+        let arw_rf_measured = ratio_of(single.arw_deg_rt_h.as_ref(), o.arw_deg_rt_h.as_ref());
+        let versus = |what, measured: &Option<Value>, theory, spread: &Spread| {
+            checks::versus_theory(&analysis.name, what, measured.as_ref(), theory, spread)
         };
         Ok::<_, AnalysisError>(CombinedAnalysis {
             method,
             combiner: method.combiner(),
-            rf_measured: ratio(&single.rrw_deg_h_rt_h, &analysis.output.rrw_deg_h_rt_h),
-            arw_rf_measured: ratio(&single.arw_deg_rt_h, &analysis.output.arw_deg_rt_h),
+            rf_versus_theory: versus(
+                "drift reduction factor (RRW ratio)",
+                &rf_measured,
+                rf,
+                &rf_spread,
+            ),
+            arw_rf_versus_theory: versus(
+                "ARW reduction factor",
+                &arw_rf_measured,
+                arw,
+                &arw_spread,
+            ),
+            rf_measured,
+            arw_rf_measured,
             analysis,
-            rf_theory: None,
-            arw_rf_theory: None,
-            rf_theory_std_err: None,
-            arw_rf_theory_std_err: None,
-            rf_versus_theory: None,
-            arw_rf_versus_theory: None,
+            rf_theory: rf,
+            arw_rf_theory: arw,
+            rf_theory_std_err: rf_spread.std_err(),
+            arw_rf_theory_std_err: arw_spread.std_err(),
             worse_than_mean: Vec::new(),
             series,
         })
@@ -119,74 +138,74 @@ pub(super) fn combined(
     let mean_weights = DVector::from_element(n, 1.0 / n as f64);
     match model {
         Some((model, gain)) => {
-            let run = |method: FusionMethod, label: &str| {
-                analyse_output(
-                    method,
-                    label,
-                    fusion::fuse(model, method.combiner(), record)?,
-                )
-            };
             let (qb, r) = (model.rrw_covariance(), model.arw_covariance());
             let c = theory::optimal_weights(&qb)?;
             let g = theory::kalman_dc_weights(&qb, model.q_omega())?;
             let q_omega = model.q_omega();
-            let with = |a: CombinedAnalysis, rrw: f64, w: &DVector<f64>| {
+            let run = |method: FusionMethod, label: &str, rrw: f64, w: &DVector<f64>| {
                 let (rf, arw) = match estimated {
                     Some(e) => (
-                        e.spread(|m| theory_rfs(a.method, m, q_omega).0),
-                        e.spread(|m| theory_rfs(a.method, m, q_omega).1),
+                        e.spread(|m| theory_rfs(method, m, q_omega).0),
+                        e.spread(|m| theory_rfs(method, m, q_omega).1),
                     ),
                     None => (Spread::Exact, Spread::Exact),
                 };
-                with_theory(a, (Some(rrw), rf), (Some(arw_rf(&r, w)), arw))
+                let series = fusion::fuse(model, method.combiner(), record)?;
+                analyse_output(
+                    method,
+                    label,
+                    series,
+                    (Some(rrw), rf),
+                    (Some(arw_rf(&r, w)), arw),
+                )
             };
             let rf = theory::reduction_factors(&qb)?.rf_vs_mean;
             let kalman = match gain {
-                Some(gain) => Some(with(
-                    run(FusionMethod::Kalman, "virtual gyro (Kalman)")?,
+                Some(gain) => Some(run(
+                    FusionMethod::Kalman,
+                    "virtual gyro (Kalman)",
                     gain.rf,
                     &g,
-                )),
+                )?),
                 None => None,
             };
             Ok(Combiners {
                 kalman,
                 kalman_not_available: None,
-                olc: Some(with(
-                    run(FusionMethod::Optimal, "optimal combination")?,
-                    rf,
-                    &c,
-                )),
+                olc: Some(run(FusionMethod::Optimal, "optimal combination", rf, &c)?),
                 olc_basis: OlcBasis::RrwCovariance,
-                mean: with(
-                    run(FusionMethod::Mean, "mean of gyros")?,
+                mean: run(
+                    FusionMethod::Mean,
+                    "mean of gyros",
                     theory::mean_reduction_factor(&qb),
                     &mean_weights,
-                ),
+                )?,
             })
         }
         None => {
             let weighted = |w: &DVector<f64>| {
                 combine::weighted_sum(w.as_slice(), record).map_err(FusionError::from)
             };
-            let mut mean = analyse_output(
+            let no_rrw = || (None, Spread::Exact);
+            let theory_of = |k: WhiteWeights| match white {
+                Some(w) => (w.arw_rf(k), w.arw_rf_spread(k)),
+                None => no_rrw(),
+            };
+            let mean = analyse_output(
                 FusionMethod::Mean,
                 "mean of gyros",
                 weighted(&mean_weights)?,
+                no_rrw(),
+                theory_of(WhiteWeights::Mean),
             )?;
-            let no_rrw = || (None, Spread::Exact);
             let olc = match white {
-                Some(w) => {
-                    let theory_of = |k: WhiteWeights| (w.arw_rf(k), w.arw_rf_spread(k));
-                    mean = with_theory(mean, no_rrw(), theory_of(WhiteWeights::Mean));
-                    let c = theory::optimal_weights(&w.r)?;
-                    let o = analyse_output(
-                        FusionMethod::Optimal,
-                        "optimal combination (white noise)",
-                        weighted(&c)?,
-                    )?;
-                    Some(with_theory(o, no_rrw(), theory_of(WhiteWeights::Optimal)))
-                }
+                Some(w) => Some(analyse_output(
+                    FusionMethod::Optimal,
+                    "optimal combination (white noise)",
+                    weighted(&theory::optimal_weights(&w.r)?)?,
+                    no_rrw(),
+                    theory_of(WhiteWeights::Optimal),
+                )?),
                 None => None,
             };
             Ok(Combiners {
@@ -198,33 +217,4 @@ pub(super) fn combined(
             })
         }
     }
-}
-
-/// `a` with its theory RFs (RRW, ARW), each with its spread, their standard errors and their
-/// comparisons with the measured RFs ([`checks::versus_theory`]).
-fn with_theory(
-    mut a: CombinedAnalysis,
-    (rf, rf_spread): (Option<f64>, Spread),
-    (arw, arw_spread): (Option<f64>, Spread),
-) -> CombinedAnalysis {
-    let name = a.analysis.name.clone();
-    a.rf_theory = rf;
-    a.rf_theory_std_err = rf_spread.std_err();
-    a.rf_versus_theory = checks::versus_theory(
-        &name,
-        "drift reduction factor (RRW ratio)",
-        a.rf_measured.as_ref(),
-        rf,
-        &rf_spread,
-    );
-    a.arw_rf_theory = arw;
-    a.arw_rf_theory_std_err = arw_spread.std_err();
-    a.arw_rf_versus_theory = checks::versus_theory(
-        &name,
-        "ARW reduction factor",
-        a.arw_rf_measured.as_ref(),
-        arw,
-        &arw_spread,
-    );
-    a
 }

@@ -3,7 +3,7 @@
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
 use crate::analysis::identify::Term;
-use crate::analysis::measure::Value;
+use crate::analysis::measure::{ratio_of, Value};
 use crate::analysis::run::checks::{Verdict, VersusTheory};
 use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::format;
@@ -117,10 +117,7 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
     for g in &run.channels {
         let mut row = vec![Cell::text(g.name.clone())];
         row.extend(terms(g));
-        let ratio = |s: &Option<Value>, r: &Option<Value>| match (s, r) {
-            (Some(s), Some(r)) if r.value > 0.0 => Some(s.ratio(r)),
-            _ => None,
-        };
+        let ratio = |s: &Option<Value>, r: &Option<Value>| ratio_of(s.as_ref(), r.as_ref());
         let rf = ratio(&s.rrw_deg_h_rt_h, &g.output.rrw_deg_h_rt_h);
         let arw_rf = ratio(&s.arw_deg_rt_h, &g.output.arw_deg_rt_h);
         row.extend([
@@ -143,9 +140,13 @@ pub fn gain(gain: &GainReport) -> Table {
         .map(|w| format::sig(*w, 4))
         .collect::<Vec<_>>()
         .join(", ");
+    let iterations = format!(
+        "iterations to converge (relative change < {:e})",
+        gain.tolerance
+    );
     let rows = [
         (
-            "iterations to converge",
+            iterations.as_str(),
             gain.iterations.map_or_else(
                 || Cell::text(gain.iterations_text()),
                 |n| Cell::number(n as f64),

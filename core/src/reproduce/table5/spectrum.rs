@@ -5,55 +5,23 @@ use nalgebra::{Complex, DMatrix, DVector};
 
 use super::TABLE5_ND_BAND_HZ;
 use crate::analysis::measure::{Basis, Value};
-use crate::analysis::psd::{noise_density, welch, Psd};
+use crate::analysis::psd::level::noise_density_with_error;
+use crate::analysis::psd::{welch, Psd};
 use crate::model::ArrayModel;
 use crate::record::Series;
 use crate::reproduce::ReproduceError;
 
-/// Noise density over [`TABLE5_ND_BAND_HZ`] (default Welch segments) and its standard
-/// error. Each bin of a K-segment Welch average has var = PSD²/K; averaged over B bins,
-/// var(mean)/PSD² = F/(K·B) with F the inflation from correlated segments and bins
-/// ([`welch_variance_factor`]); the noise density √PSD has half that relative error.
+/// Noise density over [`TABLE5_ND_BAND_HZ`] (default Welch segments) with its standard
+/// error from the Welch estimator's degrees of freedom ([`noise_density_with_error`]).
 pub(super) fn nd(y: Series<'_>) -> Result<(Value, Psd), ReproduceError> {
     let psd = welch(y, None)?;
-    let v = noise_density(&psd, Some(TABLE5_ND_BAND_HZ))?;
-    let bins = band_bins(&psd).len();
-    let factor = welch_variance_factor(psd.nperseg, psd.segments, bins);
+    let v = noise_density_with_error(y, &psd, Some(TABLE5_ND_BAND_HZ))?;
     let value = Value {
-        value: v,
-        std_err: 0.5 * v * libm::sqrt(factor / (psd.segments * bins) as f64),
+        value: v.value,
+        std_err: v.std_err,
         basis: Basis::Welch,
     };
     Ok((value, psd))
-}
-
-/// Variance inflation of a Welch PSD averaged over `bins` adjacent bins, relative to
-/// independent segments and bins (Welch 1967; Percival & Walden 1993 §6.17): segments
-/// overlapping by L − step correlate by c(s)² with c(s) = Σw_n w_(n+s·step)/Σw², and bins k
-/// apart by |Σw_n² e^(−j2πkn/L)|²/(Σw²)² (2/3 squared for Hann at k = 1, 1/6 squared at 2).
-pub(super) fn welch_variance_factor(nperseg: usize, segments: usize, bins: usize) -> f64 {
-    let w = crate::analysis::psd::hann_periodic(nperseg);
-    let step = nperseg - nperseg / 2;
-    let w2: f64 = w.iter().map(|x| x * x).sum();
-    let mut seg = 1.0;
-    for s in 1..segments.min(nperseg.div_ceil(step)) {
-        let shift = s * step;
-        let c: f64 = (0..nperseg - shift)
-            .map(|n| w[n] * w[n + shift])
-            .sum::<f64>()
-            / w2;
-        seg += 2.0 * (1.0 - s as f64 / segments as f64) * c * c;
-    }
-    let mut bin = 1.0;
-    for k in 1..bins {
-        let phase = 2.0 * core::f64::consts::PI * k as f64 / nperseg as f64;
-        let (re, im) = w.iter().enumerate().fold((0.0, 0.0), |(re, im), (n, x)| {
-            let a = phase * n as f64;
-            (re + x * x * libm::cos(a), im - x * x * libm::sin(a))
-        });
-        bin += 2.0 * (1.0 - k as f64 / bins as f64) * (re * re + im * im) / (w2 * w2);
-    }
-    seg * bin
 }
 
 pub(super) fn band_bins(psd: &Psd) -> Vec<f64> {

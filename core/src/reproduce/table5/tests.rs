@@ -1,5 +1,5 @@
 use super::super::testutil::{self, TOLERANCE_SIGMAS};
-use super::spectrum::{output_psd, welch_variance_factor};
+use super::spectrum::output_psd;
 use super::*;
 use crate::model::presets::{
     EXPERIMENT_ARW_DEG_RT_H, EXPERIMENT_BIAS_DRIFT_DEG_H, EXPERIMENT_RRW_DEG_H_RT_H,
@@ -98,12 +98,6 @@ fn white_noise_psd_through_identity_is_2n2() {
     let h = [Complex::new(1.0, 0.0), Complex::new(0.0, 0.0)];
     let psd = output_psd(&h, &r, &DMatrix::zeros(2, 2), 0.01, 7.0);
     assert!((psd - 8.0).abs() < 1e-12);
-    // Welch inflation for Hann: 1 + 2(1/6)²(1 − 1/K) from the overlap; bins add
-    // 2(1 − 1/B)(2/3)² + 2(1 − 2/B)(1/6)².
-    let (k, b) = (1000usize, 5usize);
-    let expect = (1.0 + 2.0 * (1.0 - 1.0 / k as f64) / 36.0)
-        * (1.0 + 2.0 * 0.8 * 4.0 / 9.0 + 2.0 * 0.6 / 36.0);
-    assert!((welch_variance_factor(256, k, b) - expect).abs() < 1e-9);
 }
 
 #[test]
