@@ -96,7 +96,7 @@ impl fmt::Display for Figure2 {
         let Some(trace) = &self.gain.trace else {
             return Ok(());
         };
-        let n = self.setup.gyros;
+        let n = self.setup.config.gyros;
         let mut tab = Table::new(&[
             "step",
             "t (s)",
@@ -191,10 +191,10 @@ mod tests {
         assert_eq!(trace.time_s.len(), FIGURE2_STEPS);
         // K(t) settles: its last step is within 1 % of the steady gain's ω entry.
         let last = trace.k_omega.last().unwrap()[0];
-        let steady = fig.gain.gain[fig.setup.gyros][0];
+        let steady = fig.gain.gain[fig.setup.config.gyros][0];
         assert!((last / steady - 1.0).abs() < 0.01, "{last} vs {steady}");
         // P along the common mode grows: the last P_ωω is above the tenth.
-        let n = fig.setup.gyros;
+        let n = fig.setup.config.gyros;
         assert!(trace.p_diag[FIGURE2_STEPS - 1][n] > trace.p_diag[9][n]);
         let text = fig.to_string();
         assert_eq!(

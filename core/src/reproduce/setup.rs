@@ -14,26 +14,17 @@ use crate::sim::simulate;
 use crate::units;
 use nalgebra::DMatrix;
 
-/// The run a reproduction used (paper units).
+/// The run a reproduction used: its config (of the first row, for Table 1), whose gyros are
+/// equal, as the paper's tables assume.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(transparent)]
 pub(crate) struct Setup {
-    /// Gyros in the array.
-    pub(crate) gyros: usize,
-    /// Sample rate, Hz.
-    pub(crate) sample_rate_hz: f64,
-    /// Record length, s.
-    pub(crate) duration_s: f64,
-    /// Single-gyro ARW, °/√h.
-    pub(crate) arw_deg_rt_h: f64,
-    /// Single-gyro RRW, °/h^1.5.
-    pub(crate) rrw_deg_h_rt_h: f64,
-    /// √q_ω of the fusion filter, °/h/√s.
-    pub(crate) sqrt_q_omega_deg_h_rt_s: f64,
-    /// Seed of the (first) simulation.
-    pub(crate) seed: u64,
-    /// The full configuration (of the first row, for Table 1).
     pub(crate) config: ArrayConfig,
+    #[serde(skip)]
+    arw_deg_rt_h: f64,
+    #[serde(skip)]
+    rrw_deg_h_rt_h: f64,
 }
 
 fn shared(p: &PerGyro, message: &'static str) -> Result<f64, ReproduceError> {
@@ -48,9 +39,6 @@ impl Setup {
     /// The setup of `config` (equal gyros required).
     pub(crate) fn of(config: &ArrayConfig) -> Result<Setup, ReproduceError> {
         Ok(Setup {
-            gyros: config.gyros,
-            sample_rate_hz: config.sample_rate_hz,
-            duration_s: config.duration_s,
             arw_deg_rt_h: shared(
                 &config.arw_deg_rt_h,
                 "arw_deg_rt_h differs between gyros: the paper's tables assume equal gyros",
@@ -59,23 +47,22 @@ impl Setup {
                 &config.rrw_deg_h_rt_h,
                 "rrw_deg_h_rt_h differs between gyros: the paper's tables assume equal gyros",
             )?,
-            sqrt_q_omega_deg_h_rt_s: config.filter.sqrt_q_omega_deg_h_rt_s,
-            seed: config.seed,
             config: config.clone(),
         })
     }
 
     /// One line: "N = 8 gyros, 10 Hz, 3600 s, ARW …, RRW …, √q_ω …, seed 1".
     pub(crate) fn line(&self) -> String {
+        let c = &self.config;
         format!(
             "N = {} gyros, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, seed {}",
-            self.gyros,
-            self.sample_rate_hz,
-            self.duration_s,
+            c.gyros,
+            c.sample_rate_hz,
+            c.duration_s,
             self.arw_deg_rt_h,
             self.rrw_deg_h_rt_h,
-            self.sqrt_q_omega_deg_h_rt_s,
-            self.seed
+            c.filter.sqrt_q_omega_deg_h_rt_s,
+            c.seed
         )
     }
 }

@@ -186,7 +186,7 @@ impl fmt::Display for Tables24 {
              model it gives far less consistent tables than the paper's.",
             max(|p| p.paper_std),
             max(|p| p.allan_std),
-            self.setup.duration_s,
+            self.setup.config.duration_s,
             min(|p| p.paper_method_std),
             max(|p| p.paper_method_std),
         )))

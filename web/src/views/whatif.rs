@@ -79,16 +79,11 @@ pub struct WhatIfNumbers {
     pub gyros: usize,
     /// The RRW correlation, when it is one constant ρ.
     pub rho: Option<f64>,
-    /// Drift reduction factor of the virtual gyro, theory (eq. 27 for constant ρ).
-    pub rf: f64,
     /// How many uncorrelated gyros the array is worth for drift, RF².
     pub equivalent_uncorrelated: f64,
-    /// −3 dB bandwidth (Hz), when below Nyquist.
-    pub bandwidth_hz: Option<f64>,
-    /// DC gain q_ω/(q_ω + D_vg).
-    pub dc_gain: f64,
-    /// Virtual gyro RRW, theory (°/h^1.5).
-    pub rrw_vg_deg_h_rt_h: f64,
+    /// The steady filter: its RF (eq. 27 for constant ρ), bandwidth, DC gain and RRW.
+    #[serde(flatten)]
+    pub steady: fusion::SteadySummary,
     /// The same in words, for the panel.
     pub text: String,
 }
@@ -160,11 +155,8 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
         numbers: WhatIfNumbers {
             gyros: n,
             rho,
-            rf: report.rf,
-            equivalent_uncorrelated: report.rf * report.rf,
-            bandwidth_hz: report.bandwidth_hz,
-            dc_gain: report.dc_gain,
-            rrw_vg_deg_h_rt_h: report.rrw_vg_deg_h_rt_h,
+            equivalent_uncorrelated: rf * rf,
+            steady: report,
             text,
         },
     })
