@@ -3,33 +3,28 @@
 use serde::Serialize;
 
 use super::ReproduceError;
-use crate::fusion::freq::{bandwidth_3db, FreqError};
+use crate::analysis::identify::FitPlan;
+use crate::analysis::measure::{Combined, GyroMean};
+use crate::fusion::freq::bandwidth_below_nyquist;
 use crate::fusion::{filter_for, FusionError, FusionMethod};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::ArrayModel;
+use crate::record::Record;
+use crate::sim::simulate;
 use crate::units;
 use nalgebra::DMatrix;
 
-/// The run a reproduction used (paper units).
+/// The run a reproduction used: its config (of the first row, for Table 1), whose gyros are
+/// equal, as the paper's tables assume.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(transparent)]
 pub(crate) struct Setup {
-    /// Gyros in the array.
-    pub(crate) gyros: usize,
-    /// Sample rate, Hz.
-    pub(crate) sample_rate_hz: f64,
-    /// Record length, s.
-    pub(crate) duration_s: f64,
-    /// Single-gyro ARW, °/√h.
-    pub(crate) arw_deg_rt_h: f64,
-    /// Single-gyro RRW, °/h^1.5.
-    pub(crate) rrw_deg_h_rt_h: f64,
-    /// √q_ω of the fusion filter, °/h/√s.
-    pub(crate) sqrt_q_omega_deg_h_rt_s: f64,
-    /// Seed of the (first) simulation.
-    pub(crate) seed: u64,
-    /// The full configuration (of the first row, for Table 1).
     pub(crate) config: ArrayConfig,
+    #[serde(skip)]
+    arw_deg_rt_h: f64,
+    #[serde(skip)]
+    rrw_deg_h_rt_h: f64,
 }
 
 fn shared(p: &PerGyro, message: &'static str) -> Result<f64, ReproduceError> {
@@ -44,9 +39,6 @@ impl Setup {
     /// The setup of `config` (equal gyros required).
     pub(crate) fn of(config: &ArrayConfig) -> Result<Setup, ReproduceError> {
         Ok(Setup {
-            gyros: config.gyros,
-            sample_rate_hz: config.sample_rate_hz,
-            duration_s: config.duration_s,
             arw_deg_rt_h: shared(
                 &config.arw_deg_rt_h,
                 "arw_deg_rt_h differs between gyros: the paper's tables assume equal gyros",
@@ -55,23 +47,22 @@ impl Setup {
                 &config.rrw_deg_h_rt_h,
                 "rrw_deg_h_rt_h differs between gyros: the paper's tables assume equal gyros",
             )?,
-            sqrt_q_omega_deg_h_rt_s: config.filter.sqrt_q_omega_deg_h_rt_s,
-            seed: config.seed,
             config: config.clone(),
         })
     }
 
     /// One line: "N = 8 gyros, 10 Hz, 3600 s, ARW …, RRW …, √q_ω …, seed 1".
     pub(crate) fn line(&self) -> String {
+        let c = &self.config;
         format!(
             "N = {} gyros, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, seed {}",
-            self.gyros,
-            self.sample_rate_hz,
-            self.duration_s,
+            c.gyros,
+            c.sample_rate_hz,
+            c.duration_s,
             self.arw_deg_rt_h,
             self.rrw_deg_h_rt_h,
-            self.sqrt_q_omega_deg_h_rt_s,
-            self.seed
+            c.filter.sqrt_q_omega_deg_h_rt_s,
+            c.seed
         )
     }
 }
@@ -125,6 +116,23 @@ pub(crate) const COMBINERS: [FusionMethod; 3] = [
     FusionMethod::Mean,
 ];
 
+type Fused = (Record, GyroMean, Vec<(Combined, Vec<f64>)>);
+
+/// `model` simulated, each gyro analysed and the mean taken, and the record fused by each of
+/// [`COMBINERS`] (with the fused series), every output fitted with `plan`.
+pub(crate) fn simulate_and_fuse(
+    model: &ArrayModel,
+    plan: &FitPlan,
+) -> Result<Fused, ReproduceError> {
+    let rec = simulate(model);
+    let single = GyroMean::measure(&rec, model, plan)?;
+    let fused = COMBINERS
+        .iter()
+        .map(|&m| Combined::measure(m, model, &rec, &single, plan))
+        .collect::<Result<_, _>>()?;
+    Ok((rec, single, fused))
+}
+
 /// The steady Kalman gain of `model`'s filter and its −3 dB bandwidth, Hz (`None` > Nyquist).
 pub(crate) fn kalman_gain(
     model: &ArrayModel,
@@ -132,10 +140,6 @@ pub(crate) fn kalman_gain(
     let gain = filter_for(model)?
         .steady_gain_doubling()
         .map_err(FusionError::from)?;
-    let bandwidth = match bandwidth_3db(&gain, model.period_s()) {
-        Ok(f) => Some(f),
-        Err(FreqError::NotReachedBelowNyquist { .. }) => None,
-        Err(e) => return Err(FusionError::from(e).into()),
-    };
+    let bandwidth = bandwidth_below_nyquist(&gain, model.period_s()).map_err(FusionError::from)?;
     Ok((gain, bandwidth))
 }
