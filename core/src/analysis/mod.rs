@@ -15,6 +15,7 @@ pub mod motion;
 pub mod plan;
 pub mod psd;
 pub mod run;
+pub mod spikes;
 pub mod summary;
 
 use crate::fusion::theory::TheoryError;

@@ -146,21 +146,8 @@ impl MotionSign {
 /// The white noise's standard deviation 1.4826·MAD(y_k − y_{k−1})/√2 of `y`, its
 /// differences taken within each gap-free stretch.
 fn white_std(y: Series<'_>) -> f64 {
-    let v = y.samples();
-    let mut d: Vec<f64> = y
-        .stretches()
-        .flat_map(|r| v[r].windows(2).map(|w| w[1] - w[0]).collect::<Vec<_>>())
-        .collect();
-    if d.is_empty() {
-        return 0.0;
-    }
-    let median = |d: &mut Vec<f64>| {
-        d.sort_by(f64::total_cmp);
-        d[d.len() / 2]
-    };
-    let m = median(&mut d);
-    let mut dev: Vec<f64> = d.iter().map(|x| (x - m).abs()).collect();
-    1.4826 * median(&mut dev) / core::f64::consts::SQRT_2
+    let mut d = super::spikes::differences(y);
+    super::spikes::median_and_scale(&mut d).map_or(0.0, |(_, s)| s / core::f64::consts::SQRT_2)
 }
 
 /// The population standard deviation of `y`.

@@ -31,6 +31,7 @@ use super::identify::{FitPlan, TauRange, Term};
 use super::measure::{self, mean_of, Output, Value};
 use super::motion::{self, NotStatic};
 use super::psd::{self, Psd};
+use super::spikes::{self, Spikes};
 use super::AnalysisError;
 use crate::fusion::combine::{self, Combiner};
 use crate::fusion::freq::FreqError;
@@ -175,7 +176,8 @@ pub fn analyse(record: &Record, choice: ModelChoice<'_>) -> Result<RunAnalysis, 
 /// --tau-min/--tau-max` fits; the read-outs, the Allan minimum and the correlation estimates
 /// use the whole curve). An identified model is built from the terms of that fit.
 ///
-/// Notes, in this order: the channels that do not look static ([`motion::check`]), the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
+/// Notes, in this order: the channels that do not look static ([`motion::check`]), the
+/// spikes and what removing them changes ([`spikes`]), the fit's verdict ([`crate::analysis::summary::ChannelSummary::fit_statement`])
 /// of every channel and of the Kalman virtual gyro whose model does not fit, every row's
 /// cross-checks that fail ([`checks`]: its noise density against its Allan terms, the optimal
 /// combination above the mean), the terms not
@@ -207,6 +209,24 @@ pub fn analyse_in(
     })
     .into_iter()
     .collect::<Result<_, _>>()?;
+    let spikes = spikes::find_all(record).map(|found| {
+        let removed = spikes::without(record, &spikes::union(&found))
+            .map_err(AnalysisError::from)
+            .and_then(|r| {
+                let plan = measure::plan_of(&r);
+                crate::par::map_indexed(r.gyros(), |i| {
+                    analyse_channel(&r.names()[i], r.channel(i), &plan, range)
+                })
+                .into_iter()
+                .collect()
+            });
+        Spikes::new(
+            record,
+            &found,
+            &channels,
+            removed.map_err(|e| e.to_string()),
+        )
+    });
     let estimates = (record.gyros() >= 2).then(|| {
         let summaries = || Ok(channels.iter().map(|c| &c.output.summary).collect());
         let estimate = |method| {
@@ -308,6 +328,7 @@ pub fn analyse_in(
         .filter_map(|(c, (name, y))| motion::check(name, y, &c.psd))
         .collect();
     let mut notes: Vec<String> = not_static.iter().map(|n| n.statement.clone()).collect();
+    notes.extend(spikes.iter().map(|s| s.statement().to_string()));
     let kalman = combined
         .as_ref()
         .and_then(|c| c.kalman.as_ref())
@@ -401,6 +422,7 @@ pub fn analyse_in(
         },
         channels,
         not_static,
+        spikes,
         single,
         model: model.map(|(m, source, assumed)| ModelUsed {
             source,

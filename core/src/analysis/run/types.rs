@@ -224,6 +224,9 @@ pub struct RunAnalysis {
     /// The channels that do not look static, with what gave each away (Allan analysis
     /// assumes a sensor at rest; [`crate::analysis::motion`]); empty for a static record.
     pub(crate) not_static: Vec<crate::analysis::motion::NotStatic>,
+    /// The spikes and each channel's terms without them ([`crate::analysis::spikes`]);
+    /// `None` when there are none.
+    pub spikes: Option<Spikes>,
     /// Each term averaged over the channels.
     pub single: SingleGyro,
     /// The model the combiners and the filter used, if there was one.

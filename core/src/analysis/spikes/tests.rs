@@ -1,0 +1,204 @@
+use super::*;
+use crate::analysis::run::{analyse, ModelChoice};
+use crate::fusion::kf::testutil::{log_uniform, normal, rng};
+use crate::model::config::{ArrayConfig, PerGyro};
+use crate::model::presets;
+use crate::record::{default_names, ser};
+use crate::sim::simulate;
+use rand::RngExt;
+
+/// One gyro at 100 Hz with white noise, flicker (bias instability) and RRW, `samples` long.
+fn drifting(seed: u64, samples: usize) -> ArrayConfig {
+    let mut c = presets::table1(0.0);
+    c.gyros = 1;
+    c.seed = seed;
+    c.sample_rate_hz = 100.0;
+    c.duration_s = samples as f64 / c.sample_rate_hz;
+    c.arw_deg_rt_h = PerGyro::Shared(0.5);
+    c.bias_instability_deg_h = PerGyro::Shared(5.0);
+    c.rrw_deg_h_rt_h = PerGyro::Shared(20.0);
+    c
+}
+
+/// The white noise's standard deviation per sample, °/s: ND·√(f_s/2) with ND = √2·ARW.
+fn white_std(c: &ArrayConfig, arw_deg_rt_h: f64) -> f64 {
+    let nd = crate::units::noise_density_from_arw(crate::units::arw_to_internal(arw_deg_rt_h));
+    nd * libm::sqrt(c.sample_rate_hz / 2.0)
+}
+
+/// `y` with `n` spikes of 20–200 σ (log-uniform, either sign) at distinct random samples
+/// at least 3 apart and off both ends; the spikes' indices, sorted.
+fn inject(y: &mut [f64], n: usize, sigma: f64, seed: u64) -> Vec<usize> {
+    let mut r = rng(seed);
+    let mut at: Vec<usize> = Vec::new();
+    while at.len() < n {
+        let k = r.random_range(1..y.len() - 1);
+        if at.iter().all(|&j| j.abs_diff(k) >= 3) {
+            let sign = if r.random::<bool>() { 1.0 } else { -1.0 };
+            y[k] += sign * log_uniform(&mut r, 20.0, 200.0) * sigma;
+            at.push(k);
+        }
+    }
+    at.sort_unstable();
+    at
+}
+
+#[test]
+fn the_median_is_the_sorted_middle_value() {
+    let mut r = rng(3);
+    for n in 1..60 {
+        let v: Vec<f64> = (0..n).map(|_| normal(&mut r)).collect();
+        let mut sorted = v.clone();
+        sorted.sort_by(f64::total_cmp);
+        assert_eq!(median(&mut v.clone()), Some(sorted[n / 2]), "n = {n}");
+    }
+    assert_eq!(median(&mut []), None);
+}
+
+#[test]
+fn the_scale_of_gaussian_noise_is_its_standard_deviation() {
+    // 1.4826·MAD estimates σ with standard error about 1.166·σ/√n (MAD's efficiency 37 %).
+    let n: usize = 100_000;
+    let mut r = rng(4);
+    let mut v: Vec<f64> = (0..n).map(|_| 3.0 + 2.0 * normal(&mut r)).collect();
+    let (m, s) = median_and_scale(&mut v).unwrap();
+    let se = 1.166 * 2.0 / libm::sqrt(n as f64);
+    assert!((s - 2.0).abs() < 5.0 * se, "{s}");
+    assert!(
+        (m - 3.0).abs() < 5.0 * 1.2533 * 2.0 / libm::sqrt(n as f64),
+        "{m}"
+    );
+}
+
+#[test]
+fn spikes_in_drifting_noise_are_found() {
+    // 50 spikes of 20–200 σ_w in each of four 10⁶-sample records: at least 95 % found, and
+    // nothing else flagged.
+    let (mut found, mut injected) = (0, 0);
+    for seed in 1..=4 {
+        let config = drifting(seed, 1_000_000);
+        let sigma = white_std(&config, 0.5);
+        let rec = simulate(&config.validate().unwrap());
+        let mut y = rec.channels()[0].clone();
+        let at = inject(&mut y, 50, sigma, 100 + seed);
+        let flagged = find(ser(&y, 0.01));
+        let extra: Vec<_> = flagged.iter().filter(|k| !at.contains(k)).collect();
+        assert!(extra.is_empty(), "seed {seed}: {extra:?}");
+        found += flagged.len();
+        injected += at.len();
+    }
+    assert!(
+        found as f64 >= 0.95 * injected as f64,
+        "{found} of {injected}"
+    );
+}
+
+#[test]
+fn drifting_noise_without_spikes_has_none() {
+    // The rule's false-alarm rate is 2.6·10⁻¹² a sample: none in four records of 10⁶, nor in
+    // Table 1's record, whose rate random walk dominates from about a second.
+    for seed in 1..=4 {
+        let rec = simulate(&drifting(seed, 1_000_000).validate().unwrap());
+        assert_eq!(find(rec.channel(0)), Vec::<usize>::new(), "seed {seed}");
+    }
+    let rec = simulate(&presets::table1(0.0).validate().unwrap());
+    for (name, y) in rec.series() {
+        assert_eq!(find(y), Vec::<usize>::new(), "{name}");
+    }
+}
+
+#[test]
+fn a_wide_spike_is_found_whole_and_a_step_is_not_a_spike() {
+    let mut r = rng(5);
+    let mut y: Vec<f64> = (0..2000).map(|_| normal(&mut r)).collect();
+    for v in &mut y[700..703] {
+        *v += 50.0;
+    }
+    assert_eq!(find(ser(&y, 1.0)), [700, 701, 702]);
+    // A slow excursion far beyond the noise, reached without a jump.
+    let mut ramp = y.clone();
+    for v in &mut ramp[700..703] {
+        *v -= 50.0;
+    }
+    for (k, v) in ramp[1000..1400].iter_mut().enumerate() {
+        *v += 40.0 * libm::sin(core::f64::consts::PI * k as f64 / 400.0);
+    }
+    assert_eq!(find(ser(&ramp, 1.0)), Vec::<usize>::new());
+}
+
+#[test]
+fn a_spike_next_to_a_gap_is_judged_within_its_stretch() {
+    let mut r = rng(6);
+    let mut y: Vec<f64> = (0..3000).map(|_| normal(&mut r)).collect();
+    y[1500] += 40.0;
+    y[2000] += 40.0;
+    let gaps = [Gap {
+        at: 1500,
+        missing: 7,
+    }];
+    let s = ser(&y, 1.0).with_gaps(&gaps).unwrap();
+    // Sample 1500 starts a stretch: it has no difference into it, and the one out of it
+    // marks it.
+    assert_eq!(find(s), [1500, 2000]);
+}
+
+#[test]
+fn removing_samples_makes_gaps_and_keeps_every_time() {
+    let y: Vec<f64> = (0..10u8).map(f64::from).collect();
+    let rec = Record::new(2.0, default_names(1), vec![y])
+        .unwrap()
+        .with_gaps(vec![Gap { at: 6, missing: 2 }])
+        .unwrap();
+    let out = without(&rec, &[0, 3, 4, 5, 9]).unwrap();
+    assert_eq!(out.channels()[0], [1.0, 2.0, 6.0, 7.0, 8.0]);
+    // Samples 3–5 and the gap before 6 make one gap of five.
+    assert_eq!(out.gaps(), [Gap { at: 2, missing: 5 }]);
+    for (j, k) in [1, 2, 6, 7, 8].into_iter().enumerate() {
+        assert_eq!(out.time_s(j), rec.time_s(k));
+    }
+}
+
+#[test]
+fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
+    // 5 spikes of 220 times the white noise's MAD raise its variance by about half, so the
+    // ARW moves far beyond its errors; without them it is the clean record's within its.
+    let config = drifting(9, 200_000);
+    let model = config.validate().unwrap();
+    let clean = simulate(&model);
+    let mut y = clean.channels()[0].clone();
+    let mad = 0.6745 * white_std(&config, 0.5);
+    let at = [20_000, 70_001, 90_002, 150_003, 199_000];
+    for (i, &k) in at.iter().enumerate() {
+        y[k] += if i % 2 == 0 { 220.0 } else { -220.0 } * mad;
+    }
+    let dirty = Record::new(100.0, clean.names().to_vec(), vec![y]).unwrap();
+    let run = analyse(&dirty, ModelChoice::Simulated(&model)).unwrap();
+    let spikes = run.spikes.as_ref().expect("spikes found");
+    assert_eq!(spikes.channels[0].count, at.len());
+    let times: Vec<f64> = at.iter().map(|&k| dirty.time_s(k)).collect();
+    assert_eq!(spikes.channels[0].time_s, times);
+    let arw = |t: &TermChange| t.term == RowTerm::Arw;
+    let change = spikes.terms.iter().find(|t| arw(t)).unwrap();
+    assert!(change.changed && change.z > 0.0, "{change:?}");
+    // The analysis is of the record as recorded.
+    assert_eq!(
+        Some(change.recorded),
+        run.channels[0].output.arw_deg_rt_h,
+        "the reported ARW is the recorded one"
+    );
+    let truth = analyse(&clean, ModelChoice::Simulated(&model)).unwrap();
+    let t = truth.channels[0].output.arw_deg_rt_h.unwrap();
+    let z = (change.removed.value - t.value) / t.std_err;
+    assert!(
+        z.abs() < 2.0,
+        "without the spikes {:?}, clean {t:?}",
+        change.removed
+    );
+    assert!(run.notes.iter().any(|n| n == spikes.statement()));
+    assert!(spikes.statement().contains("ARW"), "{}", spikes.statement());
+    // The JSON carries it; a clean record's is null.
+    let json = serde_json::to_value(&run).unwrap();
+    assert_eq!(json["spikes"]["channels"][0]["count"], at.len());
+    assert!(serde_json::to_value(&truth).unwrap()["spikes"].is_null());
+    assert!(truth.spikes.is_none());
+}
