@@ -263,7 +263,9 @@ fn draw_swatch<DB: DrawingBackend>(
     let look = style::look(e.role);
     let half = (look.width as i32 + 1) / 2;
     let fill = look.color.filled();
-    let pieces: &[(i32, i32)] = if look.dashed {
+    let pieces: &[(i32, i32)] = if e.dots == Dots::Only {
+        &[]
+    } else if look.dashed {
         &[(0, 6), (9, 15), (18, 24)]
     } else {
         &[(0, SWATCH_PX)]

@@ -97,6 +97,8 @@ pub enum Dots {
     OnLine,
     /// A dot at each point, joined by a thin line.
     OnThinLine,
+    /// A dot at each point, without a line.
+    Only,
 }
 
 /// One curve.

@@ -52,6 +52,21 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     let mut curves: Vec<Curve> = (record.channels().iter().zip(record.names()).enumerate())
         .map(|(i, (y, name))| series(name, Role::Gyro(i), y))
         .collect();
+    // The spikes as dots over the gyros' lines, in both figures.
+    let spikes = run.spikes.iter().flat_map(|s| &s.channels).map(|c| Curve {
+        dots: Dots::Only,
+        ..Curve::new(
+            format!(
+                "{}: {}",
+                c.channel,
+                format::count(c.count, "spike", "spikes")
+            ),
+            Role::Theory,
+            c.time_s.clone(),
+            c.rate_deg_s.clone(),
+        )
+    });
+    let spikes: Vec<Curve> = spikes.collect();
     let chart = |title: &str, curves| {
         let rate = AxisSpec::new(AxisKind::Linear, "rate (°/s)", "rate_deg_s");
         ChartSpec::Xy(XyChart::single(
@@ -62,9 +77,10 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
             Vec::new(),
         ))
     };
+    let with_spikes = |c: &[Curve]| [c, &spikes].concat();
     charts.put(
         Figure::Fig5a,
-        chart("Component gyro outputs", curves.clone()),
+        chart("Component gyro outputs", with_spikes(&curves)),
     );
     let Some(combined) = &run.combined else {
         return;
@@ -72,6 +88,7 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     let all = combined.all().into_iter();
     curves.extend(all.map(|c| series(&c.analysis.name, role_of(c), &c.series)));
     super::hidden::series(&mut curves);
+    let curves = with_spikes(&curves);
     let title = "Combined output against the component gyros";
     charts.put(Figure::Fig5b, chart(title, curves));
 }

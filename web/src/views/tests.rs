@@ -384,3 +384,45 @@ fn each_figure_draws_its_labels() {
         "{t:?}"
     );
 }
+
+#[test]
+fn the_time_series_marks_the_spikes_with_dots() {
+    use crate::charts::testutil::{render_ok, texts};
+    use crate::charts::xy::Dots;
+    let model = small();
+    let clean = simulate(&model);
+    let mut channels = clean.channels().to_vec();
+    let at = [1000, 5000, 9000];
+    for &k in &at {
+        channels[1][k] += 10.0;
+    }
+    let rec =
+        gyroarray::record::Record::new(clean.sample_rate_hz(), clean.names().to_vec(), channels)
+            .unwrap();
+    let run = analyse(&rec, ModelChoice::Simulated(&model)).unwrap();
+    let v = page_view(&rec, run).unwrap();
+    for figure in [Figure::Fig5a, Figure::Fig5b] {
+        let Some(spec @ ChartSpec::Xy(c)) = v.charts.get(figure) else {
+            panic!("{} is an x-y chart", id(figure))
+        };
+        let dots: Vec<_> = c.panels[0]
+            .curves
+            .iter()
+            .filter(|c| c.dots == Dots::Only)
+            .collect();
+        assert_eq!(dots.len(), 1, "{}", id(figure));
+        let times: Vec<f64> = at.iter().map(|&k| rec.time_s(k)).collect();
+        assert_eq!(dots[0].xs(), times);
+        let rates: Vec<f64> = at.iter().map(|&k| rec.channels()[1][k]).collect();
+        assert_eq!(dots[0].y, rates);
+        let svg = render_ok(|a| crate::charts::render(a, spec));
+        assert!(texts(&svg).contains(&"gyro_2: 3 spikes".to_string()));
+        // A dot per spike, and one in the legend.
+        assert_eq!(
+            svg.matches("<circle").count(),
+            at.len() + 1,
+            "{}",
+            id(figure)
+        );
+    }
+}

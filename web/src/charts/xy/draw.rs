@@ -240,7 +240,9 @@ fn draw_data<DB: DrawingBackend>(ctx: &mut Chart<'_, DB>, p: &Panel) -> Result<(
             Abscissa::Values(ref xs) => {
                 let pts: Vec<_> = xs.iter().copied().zip(c.y.iter().copied()).collect();
                 for run in frame::runs(&pts, &x, &y) {
-                    frame::draw_run(ctx, &run, look)?;
+                    if c.dots != Dots::Only {
+                        frame::draw_run(ctx, &run, look)?;
+                    }
                     if c.dots != Dots::None {
                         frame::draw_markers(ctx, &run, style::look(c.role))?;
                     }
