@@ -328,7 +328,7 @@ pub fn analyse_in(
         .filter_map(|(c, (name, y))| motion::check(name, y, &c.psd))
         .collect();
     let mut notes: Vec<String> = not_static.iter().map(|n| n.statement.clone()).collect();
-    notes.extend(spikes.iter().map(|s| s.statement().to_string()));
+    notes.extend(spikes.iter().map(|s| s.statement.clone()));
     let kalman = combined
         .as_ref()
         .and_then(|c| c.kalman.as_ref())

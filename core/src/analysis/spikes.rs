@@ -302,11 +302,6 @@ impl Spikes {
             statement,
         }
     }
-
-    /// [`Spikes::statement`].
-    pub fn statement(&self) -> &str {
-        &self.statement
-    }
 }
 
 /// Each row term of each channel in `recorded` and `again`, where both resolve it.

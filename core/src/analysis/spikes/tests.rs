@@ -194,8 +194,8 @@ fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
         "without the spikes {:?}, clean {t:?}",
         change.removed
     );
-    assert!(run.notes.iter().any(|n| n == spikes.statement()));
-    assert!(spikes.statement().contains("ARW"), "{}", spikes.statement());
+    assert!(run.notes.contains(&spikes.statement));
+    assert!(spikes.statement.contains("ARW"), "{}", spikes.statement);
     // The JSON carries it; a clean record's is null.
     let json = serde_json::to_value(&run).unwrap();
     assert_eq!(json["spikes"]["channels"][0]["count"], at.len());
