@@ -204,7 +204,7 @@ fn datasheets_and_configs_give_the_same_fields() {
         yaml.contains("accelerometer_noise_density: 1.833333e-03"),
         "{yaml}"
     );
-    assert!(yaml.contains("update_rate: 200.0"), "{yaml}");
+    assert!(yaml.contains("update_rate: 2.000000e+02"), "{yaml}");
     let cfg = temp(
         "cfg.json",
         r#"{"sample_rate_hz": 200, "duration_s": 10, "gyros": 1, "arw_deg_rt_h": 0.66}"#,
@@ -220,9 +220,12 @@ fn datasheets_and_configs_give_the_same_fields() {
         from_cfg.contains("gyroscope_noise_density: 1.919862e-04"),
         "{from_cfg}"
     );
-    assert!(
-        from_cfg.contains("# accelerometer_noise_density: not written (no accelerometer model)")
-    );
+    // Without accelerometer terms the keys Kalibr needs are there, marked as placeholders.
+    let accel = from_cfg
+        .lines()
+        .find(|l| l.starts_with("accelerometer_noise_density: "))
+        .unwrap_or_default();
+    assert!(accel.contains("# PLACEHOLDER"), "{from_cfg}");
     let bad = temp(
         "bad.json",
         r#"{"gyro": {"angle_random_walk": "0.66 deg/h"}}"#,

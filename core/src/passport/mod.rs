@@ -302,7 +302,7 @@ impl Passport {
         }
         if accel.is_none() {
             caveats.push(
-                "No accelerometer terms: the accelerometer fields are left out (a Kalibr or VINS file needs them; analyse the log's accelerometer channels or give them in a datasheet)."
+                "No accelerometer terms: the accelerometer fields are left out, and the files of the tools that need them (Kalibr, VINS, gnss-ins-sim) have placeholders to replace; analyse the log's accelerometer channels or give them in a datasheet."
                     .into(),
             );
         }

@@ -405,8 +405,79 @@ fn kalibr_values_fed_to_kalibrs_model_identify_back() {
         .caveats
         .iter()
         .any(|c| c.contains("No accelerometer terms")));
-    assert!(file(&p, Tool::Kalibr)
-        .contains("# accelerometer_noise_density: not written (no accelerometer model)"));
+    // Kalibr refuses a file without the accelerometer keys: they are typical values,
+    // marked as placeholders in the file and in the words shown before the download.
+    let text = file(&p, Tool::Kalibr);
+    let line = |key: &str| text.lines().find(|l| l.starts_with(key)).unwrap_or("");
+    let typical = value(
+        &typical_passport(),
+        Tool::Kalibr,
+        "accelerometer_noise_density",
+    );
+    assert!(
+        line("accelerometer_noise_density: ").starts_with(&format!(
+            "accelerometer_noise_density: {}   # PLACEHOLDER",
+            sci(typical.value)
+        )),
+        "{text}"
+    );
+    let words = p.tool(Tool::Kalibr).placeholders().unwrap();
+    assert!(
+        words.ends_with(": accelerometer_noise_density, accelerometer_random_walk."),
+        "{words}"
+    );
+    assert!(text.contains(&words), "{text}");
+    assert_eq!(
+        p.tool(Tool::Matlab).placeholders(),
+        None,
+        "MATLAB's keys are optional"
+    );
+}
+
+/// The passport of the typical MEMS sensor the placeholders come from.
+fn typical_passport() -> Passport {
+    let m = ImuModel {
+        origin: Origin::Config("typical".into()),
+        gyro: Some(tools::typical(Sensor::Gyro)),
+        accel: Some(tools::typical(Sensor::Accelerometer)),
+        log_rate_hz: Some(200.0),
+    };
+    Passport::new(&m, &PassportOptions::default()).unwrap()
+}
+
+#[test]
+fn a_model_without_a_random_walk_still_gives_files_the_tools_accept() {
+    // A virtual gyro whose Allan fit resolved no RRW, no accelerometer, no rate: Kalibr
+    // needs gyroscope_random_walk and update_rate, gnss-ins-sim gyro_b and accel_*.
+    let mut m = model(None);
+    m.accel = None;
+    m.gyro.as_mut().unwrap().random_walk = None;
+    let p = Passport::new(&m, &PassportOptions::default()).unwrap();
+    let typical = typical_passport();
+    for (tool, key) in [
+        (Tool::Kalibr, "gyroscope_random_walk"),
+        (Tool::Kalibr, "update_rate"),
+        (Tool::Vins, "acc_w"),
+        (Tool::GnssInsSim, "accel_vrw"),
+    ] {
+        let f = p.tool(tool).get(key).unwrap();
+        assert_eq!(f.value, None, "{key}");
+        assert_eq!(f.placeholder, Some(value(&typical, tool, key)), "{key}");
+        assert!(p.tool(tool).placeholders().unwrap().contains(key));
+    }
+    // Estimated terms stay estimates; a constant bias is zero, not a placeholder.
+    let kalibr = p.tool(Tool::Kalibr);
+    assert!(kalibr
+        .get("gyroscope_noise_density")
+        .unwrap()
+        .placeholder
+        .is_none());
+    let b = p.tool(Tool::GnssInsSim).get("gyro_b").unwrap();
+    assert_eq!((b.value.unwrap().value, b.placeholder), (0.0, None));
+    // The optional correlation time is left out without its term.
+    assert!(
+        file(&p, Tool::GnssInsSim).contains("# accel_b_corr: not written (no accelerometer model)")
+    );
 }
 
 #[test]

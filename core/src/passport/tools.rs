@@ -1,21 +1,9 @@
-//! The fields of the tools that take IMU noise terms, each from our terms by one formula,
-//! and the files they read.
+//! The tools that take IMU noise terms: one table per tool of its file's keys, each with its
+//! unit and the one formula from our terms ([`Tool::spec`]), and one writer of every tool's
+//! file ([`file`]). Adding a key is one line of its tool's table.
 //!
-//! | tool | field | unit | from our terms |
-//! |---|---|---|---|
-//! | Kalibr `imu.yaml` | `gyroscope_noise_density` | rad/s/√Hz | σ_g = N |
-//! | | `gyroscope_random_walk` | rad/s²/√Hz | σ_bg = K |
-//! | | `accelerometer_noise_density` | m/s²/√Hz | σ_a = N_a |
-//! | | `accelerometer_random_walk` | m/s³/√Hz | σ_ba = K_a |
-//! | | `update_rate` | Hz | f |
-//! | VINS-Mono / VINS-Fusion / OpenVINS / imu_utils | `gyr_n`, `gyr_w`, `acc_n`, `acc_w` | as Kalibr | as Kalibr |
-//! | MATLAB `gyroparams` / `accelparams` | `NoiseDensity` | rad/s/√Hz, m/s²/√Hz | N (`NoiseType` double-sided, the default) |
-//! | | `BiasInstability` | rad/s, m/s² | B |
-//! | | `RandomWalk` | (rad/s)·√Hz, (m/s²)·√Hz | K |
-//! | gnss-ins-sim `imu_err` | `gyro_arw`, `accel_vrw` | °/√h, m/s/√h | N·60 |
-//! | | `gyro_b_stability`, `accel_b_stability` | °/h, m/s² | 0.664·B/0.6177: a Gauss–Markov σ whose Allan peak is B's floor |
-//! | | `gyro_b_corr`, `accel_b_corr` | s | τ_floor/1.893: its peak at the floor's τ |
-//! | ROS `sensor_msgs/Imu` | `angular_velocity_covariance`, `linear_acceleration_covariance` | (rad/s)², (m/s²)² | diag(N²·f) |
+//! A key the tool needs is written even where our model lacks its term: a typical value
+//! ([`typical`]) marked as a placeholder to replace ([`ToolFields::placeholders`]).
 
 mod file;
 
@@ -45,6 +33,88 @@ pub enum Tool {
     RosCov,
 }
 
+/// How a tool's file is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Syntax {
+    Yaml,
+    Matlab,
+    PythonDict(&'static str),
+}
+
+/// A value in the file: a number, an `np.array` for x, y, z, or a row-major 3×3 diagonal.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    Scalar,
+    Axes,
+    Diagonal,
+}
+
+/// Where a key's value comes from: N, B, K, the σ and correlation time of a Gauss–Markov
+/// bias whose Allan peak is B's floor, N²·f, the filter's rate f, or zero.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Source {
+    White,
+    Bias,
+    Walk,
+    GaussMarkov,
+    CorrTime,
+    Variance,
+    Rate,
+    Zero,
+}
+
+/// One key of a tool's file: `k` takes the SI term to the tool's unit; a `required` key
+/// (the tool refuses a file without it) is written as a placeholder when missing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Key {
+    pub(crate) name: &'static str,
+    pub(crate) sensor: Sensor,
+    pub(crate) source: Source,
+    pub(crate) k: f64,
+    pub(crate) unit: &'static str,
+    pub(crate) formula: &'static str,
+    pub(crate) shape: Shape,
+    pub(crate) required: bool,
+}
+
+/// A tool's file: its name, words, the lines before the keys (Kalibr's `rostopic`), keys.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ToolSpec {
+    pub(crate) name: &'static str,
+    pub(crate) file_name: &'static str,
+    pub(crate) label: &'static str,
+    pub(crate) about: &'static str,
+    pub(crate) syntax: Syntax,
+    pub(crate) preamble: &'static [&'static str],
+    pub(crate) keys: Vec<Key>,
+}
+
+const G: Sensor = Sensor::Gyro;
+const A: Sensor = Sensor::Accelerometer;
+const KALIBR_N: &str = "σ = N (ARW or VRW in SI)";
+const KALIBR_K: &str = "σ_b = K (RRW or acceleration random walk in SI)";
+const GM_SIGMA: &str = "0.664·B/0.6177: the Gauss–Markov σ whose Allan peak is B's floor";
+const GM_TAU: &str = "τc = τ_floor/1.893: the Gauss–Markov's Allan peak at the τ of the floor";
+const COV: &str =
+    "diagonal N²·f (the white noise's per-sample variance at the rate f), off-diagonal 0";
+
+#[rustfmt::skip]
+fn key(name: &'static str, sensor: Sensor, source: Source, k: f64, unit: &'static str, formula: &'static str) -> Key {
+    Key { name, sensor, source, k, unit, formula, shape: Shape::Scalar, required: false }
+}
+
+impl Key {
+    fn required(self) -> Key {
+        Key {
+            required: true,
+            ..self
+        }
+    }
+    fn shaped(self, shape: Shape) -> Key {
+        Key { shape, ..self }
+    }
+}
+
 impl Tool {
     /// Every tool, in the passport's order.
     pub const ALL: [Tool; 5] = [
@@ -55,37 +125,85 @@ impl Tool {
         Tool::RosCov,
     ];
 
-    /// The name a user types: `kalibr`, `vins`, `matlab`, `gnss-ins-sim`, `ros-cov`.
+    /// The tool's table: its file's name and keys.
+    #[rustfmt::skip]
+    pub(crate) fn spec(self) -> ToolSpec {
+        use Source::*;
+        let deg = 1.0 / units::deg_to_rad(1.0);
+        let (sqrt_h, h) = (units::arw_from_internal(1.0), units::bias_from_internal(1.0));
+        let (name, file_name, label, about, syntax, preamble, keys) = match self {
+            Tool::Kalibr => ("kalibr", "imu.yaml", "Kalibr imu.yaml",
+                "The IMU noise file Kalibr's camera–IMU calibration reads (OpenVINS reads the same keys).",
+                Syntax::Yaml, &["rostopic: /imu0   # the IMU's topic in your bag"][..], vec![
+                key("accelerometer_noise_density", A, White, 1.0, "m/s²/√Hz", KALIBR_N).required(),
+                key("accelerometer_random_walk", A, Walk, 1.0, "m/s³/√Hz", KALIBR_K).required(),
+                key("gyroscope_noise_density", G, White, 1.0, "rad/s/√Hz", KALIBR_N).required(),
+                key("gyroscope_random_walk", G, Walk, 1.0, "rad/s²/√Hz", KALIBR_K).required(),
+                key("update_rate", G, Rate, 1.0, "Hz", "f, the rate of the IMU messages the calibration reads").required(),
+            ]),
+            Tool::Vins => ("vins", "vins_imu.yaml", "VINS-Mono / VINS-Fusion / OpenVINS / imu_utils",
+                "The noise keys of a VINS-Mono / VINS-Fusion config (imu_utils writes the same).",
+                Syntax::Yaml, &[][..], vec![
+                key("acc_n", A, White, 1.0, "m/s²/√Hz", KALIBR_N).required(),
+                key("gyr_n", G, White, 1.0, "rad/s/√Hz", KALIBR_N).required(),
+                key("acc_w", A, Walk, 1.0, "m/s³/√Hz", KALIBR_K).required(),
+                key("gyr_w", G, Walk, 1.0, "rad/s²/√Hz", KALIBR_K).required(),
+            ]),
+            Tool::Matlab => ("matlab", "imu_params.m", "MATLAB gyroparams / accelparams",
+                "A MATLAB script that builds gyroparams and accelparams objects for imuSensor.",
+                Syntax::Matlab, &[][..], vec![
+                key("gyroparams.NoiseDensity", G, White, 1.0, "rad/s/√Hz", "N (with NoiseType 'double-sided', the default; √2·N for 'single-sided')"),
+                key("gyroparams.BiasInstability", G, Bias, 1.0, "rad/s", "B (IEEE 952's coefficient: the Allan floor over 0.664)"),
+                key("gyroparams.RandomWalk", G, Walk, 1.0, "(rad/s)·√Hz", "K"),
+                key("accelparams.NoiseDensity", A, White, 1.0, "m/s²/√Hz", "N (with NoiseType 'double-sided', the default; √2·N for 'single-sided')"),
+                key("accelparams.BiasInstability", A, Bias, 1.0, "m/s²", "B (the Allan floor over 0.664)"),
+                key("accelparams.RandomWalk", A, Walk, 1.0, "(m/s²)·√Hz", "K"),
+            ]),
+            Tool::GnssInsSim => ("gnss-ins-sim", "imu_err.py", "gnss-ins-sim imu_err",
+                "The imu_err dict gnss-ins-sim's IMU model takes, as Python.",
+                Syntax::PythonDict("imu_err"), &["import numpy as np"][..], vec![
+                key("gyro_b", G, Zero, 1.0, "°/h", "0: a constant bias is not a noise term").required(),
+                key("gyro_arw", G, White, deg * sqrt_h, "°/√h", "N in °/√h (it draws σ = N/√Δt per sample)").required(),
+                key("gyro_b_stability", G, GaussMarkov, deg * h, "°/h", GM_SIGMA).required(),
+                key("gyro_b_corr", G, CorrTime, 1.0, "s", GM_TAU),
+                key("accel_b", A, Zero, 1.0, "m/s²", "0: a constant bias is not a noise term").required(),
+                key("accel_vrw", A, White, sqrt_h, "m/s/√h", "N in m/s/√h").required(),
+                key("accel_b_stability", A, GaussMarkov, 1.0, "m/s²", GM_SIGMA).required(),
+                key("accel_b_corr", A, CorrTime, 1.0, "s", GM_TAU),
+            ]),
+            Tool::RosCov => ("ros-cov", "imu_covariance.yaml", "ROS sensor_msgs/Imu covariance",
+                "The covariances to put in each sensor_msgs/Imu message at the filter's rate.",
+                Syntax::Yaml, &["# row-major 3×3 about x, y, z (the same term on each axis)"][..], vec![
+                key("angular_velocity_covariance", G, Variance, 1.0, "(rad/s)²", COV).shaped(Shape::Diagonal),
+                key("linear_acceleration_covariance", A, Variance, 1.0, "(m/s²)²", COV).shaped(Shape::Diagonal),
+            ]),
+        };
+        let shape = |key: Key| match syntax {
+            Syntax::PythonDict(_) => key.shaped(Shape::Axes),
+            _ => key,
+        };
+        let keys = keys.into_iter().map(shape).collect();
+        ToolSpec { name, file_name, label, about, syntax, preamble, keys }
+    }
+
+    /// The name a user types (`kalibr`).
     pub fn name(self) -> &'static str {
-        match self {
-            Tool::Kalibr => "kalibr",
-            Tool::Vins => "vins",
-            Tool::Matlab => "matlab",
-            Tool::GnssInsSim => "gnss-ins-sim",
-            Tool::RosCov => "ros-cov",
-        }
+        self.spec().name
     }
 
     /// The file a download is saved as.
     pub fn file_name(self) -> &'static str {
-        match self {
-            Tool::Kalibr => "imu.yaml",
-            Tool::Vins => "vins_imu.yaml",
-            Tool::Matlab => "imu_params.m",
-            Tool::GnssInsSim => "imu_err.py",
-            Tool::RosCov => "imu_covariance.yaml",
-        }
+        self.spec().file_name
     }
 
     /// The tool in words.
     pub fn label(self) -> &'static str {
-        match self {
-            Tool::Kalibr => "Kalibr imu.yaml",
-            Tool::Vins => "VINS-Mono / VINS-Fusion / OpenVINS / imu_utils",
-            Tool::Matlab => "MATLAB gyroparams / accelparams",
-            Tool::GnssInsSim => "gnss-ins-sim imu_err",
-            Tool::RosCov => "ROS sensor_msgs/Imu covariance",
-        }
+        self.spec().label
+    }
+
+    /// What the tool's file is for, in one sentence.
+    pub fn about(self) -> &'static str {
+        self.spec().about
     }
 
     /// The tool's fields from our terms, for a filter at `rate_hz`.
@@ -95,16 +213,32 @@ impl Tool {
         accel: Option<&SensorModel>,
         rate_hz: Option<f64>,
     ) -> ToolFields {
-        let fields = match self {
-            Tool::Kalibr => kalibr(gyro, accel, rate_hz, KALIBR_NAMES),
-            Tool::Vins => kalibr(gyro, accel, None, VINS_NAMES),
-            Tool::Matlab => matlab(gyro, accel),
-            Tool::GnssInsSim => gnss_ins_sim(gyro, accel),
-            Tool::RosCov => ros_cov(gyro, accel, rate_hz),
+        let spec = self.spec();
+        let model = |s: Sensor| match s {
+            Sensor::Gyro => gyro,
+            Sensor::Accelerometer => accel,
         };
+        let fields = spec
+            .keys
+            .iter()
+            .map(|k| {
+                let m = model(k.sensor);
+                let v = value(k, m, rate_hz);
+                let placeholder = (v.is_none() && k.required)
+                    .then(|| value(k, Some(&typical(k.sensor)), Some(TYPICAL_RATE_HZ)))
+                    .flatten();
+                Field {
+                    name: k.name,
+                    value: v,
+                    placeholder,
+                    formula: k.formula,
+                    note: note(k, m, rate_hz, v.is_none()),
+                }
+            })
+            .collect();
         ToolFields {
             tool: self,
-            file_name: self.file_name(),
+            file_name: spec.file_name,
             fields,
         }
     }
@@ -134,6 +268,9 @@ pub struct Field {
     pub(crate) name: &'static str,
     /// Its value, unit and standard error; `None` where our model lacks the term.
     pub(crate) value: Option<Num>,
+    /// A typical sensor's value, written where the tool needs the key and `value` is `None`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) placeholder: Option<Num>,
     /// How it follows from our terms.
     pub(crate) formula: &'static str,
     /// Why it is missing, or what to know.
@@ -144,7 +281,6 @@ pub struct Field {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ToolFields {
-    /// The tool.
     pub(crate) tool: Tool,
     /// The file its download is saved as.
     pub(crate) file_name: &'static str,
@@ -156,6 +292,110 @@ impl ToolFields {
     /// The field named `name`.
     pub fn get(&self, name: &str) -> Option<&Field> {
         self.fields.iter().find(|f| f.name == name)
+    }
+
+    /// The keys written as placeholders, in words, where there are any.
+    pub fn placeholders(&self) -> Option<String> {
+        let names: Vec<&str> = (self.fields.iter())
+            .filter(|f| f.placeholder.is_some())
+            .map(|f| f.name)
+            .collect();
+        (!names.is_empty()).then(|| {
+            format!(
+                "Placeholders to replace (the model lacks them; the file has a typical MEMS sensor's values so that {} loads it): {}.",
+                self.tool.label(),
+                names.join(", ")
+            )
+        })
+    }
+}
+
+const TYPICAL_RATE_HZ: f64 = 200.0;
+
+/// A typical MEMS sensor, for placeholders (Kalibr's wiki's sample values for N and K, SI):
+/// gyro N 1.7e-4, B 10 °/h, K 2e-5; accelerometer N 2e-3, B 2e-4, K 3e-3; τ_floor 100 s.
+pub(crate) fn typical(sensor: Sensor) -> SensorModel {
+    let [n, b, k] = match sensor {
+        Sensor::Gyro => [1.7e-4, units::deg_to_rad(10.0 / 3600.0), 2.0e-5],
+        Sensor::Accelerometer => [2.0e-3, 2.0e-4, 3.0e-3],
+    };
+    let c = |si: f64| Some(Coefficient::given(si / si_factor(sensor)));
+    SensorModel {
+        sensor,
+        channel: "a typical MEMS sensor".into(),
+        white: c(n),
+        bias_instability: c(b),
+        bias_instability_tau_s: Some(100.0),
+        random_walk: c(k),
+        missing: Vec::new(),
+    }
+}
+
+/// `key`'s value from `m` at the filter's rate `rate_hz`.
+fn value(key: &Key, m: Option<&SensorModel>, rate_hz: Option<f64>) -> Option<Num> {
+    let num = |c: Coefficient| Some(Num::of(c, si_factor(key.sensor) * key.k, key.unit));
+    let exact = |value| {
+        Some(Num {
+            value,
+            std_err: None,
+            unit: key.unit,
+        })
+    };
+    match key.source {
+        Source::Rate => exact(rate_hz?),
+        Source::Zero => exact(0.0),
+        Source::White => num(m?.white?),
+        Source::Bias => num(m?.bias_instability?),
+        Source::Walk => num(m?.random_walk?),
+        Source::GaussMarkov => num(m?
+            .bias_instability?
+            .scaled(BIAS_INSTABILITY_FACTOR / gauss_markov_peak().1)),
+        Source::CorrTime => {
+            let m = m?;
+            m.bias_instability?;
+            exact(m.bias_instability_tau_s? / gauss_markov_peak().0)
+        }
+        Source::Variance => {
+            let (v, f) = (m?.white?.scaled(si_factor(key.sensor)), rate_hz?);
+            Some(Num {
+                value: v.value * v.value * f,
+                std_err: v.std_err.map(|e| 2.0 * v.value * e * f),
+                unit: key.unit,
+            })
+        }
+    }
+}
+
+/// Why `key` has no value (`missing`), or what to know about it.
+fn note(key: &Key, m: Option<&SensorModel>, rate_hz: Option<f64>, missing: bool) -> Option<String> {
+    let what = key.sensor.label();
+    let term = match key.source {
+        Source::White => "white-noise",
+        Source::Walk => "random-walk",
+        _ => "bias-instability",
+    };
+    let no_term = || match m {
+        None => format!("no {what} model"),
+        Some(m) => format!(
+            "the {what}'s {term} term is not in the model of {}",
+            m.channel
+        ),
+    };
+    let needs_rate = matches!(key.source, Source::Rate | Source::Variance);
+    let no_tau = key.source == Source::CorrTime && m.is_some_and(|m| m.bias_instability.is_some());
+    let why = match () {
+        _ if !missing => None,
+        _ if needs_rate && rate_hz.is_none() => Some("no rate: give the rate of the IMU messages".into()),
+        _ if no_tau => Some("the τ of the bias-instability floor is not known; give it (datasheet: bias_instability_tau_s)".into()),
+        _ => Some(no_term()),
+    };
+    let walk = (key.source == Source::GaussMarkov && m.is_some_and(|m| m.random_walk.is_some()))
+        .then(|| {
+            format!("its bias is one Gauss–Markov process: the {what} random walk has no field")
+        });
+    match (why, walk) {
+        (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+        (a, b) => a.or(b),
     }
 }
 
@@ -183,305 +423,4 @@ pub(crate) fn gauss_markov_peak() -> (f64, f64) {
     }
     let x = 0.5 * (a + b);
     (x, gauss_markov_adev_ratio(x))
-}
-
-type Names = [&'static str; 4];
-const KALIBR_NAMES: Names = [
-    "gyroscope_noise_density",
-    "gyroscope_random_walk",
-    "accelerometer_noise_density",
-    "accelerometer_random_walk",
-];
-const VINS_NAMES: Names = ["gyr_n", "gyr_w", "acc_n", "acc_w"];
-
-fn missing(what: &str, m: Option<&SensorModel>) -> Option<String> {
-    Some(match m {
-        None => format!("no {what} model"),
-        Some(m) => format!("the {what} term is not in the model of {}", m.channel),
-    })
-}
-
-/// A field of `m`'s term `pick`, in SI times `k`.
-fn field(
-    name: &'static str,
-    sensor: Sensor,
-    m: Option<&SensorModel>,
-    pick: fn(&SensorModel) -> Option<Coefficient>,
-    k: f64,
-    unit: &'static str,
-    formula: &'static str,
-) -> Field {
-    let c = m.and_then(pick);
-    Field {
-        name,
-        value: c.map(|c| Num::of(c, si_factor(sensor) * k, unit)),
-        formula,
-        note: c.is_none().then(|| missing(sensor.label(), m)).flatten(),
-    }
-}
-
-fn white(m: &SensorModel) -> Option<Coefficient> {
-    m.white
-}
-fn walk(m: &SensorModel) -> Option<Coefficient> {
-    m.random_walk
-}
-fn bias(m: &SensorModel) -> Option<Coefficient> {
-    m.bias_instability
-}
-
-fn kalibr(
-    gyro: Option<&SensorModel>,
-    accel: Option<&SensorModel>,
-    rate_hz: Option<f64>,
-    names: Names,
-) -> Vec<Field> {
-    let (g, a) = (Sensor::Gyro, Sensor::Accelerometer);
-    let mut out = vec![
-        field(
-            names[0],
-            g,
-            gyro,
-            white,
-            1.0,
-            "rad/s/√Hz",
-            "σ_g = N (ARW in rad/√s)",
-        ),
-        field(
-            names[1],
-            g,
-            gyro,
-            walk,
-            1.0,
-            "rad/s²/√Hz",
-            "σ_bg = K (RRW in rad/s/√s)",
-        ),
-        field(
-            names[2],
-            a,
-            accel,
-            white,
-            1.0,
-            "m/s²/√Hz",
-            "σ_a = N (VRW in m/s/√s)",
-        ),
-        field(
-            names[3],
-            a,
-            accel,
-            walk,
-            1.0,
-            "m/s³/√Hz",
-            "σ_ba = K (acceleration random walk in m/s²/√s)",
-        ),
-    ];
-    if names == KALIBR_NAMES {
-        out.push(Field {
-            name: "update_rate",
-            value: rate_hz.map(|f| Num {
-                value: f,
-                std_err: None,
-                unit: "Hz",
-            }),
-            formula: "f, the rate of the IMU messages the calibration reads",
-            note: rate_hz
-                .is_none()
-                .then(|| "no rate: give the IMU's rate".to_string()),
-        });
-    }
-    out
-}
-
-fn matlab(gyro: Option<&SensorModel>, accel: Option<&SensorModel>) -> Vec<Field> {
-    let (g, a) = (Sensor::Gyro, Sensor::Accelerometer);
-    vec![
-        field(
-            "gyroparams.NoiseDensity",
-            g,
-            gyro,
-            white,
-            1.0,
-            "rad/s/√Hz",
-            "N (with NoiseType 'double-sided', the default; √2·N for 'single-sided')",
-        ),
-        field(
-            "gyroparams.BiasInstability",
-            g,
-            gyro,
-            bias,
-            1.0,
-            "rad/s",
-            "B (IEEE 952's coefficient: the Allan floor over 0.664)",
-        ),
-        field(
-            "gyroparams.RandomWalk",
-            g,
-            gyro,
-            walk,
-            1.0,
-            "(rad/s)·√Hz",
-            "K",
-        ),
-        field(
-            "accelparams.NoiseDensity",
-            a,
-            accel,
-            white,
-            1.0,
-            "m/s²/√Hz",
-            "N (with NoiseType 'double-sided', the default; √2·N for 'single-sided')",
-        ),
-        field(
-            "accelparams.BiasInstability",
-            a,
-            accel,
-            bias,
-            1.0,
-            "m/s²",
-            "B (the Allan floor over 0.664)",
-        ),
-        field(
-            "accelparams.RandomWalk",
-            a,
-            accel,
-            walk,
-            1.0,
-            "(m/s²)·√Hz",
-            "K",
-        ),
-    ]
-}
-
-fn gnss_ins_sim(gyro: Option<&SensorModel>, accel: Option<&SensorModel>) -> Vec<Field> {
-    let (x_peak, r_peak) = gauss_markov_peak();
-    let sigma = BIAS_INSTABILITY_FACTOR / r_peak;
-    let corr = |name: &'static str, sensor: Sensor, m: Option<&SensorModel>| {
-        let tau = m.and_then(|m| {
-            m.bias_instability_tau_s
-                .filter(|_| m.bias_instability.is_some())
-        });
-        Field {
-            name,
-            value: tau.map(|t| Num {
-                value: t / x_peak,
-                std_err: None,
-                unit: "s",
-            }),
-            formula: "τc = τ_floor/1.893: the Gauss–Markov's Allan peak at the τ of the floor",
-            note: match (m, tau) {
-                (_, Some(_)) => None,
-                (Some(m), None) if m.bias_instability.is_some() => Some(
-                    "the τ of the bias-instability floor is not known; give it (datasheet: bias_instability_tau_s)".into(),
-                ),
-                _ => missing(sensor.label(), m),
-            },
-        }
-    };
-    let (g, a) = (Sensor::Gyro, Sensor::Accelerometer);
-    // The dict's units: °/√h and °/h for gyros (it converts with D2R/60 and D2R/3600),
-    // m/s/√h and m/s² for accelerometers.
-    let deg = 1.0 / units::deg_to_rad(1.0);
-    let rrw_note = |s: Sensor, m: Option<&SensorModel>| {
-        m.and_then(|m| m.random_walk).map(|_| {
-            format!(
-                "its bias is one Gauss–Markov process: the {} random walk has no field",
-                s.label()
-            )
-        })
-    };
-    let mut out = vec![
-        field(
-            "gyro_arw",
-            g,
-            gyro,
-            white,
-            deg * units::arw_from_internal(1.0),
-            "°/√h",
-            "N in °/√h (it draws σ = N/√Δt per sample)",
-        ),
-        field(
-            "gyro_b_stability",
-            g,
-            gyro,
-            bias,
-            deg * units::bias_from_internal(sigma),
-            "°/h",
-            "0.664·B/0.6177: the Gauss–Markov σ whose Allan peak is B's floor",
-        ),
-        corr("gyro_b_corr", g, gyro),
-        field(
-            "accel_vrw",
-            a,
-            accel,
-            white,
-            units::arw_from_internal(1.0),
-            "m/s/√h",
-            "N in m/s/√h",
-        ),
-        field(
-            "accel_b_stability",
-            a,
-            accel,
-            bias,
-            sigma,
-            "m/s²",
-            "0.664·B/0.6177, as for the gyro",
-        ),
-        corr("accel_b_corr", a, accel),
-    ];
-    for (k, s, m) in [(1, g, gyro), (4, a, accel)] {
-        if let Some(n) = rrw_note(s, m) {
-            let f = &mut out[k];
-            f.note = Some(match f.note.take() {
-                Some(old) => format!("{old}; {n}"),
-                None => n,
-            });
-        }
-    }
-    out
-}
-
-fn ros_cov(
-    gyro: Option<&SensorModel>,
-    accel: Option<&SensorModel>,
-    rate_hz: Option<f64>,
-) -> Vec<Field> {
-    let var = |name: &'static str, s: Sensor, m: Option<&SensorModel>, unit: &'static str| {
-        let n = m.and_then(|m| m.white);
-        let value = match (n, rate_hz) {
-            (Some(n), Some(f)) => {
-                let v = n.scaled(si_factor(s));
-                Some(Num {
-                    value: v.value * v.value * f,
-                    std_err: v.std_err.map(|e| 2.0 * v.value * e * f),
-                    unit,
-                })
-            }
-            _ => None,
-        };
-        Field {
-            name,
-            value,
-            formula: "diagonal N²·f (the white noise's per-sample variance at the rate f), off-diagonal 0",
-            note: match (n, rate_hz) {
-                (Some(_), Some(_)) => None,
-                (Some(_), None) => Some("no rate: give the rate of the IMU messages".into()),
-                _ => missing(s.label(), m),
-            },
-        }
-    };
-    vec![
-        var(
-            "angular_velocity_covariance",
-            Sensor::Gyro,
-            gyro,
-            "(rad/s)²",
-        ),
-        var(
-            "linear_acceleration_covariance",
-            Sensor::Accelerometer,
-            accel,
-            "(m/s²)²",
-        ),
-    ]
 }

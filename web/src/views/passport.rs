@@ -239,16 +239,14 @@ impl Download {
             text,
         }
     }
-}
 
-/// One sentence on what each tool's file is for.
-fn about(tool: Tool) -> &'static str {
-    match tool {
-        Tool::Kalibr => "The IMU noise file Kalibr's camera–IMU calibration reads (OpenVINS reads the same keys).",
-        Tool::Vins => "The noise keys of a VINS-Mono / VINS-Fusion config (imu_utils writes the same).",
-        Tool::Matlab => "A MATLAB script that builds gyroparams and accelparams objects for imuSensor.",
-        Tool::GnssInsSim => "The imu_err dict gnss-ins-sim's IMU model takes, as Python.",
-        Tool::RosCov => "The covariances to put in each sensor_msgs/Imu message at the filter's rate.",
+    /// `tool`'s file of `p`, its placeholders named in `about`, before the download.
+    fn of(p: &Passport, tool: Tool, id: &str, file: &str, label: &str) -> Self {
+        let about = match p.tool(tool).placeholders() {
+            Some(text) => format!("{} {text}", tool.about()),
+            None => tool.about().to_string(),
+        };
+        Download::new(id, file, label, &about, tools::file(p, tool))
     }
 }
 
@@ -313,9 +311,13 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
     if let Some(p) = &passport {
         caveats.extend(p.caveats.iter().cloned());
         for tool in Tool::ALL {
-            let (name, file) = (tool.name(), tool.file_name());
-            let text = tools::file(p, tool);
-            downloads.push(Download::new(name, file, tool.label(), about(tool), text));
+            downloads.push(Download::of(
+                p,
+                tool,
+                tool.name(),
+                tool.file_name(),
+                tool.label(),
+            ));
         }
         downloads.push(Download {
             mime: "application/json",
@@ -328,7 +330,17 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
             ..m.clone()
         };
         if let Ok(p) = Passport::new(&vm, &popts) {
-            downloads.push(Download::new("virtual-kalibr", "imu-virtual-gyro.yaml", "Kalibr imu.yaml of the virtual gyro", "The same Kalibr file with the Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate.", tools::file(&p, Tool::Kalibr)));
+            let d = Download::of(
+                &p,
+                Tool::Kalibr,
+                "virtual-kalibr",
+                "imu-virtual-gyro.yaml",
+                "Kalibr imu.yaml of the virtual gyro",
+            );
+            downloads.push(Download {
+                about: format!("The Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate. {}", d.about),
+                ..d
+            });
         }
     }
     PassportView {

@@ -1,5 +1,5 @@
-//! Each tool's file as the tool reads it (YAML, Python, MATLAB), with every value's unit,
-//! formula and standard error in a comment.
+//! Every tool's file as the tool reads it (YAML, Python, MATLAB), from its table
+//! ([`Tool::spec`]), with every value's unit, formula and standard error in a comment.
 
 use core::fmt::Write;
 
@@ -14,27 +14,49 @@ pub fn sci(x: f64) -> String {
     format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
 }
 
-fn value_comment(f: &Field) -> String {
-    match &f.value {
-        Some(v) => match v.std_err {
-            Some(e) => format!(
-                "[{}] {}; ± {} (one standard error)",
-                v.unit,
-                f.formula,
-                sci(e)
-            ),
-            None => format!("[{}] {}", v.unit, f.formula),
-        },
-        None => String::new(),
+/// The number written for `f` (its value, else its placeholder) and the comment after it.
+fn written(f: &Field) -> Option<(f64, String)> {
+    let (v, mark) = match (&f.value, &f.placeholder) {
+        (Some(v), _) => (v, String::new()),
+        (None, Some(p)) => (
+            p,
+            "PLACEHOLDER, replace it (a typical MEMS sensor's value): ".into(),
+        ),
+        (None, None) => return None,
+    };
+    let mut comment = format!("{mark}[{}] {}", v.unit, f.formula);
+    if let Some(e) = v.std_err {
+        let _ = write!(comment, "; ± {} (one standard error)", sci(e));
+    }
+    if let Some(n) = &f.note {
+        let _ = write!(comment, "; {n}");
+    }
+    Some((v.value, comment))
+}
+
+fn shaped(x: f64, shape: Shape) -> String {
+    let (d, z) = (sci(x), "0.0");
+    match shape {
+        Shape::Scalar => d,
+        Shape::Axes => format!("np.array([{d}, {d}, {d}])"),
+        Shape::Diagonal => format!("[{d}, {z}, {z}, {z}, {d}, {z}, {z}, {z}, {d}]"),
     }
 }
 
 /// The file `tool` reads, from `p`.
 pub fn file(p: &Passport, tool: Tool) -> String {
+    let spec = tool.spec();
     let t = p.tool(tool);
-    let c = if tool == Tool::Matlab { "%" } else { "#" };
+    let c = if spec.syntax == Syntax::Matlab {
+        "%"
+    } else {
+        "#"
+    };
     let mut out = String::new();
-    let _ = writeln!(out, "{c} {} written by gyroarray", tool.label());
+    let _ = writeln!(out, "{c} {} written by gyroarray", spec.label);
+    if let Some(text) = t.placeholders() {
+        let _ = writeln!(out, "{c} {text}");
+    }
     let _ = writeln!(out, "{c} terms {}", p.origin);
     for s in &p.sensors {
         let _ = writeln!(out, "{c} {}: {}", s.sensor.label(), s.channel);
@@ -49,101 +71,65 @@ pub fn file(p: &Passport, tool: Tool) -> String {
     for caveat in &p.caveats {
         let _ = writeln!(out, "{c} note: {caveat}");
     }
+    for line in spec.preamble {
+        let _ = writeln!(out, "{line}");
+    }
+    let keys = spec.keys.iter().zip(&t.fields);
     let absent = |out: &mut String, f: &Field| {
-        let _ = writeln!(
-            out,
-            "{c} {}: not written ({})",
-            f.name,
-            f.note.as_deref().unwrap_or("not available")
-        );
+        let why = f.note.as_deref().unwrap_or("not available");
+        let _ = writeln!(out, "{c} {}: not written ({why})", f.name);
     };
-    match tool {
-        Tool::Kalibr | Tool::Vins => {
-            for f in &t.fields {
-                match &f.value {
-                    Some(v) if f.name == "update_rate" => {
-                        let _ = writeln!(out, "rostopic: /imu0/data");
-                        let _ = writeln!(out, "update_rate: {:.1}   # [Hz]", v.value);
-                    }
-                    Some(v) => {
-                        let _ =
-                            writeln!(out, "{}: {}   # {}", f.name, sci(v.value), value_comment(f));
+    match spec.syntax {
+        Syntax::Yaml => {
+            for (k, f) in keys {
+                match written(f) {
+                    Some((x, comment)) => {
+                        let _ = writeln!(out, "{}: {}   # {comment}", f.name, shaped(x, k.shape));
                     }
                     None => absent(&mut out, f),
                 }
             }
         }
-        Tool::Matlab => {
-            for (var, ctor, prefix) in [
-                ("gyro", "gyroparams", "gyroparams."),
-                ("accel", "accelparams", "accelparams."),
-            ] {
-                let args: Vec<String> = t
-                    .fields
-                    .iter()
-                    .filter(|f| f.name.starts_with(prefix))
-                    .filter_map(|f| {
-                        let key = &f.name[prefix.len()..];
-                        match &f.value {
-                            Some(v) => Some(format!("'{key}', {}", sci(v.value))),
-                            None => {
-                                absent(&mut out, f);
-                                None
-                            }
-                        }
-                    })
-                    .collect();
-                for f in t
-                    .fields
-                    .iter()
-                    .filter(|f| f.name.starts_with(prefix) && f.value.is_some())
-                {
-                    let _ = writeln!(out, "% {}: {}", f.name, value_comment(f));
-                }
-                if !args.is_empty() {
-                    let _ = writeln!(out, "{var} = {ctor}({});", args.join(", "));
-                }
-            }
-        }
-        Tool::GnssInsSim => {
-            let _ = writeln!(out, "import numpy as np");
-            let _ = writeln!(out, "imu_err = {{");
-            for f in &t.fields {
-                match &f.value {
-                    Some(v) => {
-                        let x = sci(v.value);
+        Syntax::PythonDict(name) => {
+            let _ = writeln!(out, "{name} = {{");
+            for (k, f) in keys {
+                match written(f) {
+                    Some((x, comment)) => {
                         let _ = writeln!(
                             out,
-                            "    '{}': np.array([{x}, {x}, {x}]),  # {}",
+                            "    '{}': {},  # {comment}",
                             f.name,
-                            value_comment(f)
+                            shaped(x, k.shape)
                         );
-                        if let Some(n) = &f.note {
-                            let _ = writeln!(out, "    # {}: {n}", f.name);
-                        }
                     }
                     None => absent(&mut out, f),
                 }
             }
             let _ = writeln!(out, "}}");
         }
-        Tool::RosCov => {
-            let _ = writeln!(
-                out,
-                "# row-major 3×3 about x, y, z (the same term on each axis)"
-            );
+        Syntax::Matlab => {
+            let mut ctors: Vec<&str> = Vec::new();
             for f in &t.fields {
-                match &f.value {
-                    Some(v) => {
-                        let (d, z) = (sci(v.value), "0.0");
-                        let _ = writeln!(
-                            out,
-                            "{}: [{d}, {z}, {z}, {z}, {d}, {z}, {z}, {z}, {d}]   # {}",
-                            f.name,
-                            value_comment(f)
-                        );
+                let ctor = f.name.split('.').next().unwrap_or(f.name);
+                if !ctors.contains(&ctor) {
+                    ctors.push(ctor);
+                }
+            }
+            for ctor in ctors {
+                let mut args = Vec::new();
+                for f in t.fields.iter().filter(|f| f.name.starts_with(ctor)) {
+                    let key = &f.name[ctor.len() + 1..];
+                    match written(f) {
+                        Some((x, comment)) => {
+                            let _ = writeln!(out, "% {}: {comment}", f.name);
+                            args.push(format!("'{key}', {}", sci(x)));
+                        }
+                        None => absent(&mut out, f),
                     }
-                    None => absent(&mut out, f),
+                }
+                if !args.is_empty() {
+                    let var = ctor.trim_end_matches("params");
+                    let _ = writeln!(out, "{var} = {ctor}({});", args.join(", "));
                 }
             }
         }
