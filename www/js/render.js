@@ -174,7 +174,7 @@ function addTableExport(box, name, data) {
   const title = tableTitle(name, data);
   // A sentence's capital for the page's own words, never for a name from a file.
   const text = title.startsWith('the ') ? `T${title.slice(1)}` : title;
-  const b = button(`${text} as CSV`, () => download(`${name}.csv`, tableCsv(JSON.stringify(data)), 'text/csv'));
+  const b = button(`${text} as CSV`, () => download(`${name}-table.csv`, tableCsv(JSON.stringify(data)), 'text/csv'));
   b.dataset.exportTable = name;
   bar.replaceChildren(b);
 }

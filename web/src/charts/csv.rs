@@ -16,6 +16,13 @@ use gyroarray::format::{csv_number as num, csv_row as row};
 pub fn csv(spec: &ChartSpec) -> String {
     let mut out = String::new();
     match spec {
+        ChartSpec::Xy(c) if enveloped(c.panels.iter().flat_map(|p| &p.curves)) => {
+            envelopes(
+                &mut out,
+                &c.x.column,
+                c.panels.iter().flat_map(|p| &p.curves),
+            );
+        }
         ChartSpec::Xy(c)
             if c.panels.len() > 1 && shared_x(c.panels.iter().flat_map(|p| &p.curves)) =>
         {
@@ -36,6 +43,10 @@ pub fn csv(spec: &ChartSpec) -> String {
         }
     }
     out
+}
+
+fn enveloped<'a>(mut curves: impl Iterator<Item = &'a Curve> + Clone) -> bool {
+    curves.clone().next().is_some() && curves.all(|c| c.envelope_of.is_some())
 }
 
 /// Whether `curves` are time series, or all have one list of abscissae.
@@ -67,6 +78,33 @@ fn wide(out: &mut String, x: &str, panels: &[Panel]) {
         row(
             out,
             std::iter::once(num(Some(&first.x_at(k)))).chain(values),
+        );
+    }
+}
+
+/// Envelopes: a line saying so, a row per part with its start and each series' min and max.
+fn envelopes<'a>(out: &mut String, x: &str, curves: impl Iterator<Item = &'a Curve> + Clone) {
+    let Some(first) = curves.clone().next() else {
+        return;
+    };
+    let parts = first.y.len() / 2;
+    out.push_str(&format!(
+        "# per-pixel min/max envelope: the {} samples of each series in {parts} equal parts, a row per part ({x} its start)\n",
+        first.envelope_of.unwrap_or(0)
+    ));
+    let heads = curves
+        .clone()
+        .flat_map(|c| [format!("{} min", c.label), format!("{} max", c.label)]);
+    row(out, std::iter::once(x.to_string()).chain(heads));
+    for b in 0..parts {
+        let pair = |c: &Curve| match (c.y.get(2 * b), c.y.get(2 * b + 1)) {
+            (Some(a), Some(z)) => [num(Some(&a.min(*z))), num(Some(&a.max(*z)))],
+            _ => [String::new(), String::new()],
+        };
+        let values = curves.clone().flat_map(pair);
+        row(
+            out,
+            std::iter::once(num(Some(&first.x_at(2 * b)))).chain(values),
         );
     }
 }
@@ -174,6 +212,48 @@ mod tests {
             assert_eq!(r[0].parse::<f64>().ok(), Some(5.0 + 0.25 * k as f64));
             assert_eq!(r[1].parse::<f64>().ok(), Some(1.0 + k as f64));
             assert_eq!(r[2].is_empty(), k > 0, "the shorter series ends");
+        }
+    }
+
+    /// A long record's envelope is written as a row per part: its start, then each series'
+    /// minimum and maximum over the samples of that part, under a line saying so.
+    #[test]
+    fn an_envelope_csv_has_each_parts_start_minimum_and_maximum() {
+        use crate::charts::timeseries::{envelope, part_edge};
+        let (len, parts, dt) = (1000, 10, 0.01);
+        let samples: Vec<f64> = (0..len).map(|k| ((k * 37) % 101) as f64 - 50.0).collect();
+        let step = len as f64 * dt / (2 * parts) as f64;
+        let curve = Curve::steps(
+            "gyro_1",
+            Role::Gyro(0),
+            0.0,
+            step,
+            envelope(&samples, parts),
+        )
+        .enveloping(len);
+        let time = AxisSpec::new(AxisKind::Linear, "time (s)", "time_s");
+        let rate = AxisSpec::new(AxisKind::Linear, "rate (°/s)", "rate");
+        let spec = ChartSpec::Xy(XyChart::single("T", time, rate, vec![curve], Vec::new()));
+        let text = csv(&spec);
+        let mut rows = text.lines();
+        assert!(rows.next().unwrap().starts_with(&format!(
+            "# per-pixel min/max envelope: the {len} samples of each series in {parts} equal parts"
+        )));
+        assert_eq!(rows.next(), Some("time_s,gyro_1 min,gyro_1 max"));
+        let rows: Vec<Vec<f64>> = rows
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), parts);
+        for (b, r) in rows.iter().enumerate() {
+            let part = &samples[part_edge(b, len, parts)..part_edge(b + 1, len, parts)];
+            let (lo, hi) = part
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+            assert_eq!(
+                r[..],
+                [part_edge(b, len, parts) as f64 * dt, lo, hi],
+                "part {b}"
+            );
         }
     }
 

@@ -123,6 +123,9 @@ pub struct Curve {
     /// Dots at the points.
     #[serde(default)]
     pub dots: Dots,
+    /// How many samples `y` is the min/max envelope of (`None`: `y` are the samples).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub envelope_of: Option<usize>,
 }
 
 impl Curve {
@@ -137,6 +140,15 @@ impl Curve {
             hi: Vec::new(),
             n: Vec::new(),
             dots: Dots::None,
+            envelope_of: None,
+        }
+    }
+
+    /// The curve, its values the envelope of `samples` samples where they are fewer.
+    pub fn enveloping(self, samples: usize) -> Self {
+        Curve {
+            envelope_of: (samples > self.y.len()).then_some(samples),
+            ..self
         }
     }
 

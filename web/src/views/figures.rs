@@ -45,9 +45,8 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     } else {
         record.period_s()
     };
-    let t0 = record.t0_s();
     let series = |label: &str, role, y: &[f64]| {
-        Curve::steps(label, role, t0, dt, envelope(y, ENVELOPE_BUCKETS))
+        Curve::steps(label, role, 0.0, dt, envelope(y, ENVELOPE_BUCKETS)).enveloping(y.len())
     };
     let mut curves: Vec<Curve> = (record.channels().iter().zip(record.names()).enumerate())
         .map(|(i, (y, name))| series(name, Role::Gyro(i), y))

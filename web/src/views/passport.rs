@@ -98,16 +98,14 @@ fn virtual_gyro(run: &RunAnalysis) -> Option<SensorModel> {
 /// samples are not kept through it.
 pub type LogAccel = Result<Option<Result<Identified, FromLogError>>, String>;
 
-/// The accelerometer of `accels` (the log's accelerometer record if it has accelerometer
-/// channels, `Ok(None)`: it has none, `Err`: why it could not be read) paired with the
-/// record `gyros`' first channel, as `gyroarray export DATA` identifies it.
+/// The accelerometer of `accels` (`Ok(None)`: the log has none, `Err`: why it could not be
+/// read) paired with `gyros`' first channel, as `gyroarray export DATA` identifies it.
 pub fn log_accel(accels: Result<Option<Record>, String>, gyros: &Record) -> LogAccel {
     let first = gyros.names().first().map_or("", String::as_str);
     accels.map(|a| a.map(|r| from_log::log_accel(&r, first)))
 }
 
-/// The passport source of the log `name`: `gyros` is its record (the run's), `accel` its
-/// accelerometer ([`log_accel`]).
+/// The passport source of the log `name`: `gyros` its record, `accel` ([`log_accel`]).
 pub fn of_log(name: &str, gyros: &Record, accel: LogAccel, run: &RunAnalysis) -> PassportSource {
     // The run has analysed the record's first channel as `gyroarray export` does.
     let Some((gyro, _)) = from_log::log_gyro_of_run(gyros, run) else {
@@ -182,8 +180,7 @@ pub struct ViewOptions {
 /// A file offered for download.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Download {
-    /// `kalibr`, `vins`, `matlab`, `gnss-ins-sim`, `ros-cov` (as `--to` takes them),
-    /// `passport`, or `virtual-kalibr`.
+    /// A tool's name (as `--to` takes it), `passport`, or `virtual-kalibr`.
     pub id: String,
     /// The file's name.
     pub file: String,

@@ -14,7 +14,7 @@ pub fn sci(x: f64) -> String {
     format!("{m}e{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
 }
 
-/// The number written for `f` (its value, else its placeholder) and the comment after it.
+/// The number written for `f` (its value, else its placeholder) and its comment.
 fn written(f: &Field) -> Option<(f64, String)> {
     let (v, mark) = match (&f.value, &f.placeholder) {
         (Some(v), _) => (v, String::new()),
