@@ -63,8 +63,7 @@ pub(crate) enum Source {
     Zero,
 }
 
-/// One key of a tool's file: `k` takes the SI term to the tool's unit; a `required` key
-/// (the tool refuses a file without it) is written as a placeholder when missing.
+/// A key of a tool's file: `k` takes SI to its unit; a `required` one is never left out.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Key {
     pub(crate) name: &'static str,
