@@ -104,3 +104,29 @@ test('no export button is named only by its format', async () => {
   assert.ok(names.includes('The noise terms as CSV'), names.join(' | '));
   assert.ok(names.includes('Figure 9 / 13 as PNG'), names.join(' | '));
 });
+
+test('a figure\'s chart and table CSVs have their own names; Figure 5\'s CSV has time since the start and says what an envelope is', async () => {
+  await page.waitForSelector('#fig4[data-drawn="true"]');
+  const save = async (sel) => {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
+    return { name: d.suggestedFilename(), text: readFileSync(await d.path(), 'utf8') };
+  };
+  const chart = await save('[data-export-chart="fig4"]:nth-child(3)');
+  const table = await save('[data-export-table="fig4"]');
+  assert.notEqual(chart.name, table.name);
+  const lines = (await save('[data-export-chart="fig5a"]:nth-child(3)')).text.trim().split('\n');
+  const envelope = lines[0].startsWith('#');
+  const rows = parseCsv(lines.slice(envelope ? 1 : 0).join('\n'));
+  assert.equal(Number(rows[1][0]), 0, 'the first row is at the first sample');
+  assert.ok(Number(rows[2][0]) > 0 && Number(rows.at(-1)[0]) < 1e6, rows.at(-1)[0]);
+  // The samples themselves, or the envelope of the run's samples, saying how many.
+  const samples = parseCsv(await downloaded('#export-csv')).filter((r) => r.length > 1).length - 1;
+  assert.ok(envelope || rows.length - 1 === samples, `${rows.length - 1} rows of ${samples} samples`);
+  if (envelope) {
+    assert.match(lines[0], new RegExp(`min/max envelope: the ${samples} samples of each series`));
+    rows[0].slice(1).forEach((h, i) => assert.ok(h.endsWith(i % 2 ? ' max' : ' min'), h));
+    for (const r of rows.slice(1)) {
+      for (let i = 1; i < r.length; i += 2) assert.ok(Number(r[i]) <= Number(r[i + 1]), r.join());
+    }
+  }
+});

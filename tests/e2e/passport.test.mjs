@@ -131,7 +131,12 @@ test('each download is the file `gyroarray export` writes, and says what it is',
   }
   const kalibr = (await downloaded('[data-download="kalibr"]')).text;
   assert.match(kalibr, /one-sided 95 % upper confidence bound/);
-  assert.match(kalibr, /^update_rate: 400\.0/m);
+  assert.match(kalibr, /^update_rate: 4\.000000e\+02/m);
+  // The virtual gyro's file has every key Kalibr refuses a file without, each a number.
+  const virt = (await downloaded('[data-download="virtual-kalibr"]')).text;
+  for (const key of ['update_rate', 'accelerometer_noise_density', 'accelerometer_random_walk', 'gyroscope_noise_density', 'gyroscope_random_walk']) {
+    assert.match(virt, new RegExp(`^${key}: \\d\\.\\d+e[-+]\\d\\d `, 'm'), key);
+  }
   await setOptions('', '');
 });
 
