@@ -212,7 +212,8 @@ pub struct ChannelSpikes {
     pub channel: String,
     /// How many samples are spikes.
     pub count: usize,
-    /// The first [`LISTED`]: their times, s.
+    /// The first [`LISTED`]: their times, s from the record's first sample (as the time
+    /// series is drawn).
     pub time_s: Vec<f64>,
     /// And their rates, °/s.
     pub rate_deg_s: Vec<f64>,
@@ -284,7 +285,7 @@ impl Spikes {
             .map(|(f, (name, y))| ChannelSpikes {
                 channel: name.to_string(),
                 count: f.len(),
-                time_s: f.iter().take(LISTED).map(|&k| record.time_s(k)).collect(),
+                time_s: f.iter().take(LISTED).map(|&k| record.time_s(k) - record.t0_s()).collect(),
                 rate_deg_s: f.iter().take(LISTED).map(|&k| y.samples()[k]).collect(),
             })
             .collect();
