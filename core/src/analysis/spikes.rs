@@ -285,7 +285,11 @@ impl Spikes {
             .map(|(f, (name, y))| ChannelSpikes {
                 channel: name.to_string(),
                 count: f.len(),
-                time_s: f.iter().take(LISTED).map(|&k| record.time_s(k) - record.t0_s()).collect(),
+                time_s: f
+                    .iter()
+                    .take(LISTED)
+                    .map(|&k| record.time_s(k) - record.t0_s())
+                    .collect(),
                 rate_deg_s: f.iter().take(LISTED).map(|&k| y.samples()[k]).collect(),
             })
             .collect();
