@@ -25,7 +25,7 @@ use core::ops::Range;
 use serde::Serialize;
 use thiserror::Error;
 
-use sum::sum_and_bounded;
+use sum::sum_and_peak;
 
 /// Largest |rate| accepted, °/s: squared differences of larger values overflow f64. No gyro
 /// comes near it.
@@ -123,11 +123,11 @@ pub struct Gap {
     pub missing: usize,
 }
 
-/// Σy/len in the Allan module's order, or the first sample that is not finite or beyond
-/// ±[`MAX_ABS_RATE`].
-fn checked_mean(name: &str, y: &[f64]) -> Result<f64, RecordError> {
-    let (sum, bounded) = sum_and_bounded(y, MAX_ABS_RATE);
-    if !bounded {
+/// Σy/len in the Allan module's order and the largest |y|, or the first sample that is not
+/// finite or beyond ±[`MAX_ABS_RATE`].
+fn checked_mean(name: &str, y: &[f64]) -> Result<(f64, f64), RecordError> {
+    let (sum, peak) = sum_and_peak(y);
+    if !(sum.is_finite() && peak <= MAX_ABS_RATE) {
         let (index, &value) = y
             .iter()
             .enumerate()
@@ -139,11 +139,12 @@ fn checked_mean(name: &str, y: &[f64]) -> Result<f64, RecordError> {
             value,
         });
     }
-    Ok(if y.is_empty() {
+    let mean = if y.is_empty() {
         0.0
     } else {
         sum / y.len() as f64
-    })
+    };
+    Ok((mean, peak))
 }
 
 /// Rate samples of one or more gyros (°/s), channel-major, at a fixed period; checked when
@@ -155,6 +156,8 @@ pub struct Record {
     names: Vec<String>,
     channels: Vec<Vec<f64>>,
     means: Vec<f64>,
+    /// The largest |y| of each channel.
+    peaks: Vec<f64>,
     true_rate: Option<Vec<f64>>,
     gaps: Vec<Gap>,
 }
@@ -214,17 +217,20 @@ impl Record {
         if expected < MIN_SAMPLES {
             return Err(RecordError::TooFewSamples { len: expected });
         }
-        let means = names
+        let (means, peaks) = names
             .iter()
             .zip(&channels)
             .map(|(name, c)| checked_mean(name, c))
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .unzip();
         Ok(Record {
             sample_rate_hz,
             t0_s: 0.0,
             names,
             channels,
             means,
+            peaks,
             true_rate: None,
             gaps: Vec::new(),
         })
@@ -313,6 +319,14 @@ impl Record {
             mean: self.means[i],
             gaps: &self.gaps,
         }
+    }
+
+    /// The largest |y| of channel `i` (°/s).
+    ///
+    /// # Panics
+    /// If `i` is not below [`Record::gyros`].
+    pub(crate) fn peak_abs(&self, i: usize) -> f64 {
+        self.peaks[i]
     }
 
     /// Every channel with its name, in order.

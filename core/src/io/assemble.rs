@@ -86,7 +86,8 @@ pub(crate) type Locate<'a> = &'a dyn Fn(usize, usize) -> usize;
 struct Part {
     group: usize,
     channels: Vec<usize>,
-    /// Stamps (s) of the kept samples, and the original index of each kept sample.
+    /// Stamps (s) of the kept samples, and the original index of each kept sample (`None`:
+    /// every sample kept).
     stamps: Option<Vec<f64>>,
     kept: Option<Vec<usize>>,
     timing: Option<Timing>,
@@ -128,17 +129,18 @@ pub(crate) fn assemble(
             opts.stamp_order,
             locate,
         )?;
-        if kept.len() < g.channels.first().map_or(0, |c| c.values.len()) {
+        if let Some(kept) = &kept {
             dropped.extend(
-                missing_from(&kept, g.channels.iter().map(|c| c.values.len()).max())
+                missing_from(kept, g.channels.iter().map(|c| c.values.len()).max())
                     .map(|k| locate(p.group, k)),
             );
         }
+        let original = |index: usize| kept.as_ref().map_or(index, |k| k[index]);
         let timing = regularize(&stamps).map_err(|source| match source {
             TimingError::NotFinite { index, value } => AssembleError::Time {
                 group: g.name.clone(),
-                sample: kept[index],
-                line: locate(p.group, kept[index]),
+                sample: original(index),
+                line: locate(p.group, original(index)),
                 message: format!("time stamp {value} is not a number of seconds"),
             },
             source => AssembleError::Timing {
@@ -148,7 +150,7 @@ pub(crate) fn assemble(
         })?;
         p.range = 0..stamps.len();
         p.stamps = Some(stamps);
-        p.kept = Some(kept);
+        p.kept = kept;
         p.timing = Some(timing);
     }
     pair(&log, &mut parts)?;
@@ -217,8 +219,8 @@ pub(crate) fn assemble(
         }
     }
     let gaps = timing.as_ref().map(|t| t.gaps.clone()).unwrap_or_default();
-    notes.extend(sanity::notes(&names, &channels, &found, rate_hz));
     let mut record = Record::new(rate_hz, names, channels)?.starting_at(t0_s);
+    notes.extend(sanity::notes(&record, &found));
     if let Some(truth) = truth {
         record = record.with_true_rate(truth)?;
     }
@@ -285,7 +287,7 @@ fn missing_from(kept: &[usize], len: Option<usize>) -> impl Iterator<Item = usiz
 }
 
 /// The stamps with every one that does not come after the last kept left out (on
-/// request), and the original index of each kept stamp.
+/// request), and the original index of each kept stamp (`None` when all are kept).
 fn ordered(
     stamps: Vec<f64>,
     origin_s: f64,
@@ -293,11 +295,10 @@ fn ordered(
     name: &str,
     order: StampOrder,
     locate: Locate<'_>,
-) -> Result<(Vec<f64>, Vec<usize>), AssembleError> {
+) -> Result<(Vec<f64>, Option<Vec<usize>>), AssembleError> {
     let bad = (1..stamps.len()).find(|&k| stamps[k] <= stamps[k - 1]);
     let Some(k) = bad else {
-        let kept = (0..stamps.len()).collect();
-        return Ok((stamps, kept));
+        return Ok((stamps, None));
     };
     if order == StampOrder::Refuse {
         return Err(AssembleError::Time {
@@ -319,7 +320,7 @@ fn ordered(
             kept.push(k);
         }
     }
-    Ok((out, kept))
+    Ok((out, Some(kept)))
 }
 
 /// Checks that the parts' stamps pair one to one within one period over the time they all
@@ -503,7 +504,9 @@ fn gap_report(record: &Record, first: &Part, locate: Locate<'_>) -> Vec<GapFound
             let original = first
                 .kept
                 .as_ref()
-                .map_or(g.at, |kept| kept[first.range.start + g.at]);
+                .map_or(first.range.start + g.at, |kept| {
+                    kept[first.range.start + g.at]
+                });
             GapFound {
                 at_sample: g.at,
                 at_s: record.time_s(g.at) - record.t0_s() - g.missing as f64 * t,

@@ -17,7 +17,7 @@ use crate::io::npy::{self, NpyError};
 use crate::io::options::RateError;
 use crate::io::report::ChannelFound;
 use crate::model::{MAX_RECORD_VALUES, PAGE_MAX_FILE_BYTES, PAGE_MAX_RECORD_VALUES};
-use crate::record::Record;
+use crate::record::{default_names, Record};
 
 pub use crate::io::options::LoadOptions;
 pub use crate::io::report::Loaded;
@@ -167,9 +167,9 @@ fn read_as<S: ByteSource>(
                 .ok_or(LoadFromError::File(LoadError::Rate(RateError::Missing(
                     "an .npy file stores no time",
                 ))))?;
-            let record = npy::read_from(&mut source.open()?, rate, opts.max_values)
+            let channels = npy::channels_from(&mut source.open()?, rate, opts.max_values)
                 .map_err(|e| e.map(LoadError::Npy))?;
-            log_loaded(npy_log(record), opts).map_err(LoadFromError::File)
+            log_loaded(npy_log(channels), opts).map_err(LoadFromError::File)
         }
         Kind::Csv => csv::read_source(source, opts).map_err(|e| e.map(LoadError::Csv)),
     }
@@ -241,16 +241,18 @@ fn paired_accel_record(log: &Log, gyro: choose::ChannelRef, opts: &LoadOptions) 
         .map(|a| a.record)
 }
 
-/// An `.npy` record as a log: its columns `gyro_1`… in °/s, assumed, without stamps.
-fn npy_log(record: Record) -> Log {
-    let channels = record
-        .into_series()
-        .map(|(name, s)| LogChannel {
+/// An `.npy` file's columns as a log: `gyro_1`… in °/s, assumed, without stamps.
+fn npy_log(columns: Vec<Vec<f64>>) -> Log {
+    let names = default_names(columns.len());
+    let channels = names
+        .into_iter()
+        .zip(columns)
+        .map(|(name, values)| LogChannel {
             name,
             quantity: Quantity::AngularRate,
             unit: Unit::DegPerS,
             unit_source: UnitSource::Assumed,
-            values: s.into_samples(),
+            values,
         })
         .collect();
     Log {

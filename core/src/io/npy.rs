@@ -374,9 +374,9 @@ impl Fill {
         }
     }
 
-    /// The record, or why not: a length other than the header's first, then the first
+    /// The channels, or why not: a length other than the header's first, then the first
     /// non-finite value in channel-major order.
-    fn finish(self, expected: usize, got: usize, sample_rate_hz: f64) -> Result<Record, NpyError> {
+    fn finish(self, expected: usize, got: usize) -> Result<Vec<Vec<f64>>, NpyError> {
         if got != expected {
             return Err(NpyError::Length { expected, got });
         }
@@ -391,11 +391,7 @@ impl Fill {
                 channel: c + 1,
             });
         }
-        Ok(Record::new(
-            sample_rate_hz,
-            default_names(self.cols),
-            self.channels,
-        )?)
+        Ok(self.channels)
     }
 }
 
@@ -432,6 +428,21 @@ pub fn read_from<R: Read + ?Sized>(
     sample_rate_hz: f64,
     max_values: usize,
 ) -> Result<Record, ReadFromError> {
+    let channels = channels_from(reader, sample_rate_hz, max_values)?;
+    let names = default_names(channels.len());
+    Ok(Record::new(sample_rate_hz, names, channels).map_err(NpyError::from)?)
+}
+
+/// [`read_from`]'s channels (named `gyro_1`… in a record), with its checks but the record's
+/// own ([`Record::new`]), which the shared step ([`crate::io::assemble`]) makes.
+///
+/// # Errors
+/// As [`read_from`].
+pub(crate) fn channels_from<R: Read + ?Sized>(
+    reader: &mut R,
+    sample_rate_hz: f64,
+    max_values: usize,
+) -> Result<Vec<Vec<f64>>, ReadFromError> {
     check_rate(sample_rate_hz).map_err(NpyError::from)?;
     let dict = read_header(reader)?;
     let l = layout(&dict, max_values)?;
@@ -461,7 +472,7 @@ pub fn read_from<R: Read + ?Sized>(
         0
     };
     let got = taken.saturating_add(usize::try_from(extra).unwrap_or(usize::MAX));
-    Ok(fill.finish(l.data_bytes, got, sample_rate_hz)?)
+    Ok(fill.finish(l.data_bytes, got)?)
 }
 
 #[cfg(test)]

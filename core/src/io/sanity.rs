@@ -6,6 +6,7 @@
 use super::log::{Quantity, UnitSource};
 use super::report::{list_some, ChannelFound};
 use crate::format::number;
+use crate::record::Record;
 
 /// Largest |rate| a gyro measures, °/s; beyond it a channel is not a rate in °/s.
 pub(crate) const MAX_PLAUSIBLE_DEG_S: f64 = 1e4;
@@ -20,14 +21,9 @@ pub(crate) const TIME_LIKE_MIN_SAMPLES: usize = 10;
 /// Sample rates outside this range (Hz) suggest a time column read in the wrong unit.
 pub(crate) const PLAUSIBLE_RATE_HZ: (f64, f64) = (1e-3, 1e5);
 
-/// The notes for the chosen channels `names` with samples `channels` (°/s), described in
-/// `found`, at `rate_hz`.
-pub(crate) fn notes(
-    names: &[String],
-    channels: &[Vec<f64>],
-    found: &[ChannelFound],
-    rate_hz: f64,
-) -> Vec<String> {
+/// The notes for the chosen channels of `record`, described in `found`.
+pub(crate) fn notes(record: &Record, found: &[ChannelFound]) -> Vec<String> {
+    let rate_hz = record.sample_rate_hz();
     let mut out = Vec::new();
     let chosen: Vec<&ChannelFound> = found.iter().filter(|c| c.chosen).collect();
     let accel = chosen
@@ -58,14 +54,14 @@ pub(crate) fn notes(
             list_some(&each, 8)
         ));
     }
-    for (k, (name, y)) in names.iter().zip(channels).enumerate() {
+    for (k, (name, y)) in record.names().iter().zip(record.channels()).enumerate() {
         let unit_assumed = chosen
             .get(k)
             .is_some_and(|c| c.unit_source == UnitSource::Assumed);
         let note = if accel {
             shape_note(name, y, "m/s²")
         } else {
-            channel_note(name, y, unit_assumed)
+            channel_note(name, y, record.peak_abs(k), unit_assumed)
         };
         if let Some(note) = note {
             out.push(note);
@@ -81,12 +77,11 @@ pub(crate) fn notes(
     out
 }
 
-/// What looks wrong with one gyro channel (°/s), if anything.
-fn channel_note(name: &str, y: &[f64], unit_assumed: bool) -> Option<String> {
+/// What looks wrong with one gyro channel (°/s) whose largest |y| is `max`, if anything.
+fn channel_note(name: &str, y: &[f64], max: f64, unit_assumed: bool) -> Option<String> {
     if let Some(note) = shape_note(name, y, "°/s") {
         return Some(note);
     }
-    let max = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if max > MAX_PLAUSIBLE_DEG_S {
         return Some(format!(
             "{name} reaches {} °/s, beyond any gyro's range (10⁴ °/s): check its unit (--units) or whether it is a rate at all",
@@ -125,36 +120,38 @@ fn shape_note(name: &str, y: &[f64], unit: &str) -> Option<String> {
 mod tests {
     use super::*;
 
+    /// [`channel_note`] of `y` with the largest |y| its record keeps.
+    fn note(name: &str, y: &[f64], unit_assumed: bool) -> Option<String> {
+        let rec = Record::new(1.0, vec![name.into()], vec![y.to_vec()]).unwrap();
+        channel_note(name, y, rec.peak_abs(0), unit_assumed)
+    }
+
     #[test]
     fn each_check_names_the_channel_and_what_to_do() {
         let ramp: Vec<f64> = (0..20).map(|k| 1e9 + f64::from(k) * 1e7).collect();
-        let n = channel_note("gyro_1", &ramp, true).unwrap();
+        let n = note("gyro_1", &ramp, true).unwrap();
         assert!(
             n.starts_with("gyro_1 increases at every sample, like a time stamp"),
             "{n}"
         );
         let down: Vec<f64> = ramp.iter().map(|v| -v).collect();
-        assert!(channel_note("g", &down, false)
-            .unwrap()
-            .contains("decreases"));
+        assert!(note("g", &down, false).unwrap().contains("decreases"));
         // Nine increasing samples are not yet time-like.
-        assert!(channel_note("g", &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], false).is_none());
-        assert!(channel_note("g", &[2.0; 5], false)
+        assert!(note("g", &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], false).is_none());
+        assert!(note("g", &[2.0; 5], false)
             .unwrap()
             .contains("is constant (2 °/s"));
-        let n = channel_note("g", &[1.0, -2e4, 3.0], false).unwrap();
+        let n = note("g", &[1.0, -2e4, 3.0], false).unwrap();
         assert!(
             n.starts_with("g reaches 2") && n.contains("°/s, beyond any gyro's range"),
             "{n}"
         );
         let small = [0.001, -0.002, 0.0015];
-        assert!(channel_note("g", &small, true)
-            .unwrap()
-            .contains("usual for rad/s"));
+        assert!(note("g", &small, true).unwrap().contains("usual for rad/s"));
         assert!(
-            channel_note("g", &small, false).is_none(),
+            note("g", &small, false).is_none(),
             "a unit the file states is not doubted"
         );
-        assert!(channel_note("g", &[0.3, -0.2, 0.5], true).is_none());
+        assert!(note("g", &[0.3, -0.2, 0.5], true).is_none());
     }
 }

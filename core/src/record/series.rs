@@ -32,7 +32,7 @@ impl<'a> Series<'a> {
         if !(period_s.is_finite() && period_s > 0.0) {
             return Err(RecordError::InvalidPeriod { period_s });
         }
-        let mean = checked_mean(name, y)?;
+        let (mean, _) = checked_mean(name, y)?;
         Ok(Series {
             y,
             rate_hz: 1.0 / period_s,
@@ -51,7 +51,7 @@ impl<'a> Series<'a> {
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
             return Err(RecordError::InvalidRate { rate_hz });
         }
-        let mean = checked_mean(name, y)?;
+        let (mean, _) = checked_mean(name, y)?;
         Ok(Series {
             y,
             rate_hz,

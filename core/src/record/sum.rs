@@ -32,10 +32,10 @@ pub(crate) fn lane_sum_of(n: usize, term: impl Fn(usize) -> f64) -> f64 {
     total(&p)
 }
 
-/// Σ y in the fixed order, and whether every |y_k| ≤ `max_abs` (false for NaN and ±∞),
-/// in one pass. `max_abs` · len(y) must be finite: then a NaN or ±∞ sample, and only
-/// such a sample, makes the sum non-finite, and the running maxima of |y| catch the rest.
-pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
+/// Σ y in the fixed order, and the largest |y_k|, in one pass. A NaN or ±∞ sample makes the
+/// sum non-finite (the maximum skips NaN); so does nothing else when the largest |y_k| times
+/// len(y) is finite.
+pub(crate) fn sum_and_peak(y: &[f64]) -> (f64, f64) {
     let mut p = EMPTY;
     let mut largest = [0.0f64; K_LANES];
     let mut chunks = y.chunks_exact(K_LANES);
@@ -54,9 +54,14 @@ pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
             largest[j] = v.abs();
         }
     }
-    let sum = total(&p);
-    (
-        sum,
-        sum.is_finite() && largest.iter().all(|&a| a <= max_abs),
-    )
+    let peak = largest.iter().fold(0.0f64, |m, &a| m.max(a));
+    (total(&p), peak)
+}
+
+/// [`sum_and_peak`]'s sum, and whether every |y_k| ≤ `max_abs` (false for NaN and ±∞).
+/// `max_abs` · len(y) must be finite.
+#[cfg(test)]
+pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
+    let (sum, peak) = sum_and_peak(y);
+    (sum, sum.is_finite() && peak <= max_abs)
 }

@@ -60,6 +60,24 @@ fn every_check_names_what_is_wrong() {
     );
 }
 
+/// The largest |y| the record keeps, from the pass that sums, against a plain maximum, over
+/// lengths that end mid-lane and with the largest magnitude negative.
+#[test]
+fn records_keep_each_channels_largest_magnitude() {
+    for n in [2usize, 3, 4, 5, 7, 8, 9, 1001] {
+        let y: Vec<f64> = (0..n)
+            .map(|k| (k as f64 * 0.37).sin() * 1e3 - 0.5 * (k % 3) as f64)
+            .collect();
+        let mut z = y.clone();
+        z[n - 1] = -2e3;
+        let rec = Record::new(4.0, names(2), vec![y.clone(), z.clone()]).unwrap();
+        for (i, c) in [y, z].iter().enumerate() {
+            let plain = c.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert_eq!(rec.peak_abs(i), plain, "n {n}, channel {i}");
+        }
+    }
+}
+
 #[test]
 fn series_keep_the_mean_in_the_allan_order() {
     let y: Vec<f64> = (0..1001)
@@ -67,10 +85,7 @@ fn series_keep_the_mean_in_the_allan_order() {
         .collect();
     let rec = Record::new(4.0, names(1), vec![y.clone()]).unwrap();
     let s = rec.channel(0);
-    assert_eq!(
-        s.mean(),
-        sum_and_bounded(&y, MAX_ABS_RATE).0 / y.len() as f64
-    );
+    assert_eq!(s.mean(), sum::sum_and_peak(&y).0 / y.len() as f64);
     assert_eq!(s, Series::at_rate("y", &y, 4.0).unwrap());
     assert_eq!(s, Series::new("y", &y, 0.25).unwrap());
     assert_eq!((s.len(), s.rate_hz()), (1001, 4.0));
