@@ -14,6 +14,8 @@
 //!   `uint32` length that counts its terminating NUL, then the bytes.
 
 use super::BinLogError;
+use crate::io::choose::ColumnChoice;
+use crate::io::log::Sensor;
 use crate::io::log::{Format, LogChannel, LogGroup, Quantity, Unit, UnitSource};
 use crate::io::options::{LoadOptions, TopicChoice};
 
@@ -118,7 +120,7 @@ pub(crate) fn decode_cdr(b: &[u8]) -> Result<ImuSample, DecodeError> {
     })
 }
 
-/// One topic's samples, column by column.
+/// One topic's samples, column by column (the accelerometers empty when not kept).
 #[derive(Default)]
 struct Series {
     stamps_s: Vec<f64>,
@@ -149,6 +151,9 @@ pub(crate) struct Topics {
     choice: TopicChoice,
     max_values: usize,
     values: usize,
+    /// Whether the accelerometers are kept: asked for, or a choice of channels that may
+    /// name them. Otherwise they are listed, not stored.
+    accelerometers: bool,
     topics: Vec<Topic>,
     /// Nanoseconds of the first stamp kept: every topic's stamps count from it.
     origin_ns: Option<i64>,
@@ -164,6 +169,9 @@ impl Topics {
             choice: opts.topics.clone(),
             max_values: opts.max_values,
             values: 0,
+            accelerometers: opts.sensor == Sensor::Accelerometer
+                || opts.with_accelerometers
+                || opts.columns != ColumnChoice::Default,
             topics: Vec::new(),
             origin_ns: None,
         }
@@ -256,7 +264,7 @@ impl Topics {
                 ),
             },
         })?;
-        self.values += 6;
+        self.values += if self.accelerometers { 6 } else { 3 };
         if self.values > self.max_values {
             return Err(BinLogError::TooLarge {
                 format,
@@ -267,7 +275,11 @@ impl Topics {
         series.stamps_s.push((s.stamp_ns - origin) as f64 / 1e9);
         for i in 0..3 {
             series.w[i].push(s.w[i]);
-            series.a[i].push(s.a[i]);
+        }
+        if self.accelerometers {
+            for i in 0..3 {
+                series.a[i].push(s.a[i]);
+            }
         }
         Ok(())
     }
@@ -500,7 +512,6 @@ mod tests {
             ]
         );
         assert_eq!(groups[0].channels[2].values, [3.0, 3.0]);
-        assert_eq!(groups[0].channels[3].values, [4.0, 4.0]);
 
         let mut t = Topics::new(Format::RosBag, &opts(TopicChoice::Default));
         let a = t.add("/a", ROS1_IMU, Encoding::Ros1, None);
@@ -562,19 +573,66 @@ mod tests {
         );
     }
 
+    /// The values kept count toward the limit: the gyros alone, or with the accelerometers
+    /// when they are asked for.
     #[test]
     fn stops_at_the_value_limit() {
-        let mut t = Topics::new(Format::RosBag, &LoadOptions::new(None, 12));
-        let i = t.add("/imu", ROS1_IMU, Encoding::Ros1, None);
-        let m = ros1_message("", 0, 0, [0.0; 3], [0.0; 3]);
-        t.message(i, &m).unwrap();
-        t.message(i, &m).unwrap();
-        assert_eq!(
-            t.message(i, &m),
-            Err(BinLogError::TooLarge {
-                format: Format::RosBag,
-                limit: 12
-            })
-        );
+        let with = LoadOptions {
+            with_accelerometers: true,
+            ..LoadOptions::new(None, 12)
+        };
+        for (o, fit) in [(LoadOptions::new(None, 12), 4), (with, 2)] {
+            let mut t = Topics::new(Format::RosBag, &o);
+            let i = t.add("/imu", ROS1_IMU, Encoding::Ros1, None);
+            let m = ros1_message("", 0, 0, [0.0; 3], [0.0; 3]);
+            for _ in 0..fit {
+                t.message(i, &m).unwrap();
+            }
+            assert_eq!(
+                t.message(i, &m),
+                Err(BinLogError::TooLarge {
+                    format: Format::RosBag,
+                    limit: 12
+                })
+            );
+        }
+    }
+
+    /// A gyro read lists the accelerometers without storing them; asked for, by the sensor,
+    /// alongside the gyros or by a choice of channels, they are kept.
+    #[test]
+    fn keeps_the_accelerometers_only_when_asked() {
+        let gyro = LoadOptions::new(None, 100);
+        let asked = [
+            LoadOptions {
+                sensor: Sensor::Accelerometer,
+                ..gyro.clone()
+            },
+            LoadOptions {
+                with_accelerometers: true,
+                ..gyro.clone()
+            },
+            LoadOptions {
+                columns: "1,4".parse().unwrap(),
+                ..gyro.clone()
+            },
+        ];
+        for (o, kept) in [(gyro.clone(), false)]
+            .into_iter()
+            .chain(asked.into_iter().map(|o| (o, true)))
+        {
+            let mut t = Topics::new(Format::RosBag, &o);
+            let i = t.add("/imu", ROS1_IMU, Encoding::Ros1, None);
+            for k in 0..3 {
+                let m = ros1_message("", k, 0, [1.0, 2.0, 3.0], [4.0, 5.0, 6.0]);
+                t.message(i, &m).unwrap();
+            }
+            let groups = t.finish().unwrap();
+            let lens: Vec<usize> = groups[0].channels.iter().map(|c| c.values.len()).collect();
+            let a = if kept { 3 } else { 0 };
+            assert_eq!(lens, [3, 3, 3, a, a, a], "kept {kept}");
+            assert_eq!(groups[0].channels[0].values, [1.0; 3]);
+            assert_eq!(groups[0].channels[5].values, vec![6.0; a]);
+        }
     }
 }
