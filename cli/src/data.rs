@@ -2,8 +2,9 @@
 //! command that takes DATA shares, and the summary of what was read on stderr.
 
 use std::fs::File;
-use std::io::{BufReader, Read, Seek, SeekFrom};
+use std::io::{BufReader, IsTerminal, Read, Seek, SeekFrom};
 use std::path::Path;
+use std::time::{Duration, Instant};
 
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::csv::ByteSource;
@@ -141,18 +142,99 @@ pub(crate) fn check_fits(path: &Path, rec: &Record, model: &ArrayModel) -> Resul
     Ok(())
 }
 
-/// A file read from its start on each pass, 1 MiB at a time.
+/// A file read from its start on each pass, 1 MiB at a time; with [`Progress`] on stderr
+/// when stderr is a terminal.
 struct FileBytes<'a>(&'a mut File);
 
 impl ByteSource for FileBytes<'_> {
     fn open(&mut self) -> std::io::Result<Box<dyn Read + '_>> {
         self.0.seek(SeekFrom::Start(0))?;
-        Ok(Box::new(BufReader::with_capacity(1 << 20, &mut *self.0)))
+        let total = self.size_hint().unwrap_or(0);
+        let file = BufReader::with_capacity(1 << 20, &mut *self.0);
+        Ok(if std::io::stderr().is_terminal() {
+            Box::new(Progress::new(file, total))
+        } else {
+            Box::new(file)
+        })
     }
 
     fn size_hint(&self) -> Option<u64> {
         self.0.metadata().ok().map(|m| m.len())
     }
+}
+
+/// A pass over a file that shows, on one stderr line redrawn at most four times a second
+/// once the pass has lasted half a second, the bytes read, the rate and the time left; the
+/// line is cleared when the pass ends.
+struct Progress<R> {
+    inner: R,
+    read: u64,
+    total: u64,
+    start: Instant,
+    shown: Option<Instant>,
+}
+
+impl<R> Progress<R> {
+    fn new(inner: R, total: u64) -> Self {
+        Progress {
+            inner,
+            read: 0,
+            total,
+            start: Instant::now(),
+            shown: None,
+        }
+    }
+
+    fn clear(&mut self) {
+        if self.shown.take().is_some() {
+            eprint!("\r\x1b[K");
+        }
+    }
+}
+
+impl<R: Read> Read for Progress<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        if n == 0 {
+            self.clear();
+            return Ok(0);
+        }
+        self.read += n as u64;
+        let now = Instant::now();
+        let due = match self.shown {
+            None => now - self.start >= Duration::from_millis(500),
+            Some(t) => now - t >= Duration::from_millis(250),
+        };
+        if due {
+            self.shown = Some(now);
+            eprint!(
+                "\r{}\x1b[K",
+                progress_line(self.read, self.total, now - self.start)
+            );
+        }
+        Ok(n)
+    }
+}
+
+impl<R> Drop for Progress<R> {
+    fn drop(&mut self) {
+        self.clear();
+    }
+}
+
+/// `read` of `total` bytes after `elapsed`: "reading: 512 of 1259 MB (41 %), 85 MB/s, 9 s left".
+fn progress_line(read: u64, total: u64, elapsed: Duration) -> String {
+    const MB: f64 = 1e6;
+    let rate = read as f64 / elapsed.as_secs_f64().max(1e-9);
+    let left = total.saturating_sub(read) as f64 / rate.max(1.0);
+    format!(
+        "reading: {:.0} of {:.0} MB ({:.0} %), {:.0} MB/s, {:.0} s left",
+        read as f64 / MB,
+        total as f64 / MB,
+        100.0 * read as f64 / (total.max(1) as f64),
+        rate / MB,
+        left
+    )
 }
 
 #[cfg(test)]
@@ -162,6 +244,35 @@ mod tests {
     use gyroarray::io::input::load;
     use gyroarray::model::MAX_RECORD_VALUES;
     use gyroarray::record::Record;
+
+    /// The progress line's numbers: the share read, the rate over the time so far and the
+    /// time the rest takes at that rate.
+    #[test]
+    fn progress_says_bytes_rate_and_time_left() {
+        let (read, total, secs) = (300_000_000u64, 1_200_000_000u64, 4.0);
+        let line = progress_line(read, total, Duration::from_secs_f64(secs));
+        let rate = read as f64 / secs;
+        let want = format!(
+            "reading: {} of {} MB ({} %), {} MB/s, {} s left",
+            read / 1_000_000,
+            total / 1_000_000,
+            100 * read / total,
+            rate / 1e6,
+            (total - read) as f64 / rate
+        );
+        assert_eq!(line, want);
+    }
+
+    /// A pass through `Progress` hands over the file's bytes unchanged.
+    #[test]
+    fn progress_passes_the_bytes_through() {
+        let bytes: Vec<u8> = (0..100_000u32).map(|i| (i % 251) as u8).collect();
+        let mut out = Vec::new();
+        Progress::new(&bytes[..], bytes.len() as u64)
+            .read_to_end(&mut out)
+            .unwrap();
+        assert_eq!(out, bytes);
+    }
 
     /// The whole file through `input::load`: what the streaming `load_record` must give.
     fn whole(path: &Path, bytes: &[u8], rate: Option<f64>) -> Result<Record, String> {
