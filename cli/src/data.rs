@@ -142,8 +142,7 @@ pub(crate) fn check_fits(path: &Path, rec: &Record, model: &ArrayModel) -> Resul
     Ok(())
 }
 
-/// A file read from its start on each pass, 1 MiB at a time; with [`Progress`] on stderr
-/// when stderr is a terminal.
+/// A file read from its start on each pass, 1 MiB at a time ([`Progress`] to a terminal).
 struct FileBytes<'a>(&'a mut File);
 
 impl ByteSource for FileBytes<'_> {
@@ -163,9 +162,7 @@ impl ByteSource for FileBytes<'_> {
     }
 }
 
-/// A pass over a file that shows, on one stderr line redrawn at most four times a second
-/// once the pass has lasted half a second, the bytes read, the rate and the time left; the
-/// line is cleared when the pass ends.
+/// A pass over a file showing bytes read, rate and time left on stderr (≤ 4/s after 0.5 s).
 struct Progress<R> {
     inner: R,
     read: u64,
@@ -222,7 +219,6 @@ impl<R> Drop for Progress<R> {
     }
 }
 
-/// `read` of `total` bytes after `elapsed`: "reading: 512 of 1259 MB (41 %), 85 MB/s, 9 s left".
 fn progress_line(read: u64, total: u64, elapsed: Duration) -> String {
     const MB: f64 = 1e6;
     let rate = read as f64 / elapsed.as_secs_f64().max(1e-9);
@@ -245,8 +241,7 @@ mod tests {
     use gyroarray::model::MAX_RECORD_VALUES;
     use gyroarray::record::Record;
 
-    /// The progress line's numbers: the share read, the rate over the time so far and the
-    /// time the rest takes at that rate.
+    /// The share read, the rate so far and the time the rest takes at that rate.
     #[test]
     fn progress_says_bytes_rate_and_time_left() {
         let (read, total, secs) = (300_000_000u64, 1_200_000_000u64, 4.0);
@@ -263,7 +258,6 @@ mod tests {
         assert_eq!(line, want);
     }
 
-    /// A pass through `Progress` hands over the file's bytes unchanged.
     #[test]
     fn progress_passes_the_bytes_through() {
         let bytes: Vec<u8> = (0..100_000u32).map(|i| (i % 251) as u8).collect();

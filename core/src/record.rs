@@ -123,8 +123,7 @@ pub struct Gap {
     pub missing: usize,
 }
 
-/// Σy/len in the Allan module's order and the largest |y|, or the first sample that is not
-/// finite or beyond ±[`MAX_ABS_RATE`].
+/// (Σy/len in the Allan order, max |y|), or the first sample not finite or beyond ±[`MAX_ABS_RATE`].
 fn checked_mean(name: &str, y: &[f64]) -> Result<(f64, f64), RecordError> {
     let (sum, peak) = sum_and_peak(y);
     if !(sum.is_finite() && peak <= MAX_ABS_RATE) {
@@ -156,7 +155,6 @@ pub struct Record {
     names: Vec<String>,
     channels: Vec<Vec<f64>>,
     means: Vec<f64>,
-    /// The largest |y| of each channel.
     peaks: Vec<f64>,
     true_rate: Option<Vec<f64>>,
     gaps: Vec<Gap>,
@@ -321,10 +319,7 @@ impl Record {
         }
     }
 
-    /// The largest |y| of channel `i` (°/s).
-    ///
-    /// # Panics
-    /// If `i` is not below [`Record::gyros`].
+    /// The largest |y| of channel `i` (°/s); panics if `i` ≥ [`Record::gyros`].
     pub(crate) fn peak_abs(&self, i: usize) -> f64 {
         self.peaks[i]
     }

@@ -86,8 +86,7 @@ pub(crate) type Locate<'a> = &'a dyn Fn(usize, usize) -> usize;
 struct Part {
     group: usize,
     channels: Vec<usize>,
-    /// Stamps (s) of the kept samples, and the original index of each kept sample (`None`:
-    /// every sample kept).
+    /// Stamps (s) of the kept samples, and the original index of each (`None`: all kept).
     stamps: Option<Vec<f64>>,
     kept: Option<Vec<usize>>,
     timing: Option<Timing>,

@@ -433,11 +433,7 @@ pub fn read_from<R: Read + ?Sized>(
     Ok(Record::new(sample_rate_hz, names, channels).map_err(NpyError::from)?)
 }
 
-/// [`read_from`]'s channels (named `gyro_1`… in a record), with its checks but the record's
-/// own ([`Record::new`]), which the shared step ([`crate::io::assemble`]) makes.
-///
-/// # Errors
-/// As [`read_from`].
+/// [`read_from`]'s channels, with its checks but [`Record::new`]'s (the shared step's).
 pub(crate) fn channels_from<R: Read + ?Sized>(
     reader: &mut R,
     sample_rate_hz: f64,

@@ -120,7 +120,6 @@ fn shape_note(name: &str, y: &[f64], unit: &str) -> Option<String> {
 mod tests {
     use super::*;
 
-    /// [`channel_note`] of `y` with the largest |y| its record keeps.
     fn note(name: &str, y: &[f64], unit_assumed: bool) -> Option<String> {
         let rec = Record::new(1.0, vec![name.into()], vec![y.to_vec()]).unwrap();
         channel_note(name, y, rec.peak_abs(0), unit_assumed)

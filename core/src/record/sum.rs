@@ -32,9 +32,8 @@ pub(crate) fn lane_sum_of(n: usize, term: impl Fn(usize) -> f64) -> f64 {
     total(&p)
 }
 
-/// Σ y in the fixed order, and the largest |y_k|, in one pass. A NaN or ±∞ sample makes the
-/// sum non-finite (the maximum skips NaN); so does nothing else when the largest |y_k| times
-/// len(y) is finite.
+/// Σ y in the fixed order and the largest |y_k|, in one pass. Only a NaN or ±∞ sample makes
+/// the sum non-finite while max |y_k| · len(y) is finite (the maximum skips NaN).
 pub(crate) fn sum_and_peak(y: &[f64]) -> (f64, f64) {
     let mut p = EMPTY;
     let mut largest = [0.0f64; K_LANES];
@@ -58,8 +57,6 @@ pub(crate) fn sum_and_peak(y: &[f64]) -> (f64, f64) {
     (total(&p), peak)
 }
 
-/// [`sum_and_peak`]'s sum, and whether every |y_k| ≤ `max_abs` (false for NaN and ±∞).
-/// `max_abs` · len(y) must be finite.
 #[cfg(test)]
 pub(crate) fn sum_and_bounded(y: &[f64], max_abs: f64) -> (f64, bool) {
     let (sum, peak) = sum_and_peak(y);

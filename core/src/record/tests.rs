@@ -60,8 +60,7 @@ fn every_check_names_what_is_wrong() {
     );
 }
 
-/// The largest |y| the record keeps, from the pass that sums, against a plain maximum, over
-/// lengths that end mid-lane and with the largest magnitude negative.
+/// The kept max |y| against a plain maximum: lengths ending mid-lane, the largest negative.
 #[test]
 fn records_keep_each_channels_largest_magnitude() {
     for n in [2usize, 3, 4, 5, 7, 8, 9, 1001] {

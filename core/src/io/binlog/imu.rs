@@ -120,7 +120,7 @@ pub(crate) fn decode_cdr(b: &[u8]) -> Result<ImuSample, DecodeError> {
     })
 }
 
-/// One topic's samples, column by column (the accelerometers empty when not kept).
+/// One topic's samples, column by column.
 #[derive(Default)]
 struct Series {
     stamps_s: Vec<f64>,
@@ -151,9 +151,7 @@ pub(crate) struct Topics {
     choice: TopicChoice,
     max_values: usize,
     values: usize,
-    /// Whether the accelerometers are kept: asked for, or a choice of channels that may
-    /// name them. Otherwise they are listed, not stored.
-    accelerometers: bool,
+    store_accelerometers: bool,
     topics: Vec<Topic>,
     /// Nanoseconds of the first stamp kept: every topic's stamps count from it.
     origin_ns: Option<i64>,
@@ -169,7 +167,7 @@ impl Topics {
             choice: opts.topics.clone(),
             max_values: opts.max_values,
             values: 0,
-            accelerometers: opts.sensor == Sensor::Accelerometer
+            store_accelerometers: opts.sensor == Sensor::Accelerometer
                 || opts.with_accelerometers
                 || opts.columns != ColumnChoice::Default,
             topics: Vec::new(),
@@ -264,7 +262,7 @@ impl Topics {
                 ),
             },
         })?;
-        self.values += if self.accelerometers { 6 } else { 3 };
+        self.values += if self.store_accelerometers { 6 } else { 3 };
         if self.values > self.max_values {
             return Err(BinLogError::TooLarge {
                 format,
@@ -276,7 +274,7 @@ impl Topics {
         for i in 0..3 {
             series.w[i].push(s.w[i]);
         }
-        if self.accelerometers {
+        if self.store_accelerometers {
             for i in 0..3 {
                 series.a[i].push(s.a[i]);
             }
@@ -573,8 +571,7 @@ mod tests {
         );
     }
 
-    /// The values kept count toward the limit: the gyros alone, or with the accelerometers
-    /// when they are asked for.
+    /// The values kept count toward the limit (the accelerometers only when asked for).
     #[test]
     fn stops_at_the_value_limit() {
         let with = LoadOptions {
@@ -598,8 +595,7 @@ mod tests {
         }
     }
 
-    /// A gyro read lists the accelerometers without storing them; asked for, by the sensor,
-    /// alongside the gyros or by a choice of channels, they are kept.
+    /// The accelerometers are stored only when asked for (sensor, alongside, --columns).
     #[test]
     fn keeps_the_accelerometers_only_when_asked() {
         let gyro = LoadOptions::new(None, 100);
