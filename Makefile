@@ -5,7 +5,7 @@ WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.
 WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test wasm dist wasm-test bench-wasm deps deps-browser deps-node deps-wasm-opt clean bench fuzz lighthouse
+.PHONY: serve test wasm dist wasm-test bench-wasm deps deps-browser deps-node deps-wasm-opt clean bench bench-big fuzz lighthouse
 
 ## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
 serve: wasm
@@ -116,6 +116,14 @@ bench: wasm bench-wasm deps-browser deps-node
 	node tests/bench/wasm.mjs --sizes $(BENCH_SIZES) --repeat $(BENCH_REPEAT) --native target/bench/native.json --out target/bench/wasm.json
 	python3 tests/bench/compare.py --sizes $(BENCH_COMPARE_SIZES) --repeat $(BENCH_REPEAT) --out target/bench/compare.json
 	python3 tests/bench/allan_process.py --repeat $(BENCH_REPEAT)
+	python3 tests/bench/big_files.py
+
+## Hours-long logs (BENCHMARKS.md, "Hours-long logs"): `gyroarray analyse` on an 8 h EuRoC CSV
+## and 3 h ROS 1 / ROS 2 bags beside pandas / rosbags + allantools (rosbags takes 5-10 min a
+## bag); writes one file of up to 1.6 GB at a time under target/tmp, deleted after its runs.
+bench-big:
+	cargo build --release -p gyroarray-cli
+	python3 tests/bench/big_files.py
 
 ## Lighthouse 12.2.3 (tests/bench/lighthouse/, installed there from its package-lock) in its
 ## default mobile mode (simulated Slow 4G, 4× CPU slowdown) against `make dist`'s site, served
