@@ -5,7 +5,7 @@ WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.
 WASM := target/wasm32-unknown-unknown/release/gyroarray_web.wasm
 export PATH := $(HOME)/.cargo/bin:$(PATH)
 
-.PHONY: serve test test-exports wasm dist wasm-test bench-wasm deps deps-browser deps-node deps-wasm-opt clean bench bench-big fuzz lighthouse
+.PHONY: serve test test-exports deps-py-exports wasm dist wasm-test bench-wasm deps deps-browser deps-node deps-wasm-opt clean bench bench-big fuzz lighthouse
 
 ## Build the wasm and serve www/ on http://127.0.0.1:$(PORT)
 serve: wasm
@@ -15,16 +15,17 @@ serve: wasm
 ## Everything: native tests, wasm tests in Chromium, browser e2e; ends with "N passed, M failed"
 ## (the three installs run side by side: a compile, a download and unpacking, a download)
 test:
-	@$(MAKE) --no-print-directory -j3 deps deps-browser deps-node
-	@$(MAKE) --no-print-directory test-exports
+	@$(MAKE) --no-print-directory -j4 deps deps-browser deps-node deps-py-exports
 	bash tests/run-all.sh
 
 ## The files `gyroarray export` writes, loaded as their tools load them and checked
 ## (tests/exports/check_exports.py, with PyYAML and numpy in target/py-exports/).
-test-exports:
-	cargo build -p gyroarray-cli
+deps-py-exports:
 	@[ -x target/py-exports/bin/python ] || { python3 -m venv target/py-exports && \
 		target/py-exports/bin/pip install -q PyYAML==6.0.3 numpy==2.4.6; }
+
+test-exports: deps-py-exports
+	cargo build -p gyroarray-cli
 	target/py-exports/bin/python tests/exports/check_exports.py target/debug/gyroarray
 
 deps:

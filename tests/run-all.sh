@@ -36,6 +36,11 @@ export CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__"
 suite native cargo test --workspace --color never
 count_cargo "$logs/native.log"
 
+# Every passport export loaded as its tool loads it, by the CLI the native suite built
+# (tests/exports/check_exports.py, in the venv `make test` installs): one line per check.
+suite exports target/py-exports/bin/python tests/exports/check_exports.py target/debug/gyroarray
+passed=$((passed + $(grep -c '^ok   ' "$logs/exports.log"))); failed=$((failed + $(grep -c '^FAIL ' "$logs/exports.log")))
+
 # wasm32: the lints of every crate built for the page or the bench page, then the core checks
 # and the wasm API run in Chromium.
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
