@@ -44,16 +44,24 @@ deps-wasm-opt:
 	@$(WASM_OPT) --version 2>/dev/null | grep -qF "version $(firstword $(subst ., ,$(BINARYEN_VERSION)))" || \
 		npm install --prefix target/binaryen --no-audit --no-fund --save-exact binaryen@$(BINARYEN_VERSION)
 
-## The page's module, www/pkg/. Without the name section (function names for stack traces,
-## 31 KB gzipped, see BENCHMARKS.md): panics still reach the page with their message.
-## wasm-bindgen and wasm-opt (about 40 s) run again only when cargo has relinked $(WASM) or
-## this file changed.
+## The page's modules, www/pkg/: gyroarray_web, what the first view needs (built without the
+## log readers, feature `logs`), and gyroarray_web_logs, the whole crate, which the worker loads
+## when it first reads a log (BENCHMARKS.md, "Modules"). Without the name section (function
+## names for stack traces, 31 KB gzipped, see BENCHMARKS.md): panics still reach the page with
+## their message. Both builds link to $(WASM) (switching relinks: 1–3 min here); each is kept in
+## $(SPLIT)/ and replaced only when its bytes change, so wasm-bindgen and wasm-opt (about 40 s)
+## run again only for a module that changed, or when this file did.
+SPLIT := target/split
+keep = @mkdir -p $(dir $(SPLIT)/$(1)); cmp -s $(WASM) $(SPLIT)/$(1).wasm || cp $(WASM) $(SPLIT)/$(1).wasm
 wasm: deps deps-wasm-opt
+	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web --no-default-features
+	$(call keep,gyroarray_web)
 	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web
-	@$(MAKE) --no-print-directory www/pkg/gyroarray_web_bg.wasm
+	$(call keep,gyroarray_web_logs)
+	@$(MAKE) --no-print-directory www/pkg/gyroarray_web_bg.wasm www/pkg/gyroarray_web_logs_bg.wasm
 
-www/pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
-	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $(WASM)
+www/pkg/%_bg.wasm: $(SPLIT)/%.wasm Makefile
+	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir www/pkg $<
 	$(WASM_OPT) $(WASM_OPT_FLAGS) $@ -o $@ || { rm -f $@; exit 1; }
 
 ## The page as a static site in dist/, for any host and any sub-path: what index.html loads,
@@ -61,15 +69,19 @@ www/pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
 dist: wasm
 	node web/dist.mjs www dist
 
-## The page's module with the exports only the browser tests call (feature test-exports), in
-## target/e2e-pkg/; tests/e2e/harness.mjs serves it as pkg/ to the tests that need them.
-## (It overwrites $(WASM): switching between the two builds relinks, about 20 s.)
+## The first view's module with the exports only the browser tests call (feature test-exports),
+## in target/e2e-pkg/ beside a copy of www/pkg/'s log readers' module (`make wasm` first, as
+## `make test` does; built here if missing); tests/e2e/harness.mjs serves it as pkg/ to the
+## tests that need them.
 wasm-test: deps deps-wasm-opt
-	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web --features test-exports
+	@[ -f www/pkg/gyroarray_web_logs_bg.wasm ] || $(MAKE) --no-print-directory wasm
+	cargo build --release --target wasm32-unknown-unknown -p gyroarray-web --no-default-features --features test-exports
+	$(call keep,e2e/gyroarray_web)
 	@$(MAKE) --no-print-directory target/e2e-pkg/gyroarray_web_bg.wasm
+	cp -p www/pkg/gyroarray_web_logs.js www/pkg/gyroarray_web_logs_bg.wasm target/e2e-pkg/
 
-target/e2e-pkg/gyroarray_web_bg.wasm: $(WASM) Makefile
-	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir target/e2e-pkg $(WASM)
+target/e2e-pkg/gyroarray_web_bg.wasm: $(SPLIT)/e2e/gyroarray_web.wasm Makefile
+	wasm-bindgen --target web --no-typescript --remove-name-section --out-dir target/e2e-pkg $<
 	$(WASM_OPT) $(WASM_OPT_FLAGS) $@ -o $@ || { rm -f $@; exit 1; }
 
 ## The bench page's module (tests/bench/web, the operations of tests/bench/harness), in

@@ -111,6 +111,7 @@ async function pageTimings(context, url, runs) {
 async function main() {
   const o = options(process.argv.slice(2));
   const native = nativeResults(o);
+  // The first view's module (the log readers' module, gyroarray_web_logs, comes on first use).
   const wasmBytes = readFileSync(join(ROOT, 'www', 'pkg', 'gyroarray_web_bg.wasm'));
   const server = await serve();
   const browser = await launch();
@@ -145,7 +146,7 @@ async function main() {
 }
 
 function print(report) {
-  console.log(`wasm: ${report.wasm_bytes} bytes, ${(report.wasm_gzip_bytes / 1024).toFixed(1)} KiB gzipped (target < 400 KiB)`);
+  console.log(`wasm (the first view's module): ${report.wasm_bytes} bytes, ${(report.wasm_gzip_bytes / 1024).toFixed(1)} KiB gzipped (target < 400 KiB)`);
   console.log('\noperation        samples      native        wasm   wasm/native  (target ≤ 1.5)');
   for (const r of report.results) {
     if (r.error) { console.log(`${r.op ?? ''} ${r.samples ?? ''}: ERROR ${r.error}`); continue; }

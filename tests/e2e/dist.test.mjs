@@ -86,6 +86,15 @@ test('nothing the page does not load: no bench page, no source map, no test-only
   assert.doesNotMatch(readFileSync(join(DIST, glue), 'utf8'), /export function panicForTests/, 'the glue is the test build\'s');
 });
 
+test('the first view\'s module holds no log reader; the log readers\' module does', () => {
+  const { site } = files();
+  const glue = (name) => readFileSync(join(DIST, site.find((f) => unhashed(f) === `pkg/${name}.js`)), 'utf8');
+  for (const reader of ['analyseFile', 'analyseData', 'exerciseLogAnswer']) {
+    assert.doesNotMatch(glue('gyroarray_web'), new RegExp(`export function ${reader}\\b`), `the first view's module exports ${reader}`);
+    assert.match(glue('gyroarray_web_logs'), new RegExp(`export function ${reader}\\b`), `the log readers' module lacks ${reader}`);
+  }
+});
+
 /**
  * Runs web/dist.mjs on a copy of www/ (links to its files) without the paths `without` and
  * with the files of `change` (path → text), into OUT, which holds a file from an earlier

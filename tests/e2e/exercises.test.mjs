@@ -23,7 +23,9 @@ function coreAnswer(p, name, extra = {}) {
     if (name === 'estimator-spread') return JSON.parse(m.exerciseSpreadAnswer(config, extra.runs)).answer;
     if (name === 'real-log') {
       const bytes = new Uint8Array(await (await fetch('data/px4-sensor-combined-gyro.csv')).arrayBuffer());
-      return JSON.parse(m.exerciseLogAnswer(bytes, 'px4-sensor-combined-gyro.csv', JSON.parse(m.limits()).sqrt_q_omega_deg_h_rt_s));
+      const logs = await import('./pkg/gyroarray_web_logs.js');
+      await logs.default();
+      return JSON.parse(logs.exerciseLogAnswer(bytes, 'px4-sensor-combined-gyro.csv', JSON.parse(m.limits()).sqrt_q_omega_deg_h_rt_s));
     }
     return JSON.parse(m.exerciseAnswer(name, config));
   }, { name, extra });

@@ -36,6 +36,7 @@ pub fn exercise_spread_answer(config: &str, runs: usize) -> Result<String, JsErr
 }
 
 /// The real-log exercise's answer for the log `bytes` named `file`, with √q_ω `sqrt_q_omega` (none: the core's default).
+#[cfg(feature = "logs")]
 #[wasm_bindgen(js_name = exerciseLogAnswer)]
 pub fn exercise_log_answer(
     bytes: &[u8],

@@ -18,7 +18,7 @@ pub mod views;
 pub mod classroom;
 #[cfg(target_arch = "wasm32")]
 pub mod draw;
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "logs"))]
 pub mod file_source;
 #[cfg(target_arch = "wasm32")]
 pub mod passport;

@@ -16,7 +16,9 @@ use gyroarray::{analysis::correlation, io::csv, sim};
 use crate::views;
 use wasm_bindgen::prelude::*;
 
+#[cfg(feature = "logs")]
 mod log_file;
+#[cfg(feature = "logs")]
 pub use log_file::*;
 
 #[wasm_bindgen(start)]
@@ -371,4 +373,15 @@ pub fn simulate_csv(json: &str) -> Result<String, JsError> {
         )));
     }
     Ok(csv::to_csv(&sim::simulate(&model)))
+}
+
+/// The angular-rate units the page offers, as JSON `[{"name", "label"}, …]`.
+#[wasm_bindgen(js_name = rateUnits)]
+pub fn rate_units() -> String {
+    use gyroarray::io::log::Unit;
+    let units: Vec<serde_json::Value> = Unit::RATES
+        .iter()
+        .map(|u| serde_json::json!({"name": u.name(), "label": u.label()}))
+        .collect();
+    serde_json::Value::Array(units).to_string()
 }

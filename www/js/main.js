@@ -37,5 +37,9 @@ try {
   status.textContent = 'The page could not start: ' + (e instanceof Error ? e.message : String(e));
   status.classList.add('error');
 }
-// Once the first view is drawn (or the page failed to start), the site is cached for offline use.
+// Once the first view is drawn (or the page failed to start): offline use, and the log readers fetched when idle.
 setupOffline();
+const prefetch = () => {
+  for (const url of [new URL('../pkg/gyroarray_web_logs.js', import.meta.url), new URL('../pkg/gyroarray_web_logs_bg.wasm', import.meta.url)]) fetch(url).catch(() => {});
+};
+if ('requestIdleCallback' in self) requestIdleCallback(prefetch); else setTimeout(prefetch, 1000);

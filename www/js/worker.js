@@ -1,12 +1,14 @@
-// Module worker: computes with its own instance of the wasm module. It never draws
-// (plotters-canvas needs the main thread's canvas); it returns chart specs and tables.
-import init, { analyse, analyseData, analyseFile, exerciseLogAnswer, exerciseSpreadAnswer, gainViews, monteCarlo, rateUnits, reproduce, simulateCsv } from '../pkg/gyroarray_web.js';
+// Module worker: computes with the first view's module, and from a log's first read with the log
+// readers' (gyroarray_web_logs). It never draws (plotters-canvas needs the main thread's canvas).
+import init, { analyse, exerciseSpreadAnswer, gainViews, monteCarlo, rateUnits, reproduce, simulateCsv } from '../pkg/gyroarray_web.js';
 // The test build's exports, read from the namespace: a named import of an export the
 // page's build lacks would stop this module from loading.
 import * as testExports from '../pkg/gyroarray_web.js';
 
-let wasmMemory = null;
-const ready = init().then((wasm) => { wasmMemory = wasm.memory; });
+const ready = init();
+let logsModule = null;
+const logs = () => (logsModule ??= import('../pkg/gyroarray_web_logs.js')
+  .then(async (m) => ({ ...m, memory: (await m.default()).memory })));
 
 async function sha256Hex(text) {
   const digest = await crypto.subtle.digest('SHA-256', new TextEncoder().encode(text));
@@ -16,14 +18,15 @@ async function sha256Hex(text) {
 const jobs = {
   analyse: ({ config }) => JSON.parse(analyse(config)),
   gain: ({ config }) => JSON.parse(gainViews(config)),
-  data: ({ bytes, options }) => JSON.parse(analyseData(bytes, JSON.stringify(options))),
+  data: async ({ bytes, options }) => JSON.parse((await logs()).analyseData(bytes, JSON.stringify(options))),
   // A File, read a piece at a time (FileReaderSync: workers only), with the reading's
   // progress posted as it goes.
-  file: ({ file, options }, progress) => {
+  file: async ({ file, options }, progress) => {
+    const { analyseFile, memory } = await logs();
     const reader = new FileReaderSync();
     const read = (offset, length) => new Uint8Array(reader.readAsArrayBuffer(file.slice(offset, offset + length)));
     const r = JSON.parse(analyseFile(read, file.size, JSON.stringify(options), progress));
-    r.wasm_memory_bytes = wasmMemory.buffer.byteLength;
+    r.wasm_memory_bytes = memory.buffer.byteLength;
     return r;
   },
   units: () => JSON.parse(rateUnits()),
@@ -31,7 +34,7 @@ const jobs = {
   reproduce: ({ name }) => JSON.parse(reproduce(name)),
   // Section 8's exercises that need a simulation or a log.
   exerciseSpread: ({ config, runs }) => JSON.parse(exerciseSpreadAnswer(config, runs)),
-  exerciseLog: ({ bytes, file, sqrtQ }) => JSON.parse(exerciseLogAnswer(bytes, file, sqrtQ)),
+  exerciseLog: async ({ bytes, file, sqrtQ }) => JSON.parse((await logs()).exerciseLogAnswer(bytes, file, sqrtQ)),
   async csv({ config }) {
     const text = simulateCsv(config);
     return { text, sha256: await sha256Hex(text) };

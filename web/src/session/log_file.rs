@@ -1,5 +1,5 @@
 //! The user's log file: its analysis (`analyseData`, `analyseFile`, both
-//! [`crate::log_analysis::analyse_source`]) and the units it offers.
+//! [`crate::log_analysis::analyse_source`]).
 
 use wasm_bindgen::prelude::*;
 
@@ -42,15 +42,4 @@ pub fn analyse_file(
         .map_err(|e| JsValue::from(Refusal::from(e.to_string())))?;
     let file = crate::file_source::JsFile::new(read, size as usize, progress);
     analyse_source(&mut &file, options, || file.report("analysing", None)).map_err(JsValue::from)
-}
-
-/// The angular-rate units the page offers, as JSON `[{"name", "label"}, …]`.
-#[wasm_bindgen(js_name = rateUnits)]
-pub fn rate_units() -> String {
-    use gyroarray::io::log::Unit;
-    let units: Vec<serde_json::Value> = Unit::RATES
-        .iter()
-        .map(|u| serde_json::json!({"name": u.name(), "label": u.label()}))
-        .collect();
-    serde_json::Value::Array(units).to_string()
 }
