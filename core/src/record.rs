@@ -417,6 +417,12 @@ fn stretches(gaps: &[Gap], len: usize) -> impl Iterator<Item = Range<usize>> + '
     starts.zip(ends).map(|(a, b)| a..b)
 }
 
+/// Where part `b` of `len` values cut into `parts` equal parts starts: ⌊b·len/parts⌋, in u64
+/// because b·len passes a 32-bit usize (wasm32) from 2³² (a 5·10⁷-sample series in 86 parts).
+pub fn part_edge(b: usize, len: usize, parts: usize) -> usize {
+    (b as u64 * len as u64 / parts as u64) as usize
+}
+
 /// `gyro_1` … `gyro_n`.
 pub fn default_names(n: usize) -> Vec<String> {
     (1..=n).map(|i| format!("gyro_{i}")).collect()

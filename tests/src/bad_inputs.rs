@@ -499,13 +499,14 @@ pub fn binary_logs() -> Result<(), String> {
             other => return Err(format!("{what} from a reader: {other:?}")),
         }
     }
-    // The value limit: 120 messages of 6 values each are over 600.
+    // The value limit: 120 messages of 3 gyro values each (the accelerometers not kept)
+    // are over 300.
     let opts = LoadOptions {
         topics: TopicChoice::Default,
-        ..LoadOptions::new(None, 600)
+        ..LoadOptions::new(None, 300)
     };
     let e = binlog::read(log_fixture!("mcap_ros2_lz4.mcap"), &opts).map(|_| ());
-    let want = "MCAP: more than 600 values (gyro and accelerometer samples of the topics read); \
+    let want = "MCAP: more than 300 values (gyro and accelerometer samples of the topics read); \
                 read fewer topics, split the log or decimate it";
     if e.as_ref().map_err(ToString::to_string) != Err(want.to_string()) {
         return Err(format!("the value limit: {e:?}"));

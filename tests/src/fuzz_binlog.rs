@@ -12,7 +12,7 @@
 use std::io::{self, Read};
 
 use gyroarray::io::binlog::{self, ReadFromError};
-use gyroarray::io::log::{Format, Log};
+use gyroarray::io::log::{Format, Log, Quantity};
 use gyroarray::io::options::{LoadOptions, TopicChoice};
 
 use super::{check_message, pick, LIMITS};
@@ -84,7 +84,15 @@ fn check_log(log: &Log, format: Format, limit: usize) {
                 c.name,
                 g.name
             );
-            assert_eq!(c.values.len(), stamps.len(), "{}: values per stamp", c.name);
+            // An accelerometer not asked for is listed without its values.
+            let listed = c.values.is_empty() && c.quantity == Quantity::Acceleration;
+            assert!(
+                c.values.len() == stamps.len() || listed,
+                "{}: {} values for {} stamps",
+                c.name,
+                c.values.len(),
+                stamps.len()
+            );
             values += c.values.len();
         }
     }

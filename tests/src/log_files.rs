@@ -52,9 +52,11 @@ const ULOGS: [Fixture; 2] = [
 ];
 const ULOG_NO_GYRO: Fixture = fixture!("pyulog_no_gyro.ulg");
 
+/// Every channel kept, the accelerometers too, to hold each against what the tool read.
 fn opts(topics: TopicChoice) -> LoadOptions {
     LoadOptions {
         topics,
+        with_accelerometers: true,
         ..LoadOptions::new(None, usize::MAX)
     }
 }

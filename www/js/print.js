@@ -1,26 +1,11 @@
 // The handout: printing the page, or one part of it (an exercise, a table). A print button
 // names what it prints with data-print (a selector); everything beside that part, up to
-// <body>, is left out of the print until it is done. Before any print the charts are drawn
-// again at the paper's width (their text keeps its size on paper), after it at their box's.
-import { redraw } from './render.js';
+// <body>, is left out of the print until it is done. (The charts redraw themselves at the
+// paper's width for a print: render.js.)
 
-/** Chart width on paper, CSS px: A4's 210 mm (and Letter's 216) less 2 × 15 mm margins. */
-const PAPER_PX = 680;
-
-let printing = false;
-function before() {
-  if (printing) return;
-  printing = true;
-  redraw(PAPER_PX);
-}
-function after() {
-  if (!printing) return;
-  printing = false;
+addEventListener('afterprint', () => {
   for (const el of document.querySelectorAll('[data-print-hidden]')) delete el.dataset.printHidden;
-  redraw();
-}
-addEventListener('beforeprint', before);
-addEventListener('afterprint', after);
+});
 
 /** Prints `part` alone: its siblings and its ancestors' siblings are hidden from the print. */
 function printOnly(part) {

@@ -48,6 +48,14 @@ export function redraw(widthPx) {
   }
 }
 
+/** Chart width on paper, CSS px: A4's 210 mm (and Letter's 216) less 2 × 15 mm margins. */
+const PAPER_PX = 680;
+// Charts are drawn again at the paper's width before a print (their text keeps its size on
+// paper), and at their box's after it.
+let printing = false;
+addEventListener('beforeprint', () => { if (!printing) { printing = true; redraw(PAPER_PX); } });
+addEventListener('afterprint', () => { if (printing) { printing = false; redraw(); } });
+
 // Charts follow their box's width: redrawn after the window is resized.
 let resizeTimer = null;
 addEventListener('resize', () => {

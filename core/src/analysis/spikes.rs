@@ -55,7 +55,8 @@ pub(crate) fn differences(y: Series<'_>) -> Vec<f64> {
 fn blocks(r: Range<usize>) -> impl Iterator<Item = Range<usize>> {
     let n = r.len();
     let nb = (n / BLOCK).max(1);
-    (0..nb).map(move |b| r.start + b * n / nb..r.start + (b + 1) * n / nb)
+    let edge = move |b: usize| r.start + crate::record::part_edge(b, n, nb);
+    (0..nb).map(move |b| edge(b)..edge(b + 1))
 }
 
 /// The indices of the spikes of `y` (module docs), in order; none where a MAD is 0.

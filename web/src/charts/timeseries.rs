@@ -113,11 +113,7 @@ pub fn envelope(values: &[f64], buckets: usize) -> Vec<f64> {
     out
 }
 
-/// Where part `b` of `len` values cut into `parts` equal parts starts: ⌊b·len/parts⌋, in u64
-/// because b·len passes a 32-bit usize (wasm32) from 2³² (a 5·10⁷-sample series in 86 parts).
-pub fn part_edge(b: usize, len: usize, parts: usize) -> usize {
-    (b as u64 * len as u64 / parts as u64) as usize
-}
+pub use gyroarray::record::part_edge;
 
 #[cfg(test)]
 mod tests {
