@@ -47,9 +47,12 @@ pub(crate) use range::TauRangeError;
 
 pub mod checks;
 mod combiners;
+mod row_terms;
 pub mod tables;
 mod theory_rf;
 mod types;
+
+pub use row_terms::{RowTerm, RowTerms};
 
 use theory_rf::{
     arw_rf, estimated_model, theory_rfs, EstimatedModel, Spread, WhiteCovariance, WhiteWeights,
@@ -102,28 +105,13 @@ fn analyse_channel(
 /// independent gyros, and say so.
 fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> SingleGyro {
     let n = channels.len();
-    let identity = nalgebra::DMatrix::identity(n, n);
-    let (arw_corr, rrw_corr) = match model {
-        Some(m) => (m.arw_correlation().clone(), m.rrw_correlation().clone()),
-        None => (identity.clone(), identity.clone()),
-    };
-    let both = arw_corr.zip_map(&rrw_corr, |a, r| a.abs().max(r.abs()));
-    let pick = |f: &dyn Fn(&ChannelAnalysis) -> Option<Value>| -> Vec<Option<Value>> {
-        channels.iter().map(f).collect()
+    let mean = |t: RowTerm| {
+        let values: Vec<Option<Value>> = channels.iter().map(|c| t.of(c)).collect();
+        mean_of(&values, &t.correlation(model, n))
     };
     SingleGyro {
         gyros: n,
-        arw_deg_rt_h: mean_of(&pick(&|c| c.output.arw_deg_rt_h), &arw_corr),
-        bias_drift_deg_h: mean_of(&pick(&|c| Some(c.output.bias_drift_deg_h)), &both)
-            .expect("every output has an Allan minimum"),
-        rrw_deg_h_rt_h: mean_of(&pick(&|c| c.output.rrw_deg_h_rt_h), &rrw_corr),
-        // Bias instability has no correlation in the model: its means assume independence.
-        bias_instability_deg_h: mean_of(&pick(&|c| c.bias_instability_deg_h), &identity),
-        noise_density_deg_s_rt_hz: mean_of(
-            &pick(&|c| Some(c.noise_density_deg_s_rt_hz)),
-            &arw_corr,
-        )
-        .expect("every output has a noise density"),
+        terms: RowTerms(RowTerm::ALL.map(mean)),
         std_err_basis: match model {
             Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
             None => "independent gyros (there is no model of their correlation)".into(),

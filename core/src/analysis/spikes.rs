@@ -8,7 +8,7 @@ use core::ops::Range;
 use serde::Serialize;
 
 use super::measure::Value;
-use super::run::ChannelAnalysis;
+use super::run::{ChannelAnalysis, RowTerm};
 use crate::format::{count, sig, value_se};
 use crate::record::{Gap, Record, RecordError, Series};
 
@@ -155,55 +155,6 @@ pub(crate) fn without(record: &Record, removed: &[usize]) -> Result<Record, Reco
         .with_gaps(gaps)
 }
 
-/// A quantity of an output's row, compared with and without the spikes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "snake_case")]
-pub enum RowTerm {
-    /// ARW, °/√h.
-    Arw,
-    /// The Allan minimum, °/h.
-    BiasDrift,
-    /// RRW, °/h^1.5.
-    Rrw,
-    /// Bias instability, °/h.
-    BiasInstability,
-    /// Noise density, °/s/√Hz.
-    NoiseDensity,
-}
-
-impl RowTerm {
-    const ALL: [RowTerm; 5] = [
-        RowTerm::Arw,
-        RowTerm::BiasDrift,
-        RowTerm::Rrw,
-        RowTerm::BiasInstability,
-        RowTerm::NoiseDensity,
-    ];
-
-    /// Its value in `a`, where resolved.
-    fn of(self, a: &ChannelAnalysis) -> Option<Value> {
-        let o = &a.output;
-        match self {
-            RowTerm::Arw => o.arw_deg_rt_h,
-            RowTerm::BiasDrift => Some(o.bias_drift_deg_h),
-            RowTerm::Rrw => o.rrw_deg_h_rt_h,
-            RowTerm::BiasInstability => a.bias_instability_deg_h,
-            RowTerm::NoiseDensity => Some(a.noise_density_deg_s_rt_hz),
-        }
-    }
-
-    fn in_words(self) -> &'static str {
-        match self {
-            RowTerm::Arw => "ARW (°/√h)",
-            RowTerm::BiasDrift => "bias drift (°/h)",
-            RowTerm::Rrw => "RRW (°/h^1.5)",
-            RowTerm::BiasInstability => "bias instability (°/h)",
-            RowTerm::NoiseDensity => "noise density (°/s/√Hz)",
-        }
-    }
-}
-
 /// One channel's spikes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -285,7 +236,11 @@ impl Spikes {
             .map(|(f, (name, y))| ChannelSpikes {
                 channel: name.to_string(),
                 count: f.len(),
-                time_s: f.iter().take(LISTED).map(|&k| record.time_s(k) - record.t0_s()).collect(),
+                time_s: f
+                    .iter()
+                    .take(LISTED)
+                    .map(|&k| record.time_s(k) - record.t0_s())
+                    .collect(),
                 rate_deg_s: f.iter().take(LISTED).map(|&k| y.samples()[k]).collect(),
             })
             .collect();

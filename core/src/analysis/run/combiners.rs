@@ -104,8 +104,8 @@ pub(super) fn combined(
         let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
         let analysis = analyse_channel(label, y, plan, range)?;
         let o = &analysis.output;
-        let rf_measured = ratio_of(single.rrw_deg_h_rt_h.as_ref(), o.rrw_deg_h_rt_h.as_ref());
-        let arw_rf_measured = ratio_of(single.arw_deg_rt_h.as_ref(), o.arw_deg_rt_h.as_ref());
+        let rf_measured = ratio_of(single.terms.get(RowTerm::Rrw), o.rrw_deg_h_rt_h.as_ref());
+        let arw_rf_measured = ratio_of(single.terms.get(RowTerm::Arw), o.arw_deg_rt_h.as_ref());
         let versus = |what, measured: &Option<Value>, theory, spread: &Spread| {
             checks::versus_theory(&analysis.name, what, measured.as_ref(), theory, spread)
         };

@@ -3,9 +3,9 @@
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
 use crate::analysis::identify::Term;
-use crate::analysis::measure::{ratio_of, Value};
+use crate::analysis::measure::ratio_of;
 use crate::analysis::run::checks::{Verdict, VersusTheory};
-use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
+use crate::analysis::run::{ChannelAnalysis, RowTerm, RunAnalysis};
 use crate::format;
 use crate::fusion::GainReport;
 use crate::io::input::Loaded;
@@ -17,18 +17,14 @@ use crate::format::{Cell, Table};
 /// The columns of an output's row after its label: ARW, bias drift, RRW, bias instability,
 /// noise density.
 fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
-    let o = &a.output;
-    vec![
-        Cell::maybe_measured(o.arw_deg_rt_h.as_ref()),
-        Cell::measured(&o.bias_drift_deg_h),
-        Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
-        Cell::maybe_measured(a.bias_instability_deg_h.as_ref()),
-        flagged(
-            Cell::measured(&a.noise_density_deg_s_rt_hz),
-            a.noise_density_check.as_ref().is_some_and(|c| !c.agrees),
-            "disagrees with its Allan terms",
-        ),
-    ]
+    let nd_disagrees = a.noise_density_check.as_ref().is_some_and(|c| !c.agrees);
+    RowTerm::ALL
+        .map(|t| {
+            let cell = Cell::maybe_measured(t.of(a).as_ref());
+            let flag = t == RowTerm::NoiseDensity && nd_disagrees;
+            flagged(cell, flag, "disagrees with its Allan terms")
+        })
+        .into()
 }
 
 /// `cell`, marked with `what` (the notes say why) when `flag`.
@@ -61,31 +57,15 @@ fn theory_cell(v: Option<f64>, se: Option<f64>, check: Option<&VersusTheory>) ->
 /// gyro: ARW, bias drift (Allan minimum), RRW, bias instability, noise density, RF = RRW ratio
 /// (eq. 28) measured and in theory.
 pub fn noise_terms(run: &RunAnalysis) -> Table {
-    let mut t = Table::new(&[
-        "output",
-        "ARW (°/√h)",
-        "bias drift (°/h)",
-        "RRW (°/h^1.5)",
-        "bias instability (°/h)",
-        "noise density (°/s/√Hz)",
-        "RF (RRW ratio)",
-        "RF theory",
-        "ARW RF",
-        "ARW RF theory",
-    ]);
+    let mut head = vec!["output"];
+    head.extend(RowTerm::ALL.map(RowTerm::in_words));
+    head.extend(["RF (RRW ratio)", "RF theory", "ARW RF", "ARW RF theory"]);
+    let mut t = Table::new(&head);
     let s = &run.single;
-    t.row(vec![
-        Cell::text(format!("single gyro (mean of {})", s.gyros)),
-        Cell::maybe_measured(s.arw_deg_rt_h.as_ref()),
-        Cell::measured(&s.bias_drift_deg_h),
-        Cell::maybe_measured(s.rrw_deg_h_rt_h.as_ref()),
-        Cell::maybe_measured(s.bias_instability_deg_h.as_ref()),
-        Cell::measured(&s.noise_density_deg_s_rt_hz),
-        Cell::number(1.0),
-        Cell::number(1.0),
-        Cell::number(1.0),
-        Cell::number(1.0),
-    ]);
+    let mut row = vec![Cell::text(format!("single gyro (mean of {})", s.gyros))];
+    row.extend(RowTerm::ALL.map(|t| Cell::maybe_measured(s.terms.get(t))));
+    row.extend([1.0; 4].map(Cell::number));
+    t.row(row);
     if let Some(combined) = &run.combined {
         for c in combined.all() {
             let mut row = vec![Cell::text(c.analysis.name.clone())];
@@ -117,9 +97,8 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
     for g in &run.channels {
         let mut row = vec![Cell::text(g.name.clone())];
         row.extend(terms(g));
-        let ratio = |s: &Option<Value>, r: &Option<Value>| ratio_of(s.as_ref(), r.as_ref());
-        let rf = ratio(&s.rrw_deg_h_rt_h, &g.output.rrw_deg_h_rt_h);
-        let arw_rf = ratio(&s.arw_deg_rt_h, &g.output.arw_deg_rt_h);
+        let ratio = |t: RowTerm| ratio_of(s.terms.get(t), t.of(g).as_ref());
+        let (rf, arw_rf) = (ratio(RowTerm::Rrw), ratio(RowTerm::Arw));
         row.extend([
             Cell::maybe_measured(rf.as_ref()),
             Cell::missing(),

@@ -38,15 +38,15 @@ fn the_run_is_its_parts() {
     };
     let s = &run.single;
     assert_eq!(
-        s.arw_deg_rt_h.unwrap().value,
+        s.terms.get(RowTerm::Arw).unwrap().value,
         mean(|c| c.output.arw_deg_rt_h.unwrap().value)
     );
     assert_eq!(
-        s.bias_drift_deg_h.value,
+        s.terms.get(RowTerm::BiasDrift).unwrap().value,
         mean(|c| c.output.bias_drift_deg_h.value)
     );
     assert_eq!(
-        s.noise_density_deg_s_rt_hz.value,
+        s.terms.get(RowTerm::NoiseDensity).unwrap().value,
         mean(|c| c.noise_density_deg_s_rt_hz.value)
     );
     // The combiners' series are the fusion module's, and their RF is the ratio of RRWs.
@@ -55,8 +55,8 @@ fn the_run_is_its_parts() {
         let y = fusion::fuse(&model, c.combiner, &rec).unwrap();
         assert_eq!(c.series, y, "{}", c.method);
         let rf = c.rf_measured.unwrap();
-        let want =
-            s.rrw_deg_h_rt_h.unwrap().value / c.analysis.output.rrw_deg_h_rt_h.unwrap().value;
+        let want = s.terms.get(RowTerm::Rrw).unwrap().value
+            / c.analysis.output.rrw_deg_h_rt_h.unwrap().value;
         assert_eq!(rf.value, want);
         assert!(rf.std_err > 0.0);
     }

@@ -108,16 +108,9 @@ pub struct ChannelAnalysis {
 pub struct SingleGyro {
     /// Number of gyros averaged.
     pub(crate) gyros: usize,
-    /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
-    pub(crate) arw_deg_rt_h: Option<Value>,
-    /// Mean Allan minimum, °/h.
-    pub(crate) bias_drift_deg_h: Value,
-    /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
-    pub(crate) rrw_deg_h_rt_h: Option<Value>,
-    /// Mean bias instability, °/h (`None` if any gyro's is unresolved).
-    pub(crate) bias_instability_deg_h: Option<Value>,
-    /// Mean noise density, °/s/√Hz (its standard error with the ARW correlations).
-    pub(crate) noise_density_deg_s_rt_hz: Value,
+    /// Each row term's mean (`None` if any gyro's is unresolved).
+    #[serde(flatten)]
+    pub(crate) terms: RowTerms,
     /// What the standard errors of the means assume about the gyros' correlation.
     pub std_err_basis: String,
 }
