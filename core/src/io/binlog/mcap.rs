@@ -177,7 +177,7 @@ impl File {
                 )
             })?,
         };
-        let is_imu = type_name == imu::ROS2_IMU || type_name == imu::ROS1_IMU;
+        let is_imu = imu::is_imu_type(&type_name);
         let (encoding, unreadable) = match c.message_encoding.as_str() {
             "cdr" => (Encoding::Cdr, None),
             "ros1" => (Encoding::Ros1, None),
