@@ -76,11 +76,18 @@ pub struct NotStatic {
     pub(crate) statement: String,
 }
 
-/// The signs of motion in the channel `name` (rate `y`, °/s) with its Welch `psd`; `None`
-/// when it looks static by both rules of the module docs (or its differences have no spread
-/// to compare with, a rate quantized coarser than its noise).
-pub fn check(name: &str, y: Series<'_>, psd: &Psd) -> Option<NotStatic> {
-    let white = white_std(y);
+/// The signs of motion in the channel `name` (rate `y`, °/s) with its Welch `psd` and its
+/// differences' median and scale ([`super::spikes::difference_scale`]); `None` when it looks
+/// static by both rules of the module docs (or its differences have no spread to compare
+/// with, a rate quantized coarser than its noise).
+pub fn check(
+    name: &str,
+    y: Series<'_>,
+    psd: &Psd,
+    differences: Option<(f64, f64)>,
+) -> Option<NotStatic> {
+    // The white noise's standard deviation: that of the differences over √2.
+    let white = differences.map_or(0.0, |(_, s)| s / core::f64::consts::SQRT_2);
     if white <= 0.0 {
         return None;
     }
@@ -141,13 +148,6 @@ impl MotionSign {
             ),
         }
     }
-}
-
-/// The white noise's standard deviation 1.4826·MAD(y_k − y_{k−1})/√2 of `y`, its
-/// differences taken within each gap-free stretch.
-fn white_std(y: Series<'_>) -> f64 {
-    let mut d = super::spikes::differences(y);
-    super::spikes::median_and_scale(&mut d).map_or(0.0, |(_, s)| s / core::f64::consts::SQRT_2)
 }
 
 /// The population standard deviation of `y`.

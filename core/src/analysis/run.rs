@@ -197,7 +197,10 @@ pub fn analyse_in(
     })
     .into_iter()
     .collect::<Result<_, _>>()?;
-    let spikes = spikes::find_all(record).map(|found| {
+    let differences: Vec<Option<(f64, f64)>> = crate::par::map_indexed(record.gyros(), |i| {
+        spikes::difference_scale(record.channel(i))
+    });
+    let spikes = spikes::find_all(record, &differences).map(|found| {
         let removed = spikes::without(record, &spikes::union(&found))
             .map_err(AnalysisError::from)
             .and_then(|r| {
@@ -312,8 +315,8 @@ pub fn analyse_in(
     // The first thing to know: a record in motion breaks the analysis's premise.
     let not_static: Vec<NotStatic> = channels
         .iter()
-        .zip(record.series())
-        .filter_map(|(c, (name, y))| motion::check(name, y, &c.psd))
+        .zip(record.series().zip(&differences))
+        .filter_map(|(c, ((name, y), d))| motion::check(name, y, &c.psd, *d))
         .collect();
     let mut notes: Vec<String> = not_static.iter().map(|n| n.statement.clone()).collect();
     notes.extend(spikes.iter().map(|s| s.statement.clone()));

@@ -59,8 +59,20 @@ fn blocks(r: Range<usize>) -> impl Iterator<Item = Range<usize>> {
     (0..nb).map(move |b| edge(b)..edge(b + 1))
 }
 
+/// The median and the normal standard deviation (1.4826·MAD) of the differences of `y`
+/// ([`differences`]); `None` for fewer than two samples in a stretch. The spikes' rule and
+/// the motion check's white noise both rest on it: a run computes it once per channel.
+pub(crate) fn difference_scale(y: Series<'_>) -> Option<(f64, f64)> {
+    median_and_scale(&mut differences(y))
+}
+
 /// The indices of the spikes of `y` (module docs), in order; none where a MAD is 0.
 pub fn find(y: Series<'_>) -> Vec<usize> {
+    find_with(y, difference_scale(y))
+}
+
+/// [`find`] given the differences' median and scale ([`difference_scale`]).
+fn find_with(y: Series<'_>, differences: Option<(f64, f64)>) -> Vec<usize> {
     let v = y.samples();
     // Each stretch with its blocks' levels.
     let mut levels = Vec::new();
@@ -81,11 +93,9 @@ pub fn find(y: Series<'_>) -> Vec<usize> {
         return Vec::new();
     };
     drop(dev);
-    let mut d = differences(y);
-    let Some((m_d, s_d)) = median_and_scale(&mut d) else {
+    let Some((m_d, s_d)) = differences else {
         return Vec::new();
     };
-    drop(d);
     if !(s_r > 0.0 && s_d > 0.0) {
         return Vec::new();
     }
@@ -206,10 +216,15 @@ pub struct Spikes {
     pub(crate) statement: String,
 }
 
-/// The spikes of each channel of `record` ([`find`]), or `None` when there are none.
-pub(crate) fn find_all(record: &Record) -> Option<Vec<Vec<usize>>> {
-    let found: Vec<Vec<usize>> =
-        crate::par::map_indexed(record.gyros(), |i| find(record.channel(i)));
+/// The spikes of each channel of `record` ([`find`]), given each channel's
+/// [`difference_scale`], or `None` when there are none.
+pub(crate) fn find_all(
+    record: &Record,
+    differences: &[Option<(f64, f64)>],
+) -> Option<Vec<Vec<usize>>> {
+    let found: Vec<Vec<usize>> = crate::par::map_indexed(record.gyros(), |i| {
+        find_with(record.channel(i), differences[i])
+    });
     found.iter().any(|f| !f.is_empty()).then_some(found)
 }
 

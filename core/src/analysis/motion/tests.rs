@@ -10,7 +10,7 @@ fn signs_of(config: &ArrayConfig) -> Vec<Option<NotStatic>> {
     rec.series()
         .map(|(name, y)| {
             let psd = welch(y, None).unwrap();
-            check(name, y, &psd)
+            check(name, y, &psd, crate::analysis::spikes::difference_scale(y))
         })
         .collect()
 }
