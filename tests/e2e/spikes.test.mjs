@@ -38,7 +38,11 @@ test('spikes in a log are reported with the terms they change', async () => {
   await page.waitForFunction(() => /Spikes/.test(document.querySelector('#analysis-notes').textContent), null, { timeout: 30000 });
   const notes = await page.textContent('#analysis-notes');
   assert.match(notes, /gyro_2 3 spikes \(at 100\.000, 500\.000, 900\.000 s\)/);
-  assert.match(notes, /these change by more than 2 combined standard errors: gyro_2 ARW/);
+  assert.match(notes, /These change by more than 2 combined standard errors: gyro_2 ARW/);
+  // Only gyro_2 is analysed again; its gaps cut its longest stretch from 12000 samples to
+  // 3999, so its longest octave τ from 4096 to 1024 samples of 0.1 s, and the note says so.
+  assert.match(notes, /gyro_2's gaps shorten its longest τ from 409\.6 to 102\.4 s/);
+  assert.doesNotMatch(notes, /gyro_[13] (ARW|bias drift|RRW|noise density)/);
   assert.doesNotMatch(notes, /gyro_1 \d+ spike/);
   assert.deepEqual(problems, []);
   await page.close();

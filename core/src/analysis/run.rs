@@ -200,24 +200,8 @@ pub fn analyse_in(
     let differences: Vec<Option<(f64, f64)>> = crate::par::map_indexed(record.gyros(), |i| {
         spikes::difference_scale(record.channel(i))
     });
-    let spikes = spikes::find_all(record, &differences).map(|found| {
-        let removed = spikes::without(record, &spikes::union(&found))
-            .map_err(AnalysisError::from)
-            .and_then(|r| {
-                let plan = measure::plan_of(&r);
-                crate::par::map_indexed(r.gyros(), |i| {
-                    analyse_channel(&r.names()[i], r.channel(i), &plan, range)
-                })
-                .into_iter()
-                .collect()
-            });
-        Spikes::new(
-            record,
-            &found,
-            &channels,
-            removed.map_err(|e| e.to_string()),
-        )
-    });
+    let spikes = spikes::find_all(record, &differences)
+        .map(|found| Spikes::new(record, &found, &channels, &plan, range, &analyse_channel));
     let estimates = (record.gyros() >= 2).then(|| {
         let summaries = || Ok(channels.iter().map(|c| &c.output.summary).collect());
         let estimate = |method| {

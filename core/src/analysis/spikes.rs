@@ -1,14 +1,16 @@
 //! Spikes: samples far from their block's median level (more than [`THRESHOLD`]·1.4826·MAD)
 //! that arrive or leave by a jump beyond [`THRESHOLD`] times the differences' own robust
 //! scale, a drift never does (docs/model.md §5, "Spikes", derives the false-alarm rate);
-//! reported, and the channels analysed again without them.
+//! reported, and each channel analysed again without its own.
 
 use core::ops::Range;
 
 use serde::Serialize;
 
+use super::identify::{FitPlan, Method, TauRange, Term};
 use super::measure::Value;
 use super::run::{ChannelAnalysis, RowTerm};
+use super::AnalysisError;
 use crate::format::{count, sig, value_se};
 use crate::record::{Gap, Record, RecordError, Series};
 
@@ -20,8 +22,7 @@ pub(crate) const BLOCK: usize = 64;
 const LISTED: usize = 1000;
 /// Spike times a statement names per channel.
 const NAMED: usize = 5;
-/// A term changes when the two estimates differ by more than this many combined standard
-/// errors.
+/// A term changes when its two estimates differ by more than this many combined std errors.
 pub(crate) const CHANGE_Z: f64 = 2.0;
 
 /// The median of `v` (the upper one for an even length), reordering `v`; `None` when empty.
@@ -33,8 +34,7 @@ pub(crate) fn median(v: &mut [f64]) -> Option<f64> {
     Some(*v.select_nth_unstable_by(k, f64::total_cmp).1)
 }
 
-/// The median m of `v` and the normal standard deviation 1.4826·median|v − m|, reordering
-/// and overwriting `v`.
+/// The median m of `v` and the normal standard deviation 1.4826·median|v − m|, overwriting `v`.
 pub(crate) fn median_and_scale(v: &mut [f64]) -> Option<(f64, f64)> {
     let m = median(v)?;
     v.iter_mut().for_each(|x| *x = (*x - m).abs());
@@ -59,9 +59,8 @@ fn blocks(r: Range<usize>) -> impl Iterator<Item = Range<usize>> {
     (0..nb).map(move |b| edge(b)..edge(b + 1))
 }
 
-/// The median and the normal standard deviation (1.4826·MAD) of the differences of `y`
-/// ([`differences`]); `None` for fewer than two samples in a stretch. The spikes' rule and
-/// the motion check's white noise both rest on it: a run computes it once per channel.
+/// The median and normal standard deviation (1.4826·MAD) of `y`'s [`differences`] (`None` for
+/// none), on which the spikes' rule and the motion check's white noise both rest.
 pub(crate) fn difference_scale(y: Series<'_>) -> Option<(f64, f64)> {
     median_and_scale(&mut differences(y))
 }
@@ -128,12 +127,12 @@ fn find_with(y: Series<'_>, differences: Option<(f64, f64)>) -> Vec<usize> {
     spikes
 }
 
-/// `record` without the samples at `removed` (sorted indices), each run of them (with any
-/// gap it touches) one gap; samples removed at either end shorten the record.
+/// Channel `i` of `record` alone without its samples at `removed` (sorted indices), each
+/// run of them (with any gap it touches) one gap; samples removed at either end shorten it.
 ///
 /// # Errors
-/// A record left with fewer than two samples.
-pub(crate) fn without(record: &Record, removed: &[usize]) -> Result<Record, RecordError> {
+/// A channel left with fewer than two samples.
+pub(crate) fn without(record: &Record, i: usize, removed: &[usize]) -> Result<Record, RecordError> {
     let mut keep = Vec::with_capacity(record.len());
     let mut gaps = Vec::new();
     let (mut old_gaps, mut removed) = (record.gaps().iter().peekable(), removed.iter().peekable());
@@ -155,18 +154,19 @@ pub(crate) fn without(record: &Record, removed: &[usize]) -> Result<Record, Reco
         missing = 0;
         keep.push(k);
     }
-    let channels = record
-        .channels()
-        .iter()
-        .map(|c| keep.iter().map(|&k| c[k]).collect())
-        .collect();
+    let y = &record.channels()[i];
+    let channel = keep.iter().map(|&k| y[k]).collect();
     let t0_s = keep.first().map_or(0.0, |&k| record.time_s(k));
-    Record::new(record.sample_rate_hz(), record.names().to_vec(), channels)?
-        .starting_at(t0_s)
-        .with_gaps(gaps)
+    Record::new(
+        record.sample_rate_hz(),
+        vec![record.names()[i].clone()],
+        vec![channel],
+    )?
+    .starting_at(t0_s)
+    .with_gaps(gaps)
 }
 
-/// One channel's spikes.
+/// One channel's spikes, and how it was analysed again without them.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChannelSpikes {
@@ -174,11 +174,27 @@ pub struct ChannelSpikes {
     pub channel: String,
     /// How many samples are spikes.
     pub count: usize,
-    /// The first [`LISTED`]: their times, s from the record's first sample (as the time
-    /// series is drawn).
+    /// The first [`LISTED`]: their times, s from the record's first sample.
     pub time_s: Vec<f64>,
     /// And their rates, °/s.
     pub rate_deg_s: Vec<f64>,
+    /// Its longest Allan τ as recorded and without the spikes (s), if analysed again.
+    pub(crate) longest_tau_s: Option<[f64; 2]>,
+    /// Where that cut the run's fit range: the τ (s) both analyses were fitted up to.
+    pub(crate) fitted_to_s: Option<f64>,
+    /// Why it could not be analysed again.
+    pub(crate) failed: Option<String>,
+}
+
+/// A term as recorded against without the spikes: within [`CHANGE_Z`] combined standard
+/// errors, beyond them, or read (a read-out, the Allan minimum) beyond the longest τ without.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Verdict {
+    Unchanged,
+    Changed,
+    NotComparable,
 }
 
 /// One row term of a channel, as recorded and with the spikes removed.
@@ -189,14 +205,14 @@ pub struct TermChange {
     pub(crate) channel: String,
     /// The term.
     pub(crate) term: RowTerm,
-    /// As recorded (the analysis reported).
+    /// As recorded (fitted up to the channel's `fitted_to_s`, where it has one).
     pub(crate) recorded: Value,
     /// With the spikes removed as gaps.
     pub(crate) removed: Value,
     /// (recorded − removed) / √(se² + se²).
     pub(crate) z: f64,
-    /// |z| > [`CHANGE_Z`].
-    pub(crate) changed: bool,
+    /// Whether the term changes.
+    pub(crate) verdict: Verdict,
 }
 
 /// The spikes of a record and what removing them changes.
@@ -207,17 +223,13 @@ pub struct Spikes {
     pub(crate) threshold: f64,
     /// The channels with spikes.
     pub channels: Vec<ChannelSpikes>,
-    /// Samples removed from every channel for the comparison (a spike in any channel).
-    pub(crate) removed_samples: usize,
-    /// Every row term of every channel, as recorded and without the spikes; empty when
-    /// the channels could not be analysed again (`statement` says why).
+    /// Each row term of the channels with spikes that both of their analyses resolve.
     pub(crate) terms: Vec<TermChange>,
     /// What was found and done, in words.
     pub(crate) statement: String,
 }
 
-/// The spikes of each channel of `record` ([`find`]), given each channel's
-/// [`difference_scale`], or `None` when there are none.
+/// Each channel's spikes ([`find`]) given its [`difference_scale`]; `None` when there are none.
 pub(crate) fn find_all(
     record: &Record,
     differences: &[Option<(f64, f64)>],
@@ -228,83 +240,139 @@ pub(crate) fn find_all(
     found.iter().any(|f| !f.is_empty()).then_some(found)
 }
 
-/// The union of `found`, sorted.
-pub(crate) fn union(found: &[Vec<usize>]) -> Vec<usize> {
-    let mut all: Vec<usize> = found.iter().flatten().copied().collect();
-    all.sort_unstable();
-    all.dedup();
-    all
-}
+/// A run's analysis of a channel (name, series, the record's fit plan, the fit's τ range).
+pub(crate) type Analyse<'a> = &'a (dyn Fn(&str, Series<'_>, &FitPlan, TauRange) -> Analysed + Sync);
+type Analysed = Result<ChannelAnalysis, AnalysisError>;
 
 impl Spikes {
-    /// The spikes `found` in `record` (per channel), with the channels as recorded
-    /// (`recorded`) and analysed again without them (`removed`, or why that failed).
+    /// The spikes `found` in `record`, each channel's against its analysis `recorded` ([`again`]).
     pub(crate) fn new(
         record: &Record,
         found: &[Vec<usize>],
         recorded: &[ChannelAnalysis],
-        removed: Result<Vec<ChannelAnalysis>, String>,
+        plan: &FitPlan,
+        range: TauRange,
+        analyse: Analyse<'_>,
     ) -> Spikes {
-        let channels: Vec<ChannelSpikes> = found
-            .iter()
-            .zip(record.series())
-            .filter(|(f, _)| !f.is_empty())
-            .map(|(f, (name, y))| ChannelSpikes {
-                channel: name.to_string(),
+        let with: Vec<usize> = (0..found.len()).filter(|&i| !found[i].is_empty()).collect();
+        let each = crate::par::map_indexed(with.len(), |j| {
+            let (i, f) = (with[j], &found[with[j]]);
+            let y = record.channel(i).samples();
+            let again = again(record, i, f, &recorded[i], plan, range, analyse);
+            let (longest_tau_s, fitted_to_s, terms, failed) = match again {
+                Ok((longest, fitted, terms)) => (Some(longest), fitted, terms, None),
+                Err(e) => (None, None, Vec::new(), Some(e.to_string())),
+            };
+            let time_s = f.iter().take(LISTED);
+            let c = ChannelSpikes {
+                channel: record.names()[i].clone(),
                 count: f.len(),
-                time_s: f
-                    .iter()
-                    .take(LISTED)
-                    .map(|&k| record.time_s(k) - record.t0_s())
-                    .collect(),
-                rate_deg_s: f.iter().take(LISTED).map(|&k| y.samples()[k]).collect(),
-            })
-            .collect();
-        let removed_samples = union(found).len();
-        let (terms, failed) = match removed {
-            Ok(again) => (compare(recorded, &again), None),
-            Err(e) => (Vec::new(), Some(e)),
-        };
-        let statement = statement(&channels, removed_samples, &terms, failed);
+                time_s: time_s.map(|&k| record.time_s(k) - record.t0_s()).collect(),
+                rate_deg_s: f.iter().take(LISTED).map(|&k| y[k]).collect(),
+                longest_tau_s,
+                fitted_to_s,
+                failed,
+            };
+            (c, terms)
+        });
+        let (channels, terms): (Vec<ChannelSpikes>, Vec<Vec<TermChange>>) =
+            each.into_iter().unzip();
+        let terms = terms.concat();
+        let statement = statement(&channels, &terms);
         Spikes {
             threshold: THRESHOLD,
             channels,
-            removed_samples,
             terms,
             statement,
         }
     }
 }
 
-/// Each row term of each channel in `recorded` and `again`, where both resolve it.
-fn compare(recorded: &[ChannelAnalysis], again: &[ChannelAnalysis]) -> Vec<TermChange> {
-    let mut out = Vec::new();
-    for (a, b) in recorded.iter().zip(again) {
-        for term in RowTerm::ALL {
-            let (Some(r), Some(s)) = (term.of(a), term.of(b)) else {
-                continue;
-            };
-            let se = libm::sqrt(r.std_err * r.std_err + s.std_err * s.std_err);
-            let z = (r.value - s.value) / se;
-            out.push(TermChange {
-                channel: a.name.clone(),
-                term,
-                recorded: r,
-                removed: s,
-                z,
-                changed: z.abs() > CHANGE_Z,
-            });
+/// Channel `i` again without its spikes `found`: its longest τ as `recorded` and without, the
+/// τ both were fitted up to where that cuts the fit range, and each term ([`compare`]).
+fn again(
+    record: &Record,
+    i: usize,
+    found: &[usize],
+    recorded: &ChannelAnalysis,
+    plan: &FitPlan,
+    range: TauRange,
+    analyse: Analyse<'_>,
+) -> Result<([f64; 2], Option<f64>, Vec<TermChange>), AnalysisError> {
+    let r = without(record, i, found)?;
+    let r_plan = super::measure::plan_of(&r);
+    let longest = |p: &FitPlan| {
+        p.cluster_sizes()
+            .last()
+            .map_or(0.0, |&m| m as f64 * r.period_s())
+    };
+    let longest_tau_s = [longest(plan), longest(&r_plan)];
+    let reach = longest_tau_s[1];
+    let fitted_to_s =
+        (reach < longest_tau_s[0] && range.max_s.is_none_or(|t| t > reach)).then_some(reach);
+    let shared = TauRange {
+        max_s: fitted_to_s.or(range.max_s),
+        ..range
+    };
+    let name = &recorded.name;
+    let removed = analyse(name, r.channel(0), &r_plan, shared)?;
+    let refitted;
+    let recorded = match fitted_to_s {
+        Some(_) => {
+            refitted = analyse(name, record.channel(i), plan, shared)?;
+            &refitted
         }
+        None => recorded,
+    };
+    Ok((
+        longest_tau_s,
+        fitted_to_s,
+        compare(recorded, &removed, reach),
+    ))
+}
+
+/// The τ (s) `term` of `a` was read at: a read-out's, the Allan minimum's; `None` for a fit.
+fn read_at_s(term: RowTerm, a: &ChannelAnalysis) -> Option<f64> {
+    let term = match term {
+        RowTerm::BiasDrift => return Some(a.output.bias_drift_tau_s),
+        RowTerm::NoiseDensity => return None,
+        RowTerm::Arw => Term::AngleRandomWalk,
+        RowTerm::Rrw => Term::RateRandomWalk,
+        RowTerm::BiasInstability => Term::BiasInstability,
+    };
+    match a.output.summary.best.get(term)?.method {
+        Method::SlopeReadout { tau_s, .. } | Method::AllanMinimum { tau_s } => Some(tau_s),
+        Method::WeightedFit => None,
+    }
+}
+
+/// Each row term both resolve; one read beyond `reach_s` (`again`'s longest τ) is not compared.
+fn compare(recorded: &ChannelAnalysis, again: &ChannelAnalysis, reach_s: f64) -> Vec<TermChange> {
+    let mut out = Vec::new();
+    for term in RowTerm::ALL {
+        let (Some(r), Some(s)) = (term.of(recorded), term.of(again)) else {
+            continue;
+        };
+        let se = libm::sqrt(r.std_err * r.std_err + s.std_err * s.std_err);
+        let z = (r.value - s.value) / se;
+        let verdict = match read_at_s(term, recorded) {
+            Some(t) if t > reach_s => Verdict::NotComparable,
+            _ if z.abs() > CHANGE_Z => Verdict::Changed,
+            _ => Verdict::Unchanged,
+        };
+        out.push(TermChange {
+            channel: recorded.name.clone(),
+            term,
+            recorded: r,
+            removed: s,
+            z,
+            verdict,
+        });
     }
     out
 }
 
-fn statement(
-    channels: &[ChannelSpikes],
-    removed_samples: usize,
-    terms: &[TermChange],
-    failed: Option<String>,
-) -> String {
+fn statement(channels: &[ChannelSpikes], terms: &[TermChange]) -> String {
     let each: Vec<String> = channels
         .iter()
         .map(|c| {
@@ -321,14 +389,48 @@ fn statement(
         })
         .collect();
     let mut s = format!(
-        "Spikes (samples more than {} robust standard deviations from their neighbourhood, arriving or leaving abruptly): {}. The analysis is of the record as recorded; with the {} removed as gaps, each channel was analysed again (the combiners and the correlation were not)",
+        "Spikes (samples more than {} robust standard deviations from their neighbourhood, arriving or leaving abruptly): {}. The analysis is of the record as recorded; each channel with spikes was analysed again with its own removed as gaps (the other channels, the combiners and the correlation were not).",
         sig(THRESHOLD, 2),
         each.join("; "),
-        count(removed_samples, "sample", "samples"),
     );
-    let changed: Vec<String> = terms
+    let of = |c: &ChannelSpikes, v: Verdict| -> Vec<&TermChange> {
+        let t = terms
+            .iter()
+            .filter(|t| t.channel == c.channel && t.verdict == v);
+        t.collect()
+    };
+    for c in channels {
+        if let Some(e) = &c.failed {
+            s.push_str(&format!(" Without its spikes, {e}."));
+        }
+        let Some([recorded, removed]) = c.longest_tau_s.filter(|[a, b]| b < a) else {
+            continue;
+        };
+        s.push_str(&format!(
+            " {}'s gaps shorten its longest τ from {} to {} s",
+            c.channel,
+            sig(recorded, 4),
+            sig(removed, 4)
+        ));
+        if let Some(t) = c.fitted_to_s {
+            s.push_str(&format!(": both analyses are fitted up to {} s", sig(t, 4)));
+        }
+        let cut: Vec<&str> = of(c, Verdict::NotComparable)
+            .iter()
+            .map(|t| t.term.in_words())
+            .collect();
+        if !cut.is_empty() {
+            s.push_str(&format!(
+                "; not comparable, read beyond {} s: {}",
+                sig(removed, 4),
+                cut.join(", ")
+            ));
+        }
+        s.push('.');
+    }
+    let changed: Vec<String> = channels
         .iter()
-        .filter(|t| t.changed)
+        .flat_map(|c| of(c, Verdict::Changed))
         .map(|t| {
             format!(
                 "{} {} {} → {}",
@@ -339,15 +441,13 @@ fn statement(
             )
         })
         .collect();
-    match (failed, changed.is_empty()) {
-        (Some(e), _) => s.push_str(&format!(", but that failed: {e}.")),
-        (None, true) => s.push_str(&format!(
-            ": no term changes by more than {} combined standard errors.",
-            sig(CHANGE_Z, 1)
+    let z = sig(CHANGE_Z, 1);
+    match changed.is_empty() {
+        true => s.push_str(&format!(
+            " No term changes by more than {z} combined standard errors."
         )),
-        (None, false) => s.push_str(&format!(
-            ": these change by more than {} combined standard errors: {}.",
-            sig(CHANGE_Z, 1),
+        false => s.push_str(&format!(
+            " These change by more than {z} combined standard errors: {}.",
             changed.join("; ")
         )),
     }

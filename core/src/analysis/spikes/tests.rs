@@ -149,7 +149,7 @@ fn removing_samples_makes_gaps_and_keeps_every_time() {
         .unwrap()
         .with_gaps(vec![Gap { at: 6, missing: 2 }])
         .unwrap();
-    let out = without(&rec, &[0, 3, 4, 5, 9]).unwrap();
+    let out = without(&rec, 0, &[0, 3, 4, 5, 9]).unwrap();
     assert_eq!(out.channels()[0], [1.0, 2.0, 6.0, 7.0, 8.0]);
     // Samples 3–5 and the gap before 6 make one gap of five.
     assert_eq!(out.gaps(), [Gap { at: 2, missing: 5 }]);
@@ -179,12 +179,22 @@ fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
     assert_eq!(spikes.channels[0].time_s, times);
     let arw = |t: &TermChange| t.term == RowTerm::Arw;
     let change = spikes.terms.iter().find(|t| arw(t)).unwrap();
-    assert!(change.changed && change.z > 0.0, "{change:?}");
-    // The analysis is of the record as recorded.
-    assert_eq!(
-        Some(change.recorded),
-        run.channels[0].output.arw_deg_rt_h,
-        "the reported ARW is the recorded one"
+    assert!(
+        change.verdict == Verdict::Changed && change.z > 0.0,
+        "{change:?}"
+    );
+    // The gaps cut the longest τ, so the record as recorded is fitted up to the τ both
+    // reach: its ARW is the reported one within the reported one's error.
+    let c = &spikes.channels[0];
+    let [recorded, removed] = c.longest_tau_s.unwrap();
+    assert!(
+        removed < recorded && c.fitted_to_s == Some(removed),
+        "{c:?}"
+    );
+    let reported = run.channels[0].output.arw_deg_rt_h.unwrap();
+    assert!(
+        (change.recorded.value - reported.value).abs() < reported.std_err,
+        "{change:?} against the reported {reported:?}"
     );
     let truth = analyse(&clean, ModelChoice::Simulated(&model)).unwrap();
     let t = truth.channels[0].output.arw_deg_rt_h.unwrap();
@@ -201,4 +211,84 @@ fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
     assert_eq!(json["spikes"]["channels"][0]["count"], at.len());
     assert!(serde_json::to_value(&truth).unwrap()["spikes"].is_null());
     assert!(truth.spikes.is_none());
+}
+
+#[test]
+fn a_channel_without_spikes_is_not_changed_by_another_channels_spikes() {
+    // Three gyros whose bias instability puts the Allan minimum at long τ; 220-MAD spikes in
+    // gyro_2 only. Removed from every channel, the spikes' gaps cut each channel's longest τ
+    // and gyro_1's bias drift "changed" from 1.65 ± 0.84 to 4.6 ± 1.2 °/h.
+    let mut config = drifting(2, 120_000);
+    config.gyros = 3;
+    config.rrw_deg_h_rt_h = PerGyro::Shared(2.0);
+    let model = config.validate().unwrap();
+    let clean = simulate(&model);
+    let mut channels = clean.channels().to_vec();
+    let mad = 0.6745 * white_std(&config, 0.5);
+    for (i, k) in [20_000, 50_000, 90_000].into_iter().enumerate() {
+        channels[1][k] += if i % 2 == 0 { 220.0 } else { -220.0 } * mad;
+    }
+    let dirty = Record::new(100.0, clean.names().to_vec(), channels).unwrap();
+    let run = analyse(&dirty, ModelChoice::Simulated(&model)).unwrap();
+    let spikes = run.spikes.as_ref().expect("spikes found");
+    let names: Vec<&str> = spikes.channels.iter().map(|c| c.channel.as_str()).collect();
+    assert_eq!(names, ["gyro_2"]);
+    // Only gyro_2 is analysed again, and only its white-noise terms change.
+    let verdict = |term| {
+        let t = spikes.terms.iter().find(|t| t.term == term);
+        t.map(|t| (t.channel.as_str(), t.verdict))
+    };
+    assert!(spikes.terms.iter().all(|t| t.channel == "gyro_2"));
+    for term in [RowTerm::Arw, RowTerm::NoiseDensity] {
+        assert_eq!(
+            verdict(term),
+            Some(("gyro_2", Verdict::Changed)),
+            "{term:?}"
+        );
+    }
+    let changed = spikes
+        .terms
+        .iter()
+        .filter(|t| t.verdict == Verdict::Changed);
+    assert_eq!(changed.count(), 2, "{:?}", spikes.terms);
+    let [recorded, removed] = spikes.channels[0].longest_tau_s.unwrap();
+    let cut = format!(
+        "longest τ from {} to {} s",
+        sig(recorded, 4),
+        sig(removed, 4)
+    );
+    assert!(spikes.statement.contains(&cut), "{}", spikes.statement);
+    assert!(!spikes.statement.contains("gyro_1"), "{}", spikes.statement);
+}
+
+#[test]
+fn a_term_read_beyond_the_longest_tau_the_gaps_leave_is_not_compared() {
+    // White noise (an RRW whose Allan minimum lies near 900 h): the Allan curve falls to its longest τ, where its minimum lies. Four spikes
+    // cut the longest stretch to a fifth, and the longest τ to a quarter.
+    let mut config = drifting(11, 120_000);
+    config.bias_instability_deg_h = PerGyro::Shared(0.0);
+    config.rrw_deg_h_rt_h = PerGyro::Shared(1e-3);
+    let model = config.validate().unwrap();
+    let mut y = simulate(&model).channels()[0].clone();
+    let mad = 0.6745 * white_std(&config, 0.5);
+    for k in [24_000, 48_000, 72_000, 96_000] {
+        y[k] += 220.0 * mad;
+    }
+    let dirty = Record::new(100.0, default_names(1), vec![y]).unwrap();
+    let run = analyse(&dirty, ModelChoice::Simulated(&model)).unwrap();
+    let spikes = run.spikes.as_ref().expect("spikes found");
+    let [recorded, removed] = spikes.channels[0].longest_tau_s.unwrap();
+    assert_eq!([recorded, removed], [327.68, 81.92]);
+    assert!(run.channels[0].output.bias_drift_tau_s > removed);
+    let verdict = |term| {
+        spikes
+            .terms
+            .iter()
+            .find(|t| t.term == term)
+            .map(|t| t.verdict)
+    };
+    assert_eq!(verdict(RowTerm::BiasDrift), Some(Verdict::NotComparable));
+    assert_eq!(verdict(RowTerm::Arw), Some(Verdict::Changed));
+    let said = "not comparable, read beyond 81.92 s: bias drift (°/h)";
+    assert!(spikes.statement.contains(said), "{}", spikes.statement);
 }
