@@ -19,10 +19,11 @@ test:
 	bash tests/run-all.sh
 
 ## The files `gyroarray export` writes, loaded as their tools load them and checked
-## (tests/exports/check_exports.py, with PyYAML and numpy in target/py-exports/).
+## (tests/exports/check_exports.py, with tests/exports/requirements.txt in target/py-exports/).
 deps-py-exports:
-	@[ -x target/py-exports/bin/python ] || { python3 -m venv target/py-exports && \
-		target/py-exports/bin/pip install -q PyYAML==6.0.3 numpy==2.4.6; }
+	@target/py-exports/bin/python -c 'import cv2, numpy, yaml' 2>/dev/null || { \
+		{ [ -x target/py-exports/bin/python ] || python3 -m venv target/py-exports; } && \
+		target/py-exports/bin/python -m pip install -q -r tests/exports/requirements.txt; }
 
 test-exports: deps-py-exports
 	cargo build -p gyroarray-cli

@@ -9,8 +9,9 @@ keys; rostopic must be a string. Those checks are repeated here on PyYAML's load
 gnss-ins-sim (not on PyPI): its IMU(accuracy=dict) needs the keys gyro_b, gyro_b_stability,
 gyro_arw, accel_b, accel_b_stability, accel_vrw (gyro_b_corr, accel_b_corr optional), each
 an array per axis; the file is run as Python and the dict checked so. VINS reads its keys
-with OpenCV's FileStorage; here PyYAML's load and the keys. The ROS covariances are
-float64[9]. MATLAB's file is not run (no MATLAB or Octave here).
+with OpenCV's cv::FileStorage: here OpenCV's own (opencv-python-headless) reads the file and
+its keys. The ROS covariances are float64[9]. MATLAB's file is not run (no MATLAB or Octave
+here).
 """
 
 import math
@@ -20,6 +21,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+import cv2
 import numpy as np
 import yaml
 
@@ -86,6 +88,18 @@ def gnss_ins_sim(imu_err, name):
     _ = imu_err["gyro_arw"] * D2R / 60.0, imu_err["gyro_b_stability"] * D2R / 3600.0
 
 
+def file_storage(text, tmp):
+    """The top-level keys and numbers of `text` as cv::FileStorage reads them (VINS's
+    readParameters: fsSettings["acc_n"] and so on)."""
+    path = Path(tmp) / "vins.yaml"
+    path.write_text(text, encoding="utf-8")
+    fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
+    check(fs.isOpened(), "vins: cv::FileStorage opens the file")
+    out = {k: fs.getNode(k).real() for k in fs.root().keys() if fs.getNode(k).isReal()}
+    fs.release()
+    return out
+
+
 def same_values(loaded, want, name):
     for key, (v, placeholder) in want.items():
         got = loaded.get(key)
@@ -115,7 +129,7 @@ def main(gyroarray):
                   f"{name}: placeholders only where the datasheet lacks the term: {placeholders}")
 
             name = f"vins ({label})"
-            data = yaml.safe_load(export(gyroarray, sheet, "vins"))
+            data = file_storage(export(gyroarray, sheet, "vins"), tmp)
             for key in ["acc_n", "acc_w", "gyr_n", "gyr_w"]:
                 check(isinstance(data.get(key), float) and data[key] > 0, f"{name}: {key} > 0")
             same_values(data, fields(gyroarray, sheet, "vins"), name)
