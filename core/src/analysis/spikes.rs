@@ -243,6 +243,7 @@ pub(crate) fn find_all(
 /// A run's analysis of a channel (name, series, the record's fit plan, the fit's τ range).
 pub(crate) type Analyse<'a> = &'a (dyn Fn(&str, Series<'_>, &FitPlan, TauRange) -> Analysed + Sync);
 type Analysed = Result<ChannelAnalysis, AnalysisError>;
+type Again = ([f64; 2], Option<f64>, Vec<TermChange>);
 
 impl Spikes {
     /// The spikes `found` in `record`, each channel's against its analysis `recorded` ([`again`]).
@@ -298,7 +299,7 @@ fn again(
     plan: &FitPlan,
     range: TauRange,
     analyse: Analyse<'_>,
-) -> Result<([f64; 2], Option<f64>, Vec<TermChange>), AnalysisError> {
+) -> Result<Again, AnalysisError> {
     let r = without(record, i, found)?;
     let r_plan = super::measure::plan_of(&r);
     let longest = |p: &FitPlan| {
