@@ -6,6 +6,7 @@ use std::io::{BufReader, IsTerminal, Read, Seek, SeekFrom};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use gyroarray::format::Surface;
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::csv::ByteSource;
 use gyroarray::io::input::{self, LoadFromError, LoadOptions};
@@ -64,7 +65,7 @@ pub(crate) fn load_record(
 ) -> Result<Data, String> {
     let loaded = load_quietly(path, rate, fallback, read)?;
     for line in loaded.report.lines() {
-        eprintln!("{}: {line}", path.display());
+        eprintln!("{}: {}", path.display(), Surface::Cli.render(&line));
     }
     Ok(loaded)
 }

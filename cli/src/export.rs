@@ -4,7 +4,7 @@
 use gyroarray::error_kind::ErrorKind;
 use std::path::{Path, PathBuf};
 
-use gyroarray::format::sig;
+use gyroarray::format::{sig, Surface};
 use gyroarray::io::choose::ColumnChoice;
 use gyroarray::io::log::Sensor;
 use gyroarray::passport::from_log::{self, json};
@@ -88,6 +88,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         (Target::Tool(t), false) => tools::file(&p, t),
     };
     let mut out = io::output(args.out.as_deref())?;
+    let text = Surface::Cli.render(&text);
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(io::write_err(e)),
         _ => Ok(()),
@@ -160,7 +161,7 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
     let gyros = data::load_record(path, args.log_rate, None, &args.read)?;
     let (gyro, left_out) = from_log::log_gyro(&gyros.record).map_err(|e| e.to_string())?;
     if let Some(text) = left_out {
-        eprintln!("{}: {text}", path.display());
+        eprintln!("{}: {}", path.display(), Surface::Cli.render(&text));
     }
     let accel_read = data::ReadArgs {
         columns: args.accel_columns.clone(),
@@ -187,7 +188,11 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         }
         // Without a choice, a log with no accelerometer gives gyro terms only.
         Err(e) if args.accel_columns.is_none() => {
-            eprintln!("{}: no accelerometer terms ({e})", path.display());
+            eprintln!(
+                "{}: no accelerometer terms ({})",
+                path.display(),
+                Surface::Cli.render(&e)
+            );
             None
         }
         Err(e) => return Err(e),

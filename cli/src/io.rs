@@ -4,6 +4,7 @@ use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
+use gyroarray::format::Surface;
 use gyroarray::model::config::ArrayConfig;
 use gyroarray::model::presets::Preset;
 
@@ -66,11 +67,17 @@ pub(crate) fn write_err(e: io::Error) -> String {
     format!("writing output: {e}")
 }
 
-/// Writes one line to stdout. A closed pipe (`gyroarray … | head`) ends the program
-/// quietly with success; any other write error ends it with exit code 2.
+/// Writes one line to stdout, in the CLI's words for what the user can do
+/// ([`Surface::Cli`]). A closed pipe (`gyroarray … | head`) ends the program quietly with
+/// success; any other write error ends it with exit code 2.
 pub(crate) fn say(args: std::fmt::Arguments<'_>) {
+    let text = args.to_string();
     let mut out = io::stdout().lock();
-    if let Err(e) = out.write_fmt(args).and_then(|_| out.write_all(b"\n")) {
+    let line = Surface::Cli.render(&text);
+    if let Err(e) = out
+        .write_all(line.as_bytes())
+        .and_then(|_| out.write_all(b"\n"))
+    {
         if e.kind() == io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }

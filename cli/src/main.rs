@@ -4,6 +4,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use gyroarray::format::Surface;
 use gyroarray::model::presets::Preset;
 
 /// `println!` that survives a closed pipe: see [`io::say`].
@@ -97,7 +98,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
-            eprintln!("gyroarray: {message}");
+            eprintln!("gyroarray: {}", Surface::Cli.render(&message));
             ExitCode::from(2)
         }
     }

@@ -1,8 +1,10 @@
 //! `gyroarray analyse --json` and the page's analysis of the same file with the same options
-//! (`analyseData` of `gyroarray-web`: `log_analysis::analyse_source`) are the same document.
+//! (`analyseData` of `gyroarray-web`: `log_analysis::analyse_source`) are the same document,
+//! each in its surface's words for what the user can do (the page's here in the CLI's).
 
 use std::path::Path;
 
+use gyroarray::format::Surface;
 use gyroarray::model::config::DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S;
 use serde_json::{json, Value};
 
@@ -22,7 +24,10 @@ fn both(file: &str, args: &[&str], options: &Value) -> (Value, Value) {
     let page =
         gyroarray_web::log_analysis::analyse_source(&mut &bytes[..], &options.to_string(), || ())
             .unwrap_or_else(|_| panic!("the page analyses {file}"));
-    (cli, serde_json::from_str(&page).unwrap())
+    (
+        cli,
+        serde_json::from_str(&Surface::Cli.render(&page)).unwrap(),
+    )
 }
 
 /// The page's document holds the CLI's and more: `view.analysis` is the same `RunAnalysis`
@@ -87,7 +92,7 @@ fn same_reading(path: &Path, args: &[&str], options: &Value) {
         gyroarray_web::log_analysis::analyse_source(&mut &bytes[..], &options.to_string(), || ());
     let refusal = match &page {
         Ok(doc) => {
-            let doc: Value = serde_json::from_str(doc).unwrap();
+            let doc: Value = serde_json::from_str(&Surface::Cli.render(doc)).unwrap();
             match doc.get("not_analysed").or(doc.get("choose_topics")) {
                 Some(n) => n["message"].as_str().unwrap().to_string(),
                 None => {
@@ -104,7 +109,7 @@ fn same_reading(path: &Path, args: &[&str], options: &Value) {
                 }
             }
         }
-        Err(r) => r.message.clone(),
+        Err(r) => Surface::Cli.render(&r.message).into_owned(),
     };
     let stderr = String::from_utf8_lossy(&cli.stderr);
     assert!(

@@ -3,18 +3,21 @@
 //! significant digit ([`value_se`], as in the paper's tables); a value without one gets a fixed
 //! number of significant digits ([`sig`]). Tables are [`Table`]s, rendered as aligned text or CSV.
 
+mod action;
 mod table;
 
+pub use action::{Action, Surface};
 pub use table::{Cell, Table, MARKS};
 
 /// One CSV line: fields joined by commas, a field with a comma, quote or line break quoted
-/// (RFC 4180); the CSV downloads of tables and charts.
+/// (RFC 4180), and one with an [`Action`], whose words may hold a comma; the CSV downloads of
+/// tables and charts.
 pub fn csv_row<S: AsRef<str>>(out: &mut String, fields: impl IntoIterator<Item = S>) {
     let quoted: Vec<String> = fields
         .into_iter()
         .map(|f| {
             let f = f.as_ref();
-            if f.contains([',', '"', '\n']) {
+            if f.contains([',', '"', '\n', action::OPEN]) {
                 format!("\"{}\"", f.replace('"', "\"\""))
             } else {
                 f.to_string()

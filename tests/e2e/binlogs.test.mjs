@@ -107,10 +107,15 @@ test('a ROS 2 bag in MCAP with two IMU topics lists them to tick; /imu0 is then 
   const before = await page.textContent('table[data-result="noise-terms"]');
   const file = fixture('rosbags_ros2_static_two_imus.mcap');
   const status = await upload(page, file);
-  // The core's own message, as the CLI prints it, then what to do on the page.
+  // The core's own message, as the CLI prints it but in the page's words for what to do
+  // (the CLI's flag, the page's list), then what to do on the page.
   const message = cliError(['allan', file]).trim().replace(/^gyroarray: \S+: /, '');
-  assert.match(message, /^MCAP: 2 IMU topics/);
-  assert.equal(status, `rosbags_ros2_static_two_imus.mcap: ${message}. Tick the IMU topics to read above and analyse again (the results shown before are kept).`);
+  const [said, flag] = message.split(/ \((?=--topic )/);
+  assert.match(said, /^MCAP: 2 IMU topics: .*; choose one or more$/);
+  assert.ok(flag, message);
+  assert.ok(status.startsWith(`rosbags_ros2_static_two_imus.mcap: ${said} (`), status);
+  assert.doesNotMatch(status, /--[a-z]/);
+  assert.ok(status.endsWith('). Tick the IMU topics to read above and analyse again (the results shown before are kept).'), status);
   const topics = await page.$$eval('#data-topics label', (ls) => ls.map((l) => [l.textContent.trim(), l.querySelector('input').checked]));
   assert.deepEqual(topics, [['/imu0 (2,000 messages)', false], ['/imu1 (2,000 messages)', false]]);
   assert.equal(await page.textContent('table[data-result="noise-terms"]'), before);

@@ -47,6 +47,9 @@ test('a CSV log is read, summarized, fused and analysed', async () => {
   const summary = await page.textContent('table[data-result="data-summary"]');
   assert.match(summary, /gyro_1, gyro_2, gyro_3/);
   assert.match(summary, /10 Hz, from s stamps/);
+  // A note says what to do in the page's words, never with a CLI flag.
+  assert.match(summary, /°\/s assumed/);
+  assert.doesNotMatch(summary + await page.textContent('#analysis-notes'), /--[a-z]/);
   assert.match(await page.textContent('#source'), /your file log\.csv/);
   // The identified single-gyro ARW lands near the simulated 0.5 °/√h.
   const arw = Number(await page.getAttribute('table[data-result="noise-terms"] tbody tr:first-child td:nth-child(2)', 'data-value'));
@@ -291,6 +294,7 @@ test('a channel that cannot be analysed (constant) is named, the channels are li
   const status = await upload(page, file);
   assert.match(status, /gz: allan curve: adev\[0\] = 0/);
   assert.match(status, /gz is constant \(0\.500000 °\/s at every sample\)/);
+  assert.doesNotMatch(status, /--[a-z]/);
   assert.match(status, /Untick a channel in the list above/);
   assert.match(status, /the results shown before are kept/);
   assert.equal(await page.textContent('table[data-result="noise-terms"]'), before);

@@ -451,9 +451,11 @@ fn binary_cases() -> Vec<(&'static str, Vec<u8>, TopicChoice, String)> {
             "several IMU topics, none chosen",
             log_fixture!("rosbags_ros1_two_imus.bag").to_vec(),
             default.clone(),
-            "ROS bag: 2 IMU topics: /imu0 (120 messages), /imu1 (120 messages); choose one or \
-             more (--topic NAME, or several separated by commas)"
-                .into(),
+            format!(
+                "ROS bag: 2 IMU topics: /imu0 (120 messages), /imu1 (120 messages); choose one \
+                 or more ({})",
+                gyroarray::format::Action::ChooseTopics
+            ),
         ),
         (
             "a ULog with no gyro",

@@ -5,16 +5,13 @@
 
 use wasm_bindgen::prelude::*;
 
+use crate::error;
 use crate::views::exercises;
-
-fn json<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_string(value).expect("exercises serialize")
-}
 
 /// The exercises as JSON `[{"name", "title", "goal", "minutes", "source"}, …]`.
 #[wasm_bindgen]
 pub fn exercises() -> String {
-    json(&exercises::catalogue())
+    crate::json(&exercises::catalogue())
 }
 
 /// The answer of exercise `name` for section 1's config `config` (JSON): its question, parts
@@ -23,16 +20,16 @@ pub fn exercises() -> String {
 #[wasm_bindgen(js_name = exerciseAnswer)]
 pub fn exercise_answer(name: &str, config: &str) -> Result<String, JsError> {
     exercises::settings_answer(name, config)
-        .map(|a| json(&a))
-        .map_err(|e| JsError::new(&e))
+        .map(|a| crate::json(&a))
+        .map_err(error)
 }
 
 /// The estimator-spread exercise's answer: the Monte Carlo of `config` over `runs` seeds.
 #[wasm_bindgen(js_name = exerciseSpreadAnswer)]
 pub fn exercise_spread_answer(config: &str, runs: usize) -> Result<String, JsError> {
     exercises::spread_answer(config, runs)
-        .map(|a| json(&a))
-        .map_err(|e| JsError::new(&e))
+        .map(|a| crate::json(&a))
+        .map_err(error)
 }
 
 /// The real-log exercise's answer for the log `bytes` named `file`, with √q_ω `sqrt_q_omega` (none: the core's default).
@@ -44,8 +41,8 @@ pub fn exercise_log_answer(
     sqrt_q_omega: Option<f64>,
 ) -> Result<String, JsError> {
     exercises::log_answer(bytes, file, sqrt_q_omega)
-        .map(|a| json(&a))
-        .map_err(|e| JsError::new(&e))
+        .map(|a| crate::json(&a))
+        .map_err(error)
 }
 
 /// The verdict on `responses` (JSON: part key → text) for `answer` (an answer's JSON as the
@@ -53,13 +50,13 @@ pub fn exercise_log_answer(
 #[wasm_bindgen(js_name = exerciseCheck)]
 pub fn exercise_check(answer: &str, responses: &str) -> Result<String, JsError> {
     exercises::check(answer, responses)
-        .map(|v| json(&v))
-        .map_err(|e| JsError::new(&e))
+        .map(|v| crate::json(&v))
+        .map_err(error)
 }
 
 /// A seed for a student's own record, drawn from the browser's cryptographic random source
 /// (a 32-bit number, short enough to read out and exact in a URL).
 #[wasm_bindgen(js_name = newSeed)]
 pub fn new_seed() -> Result<u32, JsError> {
-    getrandom::u32().map_err(|e| JsError::new(&format!("no random source: {e}")))
+    getrandom::u32().map_err(|e| error(format!("no random source: {e}")))
 }

@@ -9,7 +9,7 @@ use web_sys::HtmlCanvasElement;
 use crate::charts::{csv, render, ChartSpec};
 
 fn parse(spec_json: &str) -> Result<ChartSpec, JsError> {
-    serde_json::from_str(spec_json).map_err(|e| JsError::new(&format!("chart spec: {e}")))
+    serde_json::from_str(spec_json).map_err(|e| crate::error(format!("chart spec: {e}")))
 }
 
 /// Draws a chart spec (JSON, see `charts::ChartSpec`) on `canvas`.
@@ -17,10 +17,10 @@ fn parse(spec_json: &str) -> Result<ChartSpec, JsError> {
 pub fn draw_chart(canvas: HtmlCanvasElement, spec_json: &str) -> Result<(), JsError> {
     let spec = parse(spec_json)?;
     let backend = CanvasBackend::with_canvas_object(canvas)
-        .ok_or_else(|| JsError::new("canvas: no 2D drawing context"))?;
+        .ok_or_else(|| crate::error("canvas: no 2D drawing context"))?;
     let area = backend.into_drawing_area();
-    render(&area, &spec).map_err(|e| JsError::new(&e.to_string()))?;
-    area.present().map_err(|e| JsError::new(&e.to_string()))
+    render(&area, &spec).map_err(crate::error)?;
+    area.present().map_err(crate::error)
 }
 
 /// The same chart as an SVG document of `width` × `height` pixels.
@@ -30,8 +30,8 @@ pub fn chart_svg(spec_json: &str, width: u32, height: u32) -> Result<String, JsE
     let mut svg = String::new();
     {
         let area = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
-        render(&area, &spec).map_err(|e| JsError::new(&e.to_string()))?;
-        area.present().map_err(|e| JsError::new(&e.to_string()))?;
+        render(&area, &spec).map_err(crate::error)?;
+        area.present().map_err(crate::error)?;
     }
     Ok(svg)
 }
@@ -46,6 +46,6 @@ pub fn chart_csv(spec_json: &str) -> Result<String, JsError> {
 #[wasm_bindgen(js_name = tableCsv)]
 pub fn table_csv(table_json: &str) -> Result<String, JsError> {
     let table: gyroarray::format::Table =
-        serde_json::from_str(table_json).map_err(|e| JsError::new(&format!("table: {e}")))?;
+        serde_json::from_str(table_json).map_err(|e| crate::error(format!("table: {e}")))?;
     Ok(table.csv())
 }

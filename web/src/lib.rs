@@ -3,7 +3,9 @@
 //! The page's WebAssembly module: a thin wasm-bindgen layer over the `gyroarray` core
 //! ([`charts`] are plain plotters functions, tested natively with the SVG backend and drawn
 //! in the page with the canvas backend). Errors cross to JavaScript as `JsError` carrying
-//! the core's message; a panic hook reports anything unexpected to the page's console.
+//! the core's message; a panic hook reports anything unexpected to the page's console. Every
+//! text handed to the page passes [`page`], which puts in the page's words for what the user
+//! can do.
 //!
 //! Feature `test-exports` adds what only the browser tests call (`panicForTests`); the
 //! page's build (`make wasm`) leaves it out, the test run's (`make wasm-test`) has it.
@@ -24,3 +26,25 @@ pub mod file_source;
 pub mod passport;
 #[cfg(target_arch = "wasm32")]
 pub mod session;
+
+/// `text` in the page's words for what the user can do ([`gyroarray::format::Surface::Page`]):
+/// every export's JSON ([`json`]) and every error's message ([`error`],
+/// [`refusal::Refusal`]) passes here, so no CLI flag reaches the page.
+pub fn page(text: String) -> String {
+    match gyroarray::format::Surface::Page.render(&text) {
+        std::borrow::Cow::Owned(words) => words,
+        std::borrow::Cow::Borrowed(_) => text,
+    }
+}
+
+/// `value` as an export's JSON, in the page's words ([`page`]).
+#[cfg(target_arch = "wasm32")]
+fn json<T: serde::Serialize>(value: &T) -> String {
+    page(serde_json::to_string(value).expect("views serialize"))
+}
+
+/// The error an export throws: `e`'s message in the page's words ([`page`]).
+#[cfg(target_arch = "wasm32")]
+fn error(e: impl core::fmt::Display) -> wasm_bindgen::JsError {
+    wasm_bindgen::JsError::new(&page(e.to_string()))
+}

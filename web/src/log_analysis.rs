@@ -250,4 +250,111 @@ mod tests {
         );
         assert_eq!(r.kind, None, "{}", r.message);
     }
+
+    /// A CSV of `rows` rows at 100 Hz: the time, then `gyro_k` (`header`'s names) from `f(row, k)`.
+    fn csv(header: &str, rows: usize, f: impl Fn(usize, usize) -> f64) -> Vec<u8> {
+        let n = header.split(',').count();
+        let mut out = format!("time_s,{header}\n");
+        for i in 0..rows {
+            let row: Vec<String> = (0..n).map(|k| f(i, k).to_string()).collect();
+            out += &format!("{},{}\n", i as f64 / 100.0, row.join(","));
+        }
+        out.into_bytes()
+    }
+
+    /// Every note and error the fixtures' logs and files made to raise each note give (the
+    /// documents `analyseData` returns, and the messages it throws) reach the page in its
+    /// words ([`crate::page`]): no CLI flag, no marker; and the actions were there to put.
+    #[test]
+    fn every_note_and_error_reaches_the_page_without_a_cli_flag() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/fixtures/logs");
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| {
+                !matches!(
+                    p.extension().and_then(|e| e.to_str()),
+                    Some("json" | "md" | "py" | "expected")
+                )
+            })
+            .map(|p| {
+                (
+                    p.file_name().unwrap().to_string_lossy().into(),
+                    std::fs::read(&p).unwrap(),
+                )
+            })
+            .collect();
+        let noise = |i: usize, k: usize| (((i * 7919 + k * 104_729) % 1000) as f64 - 500.0) * 1e-3;
+        files.extend([
+            (
+                "constant.csv".into(),
+                csv(
+                    "gyro_1,gyro_2",
+                    400,
+                    |i, k| if k == 1 { 2.5 } else { noise(i, k) },
+                ),
+            ),
+            (
+                "timelike.csv".into(),
+                csv("gyro_1,gyro_2", 400, |i, k| {
+                    if k == 1 {
+                        i as f64
+                    } else {
+                        noise(i, k)
+                    }
+                }),
+            ),
+            (
+                "huge.csv".into(),
+                csv("gyro_1", 400, |i, k| noise(i, k) * 1e5),
+            ),
+            (
+                "small.csv".into(),
+                csv("gyro_1", 400, |i, k| noise(i, k) * 1e-2),
+            ),
+        ]);
+        let mut raw = String::new();
+        for (name, bytes) in &files {
+            let text = match analyse_source(
+                &mut &bytes[..],
+                &options(name, serde_json::json!({})),
+                || (),
+            ) {
+                Ok(doc) => doc,
+                Err(r) => r.message,
+            };
+            let shown = crate::page(text.clone());
+            let flag = shown
+                .as_bytes()
+                .windows(3)
+                .position(|w| w.starts_with(b"--") && w[2].is_ascii_lowercase());
+            if let Some(at) = flag {
+                panic!(
+                    "{name}: a flag on the page: …{}…",
+                    &shown[at.saturating_sub(80)..(at + 40).min(shown.len())]
+                );
+            }
+            assert!(!shown.contains('⟦'), "{name}: a marker left");
+            raw += &text;
+        }
+        use gyroarray::format::Action as A;
+        for action in [
+            A::GiveUnit,
+            A::SayRadS,
+            A::CheckUnit,
+            A::LeaveOut,
+            A::ChooseChannels,
+            A::ChooseOne,
+            A::ChooseTopics,
+        ] {
+            assert!(
+                raw.contains(&action.to_string()),
+                "no {action:?} in the fixtures' notes"
+            );
+        }
+        assert!(
+            raw.contains("⟦FitFrom("),
+            "no FitFrom in the fixtures' notes"
+        );
+    }
 }

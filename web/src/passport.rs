@@ -13,8 +13,8 @@ use crate::views::passport::{passport_view, PassportSource, ViewOptions};
 #[wasm_bindgen(js_name = passportView)]
 pub fn passport_view_json(source: &str, options: &str) -> Result<String, JsError> {
     let source: PassportSource =
-        serde_json::from_str(source).map_err(|e| JsError::new(&format!("passport source: {e}")))?;
+        serde_json::from_str(source).map_err(|e| crate::error(format!("passport source: {e}")))?;
     let options: ViewOptions = serde_json::from_str(options)
-        .map_err(|e| JsError::new(&format!("passport options: {e}")))?;
-    Ok(serde_json::to_string(&passport_view(&source, &options)).expect("views serialize"))
+        .map_err(|e| crate::error(format!("passport options: {e}")))?;
+    Ok(crate::json(&passport_view(&source, &options)))
 }

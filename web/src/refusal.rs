@@ -37,7 +37,7 @@ impl From<String> for Refusal {
 #[cfg(target_arch = "wasm32")]
 impl From<Refusal> for wasm_bindgen::JsValue {
     fn from(r: Refusal) -> wasm_bindgen::JsValue {
-        let e = js_sys::Error::new(&r.message);
+        let e = js_sys::Error::new(&crate::page(r.message));
         let kind = r.kind.map_or(wasm_bindgen::JsValue::NULL, |k| {
             gyroarray::Catalogue::name(k).into()
         });

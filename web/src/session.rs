@@ -9,11 +9,11 @@ use gyroarray::error_kind::ErrorKind;
 use gyroarray::fusion::theory;
 use gyroarray::model::config::{ArrayConfig, DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S};
 use gyroarray::model::presets::Preset;
-use gyroarray::model::{rho_range, ModelError, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
+use gyroarray::model::{rho_range, MAX_GYROS, PAGE_MAX_RECORD_VALUES};
 use gyroarray::reproduce::{Reproduction, FIGURE4_N_RANGE};
 use gyroarray::{analysis::correlation, io::csv, sim};
 
-use crate::views;
+use crate::{error, views};
 use wasm_bindgen::prelude::*;
 
 #[cfg(feature = "logs")]
@@ -26,10 +26,6 @@ fn start() {
     console_error_panic_hook::set_once();
 }
 
-fn model_error(e: &ModelError) -> JsError {
-    JsError::new(&e.to_string())
-}
-
 /// Checks a config for the page's form. Returns `""` when it is valid, otherwise JSON
 /// `{"field": "...", "message": "..."}` naming the key so the page can show the message
 /// beside that field.
@@ -37,7 +33,7 @@ fn model_error(e: &ModelError) -> JsError {
 pub fn check_config(json: &str) -> String {
     match ArrayConfig::from_json(json).and_then(|c| c.validate_with_limit(PAGE_MAX_RECORD_VALUES)) {
         Ok(_) => String::new(),
-        Err(e) => serde_json::json!({"field": e.field(), "message": e.to_string()}).to_string(),
+        Err(e) => crate::json(&serde_json::json!({"field": e.field(), "message": e.to_string()})),
     }
 }
 
@@ -56,7 +52,7 @@ fn catalogue_json<T: Catalogue>() -> String {
         .iter()
         .map(|e| serde_json::json!({"name": e.name(), "label": e.label()}))
         .collect();
-    serde_json::Value::Array(entries).to_string()
+    crate::json(&entries)
 }
 
 /// The built-in presets as JSON `[{"name", "label"}, …]`.
@@ -68,7 +64,7 @@ pub fn presets() -> String {
 /// The config JSON of a preset.
 #[wasm_bindgen(js_name = presetConfig)]
 pub fn preset_config(name: &str) -> Result<String, JsError> {
-    let preset: Preset = catalogue::parse(name).map_err(js)?;
+    let preset: Preset = catalogue::parse(name).map_err(error)?;
     Ok(preset.config().to_json())
 }
 
@@ -130,7 +126,7 @@ pub fn equivalent_rho(gyros: f64, m: f64) -> String {
         }
         Err(reason) => serde_json::json!({"rho": null, "text": format!("Not possible: {reason}.")}),
     };
-    v.to_string()
+    crate::json(&v)
 }
 
 /// The record-length planner's terms, as JSON `[{"name", "label"}]` (the core's catalogue).
@@ -142,7 +138,7 @@ pub fn plan_terms() -> String {
         .iter()
         .map(|t| serde_json::json!({"name": t.name(), "label": t.label()}))
         .collect();
-    serde_json::Value::Array(v).to_string()
+    crate::json(&v)
 }
 
 /// How long a static log of the model `json` must be to estimate `term` (a
@@ -161,16 +157,16 @@ pub fn plan_record(
     use gyroarray::analysis::plan::{plan, PlanTerm};
     let model = ArrayConfig::from_json(json)
         .and_then(|c| c.validate())
-        .map_err(|e| model_error(&e))?;
-    let term: PlanTerm = term.parse().map_err(js)?;
+        .map_err(error)?;
+    let term: PlanTerm = term.parse().map_err(error)?;
     let range = TauRange {
         min_s: tau_min,
         max_s: tau_max,
     };
-    let p = plan(&model, term, precision, range).map_err(js)?;
+    let p = plan(&model, term, precision, range).map_err(error)?;
     let mut v = serde_json::to_value(&p).expect("plan serializes");
     v["table"] = serde_json::to_value(p.table()).expect("table serializes");
-    Ok(v.to_string())
+    Ok(crate::json(&v))
 }
 
 #[derive(serde::Serialize)]
@@ -219,7 +215,7 @@ pub fn read_input(name: &str, text: &str) -> Result<Option<f64>, JsValue> {
 #[wasm_bindgen]
 pub fn limits(gyros: Option<f64>) -> String {
     let n = gyros.filter(|g| g.fract() == 0.0 && (2.0..=MAX_GYROS as f64).contains(g));
-    json(&Limits {
+    crate::json(&Limits {
         figure4_n: Range {
             min: *FIGURE4_N_RANGE.start(),
             max: *FIGURE4_N_RANGE.end(),
@@ -232,15 +228,7 @@ pub fn limits(gyros: Option<f64>) -> String {
 fn validated(json: &str) -> Result<gyroarray::model::ArrayModel, JsError> {
     ArrayConfig::from_json(json)
         .and_then(|c| c.validate_with_limit(PAGE_MAX_RECORD_VALUES))
-        .map_err(|e| model_error(&e))
-}
-
-fn js(e: impl core::fmt::Display) -> JsError {
-    JsError::new(&e.to_string())
-}
-
-fn json<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_string(value).expect("views serialize")
+        .map_err(error)
 }
 
 /// Simulates `json` and analyses the run: the core's analysis, every chart spec and table of
@@ -249,10 +237,10 @@ fn json<T: serde::Serialize>(value: &T) -> String {
 pub fn analyse(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
     let record = sim::simulate(&model);
-    let run = run::analyse(&record, ModelChoice::Simulated(&model)).map_err(js)?;
-    let mut view = views::page_view(&record, run).map_err(js)?;
+    let run = run::analyse(&record, ModelChoice::Simulated(&model)).map_err(error)?;
+    let mut view = views::page_view(&record, run).map_err(error)?;
     view.input_note = input_note(&model.config().input);
-    Ok(self::json(&view))
+    Ok(crate::json(&view))
 }
 
 /// The warning for an analysis of a record whose true rate moves: its motion is in every
@@ -286,7 +274,7 @@ fn input_note(input: &gyroarray::model::config::InputProfile) -> Option<String> 
 #[wasm_bindgen]
 pub fn reproduce(name: &str) -> Result<String, JsError> {
     use views::reproduce as r;
-    let what: Reproduction = catalogue::parse(name).map_err(js)?;
+    let what: Reproduction = catalogue::parse(name).map_err(error)?;
     let table_only = |table| r::ReproductionView {
         charts: Default::default(),
         table,
@@ -295,17 +283,16 @@ pub fn reproduce(name: &str) -> Result<String, JsError> {
         Reproduction::Table1 => table_only(r::table1()),
         Reproduction::Table5 => table_only(r::table5()),
         Reproduction::Tables2To4 => table_only(r::tables2_4()),
-        Reproduction::Figure2 => r::figure2().map_err(|e| JsError::new(&e))?,
-        Reproduction::Figure11 => r::figure11().map_err(|e| JsError::new(&e))?,
+        Reproduction::Figure2 => r::figure2().map_err(error)?,
+        Reproduction::Figure11 => r::figure11().map_err(error)?,
         Reproduction::Figure4 => {
-            return Ok(serde_json::json!({"figure4": {
+            return Ok(crate::json(&serde_json::json!({"figure4": {
                 "rhos": theory::FIGURE4_RHOS,
                 "n_max": gyroarray::reproduce::FIGURE4_N_MAX,
-            }})
-            .to_string())
+            }})))
         }
     };
-    Ok(self::json(&view))
+    Ok(crate::json(&view))
 }
 
 /// Figures 2 and 11 and the gain table for `json`'s filter, without simulating.
@@ -313,15 +300,15 @@ pub fn reproduce(name: &str) -> Result<String, JsError> {
 pub fn gain_views(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
     views::gain_views(&model)
-        .map(|v| self::json(&v))
-        .map_err(|e| JsError::new(&e))
+        .map(|v| crate::json(&v))
+        .map_err(error)
 }
 
 /// The what-if sliders for section 1's N `gyros` (see `views::what_if_sliders`), as JSON.
 #[wasm_bindgen(js_name = whatIfSliders)]
 pub fn what_if_sliders(gyros: Option<f64>) -> String {
     let n = gyros.filter(|g| g.fract() == 0.0 && *g >= 2.0 && *g <= MAX_GYROS as f64);
-    json(&views::what_if_sliders(n.map(|g| g as usize)))
+    crate::json(&views::what_if_sliders(n.map(|g| g as usize)))
 }
 
 /// The what-if panel's step for `json`: Figures 2 and 11, the gain table, RF against N for
@@ -330,8 +317,8 @@ pub fn what_if_sliders(gyros: Option<f64>) -> String {
 pub fn what_if(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
     views::what_if(&model)
-        .map(|v| self::json(&v))
-        .map_err(|e| JsError::new(&e))
+        .map(|v| crate::json(&v))
+        .map_err(error)
 }
 
 /// Figure 4 for `rhos` and N up to `n_max` (a whole number in
@@ -340,7 +327,7 @@ pub fn what_if(json: &str) -> Result<String, JsError> {
 #[wasm_bindgen(js_name = figure4)]
 pub fn figure4(rhos: Vec<f64>, n_max: f64) -> Result<String, JsValue> {
     views::figure4(&rhos, n_max)
-        .map(|v| json(&v))
+        .map(|v| crate::json(&v))
         .map_err(|e| crate::refusal::Refusal::new(Some(e.kind()), e).into())
 }
 
@@ -348,8 +335,8 @@ pub fn figure4(rhos: Vec<f64>, n_max: f64) -> Result<String, JsValue> {
 #[wasm_bindgen(js_name = monteCarlo)]
 pub fn monte_carlo(json: &str, runs: usize) -> Result<String, JsError> {
     let model = validated(json)?;
-    let mc = correlation::monte_carlo(model.config(), runs).map_err(js)?;
-    Ok(self::json(&views::monte_carlo(&mc, runs)))
+    let mc = correlation::monte_carlo(model.config(), runs).map_err(error)?;
+    Ok(crate::json(&views::monte_carlo(&mc, runs)))
 }
 
 /// Most values (samples × (gyros + 2): the time, each gyro and the true rate) a CSV export
@@ -365,7 +352,7 @@ pub fn simulate_csv(json: &str) -> Result<String, JsError> {
     let model = validated(json)?;
     let values = model.samples().saturating_mul(model.gyros() + 2);
     if values > PAGE_MAX_CSV_VALUES {
-        return Err(JsError::new(&format!(
+        return Err(error(format!(
             "this run's CSV would hold {values} values (the time, each gyro and the true rate \
              of every sample), more than the page writes as one file ({PAGE_MAX_CSV_VALUES}); \
              `gyroarray simulate --config CONFIG.json --out run.csv` writes the same bytes \
@@ -383,5 +370,5 @@ pub fn rate_units() -> String {
         .iter()
         .map(|u| serde_json::json!({"name": u.name(), "label": u.label()}))
         .collect();
-    serde_json::Value::Array(units).to_string()
+    crate::json(&units)
 }

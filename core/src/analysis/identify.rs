@@ -40,6 +40,7 @@ pub(crate) use reason::{Reason, Unresolved};
 pub use term::{Estimate, Method, Term, BIAS_INSTABILITY_FACTOR};
 
 use crate::analysis::allan::AllanCurve;
+use crate::format::Action;
 use serde::{Deserialize, Serialize};
 
 /// Both estimates of the noise terms.
@@ -107,14 +108,14 @@ impl Identification {
             text.push_str("; no fitted term is resolved");
             match self.suggested_tau_min_s {
                 Some(t) => text.push_str(&format!(
-                    "; the five-term model fits the points from τ = {t} s up (fit from there: \
-                     --tau-min {t} in the CLI, the τ fields on the page)",
-                    t = crate::format::sig(t, 3),
+                    "; the five-term model fits the points from τ = {} s up (fit from there: {})",
+                    crate::format::sig(t, 3),
+                    Action::FitFrom(t),
                 )),
-                None => text.push_str(
-                    "; no τ range cut from below fits either (choose one: --tau-min and \
-                     --tau-max in the CLI, the τ fields on the page)",
-                ),
+                None => text.push_str(&format!(
+                    "; no τ range cut from below fits either (choose one: {})",
+                    Action::ChooseRange
+                )),
             }
         }
         text

@@ -383,10 +383,11 @@ pub(crate) fn default_note(log: &Log, chosen: &[ChannelRef]) -> Option<String> {
         .collect();
     (!out.is_empty()).then(|| {
         format!(
-            "left out by default: {}, sampled at another rate than {} ({} samples), so they cannot share its time grid; choose channels with --columns (in the page: tick them) to analyse them apart",
+            "left out by default: {}, sampled at another rate than {} ({} samples), so they cannot share its time grid; choose channels {} to analyse them apart",
             out.join(", "),
             first.name,
-            count(first)
+            count(first),
+            crate::format::Action::ChooseChannels
         )
     })
 }

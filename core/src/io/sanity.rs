@@ -5,7 +5,7 @@
 
 use super::log::{Quantity, UnitSource};
 use super::report::{list_some, ChannelFound};
-use crate::format::number;
+use crate::format::{number, Action};
 use crate::record::Record;
 
 /// Largest |rate| a gyro measures, °/s; beyond it a channel is not a rate in °/s.
@@ -36,8 +36,9 @@ pub(crate) fn notes(record: &Record, found: &[ChannelFound]) -> Vec<String> {
         .collect();
     if !assumed.is_empty() {
         out.push(format!(
-            "{}: °/s assumed (nothing in the file says); if they are in another unit, give it (--units rad/s or mdps; the page's unit choice)",
-            list_some(&assumed, 6)
+            "{}: °/s assumed (nothing in the file says); if they are in another unit, give it ({})",
+            list_some(&assumed, 6),
+            Action::GiveUnit
         ));
     }
     let mut units: Vec<&str> = chosen.iter().map(|c| c.unit.label()).collect();
@@ -84,14 +85,16 @@ fn channel_note(name: &str, y: &[f64], max: f64, unit_assumed: bool) -> Option<S
     }
     if max > MAX_PLAUSIBLE_DEG_S {
         return Some(format!(
-            "{name} reaches {} °/s, beyond any gyro's range (10⁴ °/s): check its unit (--units) or whether it is a rate at all",
-            number(max, 4)
+            "{name} reaches {} °/s, beyond any gyro's range (10⁴ °/s): check its unit ({}) or whether it is a rate at all",
+            number(max, 4),
+            Action::CheckUnit
         ));
     }
     if unit_assumed && max < RAD_S_LIKE_DEG_S {
         return Some(format!(
-            "{name} stays within ±{} °/s, small for °/s and usual for rad/s: if the file is in rad/s, say so (--units rad/s, or the page's unit choice)",
-            number(max, 3)
+            "{name} stays within ±{} °/s, small for °/s and usual for rad/s: if the file is in rad/s, say so ({})",
+            number(max, 3),
+            Action::SayRadS
         ));
     }
     None
@@ -103,14 +106,16 @@ fn shape_note(name: &str, y: &[f64], unit: &str) -> Option<String> {
     let decreasing = y.windows(2).all(|w| w[1] < w[0]);
     if y.len() >= TIME_LIKE_MIN_SAMPLES && (increasing || decreasing) {
         return Some(format!(
-            "{name} {} at every sample, like a time stamp: if it is the time, name its column time_s, t_ms or timestamp [ns]; otherwise leave it out (--columns, or untick it)",
-            if increasing { "increases" } else { "decreases" }
+            "{name} {} at every sample, like a time stamp: if it is the time, name its column time_s, t_ms or timestamp [ns]; otherwise leave it out ({})",
+            if increasing { "increases" } else { "decreases" },
+            Action::LeaveOut
         ));
     }
     if y.iter().all(|&v| v == y[0]) {
         return Some(format!(
-            "{name} is constant ({} {unit} at every sample): its Allan deviation is zero; leave it out (--columns, or untick it)",
-            number(y[0], 6)
+            "{name} is constant ({} {unit} at every sample): its Allan deviation is zero; leave it out ({})",
+            number(y[0], 6),
+            Action::LeaveOut
         ));
     }
     None

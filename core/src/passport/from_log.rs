@@ -109,9 +109,10 @@ fn with_left_out(mut gyro: Identified, others: &[String]) -> (Identified, Option
         return (gyro, None);
     }
     let text = format!(
-        "the files describe one gyro axis, {}; {} left out (choose one with --columns)",
+        "the files describe one gyro axis, {}; {} left out ({})",
         gyro.model.channel,
-        others.join(", ")
+        others.join(", "),
+        crate::format::Action::ChooseOne
     );
     gyro.model.missing.push(text.clone());
     (gyro, Some(text))
@@ -192,7 +193,10 @@ mod tests {
         let note = note.unwrap();
         assert_eq!(
             note,
-            "the files describe one gyro axis, w_x; w_y, w_z left out (choose one with --columns)"
+            format!(
+                "the files describe one gyro axis, w_x; w_y, w_z left out ({})",
+                crate::format::Action::ChooseOne
+            )
         );
         assert_eq!(g.model.missing.last(), Some(&note));
         let m = log_model("log.csv", &rec, g.model, None);

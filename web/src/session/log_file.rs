@@ -21,7 +21,9 @@ use crate::refusal::Refusal;
 /// ([`crate::refusal::Refusal`]).
 #[wasm_bindgen(js_name = analyseData)]
 pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsValue> {
-    analyse_source(&mut &bytes[..], options, || ()).map_err(JsValue::from)
+    analyse_source(&mut &bytes[..], options, || ())
+        .map(crate::page)
+        .map_err(JsValue::from)
 }
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
@@ -41,5 +43,7 @@ pub fn analyse_file(
     gyroarray::io::input::check_page_file_size(size as u64)
         .map_err(|e| JsValue::from(Refusal::from(e.to_string())))?;
     let file = crate::file_source::JsFile::new(read, size as usize, progress);
-    analyse_source(&mut &file, options, || file.report("analysing", None)).map_err(JsValue::from)
+    analyse_source(&mut &file, options, || file.report("analysing", None))
+        .map(crate::page)
+        .map_err(JsValue::from)
 }

@@ -86,10 +86,11 @@ pub enum BinLogError {
     },
     /// Several IMU topics and none chosen.
     #[error(
-        "{}: {} IMU topics: {}; choose one or more (--topic NAME, or several separated by commas)",
+        "{}: {} IMU topics: {}; choose one or more ({})",
         .format.short(),
         .topics.len(),
-        .topics.iter().map(|(t, n)| format!("{t} ({n} messages)")).collect::<Vec<_>>().join(", ")
+        .topics.iter().map(|(t, n)| format!("{t} ({n} messages)")).collect::<Vec<_>>().join(", "),
+        crate::format::Action::ChooseTopics
     )]
     SeveralTopics {
         /// The format.

@@ -83,8 +83,8 @@ fn a_model_that_does_not_fit_is_said_in_the_notes_with_identify_s_words() {
     assert!(!s.noise.fit_summary.adequate, "{}", s.noise.verdict());
     // Where to choose a range, for the CLI's user and the page's.
     assert!(
-        s.noise
-            .verdict()
+        crate::format::Surface::Cli
+            .render(&s.noise.verdict())
             .contains("in the CLI, the τ fields on the page)"),
         "{}",
         s.noise.verdict()

@@ -115,8 +115,10 @@ fn keeps_the_only_imu_topic_and_refuses_an_ambiguous_choice() {
     let e = t.finish().unwrap_err();
     assert_eq!(
         e.to_string(),
-        "ROS bag: 2 IMU topics: /a (1 messages), /b (2 messages); choose one or more \
-         (--topic NAME, or several separated by commas)"
+        format!(
+            "ROS bag: 2 IMU topics: /a (1 messages), /b (2 messages); choose one or more ({})",
+            crate::format::Action::ChooseTopics
+        )
     );
 }
 

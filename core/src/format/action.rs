@@ -1,0 +1,215 @@
+//! What a user can do about a note or an error (give the unit, untick a channel, tick a
+//! topic, fit from a τ), in the words of the surface that shows it: the CLI names its flags,
+//! the page its controls. The core writes an [`Action`] into its texts as a marker (its
+//! `Display`), and each surface puts its words in where its texts leave it
+//! ([`Surface::render`]: the CLI where it prints, the page's module where it returns), so no
+//! flag reaches the page.
+
+use std::borrow::Cow;
+use std::fmt;
+
+use super::sig;
+
+pub(crate) const OPEN: char = '⟦';
+const CLOSE: char = '⟧';
+
+/// Something the user can do, written into a text with `{}`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Give the gyro channels' unit, rad/s or mdps.
+    GiveUnit,
+    /// Say that the gyro channels are in rad/s.
+    SayRadS,
+    /// Check a channel's unit.
+    CheckUnit,
+    /// Leave a channel out.
+    LeaveOut,
+    /// Choose the channels to analyse.
+    ChooseChannels,
+    /// Choose one gyro channel of several.
+    ChooseOne,
+    /// Choose one IMU topic or several.
+    ChooseTopics,
+    /// Fit the noise terms from this τ (s) up.
+    FitFrom(f64),
+    /// Choose the τ range of the fit.
+    ChooseRange,
+}
+
+impl Action {
+    /// Every action but [`Action::FitFrom`].
+    const PLAIN: [Action; 8] = [
+        Action::GiveUnit,
+        Action::SayRadS,
+        Action::CheckUnit,
+        Action::LeaveOut,
+        Action::ChooseChannels,
+        Action::ChooseOne,
+        Action::ChooseTopics,
+        Action::ChooseRange,
+    ];
+
+    /// The action a marker's inside names (its `Debug` form).
+    fn parse(s: &str) -> Option<Action> {
+        match s.strip_prefix("FitFrom(").and_then(|t| t.strip_suffix(')')) {
+            Some(t) => t.parse().ok().map(Action::FitFrom),
+            None => Self::PLAIN.into_iter().find(|a| format!("{a:?}") == s),
+        }
+    }
+}
+
+/// The marker that [`Surface::render`] replaces: `⟦GiveUnit⟧`, `⟦FitFrom(0.0782)⟧`.
+impl fmt::Display for Action {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{OPEN}{self:?}{CLOSE}")
+    }
+}
+
+/// Where a text is shown.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Surface {
+    /// The `gyroarray` command: its flags.
+    Cli,
+    /// The page: its fields, lists and choices.
+    Page,
+}
+
+impl Surface {
+    /// This surface's words for `action`: none holds a quote, a backslash, a line break or
+    /// `<`/`&`, so they go into JSON, CSV and HTML text as they are.
+    pub fn words(self, action: Action) -> String {
+        let (cli, page) = match action {
+            Action::GiveUnit => (
+                "--units rad/s or mdps; the page's unit choice",
+                "choose rad/s or mdps as the unit of the gyro channels",
+            ),
+            Action::SayRadS => (
+                "--units rad/s, or the page's unit choice",
+                "choose rad/s as the unit of the gyro channels",
+            ),
+            Action::CheckUnit => ("--units", "the unit of the gyro channels"),
+            Action::LeaveOut => ("--columns, or untick it", "untick it in the channels found"),
+            Action::ChooseChannels => (
+                "with --columns (in the page: tick them)",
+                "by ticking them in the channels found",
+            ),
+            Action::ChooseOne => (
+                "choose one with --columns",
+                "tick one in the channels found",
+            ),
+            Action::ChooseTopics => (
+                "--topic NAME, or several separated by commas",
+                "tick them in the IMU topics in the file",
+            ),
+            Action::ChooseRange => (
+                "--tau-min and --tau-max in the CLI, the τ fields on the page",
+                "the fields “fit the noise terms from τ” and “fit them up to τ”",
+            ),
+            Action::FitFrom(t) => {
+                let t = sig(t, 3);
+                return match self {
+                    Surface::Cli => format!("--tau-min {t} in the CLI, the τ fields on the page"),
+                    Surface::Page => format!("{t} in the field “fit the noise terms from τ”"),
+                };
+            }
+        };
+        match self {
+            Surface::Cli => cli,
+            Surface::Page => page,
+        }
+        .into()
+    }
+
+    /// `text` with each [`Action`]'s marker replaced by this surface's words.
+    pub fn render(self, text: &str) -> Cow<'_, str> {
+        if !text.contains(OPEN) {
+            return Cow::Borrowed(text);
+        }
+        let mut out = String::with_capacity(text.len());
+        let mut rest = text;
+        while let Some(i) = rest.find(OPEN) {
+            out.push_str(&rest[..i]);
+            let after = &rest[i + OPEN.len_utf8()..];
+            let marked = after
+                .find(CLOSE)
+                .and_then(|j| Some((Action::parse(&after[..j])?, j)));
+            match marked {
+                Some((action, j)) => {
+                    out.push_str(&self.words(action));
+                    rest = &after[j + CLOSE.len_utf8()..];
+                }
+                None => {
+                    out.push(OPEN);
+                    rest = after;
+                }
+            }
+        }
+        out.push_str(rest);
+        Cow::Owned(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn every() -> Vec<Action> {
+        let mut all = Action::PLAIN.to_vec();
+        all.push(Action::FitFrom(0.078_234));
+        all
+    }
+
+    #[test]
+    fn the_cli_names_its_flags() {
+        let text = format!(
+            "give it ({}); fit from there: {}",
+            Action::GiveUnit,
+            Action::FitFrom(0.078_234)
+        );
+        assert_eq!(
+            Surface::Cli.render(&text),
+            "give it (--units rad/s or mdps; the page's unit choice); fit from there: --tau-min \
+             0.0782 in the CLI, the τ fields on the page"
+        );
+        for a in every() {
+            assert!(Surface::Cli.words(a).contains("--"), "{a:?}");
+        }
+    }
+
+    #[test]
+    fn the_page_names_its_controls_and_no_flag() {
+        let text = format!(
+            "leave it out ({}) ⟦ ⟦Nothing⟧ ⟦{}",
+            Action::LeaveOut,
+            Action::ChooseTopics
+        );
+        assert_eq!(
+            Surface::Page.render(&text),
+            "leave it out (untick it in the channels found) ⟦ ⟦Nothing⟧ ⟦tick them in the IMU \
+             topics in the file"
+        );
+        assert_eq!(
+            Surface::Page.render(&Action::FitFrom(0.078_234).to_string()),
+            "0.0782 in the field “fit the noise terms from τ”"
+        );
+        for a in every() {
+            let words = Surface::Page.words(a);
+            assert!(!words.contains("--"), "{a:?}: {words}");
+        }
+    }
+
+    #[test]
+    fn every_action_is_read_back_and_its_words_need_no_escaping() {
+        for a in every() {
+            assert_eq!(Action::parse(&format!("{a:?}")), Some(a));
+            for s in [Surface::Cli, Surface::Page] {
+                let words = s.words(a);
+                assert!(
+                    !words.contains(['"', '\\', '\n', '<', '&', OPEN]),
+                    "{words}"
+                );
+            }
+        }
+        assert_eq!(Surface::Page.render("no marker"), "no marker");
+    }
+}
