@@ -9,6 +9,8 @@ use serde::{Deserialize, Serialize};
 use super::AnalysisError;
 use crate::analysis::allan::{oadev_edf, AllanCurve, NoiseType, TauGrid};
 use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange, Term};
+use crate::analysis::psd::{self, Psd};
+use crate::analysis::run::{RowTerm, RowTerms};
 use crate::analysis::summary::{summarize_in, ChannelSummary};
 use crate::fusion::combine::Combiner;
 use crate::fusion::FusionMethod;
@@ -91,17 +93,15 @@ pub(crate) fn ratio_of(a: Option<&Value>, b: Option<&Value>) -> Option<Value> {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Output {
-    /// ARW, °/√h: the fit where resolved, else the read-out.
-    pub(crate) arw_deg_rt_h: Option<Value>,
-    /// The paper's "bias drift": the Allan minimum, °/h. Its standard error is σ_min/√(2ν)
-    /// with ν the smaller of the white-FM and random-walk-FM EDFs at that τ (both terms are
-    /// equal at the minimum of N²/τ + K²τ/3; the smaller ν is the conservative one).
-    pub(crate) bias_drift_deg_h: Value,
+    /// Each row term ([`RowTerm`]): ARW and RRW by the fit where resolved, else the read-out
+    /// (the RRW's error at least the random-walk-FM EDF's); the paper's "bias drift", the Allan
+    /// minimum, ± σ_min/√(2ν), ν the smaller of the white-FM and random-walk-FM EDFs there
+    /// (both terms are equal at the minimum of N²/τ + K²τ/3); the fit's bias instability; the
+    /// Welch noise density over 10–40 % of Nyquist ([`psd::level`]).
+    #[serde(flatten)]
+    pub terms: RowTerms,
     /// τ of the Allan minimum, s.
     pub(crate) bias_drift_tau_s: f64,
-    /// RRW, °/h^1.5: the fit where resolved, else the read-out (its standard error from the
-    /// random-walk-FM EDF at the τ read).
-    pub(crate) rrw_deg_h_rt_h: Option<Value>,
     /// The Allan curve and both identifications.
     pub summary: ChannelSummary,
 }
@@ -159,14 +159,19 @@ pub(crate) fn plan_for(model: &ArrayModel) -> FitPlan {
     plan(model.samples(), model.period_s())
 }
 
-/// Allan deviation (octave grid), both identifications and the Allan minimum of `y`, with
-/// `plan` from [`plan`] for its length and period.
+/// Allan deviation (octave grid), both identifications, the Allan minimum and the Welch noise
+/// density of `y`, with `plan` from [`plan`] for its length and period.
 pub fn analyse(y: Series<'_>, plan: &FitPlan) -> Result<Output, AnalysisError> {
-    analyse_in(y, plan, TauRange::default())
+    Ok(analyse_in(y, plan, TauRange::default())?.0)
 }
 
-/// [`analyse`] with the noise-term fit over the τ of `range` ([`summarize_in`]).
-pub fn analyse_in(y: Series<'_>, plan: &FitPlan, range: TauRange) -> Result<Output, AnalysisError> {
+/// [`analyse`] with the noise-term fit over the τ of `range` ([`summarize_in`]), and the
+/// Welch PSD.
+pub fn analyse_in(
+    y: Series<'_>,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<(Output, Psd), AnalysisError> {
     let summary = summarize_in(y, &GRID, plan, range)?;
     let curve = &summary.allan;
     let k = curve
@@ -177,33 +182,38 @@ pub fn analyse_in(y: Series<'_>, plan: &FitPlan, range: TauRange) -> Result<Outp
     let m = curve.m[k];
     let rel = rel_se(y, m, NoiseType::WhiteFm).max(rel_se(y, m, NoiseType::RandomWalkFm));
     let drift = summary.bias_drift_deg_h;
-    let rrw = summary
-        .best
-        .get(Term::RateRandomWalk)
-        .map(|e| rrw_readout_se(value(e), e, curve, y));
-    Ok(Output {
-        arw_deg_rt_h: summary.best.get(Term::AngleRandomWalk).map(value),
-        bias_drift_deg_h: Value {
+    let psd = psd::welch(y, None)?;
+    let nd = psd::level::noise_density_with_error(y, &psd, None)?;
+    let best = |t: Term| summary.best.get(t);
+    let terms = RowTerms(RowTerm::ALL.map(|t| match t {
+        RowTerm::Arw | RowTerm::BiasInstability => best(t.term()?).map(value),
+        RowTerm::Rrw => best(Term::RateRandomWalk).map(|e| rrw_readout_se(value(e), e, curve, y)),
+        RowTerm::BiasDrift => Some(Value {
             value: drift,
             std_err: drift * rel,
             basis: Basis::AllanMinimum,
-        },
+        }),
+        RowTerm::NoiseDensity => Some(Value {
+            value: nd.value,
+            std_err: nd.std_err,
+            basis: Basis::Welch,
+        }),
+    }));
+    let output = Output {
+        terms,
         bias_drift_tau_s: summary.bias_drift_tau_s,
-        rrw_deg_h_rt_h: rrw,
         summary,
-    })
+    };
+    Ok((output, psd))
 }
 
 /// The single gyro: each term averaged over the array's gyros.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub(crate) struct GyroMean {
-    /// Mean ARW, °/√h (`None` if any gyro's is unresolved).
-    pub(crate) arw_deg_rt_h: Option<Value>,
-    /// Mean Allan minimum, °/h.
-    pub(crate) bias_drift_deg_h: Value,
-    /// Mean RRW, °/h^1.5 (`None` if any gyro's is unresolved).
-    pub(crate) rrw_deg_h_rt_h: Option<Value>,
+    /// Each row term's mean (`None` if any gyro's is unresolved).
+    #[serde(flatten)]
+    pub(crate) terms: RowTerms,
     /// Each gyro's analysis.
     pub(crate) gyros: Vec<Output>,
 }
@@ -229,10 +239,22 @@ pub(crate) fn mean_of(values: &[Option<Value>], corr: &DMatrix<f64>) -> Option<V
     })
 }
 
+/// Each row term of `outputs` averaged ([`mean_of`]), with the gyros' correlations of `model`
+/// (independent gyros without one).
+pub(crate) fn mean_terms<'a>(
+    outputs: impl Iterator<Item = &'a Output> + Clone,
+    model: Option<&ArrayModel>,
+) -> RowTerms {
+    let n = outputs.clone().count();
+    RowTerms(RowTerm::ALL.map(|t| {
+        let values: Vec<Option<Value>> = outputs.clone().map(|o| o.terms.get(t).copied()).collect();
+        mean_of(&values, &t.correlation(model, n))
+    }))
+}
+
 impl GyroMean {
-    /// Analyses each of `channels` and averages; `model` supplies the ARW and RRW
-    /// correlations used for the standard errors of the means (for the Allan minimum, where
-    /// both terms are equal, the larger of the two in each entry).
+    /// Analyses each of `channels` and averages; `model` supplies the correlations used for
+    /// the standard errors of the means ([`RowTerm::correlation`]).
     pub(crate) fn measure(
         record: &Record,
         model: &ArrayModel,
@@ -242,14 +264,8 @@ impl GyroMean {
             .series()
             .map(|(_, y)| analyse(y, plan))
             .collect::<Result<Vec<_>, _>>()?;
-        let pick = |f: fn(&Output) -> Option<Value>| gyros.iter().map(f).collect::<Vec<_>>();
-        let (arw_corr, rrw_corr) = (model.arw_correlation(), model.rrw_correlation());
-        let both = arw_corr.zip_map(rrw_corr, |a, r| a.abs().max(r.abs()));
         Ok(GyroMean {
-            arw_deg_rt_h: mean_of(&pick(|o| o.arw_deg_rt_h), arw_corr),
-            bias_drift_deg_h: mean_of(&pick(|o| Some(o.bias_drift_deg_h)), &both)
-                .expect("every output has an Allan minimum"),
-            rrw_deg_h_rt_h: mean_of(&pick(|o| o.rrw_deg_h_rt_h), rrw_corr),
+            terms: mean_terms(gyros.iter(), Some(model)),
             gyros,
         })
     }
@@ -285,8 +301,8 @@ impl Combined {
             .with_gaps(record.gaps())?;
         let output = analyse(series, plan)?;
         let rf = ratio_of(
-            single.rrw_deg_h_rt_h.as_ref(),
-            output.rrw_deg_h_rt_h.as_ref(),
+            single.terms.get(RowTerm::Rrw),
+            output.terms.get(RowTerm::Rrw),
         );
         let c = Combined {
             method,

@@ -27,10 +27,10 @@ use super::array_fit;
 use super::correlation::{
     self, BootstrapRuns, CorrelationError, CorrelationMethod, Estimate, Estimated,
 };
-use super::identify::{FitPlan, TauRange, Term};
-use super::measure::{self, mean_of, Output, Value};
+use super::identify::{FitPlan, TauRange};
+use super::measure::{self, Output, Value};
 use super::motion::{self, NotStatic};
-use super::psd::{self, Psd};
+use super::psd::Psd;
 use super::spikes::{self, Spikes};
 use super::AnalysisError;
 use crate::fusion::combine::{self, Combiner};
@@ -71,31 +71,11 @@ fn analyse_channel(
         name: name.to_string(),
         error: Box::new(error),
     };
-    let output = measure::analyse_in(y, plan, range).map_err(channel)?;
-    let psd = psd::welch(y, None).map_err(|e| channel(e.into()))?;
-    let nd = psd::level::noise_density_with_error(y, &psd, None).map_err(|e| channel(e.into()))?;
-    let bias_instability_deg_h = output
-        .summary
-        .best
-        .get(Term::BiasInstability)
-        .map(measure::value);
-    let nd = Value {
-        value: nd.value,
-        std_err: nd.std_err,
-        basis: measure::Basis::Welch,
-    };
+    let (output, psd) = measure::analyse_in(y, plan, range).map_err(channel)?;
     Ok(ChannelAnalysis {
         name: name.to_string(),
-        noise_density_check: checks::noise_density_check(
-            name,
-            &output,
-            bias_instability_deg_h.as_ref(),
-            &nd,
-            &psd,
-        ),
-        bias_instability_deg_h,
+        noise_density_check: checks::noise_density_check(name, &output.terms, &psd),
         output,
-        noise_density_deg_s_rt_hz: nd,
         psd,
     })
 }
@@ -104,14 +84,9 @@ fn analyse_channel(
 /// model's correlations between the gyros ([`measure::mean_of`]); without one they assume
 /// independent gyros, and say so.
 fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> SingleGyro {
-    let n = channels.len();
-    let mean = |t: RowTerm| {
-        let values: Vec<Option<Value>> = channels.iter().map(|c| t.of(c)).collect();
-        mean_of(&values, &t.correlation(model, n))
-    };
     SingleGyro {
-        gyros: n,
-        terms: RowTerms(RowTerm::ALL.map(mean)),
+        gyros: channels.len(),
+        terms: measure::mean_terms(channels.iter().map(|c| &c.output), model),
         std_err_basis: match model {
             Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
             None => "independent gyros (there is no model of their correlation)".into(),

@@ -281,7 +281,7 @@ fn compare(recorded: &[ChannelAnalysis], again: &[ChannelAnalysis]) -> Vec<TermC
     let mut out = Vec::new();
     for (a, b) in recorded.iter().zip(again) {
         for term in RowTerm::ALL {
-            let (Some(r), Some(s)) = (term.of(a), term.of(b)) else {
+            let (Some(&r), Some(&s)) = (a.output.terms.get(term), b.output.terms.get(term)) else {
                 continue;
             };
             let se = libm::sqrt(r.std_err * r.std_err + s.std_err * s.std_err);

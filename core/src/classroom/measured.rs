@@ -4,7 +4,7 @@
 use super::exercises::{choice_part, err, mistake, number_part};
 use super::{Answer, ClassroomError, Exercise, Tolerance};
 use crate::analysis::correlation::MonteCarlo;
-use crate::analysis::run::RunAnalysis;
+use crate::analysis::run::{RowTerm, RunAnalysis};
 use crate::format::{number, sig};
 
 /// The pair of gyros (0-based, i < j) whose ρ the Monte Carlo exercise asks about.
@@ -124,13 +124,13 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
         .channels
         .get(REAL_LOG_CHANNEL)
         .ok_or_else(|| err(format!("{file} has no gyro channel")))?;
-    let arw = c.output.arw_deg_rt_h.as_ref().ok_or_else(|| {
+    let arw = c.output.terms.get(RowTerm::Arw).ok_or_else(|| {
         err(format!(
             "the analysis does not resolve the ARW of {}",
             c.name
         ))
     })?;
-    let rrw = c.output.rrw_deg_h_rt_h.as_ref();
+    let rrw = c.output.terms.get(RowTerm::Rrw);
     let duration = run.record.duration_s;
     let sigma1 = 60.0 * arw.value;
     let parts = vec![

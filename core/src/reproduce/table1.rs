@@ -8,6 +8,7 @@ use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::measure::{plan_for, Combined, GyroMean};
+use crate::analysis::run::RowTerm;
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::presets::{self, Table1Rho};
@@ -229,10 +230,10 @@ impl Table1 {
                     "{rho}: ours, single gyro (mean of {})",
                     g.gyros.len()
                 )),
-                Cell::maybe_measured(g.arw_deg_rt_h.as_ref()),
-                Cell::measured(&g.bias_drift_deg_h),
+                Cell::maybe_measured(g.terms.get(RowTerm::Arw)),
+                Cell::maybe_measured(g.terms.get(RowTerm::BiasDrift)),
                 Cell::missing(),
-                Cell::maybe_measured(g.rrw_deg_h_rt_h.as_ref()),
+                Cell::maybe_measured(g.terms.get(RowTerm::Rrw)),
                 Cell::number(1.0),
             ]);
             let labels = [
@@ -244,10 +245,10 @@ impl Table1 {
                 let o = &c.output;
                 table.row(vec![
                     Cell::text(format!("{rho}: ours, {label}")),
-                    Cell::maybe_measured(o.arw_deg_rt_h.as_ref()),
-                    Cell::measured(&o.bias_drift_deg_h),
+                    Cell::maybe_measured(o.terms.get(RowTerm::Arw)),
+                    Cell::maybe_measured(o.terms.get(RowTerm::BiasDrift)),
                     Cell::number(o.bias_drift_tau_s),
-                    Cell::maybe_measured(o.rrw_deg_h_rt_h.as_ref()),
+                    Cell::maybe_measured(o.terms.get(RowTerm::Rrw)),
                     Cell::maybe_measured(c.rf.as_ref()),
                 ]);
             }
@@ -338,7 +339,8 @@ mod tests {
             let [kalman, optimal, _] = &r.combined[..] else {
                 panic!("three combiners")
             };
-            let (k, o) = (kalman.output.rrw_deg_h_rt_h, optimal.output.rrw_deg_h_rt_h);
+            let rrw = |c: &Combined| c.output.terms.get(RowTerm::Rrw).copied();
+            let (k, o) = (rrw(kalman), rrw(optimal));
             assert!((k.unwrap().value / o.unwrap().value - 1.0).abs() < 1e-4);
             for c in [kalman, optimal] {
                 let rf = c.rf.expect("RRW resolved");
@@ -362,8 +364,8 @@ mod tests {
         for r in &testutil::table1().rows {
             let s = &r.single;
             for (v, truth) in [
-                (s.arw_deg_rt_h.unwrap(), 0.0833),
-                (s.rrw_deg_h_rt_h.unwrap(), 600.0),
+                (*s.terms.get(RowTerm::Arw).unwrap(), 0.0833),
+                (*s.terms.get(RowTerm::Rrw).unwrap(), 600.0),
             ] {
                 assert!(
                     (v.value - truth).abs() < TOLERANCE_SIGMAS * v.std_err,

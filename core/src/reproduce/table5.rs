@@ -10,6 +10,7 @@ use serde::Serialize;
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::measure::{mean_of, plan_for, ratio_of, Combined, GyroMean, Value};
+use crate::analysis::run::{RowTerm, RowTerms};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::config::ArrayConfig;
@@ -231,22 +232,23 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     let rows = Table5Term::ALL
         .iter()
         .map(|&term| {
+            let of = |t: &RowTerms, r| t.get(r).copied();
             let s = term.pick(
                 single_nd_mean,
-                single.arw_deg_rt_h,
-                Some(single.bias_drift_deg_h),
-                single.rrw_deg_h_rt_h,
+                of(&single.terms, RowTerm::Arw),
+                of(&single.terms, RowTerm::BiasDrift),
+                of(&single.terms, RowTerm::Rrw),
             );
             let vals: Vec<Option<Value>> = combined
                 .iter()
                 .zip(&combined_nd)
                 .map(|(c, &nd)| {
-                    let o = &c.output;
+                    let o = &c.output.terms;
                     term.pick(
                         Some(nd),
-                        o.arw_deg_rt_h,
-                        Some(o.bias_drift_deg_h),
-                        o.rrw_deg_h_rt_h,
+                        of(o, RowTerm::Arw),
+                        of(o, RowTerm::BiasDrift),
+                        of(o, RowTerm::Rrw),
                     )
                 })
                 .collect();

@@ -3,7 +3,7 @@
 use gyroarray::analysis::allan;
 use gyroarray::analysis::correlation::Estimate;
 use gyroarray::analysis::identify::Term;
-use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RunAnalysis};
+use gyroarray::analysis::run::{ChannelAnalysis, CombinedAnalysis, RowTerm, RunAnalysis};
 use gyroarray::format;
 use gyroarray::fusion::{self, freq, FusionMethod, GainReport};
 use gyroarray::model::ArrayModel;
@@ -179,21 +179,21 @@ pub(super) fn noise_density(charts: &mut Charts, run: &RunAnalysis) {
     let curves = each_output(run, curve);
     // Read-out levels of the first gyro and the virtual gyro, labelled at the right end.
     let level = |a: &ChannelAnalysis, name: &str, role| {
-        let nd = a.noise_density_deg_s_rt_hz.value;
-        Mark::new(
+        let nd = a.output.terms.get(RowTerm::NoiseDensity)?.value;
+        Some(Mark::new(
             Line::Slope(0.0),
             f64::MAX,
             nd,
             format!("{name}: {nd:.4}"),
             role,
-        )
+        ))
     };
     let first = run
         .channels
         .first()
-        .map(|g| level(g, &g.name, Role::Gyro(0)));
+        .and_then(|g| level(g, &g.name, Role::Gyro(0)));
     let kalman = run.combined.as_ref().and_then(|c| c.kalman.as_ref());
-    let kalman = kalman.map(|k| level(&k.analysis, "virtual gyro", Role::Kalman));
+    let kalman = kalman.and_then(|k| level(&k.analysis, "virtual gyro", Role::Kalman));
     let levels = first.into_iter().chain(kalman).collect();
     let y = AxisSpec::new(
         AxisKind::Log,

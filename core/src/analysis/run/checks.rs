@@ -26,16 +26,13 @@ pub(crate) struct NoiseDensityCheck {
     pub(crate) statement: Option<String>,
 }
 
-/// [`NoiseDensityCheck`] of the row `name` with its output `o`, bias instability `bi`,
-/// measured noise density `nd` and `psd`; `None` without an ARW.
+/// [`NoiseDensityCheck`] of the row `name` with its `terms` and `psd`; `None` without an ARW.
 pub(super) fn noise_density_check(
     name: &str,
-    o: &Output,
-    bi: Option<&Value>,
-    nd: &Value,
+    terms: &RowTerms,
     psd: &Psd,
 ) -> Option<NoiseDensityCheck> {
-    let arw = o.arw_deg_rt_h?;
+    let (arw, nd) = (terms.get(RowTerm::Arw)?, terms.get(RowTerm::NoiseDensity)?);
     let bins: Vec<f64> = {
         let nyquist = psd.freq_hz.last().copied()?;
         psd.freq_hz
@@ -54,13 +51,13 @@ pub(super) fn noise_density_check(
     // Internal units: N °/√s, B °/s, K °/s/√s.
     let n = units::arw_to_internal(arw.value);
     let n_se = units::arw_to_internal(arw.std_err);
-    let (b, b_se) = bi.map_or((0.0, 0.0), |v| {
+    let (b, b_se) = terms.get(RowTerm::BiasInstability).map_or((0.0, 0.0), |v| {
         (
             units::bias_to_internal(v.value),
             units::bias_to_internal(v.std_err),
         )
     });
-    let (k, k_se) = o.rrw_deg_h_rt_h.map_or((0.0, 0.0), |v| {
+    let (k, k_se) = terms.get(RowTerm::Rrw).map_or((0.0, 0.0), |v| {
         (
             units::rrw_to_internal(v.value),
             units::rrw_to_internal(v.std_err),
@@ -208,10 +205,7 @@ pub(super) fn versus_mean(
     basis: OlcBasis,
     source: Option<ModelSource>,
 ) -> Vec<WorseThanMean> {
-    let pick = |c: &CombinedAnalysis, t: Term| match t {
-        Term::AngleRandomWalk => c.analysis.output.arw_deg_rt_h,
-        _ => c.analysis.output.rrw_deg_h_rt_h,
-    };
+    let pick = |c: &CombinedAnalysis, t| c.analysis.output.terms.get(RowTerm::of(t)?).copied();
     let minimised = match basis {
         OlcBasis::RrwCovariance => Term::RateRandomWalk,
         OlcBasis::WhiteNoiseCovariance => Term::AngleRandomWalk,

@@ -25,7 +25,7 @@ pub(super) fn white_covariance(
     let arw: Vec<(f64, f64)> = channels
         .iter()
         .map(|c| {
-            c.output.arw_deg_rt_h.map(|v| {
+            c.output.terms.get(RowTerm::Arw).map(|v| {
                 (
                     units::arw_to_internal(v.value),
                     units::arw_to_internal(v.std_err),
@@ -104,8 +104,8 @@ pub(super) fn combined(
         let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
         let analysis = analyse_channel(label, y, plan, range)?;
         let o = &analysis.output;
-        let rf_measured = ratio_of(single.terms.get(RowTerm::Rrw), o.rrw_deg_h_rt_h.as_ref());
-        let arw_rf_measured = ratio_of(single.terms.get(RowTerm::Arw), o.arw_deg_rt_h.as_ref());
+        let ratio = |t| ratio_of(single.terms.get(t), o.terms.get(t));
+        let (rf_measured, arw_rf_measured) = (ratio(RowTerm::Rrw), ratio(RowTerm::Arw));
         let versus = |what, measured: &Option<Value>, theory, spread: &Spread| {
             checks::versus_theory(&analysis.name, what, measured.as_ref(), theory, spread)
         };

@@ -3,7 +3,7 @@
 use nalgebra::DMatrix;
 use serde::{Serialize, Serializer};
 
-use super::ChannelAnalysis;
+use crate::analysis::identify::Term;
 use crate::analysis::measure::Value;
 use crate::model::ArrayModel;
 
@@ -33,16 +33,20 @@ impl RowTerm {
         RowTerm::NoiseDensity,
     ];
 
-    /// Its value in `a`, where resolved.
-    pub(crate) fn of(self, a: &ChannelAnalysis) -> Option<Value> {
-        let o = &a.output;
+    /// The noise term of the model it is, if it is one (the Allan minimum and the noise
+    /// density are not).
+    pub(crate) fn term(self) -> Option<Term> {
         match self {
-            RowTerm::Arw => o.arw_deg_rt_h,
-            RowTerm::BiasDrift => Some(o.bias_drift_deg_h),
-            RowTerm::Rrw => o.rrw_deg_h_rt_h,
-            RowTerm::BiasInstability => a.bias_instability_deg_h,
-            RowTerm::NoiseDensity => Some(a.noise_density_deg_s_rt_hz),
+            RowTerm::Arw => Some(Term::AngleRandomWalk),
+            RowTerm::Rrw => Some(Term::RateRandomWalk),
+            RowTerm::BiasInstability => Some(Term::BiasInstability),
+            RowTerm::BiasDrift | RowTerm::NoiseDensity => None,
         }
+    }
+
+    /// The row term that is the model's `term`, if one is.
+    pub(crate) fn of(term: Term) -> Option<RowTerm> {
+        RowTerm::ALL.into_iter().find(|r| r.term() == Some(term))
     }
 
     pub(crate) fn in_words(self) -> &'static str {
@@ -55,13 +59,12 @@ impl RowTerm {
         }
     }
 
+    /// Its JSON key: the model term's ([`Term::key`]) where it is one.
     pub(crate) fn key(self) -> &'static str {
-        match self {
-            RowTerm::Arw => "arw_deg_rt_h",
-            RowTerm::BiasDrift => "bias_drift_deg_h",
-            RowTerm::Rrw => "rrw_deg_h_rt_h",
-            RowTerm::BiasInstability => "bias_instability_deg_h",
-            RowTerm::NoiseDensity => "noise_density_deg_s_rt_hz",
+        match (self, self.term()) {
+            (_, Some(t)) => t.key(),
+            (RowTerm::BiasDrift, None) => "bias_drift_deg_h",
+            (_, None) => "noise_density_deg_s_rt_hz",
         }
     }
 
@@ -92,7 +95,8 @@ impl RowTerm {
 pub struct RowTerms(pub(crate) [Option<Value>; RowTerm::ALL.len()]);
 
 impl RowTerms {
-    pub(crate) fn get(&self, term: RowTerm) -> Option<&Value> {
+    /// The value of `term`, where resolved.
+    pub fn get(&self, term: RowTerm) -> Option<&Value> {
         self.0[term as usize].as_ref()
     }
 }

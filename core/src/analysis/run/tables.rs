@@ -2,7 +2,6 @@
 
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
-use crate::analysis::identify::Term;
 use crate::analysis::measure::ratio_of;
 use crate::analysis::run::checks::{Verdict, VersusTheory};
 use crate::analysis::run::{ChannelAnalysis, RowTerm, RunAnalysis};
@@ -20,7 +19,7 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
     let nd_disagrees = a.noise_density_check.as_ref().is_some_and(|c| !c.agrees);
     RowTerm::ALL
         .map(|t| {
-            let cell = Cell::maybe_measured(t.of(a).as_ref());
+            let cell = Cell::maybe_measured(a.output.terms.get(t));
             let flag = t == RowTerm::NoiseDensity && nd_disagrees;
             flagged(cell, flag, "disagrees with its Allan terms")
         })
@@ -71,12 +70,10 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
             let mut row = vec![Cell::text(c.analysis.name.clone())];
             row.extend(terms(&c.analysis));
             for w in &c.worse_than_mean {
-                let col = if w.term == Term::AngleRandomWalk {
-                    1
-                } else {
-                    3
-                };
-                row[col] = flagged(row[col].clone(), true, "above the mean's");
+                if let Some(t) = RowTerm::of(w.term) {
+                    let col = 1 + t as usize;
+                    row[col] = flagged(row[col].clone(), true, "above the mean's");
+                }
             }
             row.push(Cell::maybe_measured(c.rf_measured.as_ref()));
             row.push(theory_cell(
@@ -97,7 +94,7 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
     for g in &run.channels {
         let mut row = vec![Cell::text(g.name.clone())];
         row.extend(terms(g));
-        let ratio = |t: RowTerm| ratio_of(s.terms.get(t), t.of(g).as_ref());
+        let ratio = |t: RowTerm| ratio_of(s.terms.get(t), g.output.terms.get(t));
         let (rf, arw_rf) = (ratio(RowTerm::Rrw), ratio(RowTerm::Arw));
         row.extend([
             Cell::maybe_measured(rf.as_ref()),

@@ -1,5 +1,6 @@
 use super::*;
 use crate::analysis::array_fit::tests::identified_config;
+use crate::analysis::psd;
 use crate::model::config::PerGyro;
 use crate::sim::simulate;
 
@@ -28,7 +29,7 @@ fn the_run_is_its_parts() {
         assert_eq!(c.output, alone);
         let p = psd::welch(y, None).unwrap();
         assert_eq!(
-            c.noise_density_deg_s_rt_hz.value,
+            c.output.terms.get(RowTerm::NoiseDensity).unwrap().value,
             psd::noise_density(&p, None).unwrap()
         );
     }
@@ -39,15 +40,15 @@ fn the_run_is_its_parts() {
     let s = &run.single;
     assert_eq!(
         s.terms.get(RowTerm::Arw).unwrap().value,
-        mean(|c| c.output.arw_deg_rt_h.unwrap().value)
+        mean(|c| c.output.terms.get(RowTerm::Arw).unwrap().value)
     );
     assert_eq!(
         s.terms.get(RowTerm::BiasDrift).unwrap().value,
-        mean(|c| c.output.bias_drift_deg_h.value)
+        mean(|c| c.output.terms.get(RowTerm::BiasDrift).unwrap().value)
     );
     assert_eq!(
         s.terms.get(RowTerm::NoiseDensity).unwrap().value,
-        mean(|c| c.noise_density_deg_s_rt_hz.value)
+        mean(|c| c.output.terms.get(RowTerm::NoiseDensity).unwrap().value)
     );
     // The combiners' series are the fusion module's, and their RF is the ratio of RRWs.
     let combined = run.combined.as_ref().unwrap();
@@ -56,7 +57,7 @@ fn the_run_is_its_parts() {
         assert_eq!(c.series, y, "{}", c.method);
         let rf = c.rf_measured.unwrap();
         let want = s.terms.get(RowTerm::Rrw).unwrap().value
-            / c.analysis.output.rrw_deg_h_rt_h.unwrap().value;
+            / c.analysis.output.terms.get(RowTerm::Rrw).unwrap().value;
         assert_eq!(rf.value, want);
         assert!(rf.std_err > 0.0);
     }

@@ -175,7 +175,7 @@ pub(super) fn estimated_model(
         .iter()
         .zip(&arw_cfg)
         .map(|(c, &v)| {
-            let se = c.output.arw_deg_rt_h.map_or(0.0, |a| a.std_err);
+            let se = c.output.terms.get(RowTerm::Arw).map_or(0.0, |a| a.std_err);
             (units::arw_to_internal(v), units::arw_to_internal(se))
         })
         .collect();
@@ -185,7 +185,8 @@ pub(super) fn estimated_model(
         .map(|(c, &v)| {
             let se = c
                 .output
-                .rrw_deg_h_rt_h
+                .terms
+                .get(RowTerm::Rrw)
                 .filter(|r| r.value == v)
                 .map_or(0.0, |r| r.std_err);
             (units::rrw_to_internal(v), units::rrw_to_internal(se))

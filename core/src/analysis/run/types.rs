@@ -85,19 +85,13 @@ pub struct RecordFacts {
 pub struct ChannelAnalysis {
     /// The channel's name (a combined output's label).
     pub name: String,
-    /// ARW, the paper's bias drift and RRW, each with its standard error, and the Allan curve
-    /// with both identifications.
+    /// Its row terms, each with its standard error, and the Allan curve with both
+    /// identifications.
     #[serde(flatten)]
     pub output: Output,
-    /// Bias instability from the weighted fit, °/h, where it resolves it.
-    pub(crate) bias_instability_deg_h: Option<Value>,
     /// The noise density set against the one the row's Allan terms predict
     /// ([`checks::noise_density_check`]); `None` without an ARW.
     pub(crate) noise_density_check: Option<checks::NoiseDensityCheck>,
-    /// Noise density: the mean Welch PSD over 10–40 % of Nyquist, square-rooted, °/s/√Hz,
-    /// with its standard error from the Welch estimator's degrees of freedom
-    /// ([`psd::level`]).
-    pub noise_density_deg_s_rt_hz: Value,
     /// The Welch PSD.
     pub psd: Psd,
 }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::analysis::run::{analyse, ModelChoice};
+use crate::analysis::run::{analyse, ModelChoice, RowTerm};
 use crate::fusion::kf::testutil::{log_uniform, normal, rng};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::presets;
@@ -182,12 +182,12 @@ fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
     assert!(change.changed && change.z > 0.0, "{change:?}");
     // The analysis is of the record as recorded.
     assert_eq!(
-        Some(change.recorded),
-        run.channels[0].output.arw_deg_rt_h,
+        Some(&change.recorded),
+        run.channels[0].output.terms.get(RowTerm::Arw),
         "the reported ARW is the recorded one"
     );
     let truth = analyse(&clean, ModelChoice::Simulated(&model)).unwrap();
-    let t = truth.channels[0].output.arw_deg_rt_h.unwrap();
+    let t = truth.channels[0].output.terms.get(RowTerm::Arw).unwrap();
     let z = (change.removed.value - t.value) / t.std_err;
     assert!(
         z.abs() < 2.0,

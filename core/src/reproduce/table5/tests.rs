@@ -46,7 +46,7 @@ fn single_gyro_allan_minimum_is_the_preset_value() {
         .sum::<f64>()
         / 4.0;
     assert!(expected / EXPERIMENT_BIAS_DRIFT_DEG_H - 1.0 < 0.03);
-    let b = t.single.bias_drift_deg_h;
+    let b = *t.single.terms.get(RowTerm::BiasDrift).unwrap();
     assert!(
         (b.value - expected).abs() < TOLERANCE_SIGMAS * b.std_err,
         "{b:?} vs {expected} (224.2 at τ* = {tau_star:.3} s)"

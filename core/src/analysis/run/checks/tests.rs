@@ -80,8 +80,14 @@ fn an_optimal_combination_worse_than_the_mean_says_why() {
     let run = analyse(&simulate(&model), ModelChoice::Simulated(&model)).unwrap();
     let combined = run.combined.as_ref().unwrap();
     let olc = combined.olc.as_ref().unwrap();
-    let arw = olc.analysis.output.arw_deg_rt_h.unwrap();
-    let mean_arw = combined.mean.analysis.output.arw_deg_rt_h.unwrap();
+    let arw = *olc.analysis.output.terms.get(RowTerm::Arw).unwrap();
+    let mean_arw = *combined
+        .mean
+        .analysis
+        .output
+        .terms
+        .get(RowTerm::Arw)
+        .unwrap();
     assert!((arw.value - 1.6004).abs() < 5.0 * arw.std_err, "{arw:?}");
     assert!(
         (mean_arw.value - 1.0050).abs() < 5.0 * mean_arw.std_err,

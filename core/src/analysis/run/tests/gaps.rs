@@ -4,6 +4,7 @@
 use super::super::*;
 use super::small;
 use crate::analysis::allan::{oadev, TauGrid};
+use crate::analysis::psd;
 use crate::record::{Gap, Record};
 use crate::sim::simulate;
 

@@ -127,8 +127,8 @@ fn the_noise_density_carries_its_welch_standard_error() {
     for (c, (_, y)) in run.channels.iter().zip(rec.series()) {
         let p = psd::welch(y, None).unwrap();
         let nd = psd::level::noise_density_with_error(y, &p, None).unwrap();
-        assert_eq!(c.noise_density_deg_s_rt_hz.std_err, nd.std_err);
-        assert_eq!(c.noise_density_deg_s_rt_hz.basis, measure::Basis::Welch);
+        let v = c.output.terms.get(RowTerm::NoiseDensity).unwrap();
+        assert_eq!((v.std_err, v.basis), (nd.std_err, measure::Basis::Welch));
         assert!(nd.std_err > 0.0 && nd.std_err < 0.1 * nd.value, "{nd:?}");
     }
 }
