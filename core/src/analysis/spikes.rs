@@ -7,7 +7,7 @@ use core::ops::Range;
 
 use serde::Serialize;
 
-use super::identify::{FitPlan, Method, TauRange, Term};
+use super::identify::{FitPlan, Method, TauRange};
 use super::measure::Value;
 use super::run::{ChannelAnalysis, RowTerm};
 use super::AnalysisError;
@@ -334,12 +334,10 @@ fn again(
 
 /// The τ (s) `term` of `a` was read at: a read-out's, the Allan minimum's; `None` for a fit.
 fn read_at_s(term: RowTerm, a: &ChannelAnalysis) -> Option<f64> {
-    let term = match term {
-        RowTerm::BiasDrift => return Some(a.output.bias_drift_tau_s),
-        RowTerm::NoiseDensity => return None,
-        RowTerm::Arw => Term::AngleRandomWalk,
-        RowTerm::Rrw => Term::RateRandomWalk,
-        RowTerm::BiasInstability => Term::BiasInstability,
+    let term = match term.term() {
+        Some(t) => t,
+        None if term == RowTerm::BiasDrift => return Some(a.output.bias_drift_tau_s),
+        None => return None,
     };
     match a.output.summary.best.get(term)?.method {
         Method::SlopeReadout { tau_s, .. } | Method::AllanMinimum { tau_s } => Some(tau_s),
@@ -351,7 +349,10 @@ fn read_at_s(term: RowTerm, a: &ChannelAnalysis) -> Option<f64> {
 fn compare(recorded: &ChannelAnalysis, again: &ChannelAnalysis, reach_s: f64) -> Vec<TermChange> {
     let mut out = Vec::new();
     for term in RowTerm::ALL {
-        let (Some(r), Some(s)) = (term.of(recorded), term.of(again)) else {
+        let (Some(r), Some(s)) = (
+            recorded.output.terms.get(term).copied(),
+            again.output.terms.get(term).copied(),
+        ) else {
             continue;
         };
         let se = libm::sqrt(r.std_err * r.std_err + s.std_err * s.std_err);

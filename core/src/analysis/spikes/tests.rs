@@ -1,5 +1,5 @@
 use super::*;
-use crate::analysis::run::{analyse, ModelChoice};
+use crate::analysis::run::{analyse, ModelChoice, RowTerm};
 use crate::fusion::kf::testutil::{log_uniform, normal, rng};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::presets;
@@ -191,13 +191,13 @@ fn a_run_with_spikes_says_so_and_names_the_terms_they_change() {
         removed < recorded && c.fitted_to_s == Some(removed),
         "{c:?}"
     );
-    let reported = run.channels[0].output.arw_deg_rt_h.unwrap();
+    let reported = *run.channels[0].output.terms.get(RowTerm::Arw).unwrap();
     assert!(
         (change.recorded.value - reported.value).abs() < reported.std_err,
         "{change:?} against the reported {reported:?}"
     );
     let truth = analyse(&clean, ModelChoice::Simulated(&model)).unwrap();
-    let t = truth.channels[0].output.arw_deg_rt_h.unwrap();
+    let t = truth.channels[0].output.terms.get(RowTerm::Arw).unwrap();
     let z = (change.removed.value - t.value) / t.std_err;
     assert!(
         z.abs() < 2.0,
