@@ -13,11 +13,13 @@
 //! runs. Estimators that need consecutive samples (Allan windows, Welch segments, the
 //! filter) use the samples of one stretch at a time.
 
+mod envelope;
 mod series;
 pub(crate) mod sum;
 #[cfg(test)]
 mod tests;
 
+pub use envelope::{envelope, extremes, ENVELOPE_BUCKETS};
 pub use series::{OwnedSeries, Series};
 
 use core::ops::Range;

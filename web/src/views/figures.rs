@@ -45,11 +45,11 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
     } else {
         record.period_s()
     };
-    let series = |label: &str, role, y: &[f64]| {
-        Curve::steps(label, role, 0.0, dt, envelope(y, ENVELOPE_BUCKETS)).enveloping(y.len())
+    let series = |label: &str, role, envelope: Vec<f64>| {
+        Curve::steps(label, role, 0.0, dt, envelope).enveloping(record.len())
     };
     let mut curves: Vec<Curve> = (record.channels().iter().zip(record.names()).enumerate())
-        .map(|(i, (y, name))| series(name, Role::Gyro(i), y))
+        .map(|(i, (y, name))| series(name, Role::Gyro(i), envelope(y, ENVELOPE_BUCKETS)))
         .collect();
     // The spikes as dots over the gyros' lines, in both figures.
     let spikes = run.spikes.iter().flat_map(|s| &s.channels).map(|c| Curve {
@@ -85,7 +85,7 @@ pub(super) fn timeseries(charts: &mut Charts, record: &Record, run: &RunAnalysis
         return;
     };
     let all = combined.all().into_iter();
-    curves.extend(all.map(|c| series(&c.analysis.name, role_of(c), &c.series)));
+    curves.extend(all.map(|c| series(&c.analysis.name, role_of(c), c.envelope.clone())));
     super::hidden::series(&mut curves);
     let curves = with_spikes(&curves);
     let title = "Combined output against the component gyros";

@@ -26,8 +26,7 @@ pub use whatif::{what_if, what_if_sliders, WhatIfView};
 
 use crate::charts::ChartSpec;
 
-/// Buckets of the min/max envelope of drawn time series (≥ the canvas width in pixels).
-pub const ENVELOPE_BUCKETS: usize = 2048;
+pub use gyroarray::record::ENVELOPE_BUCKETS;
 
 /// The page's canvases that show a run, serialized as the element id they are drawn on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

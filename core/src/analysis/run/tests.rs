@@ -1,6 +1,7 @@
 use super::*;
 use crate::analysis::array_fit::tests::identified_config;
 use crate::model::config::PerGyro;
+use crate::record::{envelope, ENVELOPE_BUCKETS};
 use crate::sim::simulate;
 
 mod gaps;
@@ -49,11 +50,12 @@ fn the_run_is_its_parts() {
         s.terms.get(RowTerm::NoiseDensity).unwrap().value,
         mean(|c| c.noise_density_deg_s_rt_hz.value)
     );
-    // The combiners' series are the fusion module's, and their RF is the ratio of RRWs.
+    // The combiners' envelopes are those of the fusion module's series, and their RF is the
+    // ratio of RRWs.
     let combined = run.combined.as_ref().unwrap();
     for c in combined.all() {
         let y = fusion::fuse(&model, c.combiner, &rec).unwrap();
-        assert_eq!(c.series, y, "{}", c.method);
+        assert_eq!(c.envelope, envelope(&y, ENVELOPE_BUCKETS), "{}", c.method);
         let rf = c.rf_measured.unwrap();
         let want = s.terms.get(RowTerm::Rrw).unwrap().value
             / c.analysis.output.rrw_deg_h_rt_h.unwrap().value;
@@ -162,9 +164,12 @@ fn a_record_without_a_resolved_rrw_still_gets_the_mean_and_the_white_noise_combi
         assert!(o.rf_versus_theory.is_none());
     }
     // The mean is the plain average of the gyros.
-    let k = rec.len() / 2;
-    let avg = rec.channels().iter().map(|y| y[k]).sum::<f64>() / 10.0;
-    assert!((c.mean.series[k] - avg).abs() < 1e-15);
+    let avg: Vec<f64> = (0..rec.len())
+        .map(|k| rec.channels().iter().map(|y| y[k]).sum::<f64>() / 10.0)
+        .collect();
+    let want = envelope(&avg, ENVELOPE_BUCKETS);
+    assert_eq!(c.mean.envelope.len(), want.len());
+    assert!((c.mean.envelope.iter().zip(&want)).all(|(a, b)| (a - b).abs() < 1e-15));
     let notes = run.notes.join("\n");
     assert!(
         notes.contains("No Kalman filter: ") && notes.contains("RRW"),

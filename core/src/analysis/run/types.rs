@@ -153,9 +153,9 @@ pub struct CombinedAnalysis {
     /// The optimal combination only: each term it measures above the plain mean, with why
     /// ([`checks::versus_mean`]); empty otherwise.
     pub(crate) worse_than_mean: Vec<checks::WorseThanMean>,
-    /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
+    /// The combined rate series' [`crate::record::envelope`], °/s (not serialized).
     #[serde(skip)]
-    pub series: Vec<f64>,
+    pub envelope: Vec<f64>,
 }
 
 /// The combiners over the same record: the mean whenever there are two or more channels,

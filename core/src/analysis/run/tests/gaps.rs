@@ -4,7 +4,7 @@
 use super::super::*;
 use super::small;
 use crate::analysis::allan::{oadev, TauGrid};
-use crate::record::{Gap, Record};
+use crate::record::{envelope, Gap, Record, ENVELOPE_BUCKETS};
 use crate::sim::simulate;
 
 #[test]
@@ -46,6 +46,8 @@ fn a_record_with_gaps_is_analysed_stretch_by_stretch() {
     let combined = run.combined.as_ref().unwrap();
     let kalman = combined.kalman.as_ref().unwrap();
     // The virtual gyro on each stretch is the filter's output on that stretch alone.
+    let whole = fusion::fuse(&model, FusionMethod::Kalman.combiner(), &rec).unwrap();
+    assert_eq!(kalman.envelope, envelope(&whole, ENVELOPE_BUCKETS));
     let mut start = 0;
     for len in [3000, 4600, 3800] {
         let part = Record::new(
@@ -58,7 +60,7 @@ fn a_record_with_gaps_is_analysed_stretch_by_stretch() {
         )
         .unwrap();
         let own = fusion::fuse(&model, FusionMethod::Kalman.combiner(), &part).unwrap();
-        assert_eq!(&kalman.series[start..start + len], &own[..]);
+        assert_eq!(&whole[start..start + len], &own[..]);
         start += len;
     }
     // Its Allan curve keeps the record's gaps.
