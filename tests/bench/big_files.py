@@ -3,8 +3,9 @@
 3 h, 400 Hz ROS 1 and ROS 2 (MCAP) bags, beside pandas.read_csv + allantools.oadev on the CSV
 and rosbags + allantools.oadev on the bags (octave τ, the three gyros in °/s).
 
-    python3 tests/bench/big_files.py [--dir target/tmp] [--repeat 1] [--keep]
-                                     [--bin target/release/gyroarray] [--python PY] [--out FILE]
+    python3 tests/bench/big_files.py [--dir target/tmp] [--repeat 1] [--keep] [--only NAME]
+                                     [--no-reference] [--bin target/release/gyroarray]
+                                     [--python PY] [--out FILE]
 
 Writes each file with tests/bench/euroc_big.py or tests/bench/imu_bags.py (never committed),
 one at a time, and deletes it after its runs unless --keep. Prints, per file and tool: the
@@ -12,7 +13,7 @@ file's size, its rows (messages), the wall time and the peak RSS (medians of the
 /usr/bin/time), and for gyroarray the budget of issue 24: 1.3 × the three f64 gyro series
 plus 64 MB. Runs the Python side in the `bench` venv (target/bench/venv, made by
 tests/bench/compare.py), installing numpy, pandas, allantools and rosbags into it where missing.
-The page is not run: it refuses files above 1 GiB. Not a test: the numbers vary with the
+--no-reference runs gyroarray alone. The page is not run: it refuses files above 1 GiB. Not a test: the numbers vary with the
 machine's load.
 """
 import argparse
@@ -84,6 +85,7 @@ def main():
     p.add_argument("--bin", default=os.path.join(ROOT, "target", "release", "gyroarray"))
     p.add_argument("--python", default=os.path.join(ROOT, "target", "bench", "venv", "bin", "python"))
     p.add_argument("--only", help="run only the files whose name contains this")
+    p.add_argument("--no-reference", action="store_true", help="run gyroarray alone")
     p.add_argument("--out")
     a = p.parse_args()
     os.makedirs(a.dir, exist_ok=True)
@@ -101,7 +103,10 @@ def main():
         with open(py, "w") as f:
             f.write(script)
         ref = [a.python, py, path] + ([os.devnull] if script is PANDAS_ALLANTOOLS else [])
-        runs = median_runs({"gyroarray CLI": [a.bin, "analyse", data], tool: ref}, a.repeat)
+        cmds = {"gyroarray CLI": [a.bin, "analyse", data], tool: ref}
+        if a.no_reference:
+            del cmds[tool]
+        runs = median_runs(cmds, a.repeat)
         os.unlink(py)
         budget = 1.3 * 3 * rows * 8 + 64e6
         for t, r in runs.items():
