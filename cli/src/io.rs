@@ -67,9 +67,8 @@ pub(crate) fn write_err(e: io::Error) -> String {
     format!("writing output: {e}")
 }
 
-/// Writes one line to stdout, in the CLI's words for what the user can do
-/// ([`Surface::Cli`]). A closed pipe (`gyroarray … | head`) ends the program quietly with
-/// success; any other write error ends it with exit code 2.
+/// Writes one line to stdout, in the CLI's words ([`Surface::Cli`]). A closed pipe (`gyroarray
+/// … | head`) ends the program quietly with success; any other write error with exit code 2.
 pub(crate) fn say(args: std::fmt::Arguments<'_>) {
     let text = args.to_string();
     let mut out = io::stdout().lock();

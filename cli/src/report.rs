@@ -9,8 +9,6 @@ use gyroarray::format::number;
 
 use crate::{data, io};
 
-/// √q_ω the page's form starts with, °/h/√s (the paper's experiment).
-
 #[derive(clap::Args)]
 pub(crate) struct Args {
     /// The record: CSV (time_s and gyro columns, any delimiter) or .npy (needs --rate).

@@ -9,9 +9,8 @@ mod table;
 pub use action::{Action, Surface};
 pub use table::{Cell, Table, MARKS};
 
-/// One CSV line: fields joined by commas, a field with a comma, quote or line break quoted
-/// (RFC 4180), and one with an [`Action`], whose words may hold a comma; the CSV downloads of
-/// tables and charts.
+/// One CSV line: fields joined by commas, a field with a comma, quote, line break or
+/// [`Action`] quoted (RFC 4180); the CSV downloads of tables and charts.
 pub fn csv_row<S: AsRef<str>>(out: &mut String, fields: impl IntoIterator<Item = S>) {
     let quoted: Vec<String> = fields
         .into_iter()

@@ -85,7 +85,10 @@ test('a log\'s models are the CLI\'s, the caption says its verdict, and the τ i
   for (const [i, name] of ['gyro_1', 'gyro_2'].entries()) {
     const note = whole.notes.find((n) => n.startsWith(`${name}: fit over τ`));
     assert.ok(note, `the CLI notes the verdict of ${name}: ${whole.notes.join(' | ')}`);
-    assert.ok(captions[i].startsWith(note), `${captions[i]}\nvs\n${note}`);
+    // The same words but for what to do: the CLI's flags, the page's fields.
+    const said = note.replace(/--tau-(min|max).*$/, '');
+    assert.ok(captions[i].startsWith(said), `${captions[i]}\nvs\n${note}`);
+    assert.doesNotMatch(captions[i], /--[a-z]/);
     assert.match(captions[i], /does not fit \(χ²\/dof = [\d.]+, 99 % limit [\d.]+, \d+ dof\)/);
   }
   assert.match(await page.textContent('#analysis-notes'), /gyro_1: fit over τ = .*does not fit/);

@@ -50,6 +50,18 @@ function writeLog() {
 const cli = (...args) => execFileSync(join(ROOT, 'target', 'debug', 'gyroarray'), ['export', ...args],
   { cwd: dir, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] }).toString();
 
+/** Asserts the page's file `page` is the CLI's `cli` in the page's words for what to do: each
+ * line the same up to a parenthesis where the CLI names a flag, that line with no flag. */
+function sameFile(page, cli, what) {
+  const [p, c] = [page.split('\n'), cli.split('\n')];
+  assert.equal(p.length, c.length, what);
+  c.forEach((line, i) => {
+    const at = line.search(/\([^()]*--[a-z]/);
+    assert.equal(at < 0 ? p[i] : p[i].slice(0, at + 1), at < 0 ? line : line.slice(0, at + 1), `${what}, line ${i + 1}`);
+    assert.doesNotMatch(p[i], /--[a-z]/, `${what}, line ${i + 1}`);
+  });
+}
+
 async function downloaded(selector) {
   const [d] = await Promise.all([page.waitForEvent('download', { timeout: 10000 }).catch((e) => { throw new Error(`${selector}: ${e.message}`); }), page.click(selector)]);
   return { name: d.suggestedFilename(), text: readFileSync(await d.path(), 'utf8') };
@@ -109,7 +121,7 @@ test('a dropped EuRoC log: the passport table holds the CLI\'s passport numbers,
   assert.ok(fields.some(([n, v]) => n === 'accelerometer_noise_density' && v > 0), 'the Kalibr file gets accelerometer terms');
 });
 
-test('each download is the file `gyroarray export` writes, and says what it is', async () => {
+test('each download is the file `gyroarray export` writes, in the page’s words, and says what it is', async () => {
   const labels = await page.$$eval('#passport-downloads li', (lis) => lis.map((li) => [li.querySelector('button').dataset.download, li.querySelector('button').textContent, li.querySelector('.hint').textContent]));
   // The log's three gyros are fused: the virtual gyro's Kalibr file comes last (the CLI's
   // export has no virtual gyro to compare it with).
@@ -123,11 +135,11 @@ test('each download is the file `gyroarray export` writes, and says what it is',
     const extra = [...(rate ? ['--rate', rate] : []), ...(level ? ['--conservative', level] : [])];
     for (const tool of TOOLS) {
       const d = await downloaded(`[data-download="${tool}"]`);
-      assert.equal(d.text, cli(LOG, '--to', tool, ...extra), `${tool} ${extra.join(' ')}`);
+      sameFile(d.text, cli(LOG, '--to', tool, ...extra), `${tool} ${extra.join(' ')}`);
     }
     const j = await downloaded('[data-download="passport"]');
     assert.equal(j.name, 'passport.json');
-    assert.equal(j.text, cli(LOG, '--to', 'passport', '--json', ...extra));
+    sameFile(j.text, cli(LOG, '--to', 'passport', '--json', ...extra), `passport ${extra.join(' ')}`);
   }
   const kalibr = (await downloaded('[data-download="kalibr"]')).text;
   assert.match(kalibr, /one-sided 95 % upper confidence bound/);

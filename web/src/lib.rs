@@ -3,9 +3,8 @@
 //! The page's WebAssembly module: a thin wasm-bindgen layer over the `gyroarray` core
 //! ([`charts`] are plain plotters functions, tested natively with the SVG backend and drawn
 //! in the page with the canvas backend). Errors cross to JavaScript as `JsError` carrying
-//! the core's message; a panic hook reports anything unexpected to the page's console. Every
-//! text handed to the page passes [`page`], which puts in the page's words for what the user
-//! can do.
+//! the core's message, in the page's words ([`page`]); a panic hook reports anything
+//! unexpected to the page's console.
 //!
 //! Feature `test-exports` adds what only the browser tests call (`panicForTests`); the
 //! page's build (`make wasm`) leaves it out, the test run's (`make wasm-test`) has it.
@@ -27,9 +26,8 @@ pub mod passport;
 #[cfg(target_arch = "wasm32")]
 pub mod session;
 
-/// `text` in the page's words for what the user can do ([`gyroarray::format::Surface::Page`]):
-/// every export's JSON ([`json`]) and every error's message ([`error`],
-/// [`refusal::Refusal`]) passes here, so no CLI flag reaches the page.
+/// `text` in the page's words for what the user can do ([`gyroarray::format::Surface`]): every
+/// export's JSON ([`json`]) and error ([`error`], [`refusal::Refusal`]) passes here.
 pub fn page(text: String) -> String {
     match gyroarray::format::Surface::Page.render(&text) {
         std::borrow::Cow::Owned(words) => words,

@@ -1,9 +1,6 @@
-//! What a user can do about a note or an error (give the unit, untick a channel, tick a
-//! topic, fit from a τ), in the words of the surface that shows it: the CLI names its flags,
-//! the page its controls. The core writes an [`Action`] into its texts as a marker (its
-//! `Display`), and each surface puts its words in where its texts leave it
-//! ([`Surface::render`]: the CLI where it prints, the page's module where it returns), so no
-//! flag reaches the page.
+//! What a user can do about a note or an error, in the words of the surface that shows it:
+//! the core writes an [`Action`] into its texts as a marker, and each surface puts in its
+//! words where its texts leave it ([`Surface::render`]), so no CLI flag reaches the page.
 
 use std::borrow::Cow;
 use std::fmt;
@@ -75,8 +72,7 @@ pub enum Surface {
 }
 
 impl Surface {
-    /// This surface's words for `action`: none holds a quote, a backslash, a line break or
-    /// `<`/`&`, so they go into JSON, CSV and HTML text as they are.
+    /// This surface's words for `action`, with nothing JSON, CSV or HTML would escape.
     pub fn words(self, action: Action) -> String {
         let (cli, page) = match action {
             Action::GiveUnit => (
