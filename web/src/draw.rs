@@ -12,15 +12,16 @@ fn parse(spec_json: &str) -> Result<ChartSpec, JsError> {
     serde_json::from_str(spec_json).map_err(|e| JsError::new(&format!("chart spec: {e}")))
 }
 
-/// Draws a chart spec (JSON, see `charts::ChartSpec`) on `canvas`.
+/// Draws a chart spec (JSON, see `charts::ChartSpec`) on `canvas`; returns its `PlotBox`es, flat.
 #[wasm_bindgen(js_name = drawChart)]
-pub fn draw_chart(canvas: HtmlCanvasElement, spec_json: &str) -> Result<(), JsError> {
+pub fn draw_chart(canvas: HtmlCanvasElement, spec_json: &str) -> Result<Vec<i32>, JsError> {
     let spec = parse(spec_json)?;
     let backend = CanvasBackend::with_canvas_object(canvas)
         .ok_or_else(|| JsError::new("canvas: no 2D drawing context"))?;
     let area = backend.into_drawing_area();
-    render(&area, &spec).map_err(|e| JsError::new(&e.to_string()))?;
-    area.present().map_err(|e| JsError::new(&e.to_string()))
+    let boxes = render(&area, &spec).map_err(|e| JsError::new(&e.to_string()))?;
+    area.present().map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(boxes.concat())
 }
 
 /// The same chart as an SVG document of `width` × `height` pixels.

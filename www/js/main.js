@@ -18,15 +18,10 @@ try {
   await init();
   // Section 1's √q_ω starts at the core's default, before any section reads the form.
   document.getElementById('f-qw').value = String(JSON.parse(limits()).sqrt_q_omega_deg_h_rt_s);
-  setupTheory();
-  setupCorrelation();
-  setupData();
-  setupPassport();
-  setupReproduce();
-  setupPlan();
-  setupWhatIf();
-  setupStale();
-  setupUrlState();
+  for (const setup of [setupTheory, setupCorrelation, setupData, setupPassport, setupReproduce, setupPlan, setupWhatIf, setupStale, setupUrlState]) {
+    setup();
+    await new Promise((next) => setTimeout(next));
+  }
   // Section 1 takes the URL's settings before its first run; the exercises answer for them.
   const simulated = setupSimulation();
   setupExercises();

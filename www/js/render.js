@@ -5,9 +5,8 @@ import { printButton } from './print.js';
 
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
-/** Sizes `canvas` to the width its box has on the page, or `widthPx` when given (at most the
- * width it was written with), so chart text keeps its size in pixels on a phone; a narrow
- * chart keeps its written height, which its legend, wrapped into more rows, and its plot share. */
+/** Sizes `canvas` to its box's width, or `widthPx`, at most its written width (chart text
+ * keeps its size in pixels on a phone), and to its written height. */
 function fit(canvas, widthPx) {
   canvas.dataset.w ??= String(canvas.width);
   canvas.dataset.h ??= String(canvas.height);
@@ -25,38 +24,74 @@ function caption(canvas, spec) {
   if (cap && spec.caption && (canvas.id === 'fig2' || canvas.id === 'fig11')) cap.textContent = spec.caption;
 }
 
-/** Draws `spec` (object or JSON text) on the canvas with id `id`. */
+/** Draws `spec` (object or JSON text) on the canvas with id `id`; its pixels come in a task of their own. */
 export function draw(id, spec) {
   const canvas = document.getElementById(id);
   if (!canvas || !spec) return;
   const json = typeof spec === 'string' ? spec : JSON.stringify(spec);
-  fit(canvas);
-  drawChart(canvas, json);
-  caption(canvas, typeof spec === 'string' ? JSON.parse(spec) : spec);
+  const object = typeof spec === 'string' ? JSON.parse(spec) : spec;
+  caption(canvas, object);
+  canvas.dataset.chart = object.kind;
   specs.set(id, json);
-  canvas.dataset.drawn = 'true';
   const fig = canvas.closest('figure');
   if (fig) fig.hidden = false;
   if (fig && !fig.querySelector('.exports')) addExports(fig, id);
+  waiting.add(id);
+  if (waiting.size === 1) setTimeout(paintNext);
 }
 
-/** Draws every chart again at its box's width, or at most `widthPx` wide (a printed page's). */
+const MIN_PLOT_PX = 180;
+const plotHeights = (b) => Array.from({ length: b.length / 4 }, (_, i) => b[4 * i + 3] - b[4 * i + 1]);
+
+/** Draws the chart at its box's width (or `widthPx`), taller if a plot is under MIN_PLOT_PX. */
+function paint(canvas, widthPx) {
+  fit(canvas, widthPx);
+  let boxes = drawChart(canvas, specs.get(canvas.id));
+  for (let tries = 0; tries < 3; tries++) {
+    const heights = plotHeights(boxes);
+    const short = MIN_PLOT_PX - Math.min(...heights);
+    if (!(short > 0)) break;
+    canvas.height += (short + 2) * heights.length;
+    boxes = drawChart(canvas, specs.get(canvas.id));
+  }
+  canvas.dataset.plots = boxes.join(' ');
+  canvas.dataset.drawn = 'true';
+}
+
+const waiting = new Set();
+
+/** Paints the waiting chart nearest the screen, then the next in another task. */
+function paintNext() {
+  let next = null;
+  let gap = Infinity;
+  for (const id of waiting) {
+    const r = document.getElementById(id).getBoundingClientRect();
+    const d = Math.max(0, r.top - innerHeight, -r.bottom);
+    if (d < gap) [next, gap] = [id, d];
+  }
+  if (!next) return;
+  waiting.delete(next);
+  const canvas = document.getElementById(next);
+  if (!canvas.closest('figure')?.hidden) paint(canvas);
+  if (waiting.size) setTimeout(paintNext);
+}
+
+/** Draws every chart (waiting ones too) at its box's width, or at most `widthPx` (a printed page's). */
 export function redraw(widthPx) {
-  for (const [id, json] of specs) {
+  for (const id of specs.keys()) {
     const canvas = document.getElementById(id);
-    if (canvas?.dataset.drawn === 'true') { fit(canvas, widthPx); drawChart(canvas, json); }
+    const queued = waiting.delete(id);
+    if (canvas?.dataset.drawn === 'true' || queued) paint(canvas, widthPx);
   }
 }
 
 /** Chart width on paper, CSS px: A4's 210 mm (and Letter's 216) less 2 × 15 mm margins. */
 const PAPER_PX = 680;
-// Charts are drawn again at the paper's width before a print (their text keeps its size on
-// paper), and at their box's after it.
+// Charts are drawn at the paper's width for a print, at their box's width after it.
 let printing = false;
 addEventListener('beforeprint', () => { if (!printing) { printing = true; redraw(PAPER_PX); } });
 addEventListener('afterprint', () => { if (printing) { printing = false; redraw(); } });
 
-// Charts follow their box's width: redrawn after the window is resized.
 let resizeTimer = null;
 addEventListener('resize', () => {
   clearTimeout(resizeTimer);
@@ -77,7 +112,6 @@ function region(el, label) {
   return box;
 }
 
-/** The name a table is known by: its caption's first sentence, else its result name. */
 // What a table without a caption of its own holds: its region's label and its CSV button's.
 const TABLE_TITLES = {
   'data-summary': "the file's summary",
@@ -88,6 +122,7 @@ const TABLE_TITLES = {
   'monte-carlo': 'the Monte Carlo spread',
 };
 
+/** A table's name: its TABLE_TITLES entry, else its caption's first sentence. */
 function tableTitle(name, data) {
   if (TABLE_TITLES[name]) return TABLE_TITLES[name];
   const first = data?.caption ? data.caption.split(/[.:]/)[0].trim() : '';

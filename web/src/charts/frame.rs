@@ -41,12 +41,12 @@ const MARGIN_RIGHT: u32 = 22;
 const LEGEND_ROW_PX: u32 = 20;
 const SWATCH_PX: i32 = 24;
 
-/// Draws the panel's title, legend and axes on `area`, then calls `plot` to draw the data.
+/// Draws the panel's title, legend and axes on `area`, then `plot`'s data; returns the plot's box.
 pub(crate) fn draw_panel<DB, F>(
     area: &DrawingArea<DB, Shift>,
     panel: Panel<'_>,
     plot: F,
-) -> Result<(), ChartError>
+) -> Result<super::PlotBox, ChartError>
 where
     DB: DrawingBackend,
     F: FnOnce(&mut Chart<'_, DB>) -> Result<(), ChartError>,
@@ -88,7 +88,8 @@ where
     if panel.empty {
         no_data(&chart.plotting_area().strip_coord_spec())?;
     }
-    plot(&mut chart)
+    plot(&mut chart)?;
+    Ok(super::plot_box(chart.plotting_area()))
 }
 
 /// Writes "no data" in the middle of `area`.

@@ -7,7 +7,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::frame;
 use super::style::{self, font};
-use super::ChartError;
+use super::{plot_box, ChartError, PlotBox};
 use serde::{Deserialize, Serialize};
 
 mod cells;
@@ -58,7 +58,7 @@ const MIN_CELL_TEXT_PX: f64 = 7.0;
 pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &HeatmapChart,
-) -> Result<(), ChartError> {
+) -> Result<Vec<PlotBox>, ChartError> {
     let n = chart.n;
     if chart.values.len() != n * n {
         return Err(ChartError::InvalidInput(format!(
@@ -76,13 +76,17 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     }
     let area = frame::title_strip(area, &chart.title, style::TITLE_PX)?;
     if n == 0 {
-        return frame::no_data(&area);
+        frame::no_data(&area)?;
+        return Ok(vec![plot_box(&area)]);
     }
     let (w, h) = area.dim_in_pixel();
     let layout = Layout::new(w as i32, h as i32, chart);
     draw_cells(&area, chart, &layout)?;
     draw_labels(&area, n, &layout)?;
-    draw_color_bar(&area, &layout, n)
+    draw_color_bar(&area, &layout, n)?;
+    let (left, top) = area.get_base_pixel();
+    let (x0, y0) = (left + layout.x0, top + layout.y0);
+    Ok(vec![[x0, y0, x0 + layout.width(n), y0 + layout.height(n)]])
 }
 
 /// Pixel geometry of the grid, and how its cells are written.
@@ -99,7 +103,7 @@ struct Layout {
     long_labels: bool,
 }
 
-const BAR_RESERVE: i32 = 90;
+const BAR_RESERVE: i32 = 84;
 const MARGIN: i32 = 8;
 
 impl Layout {
@@ -244,7 +248,7 @@ fn draw_color_bar<DB: DrawingBackend>(
     let height = (l.height(n) - 22)
         .min(h as i32 - 2 * MARGIN - 60)
         .clamp(40, 320);
-    let x = l.x0 + l.width(n) + 24;
+    let x = l.x0 + l.width(n) + 18;
     let width = 16;
     area.draw(&Text::new(
         "ρ",

@@ -64,14 +64,24 @@ pub enum ChartSpec {
     Heatmap(heatmap::HeatmapChart),
 }
 
-/// Draws `spec` on `area` (which it fills white first).
+/// A panel's plotting area (a heatmap's grid) in backend pixels: left, top, right, bottom.
+pub type PlotBox = [i32; 4];
+
+pub(crate) fn plot_box<DB: DrawingBackend, X: plotters::coord::CoordTranslate>(
+    area: &DrawingArea<DB, X>,
+) -> PlotBox {
+    let (x, y) = area.get_pixel_range();
+    [x.start, y.start, x.end, y.end]
+}
+
+/// Draws `spec` on `area` (which it fills white first); returns each panel's [`PlotBox`].
 ///
 /// # Errors
 /// The chart's own (see each `draw_*` function).
 pub fn render<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     spec: &ChartSpec,
-) -> Result<(), ChartError> {
+) -> Result<Vec<PlotBox>, ChartError> {
     area.fill(&WHITE)?;
     match spec {
         ChartSpec::Xy(c) => xy::draw_xy(area, c),
@@ -176,6 +186,40 @@ mod tests {
             let title = serde_json::from_str::<serde_json::Value>(json).unwrap()["title"].clone();
             assert!(texts(&svg).iter().any(|t| *t == title), "{json}: no title");
             assert_draws_data(&spec, json);
+        }
+    }
+
+    /// `render` returns one plotting area per panel: inside the canvas, below the title and
+    /// the legend, stacked panels one under the other; a heatmap's is its grid.
+    #[test]
+    fn render_returns_where_each_plot_is() {
+        let lin = r#"{"kind":"linear","label":"y (u)","column":"y"}"#;
+        let curve = r#"{"label":"g","role":{"gyro":0},"x":{"values":[1,2,3]},"y":[1,2,3]}"#;
+        let panel = format!(r#"{{"y":{lin},"curves":[{curve}],"marks":[]}}"#);
+        let stacked =
+            format!(r#"{{"kind":"xy","title":"X","x":{lin},"panels":[{panel},{panel}]}}"#);
+        let heatmap = r#"{"kind":"heatmap","title":"H","n":2,"values":[1,0.3,0.3,1],"decimals":2}"#;
+        let (w, h) = (390, 480);
+        for (json, panels) in [(stacked.as_str(), 2), (heatmap, 1)] {
+            let spec: ChartSpec = serde_json::from_str(json).expect(json);
+            let mut boxes = Vec::new();
+            render((w, h), |a| {
+                boxes = super::render(a, &spec)?;
+                Ok(())
+            })
+            .expect(json);
+            assert_eq!(boxes.len(), panels, "{json}");
+            for &[x0, y0, x1, y1] in &boxes {
+                assert!(
+                    0 <= x0 && x0 < x1 && x1 <= w as i32 && y0 < y1 && y1 <= h as i32,
+                    "{boxes:?}"
+                );
+                assert!(
+                    f64::from(y0) >= style::TITLE_PX * 1.6,
+                    "{json}: a plot under the title, {boxes:?}"
+                );
+            }
+            assert!(boxes.windows(2).all(|b| b[0][3] <= b[1][1]), "{boxes:?}");
         }
     }
 

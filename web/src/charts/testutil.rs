@@ -12,9 +12,9 @@ use super::{ChartError, ChartSpec};
 pub(crate) const SIZE: (u32, u32) = (900, 420);
 
 /// Renders `draw` on an SVG canvas of `size` and returns the SVG text.
-pub(crate) fn render<F>(size: (u32, u32), draw: F) -> Result<String, ChartError>
+pub(crate) fn render<F, T>(size: (u32, u32), draw: F) -> Result<String, ChartError>
 where
-    F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ChartError>,
+    F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<T, ChartError>,
 {
     let mut svg = String::new();
     {
@@ -27,9 +27,9 @@ where
 }
 
 /// Renders and unwraps, for charts that must succeed.
-pub(crate) fn render_ok<F>(draw: F) -> String
+pub(crate) fn render_ok<F, T>(draw: F) -> String
 where
-    F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), ChartError>,
+    F: FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<T, ChartError>,
 {
     render(SIZE, draw).expect("chart renders")
 }

@@ -10,7 +10,7 @@ use crate::charts::axis::{Axis, Bounds, Scale};
 use crate::charts::frame::{self, Chart};
 use crate::charts::style::{self, LineLook};
 use crate::charts::timeseries::{decimate_minmax, envelope_runs};
-use crate::charts::ChartError;
+use crate::charts::{ChartError, PlotBox};
 
 /// Share of the height the first of stacked panels takes.
 const FIRST_SHARE: f64 = 0.6;
@@ -144,7 +144,7 @@ fn y_axis(p: &Panel, x: Scale, max_ticks: usize) -> (Axis, Vec<&Curve>, bool) {
 pub fn draw_xy<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &XyChart,
-) -> Result<(), ChartError> {
+) -> Result<Vec<PlotBox>, ChartError> {
     check(chart)?;
     let n = chart.panels.len();
     let (width, height) = area.dim_in_pixel();
@@ -184,6 +184,7 @@ pub fn draw_xy<DB: DrawingBackend>(
             .max()
             .unwrap_or(0)
     });
+    let mut boxes = Vec::with_capacity(n);
     for (i, ((p, (y, legend, empty)), a)) in chart.panels.iter().zip(axes).zip(&areas).enumerate() {
         let first = !side && i == 0;
         let panel = frame::Panel {
@@ -209,9 +210,9 @@ pub fn draw_xy<DB: DrawingBackend>(
             empty,
             y_label_px: shared_y_px,
         };
-        frame::draw_panel(a, panel, |ctx| draw_data(ctx, p))?;
+        boxes.push(frame::draw_panel(a, panel, |ctx| draw_data(ctx, p))?);
     }
-    Ok(())
+    Ok(boxes)
 }
 
 /// Bands, curves and marks of one panel.
