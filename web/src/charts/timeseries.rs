@@ -35,7 +35,7 @@ pub fn decimate_minmax(values: &[f64], columns: usize) -> Vec<MinMax> {
     (0..n)
         .filter_map(|b| {
             let (first, end) = (edge(b), edge(b + 1));
-            let (lo, hi) = extremes(&values[first..end])?;
+            let (lo, hi) = gyroarray::record::extremes(&values[first..end])?;
             let (min, max) = (values[first + lo], values[first + hi]);
             Some(MinMax {
                 first,
@@ -76,7 +76,6 @@ pub(crate) fn envelope_runs(
     runs
 }
 
-use gyroarray::record::extremes;
 pub use gyroarray::record::{envelope, part_edge};
 
 #[cfg(test)]

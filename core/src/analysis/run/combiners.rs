@@ -4,7 +4,6 @@
 
 use super::*;
 use crate::analysis::measure::ratio_of;
-use crate::record::{envelope, ENVELOPE_BUCKETS};
 
 /// The white-noise (ARW) covariance R of the channels, (°/√s)², when there is no model: the
 /// Allan covariance's estimate where it succeeded and is positive definite, with its analytic
@@ -133,7 +132,7 @@ pub(super) fn combined(
             rf_theory_std_err: rf_spread.std_err(),
             arw_rf_theory_std_err: arw_spread.std_err(),
             worse_than_mean: Vec::new(),
-            envelope: envelope(&series, ENVELOPE_BUCKETS),
+            envelope: crate::record::envelope(&series, crate::record::ENVELOPE_BUCKETS),
         })
     };
     let mean_weights = DVector::from_element(n, 1.0 / n as f64);
