@@ -80,8 +80,8 @@ test('the page shows the numbers `gyroarray analyse` prints for the same file', 
   for (const key of ['kalman', 'olc', 'mean']) {
     const c = cli.combined[key];
     assert.deepEqual(cells[c.name].slice(0, 3), [c.arw_deg_rt_h.value, c.bias_drift_deg_h.value, c.rrw_deg_h_rt_h.value], key);
-    assert.equal(cells[c.name][5], c.rf_measured.value, key);
-    assert.equal(cells[c.name][6], c.rf_theory, key);
+    assert.equal(cells[c.name][5], c.rf.drift.measured.value, key);
+    assert.equal(cells[c.name][6], c.rf.drift.theory, key);
   }
   assert.deepEqual(problems, []);
   await page.close();

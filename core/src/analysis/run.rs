@@ -8,7 +8,7 @@
 //! obtained ([`super::measure`]). Nothing here formats numbers or knows about charts.
 //!
 //! ```
-//! use gyroarray::analysis::run::{analyse, ModelChoice};
+//! use gyroarray::analysis::run::{analyse, ModelChoice, Reduction};
 //! let mut config = gyroarray::model::presets::table1(-0.1);
 //! config.gyros = 3;
 //! config.duration_s = 1200.0;
@@ -17,7 +17,8 @@
 //! let run = analyse(&record, ModelChoice::Simulated(&model)).unwrap();
 //! assert_eq!(run.channels.len(), 3);
 //! let combined = run.combined.as_ref().unwrap();
-//! assert!(combined.kalman.as_ref().unwrap().rf_theory.unwrap() > 1.0);
+//! let kalman = combined.kalman.as_ref().unwrap();
+//! assert!(kalman.rf.get(Reduction::Drift).theory.unwrap() > 1.0);
 //! ```
 
 use serde::ser::{SerializeMap, Serializer};
@@ -328,7 +329,7 @@ pub fn analyse_in(
     let versus = combined
         .iter()
         .flat_map(|c| c.all())
-        .flat_map(|c| [&c.rf_versus_theory, &c.arw_rf_versus_theory])
+        .flat_map(|c| Reduction::ALL.map(|r| c.rf.get(r).versus_theory.as_ref()))
         .flatten();
     notes.extend(versus.filter_map(|v| v.statement.clone()));
     if let Some(olc) = combined.as_ref().and_then(|c| c.olc.as_ref()) {

@@ -99,38 +99,35 @@ pub(super) fn combined(
     let analyse_output = |method: FusionMethod,
                           label: &str,
                           series: Vec<f64>,
-                          (rf, rf_spread): (Option<f64>, Spread),
-                          (arw, arw_spread): (Option<f64>, Spread)| {
+                          rrw: (Option<f64>, Spread),
+                          arw: (Option<f64>, Spread)| {
         let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
         let analysis = analyse_channel(label, y, plan, range)?;
-        let o = &analysis.output;
-        let ratio = |t| ratio_of(single.terms.get(t), o.terms.get(t));
-        let (rf_measured, arw_rf_measured) = (ratio(RowTerm::Rrw), ratio(RowTerm::Arw));
-        let versus = |what, measured: &Option<Value>, theory, spread: &Spread| {
-            checks::versus_theory(&analysis.name, what, measured.as_ref(), theory, spread)
+        let factor = |r: Reduction, (theory, spread): (Option<f64>, Spread)| {
+            let t = r.term();
+            let measured = ratio_of(single.terms.get(t), analysis.output.terms.get(t));
+            let versus_theory = checks::versus_theory(
+                &analysis.name,
+                r.in_words()[0],
+                measured.as_ref(),
+                theory,
+                &spread,
+            );
+            ReductionFactor {
+                measured,
+                theory,
+                theory_std_err: spread.std_err(),
+                versus_theory,
+            }
         };
         Ok::<_, AnalysisError>(CombinedAnalysis {
             method,
             combiner: method.combiner(),
-            rf_versus_theory: versus(
-                "drift reduction factor (RRW ratio)",
-                &rf_measured,
-                rf,
-                &rf_spread,
-            ),
-            arw_rf_versus_theory: versus(
-                "ARW reduction factor",
-                &arw_rf_measured,
-                arw,
-                &arw_spread,
-            ),
-            rf_measured,
-            arw_rf_measured,
+            rf: ReductionFactors {
+                drift: factor(Reduction::Drift, rrw),
+                white: factor(Reduction::White, arw),
+            },
             analysis,
-            rf_theory: rf,
-            arw_rf_theory: arw,
-            rf_theory_std_err: rf_spread.std_err(),
-            arw_rf_theory_std_err: arw_spread.std_err(),
             worse_than_mean: Vec::new(),
             series,
         })

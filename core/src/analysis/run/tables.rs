@@ -3,8 +3,8 @@
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
 use crate::analysis::measure::ratio_of;
-use crate::analysis::run::checks::{Verdict, VersusTheory};
-use crate::analysis::run::{ChannelAnalysis, RowTerm, RunAnalysis};
+use crate::analysis::run::checks::Verdict;
+use crate::analysis::run::{ChannelAnalysis, Reduction, ReductionFactor, RowTerm, RunAnalysis};
 use crate::format;
 use crate::fusion::GainReport;
 use crate::io::input::Loaded;
@@ -36,12 +36,12 @@ fn flagged(mut cell: Cell, flag: bool, what: &str) -> Cell {
 
 /// A theory value: exact for a given or simulated model, ± its standard error when the model
 /// was estimated from the record; with whether the measured value agrees with it.
-fn theory_cell(v: Option<f64>, se: Option<f64>, check: Option<&VersusTheory>) -> Cell {
-    let cell = match (v, se) {
+fn theory_cell(f: &ReductionFactor) -> Cell {
+    let cell = match (f.theory, f.theory_std_err) {
         (Some(v), Some(se)) if se > 0.0 => Cell::estimate(v, se),
         (v, _) => Cell::maybe(v),
     };
-    match check.map(|c| c.verdict) {
+    match f.versus_theory.as_ref().map(|c| c.verdict) {
         Some(Verdict::Agrees) => Cell {
             text: format!("{} (agrees)", cell.text),
             ..cell
@@ -58,7 +58,11 @@ fn theory_cell(v: Option<f64>, se: Option<f64>, check: Option<&VersusTheory>) ->
 pub fn noise_terms(run: &RunAnalysis) -> Table {
     let mut head = vec!["output"];
     head.extend(RowTerm::ALL.map(RowTerm::in_words));
-    head.extend(["RF (RRW ratio)", "RF theory", "ARW RF", "ARW RF theory"]);
+    head.extend(
+        Reduction::ALL
+            .into_iter()
+            .flat_map(|r| r.in_words().into_iter().skip(1)),
+    );
     let mut t = Table::new(&head);
     let s = &run.single;
     let mut row = vec![Cell::text(format!("single gyro (mean of {})", s.gyros))];
@@ -75,18 +79,10 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
                     row[col] = flagged(row[col].clone(), true, "above the mean's");
                 }
             }
-            row.push(Cell::maybe_measured(c.rf_measured.as_ref()));
-            row.push(theory_cell(
-                c.rf_theory,
-                c.rf_theory_std_err,
-                c.rf_versus_theory.as_ref(),
-            ));
-            row.push(Cell::maybe_measured(c.arw_rf_measured.as_ref()));
-            row.push(theory_cell(
-                c.arw_rf_theory,
-                c.arw_rf_theory_std_err,
-                c.arw_rf_versus_theory.as_ref(),
-            ));
+            for f in Reduction::ALL.map(|r| c.rf.get(r)) {
+                row.push(Cell::maybe_measured(f.measured.as_ref()));
+                row.push(theory_cell(f));
+            }
             t.row(row);
         }
     }
@@ -94,14 +90,11 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
     for g in &run.channels {
         let mut row = vec![Cell::text(g.name.clone())];
         row.extend(terms(g));
-        let ratio = |t: RowTerm| ratio_of(s.terms.get(t), g.output.terms.get(t));
-        let (rf, arw_rf) = (ratio(RowTerm::Rrw), ratio(RowTerm::Arw));
-        row.extend([
-            Cell::maybe_measured(rf.as_ref()),
-            Cell::missing(),
-            Cell::maybe_measured(arw_rf.as_ref()),
-            Cell::missing(),
-        ]);
+        for r in Reduction::ALL {
+            let t = r.term();
+            let rf = ratio_of(s.terms.get(t), g.output.terms.get(t));
+            row.extend([Cell::maybe_measured(rf.as_ref()), Cell::missing()]);
+        }
         t.row(row);
     }
     t

@@ -55,7 +55,7 @@ fn the_run_is_its_parts() {
     for c in combined.all() {
         let y = fusion::fuse(&model, c.combiner, &rec).unwrap();
         assert_eq!(c.series, y, "{}", c.method);
-        let rf = c.rf_measured.unwrap();
+        let rf = c.rf.get(Reduction::Drift).measured.unwrap();
         let want = s.terms.get(RowTerm::Rrw).unwrap().value
             / c.analysis.output.terms.get(RowTerm::Rrw).unwrap().value;
         assert_eq!(rf.value, want);
@@ -64,7 +64,7 @@ fn the_run_is_its_parts() {
     // Theory: for constant ρ the mean is the optimal combination, and both RFs are eq (27).
     let eq27 = theory::reduction_factor_constant_rho(4, -0.1).unwrap();
     for c in combined.all() {
-        let t = c.rf_theory.unwrap();
+        let t = c.rf.get(Reduction::Drift).theory.unwrap();
         assert!(
             (t / eq27 - 1.0).abs() < 1e-12,
             "{}: {t} vs {eq27}",
@@ -75,9 +75,9 @@ fn the_run_is_its_parts() {
     // optimal combination (c = 1/N for constant ρ), and through the Kalman filter, whose DC
     // weights G(1)·c are c to 1 − G(1) ≈ 1e-7; measured within 3 standard errors.
     for c in combined.all() {
-        let t = c.arw_rf_theory.unwrap();
+        let t = c.rf.get(Reduction::White).theory.unwrap();
         assert!((t - 2.0).abs() < 1e-6, "{}: {t}", c.method);
-        let m = c.arw_rf_measured.unwrap();
+        let m = c.rf.get(Reduction::White).measured.unwrap();
         assert!(
             (m.value - 2.0).abs() < 3.0 * m.std_err,
             "{}: {m:?}",
@@ -141,26 +141,29 @@ fn a_record_without_a_resolved_rrw_still_gets_the_mean_and_the_white_noise_combi
     for o in [&c.mean, olc] {
         // Theory: √10 for ten equal gyros with independent white noise (here the weights are
         // the estimate's, so the optimal combination's theory is at least the mean's).
-        let t = o.arw_rf_theory.unwrap();
+        let t = o.rf.get(Reduction::White).theory.unwrap();
         assert!(t >= 10f64.sqrt() * (1.0 - 1e-12), "{}: {t}", o.method);
-        let m = o.arw_rf_measured.unwrap();
+        let m = o.rf.get(Reduction::White).measured.unwrap();
         assert!(
             (m.value - 10f64.sqrt()).abs() < 3.0 * m.std_err,
             "{}: {m:?}",
             o.method
         );
-        assert!(o.rf_measured.is_none() && o.rf_theory.is_none());
+        assert!(
+            o.rf.get(Reduction::Drift).measured.is_none()
+                && o.rf.get(Reduction::Drift).theory.is_none()
+        );
     }
-    assert!((c.mean.arw_rf_theory.unwrap() - 10f64.sqrt()).abs() < 1e-12);
+    assert!((c.mean.rf.get(Reduction::White).theory.unwrap() - 10f64.sqrt()).abs() < 1e-12);
     // With the white noise taken as independent the mean's theory is √N whatever the ARWs,
     // so it has no error; the optimal combination's weights carry the ARWs' errors. Both are
     // set against their measurement.
-    assert_eq!(c.mean.arw_rf_theory_std_err, Some(0.0));
-    assert!(olc.arw_rf_theory_std_err.unwrap() > 0.0);
+    assert_eq!(c.mean.rf.get(Reduction::White).theory_std_err, Some(0.0));
+    assert!(olc.rf.get(Reduction::White).theory_std_err.unwrap() > 0.0);
     for o in [&c.mean, olc] {
-        let v = o.arw_rf_versus_theory.as_ref().unwrap();
+        let v = o.rf.get(Reduction::White).versus_theory.as_ref().unwrap();
         assert_ne!(v.verdict, checks::Verdict::CannotCompare, "{v:?}");
-        assert!(o.rf_versus_theory.is_none());
+        assert!(o.rf.get(Reduction::Drift).versus_theory.is_none());
     }
     // The mean is the plain average of the gyros.
     let k = rec.len() / 2;
@@ -283,8 +286,8 @@ fn an_identified_theory_rf_has_the_spread_of_its_estimates() {
         let rec = simulate(&c.validate().unwrap());
         let run = analyse(&rec, identify).unwrap();
         let olc = run.combined.unwrap().olc.unwrap();
-        rf.push(olc.rf_theory.unwrap());
-        se.push(olc.rf_theory_std_err.unwrap());
+        rf.push(olc.rf.get(Reduction::Drift).theory.unwrap());
+        se.push(olc.rf.get(Reduction::Drift).theory_std_err.unwrap());
     }
     let n = rf.len() as f64;
     let m = rf.iter().sum::<f64>() / n;
@@ -301,7 +304,9 @@ fn an_identified_theory_rf_has_the_spread_of_its_estimates() {
         .unwrap()
         .olc
         .unwrap()
-        .rf_theory_std_err
+        .rf
+        .get(Reduction::Drift)
+        .theory_std_err
         .is_none());
 }
 
@@ -371,7 +376,14 @@ fn a_filter_without_a_bandwidth_costs_only_the_kalman_virtual_gyro() {
     assert!(!why.contains("q_omega") && !why.contains("--"), "{why}");
     assert!(run.notes.iter().any(|n| n == why), "{:?}", run.notes);
     // The optimal combination's theory still comes from the model: eq 27 with ρ = 0, √3.
-    let rf = c.olc.as_ref().unwrap().rf_theory.unwrap();
+    let rf = c
+        .olc
+        .as_ref()
+        .unwrap()
+        .rf
+        .get(Reduction::Drift)
+        .theory
+        .unwrap();
     assert!((rf - 3f64.sqrt()).abs() < 1e-12, "{rf}");
 }
 

@@ -120,36 +120,84 @@ pub struct CombinedAnalysis {
     /// Its output analysed (named by the combiner's label).
     #[serde(flatten)]
     pub analysis: ChannelAnalysis,
-    /// RF = RRW_single / RRW_output (eq 28), measured; `None` if either RRW is unresolved.
-    pub(crate) rf_measured: Option<Value>,
-    /// RF in theory: √(mean σ_b² / D_vg) for the optimal combination and the Kalman filter
-    /// (eq 27 in general form), √((tr Q_b/N) / (1ᵀQ_b1/N²)) for the plain mean; `None`
-    /// without an RRW model.
-    pub rf_theory: Option<f64>,
-    /// ARW reduction, ARW_single / ARW_output, measured; `None` if either is unresolved.
-    pub(crate) arw_rf_measured: Option<Value>,
-    /// ARW reduction in theory, √((tr R/N) / gᵀRg) with g the output's weights at low
-    /// frequency (1/N, c, or the Kalman filter's DC weights G(1)·c) and R the white-noise
-    /// covariance used.
-    pub(crate) arw_rf_theory: Option<f64>,
-    /// One standard error of `rf_theory` when its model was estimated from the record (the
-    /// identified RRWs' and ρ's errors carried through by the delta method); `None` for a
-    /// given or simulated model, whose theory is exact, or when an input has no error (the
-    /// comparison then says so).
-    pub(crate) rf_theory_std_err: Option<f64>,
-    /// One standard error of `arw_rf_theory`, likewise (without a model: from the white-noise
-    /// covariance's errors, the Allan covariance's analytic ones or the ARWs').
-    pub(crate) arw_rf_theory_std_err: Option<f64>,
-    /// `rf_measured` against `rf_theory` ([`checks::versus_theory`]); `None` without both.
-    pub(crate) rf_versus_theory: Option<checks::VersusTheory>,
-    /// `arw_rf_measured` against `arw_rf_theory`, likewise.
-    pub(crate) arw_rf_versus_theory: Option<checks::VersusTheory>,
+    /// The drift (RRW) and white-noise (ARW) reduction factors, measured and in theory.
+    pub rf: ReductionFactors,
     /// The optimal combination only: each term it measures above the plain mean, with why
     /// ([`checks::versus_mean`]); empty otherwise.
     pub(crate) worse_than_mean: Vec<checks::WorseThanMean>,
     /// The combined rate series, °/s (not serialized: the page draws an envelope of it).
     #[serde(skip)]
     pub series: Vec<f64>,
+}
+
+/// Which reduction factor: a term of the single gyro over the output's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reduction {
+    /// The drift's, RRW_single / RRW_output (eq 28); in theory √(mean σ_b² / D_vg) for the
+    /// optimal combination and the Kalman filter (eq 27 in general form),
+    /// √((tr Q_b/N) / (1ᵀQ_b1/N²)) for the plain mean.
+    Drift,
+    /// The white noise's, ARW_single / ARW_output; in theory √((tr R/N) / gᵀRg) with g the
+    /// output's weights at low frequency (1/N, c, or the Kalman filter's DC weights G(1)·c)
+    /// and R the white-noise covariance used.
+    White,
+}
+
+impl Reduction {
+    pub(crate) const ALL: [Reduction; 2] = [Reduction::Drift, Reduction::White];
+
+    /// The row term it is the ratio of.
+    pub(crate) fn term(self) -> RowTerm {
+        match self {
+            Reduction::Drift => RowTerm::Rrw,
+            Reduction::White => RowTerm::Arw,
+        }
+    }
+
+    /// What it is, in words, and the noise-terms table's headings of it measured and in theory.
+    pub(crate) fn in_words(self) -> [&'static str; 3] {
+        match self {
+            Reduction::Drift => [
+                "drift reduction factor (RRW ratio)",
+                "RF (RRW ratio)",
+                "RF theory",
+            ],
+            Reduction::White => ["ARW reduction factor", "ARW RF", "ARW RF theory"],
+        }
+    }
+}
+
+/// One reduction factor of an output.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ReductionFactor {
+    /// Measured ([`crate::analysis::measure::ratio_of`]).
+    pub(crate) measured: Option<Value>,
+    /// In theory; `None` without a model of the term.
+    pub theory: Option<f64>,
+    /// One standard error of `theory` by the delta method when its model was estimated from
+    /// the record; `None` for an exact theory (a given or simulated model) or an input without one.
+    pub(crate) theory_std_err: Option<f64>,
+    /// `measured` against `theory` ([`checks::versus_theory`]); `None` without both.
+    pub(crate) versus_theory: Option<checks::VersusTheory>,
+}
+
+/// An output's reduction factors, one per [`Reduction`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ReductionFactors {
+    pub(crate) drift: ReductionFactor,
+    pub(crate) white: ReductionFactor,
+}
+
+impl ReductionFactors {
+    /// The reduction factor `r`.
+    pub fn get(&self, r: Reduction) -> &ReductionFactor {
+        match r {
+            Reduction::Drift => &self.drift,
+            Reduction::White => &self.white,
+        }
+    }
 }
 
 /// The combiners over the same record: the mean whenever there are two or more channels,
