@@ -120,7 +120,7 @@ pub struct CombinedAnalysis {
     /// Its output analysed (named by the combiner's label).
     #[serde(flatten)]
     pub analysis: ChannelAnalysis,
-    /// The drift (RRW) and white-noise (ARW) reduction factors, measured and in theory.
+    /// Its reduction factors.
     pub rf: ReductionFactors,
     /// The optimal combination only: each term it measures above the plain mean, with why
     /// ([`checks::versus_mean`]); empty otherwise.
@@ -137,9 +137,8 @@ pub enum Reduction {
     /// optimal combination and the Kalman filter (eq 27 in general form),
     /// √((tr Q_b/N) / (1ᵀQ_b1/N²)) for the plain mean.
     Drift,
-    /// The white noise's, ARW_single / ARW_output; in theory √((tr R/N) / gᵀRg) with g the
-    /// output's weights at low frequency (1/N, c, or the Kalman filter's DC weights G(1)·c)
-    /// and R the white-noise covariance used.
+    /// The white noise's, ARW_single / ARW_output; in theory √((tr R/N) / gᵀRg), g the output's
+    /// low-frequency weights (1/N, c, or the Kalman filter's G(1)·c), R the covariance used.
     White,
 }
 
