@@ -80,7 +80,7 @@ export async function openPage(context, url) {
   const page = await context.newPage();
   const problems = [];
   const scope = new URL('.', url).href;
-  page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text()); });
+  page.on('console', (m) => { if (m.type() === 'error') problems.push('console: ' + m.text() + (m.location()?.url ? ' (' + m.location().url + ')' : '')); });
   page.on('pageerror', (e) => problems.push('pageerror: ' + e.message));
   page.on('request', (r) => {
     const u = r.url();

@@ -40,6 +40,17 @@ async function controlled(page) {
   return page.evaluate(() => navigator.serviceWorker.controller.scriptURL);
 }
 
+/**
+ * Waits until `page` is controlled and has fetched what it prefetches when idle (the log
+ * readers' module): a deploy that replaces the host's files under a fetch in flight would
+ * fail it, which is the test's doing, not the page's.
+ */
+async function settled(page) {
+  await controlled(page);
+  await page.waitForFunction(() => performance.getEntriesByType('resource')
+    .filter((e) => e.name.includes('/pkg/gyroarray_web_logs')).length >= 2, null, { timeout: 60000 });
+}
+
 /** The path, relative to the site's root `base`, of a URL under it (index.html for the root). */
 const sitePath = (url, base) => {
   const path = new URL(url).pathname.slice(new URL(base).pathname.length);
@@ -94,7 +105,7 @@ test('with the network off, a reload shows the page, runs a preset, opens a teac
   await context.setOffline(true);
   server.stop();
   assert.equal(await page.evaluate(() => fetch('not-in-the-site.txt').then(() => 'answered', () => 'no network')), 'no network');
-  assert.deepEqual(problems.splice(0), ['console: Failed to load resource: net::ERR_INTERNET_DISCONNECTED'], 'only the probe failed');
+  assert.deepEqual(problems.splice(0), [`console: Failed to load resource: net::ERR_INTERNET_DISCONNECTED (${server.url}not-in-the-site.txt)`], 'only the probe failed');
   const recorder = record(context, server.url);
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
@@ -184,7 +195,7 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     const { server, browser } = await start(host);
     const { page, problems } = await openPage(browser.context, server.url);
     await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
-    await controlled(page);
+    await settled(page);
     assert.equal(await page.$('.update-banner button'), null, 'no banner for the first version');
     deploy(b, host);
     const recorder = record(browser.context, server.url);
@@ -247,7 +258,7 @@ test('on the dev server, the unbuilt worker replaces a built site\'s once accept
     const { server, browser } = await start(host);
     const { page, problems } = await openPage(browser.context, server.url);
     await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
-    await controlled(page);
+    await settled(page);
     assert.equal(Object.keys(await cacheContents(page)).length, 1, 'the built site is cached');
     // The same address now serves www/ as it is, as `make serve` does.
     deploy(join(ROOT, 'www'), host);
