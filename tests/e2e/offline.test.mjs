@@ -220,6 +220,7 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     await page.evaluate(AXE);
     assert.deepEqual(await page.evaluate(async () => (await window.axe.run(document.querySelector('.update-banner'), { resultTypes: ['violations'] }))
       .violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)), [], 'axe on the banner');
+    await settled(page); // its prefetch belongs before accepting
     const beforeAccepting = await recorder.take();
     for (const r of beforeAccepting.responses) {
       assert.ok(r.fromServiceWorker && siteA.includes(r.path), `${r.path}: not deploy A's, from its cache, before accepting B`);
@@ -274,6 +275,7 @@ test('on the dev server, the unbuilt worker replaces a built site\'s once accept
     assert.equal(await page.$eval('.update-banner', (b) => b.childElementCount), 0);
     await page.reload();
     await page.waitForSelector('.update-banner button', { timeout: 60000 });
+    await settled(page); // the built page's prefetch, from its worker, is not recorded
     const recorder = record(browser.context, server.url);
     await acceptUpdate(page);
     await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
