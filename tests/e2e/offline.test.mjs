@@ -153,12 +153,11 @@ const cacheContents = (page) => page.evaluate(async () => Object.fromEntries(awa
   .map(async (name) => [name, (await (await caches.open(name)).keys()).map((r) => r.url).sort()]))));
 
 /**
- * Clicks the update banner's Reload, once the page has done its idle prefetch (the new
- * worker deletes the old files' cache, so a later one would ask the host for them), and
- * resolves once the page has reloaded and is ready.
+ * Clicks the update banner's Reload and resolves once the page has reloaded and is ready.
+ * Call it after `settled(page)`: the new worker deletes the old files' cache, so a later
+ * prefetch would ask the host for them.
  */
 async function acceptUpdate(page) {
-  await settled(page);
   assert.equal(await page.getAttribute('.update-banner', 'role'), 'status');
   await page.evaluate(() => { window.beforeTheUpdate = true; });
   await page.click('.update-banner button:not(.later)');
