@@ -65,7 +65,9 @@ function paintNext() {
   let next = null;
   let gap = Infinity;
   for (const id of waiting) {
-    const r = document.getElementById(id).getBoundingClientRect();
+    const el = document.getElementById(id);
+    if (!el) { waiting.delete(id); continue; } // its canvas left the page before its turn
+    const r = el.getBoundingClientRect();
     const d = Math.max(0, r.top - innerHeight, -r.bottom);
     if (d < gap) [next, gap] = [id, d];
   }
