@@ -54,7 +54,7 @@ function responses(a) {
   for (const p of a.parts) {
     if (p.expected.kind === 'choice') {
       right[p.key] = p.expected.correct;
-      wrong[p.key] = p.expected.options.find((o) => o.name !== p.expected.correct).name;
+      wrong[p.key] = p.input.options.find((o) => o.name !== p.expected.correct).name;
     } else {
       right[p.key] = String(Number(p.expected.value.toPrecision(6)));
       wrong[p.key] = String(p.expected.value * 3 + 7);
@@ -117,6 +117,9 @@ test('the answers follow section 1: a new N changes the limit', async () => {
 
 test('the estimator-spread exercise runs its Monte Carlo once, fills section 7\'s table and checks against it', async () => {
   await page.fill('#mc-runs', '3');
+  // Its questions show before the run: the task and a field for each part.
+  assert.match(await page.textContent(`${ex('estimator-spread')} .ex-question`), /Monte Carlo.*ρ12/);
+  assert.deepEqual(await page.$$eval(`${ex('estimator-spread')} [data-part]`, (els) => [...new Set(els.map((e) => e.dataset.part))]), ['better', 'rms']);
   await page.click(`${ex('estimator-spread')} .ex-run-mc`);
   await page.waitForFunction(() => document.querySelector('[data-exercise="estimator-spread"]').dataset.ready === 'true', null, { timeout: 180000 });
   assert.ok(await page.$$eval('table[data-result="monte-carlo"] tbody tr', (r) => r.length) >= 1, 'section 7 shows the runs');
@@ -124,6 +127,8 @@ test('the estimator-spread exercise runs its Monte Carlo once, fills section 7\'
 });
 
 test('the real-log exercise loads the sample into section 2 with one click and checks its ARW', async () => {
+  assert.match(await page.textContent(`${ex('real-log')} .ex-fields`), /ARW of the log's first gyro channel/);
+  assert.deepEqual(await page.$$eval(`${ex('real-log')} [data-part]`, (els) => [...new Set(els.map((e) => e.dataset.part))]), ['arw', 'rrw_resolved']);
   await page.click(`${ex('real-log')} .ex-sample`);
   await page.waitForFunction(() => /Read 3 channels/.test(document.querySelector('#data-status').textContent), null, { timeout: 60000 });
   await page.waitForFunction(() => document.querySelector('[data-exercise="real-log"]').dataset.ready === 'true', null, { timeout: 60000 });

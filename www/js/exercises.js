@@ -61,11 +61,11 @@ function build(info, index) {
   el.querySelector('.ex-sample')?.addEventListener('click', () => loadSample(info.name));
   el.querySelector('.ex-run-mc')?.addEventListener('click', () => prepare(info.name));
   el.addEventListener('focusin', () => setExerciseHash(info.name));
-  if (info.source !== 'settings') {
-    question.textContent = info.source === 'log'
-      ? 'Load the sample log (a real PX4 autopilot’s gyros, at rest) into section 2 with the button; the questions then appear here.'
-      : 'Run the Monte Carlo with the button (section 7’s runs, from section 1’s seed); the questions then appear here, and section 7 shows its table.';
-    steps.replaceChildren(make('li', { textContent: 'The worked answer appears once the exercise has been computed for your settings.' }));
+  if (info.preview) {
+    question.textContent = info.preview.question;
+    fields.replaceChildren(...info.preview.parts.map((f) => field(info.name, f)));
+    fields.dataset.keys = fieldKeys(info.preview.parts);
+    steps.replaceChildren(...info.preview.steps.map((s) => make('li', { textContent: s })));
   }
   return el;
 }
@@ -80,7 +80,7 @@ function show(name, answerJson) {
   const el = it.el;
   el.querySelector('.ex-question').textContent = a.question;
   const fields = el.querySelector('.ex-fields');
-  const keys = a.parts.map((p) => p.key + ':' + p.label).join('|');
+  const keys = fieldKeys(a.parts);
   if (fields.dataset.keys !== keys) {
     const kept = responses(name);
     fields.replaceChildren(...a.parts.map((p) => field(name, p, kept[p.key])));
@@ -96,22 +96,23 @@ function show(name, answerJson) {
   }
 }
 
-function field(name, part, value) {
-  const id = `ex-${name}-${part.key}`;
-  if (part.expected.kind === 'choice') {
-    const set = make('fieldset', { className: 'ex-choice' }, make('legend', { textContent: part.label }));
-    for (const o of part.expected.options) {
+const fieldKeys = (fields) => fields.map((f) => f.key + ':' + f.label).join('|');
+
+/** The input of a field (a part of an answer, or of a preview), holding `value`. */
+function field(name, f, value) {
+  const id = `ex-${name}-${f.key}`;
+  if (f.input.kind === 'choice') {
+    const set = make('fieldset', { className: 'ex-choice' }, make('legend', { textContent: f.label }));
+    for (const o of f.input.options) {
       const radio = make('input', { type: 'radio', name: id, value: o.name, checked: value === o.name });
-      radio.dataset.part = part.key;
+      radio.dataset.part = f.key;
       set.append(make('label', {}, radio, ' ' + o.label));
     }
     return set;
   }
   const input = make('input', { id, inputMode: 'decimal', autocomplete: 'off', value: value ?? '' });
-  input.dataset.part = part.key;
-  const unit = part.expected.unit ? ` (${part.expected.unit})` : '';
-  const label = make('label', { htmlFor: id, textContent: part.label.endsWith(':') && unit && !part.label.includes(part.expected.unit) ? part.label.slice(0, -1) + unit + ':' : part.label });
-  return make('div', { className: 'field' }, label, input);
+  input.dataset.part = f.key;
+  return make('div', { className: 'field' }, make('label', { htmlFor: id, textContent: f.label }), input);
 }
 
 /** What the student has typed or picked in exercise `name`, by part key. */

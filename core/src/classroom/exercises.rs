@@ -4,7 +4,9 @@
 
 use nalgebra::DMatrix;
 
-use super::{Answer, Choice, ClassroomError, Exercise, Expected, Mistake, Part, Tolerance};
+use super::{
+    Answer, Choice, ClassroomError, Exercise, Expected, Field, Input, Mistake, Part, Tolerance,
+};
 use crate::format::{number, sig};
 use crate::fusion::theory;
 use crate::model::config::{ArrayConfig, Correlation};
@@ -15,6 +17,7 @@ pub(super) fn err(text: impl Into<String>) -> ClassroomError {
     ClassroomError(text.into())
 }
 
+/// A part that asks for a number in `unit`; its label names the unit when it does not yet.
 pub(super) fn number_part(
     key: &str,
     label: String,
@@ -25,15 +28,29 @@ pub(super) fn number_part(
     hint: &str,
 ) -> Part {
     Part {
-        key: key.into(),
-        label,
+        field: number_field(key, label, unit),
         expected: Expected::Number {
             value,
             tolerance,
-            unit: unit.into(),
             mistakes,
         },
         hint: hint.into(),
+    }
+}
+
+/// The field of a number in `unit` asked by `label`, the unit added before its closing colon
+/// when the label does not name it.
+pub(super) fn number_field(key: &str, label: String, unit: &str) -> Field {
+    let label = match label.strip_suffix(':') {
+        Some(question) if !unit.is_empty() && !label.contains(unit) => {
+            format!("{question} ({unit}):")
+        }
+        _ => label,
+    };
+    Field {
+        key: key.into(),
+        label,
+        input: Input::Number { unit: unit.into() },
     }
 }
 
@@ -52,18 +69,27 @@ pub(super) fn choice_part(
     correct: &str,
     hint: &str,
 ) -> Part {
+    Part {
+        field: choice_field(key, label, options),
+        expected: Expected::Choice {
+            correct: correct.into(),
+        },
+        hint: hint.into(),
+    }
+}
+
+/// The field that asks `label` with `options` (name, label).
+pub(super) fn choice_field(key: &str, label: String, options: &[(&str, &str)]) -> Field {
     let options = options.iter().map(|&(name, label)| Choice {
         name: name.into(),
         label: label.into(),
     });
-    Part {
+    Field {
         key: key.into(),
         label,
-        expected: Expected::Choice {
+        input: Input::Choice {
             options: options.collect(),
-            correct: correct.into(),
         },
-        hint: hint.into(),
     }
 }
 

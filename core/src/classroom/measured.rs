@@ -1,8 +1,8 @@
 //! The exercises on measured data: the Monte Carlo of both correlation estimators and the
 //! analysis of a real log.
 
-use super::exercises::{choice_part, err, mistake, number_part};
-use super::{Answer, ClassroomError, Exercise, Tolerance};
+use super::exercises::{choice_field, err, mistake, number_field};
+use super::{Answer, ClassroomError, Exercise, Expected, Field, Part, Tolerance};
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::run::{RowTerm, RunAnalysis};
 use crate::format::{number, sig};
@@ -40,37 +40,36 @@ pub fn estimator_spread(mc: &MonteCarlo, seed: u64) -> Result<Answer, ClassroomE
             "the Monte Carlo gave no estimate of ρ12 for one of the methods: lengthen section 1's record so the drift shows",
         ));
     }
-    let pair = format!("ρ{}{}", i + 1, j + 1);
+    let pair = pair_name();
     let better = if arms <= prms { "allan" } else { "paper" };
+    let [better_field, rms_field] = spread_fields();
     let parts = vec![
-        choice_part(
-            "better",
-            format!("Which estimator of {pair} lands nearer the truth over the runs?"),
-            &[
-                ("paper", "the paper's method (eqs. 12–17)"),
-                ("allan", "the Allan covariance"),
-            ],
-            better,
-            "compare √(bias² + spread²) of the two, with bias = mean − truth.",
-        ),
-        number_part(
-            "rms",
-            format!("The paper method's root-mean-square error of {pair}:"),
-            prms,
-            Tolerance::Relative(0.05),
-            "",
-            vec![
-                mistake(
-                    ps,
-                    "that is the spread alone: add the bias (mean − truth) in quadrature.",
-                ),
-                mistake(
-                    pb.abs(),
-                    "that is the bias alone: add the spread in quadrature.",
-                ),
-            ],
-            "RMS error = √((mean − truth)² + spread²), from the Monte Carlo table's row.",
-        ),
+        Part {
+            field: better_field,
+            expected: Expected::Choice {
+                correct: better.into(),
+            },
+            hint: "compare √(bias² + spread²) of the two, with bias = mean − truth.".into(),
+        },
+        Part {
+            field: rms_field,
+            expected: Expected::Number {
+                value: prms,
+                tolerance: Tolerance::Relative(0.05),
+                mistakes: vec![
+                    mistake(
+                        ps,
+                        "that is the spread alone: add the bias (mean − truth) in quadrature.",
+                    ),
+                    mistake(
+                        pb.abs(),
+                        "that is the bias alone: add the spread in quadrature.",
+                    ),
+                ],
+            },
+            hint: "RMS error = √((mean − truth)² + spread²), from the Monte Carlo table's row."
+                .into(),
+        },
     ];
     let steps = vec![
         format!(
@@ -106,9 +105,7 @@ pub fn estimator_spread(mc: &MonteCarlo, seed: u64) -> Result<Answer, ClassroomE
     ];
     Ok(Answer {
         exercise: Exercise::EstimatorSpread,
-        question: format!(
-            "Run section 7's Monte Carlo for section 1's array (your seed) and read the row of {pair}."
-        ),
+        question: spread_question(),
         parts,
         steps,
     })
@@ -133,26 +130,27 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
     let rrw = c.output.terms.get(RowTerm::Rrw);
     let duration = run.record.duration_s;
     let sigma1 = 60.0 * arw.value;
+    let [arw_field, rrw_field] = real_log_fields(Some((&c.name, duration)));
     let parts = vec![
-        number_part(
-            "arw",
-            format!("The ARW of channel {} (°/√h):", c.name),
-            arw.value,
-            Tolerance::Relative(0.1),
-            "°/√h",
-            vec![
-                mistake(sigma1, "that is σ(1 s) in °/h; the ARW in °/√h is σ(1 s) in °/h divided by 60."),
-                mistake(arw.value / 60.0, "divide σ(1 s) in °/h by 60 once, not twice."),
-            ],
-            "on the −½ slope of the Allan curve, N = σ(τ)·√τ; at τ = 1 s read σ in °/h and divide by 60 (√h = 60 √s).",
-        ),
-        choice_part(
-            "rrw_resolved",
-            format!("Does this {}-second log resolve the RRW of {}?", sig(duration, 2), c.name),
-            &[("yes", "yes"), ("no", "no")],
-            if rrw.is_some() { "yes" } else { "no" },
-            "the RRW shows as a +½ slope at long τ: does the Allan curve of this log reach one?",
-        ),
+        Part {
+            field: arw_field,
+            expected: Expected::Number {
+                value: arw.value,
+                tolerance: Tolerance::Relative(0.1),
+                mistakes: vec![
+                    mistake(sigma1, "that is σ(1 s) in °/h; the ARW in °/√h is σ(1 s) in °/h divided by 60."),
+                    mistake(arw.value / 60.0, "divide σ(1 s) in °/h by 60 once, not twice."),
+                ],
+            },
+            hint: "on the −½ slope of the Allan curve, N = σ(τ)·√τ; at τ = 1 s read σ in °/h and divide by 60 (√h = 60 √s).".into(),
+        },
+        Part {
+            field: rrw_field,
+            expected: Expected::Choice {
+                correct: if rrw.is_some() { "yes" } else { "no" }.into(),
+            },
+            hint: "the RRW shows as a +½ slope at long τ: does the Allan curve of this log reach one?".into(),
+        },
     ];
     let steps = vec![
         format!(
@@ -187,11 +185,70 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
     ];
     Ok(Answer {
         exercise: Exercise::RealLog,
-        question: format!(
-            "Load the sample log into section 2 with the button, then read section 5's Allan curve of {}.",
-            c.name
-        ),
+        question: real_log_question(Some(&c.name)),
         parts,
         steps,
     })
+}
+
+/// The pair [`MC_PAIR`] as the questions name it ("ρ12").
+fn pair_name() -> String {
+    format!("ρ{}{}", MC_PAIR.0 + 1, MC_PAIR.1 + 1)
+}
+
+/// The estimator-spread exercise's task.
+pub(super) fn spread_question() -> String {
+    format!(
+        "Run section 7's Monte Carlo for section 1's array (your seed) and read the row of {}.",
+        pair_name()
+    )
+}
+
+/// The estimator-spread exercise's fields: which estimator is better, and the paper method's
+/// RMS error.
+pub(super) fn spread_fields() -> [Field; 2] {
+    let pair = pair_name();
+    [
+        choice_field(
+            "better",
+            format!("Which estimator of {pair} lands nearer the truth over the runs?"),
+            &[
+                ("paper", "the paper's method (eqs. 12–17)"),
+                ("allan", "the Allan covariance"),
+            ],
+        ),
+        number_field(
+            "rms",
+            format!("The paper method's root-mean-square error of {pair}:"),
+            "",
+        ),
+    ]
+}
+
+/// The real-log exercise's task, about channel `name` (none: the log is not loaded yet).
+pub(super) fn real_log_question(name: Option<&str>) -> String {
+    let curve = name.map_or("its first gyro channel".into(), |n| n.to_string());
+    format!("Load the sample log into section 2 with the button, then read section 5's Allan curve of {curve}.")
+}
+
+/// The real-log exercise's fields, about channel `name` of a log of `duration` s (none: the
+/// log is not loaded yet): its ARW, and whether the log resolves its RRW.
+pub(super) fn real_log_fields(about: Option<(&str, f64)>) -> [Field; 2] {
+    let (arw, rrw) = match about {
+        Some((name, duration)) => (
+            format!("The ARW of channel {name} (°/√h):"),
+            format!(
+                "Does this {}-second log resolve the RRW of {name}?",
+                sig(duration, 2)
+            ),
+        ),
+        None => (
+            "The ARW of the log's first gyro channel (°/√h):".to_string(),
+            "Does the log resolve the RRW of its first gyro channel?".to_string(),
+        ),
+    };
+    [
+        number_field("arw", arw, "°/√h"),
+        choice_field("rrw_resolved", rrw, &[("yes", "yes"), ("no", "no")]),
+    ]
 }

@@ -132,31 +132,87 @@ pub enum Expected {
         value: f64,
         /// How close a response must be.
         tolerance: Tolerance,
-        /// Its unit ("" for a pure number).
-        unit: String,
         /// Known wrong values and their hints.
         mistakes: Vec<Mistake>,
     },
-    /// One of several options.
+    /// One of the field's options.
     Choice {
-        /// The options.
-        options: Vec<Choice>,
         /// The name of the right one.
         correct: String,
     },
 }
 
-/// One question of an exercise: a number to type or an option to pick.
+/// How a part is answered.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Part {
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Input {
+    /// A number typed.
+    Number {
+        /// Its unit ("" for a pure number).
+        unit: String,
+    },
+    /// One of several options picked.
+    Choice {
+        /// The options.
+        options: Vec<Choice>,
+    },
+}
+
+/// What the student sees of one question of an exercise: the question and the field to
+/// answer it in, known before the answer is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Field {
     /// Its key (the page's field name).
     pub key: String,
-    /// The question.
+    /// The question, with the unit to answer in.
     pub(crate) label: String,
+    /// How it is answered.
+    pub(crate) input: Input,
+}
+
+/// One question of an exercise: its field, what it expects and the hint for a wrong response.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Part {
+    /// What the student sees.
+    #[serde(flatten)]
+    pub field: Field,
     /// What it expects.
     pub expected: Expected,
     /// The hint for a wrong response that matches no known mistake.
     pub(crate) hint: String,
+}
+
+/// An exercise as it reads before the data it is answered from exist (section 7's Monte Carlo
+/// not run, the sample log not loaded): the task and its fields, without the answer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Preview {
+    /// The task, and what to do first.
+    pub(crate) question: String,
+    /// Its fields.
+    pub(crate) parts: Vec<Field>,
+    /// In place of the worked answer.
+    pub(crate) steps: Vec<String>,
+}
+
+/// The preview of an exercise answered from data ([`estimator_spread`], [`real_log`]); none
+/// for those answered from the settings at once.
+pub fn preview(exercise: Exercise) -> Option<Preview> {
+    let (question, parts) = match exercise {
+        Exercise::EstimatorSpread => (measured::spread_question(), measured::spread_fields()),
+        Exercise::RealLog => (
+            measured::real_log_question(None),
+            measured::real_log_fields(None),
+        ),
+        _ => return None,
+    };
+    Some(Preview {
+        question: format!("{question} The questions below are answered from it."),
+        parts: parts.into(),
+        steps: vec![
+            "The worked answer appears once the exercise has been computed for your settings."
+                .into(),
+        ],
+    })
 }
 
 /// An exercise's answer for the settings it was computed for.
@@ -215,7 +271,7 @@ pub(crate) fn parse_number(text: &str) -> Option<f64> {
 fn judge(part: &Part, response: Option<&str>) -> PartVerdict {
     let given = response.map(str::trim).unwrap_or("");
     let verdict = |right: bool, message: String| PartVerdict {
-        key: part.key.clone(),
+        key: part.field.key.clone(),
         right,
         message,
     };
@@ -242,7 +298,11 @@ fn judge(part: &Part, response: Option<&str>) -> PartVerdict {
                 verdict(false, format!("Hint: {hint}"))
             }
         },
-        Expected::Choice { options, correct } => {
+        Expected::Choice { correct } => {
+            let options: &[Choice] = match &part.field.input {
+                Input::Choice { options } => options,
+                Input::Number { .. } => &[],
+            };
             if !options.iter().any(|o| o.name == given) {
                 verdict(false, "pick one of the options.".into())
             } else if given == correct {
@@ -262,7 +322,7 @@ pub fn check(answer: &Answer, responses: &[(String, String)]) -> Verdict {
         .map(|p| {
             let r = responses
                 .iter()
-                .find(|(k, _)| *k == p.key)
+                .find(|(k, _)| *k == p.field.key)
                 .map(|(_, v)| v.as_str());
             judge(p, r)
         })

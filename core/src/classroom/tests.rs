@@ -9,7 +9,7 @@ fn number_of(a: &Answer, key: &str) -> f64 {
     match &a
         .parts
         .iter()
-        .find(|p| p.key == key)
+        .find(|p| p.field.key == key)
         .expect("part")
         .expected
     {
@@ -22,7 +22,7 @@ fn choice_of<'a>(a: &'a Answer, key: &str) -> &'a str {
     match &a
         .parts
         .iter()
-        .find(|p| p.key == key)
+        .find(|p| p.field.key == key)
         .expect("part")
         .expected
     {
@@ -317,6 +317,59 @@ fn real_log_reads_the_arw_within_its_error_and_says_whether_rrw_shows() {
     let a = real_log(&r, "long.csv").unwrap();
     assert_eq!(choice_of(&a, "rrw_resolved"), "yes");
     assert!((number_of(&a, "arw") - 0.0833).abs() < 0.1 * 0.0833);
+}
+
+#[test]
+fn the_data_exercises_ask_before_their_run_what_their_answers_ask() {
+    // Every exercise answered from data has a preview, and the others none.
+    for &e in Exercise::ALL {
+        let data = matches!(e, Exercise::EstimatorSpread | Exercise::RealLog);
+        assert_eq!(preview(e).is_some(), data, "{}", e.name());
+    }
+    let fields = |a: &Answer| a.parts.iter().map(|p| p.field.clone()).collect::<Vec<_>>();
+    // The Monte Carlo's: the same task and the same fields as its answer's.
+    let mc = MonteCarlo {
+        truth: vec![vec![1.0, 0.2], vec![0.2, 1.0]],
+        paper: spread(0.5, 0.4),
+        allan: spread(0.15, 0.12),
+    };
+    let a = estimator_spread(&mc, 7).unwrap();
+    let p = preview(Exercise::EstimatorSpread).unwrap();
+    assert_eq!(p.parts, fields(&a));
+    assert!(p.question.starts_with(&a.question), "{}", p.question);
+    // The log's: the same keys and inputs; its labels name the channel once it is known.
+    let mut c = config(2, 0.0);
+    c.sample_rate_hz = 100.0;
+    c.duration_s = 60.0;
+    let r = run::analyse(
+        &sim::simulate(&c.validate().unwrap()),
+        ModelChoice::Identify {
+            sqrt_q_omega_deg_h_rt_s: 11_500.0,
+            typed_rrw_deg_h_rt_h: None,
+        },
+    )
+    .unwrap();
+    let a = real_log(&r, "short.csv").unwrap();
+    let p = preview(Exercise::RealLog).unwrap();
+    let shape = |f: &[Field]| {
+        f.iter()
+            .map(|f| (f.key.clone(), f.input.clone()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(shape(&p.parts), shape(&fields(&a)));
+    assert!(
+        p.parts
+            .iter()
+            .all(|f| f.label.contains("first gyro channel")),
+        "{p:?}"
+    );
+    let name = &r.channels[REAL_LOG_CHANNEL].name;
+    assert!(
+        a.parts
+            .iter()
+            .all(|p| p.field.label.contains(name.as_str())),
+        "{a:?}"
+    );
 }
 
 #[test]

@@ -6,7 +6,7 @@
 
 use gyroarray::analysis::correlation;
 use gyroarray::analysis::run::{self, ModelChoice};
-use gyroarray::classroom::{self, Answer, Exercise, Verdict};
+use gyroarray::classroom::{self, Answer, Exercise, Preview, Verdict};
 use gyroarray::io::input::{load, LoadOptions};
 use gyroarray::model::config::ArrayConfig;
 use gyroarray::model::PAGE_MAX_RECORD_VALUES;
@@ -29,6 +29,8 @@ pub struct ExerciseInfo {
     /// Where the answer is computed: `settings` (at once, from section 1), `monte-carlo`
     /// (the worker, over section 7's runs) or `log` (the worker, from the sample log).
     pub source: &'static str,
+    /// For an exercise answered from data, its task and fields before the run.
+    pub preview: Option<Preview>,
 }
 
 /// Every exercise, in the page's order.
@@ -45,6 +47,7 @@ pub fn catalogue() -> Vec<ExerciseInfo> {
                 Exercise::RealLog => "log",
                 _ => "settings",
             },
+            preview: classroom::preview(e),
         })
         .collect()
 }
@@ -167,7 +170,11 @@ mod tests {
     #[test]
     fn the_sample_log_resolves_its_arw_but_not_its_rrw() {
         let a = log_answer(SAMPLE, "sample.csv", None).unwrap();
-        let rrw = a.parts.iter().find(|p| p.key == "rrw_resolved").unwrap();
+        let rrw = a
+            .parts
+            .iter()
+            .find(|p| p.field.key == "rrw_resolved")
+            .unwrap();
         assert!(
             matches!(&rrw.expected, classroom::Expected::Choice { correct, .. } if correct == "no")
         );
