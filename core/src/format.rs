@@ -171,9 +171,28 @@ fn thousands(x: f64) -> String {
 /// assert_eq!(value_se(2.0, f64::NAN, 3), "2.00");
 /// assert_eq!(value_se(3f64.sqrt(), 3.4e-14, 3), "1.73");
 /// ```
+///
+/// Outside 10⁻³ ≤ |x| < 10⁶, x the larger of the value and its error, both share x's power
+/// of ten, in the e-notation of [`number`].
+///
+/// ```
+/// use gyroarray::format::value_se;
+/// assert_eq!(value_se(1.16e-10, 1.4e-10, 3), "(1.2 ± 1.4)e-10");
+/// assert_eq!(value_se(3.1e7, 2.5e6, 3), "(3.10 ± 0.25)e7");
+/// assert_eq!(value_se(107_116.0, 721_153.0, 3), "110000 ± 720000");
+/// ```
 pub fn value_se(value: f64, std_err: f64, digits: i32) -> String {
     if !(std_err.is_finite() && std_err > 1e-12 * value.abs()) {
         return sig(value, digits);
+    }
+    let larger = value.abs().max(std_err);
+    if !(1e-3..1e6).contains(&larger) {
+        let power = libm::floor(libm::log10(larger)) as i32;
+        let scale = 10f64.powi(power);
+        return format!(
+            "({})e{power}",
+            value_se(value / scale, std_err / scale, digits)
+        );
     }
     // The place of the error's second significant digit, after rounding the error there
     // (0.0996 rounds to 0.10, whose second digit is one place further left).

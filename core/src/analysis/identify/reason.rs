@@ -79,9 +79,8 @@ impl fmt::Display for Unresolved {
             Reason::ZeroInFit => write!(f, "{t}: the non-negative fit gives zero"),
             Reason::NotSignificant { coef, coef_std_err } => write!(
                 f,
-                "{t}: {s}² = {} ± {} ({u})² is below {SIGNIFICANCE} standard errors",
-                crate::format::number(coef, 3),
-                crate::format::number(coef_std_err, 2),
+                "{t}: {s}² = {} ({u})² is below {SIGNIFICANCE} standard errors",
+                crate::format::value_se(coef, coef_std_err, 3),
                 s = self.term.symbol(),
             ),
             Reason::ModelInadequate {
@@ -92,7 +91,7 @@ impl fmt::Display for Unresolved {
             } => write!(
                 f,
                 "{t}: {} {u} in a model that does not fit the curve (χ²/dof = {} above its {} % limit {}), so not resolved",
-                value_err(value, std_err),
+                crate::format::value_se(value, std_err, 3),
                 crate::format::sig(chi2_per_dof, 3),
                 ADEQUACY * 100.0,
                 crate::format::sig(limit_per_dof, 3),
@@ -101,14 +100,5 @@ impl fmt::Display for Unresolved {
                 write!(f, "{t}: {points} curve points, at least {needed} needed")
             }
         }
-    }
-}
-
-/// "value ± std_err", e-notation outside 10⁻³ ≤ |value| < 10⁶.
-fn value_err(value: f64, std_err: f64) -> String {
-    if (1e-3..1e6).contains(&value.abs()) {
-        crate::format::value_se(value, std_err, 3)
-    } else {
-        format!("{value:.3e} ± {std_err:.1e}")
     }
 }
