@@ -11,7 +11,7 @@ import { pageForFile, shots } from './harness.mjs';
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
 let page;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page } = s) });
 
 /** axe-core's serious and critical violations on the page, as "rule: selector" lines. */
 async function axe() {

@@ -10,7 +10,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ROOT, inkedPixels, launch, openPage, serve } from './harness.mjs';
+import { ROOT, drawn, inkedPixels, launch, openPage, serve } from './harness.mjs';
 
 let server, browser, dir;
 before(async () => {
@@ -103,7 +103,7 @@ async function sameAllan(page, file, name, extra = []) {
 
 test('a ROS 2 bag in MCAP with two IMU topics lists them to tick; /imu0 is then read, its channels named after it, its x gyro\'s Allan deviation the CLI\'s', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   const before = await page.textContent('table[data-result="noise-terms"]');
   const file = fixture('rosbags_ros2_static_two_imus.mcap');
   const status = await upload(page, file);
@@ -139,7 +139,7 @@ test('a ROS 2 bag in MCAP with two IMU topics lists them to tick; /imu0 is then 
 
 test('a ROS 1 bag: channels named after its topic, the x gyro\'s Allan deviation the CLI\'s', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   const file = fixture('rosbags_ros1_static.bag');
   assert.match(await upload(page, file), /Read 3 channels/);
   const labels = await channelLabels(page);
@@ -153,7 +153,7 @@ test('a ROS 1 bag: channels named after its topic, the x gyro\'s Allan deviation
 
 test('a PX4 ULog: sensor_combined:gyro_rad[0] and the sensor_gyro instances listed, the x gyro\'s Allan deviation as the CLI\'s', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   const file = fixture('px4_sample_log_small.ulg');
   assert.match(await upload(page, file), /Read \d+ channels?/);
   const labels = await channelLabels(page);
@@ -167,7 +167,7 @@ test('a PX4 ULog: sensor_combined:gyro_rad[0] and the sensor_gyro instances list
 
 test('a cut MCAP gives the CLI\'s exact error and the page keeps what it had loaded', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   const good = fixture('rosbags_ros1_static.bag');
   assert.match(await upload(page, good), /Read 3 channel/);
   const zstd = readFileSync(fixture('rosbags_ros2_static_two_imus.mcap'));
@@ -189,7 +189,7 @@ test('a cut MCAP gives the CLI\'s exact error and the page keeps what it had loa
 
 test('a ROS 2 bag in sqlite3 (.db3, written by rosbags) is read in the page as in the CLI: its channels named after the topic, its x gyro\'s Allan deviation the CLI\'s', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   const file = fixture('rosbags_ros2_v8.db3');
   assert.match(await upload(page, file), /Read 3 channels/);
   const labels = await channelLabels(page);

@@ -3,14 +3,14 @@
 // sliders moving section 1's fields with the theory and Figure 11 following.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { inkedPixels, pageForFile, shots } from './harness.mjs';
+import { drawn, inkedPixels, pageForFile, shots } from './harness.mjs';
 
 let page, server;
 pageForFile({ ready: (s) => ({ page, server } = s) });
 
 test('the first screen has the start panel with three ways in and a chart drawn on load', async () => {
   await page.setViewportSize({ width: 1280, height: 800 });
-  await page.waitForSelector('#whatif-rf[data-drawn="true"]');
+  await drawn(page, '#whatif-rf');
   assert.ok(await inkedPixels(page, '#whatif-rf') > 2000, 'the start chart has ink');
   const inFirstScreen = (sel) => page.$eval(sel, (el) => { const r = el.getBoundingClientRect(); return r.top >= 0 && r.bottom <= innerHeight && r.width > 0; });
   for (const sel of ['#start-paper', '#start-whatif', '#start-data']) {
@@ -28,7 +28,7 @@ test('the first screen has the start panel with three ways in and a chart drawn 
   assert.ok(phoneTop < 844 - 100, `the chart starts in a phone's first screen (${phoneTop} px)`);
   await page.setViewportSize({ width: 1280, height: 800 });
   // The paper's results: a run time once the default run is done, and one click runs Table 1.
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   assert.match(await page.textContent('#start-paper-time'), /^About [\d.]+ m?s here: four runs like the [\d.]+ m?s one below\.$/);
   await shots(page, null, 'start');
   await page.click('#start-paper');
@@ -104,7 +104,7 @@ test('the sliders move section 1 and the theory, gain and Figure 11 follow', asy
  * means the magnitude never falls to −3 dB on the chart. */
 async function fig11CaptionMatchesItsCurve(page) {
   const { readFileSync } = await import('node:fs');
-  await page.waitForSelector('#fig11[data-drawn="true"]');
+  await drawn(page, '#fig11');
   // The live redraw for the last slider step has come back (until then the figure is marked
   // out of date, and its caption and curve may be of an earlier step).
   await page.waitForSelector('figure[data-chart="fig11"]:not([data-stale="true"])');
@@ -132,7 +132,7 @@ test('Figure 2 and Figure 11 captions state what the charts show', async () => {
   await fig11CaptionMatchesItsCurve(page);
   await page.goto(server.url);
   await page.waitForSelector('body[data-ready="true"]');
-  await page.waitForSelector('#fig2[data-drawn="true"]');
+  await drawn(page, '#fig2');
   const cap2 = await page.textContent('figure[data-chart="fig2"] figcaption');
   const n = Number(/over the first (\d+) steps?/.exec(cap2)[1]);
   // The trace's own length: the P b1,b1 series of the drawn spec, read back from the CSV export.

@@ -7,7 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+import { ROOT, drawn, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 let server, browser, dir;
 before(async () => {
@@ -27,7 +27,7 @@ function simulatedCsv() {
 }
 
 async function ready(page) {
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
 }
 
 const clearStatus = (page) => page.evaluate(() => { document.querySelector('#data-status').textContent = ''; });

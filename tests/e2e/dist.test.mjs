@@ -13,7 +13,7 @@ import { tmpdir } from 'node:os';
 import { extname, join, relative } from 'node:path';
 import { brotliDecompressSync, gunzipSync } from 'node:zlib';
 import { BUILD_LINE, COMPRESSIBLE, COPIES, HASH_LENGTH, WORKER, siteFiles } from '../../web/dist.mjs';
-import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+import { ROOT, drawn, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 const DIST = join(ROOT, 'dist');
 const AT = 'course/gyro';
@@ -158,7 +158,7 @@ test(`under /${AT}/, the page runs the default simulation and loads the sample l
   assert.match(server.url, new RegExp(`/${AT}/$`));
   // openPage records console errors and any request outside the page's directory, /course/gyro/.
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig5a', { timeout: 30000 });
   assert.match(await page.textContent('#sim-status'), /Simulated 8 gyros × 36,000 samples/);
   const inked = await inkedPixels(page, '#fig5a');
   assert.ok(inked > 5000, `only ${inked} non-white pixels on the canvas`);

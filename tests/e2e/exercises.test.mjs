@@ -12,7 +12,7 @@ import { pageForFile, shots } from './harness.mjs';
 const AXE = readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
 let page, browser;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page, browser } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page, browser } = s) });
 
 /** The core's answer to exercise `name` for section 1's current form, from the module. */
 function coreAnswer(p, name, extra = {}) {
@@ -108,10 +108,12 @@ test('each theory exercise: a wrong answer gets a hint, the core\'s answer is ri
 
 test('the answers follow section 1: a new N changes the limit', async () => {
   await page.fill('#f-gyros', '4');
+  await page.locator(ex('pd-limit')).scrollIntoViewIfNeeded(); // an exercise answers once near the screen
   await page.waitForFunction(() => /N = 4 /.test(document.querySelector('[data-exercise="pd-limit"] .ex-question').textContent));
   const v = await answer('pd-limit', { rho: '-1/3', n_max: '8' });
   assert.match(v, /^Right/);
   await page.fill('#f-gyros', '8');
+  await page.locator(ex('pd-limit')).scrollIntoViewIfNeeded();
   await page.waitForFunction(() => /N = 8 /.test(document.querySelector('[data-exercise="pd-limit"] .ex-question').textContent));
 });
 

@@ -4,10 +4,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { pageForFile } from './harness.mjs';
+import { drawn, pageForFile } from './harness.mjs';
 
 let page;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page } = s) });
 
 /** RFC 4180 fields of each line of `text`. */
 function parseCsv(text) {
@@ -106,7 +106,7 @@ test('no export button is named only by its format', async () => {
 });
 
 test('a figure\'s chart and table CSVs have their own names; Figure 5\'s CSV has time since the start and says what an envelope is', async () => {
-  await page.waitForSelector('#fig4[data-drawn="true"]');
+  await drawn(page, '#fig4');
   const save = async (sel) => {
     const [d] = await Promise.all([page.waitForEvent('download'), page.click(sel)]);
     return { name: d.suggestedFilename(), text: readFileSync(await d.path(), 'utf8') };

@@ -91,6 +91,19 @@ export async function openPage(context, url) {
   return { page, problems };
 }
 
+/** Waits until the chart `selector` is drawn, scrolled into view first: the page draws a chart
+ * only once it is near the screen. */
+export async function drawn(page, selector, { timeout = 30000 } = {}) {
+  await page.locator(selector).scrollIntoViewIfNeeded({ timeout });
+  await page.waitForSelector(`${selector}[data-drawn="true"]`, { timeout });
+}
+
+/** Waits until every shown chart that has a spec is drawn, scrolling to each in turn. */
+export async function drawnAll(page, options) {
+  const ids = await page.$$eval('canvas[data-chart]', (cs) => cs.filter((c) => c.checkVisibility()).map((c) => c.id));
+  for (const id of ids) await drawn(page, `#${id}`, options);
+}
+
 /** Saves a screenshot of `locator` (or the page) under tests/e2e/artifacts/. */
 export async function screenshot(target, name, { fullPage = true } = {}) {
   mkdirSync(ARTIFACTS, { recursive: true });
@@ -128,17 +141,17 @@ export async function shots(page, selector, name) {
 
 /**
  * One page for a whole test file: before its tests, the page is served, Chromium launched and
- * the page opened (then `waitFor` awaited, if given); after them, the page must have logged no
+ * the page opened (then the chart `chart` awaited, if given, see `drawn`); after them, the page must have logged no
  * problem, and everything is closed. `ready(shared)` gets `{ page, server, browser }` once
  * open (a second before() hook of the file may run first, so it is not used).
  */
-export function pageForFile({ waitFor, ready } = {}) {
+export function pageForFile({ chart, ready } = {}) {
   const s = {};
   before(async () => {
     s.server = await serve();
     s.browser = await launch();
     ({ page: s.page, problems: s.problems } = await openPage(s.browser.context, s.server.url));
-    if (waitFor) await s.page.waitForSelector(waitFor, { timeout: 60000 });
+    if (chart) await drawn(s.page, chart, { timeout: 60000 });
     ready?.(s);
   });
   after(async () => {

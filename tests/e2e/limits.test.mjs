@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { closeSync, mkdtempSync, openSync, rmSync, writeSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { launch, openPage, serve } from './harness.mjs';
+import { drawn, launch, openPage, serve } from './harness.mjs';
 
 const LIMIT = 50_000_000;
 const CASE_MS = 20 * 60 * 1000;
@@ -72,12 +72,12 @@ async function uploadNpy(page, path, rate) {
 for (const [gyros, samples, rate] of [[1, LIMIT, 1000], [8, LIMIT / 8, 1000]]) {
   test(`a simulation of ${gyros} × ${samples.toLocaleString('en')} samples: results or a clear message`, { timeout: CASE_MS }, async () => {
     const { page } = await openPage(browser.context, server.url);
-    await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig9', { timeout: 60000 });
     const status = await simulate(page, gyros, rate, samples / rate);
     console.log(`simulation ${gyros} × ${samples}: ${status}`);
     assert.doesNotMatch(status, /internal error/);
     assert.match(status, new RegExp(`Simulated ${gyros} gyros? × ${samples.toLocaleString('en')} samples`));
-    await page.waitForSelector('#fig9[data-drawn="true"]');
+    await drawn(page, '#fig9');
     // Its CSV (5·10⁷ values and more: over 10⁹ characters) is refused with what to do.
     await page.click('#export-csv');
     await page.waitForFunction(() => /CSV export failed|CSV written/.test(document.querySelector('#sim-status').textContent), null, { timeout: 60000 });
@@ -91,7 +91,7 @@ for (const [gyros, samples, rate] of [[1, LIMIT, 1000], [8, LIMIT / 8, 1000]]) {
     const path = join(dir, `limit-${gyros}.npy`);
     writeNpy(path, samples, gyros);
     const { page } = await openPage(browser.context, server.url);
-    await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig9', { timeout: 60000 });
     const status = await uploadNpy(page, path, rate);
     console.log(`upload ${gyros} × ${samples}: ${status}`);
     rmSync(path);

@@ -12,7 +12,7 @@ import { join } from 'node:path';
 import { ROOT, inkedPixels, pageForFile, shots } from './harness.mjs';
 
 const shared = {};
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => Object.assign(shared, s) });
+pageForFile({ chart: '#fig9', ready: (s) => Object.assign(shared, s) });
 const dir = mkdtempSync(join(tmpdir(), 'gyroarray-model-'));
 
 // Two channels at 10 Hz for 2000 s: white noise (sd 0.05 °/s) with a sinusoid of period 20 s

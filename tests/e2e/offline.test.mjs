@@ -13,7 +13,7 @@ import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { HASH_LENGTH, WORKER, siteFiles } from '../../web/dist.mjs';
-import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+import { ROOT, drawn, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 const DIST = join(ROOT, 'dist');
 const AT = 'course/gyro';
@@ -92,7 +92,7 @@ test('with the network off, a reload shows the page, runs a preset, opens a teac
   const { server, browser } = await start(DIST);
   const { context } = browser;
   const { page, problems } = await openPage(context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig5a', { timeout: 60000 });
   assert.equal(await controlled(page), server.url + WORKER);
   // A teacher's link, made while online: five gyros, a seed of the teacher's.
   await page.fill('#f-gyros', '5');
@@ -109,13 +109,13 @@ test('with the network off, a reload shows the page, runs a preset, opens a teac
   const recorder = record(context, server.url);
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig5a', { timeout: 60000 });
 
   // A preset of the paper, computed in a worker and drawn.
   await page.click('[data-preset="fig2"]');
   await page.waitForFunction(() => /computed in|failed/.test(document.querySelector('#paper-status').textContent), null, { timeout: 60000 });
   assert.doesNotMatch(await page.textContent('#paper-status'), /failed/);
-  await page.waitForSelector('#fig2[data-drawn="true"]');
+  await drawn(page, '#fig2');
   assert.ok(await inkedPixels(page, '#fig2') > 5000, 'Figure 2 is drawn');
 
   // The teacher's link opens its exercise with its settings.
@@ -198,7 +198,7 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     deploy(DIST, host);
     const { server, browser } = await start(host);
     const { page, problems } = await openPage(browser.context, server.url);
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     await settled(page);
     assert.equal(await page.$('.update-banner button'), null, 'no banner for the first version');
     deploy(b, host);
@@ -210,11 +210,11 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     // next one, while B waits with its files cached beside A's.
     await page.waitForSelector('.update-banner button', { timeout: 60000 });
     assert.match(await page.textContent('.update-banner'), /^A new version of this page is ready\./);
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     assert.equal(Object.keys(await cacheContents(page)).length, 2, 'A\'s and B\'s caches');
     await page.reload();
     await page.waitForSelector('.update-banner button', { timeout: 60000 });
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     await screenshot(page, 'offline-new-version', { fullPage: false });
     await page.evaluate(AXE);
     assert.deepEqual(await page.evaluate(async () => (await window.axe.run(document.querySelector('.update-banner'), { resultTypes: ['violations'] }))
@@ -228,7 +228,7 @@ test('a new deploy: the page says a new version is ready, and once accepted ever
     assert.ok(beforeAccepting.responses.some((r) => onlyA.includes(r.path)));
 
     await acceptUpdate(page);
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     // A file fetched when first used: the sample log.
     await page.click('[data-exercise="real-log"] .ex-sample');
     await page.waitForFunction(() => /Read 3 channels/.test(document.querySelector('#data-status').textContent), null, { timeout: 60000 });
@@ -262,7 +262,7 @@ test('on the dev server, the unbuilt worker replaces a built site\'s once accept
     deploy(DIST, host);
     const { server, browser } = await start(host);
     const { page, problems } = await openPage(browser.context, server.url);
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     await settled(page);
     assert.equal(Object.keys(await cacheContents(page)).length, 1, 'the built site is cached');
     // The same address now serves www/ as it is, as `make serve` does.
@@ -277,7 +277,7 @@ test('on the dev server, the unbuilt worker replaces a built site\'s once accept
     await settled(page); // the built page's prefetch, from its worker, is not recorded
     const recorder = record(browser.context, server.url);
     await acceptUpdate(page);
-    await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 60000 });
+    await drawn(page, '#fig5a', { timeout: 60000 });
     assert.equal(await page.evaluate(() => navigator.serviceWorker.controller?.scriptURL), server.url + WORKER);
     const got = await recorder.take();
     assert.ok(got.responses.some((r) => r.path === 'js/main.js'), 'the page is www/\'s');

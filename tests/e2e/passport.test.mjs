@@ -15,7 +15,7 @@ import { ROOT, pageForFile, shots } from './harness.mjs';
 // The CLI the page is compared with, built before the page's hooks start their timers.
 execFileSync('cargo', ['build', '-q', '-p', 'gyroarray-cli'], { cwd: ROOT });
 let page, dir;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page } = s) });
 before(() => { dir = mkdtempSync(join(tmpdir(), 'gyroarray-passport-')); });
 
 const LOG = 'imu0.csv';

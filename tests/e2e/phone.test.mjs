@@ -6,7 +6,7 @@
 // fillText is recorded with its measured extent under the context's transform.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, openPage, serve } from './harness.mjs';
+import { drawn, drawnAll, launch, openPage, serve } from './harness.mjs';
 
 let server, browser, page;
 before(async () => {
@@ -34,9 +34,10 @@ before(async () => {
   });
   ({ page } = await openPage(browser.context, server.url));
   await page.setViewportSize({ width: 390, height: 844 });
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 60000 });
+  await drawn(page, '#fig9', { timeout: 60000 });
   // Charts drawn at the first width are drawn again for the phone's 150 ms after the resize.
   await page.waitForTimeout(600);
+  await drawnAll(page);
 });
 after(async () => {
   await browser?.close();

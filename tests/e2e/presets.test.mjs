@@ -2,14 +2,14 @@
 // the tolerances the native tests use (core/src/reproduce tests).
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
-import { inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+import { drawn, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 let server, browser, page, problems;
 before(async () => {
   server = await serve();
   browser = await launch();
   ({ page, problems } = await openPage(browser.context, server.url));
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
 });
 after(async () => {
   assert.deepEqual(problems, []);

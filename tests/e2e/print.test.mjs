@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { pageForFile, screenshot } from './harness.mjs';
 
 let page;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page } = s) });
 
 /** What the print shows: `[selector, shown]` for each of `selectors`, under print media. */
 async function printed(selectors) {
@@ -35,6 +35,8 @@ test('the whole page prints without its controls, charts redrawn at the paper wi
   assert.ok(screenWidth > 680, `fig9 is ${screenWidth} px wide on screen`);
   await beforePrint();
   const widths = await page.$$eval('canvas[data-drawn="true"]', (cs) => cs.map((c) => [c.id, c.width]));
+  const undrawn = await page.$$eval('canvas[data-chart]:not([data-drawn="true"])', (cs) => cs.filter((c) => c.checkVisibility()).map((c) => c.id));
+  assert.deepEqual(undrawn, [], 'a print draws every chart, near the screen or not');
   assert.ok(widths.length >= 8, JSON.stringify(widths));
   for (const [id, w] of widths) assert.ok(w <= 680, `${id} is ${w} px wide for print`);
   const s = await printed(['button', 'details.ex-worked', 'canvas[data-drawn="true"]', 'h2', '.exercise']);

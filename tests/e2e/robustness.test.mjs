@@ -3,7 +3,7 @@ import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, TEST_PKG, launch, openPage, serve } from './harness.mjs';
+import { ROOT, TEST_PKG, drawn, launch, openPage, serve } from './harness.mjs';
 
 // `server` serves the page's own module; `testServer` the build with panicForTests.
 let server, testServer, browser;
@@ -12,7 +12,7 @@ after(async () => { await browser?.close(); server?.stop(); testServer?.stop(); 
 
 test('a panic in the worker is reported and the next run works', async () => {
   const { page, problems } = await openPage(browser.context, testServer.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
   const message = await page.evaluate(async () => {
     const { run } = await import('./js/compute.js');
     try { await run({ kind: 'panic' }); return 'no error'; } catch (e) { return e.message; }
@@ -34,7 +34,7 @@ test('the page\'s own module has neither the test nor the bench exports, and ref
     assert.doesNotMatch(glue, new RegExp(`\\b${name}\\b`), name);
   }
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
   const message = await page.evaluate(async () => {
     const { run } = await import('./js/compute.js');
     try { await run({ kind: 'panic' }); return 'no error'; } catch (e) { return e.message; }
@@ -67,7 +67,7 @@ test('the Content-Security-Policy allows only the page\'s own scripts', async ()
 
 test('cancel stops a long run and the page stays usable', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
   const before = await page.textContent('table[data-result="noise-terms"]');
   await page.fill('#f-rate', '200');
   await page.fill('#f-duration', '7200');

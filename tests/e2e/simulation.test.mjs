@@ -7,7 +7,7 @@ import { createHash } from 'node:crypto';
 import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
+import { ROOT, drawn, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
 
 let server, browser;
 before(async () => { server = await serve(); browser = await launch(); });
@@ -15,7 +15,7 @@ after(async () => { await browser?.close(); server?.stop(); });
 
 test('page loads without console errors and the first simulation draws Figure 5(a)', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await drawn(page, '#fig5a', { timeout: 20000 });
   assert.match(await page.textContent('#sim-status'), /Simulated 8 gyros × 36,000 samples/);
   const inked = await inkedPixels(page, '#fig5a');
   assert.ok(inked > 5000, `only ${inked} non-white pixels on the canvas`);
@@ -26,7 +26,7 @@ test('page loads without console errors and the first simulation draws Figure 5(
 
 test('an invalid ρ shows the bound beside its field, keeps the text and the chart', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await drawn(page, '#fig5a', { timeout: 20000 });
   const before = await inkedPixels(page, '#fig5a');
   await page.fill('#f-rrw-rho', '-0.143');
   await page.click('#simulate');
@@ -47,7 +47,7 @@ test('an invalid ρ shows the bound beside its field, keeps the text and the cha
 
 test('same seed gives a byte-identical CSV in the page and natively', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await drawn(page, '#fig5a', { timeout: 20000 });
   await page.fill('#f-gyros', '3');
   await page.fill('#f-duration', '120');
   await page.fill('#f-seed', '20261212');
@@ -80,7 +80,7 @@ test('same seed gives a byte-identical CSV in the page and natively', async () =
 
 test('a shared URL reopens the same run (same CSV bytes)', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig5a[data-drawn="true"]', { timeout: 20000 });
+  await drawn(page, '#fig5a', { timeout: 20000 });
   await page.fill('#f-gyros', '4');
   await page.fill('#f-duration', '30');
   await page.fill('#f-seed', '99');
@@ -121,7 +121,7 @@ test('a link with a key the form does not have is not run, and says what replace
 
 test('after a run every chart canvas of the analysis has ink', async () => {
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
   const ids = await page.$$eval('canvas', (cs) => cs.map((c) => c.id));
   // Section 5 draws two canvases per gyro (its fitted model and the residuals; 8 gyros by default).
   const fits = ids.filter((id) => /^model-(fit|res)-\d+$/.test(id));

@@ -5,7 +5,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { ROOT, launch, openPage, serve } from './harness.mjs';
+import { ROOT, drawn, launch, openPage, serve } from './harness.mjs';
 
 let server, browser, dir;
 before(async () => {
@@ -32,7 +32,7 @@ test('spikes in a log are reported with the terms they change', async () => {
   const spiked = join(dir, 'spiked.csv');
   writeFileSync(spiked, lines.join('\n'));
   const { page, problems } = await openPage(browser.context, server.url);
-  await page.waitForSelector('#fig9[data-drawn="true"]', { timeout: 30000 });
+  await drawn(page, '#fig9', { timeout: 30000 });
   await page.setInputFiles('#data-file', spiked);
   await page.waitForFunction(() => /Read \d+ channel/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
   await page.waitForFunction(() => /Spikes/.test(document.querySelector('#analysis-notes').textContent), null, { timeout: 30000 });

@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { pageForFile, shots } from './harness.mjs';
 
 let page;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page } = s) });
 
 /** Whether the result (canvas id or table name) is marked out of date. */
 const stale = (id) => page.evaluate((id) => {

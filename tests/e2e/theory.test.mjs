@@ -3,7 +3,7 @@
 // the presets' labels and the Monte Carlo's run limits.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { pageForFile, screenshot, shots } from './harness.mjs';
+import { drawn, pageForFile, screenshot, shots } from './harness.mjs';
 
 let page;
 pageForFile({ ready: (s) => ({ page } = s) });
@@ -60,7 +60,7 @@ test('M = 4 with N = 8 gives eq. 27\'s ρ, and N follows section 1', async () =>
 
 test('Figure 4 starts from the paper\'s ρ, and the presets carry labels', async () => {
   assert.equal(await page.inputValue('#t-rhos'), '-0.1, -0.05, 0, 0.1, 0.3');
-  await page.waitForSelector('#fig4[data-drawn="true"]');
+  await drawn(page, '#fig4');
   const options = await page.$$eval('#preset option', (os) => os.map((o) => [o.value, o.textContent]));
   assert.equal(options.length, 7);
   for (const [value, text] of options.slice(1)) assert.notEqual(text, value);

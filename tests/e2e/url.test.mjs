@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { pageForFile, shots } from './harness.mjs';
 
 let page, browser;
-pageForFile({ waitFor: '#fig9[data-drawn="true"]', ready: (s) => ({ page, browser } = s) });
+pageForFile({ chart: '#fig9', ready: (s) => ({ page, browser } = s) });
 
 test('section 4\'s ρ list, largest N and M, the Monte Carlo runs and the preset come back from the URL', async () => {
   await page.selectOption('#preset', 'table1-rho0.2');

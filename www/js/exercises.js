@@ -6,7 +6,7 @@
 import { exerciseAnswer, exerciseCheck, exercises, newSeed } from '../pkg/gyroarray_web.js';
 import { run } from './compute.js';
 import { printButton } from './print.js';
-import { table } from './render.js';
+import { table, whenNear } from './render.js';
 import { computed } from './stale.js';
 import { formToParams, readConfig } from './state.js';
 import { runForm } from './sim-section.js';
@@ -129,27 +129,29 @@ function say(name, text, cls = '') {
   v.className = 'ex-verdict ' + cls;
 }
 
-/** Recomputes the theory exercises' answers for section 1's settings. */
+/** Recomputes the theory exercises' answers for section 1's settings, each once near the screen. */
 function refresh() {
-  const key = settingsKey();
   for (const [name, it] of items) {
-    if (it.key === key) continue;
-    if (it.info.source !== 'settings') {
-      // The worker's answer was for other settings: Check recomputes it.
-      if (it.answer) it.stale = true;
-      continue;
-    }
-    try {
-      show(name, exerciseAnswer(name, key));
-      it.key = key;
-      it.el.querySelector('.ex-question').classList.remove('error');
-    } catch (e) {
-      it.answer = null;
-      it.key = null;
-      const q = it.el.querySelector('.ex-question');
-      q.textContent = 'Not available for section 1’s settings: ' + (e instanceof Error ? e.message : String(e));
-      q.classList.add('error');
-    }
+    if (it.info.source === 'settings') whenNear(it.el, () => answer(name));
+    // The worker's answer was for other settings: Check recomputes it.
+    else if (it.answer && it.key !== settingsKey()) it.stale = true;
+  }
+}
+
+function answer(name) {
+  const it = items.get(name);
+  const key = settingsKey();
+  if (it.key === key) return;
+  try {
+    show(name, exerciseAnswer(name, key));
+    it.key = key;
+    it.el.querySelector('.ex-question').classList.remove('error');
+  } catch (e) {
+    it.answer = null;
+    it.key = null;
+    const q = it.el.querySelector('.ex-question');
+    q.textContent = 'Not available for section 1’s settings: ' + (e instanceof Error ? e.message : String(e));
+    q.classList.add('error');
   }
 }
 
@@ -198,7 +200,7 @@ async function checkItem(name) {
     if (!await prepare(name)) return;
     if (Object.values(responses(name)).every((v) => v.trim() === '')) return;
   }
-  if (it.info.source === 'settings' && it.key !== settingsKey()) refresh();
+  if (it.info.source === 'settings') answer(name);
   if (!it.answer) return;
   try {
     const v = JSON.parse(exerciseCheck(it.answer, JSON.stringify(responses(name))));
@@ -244,10 +246,11 @@ function showTeacherLink(name) {
   navigator.clipboard?.writeText(url).catch(() => {});
 }
 
-/** Scrolls to exercise `name`, marks it as the one opened, and focuses it. */
+/** Scrolls to exercise `name`, marks it as the one opened, and focuses it (answered at once). */
 export function openExercise(name) {
   const it = items.get(name);
   if (!it) return false;
+  if (it.info.source === 'settings') answer(name);
   for (const other of items.values()) other.el.classList.remove('current');
   it.el.classList.add('current');
   it.el.scrollIntoView({ block: 'start' });

@@ -5,8 +5,7 @@ import { printButton } from './print.js';
 
 const specs = new Map(); // canvas id -> spec JSON text, for exports
 
-/** Sizes `canvas` to its box's width, or `widthPx`, at most its written width (chart text
- * keeps its size in pixels on a phone), and to its written height. */
+/** Sizes `canvas` to its box's width (or `widthPx`), at most its written width, and its written height. */
 function fit(canvas, widthPx) {
   canvas.dataset.w ??= String(canvas.width);
   canvas.dataset.h ??= String(canvas.height);
@@ -24,7 +23,7 @@ function caption(canvas, spec) {
   if (cap && spec.caption && (canvas.id === 'fig2' || canvas.id === 'fig11')) cap.textContent = spec.caption;
 }
 
-/** Draws `spec` (object or JSON text) on the canvas with id `id`; its pixels come in a task of their own. */
+/** Draws `spec` (object or JSON text) on the canvas `id` in a task of its own once near the screen. */
 export function draw(id, spec) {
   const canvas = document.getElementById(id);
   if (!canvas || !spec) return;
@@ -36,8 +35,7 @@ export function draw(id, spec) {
   const fig = canvas.closest('figure');
   if (fig) fig.hidden = false;
   if (fig && !fig.querySelector('.exports')) addExports(fig, id);
-  waiting.add(id);
-  if (waiting.size === 1) setTimeout(paintNext);
+  whenNear(canvas, () => { waiting.add(id); schedule(); });
 }
 
 const MIN_PLOT_PX = 180;
@@ -58,10 +56,37 @@ function paint(canvas, widthPx) {
   canvas.dataset.drawn = 'true';
 }
 
+const pending = new Map();
+const nearNow = new WeakSet();
+const observer = new IntersectionObserver((entries) => {
+  for (const e of entries) {
+    if (!e.isIntersecting) { nearNow.delete(e.target); continue; }
+    nearNow.add(e.target);
+    const fn = pending.get(e.target);
+    pending.delete(e.target);
+    fn?.();
+  }
+}, { rootMargin: '100% 0px' });
+
+/** Calls `fn` once `el` is within a screen of the viewport: at once if it is, else when it comes
+ * near (scrolled to, shown) or before a print. A later call for the same `el` replaces `fn`. */
+export function whenNear(el, fn) {
+  observer.observe(el);
+  if (nearNow.has(el)) {
+    pending.delete(el);
+    fn();
+  } else pending.set(el, fn);
+}
+
 const waiting = new Set();
+let scheduled = false;
+function schedule() {
+  if (!scheduled) { scheduled = true; setTimeout(paintNext); }
+}
 
 /** Paints the waiting chart nearest the screen, then the next in another task. */
 function paintNext() {
+  scheduled = false;
   let next = null;
   let gap = Infinity;
   for (const id of waiting) {
@@ -69,13 +94,12 @@ function paintNext() {
     if (!el) { waiting.delete(id); continue; } // its canvas left the page before its turn
     const r = el.getBoundingClientRect();
     const d = Math.max(0, r.top - innerHeight, -r.bottom);
-    if (d < gap) [next, gap] = [id, d];
+    if (d < gap) [next, gap] = [el, d];
   }
   if (!next) return;
-  waiting.delete(next);
-  const canvas = document.getElementById(next);
-  if (!canvas.closest('figure')?.hidden) paint(canvas);
-  if (waiting.size) setTimeout(paintNext);
+  waiting.delete(next.id);
+  if (!next.closest('figure')?.hidden) paint(next);
+  schedule();
 }
 
 /** Draws every chart (waiting ones too) at its box's width, or at most `widthPx` (a printed page's). */
@@ -89,9 +113,14 @@ export function redraw(widthPx) {
 
 /** Chart width on paper, CSS px: A4's 210 mm (and Letter's 216) less 2 × 15 mm margins. */
 const PAPER_PX = 680;
-// Charts are drawn at the paper's width for a print, at their box's width after it.
+// Everything is drawn for a print (charts at the paper's width), at their box's width after it.
 let printing = false;
-addEventListener('beforeprint', () => { if (!printing) { printing = true; redraw(PAPER_PX); } });
+addEventListener('beforeprint', () => {
+  if (printing) return;
+  printing = true;
+  for (const [el, fn] of pending) { pending.delete(el); fn(); }
+  redraw(PAPER_PX);
+});
 addEventListener('afterprint', () => { if (printing) { printing = false; redraw(); } });
 
 let resizeTimer = null;
@@ -100,8 +129,7 @@ addEventListener('resize', () => {
   resizeTimer = setTimeout(() => redraw(), 150);
 });
 
-/** The scrolling, focusable region around a result table (made on first use), so a wide
- * table scrolls inside the page on a phone and can be scrolled from the keyboard. */
+/** The scrolling, focusable region (made on first use) a wide result table scrolls in. */
 function region(el, label) {
   let box = el.parentElement;
   if (!box.classList.contains('table-scroll')) {
@@ -133,9 +161,8 @@ function tableTitle(name, data) {
   return first && first.length <= 60 ? first : `table ${name}`;
 }
 
-/** Fills `<table data-result=name>` from a table of the module (`{head: [...], rows: [[cell]],
- * caption?}`, each cell `{text, value?, std_err?}`, its text formatted by the core), or empties
- * it when `data` is null. */
+/** Fills `<table data-result=name>` from a module's table (`{head, rows: [[{text, value?,
+ * std_err?}]], caption?}`, text formatted by the core), or empties it when `data` is null. */
 export function table(name, data) {
   const el = document.querySelector(`table[data-result="${name}"]`);
   if (!el) return;
@@ -184,8 +211,7 @@ function button(label, onClick) {
   return b;
 }
 
-/** What a figure is called in its export buttons: its caption's "Figure N" when it has
- * one, else its canvas's label. */
+/** A figure's name in its export buttons: its caption's "Figure N", else its canvas's label. */
 function figureName(fig, canvas) {
   const caption = fig.querySelector('figcaption')?.textContent ?? '';
   const m = /^(Figures? [\w()/ –]+?)(:|\s(?:for|of)\s)/.exec(caption);
