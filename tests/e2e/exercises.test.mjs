@@ -35,6 +35,7 @@ const ex = (name) => `[data-exercise="${name}"]`;
 
 /** Types (or picks) `value` for each part of exercise `name`, presses Check, returns the verdict. */
 async function answer(name, values) {
+  await page.locator(ex(name)).scrollIntoViewIfNeeded(); // an exercise answers once near the screen
   for (const [key, value] of Object.entries(values)) {
     const sel = `${ex(name)} [data-part="${key}"]`;
     const type = await page.getAttribute(sel, 'type');
@@ -108,7 +109,7 @@ test('each theory exercise: a wrong answer gets a hint, the core\'s answer is ri
 
 test('the answers follow section 1: a new N changes the limit', async () => {
   await page.fill('#f-gyros', '4');
-  await page.locator(ex('pd-limit')).scrollIntoViewIfNeeded(); // an exercise answers once near the screen
+  await page.locator(ex('pd-limit')).scrollIntoViewIfNeeded();
   await page.waitForFunction(() => /N = 4 /.test(document.querySelector('[data-exercise="pd-limit"] .ex-question').textContent));
   const v = await answer('pd-limit', { rho: '-1/3', n_max: '8' });
   assert.match(v, /^Right/);
