@@ -14,6 +14,7 @@
 //! filter) use the samples of one stretch at a time.
 
 mod envelope;
+pub(crate) mod select;
 mod series;
 pub(crate) mod sum;
 #[cfg(test)]

@@ -168,11 +168,10 @@ pub fn analyse_in(
         .map(|&m| m as f64 * record.period_s())
         .collect();
     range::check(range, &taus)?;
-    let channels: Vec<ChannelAnalysis> = crate::par::map_indexed(record.gyros(), |i| {
-        analyse_channel(&record.names()[i], record.channel(i), &plan, range)
-    })
-    .into_iter()
-    .collect::<Result<_, _>>()?;
+    // One channel at a time (each on every core), so one cumulative sum exists beside the record.
+    let channels: Vec<ChannelAnalysis> = (0..record.gyros())
+        .map(|i| analyse_channel(&record.names()[i], record.channel(i), &plan, range))
+        .collect::<Result<_, _>>()?;
     let differences: Vec<Option<(f64, f64)>> = crate::par::map_indexed(record.gyros(), |i| {
         spikes::difference_scale(record.channel(i))
     });

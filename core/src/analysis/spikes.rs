@@ -12,6 +12,7 @@ use super::measure::Value;
 use super::run::{ChannelAnalysis, RowTerm};
 use super::AnalysisError;
 use crate::format::{count, sig, value_se};
+use crate::record::select::nth_smallest;
 use crate::record::{Gap, Record, RecordError, Series};
 
 /// How many robust standard deviations a spike stands out, in its rate and in a difference.
@@ -34,21 +35,29 @@ pub(crate) fn median(v: &mut [f64]) -> Option<f64> {
     Some(*v.select_nth_unstable_by(k, f64::total_cmp).1)
 }
 
-/// The median m of `v` and the normal standard deviation 1.4826·median|v − m|, overwriting `v`.
-pub(crate) fn median_and_scale(v: &mut [f64]) -> Option<(f64, f64)> {
-    let m = median(v)?;
-    v.iter_mut().for_each(|x| *x = (*x - m).abs());
-    Some((m, 1.4826 * median(v)?))
+/// The median m of the values `values()` yields (each call the same; the upper median for
+/// an even count) and the normal standard deviation 1.4826·median|x − m|, found by
+/// [`nth_smallest`] without an array of them; `None` for none.
+pub(crate) fn median_and_scale<I: Iterator<Item = f64>>(
+    values: impl Fn() -> I,
+) -> Option<(f64, f64)> {
+    let n = values().count();
+    if n == 0 {
+        return None;
+    }
+    let k = n / 2;
+    let m = nth_smallest(&values, k);
+    Some((
+        m,
+        1.4826 * nth_smallest(|| values().map(|x| (x - m).abs()), k),
+    ))
 }
 
 /// The differences y_k − y_{k−1} of `y` within each gap-free stretch.
-pub(crate) fn differences(y: Series<'_>) -> Vec<f64> {
+fn differences<'a>(y: Series<'a>) -> impl Iterator<Item = f64> + 'a {
     let v = y.samples();
-    let mut d = Vec::with_capacity(v.len());
-    for r in y.stretches() {
-        d.extend(v[r].windows(2).map(|w| w[1] - w[0]));
-    }
-    d
+    y.stretches()
+        .flat_map(move |r| v[r].windows(2).map(|w| w[1] - w[0]))
 }
 
 /// The blocks of a stretch `r`, each of [`BLOCK`]–2·[`BLOCK`] samples unless it is shorter.
@@ -62,7 +71,7 @@ fn blocks(r: Range<usize>) -> impl Iterator<Item = Range<usize>> {
 /// The median and normal standard deviation (1.4826·MAD) of `y`'s [`differences`] (`None` for
 /// none), on which the spikes' rule and the motion check's white noise both rest.
 pub(crate) fn difference_scale(y: Series<'_>) -> Option<(f64, f64)> {
-    median_and_scale(&mut differences(y))
+    median_and_scale(|| differences(y))
 }
 
 /// The indices of the spikes of `y` (module docs), in order; none where a MAD is 0.
@@ -75,7 +84,6 @@ fn find_with(y: Series<'_>, differences: Option<(f64, f64)>) -> Vec<usize> {
     let v = y.samples();
     // Each stretch with its blocks' levels.
     let mut levels = Vec::new();
-    let mut dev = Vec::with_capacity(v.len());
     let mut scratch = Vec::with_capacity(2 * BLOCK);
     for r in y.stretches() {
         let mut of_stretch = Vec::new();
@@ -83,15 +91,20 @@ fn find_with(y: Series<'_>, differences: Option<(f64, f64)>) -> Vec<usize> {
             scratch.clear();
             scratch.extend_from_slice(&v[b.clone()]);
             let level = median(&mut scratch).expect("a block has samples");
-            dev.extend(v[b.clone()].iter().map(|x| x - level));
             of_stretch.push((b, level));
         }
         levels.push((r, of_stretch));
     }
-    let Some((_, s_r)) = median_and_scale(&mut dev) else {
+    let deviations = || {
+        levels.iter().flat_map(|(_, of_stretch)| {
+            of_stretch
+                .iter()
+                .flat_map(|(b, level)| v[b.clone()].iter().map(move |x| x - level))
+        })
+    };
+    let Some((_, s_r)) = median_and_scale(deviations) else {
         return Vec::new();
     };
-    drop(dev);
     let Some((m_d, s_d)) = differences else {
         return Vec::new();
     };

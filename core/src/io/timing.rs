@@ -17,6 +17,7 @@
 use serde::Serialize;
 use thiserror::Error;
 
+use crate::record::select::nth_smallest;
 use crate::record::Gap;
 
 /// A step this many periods or longer (after rounding) is a gap, not jitter.
@@ -98,59 +99,11 @@ fn median_step(stamps: &[f64]) -> f64 {
     }
 }
 
-/// The key of `x` in [`f64::total_cmp`]'s order, as an unsigned number.
-pub(crate) fn order_key(x: f64) -> u64 {
-    let bits = x.to_bits();
-    if bits >> 63 == 1 {
-        !bits
-    } else {
-        bits | 1 << 63
-    }
-}
-
-/// The `f64` whose [`order_key`] is `key`.
-pub(crate) fn from_order_key(key: u64) -> f64 {
-    f64::from_bits(if key >> 63 == 1 {
-        key & !(1 << 63)
-    } else {
-        !key
-    })
-}
-
-/// Digit width of the radix selection.
-const DIGIT_BITS: u32 = 16;
-
 /// The `rank`-th smallest (0-based) of the steps `times[k+1] − times[k]` of `times` (at
 /// least 2 stamps, `rank` below their count) in [`f64::total_cmp`]'s order, as a sort would
-/// give.
-///
-/// Found by radix selection on the steps' order keys, 16 bits at a time: each pass counts
-/// the steps whose key starts with the digits fixed so far, computing them again from the
-/// stamps, so no array of steps is made: four passes over the stamps and 512 KiB of counts
-/// (more than an array of steps for logs under 64 Ki samples, where either is small).
+/// give ([`nth_smallest`]: no array of steps is made).
 pub(crate) fn nth_step(times: &[f64], rank: usize) -> f64 {
-    let steps = || times.windows(2).map(|w| w[1] - w[0]);
-    let mut rank = rank;
-    let (mut prefix, mut fixed) = (0u64, 0u32);
-    let mut counts = vec![0usize; 1 << DIGIT_BITS];
-    while fixed < 64 {
-        counts.fill(0);
-        let shift = 64 - fixed - DIGIT_BITS;
-        for s in steps() {
-            let key = order_key(s);
-            if fixed == 0 || key >> (64 - fixed) == prefix {
-                counts[((key >> shift) & 0xFFFF) as usize] += 1;
-            }
-        }
-        let mut digit = 0;
-        while rank >= counts[digit] {
-            rank -= counts[digit];
-            digit += 1;
-        }
-        prefix = prefix << DIGIT_BITS | digit as u64;
-        fixed += DIGIT_BITS;
-    }
-    from_order_key(prefix)
+    nth_smallest(|| times.windows(2).map(|w| w[1] - w[0]), rank)
 }
 
 /// Puts `stamps_s` (seconds, one per sample) on a uniform grid (see the module docs).

@@ -56,12 +56,29 @@ fn the_median_is_the_sorted_middle_value() {
 }
 
 #[test]
+fn the_scale_is_the_sorted_median_of_the_absolute_deviations() {
+    let sorted_middle = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut r = rng(5);
+    for n in [1, 2, 7, 100, 80_001] {
+        let v: Vec<f64> = (0..n).map(|_| (10.0 * normal(&mut r)).round()).collect();
+        let m = sorted_middle(v.clone());
+        let mad = sorted_middle(v.iter().map(|x| (x - m).abs()).collect());
+        let got = median_and_scale(|| v.iter().copied()).unwrap();
+        assert_eq!(got, (m, 1.4826 * mad), "n = {n}");
+    }
+    assert_eq!(median_and_scale(core::iter::empty), None);
+}
+
+#[test]
 fn the_scale_of_gaussian_noise_is_its_standard_deviation() {
     // 1.4826·MAD estimates σ with standard error about 1.166·σ/√n (MAD's efficiency 37 %).
     let n: usize = 100_000;
     let mut r = rng(4);
-    let mut v: Vec<f64> = (0..n).map(|_| 3.0 + 2.0 * normal(&mut r)).collect();
-    let (m, s) = median_and_scale(&mut v).unwrap();
+    let v: Vec<f64> = (0..n).map(|_| 3.0 + 2.0 * normal(&mut r)).collect();
+    let (m, s) = median_and_scale(|| v.iter().copied()).unwrap();
     let se = 1.166 * 2.0 / libm::sqrt(n as f64);
     assert!((s - 2.0).abs() < 5.0 * se, "{s}");
     assert!(

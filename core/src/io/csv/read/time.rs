@@ -144,41 +144,12 @@ pub(crate) fn median_step(times: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::timing::{from_order_key, order_key};
     use proptest::prelude::*;
 
     fn sorted_median(times: &[f64]) -> f64 {
         let mut steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
         steps.sort_by(f64::total_cmp);
         steps[(times.len() - 1) / 2]
-    }
-
-    #[test]
-    fn order_keys_sort_as_total_cmp() {
-        let xs = [
-            f64::NEG_INFINITY,
-            -1e300,
-            -1.0,
-            -f64::MIN_POSITIVE,
-            -0.0,
-            0.0,
-            5e-324,
-            1.0,
-            f64::INFINITY,
-            f64::NAN,
-        ];
-        for a in xs {
-            assert_eq!(from_order_key(order_key(a)).to_bits(), a.to_bits(), "{a}");
-            assert_eq!(
-                from_order_key(order_key(-a)).to_bits(),
-                (-a).to_bits(),
-                "{}",
-                -a
-            );
-            for b in xs {
-                assert_eq!(order_key(a).cmp(&order_key(b)), a.total_cmp(&b), "{a} {b}");
-            }
-        }
     }
 
     #[test]
