@@ -35,9 +35,8 @@ pub(crate) fn median(v: &mut [f64]) -> Option<f64> {
     Some(*v.select_nth_unstable_by(k, f64::total_cmp).1)
 }
 
-/// The median m of the values `values()` yields (each call the same; the upper median for
-/// an even count) and the normal standard deviation 1.4826·median|x − m|, found by
-/// [`nth_smallest`] without an array of them; `None` for none.
+/// The (upper) median m of the values `values()` yields (the same on each call) and the normal
+/// standard deviation 1.4826·median|x − m|, by [`nth_smallest`]; `None` for none.
 pub(crate) fn median_and_scale<I: Iterator<Item = f64>>(
     values: impl Fn() -> I,
 ) -> Option<(f64, f64)> {

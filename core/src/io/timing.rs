@@ -100,8 +100,7 @@ fn median_step(stamps: &[f64]) -> f64 {
 }
 
 /// The `rank`-th smallest (0-based) of the steps `times[k+1] − times[k]` of `times` (at
-/// least 2 stamps, `rank` below their count) in [`f64::total_cmp`]'s order, as a sort would
-/// give ([`nth_smallest`]: no array of steps is made).
+/// least 2 stamps, `rank` below their count), by [`nth_smallest`]: no array of steps.
 pub(crate) fn nth_step(times: &[f64], rank: usize) -> f64 {
     nth_smallest(|| times.windows(2).map(|w| w[1] - w[0]), rank)
 }

@@ -1,6 +1,5 @@
-//! Order statistics of values computed on the fly (a log's time steps, a channel's
-//! differences or deviations): the k-th smallest in [`f64::total_cmp`]'s order, as a sort
-//! would give, without an array of the values.
+//! The k-th smallest of values computed on the fly (a log's time steps, a channel's
+//! differences), in [`f64::total_cmp`]'s order as a sort gives it, without an array of them.
 
 /// The key of `x` in [`f64::total_cmp`]'s order, as an unsigned number.
 pub(crate) fn order_key(x: f64) -> u64 {
@@ -21,18 +20,13 @@ pub(crate) fn from_order_key(key: u64) -> f64 {
     })
 }
 
-/// Digit width of the radix selection.
+/// Digit width of the radix selection, and how few candidates are copied and selected among.
 const DIGIT_BITS: u32 = 16;
-/// Candidates few enough to be copied and selected among (as many bytes as the counts).
 const COPIED: usize = 1 << DIGIT_BITS;
 
-/// The `rank`-th smallest (0-based) of the values `values()` yields (each call the same
-/// values, `rank` below their count) in [`f64::total_cmp`]'s order, as a sort would give.
-///
-/// Found by radix selection on the values' order keys, 16 bits at a time: each pass counts
-/// the values whose key starts with the digits fixed so far, computing them again, until at
-/// most 65 536 are left, which are copied and selected among. At most five passes and 512 KiB
-/// of counts: no array of the values.
+/// The `rank`-th smallest (0-based) of the values `values()` yields (the same on each call),
+/// by radix selection on their order keys, 16 bits a pass, until at most 65 536 candidates
+/// are left to copy and select among: at most five passes and 512 KiB of counts.
 pub(crate) fn nth_smallest<I: Iterator<Item = f64>>(values: impl Fn() -> I, rank: usize) -> f64 {
     let mut rank = rank;
     let (mut prefix, mut fixed) = (0u64, 0u32);

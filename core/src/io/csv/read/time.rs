@@ -134,9 +134,8 @@ pub(super) fn whole_part(text: &str) -> Option<(i64, f64)> {
     Some((whole, fraction))
 }
 
-/// The median step of `times` (at least 2 stamps): the ⌊(n−1)/2⌋-th smallest of the n − 1
-/// steps `times[k+1] − times[k]` in [`f64::total_cmp`]'s order, as a sort would give
-/// ([`nth_step`]: no array of steps is made).
+/// The median step of `times` (at least 2 stamps): the ⌊(n−1)/2⌋-th smallest of its n − 1
+/// steps `times[k+1] − times[k]` ([`nth_step`]).
 pub(crate) fn median_step(times: &[f64]) -> f64 {
     nth_step(times, (times.len() - 1) / 2)
 }
