@@ -207,17 +207,6 @@ pub fn analyse_in(
     Ok((output, psd))
 }
 
-/// The single gyro: each term averaged over the array's gyros.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub(crate) struct GyroMean {
-    /// Each row term's mean (`None` if any gyro's is unresolved).
-    #[serde(flatten)]
-    pub(crate) terms: RowTerms,
-    /// Each gyro's analysis.
-    pub(crate) gyros: Vec<Output>,
-}
-
 /// Mean of per-gyro values. Standard error √(Σ_ij s_i s_j c_ij²)/n: for jointly Gaussian
 /// records with correlation c_ij, quadratic (Allan-variance) estimates are correlated by
 /// c_ij², carried to first order to the deviations.
@@ -239,35 +228,55 @@ pub(crate) fn mean_of(values: &[Option<Value>], corr: &DMatrix<f64>) -> Option<V
     })
 }
 
-/// Each row term of `outputs` averaged ([`mean_of`]), with the gyros' correlations of `model`
-/// (independent gyros without one).
-pub(crate) fn mean_terms<'a>(
-    outputs: impl Iterator<Item = &'a Output> + Clone,
-    model: Option<&ArrayModel>,
-) -> RowTerms {
-    let n = outputs.clone().count();
-    RowTerms(RowTerm::ALL.map(|t| {
-        let values: Vec<Option<Value>> = outputs.clone().map(|o| o.terms.get(t).copied()).collect();
-        mean_of(&values, &t.correlation(model, n))
-    }))
+/// The single gyro: each term averaged over the array's gyros.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct SingleGyro {
+    /// Number of gyros averaged.
+    pub(crate) gyros: usize,
+    /// Each row term's mean (`None` if any gyro's is unresolved).
+    #[serde(flatten)]
+    pub(crate) terms: RowTerms,
+    /// What the standard errors of the means assume about the gyros' correlation.
+    pub std_err_basis: String,
 }
 
-impl GyroMean {
-    /// Analyses each of `channels` and averages; `model` supplies the correlations used for
-    /// the standard errors of the means ([`RowTerm::correlation`]).
+impl SingleGyro {
+    /// Each row term of `outputs` averaged ([`mean_of`]). With a model, the standard errors of
+    /// the means carry the model's correlations between the gyros ([`RowTerm::correlation`]);
+    /// without one they assume independent gyros, and say so.
+    pub(crate) fn of<'a>(
+        outputs: impl Iterator<Item = &'a Output> + Clone,
+        model: Option<&ArrayModel>,
+    ) -> SingleGyro {
+        let n = outputs.clone().count();
+        SingleGyro {
+            gyros: n,
+            terms: RowTerms(RowTerm::ALL.map(|t| {
+                let values: Vec<Option<Value>> =
+                    outputs.clone().map(|o| o.terms.get(t).copied()).collect();
+                mean_of(&values, &t.correlation(model, n))
+            })),
+            std_err_basis: match model {
+                Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
+                None => "independent gyros (there is no model of their correlation)".into(),
+            },
+        }
+    }
+
+    /// Analyses each channel of `record` with `plan` and averages with the correlations of
+    /// `model`: each gyro's analysis and their mean.
     pub(crate) fn measure(
         record: &Record,
         model: &ArrayModel,
         plan: &FitPlan,
-    ) -> Result<GyroMean, AnalysisError> {
+    ) -> Result<(Vec<Output>, SingleGyro), AnalysisError> {
         let gyros = record
             .series()
             .map(|(_, y)| analyse(y, plan))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(GyroMean {
-            terms: mean_terms(gyros.iter(), Some(model)),
-            gyros,
-        })
+        let single = SingleGyro::of(gyros.iter(), Some(model));
+        Ok((gyros, single))
     }
 }
 
@@ -292,7 +301,7 @@ impl Combined {
         method: FusionMethod,
         model: &ArrayModel,
         record: &Record,
-        single: &GyroMean,
+        single: &SingleGyro,
         plan: &FitPlan,
     ) -> Result<(Combined, Vec<f64>), AnalysisError> {
         let combiner = method.combiner();

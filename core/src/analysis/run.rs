@@ -29,6 +29,7 @@ use super::correlation::{
     self, BootstrapRuns, CorrelationError, CorrelationMethod, Estimate, Estimated,
 };
 use super::identify::{FitPlan, TauRange};
+pub use super::measure::SingleGyro;
 use super::measure::{self, Output, Value};
 use super::motion::{self, NotStatic};
 use super::psd::Psd;
@@ -79,20 +80,6 @@ fn analyse_channel(
         output,
         psd,
     })
-}
-
-/// Each term of `channels` averaged. With a model, the standard errors of the means carry the
-/// model's correlations between the gyros ([`measure::mean_of`]); without one they assume
-/// independent gyros, and say so.
-fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> SingleGyro {
-    SingleGyro {
-        gyros: channels.len(),
-        terms: measure::mean_terms(channels.iter().map(|c| &c.output), model),
-        std_err_basis: match model {
-            Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
-            None => "independent gyros (there is no model of their correlation)".into(),
-        },
-    }
 }
 
 /// The model of `choice` for `record` and what was assumed, or why there is none (a note).
@@ -199,7 +186,10 @@ pub fn analyse_in(
         Ok((m, source, assumed)) => (Some((m, source, assumed)), None),
         Err(note) => (None, Some(note)),
     };
-    let single = single_gyro(&channels, model.as_ref().map(|(m, _, _)| m));
+    let single = SingleGyro::of(
+        channels.iter().map(|c| &c.output),
+        model.as_ref().map(|(m, _, _)| m),
+    );
     // A filter that cannot be designed costs only the filter: the combiners that need no
     // filter still run on the model.
     let gain = match &model {

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::measure::{Combined, GyroMean};
+use crate::analysis::measure::{Combined, Output, SingleGyro};
 use crate::fusion::freq::bandwidth_below_nyquist;
 use crate::fusion::{filter_for, FusionError, FusionMethod};
 use crate::model::config::{ArrayConfig, PerGyro};
@@ -116,7 +116,7 @@ pub(crate) const COMBINERS: [FusionMethod; 3] = [
     FusionMethod::Mean,
 ];
 
-type Fused = (Record, GyroMean, Vec<(Combined, Vec<f64>)>);
+type Fused = (Record, Vec<Output>, SingleGyro, Vec<(Combined, Vec<f64>)>);
 
 /// `model` simulated, each gyro analysed and the mean taken, and the record fused by each of
 /// [`COMBINERS`] (with the fused series), every output fitted with `plan`.
@@ -125,12 +125,12 @@ pub(crate) fn simulate_and_fuse(
     plan: &FitPlan,
 ) -> Result<Fused, ReproduceError> {
     let rec = simulate(model);
-    let single = GyroMean::measure(&rec, model, plan)?;
+    let (gyros, single) = SingleGyro::measure(&rec, model, plan)?;
     let fused = COMBINERS
         .iter()
         .map(|&m| Combined::measure(m, model, &rec, &single, plan))
         .collect::<Result<_, _>>()?;
-    Ok((rec, single, fused))
+    Ok((rec, gyros, single, fused))
 }
 
 /// The steady Kalman gain of `model`'s filter and its −3 dB bandwidth, Hz (`None` > Nyquist).

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::measure::{plan_for, Combined, GyroMean};
+use crate::analysis::measure::{plan_for, Combined, Output, SingleGyro};
 use crate::analysis::run::RowTerm;
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
@@ -90,8 +90,10 @@ pub struct Table1Row {
     pub(crate) rho: f64,
     /// The paper's row, if the paper has this ρ.
     pub(crate) paper: Option<PaperTable1Row>,
+    /// Ours: each of the 8 gyros analysed.
+    pub(crate) gyros: Vec<Output>,
     /// Ours: the single gyro (mean over the 8 gyros of each term).
-    pub(crate) single: GyroMean,
+    pub(crate) single: SingleGyro,
     /// Ours: the Kalman virtual gyro (steady gain, eq 10, the paper's method), the optimal
     /// linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) and the plain mean.
     pub(crate) combined: Vec<Combined>,
@@ -142,11 +144,12 @@ fn row(rho: f64, seed: u64, plan: &FitPlan) -> Result<Table1Row, ReproduceError>
     let mut cfg = presets::table1(rho);
     cfg.seed = seed;
     let model = cfg.validate()?;
-    let (_, single, fused) = simulate_and_fuse(&model, plan)?;
+    let (_, gyros, single, fused) = simulate_and_fuse(&model, plan)?;
     Ok(Table1Row {
         rho,
         paper: PAPER_TABLE1.iter().find(|p| p.rho == rho).copied(),
         theory: theory_row(&model, rho)?,
+        gyros,
         single,
         combined: fused.into_iter().map(|(c, _)| c).collect(),
     })
@@ -226,10 +229,7 @@ impl Table1 {
             }
             let g = &r.single;
             table.row(vec![
-                Cell::text(format!(
-                    "{rho}: ours, single gyro (mean of {})",
-                    g.gyros.len()
-                )),
+                Cell::text(format!("{rho}: ours, single gyro (mean of {})", g.gyros)),
                 Cell::maybe_measured(g.terms.get(RowTerm::Arw)),
                 Cell::maybe_measured(g.terms.get(RowTerm::BiasDrift)),
                 Cell::missing(),
@@ -319,7 +319,7 @@ mod tests {
     ///
     /// Tolerance: 3 standard errors of our RF, se(RF)/RF = √((se_s/K_s)² + (se_vg/K_vg)²),
     /// with se_vg the fit's standard error of the virtual gyro's RRW and se_s that of the mean
-    /// of the 8 gyros' RRW (ρ²-correlated, [`GyroMean`]); the positive correlation between the
+    /// of the 8 gyros' RRW (ρ²-correlated, [`SingleGyro`]); the positive correlation between the
     /// two is ignored, which only widens the band. Calibrated over 30 seeds per ρ
     /// (`rf_standard_error_is_calibrated`, ignored): the mean square z-score is 0.35–1.13
     /// (1 if calibrated), so the band is not too narrow. Kalman: at 10 Hz with √q_ω = 11 500 °/h/√s the DC gain is

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
-use crate::analysis::measure::{mean_of, plan_for, ratio_of, Combined, GyroMean, Value};
+use crate::analysis::measure::{mean_of, plan_for, ratio_of, Combined, Output, SingleGyro, Value};
 use crate::analysis::run::{RowTerm, RowTerms};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
@@ -176,8 +176,10 @@ pub struct Table5 {
     pub(crate) rows: Vec<Table5Row>,
     /// The model against the paper's claim.
     pub(crate) claim: Claim,
-    /// Ours: each gyro and the means.
-    pub(crate) single: GyroMean,
+    /// Ours: each gyro analysed.
+    pub(crate) gyros: Vec<Output>,
+    /// Ours: the means over the gyros.
+    pub(crate) single: SingleGyro,
     /// Ours: noise density of each gyro, °/s/√Hz.
     pub(crate) single_noise_density: Vec<Value>,
     /// Ours: the Kalman virtual gyro, the optimal combination, the mean.
@@ -206,7 +208,7 @@ pub fn table5(seed: u64) -> Table5 {
 pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     let setup = Setup::of(config)?;
     let model = config.validate()?;
-    let (rec, single, fused) = simulate_and_fuse(&model, &plan_for(&model))?;
+    let (rec, gyros, single, fused) = simulate_and_fuse(&model, &plan_for(&model))?;
     let fs = model.sample_rate_hz();
     let mut single_nd = Vec::new();
     let mut bins = Vec::new();
@@ -286,6 +288,7 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
         kalman_dc_gain: theory::kalman_dc_gain(&model.rrw_covariance(), model.q_omega())?,
         rows,
         claim,
+        gyros,
         single,
         single_noise_density: single_nd,
         combined,

@@ -96,19 +96,6 @@ pub struct ChannelAnalysis {
     pub psd: Psd,
 }
 
-/// The single gyro: each term averaged over the array's gyros.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct SingleGyro {
-    /// Number of gyros averaged.
-    pub(crate) gyros: usize,
-    /// Each row term's mean (`None` if any gyro's is unresolved).
-    #[serde(flatten)]
-    pub(crate) terms: RowTerms,
-    /// What the standard errors of the means assume about the gyros' correlation.
-    pub std_err_basis: String,
-}
-
 /// One combiner's output analysed, with its reduction factor.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]

@@ -39,7 +39,6 @@ fn single_gyro_allan_minimum_is_the_preset_value() {
     let tau_star = 3f64.sqrt() * n / k;
     assert!((model_at(tau_star) - EXPERIMENT_BIAS_DRIFT_DEG_H).abs() < 0.01);
     let expected = t
-        .single
         .gyros
         .iter()
         .map(|g| model_at(g.bias_drift_tau_s))
