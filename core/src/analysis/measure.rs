@@ -12,11 +12,8 @@ use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange, Term};
 use crate::analysis::psd::{self, Psd};
 use crate::analysis::run::{RowTerm, RowTerms};
 use crate::analysis::summary::{summarize_in, ChannelSummary};
-use crate::fusion::combine::Combiner;
-use crate::fusion::FusionMethod;
 use crate::model::ArrayModel;
 use crate::record::{Record, Series};
-use crate::Catalogue;
 
 /// Which estimate a reported number is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -277,48 +274,5 @@ impl SingleGyro {
             .collect::<Result<Vec<_>, _>>()?;
         let single = SingleGyro::of(gyros.iter(), Some(model));
         Ok((gyros, single))
-    }
-}
-
-/// A combined output: the virtual gyro of one combiner.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub(crate) struct Combined {
-    /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
-    #[serde(rename = "name")]
-    pub(crate) method: FusionMethod,
-    /// The combiner.
-    pub(crate) combiner: Combiner,
-    /// Its output analysed.
-    pub(crate) output: Output,
-    /// RF = RRW_single / RRW_vg (eq 28), `None` if either RRW is unresolved.
-    pub(crate) rf: Option<Value>,
-}
-
-impl Combined {
-    /// Fuses `record` with `method` and analyses the output against `single`.
-    pub(crate) fn measure(
-        method: FusionMethod,
-        model: &ArrayModel,
-        record: &Record,
-        single: &SingleGyro,
-        plan: &FitPlan,
-    ) -> Result<(Combined, Vec<f64>), AnalysisError> {
-        let combiner = method.combiner();
-        let y = crate::fusion::fuse(model, combiner, record)?;
-        let series = Series::at_rate(method.name(), &y, record.sample_rate_hz())?
-            .with_gaps(record.gaps())?;
-        let output = analyse(series, plan)?;
-        let rf = ratio_of(
-            single.terms.get(RowTerm::Rrw),
-            output.terms.get(RowTerm::Rrw),
-        );
-        let c = Combined {
-            method,
-            combiner,
-            output,
-            rf,
-        };
-        Ok((c, y))
     }
 }

@@ -82,6 +82,19 @@ fn analyse_channel(
     })
 }
 
+/// The combiners over `record` with the model it was simulated from and that model's filter
+/// `gain` (the reproductions'), every output fitted with `plan` over every τ.
+pub(crate) fn simulated_combiners(
+    record: &Record,
+    model: &ArrayModel,
+    gain: &GainReport,
+    single: &SingleGyro,
+    plan: &FitPlan,
+) -> Result<Combiners, AnalysisError> {
+    let model = Some((model, Some(gain)));
+    combiners::combined(record, model, None, None, single, plan, TauRange::default())
+}
+
 /// The model of `choice` for `record` and what was assumed, or why there is none (a note).
 fn choose_model(
     record: &Record,

@@ -4,9 +4,10 @@ use serde::Serialize;
 
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::measure::{Combined, Output, SingleGyro};
+use crate::analysis::measure::{Output, SingleGyro};
+use crate::analysis::run::{simulated_combiners, Combiners, GAIN_TRACE_LEN};
 use crate::fusion::freq::bandwidth_below_nyquist;
-use crate::fusion::{filter_for, FusionError, FusionMethod};
+use crate::fusion::{filter_for, FusionError};
 use crate::model::config::{ArrayConfig, PerGyro};
 use crate::model::ArrayModel;
 use crate::record::Record;
@@ -109,28 +110,20 @@ impl TheoryTerms {
     }
 }
 
-/// The combiners the tables set side by side, the paper's Kalman virtual gyro first.
-pub(crate) const COMBINERS: [FusionMethod; 3] = [
-    FusionMethod::Kalman,
-    FusionMethod::Optimal,
-    FusionMethod::Mean,
-];
+type Fused = (Record, Vec<Output>, SingleGyro, Combiners);
 
-type Fused = (Record, Vec<Output>, SingleGyro, Vec<(Combined, Vec<f64>)>);
-
-/// `model` simulated, each gyro analysed and the mean taken, and the record fused by each of
-/// [`COMBINERS`] (with the fused series), every output fitted with `plan`.
+/// `model` simulated, each gyro analysed and the mean taken, and the record fused by the
+/// run's combiners ([`Combiners`]: the Kalman virtual gyro, the optimal combination and the
+/// mean, with their reduction factors), every output fitted with `plan`.
 pub(crate) fn simulate_and_fuse(
     model: &ArrayModel,
     plan: &FitPlan,
 ) -> Result<Fused, ReproduceError> {
     let rec = simulate(model);
     let (gyros, single) = SingleGyro::measure(&rec, model, plan)?;
-    let fused = COMBINERS
-        .iter()
-        .map(|&m| Combined::measure(m, model, &rec, &single, plan))
-        .collect::<Result<_, _>>()?;
-    Ok((rec, gyros, single, fused))
+    let gain = crate::fusion::gain_report(model, GAIN_TRACE_LEN)?;
+    let combined = simulated_combiners(&rec, model, &gain, &single, plan)?;
+    Ok((rec, gyros, single, combined))
 }
 
 /// The steady Kalman gain of `model`'s filter and its −3 dB bandwidth, Hz (`None` > Nyquist).

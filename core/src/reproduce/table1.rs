@@ -7,8 +7,9 @@ use serde::Serialize;
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::measure::{plan_for, Combined, Output, SingleGyro};
+use crate::analysis::measure::{plan_for, Output, SingleGyro};
 use crate::analysis::run::RowTerm;
+use crate::analysis::run::{Combiners, Reduction};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::presets::{self, Table1Rho};
@@ -96,7 +97,7 @@ pub struct Table1Row {
     pub(crate) single: SingleGyro,
     /// Ours: the Kalman virtual gyro (steady gain, eq 10, the paper's method), the optimal
     /// linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) and the plain mean.
-    pub(crate) combined: Vec<Combined>,
+    pub(crate) combined: Combiners,
     /// The theory.
     pub(crate) theory: Table1Theory,
 }
@@ -151,7 +152,7 @@ fn row(rho: f64, seed: u64, plan: &FitPlan) -> Result<Table1Row, ReproduceError>
         theory: theory_row(&model, rho)?,
         gyros,
         single,
-        combined: fused.into_iter().map(|(c, _)| c).collect(),
+        combined: fused,
     })
 }
 
@@ -241,15 +242,15 @@ impl Table1 {
                 "optimal combination",
                 "mean",
             ];
-            for (label, c) in labels.iter().zip(&r.combined) {
-                let o = &c.output;
+            for (label, c) in labels.iter().zip(r.combined.all()) {
+                let o = &c.analysis.output;
                 table.row(vec![
                     Cell::text(format!("{rho}: ours, {label}")),
                     Cell::maybe_measured(o.terms.get(RowTerm::Arw)),
                     Cell::maybe_measured(o.terms.get(RowTerm::BiasDrift)),
                     Cell::number(o.bias_drift_tau_s),
                     Cell::maybe_measured(o.terms.get(RowTerm::Rrw)),
-                    Cell::maybe_measured(c.rf.as_ref()),
+                    Cell::maybe_measured(c.rf.get(Reduction::Drift).measured.as_ref()),
                 ]);
             }
             let t = &r.theory;
@@ -336,14 +337,16 @@ mod tests {
             );
             assert!(r.theory.kalman_dc_weight_error < 1e-6);
             // The Kalman output is the optimal combination up to O(1 − G(1)) ≈ 10⁻⁷.
-            let [kalman, optimal, _] = &r.combined[..] else {
+            let [kalman, optimal, _] = r.combined.all()[..] else {
                 panic!("three combiners")
             };
-            let rrw = |c: &Combined| c.output.terms.get(RowTerm::Rrw).copied();
+            let rrw = |c: &crate::analysis::run::CombinedAnalysis| {
+                c.analysis.output.terms.get(RowTerm::Rrw).copied()
+            };
             let (k, o) = (rrw(kalman), rrw(optimal));
             assert!((k.unwrap().value / o.unwrap().value - 1.0).abs() < 1e-4);
             for c in [kalman, optimal] {
-                let rf = c.rf.expect("RRW resolved");
+                let rf = c.rf.get(Reduction::Drift).measured.expect("RRW resolved");
                 let z = (rf.value - r.theory.rf) / rf.std_err;
                 assert!(
                     z.abs() < TOLERANCE_SIGMAS,
@@ -409,7 +412,11 @@ mod tests {
             let z: Vec<f64> = (0..runs)
                 .map(|k| {
                     let r = &table1_with(&[rho], 1000 + k).unwrap().rows[0];
-                    let rf = r.combined[1].rf.unwrap();
+                    let rf = r.combined.all()[1]
+                        .rf
+                        .get(Reduction::Drift)
+                        .measured
+                        .unwrap();
                     (rf.value - r.theory.rf) / rf.std_err
                 })
                 .collect();

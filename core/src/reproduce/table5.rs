@@ -9,7 +9,8 @@ use serde::Serialize;
 
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
-use crate::analysis::measure::{mean_of, plan_for, ratio_of, Combined, Output, SingleGyro, Value};
+use crate::analysis::measure::{mean_of, plan_for, ratio_of, Output, SingleGyro, Value};
+use crate::analysis::run::Combiners;
 use crate::analysis::run::{RowTerm, RowTerms};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
@@ -183,7 +184,7 @@ pub struct Table5 {
     /// Ours: noise density of each gyro, °/s/√Hz.
     pub(crate) single_noise_density: Vec<Value>,
     /// Ours: the Kalman virtual gyro, the optimal combination, the mean.
-    pub(crate) combined: Vec<Combined>,
+    pub(crate) combined: Combiners,
     /// Ours: their noise densities, °/s/√Hz.
     pub(crate) combined_noise_density: Vec<Value>,
 }
@@ -208,7 +209,7 @@ pub fn table5(seed: u64) -> Table5 {
 pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
     let setup = Setup::of(config)?;
     let model = config.validate()?;
-    let (rec, gyros, single, fused) = simulate_and_fuse(&model, &plan_for(&model))?;
+    let (rec, gyros, single, combined) = simulate_and_fuse(&model, &plan_for(&model))?;
     let fs = model.sample_rate_hz();
     let mut single_nd = Vec::new();
     let mut bins = Vec::new();
@@ -217,11 +218,10 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
         single_nd.push(v);
         bins = band_bins(&psd);
     }
-    let mut combined = Vec::new();
     let mut combined_nd = Vec::new();
-    for (c, y) in fused {
+    for c in combined.all() {
+        let y = crate::fusion::fuse(&model, c.combiner, &rec)?;
         combined_nd.push(nd(Series::at_rate(c.method.name(), &y, fs)?)?.0);
-        combined.push(c);
     }
     let (gain, kalman_bandwidth_hz) = kalman_gain(&model)?;
     let nd_theory = theory_noise_density(&model, &gain, &bins);
@@ -242,10 +242,11 @@ pub fn table5_with(config: &ArrayConfig) -> Result<Table5, ReproduceError> {
                 of(&single.terms, RowTerm::Rrw),
             );
             let vals: Vec<Option<Value>> = combined
-                .iter()
+                .all()
+                .into_iter()
                 .zip(&combined_nd)
                 .map(|(c, &nd)| {
-                    let o = &c.output.terms;
+                    let o = &c.analysis.output.terms;
                     term.pick(
                         Some(nd),
                         of(o, RowTerm::Arw),
