@@ -326,12 +326,7 @@ pub fn analyse_in(
         .first()
         .map(|c| (c.name.as_str(), &c.output))
         .into_iter()
-        .chain(
-            combined
-                .as_ref()
-                .and_then(|c| c.kalman.as_ref())
-                .map(|k| ("virtual gyro", &k.analysis.output)),
-        );
+        .chain(kalman);
     for (name, o) in watched {
         notes.extend(o.summary.best.unresolved().map(|u| format!("{name}: {u}")));
     }
