@@ -12,11 +12,8 @@ use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange, Term};
 use crate::analysis::psd::{self, Psd};
 use crate::analysis::run::{RowTerm, RowTerms};
 use crate::analysis::summary::{summarize_in, ChannelSummary};
-use crate::fusion::combine::Combiner;
-use crate::fusion::FusionMethod;
 use crate::model::ArrayModel;
 use crate::record::{Record, Series};
-use crate::Catalogue;
 
 /// Which estimate a reported number is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -207,17 +204,6 @@ pub fn analyse_in(
     Ok((output, psd))
 }
 
-/// The single gyro: each term averaged over the array's gyros.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub(crate) struct GyroMean {
-    /// Each row term's mean (`None` if any gyro's is unresolved).
-    #[serde(flatten)]
-    pub(crate) terms: RowTerms,
-    /// Each gyro's analysis.
-    pub(crate) gyros: Vec<Output>,
-}
-
 /// Mean of per-gyro values. Standard error √(Σ_ij s_i s_j c_ij²)/n: for jointly Gaussian
 /// records with correlation c_ij, quadratic (Allan-variance) estimates are correlated by
 /// c_ij², carried to first order to the deviations.
@@ -239,77 +225,54 @@ pub(crate) fn mean_of(values: &[Option<Value>], corr: &DMatrix<f64>) -> Option<V
     })
 }
 
-/// Each row term of `outputs` averaged ([`mean_of`]), with the gyros' correlations of `model`
-/// (independent gyros without one).
-pub(crate) fn mean_terms<'a>(
-    outputs: impl Iterator<Item = &'a Output> + Clone,
-    model: Option<&ArrayModel>,
-) -> RowTerms {
-    let n = outputs.clone().count();
-    RowTerms(RowTerm::ALL.map(|t| {
-        let values: Vec<Option<Value>> = outputs.clone().map(|o| o.terms.get(t).copied()).collect();
-        mean_of(&values, &t.correlation(model, n))
-    }))
+/// The single gyro: each term averaged over the array's gyros.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct SingleGyro {
+    /// Number of gyros averaged.
+    pub(crate) gyros: usize,
+    /// Each row term's mean (`None` if any gyro's is unresolved).
+    #[serde(flatten)]
+    pub(crate) terms: RowTerms,
+    /// What the standard errors of the means assume about the gyros' correlation.
+    pub std_err_basis: String,
 }
 
-impl GyroMean {
-    /// Analyses each of `channels` and averages; `model` supplies the correlations used for
-    /// the standard errors of the means ([`RowTerm::correlation`]).
+impl SingleGyro {
+    /// Each row term of `outputs` averaged ([`mean_of`]). With a model, the standard errors of
+    /// the means carry the model's correlations between the gyros ([`RowTerm::correlation`]);
+    /// without one they assume independent gyros, and say so.
+    pub(crate) fn of<'a>(
+        outputs: impl Iterator<Item = &'a Output> + Clone,
+        model: Option<&ArrayModel>,
+    ) -> SingleGyro {
+        let n = outputs.clone().count();
+        SingleGyro {
+            gyros: n,
+            terms: RowTerms(RowTerm::ALL.map(|t| {
+                let values: Vec<Option<Value>> =
+                    outputs.clone().map(|o| o.terms.get(t).copied()).collect();
+                mean_of(&values, &t.correlation(model, n))
+            })),
+            std_err_basis: match model {
+                Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
+                None => "independent gyros (there is no model of their correlation)".into(),
+            },
+        }
+    }
+
+    /// Analyses each channel of `record` with `plan` and averages with the correlations of
+    /// `model`: each gyro's analysis and their mean.
     pub(crate) fn measure(
         record: &Record,
         model: &ArrayModel,
         plan: &FitPlan,
-    ) -> Result<GyroMean, AnalysisError> {
+    ) -> Result<(Vec<Output>, SingleGyro), AnalysisError> {
         let gyros = record
             .series()
             .map(|(_, y)| analyse(y, plan))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(GyroMean {
-            terms: mean_terms(gyros.iter(), Some(model)),
-            gyros,
-        })
-    }
-}
-
-/// A combined output: the virtual gyro of one combiner.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub(crate) struct Combined {
-    /// The fusion method (serialized by its name: `kalman`, `olc`, `mean`).
-    #[serde(rename = "name")]
-    pub(crate) method: FusionMethod,
-    /// The combiner.
-    pub(crate) combiner: Combiner,
-    /// Its output analysed.
-    pub(crate) output: Output,
-    /// RF = RRW_single / RRW_vg (eq 28), `None` if either RRW is unresolved.
-    pub(crate) rf: Option<Value>,
-}
-
-impl Combined {
-    /// Fuses `record` with `method` and analyses the output against `single`.
-    pub(crate) fn measure(
-        method: FusionMethod,
-        model: &ArrayModel,
-        record: &Record,
-        single: &GyroMean,
-        plan: &FitPlan,
-    ) -> Result<(Combined, Vec<f64>), AnalysisError> {
-        let combiner = method.combiner();
-        let y = crate::fusion::fuse(model, combiner, record)?;
-        let series = Series::at_rate(method.name(), &y, record.sample_rate_hz())?
-            .with_gaps(record.gaps())?;
-        let output = analyse(series, plan)?;
-        let rf = ratio_of(
-            single.terms.get(RowTerm::Rrw),
-            output.terms.get(RowTerm::Rrw),
-        );
-        let c = Combined {
-            method,
-            combiner,
-            output,
-            rf,
-        };
-        Ok((c, y))
+        let single = SingleGyro::of(gyros.iter(), Some(model));
+        Ok((gyros, single))
     }
 }

@@ -29,6 +29,7 @@ use super::correlation::{
     self, BootstrapRuns, CorrelationError, CorrelationMethod, Estimate, Estimated,
 };
 use super::identify::{FitPlan, TauRange};
+pub use super::measure::SingleGyro;
 use super::measure::{self, Output, Value};
 use super::motion::{self, NotStatic};
 use super::psd::Psd;
@@ -81,18 +82,17 @@ fn analyse_channel(
     })
 }
 
-/// Each term of `channels` averaged. With a model, the standard errors of the means carry the
-/// model's correlations between the gyros ([`measure::mean_of`]); without one they assume
-/// independent gyros, and say so.
-fn single_gyro(channels: &[ChannelAnalysis], model: Option<&ArrayModel>) -> SingleGyro {
-    SingleGyro {
-        gyros: channels.len(),
-        terms: measure::mean_terms(channels.iter().map(|c| &c.output), model),
-        std_err_basis: match model {
-            Some(_) => "the model's ARW and RRW correlations between the gyros".into(),
-            None => "independent gyros (there is no model of their correlation)".into(),
-        },
-    }
+/// The combiners over `record` with the model it was simulated from and that model's filter
+/// `gain` (the reproductions'), every output fitted with `plan` over every τ.
+pub(crate) fn simulated_combiners(
+    record: &Record,
+    model: &ArrayModel,
+    gain: &GainReport,
+    single: &SingleGyro,
+    plan: &FitPlan,
+) -> Result<Combiners, AnalysisError> {
+    let model = Some((model, Some(gain)));
+    combiners::combined(record, model, None, None, single, plan, TauRange::default())
 }
 
 /// The model of `choice` for `record` and what was assumed, or why there is none (a note).
@@ -198,7 +198,10 @@ pub fn analyse_in(
         Ok((m, source, assumed)) => (Some((m, source, assumed)), None),
         Err(note) => (None, Some(note)),
     };
-    let single = single_gyro(&channels, model.as_ref().map(|(m, _, _)| m));
+    let single = SingleGyro::of(
+        channels.iter().map(|c| &c.output),
+        model.as_ref().map(|(m, _, _)| m),
+    );
     // A filter that cannot be designed costs only the filter: the combiners that need no
     // filter still run on the model.
     let gain = match &model {
@@ -322,12 +325,7 @@ pub fn analyse_in(
         .first()
         .map(|c| (c.name.as_str(), &c.output))
         .into_iter()
-        .chain(
-            combined
-                .as_ref()
-                .and_then(|c| c.kalman.as_ref())
-                .map(|k| ("virtual gyro", &k.analysis.output)),
-        );
+        .chain(kalman);
     for (name, o) in watched {
         notes.extend(o.summary.best.unresolved().map(|u| format!("{name}: {u}")));
     }

@@ -7,8 +7,9 @@ use serde::Serialize;
 use super::setup::{kalman_gain, simulate_and_fuse, Setup, TheoryTerms};
 use super::ReproduceError;
 use crate::analysis::identify::FitPlan;
-use crate::analysis::measure::{plan_for, Combined, GyroMean};
+use crate::analysis::measure::{plan_for, Output, SingleGyro};
 use crate::analysis::run::RowTerm;
+use crate::analysis::run::{Combiners, Reduction};
 use crate::format::{bandwidth, wrap, Cell, Table, MARKS};
 use crate::fusion::theory;
 use crate::model::presets::{self, Table1Rho};
@@ -90,11 +91,13 @@ pub struct Table1Row {
     pub(crate) rho: f64,
     /// The paper's row, if the paper has this ρ.
     pub(crate) paper: Option<PaperTable1Row>,
+    /// Ours: each of the 8 gyros analysed.
+    pub(crate) gyros: Vec<Output>,
     /// Ours: the single gyro (mean over the 8 gyros of each term).
-    pub(crate) single: GyroMean,
+    pub(crate) single: SingleGyro,
     /// Ours: the Kalman virtual gyro (steady gain, eq 10, the paper's method), the optimal
     /// linear combination c = Q_b⁻¹1/(1ᵀQ_b⁻¹1) and the plain mean.
-    pub(crate) combined: Vec<Combined>,
+    pub(crate) combined: Combiners,
     /// The theory.
     pub(crate) theory: Table1Theory,
 }
@@ -142,13 +145,14 @@ fn row(rho: f64, seed: u64, plan: &FitPlan) -> Result<Table1Row, ReproduceError>
     let mut cfg = presets::table1(rho);
     cfg.seed = seed;
     let model = cfg.validate()?;
-    let (_, single, fused) = simulate_and_fuse(&model, plan)?;
+    let (_, gyros, single, fused) = simulate_and_fuse(&model, plan)?;
     Ok(Table1Row {
         rho,
         paper: PAPER_TABLE1.iter().find(|p| p.rho == rho).copied(),
         theory: theory_row(&model, rho)?,
+        gyros,
         single,
-        combined: fused.into_iter().map(|(c, _)| c).collect(),
+        combined: fused,
     })
 }
 
@@ -226,10 +230,7 @@ impl Table1 {
             }
             let g = &r.single;
             table.row(vec![
-                Cell::text(format!(
-                    "{rho}: ours, single gyro (mean of {})",
-                    g.gyros.len()
-                )),
+                Cell::text(format!("{rho}: ours, single gyro (mean of {})", g.gyros)),
                 Cell::maybe_measured(g.terms.get(RowTerm::Arw)),
                 Cell::maybe_measured(g.terms.get(RowTerm::BiasDrift)),
                 Cell::missing(),
@@ -241,15 +242,15 @@ impl Table1 {
                 "optimal combination",
                 "mean",
             ];
-            for (label, c) in labels.iter().zip(&r.combined) {
-                let o = &c.output;
+            for (label, c) in labels.iter().zip(r.combined.all()) {
+                let o = &c.analysis.output;
                 table.row(vec![
                     Cell::text(format!("{rho}: ours, {label}")),
                     Cell::maybe_measured(o.terms.get(RowTerm::Arw)),
                     Cell::maybe_measured(o.terms.get(RowTerm::BiasDrift)),
                     Cell::number(o.bias_drift_tau_s),
                     Cell::maybe_measured(o.terms.get(RowTerm::Rrw)),
-                    Cell::maybe_measured(c.rf.as_ref()),
+                    Cell::maybe_measured(c.rf.get(Reduction::Drift).measured.as_ref()),
                 ]);
             }
             let t = &r.theory;
@@ -319,7 +320,7 @@ mod tests {
     ///
     /// Tolerance: 3 standard errors of our RF, se(RF)/RF = √((se_s/K_s)² + (se_vg/K_vg)²),
     /// with se_vg the fit's standard error of the virtual gyro's RRW and se_s that of the mean
-    /// of the 8 gyros' RRW (ρ²-correlated, [`GyroMean`]); the positive correlation between the
+    /// of the 8 gyros' RRW (ρ²-correlated, [`SingleGyro`]); the positive correlation between the
     /// two is ignored, which only widens the band. Calibrated over 30 seeds per ρ
     /// (`rf_standard_error_is_calibrated`, ignored): the mean square z-score is 0.35–1.13
     /// (1 if calibrated), so the band is not too narrow. Kalman: at 10 Hz with √q_ω = 11 500 °/h/√s the DC gain is
@@ -336,14 +337,16 @@ mod tests {
             );
             assert!(r.theory.kalman_dc_weight_error < 1e-6);
             // The Kalman output is the optimal combination up to O(1 − G(1)) ≈ 10⁻⁷.
-            let [kalman, optimal, _] = &r.combined[..] else {
+            let [kalman, optimal, _] = r.combined.all()[..] else {
                 panic!("three combiners")
             };
-            let rrw = |c: &Combined| c.output.terms.get(RowTerm::Rrw).copied();
+            let rrw = |c: &crate::analysis::run::CombinedAnalysis| {
+                c.analysis.output.terms.get(RowTerm::Rrw).copied()
+            };
             let (k, o) = (rrw(kalman), rrw(optimal));
             assert!((k.unwrap().value / o.unwrap().value - 1.0).abs() < 1e-4);
             for c in [kalman, optimal] {
-                let rf = c.rf.expect("RRW resolved");
+                let rf = c.rf.get(Reduction::Drift).measured.expect("RRW resolved");
                 let z = (rf.value - r.theory.rf) / rf.std_err;
                 assert!(
                     z.abs() < TOLERANCE_SIGMAS,
@@ -409,7 +412,11 @@ mod tests {
             let z: Vec<f64> = (0..runs)
                 .map(|k| {
                     let r = &table1_with(&[rho], 1000 + k).unwrap().rows[0];
-                    let rf = r.combined[1].rf.unwrap();
+                    let rf = r.combined.all()[1]
+                        .rf
+                        .get(Reduction::Drift)
+                        .measured
+                        .unwrap();
                     (rf.value - r.theory.rf) / rf.std_err
                 })
                 .collect();
