@@ -4,7 +4,7 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { closeSync, mkdtempSync, openSync, readFileSync, writeFileSync, writeSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { ROOT, inkedPixels, launch, openPage, screenshot, serve } from './harness.mjs';
@@ -335,6 +335,67 @@ test('a file refused at a late line lists its channels from the header, so the f
   const refused = await upload(page, empty);
   assert.match(refused, /header-only\.csv: the file has 0 data rows; a record needs at least 2 \(the results shown before are kept\)/);
   assert.equal(await page.isVisible('#data-channels'), false);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+// A 3-gyro, 100 Hz CSV of `rows` rows (38 MB for 10⁶), written a block at a time.
+function bigCsv(name, rows) {
+  const file = join(dir, name);
+  const fd = openSync(file, 'w');
+  writeSync(fd, 'time_s,gx,gy,gz\n');
+  let s = 99;
+  const noise = () => { s = (s * 1103515245 + 12345) % 2147483648; return ((s / 2147483648 - 0.5) * 0.02).toFixed(6); };
+  for (let i0 = 0; i0 < rows; i0 += 100000) {
+    const block = [];
+    for (let i = i0; i < Math.min(rows, i0 + 100000); i++) block.push(`${(i / 100).toFixed(2)},${noise()},${noise()},${noise()}\n`);
+    writeSync(fd, block.join(''));
+  }
+  closeSync(fd);
+  return file;
+}
+
+// A file of 38 MB (three of the worker's 16 MiB pieces) read with each piece held back 1.5 s
+// in the worker (its FileReaderSync slowed), so the reading takes seconds whatever the
+// machine: the bar and the line show the bytes, the rate and the time left; Cancel stops the
+// reading, the results of the file before stay, and the page reads the next file.
+test('a big file shows its progress in bytes, rate and time left; Cancel keeps what was shown', async () => {
+  const { page, problems } = await openPage(browser.context, server.url);
+  await ready(page);
+  assert.match(await upload(page, threeGyroCsv('small.csv', 4242, (i, noise) => noise())), /Read 3 channels × 20,000 samples/);
+  const summary = await page.textContent('table[data-result="data-summary"]');
+  const terms = await page.textContent('table[data-result="noise-terms"]');
+  assert.equal(await page.isVisible('#data-cancel'), false);
+  const big = bigCsv('big.csv', 1000000);
+  const slowed = page.workers();
+  const ended = Promise.race(slowed.map((w) => new Promise((resolve) => w.once('close', resolve))));
+  for (const w of slowed) {
+    await w.evaluate(() => {
+      const read = FileReaderSync.prototype.readAsArrayBuffer;
+      FileReaderSync.prototype.readAsArrayBuffer = function slowed(blob) {
+        const until = performance.now() + 1500;
+        while (performance.now() < until);
+        return read.call(this, blob);
+      };
+    });
+  }
+  await clearStatus(page);
+  await page.setInputFiles('#data-file', big);
+  await page.waitForFunction(() => /^big\.csv: read [\d.,]+ MB of [\d.,]+ MB \(\d+ %\) at [\d.,]+ MB\/s, about [\d.,]+ m?s left…$/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
+  const fraction = await page.$eval('#data-progress', (b) => b.value);
+  assert.ok(fraction > 0 && fraction < 1, `the bar at ${fraction}`);
+  assert.equal(await page.isVisible('#data-cancel'), true);
+  await page.click('#data-cancel');
+  assert.equal(await page.textContent('#data-status'), 'big.csv: cancelled (the results shown before are kept).');
+  // The reading worker is ended, not left to finish.
+  await Promise.race([ended, new Promise((_, reject) => setTimeout(() => reject(new Error('no worker ended')), 5000))]);
+  assert.equal(await page.isVisible('#data-progress'), false);
+  assert.equal(await page.isVisible('#data-cancel'), false);
+  assert.equal(await page.textContent('table[data-result="data-summary"]'), summary);
+  assert.equal(await page.textContent('table[data-result="noise-terms"]'), terms);
+  // A fresh worker reads the next file at full speed.
+  assert.match(await upload(page, threeGyroCsv('next.csv', 77, (i, noise) => noise())), /Read 3 channels × 20,000 samples/);
+  assert.notEqual(await page.textContent('table[data-result="data-summary"]'), summary);
   assert.deepEqual(problems, []);
   await page.close();
 });

@@ -15,18 +15,17 @@ use wasm_bindgen::JsValue;
 pub const PIECE_BYTES: usize = 1 << 24;
 
 /// The file: `read(offset, length)` returns a `Uint8Array` of those bytes (fewer at the
-/// end), and `progress(stage, fraction)` hears how far the reading is.
+/// end), and `progress(stage, fraction, words)` hears how far the reading is.
 pub struct JsFile {
     read: Function,
     size: usize,
     progress: Option<Function>,
-    /// Bytes handed over so far, over every pass.
-    done: Cell<usize>,
-    /// Bytes the reading is expected to take (the size: each reader reads the file once,
-    /// the CSV reader its first lines before).
-    expected: usize,
+    /// Bytes handed over so far, over every pass (u64: wasm32's `usize` is 32 bits).
+    done: Cell<u64>,
     /// `done` at the last report.
-    reported: Cell<usize>,
+    reported: Cell<u64>,
+    /// When the reading began (ms, `Date.now()`).
+    started_ms: f64,
 }
 
 impl JsFile {
@@ -37,8 +36,8 @@ impl JsFile {
             size,
             progress,
             done: Cell::new(0),
-            expected: size.max(1),
             reported: Cell::new(0),
+            started_ms: js_sys::Date::now(),
         }
     }
 
@@ -50,13 +49,22 @@ impl JsFile {
         Ok(out)
     }
 
-    /// Tells the page what is happening: `stage` and a fraction in [0, 1] (or none).
-    pub fn report(&self, stage: &str, fraction: Option<f64>) {
+    /// Tells the page `stage`, a fraction in [0, 1] (or none) and the same in words.
+    pub fn report(&self, stage: &str, fraction: Option<f64>, words: &str) {
         if let Some(f) = &self.progress {
             let fraction = fraction.map_or(JsValue::NULL, JsValue::from_f64);
             // A failing progress callback must not stop the reading.
-            let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &fraction);
+            let _ = f.call3(
+                &JsValue::NULL,
+                &JsValue::from_str(stage),
+                &fraction,
+                &JsValue::from_str(&crate::page(words.to_string())),
+            );
         }
+    }
+
+    pub(crate) fn report_analysing(&self) {
+        self.report("analysing", None, &analysing_words(self.size as u64));
     }
 
     fn piece(&self, offset: usize, buf: &mut [u8]) -> io::Result<usize> {
@@ -75,16 +83,50 @@ impl JsFile {
         let bytes = Uint8Array::new(&got);
         let n = (bytes.length() as usize).min(len);
         bytes.subarray(0, n as u32).copy_to(&mut buf[..n]);
-        let done = self.done.get() + n;
+        let done = self.done.get() + n as u64;
         self.done.set(done);
-        // Report every 2 % of the expected bytes.
-        let expected = self.expected;
-        if (done - self.reported.get()) * 50 >= expected {
+        let size = (self.size as u64).max(1);
+        if (done - self.reported.get()) * 50 >= size {
             self.reported.set(done);
-            self.report("reading", Some((done as f64 / expected as f64).min(1.0)));
+            let elapsed_s = (js_sys::Date::now() - self.started_ms) / 1000.0;
+            let done = done.min(size);
+            self.report(
+                "reading",
+                Some(done as f64 / size as f64),
+                &reading_words(done, size, elapsed_s),
+            );
         }
         Ok(n)
     }
+}
+
+fn megabytes(bytes: u64) -> String {
+    format!("{} MB", gyroarray::format::number(bytes as f64 / 1e6, 3))
+}
+
+/// `done` of `size` bytes read in `elapsed_s` s: the share, the rate and the time left.
+fn reading_words(done: u64, size: u64, elapsed_s: f64) -> String {
+    let percent = 100.0 * done as f64 / size as f64;
+    let head = format!(
+        "read {} of {} ({} %)",
+        megabytes(done),
+        megabytes(size),
+        gyroarray::format::number(percent.floor(), 3)
+    );
+    if elapsed_s <= 0.0 || done == 0 {
+        return head;
+    }
+    let rate = done as f64 / elapsed_s;
+    let left_ms = 1000.0 * (size - done) as f64 / rate;
+    format!(
+        "{head} at {}/s, about {} left",
+        megabytes(rate as u64),
+        gyroarray::format::duration(left_ms)
+    )
+}
+
+fn analysing_words(size: u64) -> String {
+    format!("read all {}; analysing", megabytes(size))
 }
 
 /// A reader of the file from byte 0.

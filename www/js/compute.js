@@ -65,7 +65,7 @@ export function cancel(name = 'main') {
 /**
  * Runs `job` (`{kind, ...}`) in lane `name`, transferring `transfer`; resolves with its
  * result, or rejects with an Error whose `kind` is the input the module's refusal names (null
- * if none). `onProgress({stage, fraction})` hears the job's progress, if it reports any.
+ * if none). `onProgress({stage, fraction, words})` hears the job's progress, if it reports any.
  */
 export function run(job, name = 'main', transfer = [], onProgress = null) {
   cancel(name);

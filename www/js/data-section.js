@@ -1,7 +1,7 @@
 // Section 2: a user's own file, analysed by the same sections as a simulation. The file is
 // read here and handed to the worker; nothing is sent anywhere.
 import { formatDuration, formatNumber } from '../pkg/gyroarray_web.js';
-import { run } from './compute.js';
+import { cancel, run } from './compute.js';
 import { table } from './render.js';
 import { showAnalysis } from './sim-section.js';
 import { showResolution } from './model-section.js';
@@ -16,6 +16,8 @@ let topicsRead = '';
 // Whether the rate field was typed in since the last analysis used it: a rate typed before a
 // file is taken is that file's; one an earlier file was analysed with is not.
 let rateTyped = false;
+// The file analysis running, or null: Cancel stops it.
+let reading = null;
 
 async function analyse(form, status) {
   rateTyped = false;
@@ -53,19 +55,19 @@ async function analyse(form, status) {
   status.classList.remove('error');
   status.textContent = `Reading and analysing ${file.name}…`;
   const bar = document.getElementById('data-progress');
-  const onProgress = ({ stage, fraction }) => {
+  const onProgress = ({ fraction, words }) => {
     bar.hidden = false;
     if (fraction === null) bar.removeAttribute('value'); else bar.value = fraction;
-    status.textContent = stage === 'reading'
-      ? `Reading ${file.name}: ${Math.round(100 * fraction)} %…`
-      : `Read ${file.name}; analysing…`;
+    status.textContent = `${file.name}: ${words}…`;
   };
+  const job = { kind: 'file', file };
+  reading = job;
+  document.getElementById('data-cancel').hidden = false;
   const t0 = performance.now();
   try {
     const options = { name: file.name, rate_hz: rate, drop_rows: form.querySelector('#data-drop').checked, sqrt_q_omega: sqrtQ, columns, units, typed_rrw: rrw, topics: chosenTopics, ...tau };
     // The worker reads the file a piece at a time; only the samples enter its memory.
-    const r = await run({ kind: 'file', file, options }, 'main', [], onProgress);
-    bar.hidden = true;
+    const r = await run({ ...job, options }, 'main', [], onProgress);
     status.dataset.wasmBytes = String(r.wasm_memory_bytes ?? '');
     if (r.choose_topics) {
       showTopics(form, r.choose_topics.topics);
@@ -92,12 +94,19 @@ async function analyse(form, status) {
     const rec = r.view.analysis.record;
     status.textContent = `Read ${rec.gyros} ${rec.gyros === 1 ? 'channel' : 'channels'} × ${formatNumber(rec.samples, 4)} samples and analysed them in ${formatDuration(performance.now() - t0)}.`;
   } catch (e) {
-    if (e.cancelled) return; // superseded by a newer job, which reports for itself
-    bar.hidden = true;
+    if (e.cancelled) return; // cancelled, or superseded by a newer job, which reports for itself
     status.classList.add('error');
     status.textContent = `${file.name}: ${e.message} (the results shown before are kept).`;
     fieldError(form, e);
+  } finally {
+    if (reading === job) stopped();
   }
+}
+
+function stopped() {
+  reading = null;
+  document.getElementById('data-progress').hidden = true;
+  document.getElementById('data-cancel').hidden = true;
 }
 
 // The core's message beside the input its kind names (the sample rate, a τ bound), if any;
@@ -201,5 +210,14 @@ export function setup() {
     take(ev.dataTransfer.files[0]);
   });
   form.addEventListener('submit', (ev) => { ev.preventDefault(); if (file) analyse(form, status); });
+  // Cancel ends the worker (a fresh one takes the next job); what the page shows stays.
+  document.getElementById('data-cancel').addEventListener('click', () => {
+    if (!reading) return;
+    const { file: f } = reading;
+    stopped();
+    cancel('main');
+    status.classList.add('error');
+    status.textContent = `${f.name}: cancelled (the results shown before are kept).`;
+  });
   fillUnits(form.querySelector('#data-units'));
 }

@@ -48,7 +48,7 @@ self.onmessage = async (ev) => {
     await ready;
     const handler = jobs[job.kind];
     if (!handler) throw new Error(`unknown job '${job.kind}'`);
-    const progress = (stage, fraction) => self.postMessage({ id, progress: { stage, fraction } });
+    const progress = (stage, fraction, words) => self.postMessage({ id, progress: { stage, fraction, words } });
     self.postMessage({ id, ok: true, result: await handler(job, progress) });
   } catch (e) {
     // A RuntimeError is a trap (a panic inside the module): this instance may be broken,

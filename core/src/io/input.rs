@@ -72,7 +72,7 @@ impl LoadError {
 /// ([`check_page_file_size`]).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error(
-    "{} GiB is above the page's limit of {} GiB per file (and {} values per record); split or decimate the log, or use the gyroarray CLI (limit {} values)",
+    "{} GiB is above the page's limit of {} GiB per file (and {} values per record): `gyroarray analyse FILE` reads it (limit {} values), or cut the log to a shorter time range",
     crate::format::sig(*.bytes as f64 / GIB, 3),
     crate::format::number(PAGE_MAX_FILE_BYTES as f64 / GIB, 3),
     crate::format::number(PAGE_MAX_RECORD_VALUES as f64, 3),
@@ -353,9 +353,9 @@ mod tests {
         let e = check_page_file_size(3 * PAGE_MAX_FILE_BYTES / 2).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "1.50 GiB is above the page's limit of 1 GiB per file (and 50,000,000 values per \
-             record); split or decimate the log, or use the gyroarray CLI (limit 250,000,000 \
-             values)"
+            "3.00 GiB is above the page's limit of 2 GiB per file (and 50,000,000 values per \
+             record): `gyroarray analyse FILE` reads it (limit 250,000,000 values), or cut the \
+             log to a shorter time range"
         );
         assert!(check_page_file_size(PAGE_MAX_FILE_BYTES + 1).is_err());
     }

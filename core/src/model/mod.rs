@@ -19,10 +19,9 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 1.0e6;
 pub const MAX_RECORD_VALUES: usize = 250_000_000;
 /// Limit on a record's size in the web page, channels × samples: 5·10⁷ values, 400 MB.
 pub const PAGE_MAX_RECORD_VALUES: usize = 50_000_000;
-/// Largest file the web page reads, bytes (1 GiB): a larger one cannot hold a record within
-/// [`PAGE_MAX_RECORD_VALUES`] without being mostly padding, and reading it would take the
-/// tab's memory.
-pub(crate) const PAGE_MAX_FILE_BYTES: u64 = 1 << 30;
+/// Largest file the web page reads, bytes (2 GiB, within wasm32's `usize`), a piece at a
+/// time: an 8 h, 400 Hz EuRoC CSV (1.26 GB) holds 4.6·10⁷ of [`PAGE_MAX_RECORD_VALUES`].
+pub(crate) const PAGE_MAX_FILE_BYTES: u64 = 2 << 30;
 /// Largest magnitude of any number in a config, in its key's unit: beyond it the simulation
 /// would overflow, and no gyro comes near it.
 pub(crate) const MAX_MAGNITUDE: f64 = 1e9;

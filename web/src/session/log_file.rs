@@ -28,8 +28,8 @@ pub fn analyse_data(bytes: &[u8], options: &str) -> Result<String, JsValue> {
 
 /// [`analyse_data`] of a file read a piece at a time: `read(offset, length)` returns a
 /// `Uint8Array` of the file's bytes there (the worker's `FileReaderSync` over the `File`),
-/// `size` is its length, and `progress(stage, fraction)`, if given, hears `("reading",
-/// 0..1)` as the bytes pass and `("analysing", null)` once the record is read. The module's
+/// `size` is its length, and `progress(stage, fraction, words)`, if given, hears `("reading",
+/// 0..1, words)` (bytes, rate, time left) and `("analysing", null, words)`. The module's
 /// memory holds the samples and one piece of the file, never the whole file; the record and
 /// the errors are those of `analyseData` of the same bytes. A file above the page's size
 /// limit is refused before a byte is read ([`gyroarray::io::input::check_page_file_size`]).
@@ -43,7 +43,7 @@ pub fn analyse_file(
     gyroarray::io::input::check_page_file_size(size as u64)
         .map_err(|e| JsValue::from(Refusal::from(e.to_string())))?;
     let file = crate::file_source::JsFile::new(read, size as usize, progress);
-    analyse_source(&mut &file, options, || file.report("analysing", None))
+    analyse_source(&mut &file, options, || file.report_analysing())
         .map(crate::page)
         .map_err(JsValue::from)
 }
