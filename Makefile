@@ -140,6 +140,7 @@ bench: wasm bench-wasm deps-browser deps-node
 	python3 tests/bench/compare.py --sizes $(BENCH_COMPARE_SIZES) --repeat $(BENCH_REPEAT) --out target/bench/compare.json
 	python3 tests/bench/allan_process.py --repeat $(BENCH_REPEAT)
 	python3 tests/bench/big_files.py
+	node tests/bench/big_page.mjs --euroc-duration 28800 --repeat 3
 
 ## Hours-long logs (BENCHMARKS.md, "Hours-long logs"): `gyroarray analyse` on an 8 h EuRoC CSV
 ## and 3 h ROS 1 / ROS 2 bags beside pandas / rosbags + allantools (rosbags takes 5-10 min a

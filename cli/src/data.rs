@@ -207,7 +207,11 @@ impl<R: Read> Read for Progress<R> {
             self.shown = Some(now);
             eprint!(
                 "\r{}\x1b[K",
-                progress_line(self.read, self.total, now - self.start)
+                gyroarray::format::progress(
+                    self.read,
+                    self.total,
+                    (now - self.start).as_secs_f64()
+                )
             );
         }
         Ok(n)
@@ -220,20 +224,6 @@ impl<R> Drop for Progress<R> {
     }
 }
 
-fn progress_line(read: u64, total: u64, elapsed: Duration) -> String {
-    const MB: f64 = 1e6;
-    let rate = read as f64 / elapsed.as_secs_f64().max(1e-9);
-    let left = total.saturating_sub(read) as f64 / rate.max(1.0);
-    format!(
-        "reading: {:.0} of {:.0} MB ({:.0} %), {:.0} MB/s, {:.0} s left",
-        read as f64 / MB,
-        total as f64 / MB,
-        100.0 * read as f64 / (total.max(1) as f64),
-        rate / MB,
-        left
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -241,23 +231,6 @@ mod tests {
     use gyroarray::io::input::load;
     use gyroarray::model::MAX_RECORD_VALUES;
     use gyroarray::record::Record;
-
-    /// The share read, the rate so far and the time the rest takes at that rate.
-    #[test]
-    fn progress_says_bytes_rate_and_time_left() {
-        let (read, total, secs) = (300_000_000u64, 1_200_000_000u64, 4.0);
-        let line = progress_line(read, total, Duration::from_secs_f64(secs));
-        let rate = read as f64 / secs;
-        let want = format!(
-            "reading: {} of {} MB ({} %), {} MB/s, {} s left",
-            read / 1_000_000,
-            total / 1_000_000,
-            100 * read / total,
-            rate / 1e6,
-            (total - read) as f64 / rate
-        );
-        assert_eq!(line, want);
-    }
 
     #[test]
     fn progress_passes_the_bytes_through() {

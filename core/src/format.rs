@@ -212,6 +212,21 @@ pub fn duration(ms: f64) -> String {
     }
 }
 
+/// A file's reading, CLI and page: `read` of `total` bytes in `elapsed_s` s, rate, time left.
+pub fn progress(read: u64, total: u64, elapsed_s: f64) -> String {
+    const MB: f64 = 1e6;
+    let rate = read as f64 / elapsed_s.max(1e-9);
+    let left = total.saturating_sub(read) as f64 / rate.max(1.0);
+    format!(
+        "reading: {:.0} of {:.0} MB ({:.0} %), {:.0} MB/s, {:.0} s left",
+        read as f64 / MB,
+        total as f64 / MB,
+        100.0 * read as f64 / (total.max(1) as f64),
+        rate / MB,
+        left
+    )
+}
+
 /// `x` rounded to a multiple of 10^`place`.
 fn round_at(x: f64, place: i32) -> f64 {
     let unit = 10f64.powi(place);
@@ -246,6 +261,23 @@ pub(crate) fn wrap(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The share read, the rate so far and the time the rest takes at that rate.
+    #[test]
+    fn progress_says_bytes_rate_and_time_left() {
+        let (read, total, secs) = (300_000_000u64, 1_200_000_000u64, 4.0);
+        let line = progress(read, total, secs);
+        let rate = read as f64 / secs;
+        let want = format!(
+            "reading: {} of {} MB ({} %), {} MB/s, {} s left",
+            read / 1_000_000,
+            total / 1_000_000,
+            100 * read / total,
+            rate / 1e6,
+            (total - read) as f64 / rate
+        );
+        assert_eq!(line, want);
+    }
 
     #[test]
     fn columns_align_and_unicode_counts_as_one() {

@@ -22,7 +22,9 @@ let file = process.argv[2];
 if (duration) {
   mkdirSync(join(ROOT, 'target', 'tmp'), { recursive: true });
   file = join(ROOT, 'target', 'tmp', `euroc_${duration}s_page.csv`);
-  if (!existsSync(file)) execFileSync('python3', [join(ROOT, 'tests', 'bench', 'euroc_big.py'), file, '--duration', duration], { stdio: 'inherit' });
+  // The venv tests/bench/big_files.py makes (numpy, pandas), else python3.
+  const venv = join(ROOT, 'target', 'bench', 'venv', 'bin', 'python');
+  if (!existsSync(file)) execFileSync(existsSync(venv) ? venv : 'python3', [join(ROOT, 'tests', 'bench', 'euroc_big.py'), file, '--duration', duration], { stdio: 'inherit' });
 }
 
 // The processes below this one (Chromium's), by /proc's parent links.

@@ -381,7 +381,7 @@ test('a big file shows its progress in bytes, rate and time left; Cancel keeps w
   }
   await clearStatus(page);
   await page.setInputFiles('#data-file', big);
-  await page.waitForFunction(() => /^big\.csv: read [\d.,]+ MB of [\d.,]+ MB \(\d+ %\) at [\d.,]+ MB\/s, about [\d.,]+ m?s left…$/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
+  await page.waitForFunction(() => /^big\.csv: reading: \d+ of 3\d MB \(\d+ %\), \d+ MB\/s, \d+ s left…$/.test(document.querySelector('#data-status').textContent), null, { timeout: 30000 });
   const fraction = await page.$eval('#data-progress', (b) => b.value);
   assert.ok(fraction > 0 && fraction < 1, `the bar at ${fraction}`);
   assert.equal(await page.isVisible('#data-cancel'), true);

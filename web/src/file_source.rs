@@ -64,7 +64,7 @@ impl JsFile {
     }
 
     pub(crate) fn report_analysing(&self) {
-        self.report("analysing", None, &analysing_words(self.size as u64));
+        self.report("analysing", None, "read; analysing");
     }
 
     fn piece(&self, offset: usize, buf: &mut [u8]) -> io::Result<usize> {
@@ -90,43 +90,11 @@ impl JsFile {
             self.reported.set(done);
             let elapsed_s = (js_sys::Date::now() - self.started_ms) / 1000.0;
             let done = done.min(size);
-            self.report(
-                "reading",
-                Some(done as f64 / size as f64),
-                &reading_words(done, size, elapsed_s),
-            );
+            let words = gyroarray::format::progress(done, size, elapsed_s);
+            self.report("reading", Some(done as f64 / size as f64), &words);
         }
         Ok(n)
     }
-}
-
-fn megabytes(bytes: u64) -> String {
-    format!("{} MB", gyroarray::format::number(bytes as f64 / 1e6, 3))
-}
-
-/// `done` of `size` bytes read in `elapsed_s` s: the share, the rate and the time left.
-fn reading_words(done: u64, size: u64, elapsed_s: f64) -> String {
-    let percent = 100.0 * done as f64 / size as f64;
-    let head = format!(
-        "read {} of {} ({} %)",
-        megabytes(done),
-        megabytes(size),
-        gyroarray::format::number(percent.floor(), 3)
-    );
-    if elapsed_s <= 0.0 || done == 0 {
-        return head;
-    }
-    let rate = done as f64 / elapsed_s;
-    let left_ms = 1000.0 * (size - done) as f64 / rate;
-    format!(
-        "{head} at {}/s, about {} left",
-        megabytes(rate as u64),
-        gyroarray::format::duration(left_ms)
-    )
-}
-
-fn analysing_words(size: u64) -> String {
-    format!("read all {}; analysing", megabytes(size))
 }
 
 /// A reader of the file from byte 0.
