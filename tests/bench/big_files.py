@@ -13,7 +13,7 @@ file's size, its rows (messages), the wall time and the peak RSS (medians of the
 /usr/bin/time), and for gyroarray the budget of issue 24: 1.3 × the three f64 gyro series
 plus 64 MB. Runs the Python side in the `bench` venv (target/bench/venv, made by
 tests/bench/compare.py), installing numpy, pandas, allantools and rosbags into it where missing.
---no-reference runs gyroarray alone. The page is not run: it refuses files above 1 GiB. Not a test: the numbers vary with the
+--no-reference runs gyroarray alone. The page is measured by tests/bench/big_page.mjs. Not a test: the numbers vary with the
 machine's load.
 """
 import argparse

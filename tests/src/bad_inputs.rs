@@ -510,7 +510,12 @@ pub fn binary_logs() -> Result<(), String> {
     let e = binlog::read(log_fixture!("mcap_ros2_lz4.mcap"), &opts).map(|_| ());
     let want = "MCAP: more than 300 values (gyro and accelerometer samples of the topics read); \
                 read fewer topics, split the log or decimate it";
-    if e.as_ref().map_err(ToString::to_string) != Err(want.to_string()) {
+    let shown = e.as_ref().map_err(|e| {
+        gyroarray::format::Surface::Cli
+            .render(&e.to_string())
+            .into_owned()
+    });
+    if shown != Err(want.to_string()) {
         return Err(format!("the value limit: {e:?}"));
     }
     Ok(())

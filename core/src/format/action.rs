@@ -31,11 +31,13 @@ pub enum Action {
     FitFrom(f64),
     /// Choose the τ range of the fit.
     ChooseRange,
+    /// Read a log above the surface's limit of values: a shorter or decimated one.
+    Shorten,
 }
 
 impl Action {
     /// Every action but [`Action::FitFrom`].
-    const PLAIN: [Action; 8] = [
+    const PLAIN: [Action; 9] = [
         Action::GiveUnit,
         Action::SayRadS,
         Action::CheckUnit,
@@ -44,6 +46,7 @@ impl Action {
         Action::ChooseOne,
         Action::ChooseTopics,
         Action::ChooseRange,
+        Action::Shorten,
     ];
 
     /// The action a marker's inside names (its `Debug` form).
@@ -101,6 +104,16 @@ impl Surface {
                 "--tau-min and --tau-max in the CLI, the τ fields on the page",
                 "the fields “fit the noise terms from τ” and “fit them up to τ”",
             ),
+            Action::Shorten => {
+                return match self {
+                    Surface::Cli => "split the log or decimate it".into(),
+                    Surface::Page => format!(
+                        "read it with the command line, whose gyroarray analyse FILE takes up to \
+                         {} values, or cut the log to a shorter time range",
+                        super::number(crate::model::MAX_RECORD_VALUES as f64, 3)
+                    ),
+                };
+            }
             Action::FitFrom(t) => {
                 let t = sig(t, 3);
                 return match self {
@@ -167,9 +180,28 @@ mod tests {
             "give it (--units rad/s or mdps; the page's unit choice); fit from there: --tau-min \
              0.0782 in the CLI, the τ fields on the page"
         );
-        for a in every() {
+        // Every action but a shorter log has a flag; that one is done outside the tool.
+        for a in every().into_iter().filter(|&a| a != Action::Shorten) {
             assert!(Surface::Cli.words(a).contains("--"), "{a:?}");
         }
+    }
+
+    #[test]
+    fn a_log_above_the_page_s_limit_is_sent_to_the_command_line() {
+        let e = crate::io::csv::CsvError::TooLarge {
+            values: 60,
+            limit: 50,
+        }
+        .to_string();
+        assert_eq!(
+            Surface::Cli.render(&e),
+            "the file holds 60 values, above the limit of 50; split the log or decimate it"
+        );
+        let page = Surface::Page.render(&e);
+        assert!(
+            page.contains("gyroarray analyse FILE") && !page.contains("decimate"),
+            "{page}"
+        );
     }
 
     #[test]

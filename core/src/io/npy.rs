@@ -22,6 +22,7 @@
 
 use std::io::{self, Read};
 
+use crate::format::Action;
 use crate::io::options::{check_rate, RateError};
 use crate::model::MAX_GYROS;
 use crate::record::{channel_capacity, default_names, Record, RecordError};
@@ -68,7 +69,8 @@ pub enum NpyError {
     Rate(#[from] RateError),
     /// More values than the limit.
     #[error(
-        "npy data: {values} values is above the limit of {limit}; split the log or decimate it"
+        "npy data: {values} values is above the limit of {limit}; {}",
+        Action::Shorten
     )]
     TooLarge {
         /// Values in the file.

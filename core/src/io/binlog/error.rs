@@ -1,6 +1,7 @@
 //! Why a binary log was refused: each message names the format, the part of the file (a byte
 //! offset, a chunk, a topic, a message) and what is allowed.
 
+use crate::format::Action;
 use crate::io::log::Format;
 
 /// Why a binary log was refused.
@@ -136,8 +137,9 @@ pub enum BinLogError {
     },
     /// More values than the limit.
     #[error(
-        "{}: more than {limit} values (gyro and accelerometer samples of the topics read); read fewer topics, split the log or decimate it",
-        .format.short()
+        "{}: more than {limit} values (gyro and accelerometer samples of the topics read); read fewer topics, {}",
+        .format.short(),
+        Action::Shorten
     )]
     TooLarge {
         /// The format.

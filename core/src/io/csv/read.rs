@@ -10,6 +10,7 @@
 
 use std::io::{BufRead, BufReader, Read};
 
+use crate::format::Action;
 use crate::io::assemble::{self, AssembleError, Assembled};
 use crate::io::choose::{self, ChannelRef, ChooseError};
 use crate::io::header::{self, Column};
@@ -123,7 +124,8 @@ pub enum CsvError {
     },
     /// More values than the limit.
     #[error(
-        "the file holds {values} values, above the limit of {limit}; split the log or decimate it"
+        "the file holds {values} values, above the limit of {limit}; {}",
+        Action::Shorten
     )]
     TooLarge {
         /// rows × columns read.
