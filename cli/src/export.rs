@@ -4,10 +4,12 @@
 use gyroarray::error_kind::ErrorKind;
 use std::path::{Path, PathBuf};
 
+use gyroarray::analysis::run::{self, ModelChoice};
 use gyroarray::format::{sig, Surface};
-use gyroarray::io::choose::ColumnChoice;
+use gyroarray::io::choose::{ColumnChoice, ColumnRef};
 use gyroarray::io::log::Sensor;
-use gyroarray::passport::from_log::{self, json};
+use gyroarray::model::config::sqrt_q_omega_or_default;
+use gyroarray::passport::from_log::{self, json, Outputs};
 use gyroarray::passport::{
     datasheet, tables, tools, Coefficient, ImuModel, Origin, Passport, PassportOptions,
     SensorModel, Tool,
@@ -37,6 +39,11 @@ fn parse_target(s: &str) -> Result<Target, String> {
 pub(crate) struct Args {
     /// A static log to identify the terms from (any format the analysis commands read).
     data: Option<PathBuf>,
+    /// The gyro output of DATA the files describe: a channel's name, or the array's combined
+    /// output (kalman, olc, mean), or its number in that list (stderr lists it); default
+    /// the first channel.
+    #[arg(long, requires = "data")]
+    gyro: Option<String>,
     /// A config file (JSON): the first gyro's terms, as typed in.
     #[arg(long)]
     config: Option<PathBuf>,
@@ -159,16 +166,40 @@ fn from_config(path: &Path) -> Result<(ImuModel, Option<f64>), String> {
 
 fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String> {
     let gyros = data::load_record(path, args.log_rate, None, &args.read)?;
-    let (gyro, left_out) = from_log::log_gyro(&gyros.record).map_err(|e| e.to_string())?;
-    if let Some(text) = left_out {
-        eprintln!("{}: {}", path.display(), Surface::Cli.render(&text));
-    }
+    let choice = ModelChoice::Identify {
+        sqrt_q_omega_deg_h_rt_s: sqrt_q_omega_or_default(None),
+        typed_rrw_deg_h_rt_h: None,
+    };
+    let run = run::analyse(&gyros.record, choice).map_err(|e| e.to_string())?;
+    let origin = Origin::Log(path.display().to_string());
+    let mut outputs =
+        Outputs::of_run(origin, &run, Vec::new()).ok_or("the record has no channel")?;
+    let k = match &args.gyro {
+        Some(g) => outputs.find(g)?,
+        None => 0,
+    };
+    let ids: Vec<String> = (outputs.gyros.iter().enumerate())
+        .map(|(i, g)| format!("{} {}", i + 1, g.id))
+        .collect();
+    eprintln!(
+        "{}: gyro outputs: {}; the files describe {}",
+        path.display(),
+        ids.join(", "),
+        outputs.gyros[k].id
+    );
+    // The accelerometer on the gyro's axis, unless one is chosen.
+    let axis_of = &outputs.gyros[k].axis_of;
+    let on_axis =
+        from_log::accel_channels_for(&gyros.report.channels, std::slice::from_ref(axis_of));
+    drop(gyros);
+    let listed = (!on_axis.is_empty())
+        .then(|| ColumnChoice::Listed(on_axis.into_iter().map(ColumnRef::Name).collect()));
     let accel_read = data::ReadArgs {
-        columns: args.accel_columns.clone(),
+        columns: args.accel_columns.clone().or(listed),
         units: None,
         ..args.read.clone()
     };
-    let accel = match data::load_as(
+    match data::load_as(
         path,
         args.log_rate,
         None,
@@ -176,15 +207,14 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         Sensor::Accelerometer,
     ) {
         Ok(d) => {
-            let a =
-                from_log::log_accel(&d.record, &gyro.model.channel).map_err(|e| e.to_string())?;
+            let a = from_log::log_accel(&d.record, axis_of).map_err(|e| e.to_string())?;
             eprintln!(
                 "{}: accelerometer {} ({} Hz) analysed in m/s²",
                 path.display(),
                 a.model.channel,
                 sig(d.record.sample_rate_hz(), 6)
             );
-            Some(a.model)
+            outputs.accels.push(a.model);
         }
         // Without a choice, a log with no accelerometer gives gyro terms only.
         Err(e) if args.accel_columns.is_none() => {
@@ -193,15 +223,10 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
                 path.display(),
                 Surface::Cli.render(&e)
             );
-            None
         }
         Err(e) => return Err(e),
-    };
-    let name = path.display().to_string();
-    Ok((
-        from_log::log_model(&name, &gyros.record, gyro.model, accel),
-        None,
-    ))
+    }
+    Ok((outputs.model(k), None))
 }
 
 /// The passport as text: the page's tables of its terms and of every tool's fields.

@@ -1,13 +1,14 @@
 //! The page's analysis of a user's log file, native so its document can be compared with
 //! the CLI's: what `analyseData` and `analyseFile` return, and the accelerometer record the
-//! units passport pairs with the file's first gyro.
+//! units passport pairs with the file's gyros.
 
 use gyroarray::analysis::run::{self, ModelChoice};
-use gyroarray::io::choose::{self, ColumnChoice, ColumnRef};
+use gyroarray::io::choose::{ColumnChoice, ColumnRef};
 use gyroarray::io::csv::ByteSource;
 use gyroarray::io::input::{self, LoadFromError, LoadOptions, Loaded};
-use gyroarray::io::log::{Quantity, Sensor};
+use gyroarray::io::log::Sensor;
 use gyroarray::model::config::sqrt_q_omega_or_default;
+use gyroarray::passport::from_log;
 use gyroarray::record::Record;
 
 use crate::data_options::DataOptions;
@@ -75,7 +76,7 @@ fn analysed(
     };
     let summary = views::data_summary(&o.name, loaded, &run);
     let mut view = views::page_view(record, run)?;
-    view.passport = views::passport::of_log(&o.name, record, accel, &view.analysis);
+    view.passport = views::passport::of_log(&o.name, accel, &view.analysis);
     Ok(
         serde_json::json!({"view": view, "summary": summary, "read": loaded.report,
                           "lines": loaded.report.lines(),
@@ -164,33 +165,28 @@ fn topic_question(e: &input::LoadError) -> Option<String> {
     )
 }
 
-/// The accelerometer channel the passport pairs with the first gyro of the file `loaded`
-/// was read from ([`choose::on_axis_of`]), in m/s²: the one the same pass read
-/// ([`Loaded::accelerometers`], taken out of `loaded`), else read again by `load` with `opts`
-/// for that channel alone, in the file's units; `Ok(None)` when the file lists no
+/// The accelerometer channels the passport pairs with the gyros of the file `loaded` was
+/// read from ([`from_log::accel_channels_for`]), in m/s²: for one gyro, the one the same pass read
+/// ([`Loaded::accelerometers`], taken out of `loaded`); else read again by `load` with `opts`
+/// for those channels alone, in the file's units; `Ok(None)` when the file lists no
 /// accelerometer channel, so a gyro-only file is read once.
 pub fn accel_record(
     loaded: &mut Loaded,
     opts: &LoadOptions,
     load: impl FnOnce(&LoadOptions) -> Result<Loaded, String>,
 ) -> Result<Option<Record>, String> {
-    if let Some(r) = loaded.accelerometers.take() {
-        return Ok(Some(r));
+    let gyros = loaded.record.names();
+    let paired = loaded.accelerometers.take();
+    if paired.is_some() && gyros.len() == 1 {
+        return Ok(paired);
     }
-    let channels = &loaded.report.channels;
-    let accels: Vec<&str> = channels
-        .iter()
-        .filter(|c| c.quantity == Quantity::Acceleration)
-        .map(|c| c.name.as_str())
-        .collect();
-    // The record's first gyro (the order chosen, not the file's).
-    let gyro = loaded.record.names().first().map_or("", String::as_str);
-    let Some(k) = choose::on_axis_of(gyro, accels.iter().copied()) else {
+    let names = from_log::accel_channels_for(&loaded.report.channels, gyros);
+    if names.is_empty() {
         return Ok(None);
-    };
+    }
     let accel = LoadOptions {
         sensor: Sensor::Accelerometer,
-        columns: ColumnChoice::Listed(vec![ColumnRef::Name(accels[k].to_string())]),
+        columns: ColumnChoice::Listed(names.into_iter().map(ColumnRef::Name).collect()),
         units: None,
         with_accelerometers: false,
         ..opts.clone()

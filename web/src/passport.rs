@@ -1,4 +1,4 @@
-//! What the page's units passport calls: the passport view of a run's model with the form's
+//! What the page's units passport calls: the passport view of a run's models with the form's
 //! choices (on the main thread: no Allan analysis, only conversions; the accelerometer record
 //! of a file is read with its analysis, [`crate::log_analysis::accel_record`]).
 
@@ -8,7 +8,7 @@ use crate::views::passport::{passport_view, PassportSource, ViewOptions};
 
 /// The passport of `source` (a run view's `passport`, as JSON) with the form's `options`
 /// (JSON [`ViewOptions`]: `show` "record" or "datasheet", `datasheet` a datasheet file's
-/// text, `rate_hz`, `conservative`): JSON [`crate::views::passport::PassportView`], whose
+/// text, `rate_hz`, `conservative`, `gyro` the index of the gyro output): JSON [`crate::views::passport::PassportView`], whose
 /// `errors` name the field a message is for.
 #[wasm_bindgen(js_name = passportView)]
 pub fn passport_view_json(source: &str, options: &str) -> Result<String, JsError> {

@@ -86,6 +86,16 @@ function showDownloads(list) {
   }));
 }
 
+// The record's gyro outputs (the core's words), rebuilt when the list changes.
+function showGyros(labels, chosen) {
+  const select = document.getElementById('passport-gyro');
+  if (select.dataset.labels !== labels.join('\n')) {
+    select.dataset.labels = labels.join('\n');
+    select.replaceChildren(...labels.map((l, i) => new Option(l, String(i))));
+  }
+  select.value = String(chosen);
+}
+
 function showCharts(charts) {
   for (const id of CHARTS) {
     if (charts[id]) { draw(id, charts[id]); continue; }
@@ -107,6 +117,7 @@ function refresh() {
     datasheet,
     rate_hz: rate ?? null,
     conservative: level ?? null,
+    gyro: Number(document.getElementById('passport-gyro').value) || 0,
   };
   const status = document.getElementById('passport-status');
   let v;
@@ -119,6 +130,7 @@ function refresh() {
   }
   errors.push(...v.errors);
   showErrors(errors);
+  showGyros(v.gyros, v.gyro);
   table('passport', v.terms);
   table('passport-tools', v.tools);
   showDownloads(v.downloads);
@@ -135,9 +147,11 @@ function refresh() {
     : what;
 }
 
-/** Shows the passport of a run's view (`v.passport`). */
+/** Shows the passport of a run's view (`v.passport`), of its first gyro output. */
 export function showPassport(passportSource) {
   source = passportSource;
+  // A new run's passport starts at its first output.
+  document.getElementById('passport-gyro').value = '0';
   refresh();
 }
 

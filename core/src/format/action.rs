@@ -23,7 +23,7 @@ pub enum Action {
     LeaveOut,
     /// Choose the channels to analyse.
     ChooseChannels,
-    /// Choose one gyro channel of several.
+    /// Choose another gyro output for the passport's files.
     ChooseOne,
     /// Choose one IMU topic or several.
     ChooseTopics,
@@ -90,8 +90,8 @@ impl Surface {
                 "by ticking them in the channels found",
             ),
             Action::ChooseOne => (
-                "choose one with --columns",
-                "tick one in the channels found",
+                "choose one with --gyro",
+                "choose one in the passport's “gyro output”",
             ),
             Action::ChooseTopics => (
                 "--topic NAME, or several separated by commas",

@@ -1,20 +1,25 @@
-//! The model of a log, as `gyroarray export DATA` and the page build it: the terms of the
-//! record's first gyro channel and of the accelerometer on the same axis, each from its
-//! Allan fit on the octave grid; and the model of one output of an analysed run.
+//! The models of a log, as `gyroarray export DATA` and the page build them: every gyro output
+//! of the analysed record ([`Outputs`]: each channel, then each combined output of the array),
+//! each from its Allan fit on the octave grid, and the accelerometer on the axis of each.
 //!
-//! A passport describes one gyro axis and one accelerometer axis. A record of several gyro
-//! channels gives its first one's terms, and the passport says which were left out; the
-//! accelerometer is the one whose name has the gyro's axis (`a_RS_S_x` for `w_RS_S_x`),
-//! else the first.
+//! A passport describes one gyro output and one accelerometer axis. The user picks the output
+//! (`--gyro`, the page's choice; default the record's first channel), and every file says
+//! which the others are. The accelerometer is the one whose name has the gyro's axis
+//! (`a_RS_S_x` for `w_RS_S_x`; for a combined output, the array's first channel's), else the
+//! first.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::{ImuModel, Origin, Sensor, SensorModel};
 use crate::analysis::allan::TauGrid;
 use crate::analysis::identify::FitPlan;
 use crate::analysis::run::{ChannelAnalysis, RunAnalysis};
 use crate::analysis::summary::{summarize, ChannelSummary, SummaryError};
+use crate::catalogue::Catalogue;
+use crate::fusion::FusionMethod;
 use crate::io::choose::on_axis_of;
+use crate::io::log::Quantity;
+use crate::io::report::ChannelFound;
 use crate::record::{Record, Series};
 
 /// A channel's terms and the Allan analysis they came from.
@@ -49,98 +54,187 @@ pub fn identify(sensor: Sensor, name: &str, y: Series<'_>) -> Result<Identified,
     Ok(Identified { model, summary })
 }
 
-/// The first channel of `rec`, or the one on the axis of the channel named `like`,
-/// identified as `sensor`; and the names of the others.
-fn identify_one(
-    rec: &Record,
-    sensor: Sensor,
-    like: Option<&str>,
-) -> Result<(Identified, Vec<String>), FromLogError> {
-    let names = rec.names();
-    let k = like
-        .and_then(|l| on_axis_of(l, names.iter().map(String::as_str)))
-        .unwrap_or(0);
-    let (name, y) = rec.series().nth(k).expect("a record has a channel");
-    let got = identify(sensor, name, y).map_err(|error| FromLogError {
+/// Channel `k` of `rec`, identified as `sensor`.
+fn identify_at(rec: &Record, sensor: Sensor, k: usize) -> Result<Identified, FromLogError> {
+    let (name, y) = rec.series().nth(k).expect("a channel of the record");
+    identify(sensor, name, y).map_err(|error| FromLogError {
         name: name.to_string(),
         error,
-    })?;
-    let others = names
-        .iter()
-        .enumerate()
-        .filter(|&(i, _)| i != k)
-        .map(|(_, n)| n.clone())
-        .collect();
-    Ok((got, others))
-}
-
-/// The gyro of a log: the first channel of `gyros` (a record of gyro channels in °/s). When
-/// the record has more, the model says which were left out (in its `missing`, so every file
-/// says it), and that text is returned too.
-///
-/// # Errors
-/// The Allan analysis refused the channel.
-pub fn log_gyro(gyros: &Record) -> Result<(Identified, Option<String>), FromLogError> {
-    let (gyro, others) = identify_one(gyros, Sensor::Gyro, None)?;
-    Ok(with_left_out(gyro, &others))
-}
-
-/// [`log_gyro`] of a record already analysed as `run`: its first channel's Allan analysis
-/// is the run's (the same series and fit plan, see [`run_output`]), so it is not computed
-/// twice. `None` when the run has no channel.
-pub fn log_gyro_of_run(gyros: &Record, run: &RunAnalysis) -> Option<(Identified, Option<String>)> {
-    let first = run.channels.first()?;
-    let gyro = Identified {
-        model: run_output(first),
-        summary: first.output.summary.clone(),
-    };
-    let others: Vec<String> = gyros
-        .names()
-        .iter()
-        .filter(|n| **n != first.name)
-        .cloned()
-        .collect();
-    Some(with_left_out(gyro, &others))
-}
-
-/// `gyro` with the note that the `others` were left out, if any.
-fn with_left_out(mut gyro: Identified, others: &[String]) -> (Identified, Option<String>) {
-    if others.is_empty() {
-        return (gyro, None);
-    }
-    let text = format!(
-        "the files describe one gyro axis, {}; {} left out ({})",
-        gyro.model.channel,
-        others.join(", "),
-        crate::format::Action::ChooseOne
-    );
-    gyro.model.missing.push(text.clone());
-    (gyro, Some(text))
+    })
 }
 
 /// The accelerometer of a log: the channel of `accels` (accelerometer channels in m/s²) on
-/// the axis of the gyro channel named `gyro` (the model's `channel`), else its first.
+/// the axis of the gyro channel named `gyro` (a [`GyroOutput`]'s `axis_of`), else its first.
 ///
 /// # Errors
 /// The Allan analysis refused the channel.
 pub fn log_accel(accels: &Record, gyro: &str) -> Result<Identified, FromLogError> {
-    identify_one(accels, Sensor::Accelerometer, Some(gyro)).map(|(a, _)| a)
+    let names = accels.names();
+    let k = on_axis_of(gyro, names.iter().map(String::as_str)).unwrap_or(0);
+    identify_at(accels, Sensor::Accelerometer, k)
 }
 
-/// The model of the log `name` whose gyro record is `gyros`: `gyro` and `accel` from
-/// [`log_gyro`] and [`log_accel`], at the gyros' rate.
-pub fn log_model(
-    name: &str,
-    gyros: &Record,
-    gyro: SensorModel,
-    accel: Option<SensorModel>,
-) -> ImuModel {
-    ImuModel {
-        origin: Origin::Log(name.to_string()),
-        gyro: Some(gyro),
-        accel,
-        log_rate_hz: Some(gyros.sample_rate_hz()),
+/// [`log_accel`] for each of the gyro channels `gyros`, each accelerometer channel once, in
+/// the record's order.
+pub fn log_accels(accels: &Record, gyros: &[String]) -> Vec<Result<Identified, FromLogError>> {
+    let names = accels.names();
+    let mut ks: Vec<usize> = (gyros.iter())
+        .filter_map(|g| on_axis_of(g, names.iter().map(String::as_str)))
+        .collect();
+    ks.sort_unstable();
+    ks.dedup();
+    (ks.into_iter())
+        .map(|k| identify_at(accels, Sensor::Accelerometer, k))
+        .collect()
+}
+
+/// The accelerometer channels of a read's `channels` that a passport pairs with the gyro
+/// channels `gyros` ([`on_axis_of`] each), each once, in the listed order; empty when the
+/// file lists none.
+pub fn accel_channels_for(channels: &[ChannelFound], gyros: &[String]) -> Vec<String> {
+    let accels: Vec<&str> = (channels.iter())
+        .filter(|c| c.quantity == Quantity::Acceleration)
+        .map(|c| c.name.as_str())
+        .collect();
+    let mut ks: Vec<usize> = (gyros.iter())
+        .filter_map(|g| on_axis_of(g, accels.iter().copied()))
+        .collect();
+    ks.sort_unstable();
+    ks.dedup();
+    ks.into_iter().map(|k| accels[k].to_string()).collect()
+}
+
+/// One gyro output a passport can describe: a channel of the record, or one of the array's
+/// combined outputs (the Kalman virtual gyro, the optimal combination, the mean).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GyroOutput {
+    /// What `gyroarray export --gyro` takes: the channel's name, or the combiner's
+    /// (`kalman`, `olc`, `mean`).
+    pub id: String,
+    /// In words, for the page's choice.
+    pub label: String,
+    /// The channel on whose axis its accelerometer is taken: itself, or the array's first.
+    pub axis_of: String,
+    /// Its terms.
+    pub model: SensorModel,
+}
+
+/// Every gyro output of an analysed log or run, and the accelerometers identified with it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// The record's name.
+    pub origin: Origin,
+    /// The record's rate (Hz).
+    pub log_rate_hz: f64,
+    /// Each channel in the record's order, then each combined output.
+    pub gyros: Vec<GyroOutput>,
+    /// The accelerometer channels identified (any number; none for a gyro-only log).
+    pub accels: Vec<SensorModel>,
+}
+
+impl Outputs {
+    /// The outputs of `run`, the analysis of the record `origin` names: each channel's terms
+    /// (as [`identify`] gives them for the same series and fit plan), then each combined
+    /// output's ([`crate::analysis::run::Combiners::all`]); with `accels`. `None` when the run
+    /// has no channel.
+    pub fn of_run(origin: Origin, run: &RunAnalysis, accels: Vec<SensorModel>) -> Option<Outputs> {
+        let first = run.channels.first()?.name.clone();
+        let channels: Vec<&str> = run.channels.iter().map(|c| c.name.as_str()).collect();
+        let gyros = (analyses(run).into_iter())
+            .map(|(a, method)| match method {
+                None => GyroOutput {
+                    id: a.name.clone(),
+                    label: a.name.clone(),
+                    axis_of: a.name.clone(),
+                    model: run_output(a),
+                },
+                Some(m) => {
+                    let mut model = run_output(a);
+                    model.missing.push(format!(
+                        "the gyro terms are of the {}, the array's output from {}, for a filter fed the fused rate; the accelerometer is the one on {first}'s axis",
+                        m.label(),
+                        channels.join(", ")
+                    ));
+                    GyroOutput {
+                        id: m.name().into(),
+                        label: format!("the array: {}", m.label()),
+                        axis_of: first.clone(),
+                        model,
+                    }
+                }
+            })
+            .collect();
+        Some(Outputs {
+            origin,
+            log_rate_hz: run.record.sample_rate_hz,
+            gyros: with_others(gyros),
+            accels,
+        })
     }
+
+    /// The index of the output `choice` names: its id, or its 1-based number.
+    ///
+    /// # Errors
+    /// No output has that id or number.
+    pub fn find(&self, choice: &str) -> Result<usize, String> {
+        let choice = choice.trim();
+        let by_number = choice.parse::<usize>().ok().and_then(|n| n.checked_sub(1));
+        (self.gyros.iter().position(|g| g.id == choice))
+            .or(by_number.filter(|&k| k < self.gyros.len()))
+            .ok_or_else(|| {
+                let ids: Vec<&str> = self.gyros.iter().map(|g| g.id.as_str()).collect();
+                format!(
+                    "gyro: '{choice}' is not an output of this record; give one of {} (or its number, 1 to {})",
+                    ids.join(", "),
+                    ids.len()
+                )
+            })
+    }
+
+    /// The model of output `k`: its terms and the accelerometer on its axis.
+    ///
+    /// # Panics
+    /// If `k` is not an index of [`Outputs::gyros`].
+    pub fn model(&self, k: usize) -> ImuModel {
+        let g = &self.gyros[k];
+        let gyro = g.model.clone();
+        let accels = self.accels.iter().map(|a| a.channel.as_str());
+        let accel = on_axis_of(&g.axis_of, accels).map(|i| self.accels[i].clone());
+        ImuModel {
+            origin: self.origin.clone(),
+            gyro: Some(gyro),
+            accel,
+            log_rate_hz: Some(self.log_rate_hz),
+        }
+    }
+}
+
+/// `gyros`, each with the note that the others have files of their own, where there are any
+/// (in its `missing`, so every file says it).
+fn with_others(mut gyros: Vec<GyroOutput>) -> Vec<GyroOutput> {
+    let ids: Vec<String> = gyros.iter().map(|g| g.id.clone()).collect();
+    if ids.len() > 1 {
+        for (k, g) in gyros.iter_mut().enumerate() {
+            let mut others = ids.clone();
+            others.remove(k);
+            g.model.missing.push(format!(
+                "the files describe one gyro output, {}; {} have files of their own ({})",
+                g.id,
+                others.join(", "),
+                crate::format::Action::ChooseOne
+            ));
+        }
+    }
+    gyros
+}
+
+/// The analyses of `run`'s gyro outputs in [`Outputs::gyros`]' order: each channel, then each
+/// combined output with its method.
+pub fn analyses(run: &RunAnalysis) -> Vec<(&ChannelAnalysis, Option<FusionMethod>)> {
+    let combined = run.combined.iter().flat_map(|c| c.all());
+    (run.channels.iter().map(|c| (c, None)))
+        .chain(combined.map(|c| (&c.analysis, Some(c.method))))
+        .collect()
 }
 
 /// The gyro terms of one output of an analysed run (a gyro, or a combined output such as
@@ -163,7 +257,8 @@ mod tests {
     use super::*;
     use crate::analysis::run::{self, ModelChoice};
 
-    /// Three gyro axes of white noise plus a slow random walk, 50 Hz, 40 min.
+    /// Three gyro axes of white noise plus a slow random walk, 50 Hz, 40 min; axis `k` has
+    /// white noise (k + 1) times the first's, so that each axis has terms of its own.
     fn gyros() -> Record {
         let (n, f) = (120_000usize, 50.0);
         let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -174,70 +269,115 @@ mod tests {
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         let mut cols: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(n)).collect();
-        for col in cols.iter_mut() {
+        for (k, col) in cols.iter_mut().enumerate() {
             let mut b = 0.0;
             for _ in 0..n {
                 b += 1e-5 * uniform();
-                col.push(b + 0.01 * uniform());
+                col.push(b + 0.01 * (k + 1) as f64 * uniform());
             }
         }
         let names = ["w_x", "w_y", "w_z"].map(String::from).to_vec();
         Record::new(f, names, cols).unwrap()
     }
 
-    #[test]
-    fn a_logs_gyro_is_its_first_channel_and_names_the_others() {
-        let rec = gyros();
-        let (g, note) = log_gyro(&rec).unwrap();
-        assert_eq!(g.model.channel, "w_x");
-        let note = note.unwrap();
-        assert_eq!(
-            note,
-            format!(
-                "the files describe one gyro axis, w_x; w_y, w_z left out ({})",
-                crate::format::Action::ChooseOne
-            )
-        );
-        assert_eq!(g.model.missing.last(), Some(&note));
-        let m = log_model("log.csv", &rec, g.model, None);
-        assert_eq!(m.log_rate_hz, Some(50.0));
-        assert_eq!(m.origin, Origin::Log("log.csv".into()));
+    fn analysed(rec: &Record) -> RunAnalysis {
+        let choice = ModelChoice::Identify {
+            sqrt_q_omega_deg_h_rt_s: 11_500.0,
+            typed_rrw_deg_h_rt_h: None,
+        };
+        run::analyse(rec, choice).unwrap()
+    }
+
+    /// The accelerometers of `rec`'s channels renamed a_x, a_y, a_z, in m/s².
+    fn accels(rec: &Record) -> Record {
+        let names = ["a_x", "a_y", "a_z"].map(String::from).to_vec();
+        Record::new(50.0, names, rec.channels().to_vec()).unwrap()
     }
 
     #[test]
-    fn the_accelerometer_is_taken_on_the_gyros_axis() {
+    fn every_channel_and_every_combined_output_can_be_exported_each_with_its_own_terms() {
         let rec = gyros();
-        let accels = Record::new(
-            50.0,
-            ["a_x", "a_y", "a_z"].map(String::from).to_vec(),
-            rec.channels().to_vec(),
-        )
-        .unwrap();
-        let mut gyro = log_gyro(&rec).unwrap().0.model;
-        gyro.channel = "w_z".into();
-        let a = log_accel(&accels, &gyro.channel).unwrap();
+        let run = analysed(&rec);
+        let out = Outputs::of_run(Origin::Log("log.csv".into()), &run, Vec::new()).unwrap();
+        let ids: Vec<&str> = out.gyros.iter().map(|g| g.id.as_str()).collect();
+        let combined: Vec<&str> = (run.combined.as_ref().unwrap().all().into_iter())
+            .map(|c| c.method.name())
+            .collect();
+        assert!(
+            combined.contains(&"kalman") && combined.contains(&"mean"),
+            "{combined:?}"
+        );
+        assert_eq!(ids, [&["w_x", "w_y", "w_z"][..], &combined].concat());
+        // Each channel's model is the one `identify` gives for that channel's series, to the
+        // bit, not the first channel's.
+        for (k, (name, y)) in rec.series().enumerate() {
+            let m = out.model(k);
+            let g = m.gyro.as_ref().unwrap();
+            let want = identify(Sensor::Gyro, name, y).unwrap().model;
+            assert_eq!(g.white, want.white, "{name}");
+            assert_eq!(g.random_walk, want.random_walk, "{name}");
+            assert_eq!(g.channel, name);
+            assert_eq!(m.log_rate_hz, Some(50.0));
+            let note = g.missing.last().unwrap();
+            assert!(
+                note.starts_with(&format!("the files describe one gyro output, {name}; ")),
+                "{note}"
+            );
+            for other in ids.iter().filter(|&&i| i != name) {
+                assert!(note.contains(other), "{note}");
+            }
+        }
+        // The axes differ, so a file of the second is not the first's.
+        let white = |k: usize| out.model(k).gyro.unwrap().white.unwrap().value;
+        assert!(white(1) > 1.5 * white(0), "{} {}", white(1), white(0));
+        // The combined outputs: their run's terms, accelerometer on the first channel's axis.
+        let kalman = out.find("kalman").unwrap();
+        let k = run.combined.as_ref().unwrap().kalman.as_ref().unwrap();
+        assert_eq!(out.gyros[kalman].model.white, run_output(&k.analysis).white);
+        assert_eq!(out.gyros[kalman].axis_of, "w_x");
+        assert_eq!(out.find("2"), Ok(1));
+        assert_eq!(out.find("w_z"), Ok(2));
+        let e = out.find("w_q").unwrap_err();
+        assert!(
+            e.contains("w_x, w_y, w_z, kalman") && e.contains("1 to"),
+            "{e}"
+        );
+        assert!(out.find("0").is_err() && out.find(&format!("{}", ids.len() + 1)).is_err());
+    }
+
+    #[test]
+    fn the_accelerometer_follows_the_gyros_axis() {
+        let rec = gyros();
+        let accels = accels(&rec);
+        let a = log_accel(&accels, "w_z").unwrap();
         assert_eq!(a.model.channel, "a_z");
         assert_eq!(a.model.sensor, Sensor::Accelerometer);
+        let names = rec.names().to_vec();
+        let all: Vec<SensorModel> = (log_accels(&accels, &names).into_iter())
+            .map(|a| a.unwrap().model)
+            .collect();
+        let channels: Vec<&str> = all.iter().map(|a| a.channel.as_str()).collect();
+        assert_eq!(channels, ["a_x", "a_y", "a_z"]);
+        let run = analysed(&rec);
+        let out = Outputs::of_run(Origin::Log("log.csv".into()), &run, all.clone()).unwrap();
+        for (k, g) in out.gyros.iter().enumerate() {
+            let accel = out.model(k).accel.unwrap();
+            let want = g.axis_of.replace("w_", "a_");
+            assert_eq!(accel.channel, want, "{}", g.id);
+            assert_eq!(Some(&accel), all.iter().find(|a| a.channel == want));
+        }
+        // Without accelerometers the model has none (the passport then marks placeholders).
+        let bare = Outputs::of_run(Origin::Log("log.csv".into()), &run, Vec::new()).unwrap();
+        assert_eq!(bare.model(1).accel, None);
     }
 
     #[test]
-    fn a_runs_first_gyro_has_the_terms_its_log_gives() {
-        // The page builds the passport of a simulation from its run, and the CLI's from the
-        // record: for the record's first channel the two must agree to the bit.
-        let rec = gyros();
-        let run = run::analyse(
-            &rec,
-            ModelChoice::Identify {
-                sqrt_q_omega_deg_h_rt_s: 11_500.0,
-                typed_rrw_deg_h_rt_h: None,
-            },
-        )
-        .unwrap();
-        let from_run = run_output(&run.channels[0]);
-        let (from_log, _) = identify_one(&rec, Sensor::Gyro, None).unwrap();
-        assert_eq!(from_run, from_log.model);
-        assert!(from_run.white.is_some());
-        let (of_run, note) = log_gyro_of_run(&rec, &run).unwrap();
-        assert_eq!((of_run, note), log_gyro(&rec).unwrap());
+    fn a_single_output_has_no_other_to_name() {
+        let run = analysed(&gyros());
+        let out = Outputs::of_run(Origin::Log("log.csv".into()), &run, Vec::new()).unwrap();
+        let mut one = out.gyros[0].clone();
+        one.model.missing.pop();
+        let alone = with_others(vec![one.clone()]);
+        assert_eq!(alone, [one]);
     }
 }

@@ -195,6 +195,12 @@ impl Tool {
         self.spec().file_name
     }
 
+    /// The file a download of the model of `what` (a gyro output's id, a datasheet's name)
+    /// is saved as: [`Tool::file_name`] with `what` before its extension.
+    pub fn file_name_of(self, what: &str) -> String {
+        tagged(self.file_name(), what)
+    }
+
     /// The tool in words.
     pub fn label(self) -> &'static str {
         self.spec().label
@@ -306,6 +312,22 @@ impl ToolFields {
                 names.join(", ")
             )
         })
+    }
+}
+
+/// `file` (`imu.yaml`) with `what` before its extension (`imu-w_x.yaml`), every character
+/// of `what` but a letter, a digit, `-` and `_` written `_`, so that the files of two models
+/// have two names.
+pub fn tagged(file: &str, what: &str) -> String {
+    let what: String = (what.chars())
+        .map(|c| match c.is_alphanumeric() || c == '-' || c == '_' {
+            true => c,
+            false => '_',
+        })
+        .collect();
+    match file.rsplit_once('.') {
+        Some((stem, ext)) => format!("{stem}-{what}.{ext}"),
+        None => format!("{file}-{what}"),
     }
 }
 

@@ -1,15 +1,16 @@
-//! The page's units passport: the noise model of the run shown (a log's first gyro and its
-//! accelerometer, or a simulation's first gyro), or of a datasheet typed in; its terms and
-//! every tool's fields as tables, one download per tool, and the datasheet's Allan curve
-//! over the record's. The model, the numbers and the files are the core's
-//! ([`gyroarray::passport`]), the same as `gyroarray export` writes.
+//! The page's units passport: the noise model of the run shown (any of its gyro outputs, a
+//! log's channel with the accelerometer on its axis, or the array's combined output; by
+//! default the first channel), or of a datasheet typed in; its terms and every tool's fields
+//! as tables, one download per tool, and the datasheet's Allan curve over the record's. The
+//! models, the numbers and the files are the core's ([`gyroarray::passport`]), the same as
+//! `gyroarray export` writes.
 
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::analysis::summary::ChannelSummary;
-use gyroarray::passport::from_log::{self, json, FromLogError, Identified};
+use gyroarray::passport::from_log::{self, json, FromLogError, Identified, Outputs};
 use gyroarray::passport::{
     datasheet, tables, tools, ImuModel, Origin, Passport, PassportError, PassportOptions, Sensor,
-    SensorModel, Tool,
+    Tool,
 };
 use gyroarray::record::Record;
 use gyroarray::units;
@@ -24,19 +25,19 @@ use gyroarray::format::Table;
 pub struct RecordCurve {
     /// The sensor the curve is of.
     pub sensor: Sensor,
+    /// The model's channel it is of (a [`gyroarray::passport::SensorModel`]'s `channel`).
+    pub channel: String,
     /// The curve, in the chart's unit ([`chart_unit`]).
     pub curve: Curve,
 }
 
-/// What a run gives the passport: its model, the virtual gyro's terms, the curves, and
-/// what to know. Sent to the page with the run's view and handed back to [`passport_view`].
+/// What a run gives the passport: its outputs, their curves, and what to know. Sent to the
+/// page with the run's view and handed back to [`passport_view`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PassportSource {
-    /// The model of the record; `None` when no channel gave terms (see `notes`).
-    pub model: Option<ImuModel>,
-    /// The Kalman virtual gyro's terms, when the run has a filter.
-    pub virtual_gyro: Option<SensorModel>,
-    /// The record's Allan curves of the model's channels.
+    /// The record's gyro outputs and accelerometers; `None` when no channel gave terms.
+    pub outputs: Option<Outputs>,
+    /// The record's Allan curves: each gyro output's and each accelerometer's.
     pub curves: Vec<RecordCurve>,
     /// What the user should know about the model (no accelerometer channel, a channel that
     /// gave no terms).
@@ -52,99 +53,85 @@ pub fn chart_unit(sensor: Sensor) -> (&'static str, f64) {
     }
 }
 
-fn record_curve(sensor: Sensor, label: &str, s: &ChannelSummary) -> RecordCurve {
+fn record_curve(sensor: Sensor, channel: &str, what: &str, s: &ChannelSummary) -> RecordCurve {
     let role = match sensor {
         Sensor::Gyro => Role::Series(0),
         Sensor::Accelerometer => Role::Series(2),
     };
     let scale = chart_unit(sensor).1;
+    let label = format!("{channel} ({what})");
     RecordCurve {
         sensor,
-        curve: super::figures::allan_curve(label.to_string(), role, &s.allan, scale, true),
+        channel: channel.to_string(),
+        curve: super::figures::allan_curve(label, role, &s.allan, scale, true),
     }
 }
 
-/// The passport source of a run of `what` (a simulation): its first gyro's terms, and the
-/// virtual gyro's.
-pub fn of_run(run: &RunAnalysis, what: &str) -> PassportSource {
-    let Some(first) = run.channels.first() else {
-        return PassportSource::default();
-    };
-    let gyro = from_log::run_output(first);
-    let curves = vec![record_curve(
-        Sensor::Gyro,
-        &format!("{} (record)", first.name),
-        &first.output.summary,
-    )];
+/// The passport source of `run`, the analysis of the record `origin` names (`what` it is in
+/// the curves' labels), with the accelerometers `accels` identified.
+fn of_outputs(
+    origin: Origin,
+    what: &str,
+    run: &RunAnalysis,
+    accels: Vec<Identified>,
+) -> PassportSource {
+    let curve =
+        |sensor, (channel, s): (&str, &ChannelSummary)| record_curve(sensor, channel, what, s);
+    let gyros = from_log::analyses(run)
+        .into_iter()
+        .map(|(a, _)| (a.name.as_str(), &a.output.summary));
+    let mut curves: Vec<RecordCurve> = gyros.map(|g| curve(Sensor::Gyro, g)).collect();
+    let a = accels
+        .iter()
+        .map(|a| (a.model.channel.as_str(), &a.summary));
+    curves.extend(a.map(|a| curve(Sensor::Accelerometer, a)));
+    let accels = accels.into_iter().map(|a| a.model).collect();
     PassportSource {
-        model: Some(ImuModel {
-            origin: Origin::Log(what.to_string()),
-            gyro: Some(gyro),
-            accel: None,
-            log_rate_hz: Some(run.record.sample_rate_hz),
-        }),
-        virtual_gyro: virtual_gyro(run),
+        outputs: Outputs::of_run(origin, run, accels),
         curves,
         notes: Vec::new(),
     }
 }
 
-fn virtual_gyro(run: &RunAnalysis) -> Option<SensorModel> {
-    let k = run.combined.as_ref()?.kalman.as_ref()?;
-    Some(from_log::run_output(&k.analysis))
+/// The passport source of a run of `what` (a simulation): each of its gyro outputs.
+pub fn of_run(run: &RunAnalysis, what: &str) -> PassportSource {
+    of_outputs(Origin::Log(what.to_string()), "record", run, Vec::new())
 }
 
-/// A log's accelerometer for the passport, identified before the gyros' run so that its
+/// A log's accelerometers for the passport, identified before the gyros' run so that their
 /// samples are not kept through it.
-pub type LogAccel = Result<Option<Result<Identified, FromLogError>>, String>;
+pub type LogAccel = Result<Option<Vec<Result<Identified, FromLogError>>>, String>;
 
-/// The accelerometer of `accels` (`Ok(None)`: the log has none, `Err`: why it could not be
-/// read) paired with `gyros`' first channel, as `gyroarray export DATA` identifies it.
+/// The accelerometers of `accels` (`Ok(None)`: the log has none, `Err`: why they could not be
+/// read) on the axes of `gyros`' channels, as `gyroarray export DATA --gyro` identifies each.
 pub fn log_accel(accels: Result<Option<Record>, String>, gyros: &Record) -> LogAccel {
-    let first = gyros.names().first().map_or("", String::as_str);
-    accels.map(|a| a.map(|r| from_log::log_accel(&r, first)))
+    accels.map(|a| a.map(|r| from_log::log_accels(&r, gyros.names())))
 }
 
-/// The passport source of the log `name`: `gyros` its record, `accel` ([`log_accel`]).
-pub fn of_log(name: &str, gyros: &Record, accel: LogAccel, run: &RunAnalysis) -> PassportSource {
-    // The run has analysed the record's first channel as `gyroarray export` does.
-    let Some((gyro, _)) = from_log::log_gyro_of_run(gyros, run) else {
-        return PassportSource::default();
-    };
+/// The passport source of the log `name` analysed as `run`, `accel` its accelerometers
+/// ([`log_accel`]).
+pub fn of_log(name: &str, accel: LogAccel, run: &RunAnalysis) -> PassportSource {
     let mut notes = Vec::new();
-    let mut curves = vec![record_curve(
-        Sensor::Gyro,
-        &format!("{} (log)", gyro.model.channel),
-        &gyro.summary,
-    )];
-    let accel = match accel {
-        Ok(Some(a)) => match a {
-            Ok(a) => {
-                curves.push(record_curve(
-                    Sensor::Accelerometer,
-                    &format!("{} (log)", a.model.channel),
-                    &a.summary,
-                ));
-                Some(a.model)
-            }
-            Err(e) => {
-                notes.push(format!(
-                    "The accelerometer {e}; the passport has the gyro's terms only."
-                ));
-                None
-            }
-        },
-        Ok(None) => None,
+    let accels = match accel {
+        Ok(Some(list)) => (list.into_iter())
+            .filter_map(|a| {
+                a.map_err(|e| {
+                    notes.push(format!(
+                        "The accelerometer {e}; the passport of a gyro on its axis has the gyro's terms only."
+                    ));
+                })
+                .ok()
+            })
+            .collect(),
+        Ok(None) => Vec::new(),
         Err(e) => {
             notes.push(format!("No accelerometer terms: {e}."));
-            None
+            Vec::new()
         }
     };
     PassportSource {
-        model: Some(from_log::log_model(name, gyros, gyro.model, accel)),
-        virtual_gyro: virtual_gyro(run),
-        curves,
         notes,
+        ..of_outputs(Origin::Log(name.to_string()), "log", run, accels)
     }
 }
 
@@ -175,12 +162,15 @@ pub struct ViewOptions {
     /// The conservative level; `None`: the estimates.
     #[serde(default)]
     pub conservative: Option<f64>,
+    /// The gyro output shown (an index of the source's outputs); the first when out of range.
+    #[serde(default)]
+    pub gyro: usize,
 }
 
 /// A file offered for download.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Download {
-    /// A tool's name (as `--to` takes it), `passport`, or `virtual-kalibr`.
+    /// A tool's name (as `--to` takes it), or `passport`.
     pub id: String,
     /// The file's name.
     pub file: String,
@@ -208,13 +198,17 @@ pub struct FieldError {
 pub struct PassportView {
     /// Which model is shown (the record's when the datasheet was asked for but is not valid).
     pub shown: Shown,
+    /// The record's gyro outputs a user can choose, in words, in the source's order.
+    pub gyros: Vec<String>,
+    /// The one shown (or whose files the record's would be).
+    pub gyro: usize,
     /// The passport shown, as `gyroarray export --to passport --json` prints it.
     pub passport: Option<Passport>,
     /// Table "passport": each term in IEEE 952 and SI units, and per sample.
     pub terms: Option<Table>,
     /// Table "passport-tools": each tool's fields.
     pub tools: Option<Table>,
-    /// One download per tool, the passport JSON, and the virtual gyro's Kalibr file.
+    /// One download per tool and the passport JSON, each named by the model it is of.
     pub downloads: Vec<Download>,
     /// What to keep in mind: the source's notes, then the passport's caveats.
     pub caveats: Vec<String>,
@@ -237,13 +231,21 @@ impl Download {
         }
     }
 
-    /// `tool`'s file of `p`, its placeholders named in `about`, before the download.
-    fn of(p: &Passport, tool: Tool, id: &str, file: &str, label: &str) -> Self {
+    /// `tool`'s file of `p`, the model of `what`, its placeholders named in `about`, before
+    /// the download.
+    fn of(p: &Passport, tool: Tool, what: &str) -> Self {
         let about = match p.tool(tool).placeholders() {
             Some(text) => format!("{} {text}", tool.about()),
             None => tool.about().to_string(),
         };
-        Download::new(id, file, label, &about, tools::file(p, tool))
+        let file = tool.file_name_of(what);
+        Download::new(
+            tool.name(),
+            &file,
+            tool.label(),
+            &about,
+            tools::file(p, tool),
+        )
     }
 }
 
@@ -286,15 +288,25 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
         (Some(_), Shown::Datasheet) => Shown::Datasheet,
         _ => Shown::Record,
     };
-    let (model, default_rate) = match (shown, &sheet) {
-        (Shown::Datasheet, Some(d)) => (Some(&d.model), d.rate_hz),
-        _ => (source.model.as_ref(), None),
+    let outputs = source.outputs.as_ref();
+    let gyros: Vec<String> = outputs.map_or_else(Vec::new, |o| {
+        o.gyros.iter().map(|g| g.label.clone()).collect()
+    });
+    let gyro = if opts.gyro < gyros.len() {
+        opts.gyro
+    } else {
+        0
+    };
+    let (model, what, default_rate) = match (shown, &sheet, outputs) {
+        (Shown::Datasheet, Some(d), _) => (Some(d.model.clone()), sheet_name(d), d.rate_hz),
+        (_, _, Some(o)) => (Some(o.model(gyro)), o.gyros[gyro].id.clone(), None),
+        _ => (None, String::new(), None),
     };
     let popts = PassportOptions {
         rate_hz: opts.rate_hz.or(default_rate),
         conservative: opts.conservative,
     };
-    let passport = model.and_then(|m| {
+    let passport = model.as_ref().and_then(|m| {
         Passport::new(m, &popts)
             .map_err(|e| errors.push(field_error(&e)))
             .ok()
@@ -307,48 +319,33 @@ pub fn passport_view(source: &PassportSource, opts: &ViewOptions) -> PassportVie
     let mut downloads = Vec::new();
     if let Some(p) = &passport {
         caveats.extend(p.caveats.iter().cloned());
-        for tool in Tool::ALL {
-            downloads.push(Download::of(
-                p,
-                tool,
-                tool.name(),
-                tool.file_name(),
-                tool.label(),
-            ));
-        }
+        downloads.extend(Tool::ALL.map(|tool| Download::of(p, tool, &what)));
+        let file = tools::tagged("passport.json", &what);
         downloads.push(Download {
             mime: "application/json",
-            ..Download::new("passport", "passport.json", "Passport JSON", "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.", json(p))
+            ..Download::new("passport", &file, "Passport JSON", "Every term and every tool's field with its unit and standard error, as gyroarray export --to passport --json prints it.", json(p))
         });
     }
-    if let (Shown::Record, Some(v), Some(m)) = (shown, &source.virtual_gyro, &source.model) {
-        let vm = ImuModel {
-            gyro: Some(v.clone()),
-            ..m.clone()
-        };
-        if let Ok(p) = Passport::new(&vm, &popts) {
-            let d = Download::of(
-                &p,
-                Tool::Kalibr,
-                "virtual-kalibr",
-                "imu-virtual-gyro.yaml",
-                "Kalibr imu.yaml of the virtual gyro",
-            );
-            downloads.push(Download {
-                about: format!("The Kalman virtual gyro's terms in place of the first gyro's, for a filter fed the fused rate. {}", d.about),
-                ..d
-            });
-        }
-    }
+    let record = outputs.map(|o| o.model(gyro));
     PassportView {
         shown,
+        gyros,
+        gyro,
         terms: passport.as_ref().map(tables::terms),
         tools: passport.as_ref().map(tables::tools),
-        charts: charts(source, sheet.as_ref()),
+        charts: charts(source, record.as_ref(), sheet.as_ref()),
         passport,
         downloads,
         caveats,
         errors,
+    }
+}
+
+/// The datasheet's name, for its files' names.
+fn sheet_name(d: &datasheet::Datasheet) -> String {
+    match &d.model.origin {
+        Origin::Datasheet(n) if !n.is_empty() => format!("datasheet-{n}"),
+        _ => "datasheet".into(),
     }
 }
 
@@ -363,6 +360,7 @@ fn default_taus() -> Vec<f64> {
 /// its band, and the datasheet's implied curve √(N²/τ + (0.664·B)² + K²·τ/3) over it.
 fn charts(
     source: &PassportSource,
+    record: Option<&ImuModel>,
     sheet: Option<&datasheet::Datasheet>,
 ) -> super::Charts<&'static str> {
     let mut out = super::Charts::default();
@@ -375,7 +373,13 @@ fn charts(
         ),
     ] {
         let (unit, k) = chart_unit(sensor);
-        let record = source.curves.iter().find(|c| c.sensor == sensor);
+        let channel = record.and_then(|m| match sensor {
+            Sensor::Gyro => m.gyro.as_ref(),
+            Sensor::Accelerometer => m.accel.as_ref(),
+        });
+        let record = channel.and_then(|m| {
+            (source.curves.iter()).find(|c| c.sensor == sensor && c.channel == m.channel)
+        });
         let model = sheet.and_then(|d| match sensor {
             Sensor::Gyro => d.model.gyro.as_ref(),
             Sensor::Accelerometer => d.model.accel.as_ref(),

@@ -1,5 +1,6 @@
 use gyroarray::analysis::run::{analyse, ModelChoice};
 use gyroarray::model::config::{ArrayConfig, PerGyro};
+use gyroarray::record::Record;
 use gyroarray::sim::simulate;
 
 use super::*;
@@ -35,14 +36,14 @@ fn the_runs_passport_has_every_tools_file_and_the_cores_text() {
             "matlab",
             "gnss-ins-sim",
             "ros-cov",
-            "passport",
-            "virtual-kalibr"
+            "passport"
         ]
     );
+    let first = &s.outputs.as_ref().unwrap().gyros[0].id;
     for tool in Tool::ALL {
         let d = v.downloads.iter().find(|d| d.id == tool.name()).unwrap();
         assert_eq!(d.text, tools::file(p, tool));
-        assert_eq!(d.file, tool.file_name());
+        assert_eq!(d.file, tool.file_name_of(first));
     }
     // A row per term of the model, a row per tool field.
     let terms = v.terms.as_ref().unwrap();
@@ -51,13 +52,115 @@ fn the_runs_passport_has_every_tools_file_and_the_cores_text() {
     assert_eq!(v.tools.as_ref().unwrap().rows.len(), fields);
     // The record's curve, and no datasheet's.
     assert_eq!(v.charts.0.len(), 1);
-    // The virtual gyro's file has the Kalman output's terms.
-    let virt = v
-        .downloads
-        .iter()
-        .find(|d| d.id == "virtual-kalibr")
-        .unwrap();
-    assert!(virt.text.contains("# gyro: virtual gyro"), "{}", virt.text);
+}
+
+/// The gyro chart's record curve of `v`.
+fn record_curve_of(v: &PassportView) -> Curve {
+    let ChartSpec::Xy(XyChart { panels, .. }) = &v.charts.0[0].1 else {
+        panic!("an Allan chart")
+    };
+    panels[0].curves[0].clone()
+}
+
+#[test]
+fn each_gyro_output_has_its_own_files_terms_and_curve() {
+    let s = source();
+    let outputs = s.outputs.as_ref().unwrap();
+    let default = passport_view(&s, &ViewOptions::default());
+    // Every channel, then the array's outputs, the Kalman virtual gyro among them.
+    let labels: Vec<&str> = outputs.gyros.iter().map(|g| g.label.as_str()).collect();
+    assert_eq!(default.gyros, labels);
+    assert_eq!(&labels[..3], ["gyro_1", "gyro_2", "gyro_3"]);
+    assert!(
+        labels[3..]
+            .iter()
+            .any(|l| l.contains("Kalman virtual gyro")),
+        "{labels:?}"
+    );
+    let mut names = std::collections::BTreeSet::new();
+    for (k, g) in outputs.gyros.iter().enumerate() {
+        let opts = ViewOptions {
+            gyro: k,
+            ..ViewOptions::default()
+        };
+        let v = passport_view(&s, &opts);
+        assert_eq!(v.gyro, k);
+        let p = v.passport.as_ref().unwrap();
+        let want = Passport::new(&outputs.model(k), &PassportOptions::default()).unwrap();
+        assert_eq!(p, &want, "{}", g.id);
+        let j = serde_json::to_value(p).unwrap();
+        assert_eq!(j["sensors"][0]["channel"], g.model.channel.as_str());
+        for d in &v.downloads {
+            assert!(names.insert(d.file.clone()), "{} twice", d.file);
+        }
+        let kalibr = &v.downloads[0].text;
+        assert_eq!(kalibr, &tools::file(&want, Tool::Kalibr));
+        if k > 0 {
+            assert_ne!(kalibr, &default.downloads[0].text, "{}", g.id);
+        }
+        // The chart's record curve is this output's.
+        let curve = record_curve_of(&v);
+        assert!(curve.label.starts_with(&g.model.channel), "{}", curve.label);
+    }
+    // The datasheet's files have names of their own too.
+    let sheet = ViewOptions {
+        show: Shown::Datasheet,
+        datasheet: Some(SHEET.into()),
+        ..ViewOptions::default()
+    };
+    for d in passport_view(&s, &sheet).downloads {
+        assert!(names.insert(d.file.clone()), "{} twice", d.file);
+    }
+    // A choice beyond the list (a new record with fewer outputs) shows the first.
+    let beyond = ViewOptions {
+        gyro: outputs.gyros.len(),
+        ..ViewOptions::default()
+    };
+    assert_eq!(passport_view(&s, &beyond).passport, default.passport);
+}
+
+#[test]
+fn a_logs_accelerometer_follows_the_gyro_chosen() {
+    let s = source();
+    let sim = s.outputs.unwrap();
+    // The simulated record as a log of three axes, and its channels as accelerometers.
+    let mut c: ArrayConfig = gyroarray::model::presets::table1(-0.1);
+    c.gyros = 3;
+    c.duration_s = 1200.0;
+    let rec = simulate(&c.validate().unwrap());
+    let names = |p: &str| ["x", "y", "z"].map(|a| format!("{p}_{a}")).to_vec();
+    let gyros = Record::new(rec.sample_rate_hz(), names("w"), rec.channels().to_vec()).unwrap();
+    let accels = Record::new(rec.sample_rate_hz(), names("a"), rec.channels().to_vec()).unwrap();
+    let run = analyse(
+        &gyros,
+        ModelChoice::Identify {
+            sqrt_q_omega_deg_h_rt_s: 11_500.0,
+            typed_rrw_deg_h_rt_h: None,
+        },
+    )
+    .unwrap();
+    let accel = log_accel(Ok(Some(accels)), &gyros);
+    let src = of_log("imu.csv", accel, &run);
+    let outputs = src.outputs.as_ref().unwrap();
+    assert_eq!(outputs.accels.len(), 3);
+    assert!(sim.gyros.len() > 3 && outputs.gyros.len() > 3);
+    for (k, g) in outputs.gyros.iter().enumerate() {
+        let v = passport_view(
+            &src,
+            &ViewOptions {
+                gyro: k,
+                ..ViewOptions::default()
+            },
+        );
+        let p = v.passport.unwrap();
+        let axis = g.axis_of.replace("w_", "a_");
+        let j = serde_json::to_value(&p).unwrap();
+        assert_eq!(j["sensors"][1]["channel"], axis.as_str(), "{}", g.id);
+        let ChartSpec::Xy(XyChart { panels, .. }) = &v.charts.0[1].1 else {
+            panic!("an Allan chart")
+        };
+        assert!(panels[0].curves[0].label.starts_with(&axis), "{}", g.id);
+    }
 }
 
 #[test]

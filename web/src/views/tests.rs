@@ -124,10 +124,7 @@ fn the_noise_table_recovers_the_simulated_single_gyro() {
         .unwrap();
     let want = (0.5f64 / 60.0).to_radians();
     assert!((nd / want - 1.0).abs() < 0.05, "{nd} vs {want}");
-    assert!(pv
-        .downloads
-        .iter()
-        .any(|d| d.file == "imu-virtual-gyro.yaml"));
+    assert!(pv.gyros.iter().any(|g| g.contains("Kalman virtual gyro")));
     // Optimal combination's theory RF for ρ = −0.1, N = 4: √(4/(1 − 0.3)).
     let theory = row(t, "optimal combination")[6].value.unwrap();
     assert!((theory - (4.0f64 / 0.7).sqrt()).abs() < 1e-9, "{theory}");
