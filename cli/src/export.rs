@@ -39,9 +39,8 @@ fn parse_target(s: &str) -> Result<Target, String> {
 pub(crate) struct Args {
     /// A static log to identify the terms from (any format the analysis commands read).
     data: Option<PathBuf>,
-    /// The gyro output of DATA the files describe: a channel's name, or the array's combined
-    /// output (kalman, olc, mean), or its number in that list (stderr lists it); default
-    /// the first channel.
+    /// The gyro output of DATA to describe: a channel, kalman, olc or mean, by name or by
+    /// its number in the list on stderr; default the first channel.
     #[arg(long, requires = "data")]
     gyro: Option<String>,
     /// A config file (JSON): the first gyro's terms, as typed in.
@@ -187,7 +186,6 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
         ids.join(", "),
         outputs.gyros[k].id
     );
-    // The accelerometer on the gyro's axis, unless one is chosen.
     let axis_of = &outputs.gyros[k].axis_of;
     let on_axis =
         from_log::accel_channels_for(&gyros.report.channels, std::slice::from_ref(axis_of));
@@ -216,7 +214,6 @@ fn from_log(path: &Path, args: &Args) -> Result<(ImuModel, Option<f64>), String>
             );
             outputs.accels.push(a.model);
         }
-        // Without a choice, a log with no accelerometer gives gyro terms only.
         Err(e) if args.accel_columns.is_none() => {
             eprintln!(
                 "{}: no accelerometer terms ({})",

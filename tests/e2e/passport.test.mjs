@@ -1,7 +1,8 @@
 // The units passport: for a dropped EuRoC-style log with gyro and accelerometer columns the
 // page's passport tables hold the numbers `gyroarray export --to passport --json` prints for
 // the same file, each download is byte-identical to the CLI's file (with and without a filter
-// rate and a conservative level), a datasheet typed in gives the CLI's datasheet passport and
+// rate and a conservative level), a second axis or the array's output chosen gives its own
+// files (its name in theirs, its accelerometer), a datasheet typed in gives the CLI's datasheet passport and
 // its Allan curve over the log's, and a unit the field does not take gives a message naming
 // the field and the units, with the log's passport kept.
 import { before, test } from 'node:test';
@@ -123,9 +124,7 @@ test('a dropped EuRoC log: the passport table holds the CLI\'s passport numbers,
 
 test('each download is the file `gyroarray export` writes, in the page’s words, and says what it is', async () => {
   const labels = await page.$$eval('#passport-downloads li', (lis) => lis.map((li) => [li.querySelector('button').dataset.download, li.querySelector('button').textContent, li.querySelector('.hint').textContent]));
-  // The log's three gyros are fused: the virtual gyro's Kalibr file comes last (the CLI's
-  // export has no virtual gyro to compare it with).
-  assert.deepEqual(labels.map((l) => l[0]), [...TOOLS, 'passport', 'virtual-kalibr']);
+  assert.deepEqual(labels.map((l) => l[0]), [...TOOLS, 'passport']);
   for (const [, label, about] of labels) {
     assert.match(label, /\(.+\.(yaml|m|py|json)\)$/, label);
     assert.match(about, /^[A-Z].+\.$/, about);
@@ -138,18 +137,56 @@ test('each download is the file `gyroarray export` writes, in the page’s words
       sameFile(d.text, cli(LOG, '--to', tool, ...extra), `${tool} ${extra.join(' ')}`);
     }
     const j = await downloaded('[data-download="passport"]');
-    assert.equal(j.name, 'passport.json');
+    assert.equal(j.name, 'passport-w_RS_S_x.json');
     sameFile(j.text, cli(LOG, '--to', 'passport', '--json', ...extra), `passport ${extra.join(' ')}`);
   }
   const kalibr = (await downloaded('[data-download="kalibr"]')).text;
   assert.match(kalibr, /one-sided 95 % upper confidence bound/);
   assert.match(kalibr, /^update_rate: 4\.000000e\+02/m);
-  // The virtual gyro's file has every key Kalibr refuses a file without, each a number.
-  const virt = (await downloaded('[data-download="virtual-kalibr"]')).text;
-  for (const key of ['update_rate', 'accelerometer_noise_density', 'accelerometer_random_walk', 'gyroscope_noise_density', 'gyroscope_random_walk']) {
-    assert.match(virt, new RegExp(`^${key}: \\d\\.\\d+e[-+]\\d\\d `, 'm'), key);
-  }
   await setOptions('', '');
+});
+
+/** The gyro output `label` chosen in the passport's form. */
+async function chooseGyro(label) {
+  await page.selectOption('#passport-output', { label });
+  await page.dispatchEvent('#passport-output', 'change');
+}
+
+/** The number a file writes for `key`. */
+const written = (text, key) => Number(text.match(new RegExp(`^${key}: (\\S+)`, 'm'))[1]);
+
+test('a second axis chosen: its own files, named by it, its accelerometer, the CLI\'s --gyro files', async () => {
+  const options = await page.$$eval('#passport-output option', (os) => os.map((o) => o.textContent));
+  assert.deepEqual(options.slice(0, 3), ['w_RS_S_x', 'w_RS_S_y', 'w_RS_S_z']);
+  assert.ok(options.some((o) => /^the array: Kalman virtual gyro/.test(o)), options.join(' | '));
+  const first = await downloaded('[data-download="kalibr"]');
+  await chooseGyro('w_RS_S_y');
+  const second = await downloaded('[data-download="kalibr"]');
+  assert.equal(first.name, 'imu-w_RS_S_x.yaml');
+  assert.equal(second.name, 'imu-w_RS_S_y.yaml');
+  sameFile(second.text, cli(LOG, '--to', 'kalibr', '--gyro', 'w_RS_S_y'), 'kalibr --gyro w_RS_S_y');
+  // The second axis's values, not the first's: what the page's table shows for w_RS_S_y.
+  const n = written(second.text, 'gyroscope_noise_density');
+  assert.notEqual(n, written(first.text, 'gyroscope_noise_density'));
+  const rows = await page.$$eval('table[data-result="passport"] tbody tr', (trs) => trs.map((tr) => [tr.children[0].textContent, Number(tr.children[3].dataset.value)]));
+  const shownN = rows.find(([what]) => /^gyro w_RS_S_y: N /.test(what));
+  assert.ok(shownN, rows.map((r) => r[0]).join(' | '));
+  assert.ok(Math.abs(n / shownN[1] - 1) < 1e-6, `${n} against the table's ${shownN[1]}`);
+  // The accelerometer on its axis.
+  assert.match(second.text, /^# accelerometer: a_RS_S_y$/m);
+  assert.ok(rows.some(([what]) => /^accelerometer a_RS_S_y: /.test(what)), rows.map((r) => r[0]).join(' | '));
+  assert.notEqual(written(second.text, 'accelerometer_noise_density'), written(first.text, 'accelerometer_noise_density'));
+  // The array's output: every key Kalibr refuses a file without, each a number, the CLI's file.
+  const kalman = options.find((o) => /^the array: Kalman virtual gyro/.test(o));
+  await chooseGyro(kalman);
+  const virt = await downloaded('[data-download="kalibr"]');
+  assert.equal(virt.name, 'imu-kalman.yaml');
+  for (const key of ['update_rate', 'accelerometer_noise_density', 'accelerometer_random_walk', 'gyroscope_noise_density', 'gyroscope_random_walk']) {
+    assert.match(virt.text, new RegExp(`^${key}: \\d\\.\\d+e[-+]\\d\\d `, 'm'), key);
+  }
+  sameFile(virt.text, cli(LOG, '--to', 'kalibr', '--gyro', 'kalman'), 'kalibr --gyro kalman');
+  await chooseGyro('w_RS_S_x');
+  assert.equal((await downloaded('[data-download="kalibr"]')).text, first.text);
 });
 
 const DATASHEET = {

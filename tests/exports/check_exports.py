@@ -48,17 +48,18 @@ def close(a, b, rel=1e-6):
     return abs(a - b) <= rel * abs(b)
 
 
-def export(gyroarray, sheet, tool, json=False):
-    args = [gyroarray, "export", "--datasheet", str(sheet), "--to", tool]
+def export(gyroarray, sheet, tool, json=False, source="--datasheet"):
+    """The file (or JSON) of `tool` from a datasheet, or from a log (`source` [path, --gyro, G])."""
+    args = [gyroarray, "export", *([source, str(sheet)] if isinstance(source, str) else source), "--to", tool]
     return subprocess.run(args + (["--json"] if json else []), check=True,
                           capture_output=True, text=True).stdout
 
 
-def fields(gyroarray, sheet, tool):
+def fields(gyroarray, sheet, tool, source="--datasheet"):
     """The tool's fields as the passport has them: name -> (number written, placeholder?)."""
     import json
     out = {}
-    for f in json.loads(export(gyroarray, sheet, tool, json=True))["fields"]:
+    for f in json.loads(export(gyroarray, sheet, tool, json=True, source=source))["fields"]:
         v = f["value"] or f.get("placeholder")
         if v is not None:
             out[f["name"]] = (v["value"], f["value"] is None)
@@ -106,6 +107,40 @@ def same_values(loaded, want, name):
         got = got if np.isscalar(got) or got is None else np.ravel(got)[0]
         check(got is not None and close(float(got), v),
               f"{name}: {key} = {got} is the passport's {'placeholder ' if placeholder else ''}{v}")
+
+
+def log_outputs(gyroarray, tmp):
+    """A EuRoC imu0.csv written here (numpy): each gyro output's files (--gyro), each loaded as
+    its tool loads it, with that output's values and the accelerometer on its axis."""
+    rng = np.random.default_rng(7)
+    n, axes = 120_000, "xyz"
+    t = 1403636579758555392 + np.arange(n, dtype=np.int64) * 10_000_000
+    # Axis k's white noise is (k + 1) times the first's, so each axis has terms of its own.
+    cols = [np.cumsum(rng.normal(0, 2e-5, n)) + rng.normal(0, 0.005 * (k % 3 + 1), n) for k in range(6)]
+    head = "#timestamp [ns]," + ",".join([f"w_RS_S_{a} [rad s^-1]" for a in axes] + [f"a_RS_S_{a} [m s^-2]" for a in axes])
+    path = Path(tmp) / "imu0.csv"
+    with path.open("w", encoding="utf-8") as f:
+        f.write(head + "\n")
+        for i in range(n):
+            f.write(f"{t[i]}," + ",".join(f"{c[i]:.9g}" for c in cols) + "\n")
+    seen = {}
+    for gyro in ["w_RS_S_x", "w_RS_S_y", "w_RS_S_z", "mean"]:
+        source = [str(path), "--gyro", gyro]
+        name = f"kalibr (log, --gyro {gyro})"
+        text = export(gyroarray, None, "kalibr", source=source)
+        data = yaml.safe_load(text)
+        kalibr(data, name)
+        same_values(data, fields(gyroarray, None, "kalibr", source=source), name)
+        axis = gyro[-1] if gyro != "mean" else "x"
+        check(f"# accelerometer: a_RS_S_{axis}\n" in text, f"{name}: the accelerometer on its axis")
+        seen[gyro] = (data["gyroscope_noise_density"], data["accelerometer_noise_density"])
+        imu_err = Path(tmp) / "imu_err_log.py"
+        imu_err.write_text(export(gyroarray, None, "gnss-ins-sim", source=source), encoding="utf-8")
+        gnss_ins_sim(runpy.run_path(str(imu_err))["imu_err"], f"gnss-ins-sim (log, --gyro {gyro})")
+    gyros = [v[0] for v in seen.values()]
+    check(len(set(gyros)) == len(gyros), f"kalibr (log): each output its own gyroscope_noise_density {gyros}")
+    accels = [seen[g][1] for g in ["w_RS_S_x", "w_RS_S_y", "w_RS_S_z"]]
+    check(len(set(accels)) == 3, f"kalibr (log): each axis its own accelerometer_noise_density {accels}")
 
 
 def main(gyroarray):
@@ -162,6 +197,7 @@ def main(gyroarray):
         imu_err = runpy.run_path(str(py))["imu_err"]
         check(close(imu_err["gyro_arw"][0], 0.66), "gnss-ins-sim: gyro_arw in °/√h")
         check(close(imu_err["accel_vrw"][2], 0.11), "gnss-ins-sim: accel_vrw in m/s/√h")
+        log_outputs(gyroarray, tmp)
     print(f"{len(failures)} failed")
     return 1 if failures else 0
 

@@ -165,11 +165,9 @@ fn topic_question(e: &input::LoadError) -> Option<String> {
     )
 }
 
-/// The accelerometer channels the passport pairs with the gyros of the file `loaded` was
-/// read from ([`from_log::accel_channels_for`]), in m/s²: for one gyro, the one the same pass read
-/// ([`Loaded::accelerometers`], taken out of `loaded`); else read again by `load` with `opts`
-/// for those channels alone, in the file's units; `Ok(None)` when the file lists no
-/// accelerometer channel, so a gyro-only file is read once.
+/// The accelerometers on the axes of the gyros `loaded` read ([`from_log::accel_channels_for`]),
+/// in m/s²: for one gyro, the one its pass read; else read again by `load`; `Ok(None)` when
+/// the file lists none, so a gyro-only file is read once.
 pub fn accel_record(
     loaded: &mut Loaded,
     opts: &LoadOptions,

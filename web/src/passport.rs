@@ -1,15 +1,13 @@
-//! What the page's units passport calls: the passport view of a run's models with the form's
-//! choices (on the main thread: no Allan analysis, only conversions; the accelerometer record
-//! of a file is read with its analysis, [`crate::log_analysis::accel_record`]).
+//! What the page's units passport calls, on the main thread: conversions only (the Allan
+//! analyses come with the run, [`crate::log_analysis::accel_record`]).
 
 use wasm_bindgen::prelude::*;
 
 use crate::views::passport::{passport_view, PassportSource, ViewOptions};
 
 /// The passport of `source` (a run view's `passport`, as JSON) with the form's `options`
-/// (JSON [`ViewOptions`]: `show` "record" or "datasheet", `datasheet` a datasheet file's
-/// text, `rate_hz`, `conservative`, `gyro` the index of the gyro output): JSON [`crate::views::passport::PassportView`], whose
-/// `errors` name the field a message is for.
+/// (JSON [`ViewOptions`]): JSON [`crate::views::passport::PassportView`], whose `errors`
+/// name the field a message is for.
 #[wasm_bindgen(js_name = passportView)]
 pub fn passport_view_json(source: &str, options: &str) -> Result<String, JsError> {
     let source: PassportSource =

@@ -86,9 +86,9 @@ function showDownloads(list) {
   }));
 }
 
-// The record's gyro outputs (the core's words), rebuilt when the list changes.
+// The record's gyro outputs, rebuilt when the list changes.
 function showGyros(labels, chosen) {
-  const select = document.getElementById('passport-gyro');
+  const select = document.getElementById('passport-output');
   if (select.dataset.labels !== labels.join('\n')) {
     select.dataset.labels = labels.join('\n');
     select.replaceChildren(...labels.map((l, i) => new Option(l, String(i))));
@@ -117,7 +117,7 @@ function refresh() {
     datasheet,
     rate_hz: rate ?? null,
     conservative: level ?? null,
-    gyro: Number(document.getElementById('passport-gyro').value) || 0,
+    gyro: Number(document.getElementById('passport-output').value) || 0,
   };
   const status = document.getElementById('passport-status');
   let v;
@@ -150,8 +150,7 @@ function refresh() {
 /** Shows the passport of a run's view (`v.passport`), of its first gyro output. */
 export function showPassport(passportSource) {
   source = passportSource;
-  // A new run's passport starts at its first output.
-  document.getElementById('passport-gyro').value = '0';
+  document.getElementById('passport-output').value = '0';
   refresh();
 }
 

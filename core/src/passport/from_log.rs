@@ -1,12 +1,7 @@
-//! The models of a log, as `gyroarray export DATA` and the page build them: every gyro output
-//! of the analysed record ([`Outputs`]: each channel, then each combined output of the array),
-//! each from its Allan fit on the octave grid, and the accelerometer on the axis of each.
-//!
-//! A passport describes one gyro output and one accelerometer axis. The user picks the output
-//! (`--gyro`, the page's choice; default the record's first channel), and every file says
-//! which the others are. The accelerometer is the one whose name has the gyro's axis
-//! (`a_RS_S_x` for `w_RS_S_x`; for a combined output, the array's first channel's), else the
-//! first.
+//! The models of a log or a run that a passport describes ([`Outputs`]): each gyro output
+//! (each channel, then each combined output) from its Allan fit on the octave grid, and the
+//! accelerometer on its axis (`a_RS_S_x` for `w_RS_S_x`; a combined output's is the first
+//! channel's), else the first.
 
 use serde::{Deserialize, Serialize};
 
@@ -41,8 +36,7 @@ pub struct FromLogError {
     pub(crate) error: SummaryError,
 }
 
-/// The terms of one channel `y` of `sensor` (in its record's unit: °/s or m/s²) and its
-/// Allan analysis (see [`super::identified`]).
+/// The terms of one channel `y` of `sensor` (°/s or m/s²) and its Allan analysis.
 ///
 /// # Errors
 /// The Allan analysis refused the channel.
@@ -63,57 +57,53 @@ fn identify_at(rec: &Record, sensor: Sensor, k: usize) -> Result<Identified, Fro
     })
 }
 
-/// The accelerometer of a log: the channel of `accels` (accelerometer channels in m/s²) on
-/// the axis of the gyro channel named `gyro` (a [`GyroOutput`]'s `axis_of`), else its first.
+/// The accelerometer channel of `accels` (m/s²) on the axis of the gyro channel `gyro`.
 ///
 /// # Errors
 /// The Allan analysis refused the channel.
 pub fn log_accel(accels: &Record, gyro: &str) -> Result<Identified, FromLogError> {
-    let names = accels.names();
-    let k = on_axis_of(gyro, names.iter().map(String::as_str)).unwrap_or(0);
+    let k = on_axes(accels.names(), &[gyro])
+        .first()
+        .copied()
+        .unwrap_or(0);
     identify_at(accels, Sensor::Accelerometer, k)
 }
 
-/// [`log_accel`] for each of the gyro channels `gyros`, each accelerometer channel once, in
-/// the record's order.
+/// [`log_accel`] for each of the gyro channels `gyros`, each accelerometer once.
 pub fn log_accels(accels: &Record, gyros: &[String]) -> Vec<Result<Identified, FromLogError>> {
-    let names = accels.names();
-    let mut ks: Vec<usize> = (gyros.iter())
-        .filter_map(|g| on_axis_of(g, names.iter().map(String::as_str)))
-        .collect();
-    ks.sort_unstable();
-    ks.dedup();
-    (ks.into_iter())
+    (on_axes(accels.names(), gyros).into_iter())
         .map(|k| identify_at(accels, Sensor::Accelerometer, k))
         .collect()
 }
 
-/// The accelerometer channels of a read's `channels` that a passport pairs with the gyro
-/// channels `gyros` ([`on_axis_of`] each), each once, in the listed order; empty when the
-/// file lists none.
+/// The accelerometer channels of a read's `channels` on the axes of `gyros`, each once.
 pub fn accel_channels_for(channels: &[ChannelFound], gyros: &[String]) -> Vec<String> {
-    let accels: Vec<&str> = (channels.iter())
+    let accels: Vec<&String> = (channels.iter())
         .filter(|c| c.quantity == Quantity::Acceleration)
-        .map(|c| c.name.as_str())
+        .map(|c| &c.name)
         .collect();
+    let ks = on_axes(&accels, gyros);
+    ks.into_iter().map(|k| accels[k].clone()).collect()
+}
+
+/// The indices of `names` [`on_axis_of`] each of `gyros`, each once, in order.
+fn on_axes(names: &[impl AsRef<str>], gyros: &[impl AsRef<str>]) -> Vec<usize> {
     let mut ks: Vec<usize> = (gyros.iter())
-        .filter_map(|g| on_axis_of(g, accels.iter().copied()))
+        .filter_map(|g| on_axis_of(g.as_ref(), names.iter().map(AsRef::as_ref)))
         .collect();
     ks.sort_unstable();
     ks.dedup();
-    ks.into_iter().map(|k| accels[k].to_string()).collect()
+    ks
 }
 
-/// One gyro output a passport can describe: a channel of the record, or one of the array's
-/// combined outputs (the Kalman virtual gyro, the optimal combination, the mean).
+/// One gyro output a passport can describe: a channel, or a combined output of the array.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GyroOutput {
-    /// What `gyroarray export --gyro` takes: the channel's name, or the combiner's
-    /// (`kalman`, `olc`, `mean`).
+    /// What `gyroarray export --gyro` takes: the channel's name, or the method's (`kalman`).
     pub id: String,
     /// In words, for the page's choice.
     pub label: String,
-    /// The channel on whose axis its accelerometer is taken: itself, or the array's first.
+    /// The channel on whose axis its accelerometer is: itself, or the array's first.
     pub axis_of: String,
     /// Its terms.
     pub model: SensorModel,
@@ -126,17 +116,15 @@ pub struct Outputs {
     pub origin: Origin,
     /// The record's rate (Hz).
     pub log_rate_hz: f64,
-    /// Each channel in the record's order, then each combined output.
+    /// Each channel, then each combined output.
     pub gyros: Vec<GyroOutput>,
-    /// The accelerometer channels identified (any number; none for a gyro-only log).
+    /// The accelerometers identified (none for a gyro-only log).
     pub accels: Vec<SensorModel>,
 }
 
 impl Outputs {
-    /// The outputs of `run`, the analysis of the record `origin` names: each channel's terms
-    /// (as [`identify`] gives them for the same series and fit plan), then each combined
-    /// output's ([`crate::analysis::run::Combiners::all`]); with `accels`. `None` when the run
-    /// has no channel.
+    /// The outputs of `run` ([`analyses`]), of the record `origin`, with `accels`; `None`
+    /// when the run has no channel.
     pub fn of_run(origin: Origin, run: &RunAnalysis, accels: Vec<SensorModel>) -> Option<Outputs> {
         let first = run.channels.first()?.name.clone();
         let channels: Vec<&str> = run.channels.iter().map(|c| c.name.as_str()).collect();
@@ -172,7 +160,7 @@ impl Outputs {
         })
     }
 
-    /// The index of the output `choice` names: its id, or its 1-based number.
+    /// The index of the output `choice` names (its id, or its 1-based number).
     ///
     /// # Errors
     /// No output has that id or number.
@@ -209,8 +197,7 @@ impl Outputs {
     }
 }
 
-/// `gyros`, each with the note that the others have files of their own, where there are any
-/// (in its `missing`, so every file says it).
+/// `gyros`, each noting in its `missing` (so every file says it) the others, if any.
 fn with_others(mut gyros: Vec<GyroOutput>) -> Vec<GyroOutput> {
     let ids: Vec<String> = gyros.iter().map(|g| g.id.clone()).collect();
     if ids.len() > 1 {
@@ -228,8 +215,7 @@ fn with_others(mut gyros: Vec<GyroOutput>) -> Vec<GyroOutput> {
     gyros
 }
 
-/// The analyses of `run`'s gyro outputs in [`Outputs::gyros`]' order: each channel, then each
-/// combined output with its method.
+/// `run`'s gyro outputs: each channel, then each combined output with its method.
 pub fn analyses(run: &RunAnalysis) -> Vec<(&ChannelAnalysis, Option<FusionMethod>)> {
     let combined = run.combined.iter().flat_map(|c| c.all());
     (run.channels.iter().map(|c| (c, None)))
@@ -237,10 +223,8 @@ pub fn analyses(run: &RunAnalysis) -> Vec<(&ChannelAnalysis, Option<FusionMethod
         .collect()
 }
 
-/// The gyro terms of one output of an analysed run (a gyro, or a combined output such as
-/// the virtual gyro): its Allan fit's preferred estimates, as [`identify`] gives them for the
-/// same series and fit plan.
-pub fn run_output(a: &ChannelAnalysis) -> SensorModel {
+/// The gyro terms of one output of a run, as [`identify`] gives them for its series.
+fn run_output(a: &ChannelAnalysis) -> SensorModel {
     let s = &a.output.summary;
     SensorModel::from_terms(Sensor::Gyro, &a.name, &s.best, Some(s.bias_drift_tau_s))
 }

@@ -195,8 +195,7 @@ impl Tool {
         self.spec().file_name
     }
 
-    /// The file a download of the model of `what` (a gyro output's id, a datasheet's name)
-    /// is saved as: [`Tool::file_name`] with `what` before its extension.
+    /// The file a download of the model of `what` is saved as ([`tagged`]).
     pub fn file_name_of(self, what: &str) -> String {
         tagged(self.file_name(), what)
     }
@@ -315,9 +314,8 @@ impl ToolFields {
     }
 }
 
-/// `file` (`imu.yaml`) with `what` before its extension (`imu-w_x.yaml`), every character
-/// of `what` but a letter, a digit, `-` and `_` written `_`, so that the files of two models
-/// have two names.
+/// `file` with `what` before its extension (`imu-w_x.yaml`), written with `_` for any
+/// character but a letter, a digit, `-` and `_`.
 pub fn tagged(file: &str, what: &str) -> String {
     let what: String = (what.chars())
         .map(|c| match c.is_alphanumeric() || c == '-' || c == '_' {

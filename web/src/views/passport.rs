@@ -1,9 +1,6 @@
-//! The page's units passport: the noise model of the run shown (any of its gyro outputs, a
-//! log's channel with the accelerometer on its axis, or the array's combined output; by
-//! default the first channel), or of a datasheet typed in; its terms and every tool's fields
-//! as tables, one download per tool, and the datasheet's Allan curve over the record's. The
-//! models, the numbers and the files are the core's ([`gyroarray::passport`]), the same as
-//! `gyroarray export` writes.
+//! The page's units passport: the model of a gyro output of the run shown, or of a datasheet
+//! typed in, as tables, one download per tool, and the datasheet's Allan curve over the
+//! record's; all the core's ([`gyroarray::passport`]), as `gyroarray export` writes them.
 
 use gyroarray::analysis::run::RunAnalysis;
 use gyroarray::analysis::summary::ChannelSummary;
@@ -25,27 +22,24 @@ use gyroarray::format::Table;
 pub struct RecordCurve {
     /// The sensor the curve is of.
     pub sensor: Sensor,
-    /// The model's channel it is of (a [`gyroarray::passport::SensorModel`]'s `channel`).
+    /// The model's channel it is of.
     pub channel: String,
     /// The curve, in the chart's unit ([`chart_unit`]).
     pub curve: Curve,
 }
 
-/// What a run gives the passport: its outputs, their curves, and what to know. Sent to the
-/// page with the run's view and handed back to [`passport_view`].
+/// What a run gives the passport, sent with its view and handed back to [`passport_view`].
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PassportSource {
     /// The record's gyro outputs and accelerometers; `None` when no channel gave terms.
     pub outputs: Option<Outputs>,
     /// The record's Allan curves: each gyro output's and each accelerometer's.
     pub curves: Vec<RecordCurve>,
-    /// What the user should know about the model (no accelerometer channel, a channel that
-    /// gave no terms).
+    /// What to know (no accelerometer channel, one that gave no terms).
     pub notes: Vec<String>,
 }
 
-/// The unit the passport's chart shows a sensor's Allan deviation in, and the factor from
-/// the record's unit (°/s, m/s²).
+/// The unit of the passport's chart of a sensor, and the factor from the record's (°/s, m/s²).
 pub fn chart_unit(sensor: Sensor) -> (&'static str, f64) {
     match sensor {
         Sensor::Gyro => ("°/h", units::bias_from_internal(1.0)),
@@ -67,8 +61,7 @@ fn record_curve(sensor: Sensor, channel: &str, what: &str, s: &ChannelSummary) -
     }
 }
 
-/// The passport source of `run`, the analysis of the record `origin` names (`what` it is in
-/// the curves' labels), with the accelerometers `accels` identified.
+/// The passport source of `run` of the record `origin` (`what` in the curves' labels).
 fn of_outputs(
     origin: Origin,
     what: &str,
@@ -98,18 +91,15 @@ pub fn of_run(run: &RunAnalysis, what: &str) -> PassportSource {
     of_outputs(Origin::Log(what.to_string()), "record", run, Vec::new())
 }
 
-/// A log's accelerometers for the passport, identified before the gyros' run so that their
-/// samples are not kept through it.
+/// A log's accelerometers, identified before the run so their samples are not kept through it.
 pub type LogAccel = Result<Option<Vec<Result<Identified, FromLogError>>>, String>;
 
-/// The accelerometers of `accels` (`Ok(None)`: the log has none, `Err`: why they could not be
-/// read) on the axes of `gyros`' channels, as `gyroarray export DATA --gyro` identifies each.
+/// The accelerometers of `accels` (`Ok(None)`: none, `Err`: why not read) on `gyros`' axes.
 pub fn log_accel(accels: Result<Option<Record>, String>, gyros: &Record) -> LogAccel {
     accels.map(|a| a.map(|r| from_log::log_accels(&r, gyros.names())))
 }
 
-/// The passport source of the log `name` analysed as `run`, `accel` its accelerometers
-/// ([`log_accel`]).
+/// The passport source of the log `name` analysed as `run` ([`log_accel`]).
 pub fn of_log(name: &str, accel: LogAccel, run: &RunAnalysis) -> PassportSource {
     let mut notes = Vec::new();
     let accels = match accel {
@@ -162,7 +152,7 @@ pub struct ViewOptions {
     /// The conservative level; `None`: the estimates.
     #[serde(default)]
     pub conservative: Option<f64>,
-    /// The gyro output shown (an index of the source's outputs); the first when out of range.
+    /// The gyro output's index in the source; the first when out of range.
     #[serde(default)]
     pub gyro: usize,
 }
@@ -198,9 +188,9 @@ pub struct FieldError {
 pub struct PassportView {
     /// Which model is shown (the record's when the datasheet was asked for but is not valid).
     pub shown: Shown,
-    /// The record's gyro outputs a user can choose, in words, in the source's order.
+    /// The record's gyro outputs, in words.
     pub gyros: Vec<String>,
-    /// The one shown (or whose files the record's would be).
+    /// The one chosen.
     pub gyro: usize,
     /// The passport shown, as `gyroarray export --to passport --json` prints it.
     pub passport: Option<Passport>,
@@ -231,8 +221,7 @@ impl Download {
         }
     }
 
-    /// `tool`'s file of `p`, the model of `what`, its placeholders named in `about`, before
-    /// the download.
+    /// `tool`'s file of `p` (the model of `what`), its placeholders named in `about`.
     fn of(p: &Passport, tool: Tool, what: &str) -> Self {
         let about = match p.tool(tool).placeholders() {
             Some(text) => format!("{} {text}", tool.about()),
@@ -356,8 +345,8 @@ fn default_taus() -> Vec<f64> {
         .collect()
 }
 
-/// One Allan chart per sensor that the record or the datasheet has: the record's curve with
-/// its band, and the datasheet's implied curve √(N²/τ + (0.664·B)² + K²·τ/3) over it.
+/// One Allan chart per sensor: the chosen output's curve with its band, and the datasheet's
+/// √(N²/τ + (0.664·B)² + K²·τ/3) over it.
 fn charts(
     source: &PassportSource,
     record: Option<&ImuModel>,
