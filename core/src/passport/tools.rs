@@ -195,6 +195,11 @@ impl Tool {
         self.spec().file_name
     }
 
+    /// The file a download of the model of `what` is saved as ([`tagged`]).
+    pub fn file_name_of(self, what: &str) -> String {
+        tagged(self.file_name(), what)
+    }
+
     /// The tool in words.
     pub fn label(self) -> &'static str {
         self.spec().label
@@ -306,6 +311,21 @@ impl ToolFields {
                 names.join(", ")
             )
         })
+    }
+}
+
+/// `file` with `what` before its extension (`imu-w_x.yaml`), written with `_` for any
+/// character but a letter, a digit, `-` and `_`.
+pub fn tagged(file: &str, what: &str) -> String {
+    let what: String = (what.chars())
+        .map(|c| match c.is_alphanumeric() || c == '-' || c == '_' {
+            true => c,
+            false => '_',
+        })
+        .collect();
+    match file.rsplit_once('.') {
+        Some((stem, ext)) => format!("{stem}-{what}.{ext}"),
+        None => format!("{file}-{what}"),
     }
 }
 
