@@ -158,7 +158,7 @@ fn thousands(x: f64) -> String {
 /// paper's tables: the error to two significant digits and the value rounded at the same
 /// place ("213.3 ± 3.3", "27 900 ± 310" is written "27900 ± 310", a value smaller than its
 /// error "0 ± 10"); [`sig`] of the value alone with `digits` significant digits when the error
-/// is not a positive finite number or is below 10⁻¹² of the value (rounding, not statistics).
+/// is not a positive finite number.
 ///
 /// ```
 /// use gyroarray::format::value_se;
@@ -169,7 +169,6 @@ fn thousands(x: f64) -> String {
 /// assert_eq!(value_se(0.175_78, 10.0, 3), "0 ± 10");
 /// assert_eq!(value_se(-0.000_4, 0.012, 3), "0.000 ± 0.012");
 /// assert_eq!(value_se(2.0, f64::NAN, 3), "2.00");
-/// assert_eq!(value_se(3f64.sqrt(), 3.4e-14, 3), "1.73");
 /// ```
 ///
 /// Outside 10⁻³ ≤ |x| < 10⁶, x the larger of the value and its error, both share x's power
@@ -182,7 +181,7 @@ fn thousands(x: f64) -> String {
 /// assert_eq!(value_se(107_116.0, 721_153.0, 3), "110000 ± 720000");
 /// ```
 pub fn value_se(value: f64, std_err: f64, digits: i32) -> String {
-    if !(std_err.is_finite() && std_err > 1e-12 * value.abs()) {
+    if !(std_err.is_finite() && std_err > 0.0) {
         return sig(value, digits);
     }
     let larger = value.abs().max(std_err);

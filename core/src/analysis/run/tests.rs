@@ -158,9 +158,9 @@ fn a_record_without_a_resolved_rrw_still_gets_the_mean_and_the_white_noise_combi
     }
     assert!((c.mean.rf.get(Reduction::White).theory.unwrap() - 10f64.sqrt()).abs() < 1e-12);
     // With the white noise taken as independent the mean's theory is √N whatever the ARWs,
-    // so it has no error; the optimal combination's weights carry the ARWs' errors. Both are
-    // set against their measurement.
-    assert_eq!(c.mean.rf.get(Reduction::White).theory_std_err, Some(0.0));
+    // so it is exact (no error); the optimal combination's weights carry the ARWs' errors.
+    // Both are set against their measurement.
+    assert_eq!(c.mean.rf.get(Reduction::White).theory_std_err, None);
     assert!(olc.rf.get(Reduction::White).theory_std_err.unwrap() > 0.0);
     for o in [&c.mean, olc] {
         let v = o.rf.get(Reduction::White).versus_theory.as_ref().unwrap();

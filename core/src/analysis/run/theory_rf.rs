@@ -12,7 +12,8 @@ use super::*;
 /// How well a theory value is known.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) enum Spread {
-    /// Exact: the model was given or simulated.
+    /// Exact: the model was given or simulated, or the value does not depend on the estimated
+    /// inputs (the mean's white RF √N of independent gyros, whatever their levels).
     Exact,
     /// One standard error, from the estimated inputs'.
     StdErr(f64),
@@ -34,12 +35,14 @@ impl Spread {
 /// inputs' sampling covariance and J by central differences (step 10⁻³ of an input's
 /// standard error, or 10⁻⁴ of its value if larger; inputs without variance are held, and a
 /// difference within rounding counts as no slope).
-/// `None` if `f` cannot be evaluated beside `values`.
+/// [`Spread::Exact`] when that error is within f's rounding (below 10⁻¹² of f); `None` if `f`
+/// cannot be evaluated at or beside `values`.
 pub(super) fn delta_std_err(
     values: &[f64],
     cov: &DMatrix<f64>,
     f: impl Fn(&[f64]) -> Option<f64>,
-) -> Option<f64> {
+) -> Option<Spread> {
+    let at_values = f(values)?;
     let k = values.len();
     let mut jac = DVector::zeros(k);
     for i in 0..k {
@@ -60,8 +63,12 @@ pub(super) fn delta_std_err(
             jac[i] = (up - down) / (2.0 * h);
         }
     }
-    let var = (jac.transpose() * cov * &jac)[(0, 0)];
-    Some(libm::sqrt(var.max(0.0)))
+    let se = libm::sqrt((jac.transpose() * cov * &jac)[(0, 0)].max(0.0));
+    Some(if se <= 1e-12 * at_values.abs() {
+        Spread::Exact
+    } else {
+        Spread::StdErr(se)
+    })
 }
 
 /// An identified model as parameters with their standard errors: each gyro's ARW and RRW
@@ -125,7 +132,7 @@ impl EstimatedModel {
             p.iter().map(|x| x.1 * x.1),
         ));
         match delta_std_err(&values, &cov, |q| f(&self.matrices(q))) {
-            Some(se) => Spread::StdErr(se),
+            Some(spread) => spread,
             None => Spread::Unknown(
                 "the theory cannot be evaluated beside the estimated model (its matrix is too close to singular)".into(),
             ),
@@ -299,7 +306,7 @@ impl WhiteCovariance {
             r
         };
         match delta_std_err(&values, cov, |v| arw_rf_of(&rebuilt(v), w)) {
-            Some(se) => Spread::StdErr(se),
+            Some(spread) => spread,
             None => Spread::Unknown(
                 "the white-noise covariance is too close to singular to carry its errors".into(),
             ),

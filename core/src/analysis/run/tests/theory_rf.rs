@@ -167,3 +167,20 @@ fn a_white_noise_covariance_without_errors_has_no_spread() {
         Spread::Unknown("no errors here".into())
     );
 }
+
+/// The mean of independent gyros reduces their white noise by √N whatever their levels, so
+/// with R diagonal and only its diagonal uncertain, the mean's theory is exact (no error
+/// made of rounding, as √3 ± 3·10⁻¹⁴ once printed for PX4's three gyros); the optimum's,
+/// which weighs the levels, keeps its error.
+#[test]
+fn a_theory_that_its_uncertain_inputs_do_not_move_is_exact() {
+    let n = 3;
+    let r = DMatrix::from_diagonal(&DVector::from_vec(vec![3.7e-5, 1.9e-4, 5.3e-6]));
+    let w = WhiteCovariance {
+        r,
+        errors: Ok(independent_errors(n, 1e-12, 0.0)),
+    };
+    assert!((w.arw_rf(WhiteWeights::Mean).unwrap() - 3f64.sqrt()).abs() < 1e-14);
+    assert_eq!(w.arw_rf_spread(WhiteWeights::Mean), Spread::Exact);
+    assert!(std_err(w.arw_rf_spread(WhiteWeights::Optimal)) > 1e-6);
+}
