@@ -46,8 +46,10 @@ impl ChannelSummary {
     pub fn fit_statement(&self) -> String {
         let tau = &self.noise.model.tau_s;
         match (tau.first(), tau.last()) {
-            (Some(a), Some(b)) => format!(
-                "fit over τ = {a} to {b} s ({} points): {}",
+            (Some(&a), Some(&b)) => format!(
+                "fit over τ = {} to {} s ({} points): {}",
+                crate::format::sig(a, 3),
+                crate::format::sig(b, 3),
                 tau.len(),
                 self.noise.verdict()
             ),
