@@ -50,6 +50,7 @@ fn analyse_json_is_the_pages_analysis_of_the_same_file() {
             json!({"typed_rrw": null, "sqrt_q_omega": DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S}),
         ),
     ];
+    let mut judged = 0;
     for (file, args, opts) in cases {
         let mut options = json!({"name": file, "rate_hz": null, "drop_rows": false,
             "columns": "", "units": "", "topics": ""});
@@ -75,7 +76,50 @@ fn analyse_json_is_the_pages_analysis_of_the_same_file() {
         assert_eq!(cli["channels"].as_object().unwrap().len(), 3, "{file}");
         // Only the typed RRW completes a model: the filter's part is compared too.
         assert_eq!(cli["model"].is_null(), args.is_empty(), "{file}");
+        judged += same_verdicts(file, args, &page["view"]["noise_terms"]);
     }
+    assert!(judged > 0, "no verdict to compare");
+}
+
+/// The page's table "noise-terms" (`table`) is the CLI's on the same file, row by row and
+/// cell by cell, each cell's verdict (its `verdict` on the page) after its text; returns how
+/// many cells have one.
+fn same_verdicts(file: &str, args: &[&str], table: &Value) -> usize {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fixtures/logs")
+        .join(file);
+    let mut cli_args = vec!["analyse", path.to_str().unwrap()];
+    cli_args.extend(args);
+    let out = String::from_utf8(gyroarray(&cli_args).stdout).unwrap();
+    let mut judged = 0;
+    for row in table["rows"].as_array().unwrap() {
+        let page: Vec<String> = row
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                let text = c["text"].as_str().unwrap();
+                match c["verdict"]["words"].as_str() {
+                    Some(words) => {
+                        judged += 1;
+                        format!("{text} ({words})")
+                    }
+                    None => text.to_string(),
+                }
+            })
+            .collect();
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{}  ", page[0])))
+            .unwrap_or_else(|| panic!("{file}: no row '{}' in\n{out}", page[0]));
+        let cli: Vec<&str> = line
+            .split("  ")
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
+        assert_eq!(cli, page, "{file}");
+    }
+    judged
 }
 
 /// What the CLI and the page make of `path` read with `args` (CLI) and `options` (page, the

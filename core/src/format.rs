@@ -7,6 +7,7 @@ mod action;
 mod table;
 
 pub use action::{Action, Surface};
+pub(crate) use table::Verdict;
 pub use table::{Cell, Table, MARKS};
 
 /// One CSV line: fields joined by commas, a field with a comma, quote, line break or

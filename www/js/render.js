@@ -162,7 +162,7 @@ function tableTitle(name, data) {
 }
 
 /** Fills `<table data-result=name>` from a module's table (`{head, rows: [[{text, value?,
- * std_err?}]], caption?}`, text formatted by the core), or empties it when `data` is null. */
+ * std_err?, verdict?: {kind, words}}]], caption?}`, text formatted by the core), or empties it when `data` is null. */
 export function table(name, data) {
   const el = document.querySelector(`table[data-result="${name}"]`);
   if (!el) return;
@@ -189,6 +189,11 @@ export function table(name, data) {
       const cell = i === 0 ? document.createElement('th') : document.createElement('td');
       if (i === 0) cell.scope = 'row';
       cell.textContent = c.text;
+      if (c.verdict) {
+        const v = Object.assign(document.createElement('span'), { className: 'verdict', textContent: ` (${c.verdict.words})` });
+        v.dataset.verdict = c.verdict.kind;
+        cell.append(v);
+      }
       if (typeof c.value === 'number') cell.dataset.value = String(c.value);
       tr.append(cell);
     });

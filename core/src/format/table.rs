@@ -1,11 +1,12 @@
 //! A result table, built once for the CLI and the page alike: a header and rows of cells,
-//! each cell's text formatted by [`crate::format`], with its number, standard error and
-//! basis kept beside it (the page's `data-value`, the CSV download). Rendered as aligned
-//! text ([`Table::text`], the CLI) and CSV ([`Table::csv`], both downloads); the page
-//! puts the cells' text into HTML as it is.
+//! each cell's text formatted by [`crate::format`], with its number, standard error,
+//! basis and [`Verdict`] kept beside it. Rendered as aligned text ([`Table::text`], the CLI)
+//! and CSV ([`Table::csv`], both downloads); the page puts the cells' text into HTML as it is.
 
 use crate::analysis::measure::{Basis, Value};
 use crate::format;
+use serde::de::{Deserializer, Error as _};
+use serde::ser::{SerializeStruct, Serializer};
 use serde::{Deserialize, Serialize};
 
 /// Significant digits of a measured value at least (it gets more when its standard error
@@ -28,6 +29,69 @@ pub struct Cell {
     /// How a measured value was obtained; a read-out or a mix is marked in the text.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) basis: Option<Basis>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) verdict: Option<Verdict>,
+}
+
+/// A cross-check's verdict on a cell: its kind and its words, one for every surface, by [`Verdict::named`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Verdict {
+    Agrees,
+    Differs,
+    CannotCompare,
+    AboveMean,
+    DisagreesWithTerms,
+}
+
+impl Verdict {
+    pub(crate) const ALL: [Verdict; 5] = [
+        Verdict::Agrees,
+        Verdict::Differs,
+        Verdict::CannotCompare,
+        Verdict::AboveMean,
+        Verdict::DisagreesWithTerms,
+    ];
+
+    fn named(self) -> (&'static str, &'static str) {
+        match self {
+            Verdict::Agrees => ("agrees", "agrees"),
+            Verdict::Differs => ("differs", "differs: see the notes"),
+            Verdict::CannotCompare => ("cannot-compare", "cannot be compared: see the notes"),
+            Verdict::AboveMean => ("above-mean", "above the mean's: see the notes"),
+            Verdict::DisagreesWithTerms => (
+                "disagrees-with-terms",
+                "disagrees with its Allan terms: see the notes",
+            ),
+        }
+    }
+
+    pub(crate) fn words(self) -> &'static str {
+        self.named().1
+    }
+}
+
+impl Serialize for Verdict {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (kind, words) = self.named();
+        let mut v = s.serialize_struct("Verdict", 2)?;
+        v.serialize_field("kind", kind)?;
+        v.serialize_field("words", words)?;
+        v.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Verdict {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Verdict, D::Error> {
+        #[derive(Deserialize)]
+        struct Kind {
+            kind: String,
+        }
+        let k = Kind::deserialize(d)?.kind;
+        Verdict::ALL
+            .into_iter()
+            .find(|v| v.named().0 == k)
+            .ok_or_else(|| D::Error::custom(format!("no verdict '{k}'")))
+    }
 }
 
 impl Cell {
@@ -38,6 +102,7 @@ impl Cell {
             value: None,
             std_err: None,
             basis: None,
+            verdict: None,
         }
     }
 
@@ -51,8 +116,7 @@ impl Cell {
         Cell {
             text: format::number(v, PLAIN_DIGITS),
             value: Some(v),
-            std_err: None,
-            basis: None,
+            ..Cell::text("")
         }
     }
 
@@ -82,6 +146,7 @@ impl Cell {
             value: Some(v.value),
             std_err: Some(v.std_err),
             basis: Some(v.basis),
+            verdict: None,
         }
     }
 
@@ -92,7 +157,7 @@ impl Cell {
             text: format::value_se(value, std_err, MEASURED_DIGITS),
             value: Some(value),
             std_err: Some(std_err),
-            basis: None,
+            ..Cell::text("")
         }
     }
 
@@ -107,6 +172,18 @@ impl Cell {
     /// A measured value, or "—".
     pub(crate) fn maybe_measured(v: Option<&Value>) -> Cell {
         v.map_or_else(Cell::missing, Cell::measured)
+    }
+
+    pub(crate) fn judged(self, verdict: Option<Verdict>) -> Cell {
+        Cell { verdict, ..self }
+    }
+
+    /// Its text with its verdict's words after it in parentheses (the CLI's).
+    fn shown(&self) -> String {
+        match self.verdict {
+            Some(v) => format!("{} ({})", self.text, v.words()),
+            None => self.text.clone(),
+        }
     }
 }
 
@@ -162,15 +239,20 @@ impl Table {
     /// The table as aligned text (the CLI): the caption wrapped above, the headings, a rule,
     /// then the rows; the first column left-aligned, the others right-aligned.
     pub fn text(&self) -> String {
+        let rows: Vec<Vec<String>> = self
+            .rows
+            .iter()
+            .map(|r| r.iter().map(Cell::shown).collect())
+            .collect();
         let width = |c: usize| {
-            std::iter::once(self.head[c].as_str())
-                .chain(self.rows.iter().map(|r| r[c].text.as_str()))
+            std::iter::once(&self.head[c])
+                .chain(rows.iter().map(|r| &r[c]))
                 .map(|s| s.chars().count())
                 .max()
                 .unwrap_or(0)
         };
         let widths: Vec<usize> = (0..self.head.len()).map(width).collect();
-        let line = |cells: &mut dyn Iterator<Item = &str>| {
+        let line = |cells: &mut dyn Iterator<Item = &String>| {
             let mut line = String::new();
             for (c, (cell, w)) in cells.zip(&widths).enumerate() {
                 let pad = " ".repeat(w - cell.chars().count());
@@ -189,44 +271,55 @@ impl Table {
             .caption
             .as_deref()
             .map_or_else(String::new, format::wrap);
-        out.push_str(&line(&mut self.head.iter().map(String::as_str)));
+        out.push_str(&line(&mut self.head.iter()));
         let rule = widths.iter().sum::<usize>() + 2 * widths.len().saturating_sub(1);
         out.push_str(&"-".repeat(rule));
         out.push('\n');
-        for row in &self.rows {
-            out.push_str(&line(&mut row.iter().map(|c| c.text.as_str())));
+        for row in &rows {
+            out.push_str(&line(&mut row.iter()));
         }
         out
     }
 
     /// The table as CSV (the downloads): one header row, numbers unrounded, and a
-    /// "std. error" column after each column that has a standard error in any row (empty
-    /// where a row has none); a cell without a number gives its text, "—" an empty field.
+    /// "std. error" column, then a "verdict" one (its words), after each column with any
+    /// (empty where a row has none); a cell without a number gives its text, "—" nothing.
     pub fn csv(&self) -> String {
-        let with_se: Vec<bool> = (0..self.head.len())
-            .map(|j| self.rows.iter().any(|r| r[j].std_err.is_some()))
+        let any = |j: usize, has: fn(&Cell) -> bool| self.rows.iter().any(|r| has(&r[j]));
+        let with: Vec<(bool, bool)> = (0..self.head.len())
+            .map(|j| {
+                (
+                    any(j, |c| c.std_err.is_some()),
+                    any(j, |c| c.verdict.is_some()),
+                )
+            })
             .collect();
         let mut out = String::new();
-        let head = self.head.iter().zip(&with_se).flat_map(|(h, &se)| {
-            std::iter::once(h.clone()).chain(se.then(|| format!("{h} std. error")))
+        let head = self.head.iter().zip(&with).flat_map(|(h, &(se, ver))| {
+            std::iter::once(h.clone())
+                .chain(se.then(|| format!("{h} std. error")))
+                .chain(ver.then(|| format!("{h} verdict")))
         });
         format::csv_row(&mut out, head);
         for row in &self.rows {
-            let fields = row.iter().zip(&with_se).flat_map(|(c, &se)| {
+            let fields = row.iter().zip(&with).flat_map(|(c, &(se, ver))| {
                 let v = match c.value {
                     Some(v) => format::csv_number(Some(&v)),
                     None if c.text == "—" => String::new(),
                     None => c.text.clone(),
                 };
-                std::iter::once(v).chain(se.then(|| format::csv_number(c.std_err.as_ref())))
+                let words = || c.verdict.map_or("", Verdict::words).to_string();
+                std::iter::once(v)
+                    .chain(se.then(|| format::csv_number(c.std_err.as_ref())))
+                    .chain(ver.then(words))
             });
             format::csv_row(&mut out, fields);
         }
         out
     }
 
-    /// Rewrites the plain numbers of each column (cells as [`Cell::number`] made them) in one
-    /// notation, by [`format::column`].
+    /// Rewrites the plain numbers of each column (cells as [`Cell::number`] made them, without
+    /// a verdict) in one notation, by [`format::column`].
     fn one_notation_per_column(&mut self) {
         for j in 0..self.head.len() {
             let plain: Vec<(usize, f64)> = self
@@ -235,8 +328,8 @@ impl Table {
                 .enumerate()
                 .filter_map(|(i, row)| {
                     let c = &row[j];
-                    match (c.value, c.std_err) {
-                        (Some(v), None)
+                    match (c.value, c.std_err, c.verdict) {
+                        (Some(v), None, None)
                             if c.text == format::number(v, PLAIN_DIGITS)
                                 || c.text == format::sci(v, PLAIN_DIGITS) =>
                         {

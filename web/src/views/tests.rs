@@ -164,8 +164,7 @@ fn no_column_mixes_e_notation_with_fixed_notation() {
                 .iter()
                 .map(|r| &r[j])
                 .filter(|c| c.value.is_some() && c.std_err.is_none())
-                // The number, without a verdict after it ("2.390 (agrees)").
-                .map(|c| c.text.split(' ').next().unwrap_or_default())
+                .map(|c| c.text.as_str())
                 .filter(|s| *s != "0" && *s != "—")
                 .collect();
             let sci = plain.iter().filter(|s| s.contains('e')).count();

@@ -3,7 +3,7 @@
 use crate::analysis::correlation::MonteCarlo;
 use crate::analysis::correlation::{Estimate, Estimated};
 use crate::analysis::measure::ratio_of;
-use crate::analysis::run::checks::Verdict;
+use crate::analysis::run::checks::Verdict as Theory;
 use crate::analysis::run::{ChannelAnalysis, Reduction, ReductionFactor, RowTerm, RunAnalysis};
 use crate::format;
 use crate::fusion::GainReport;
@@ -11,7 +11,7 @@ use crate::io::input::Loaded;
 use crate::io::report::list_some;
 use crate::model::config::PerGyro;
 
-use crate::format::{Cell, Table};
+use crate::format::{Cell, Table, Verdict};
 
 /// The columns of an output's row after its label: ARW, bias drift, RRW, bias instability,
 /// noise density.
@@ -19,19 +19,11 @@ fn terms(a: &ChannelAnalysis) -> Vec<Cell> {
     let nd_disagrees = a.noise_density_check.as_ref().is_some_and(|c| !c.agrees);
     RowTerm::ALL
         .map(|t| {
-            let cell = Cell::maybe_measured(a.output.terms.get(t));
             let flag = t == RowTerm::NoiseDensity && nd_disagrees;
-            flagged(cell, flag, "disagrees with its Allan terms")
+            Cell::maybe_measured(a.output.terms.get(t))
+                .judged(flag.then_some(Verdict::DisagreesWithTerms))
         })
         .into()
-}
-
-/// `cell`, marked with `what` (the notes say why) when `flag`.
-fn flagged(mut cell: Cell, flag: bool, what: &str) -> Cell {
-    if flag {
-        cell.text = format!("{} ({what}: see the notes)", cell.text);
-    }
-    cell
 }
 
 /// A theory value: exact for a given or simulated model, ± its standard error when the model
@@ -41,15 +33,11 @@ fn theory_cell(f: &ReductionFactor) -> Cell {
         (Some(v), Some(se)) if se > 0.0 => Cell::estimate(v, se),
         (v, _) => Cell::maybe(v),
     };
-    match f.versus_theory.as_ref().map(|c| c.verdict) {
-        Some(Verdict::Agrees) => Cell {
-            text: format!("{} (agrees)", cell.text),
-            ..cell
-        },
-        Some(Verdict::Differs) => flagged(cell, true, "differs"),
-        Some(Verdict::CannotCompare) => flagged(cell, true, "cannot be compared"),
-        None => cell,
-    }
+    cell.judged(f.versus_theory.as_ref().map(|c| match c.verdict {
+        Theory::Agrees => Verdict::Agrees,
+        Theory::Differs => Verdict::Differs,
+        Theory::CannotCompare => Verdict::CannotCompare,
+    }))
 }
 
 /// Table "noise-terms": the single gyro (mean over the array), each combined output and each
@@ -76,7 +64,7 @@ pub fn noise_terms(run: &RunAnalysis) -> Table {
             for w in &c.worse_than_mean {
                 if let Some(t) = RowTerm::of(w.term) {
                     let col = 1 + t as usize;
-                    row[col] = flagged(row[col].clone(), true, "above the mean's");
+                    row[col].verdict = Some(Verdict::AboveMean);
                 }
             }
             for f in Reduction::ALL.map(|r| c.rf.get(r)) {
@@ -313,4 +301,70 @@ pub fn correlation(run: &RunAnalysis) -> Option<Table> {
         }
     }
     Some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::run::{analyse, ModelChoice};
+    use crate::model::config::PerGyro;
+
+    /// The run of `an_optimal_combination_worse_than_the_mean_says_why` (checks' tests): the
+    /// optimal combination's ARW above the mean's, and each combiner's RF set against its
+    /// theory. Its verdicts are the cells' typed field, their words in no cell's text, and
+    /// each surface shows them: the CLI's text after the value, the CSV in a column.
+    #[test]
+    fn a_tables_verdicts_are_typed_and_each_surface_shows_them() {
+        let mut c = crate::model::presets::table1(0.0);
+        c.gyros = 2;
+        c.duration_s = 1200.0;
+        c.arw_deg_rt_h = PerGyro::Each(vec![2.0, 0.2]);
+        c.rrw_deg_h_rt_h = PerGyro::Each(vec![600.0, 1200.0]);
+        let model = c.validate().unwrap();
+        let run = analyse(
+            &crate::sim::simulate(&model),
+            ModelChoice::Simulated(&model),
+        )
+        .unwrap();
+        let t = noise_terms(&run);
+        let combined = run.combined.as_ref().unwrap();
+        let olc = &combined.olc.as_ref().unwrap().analysis.name;
+        let row = |name: &str| t.rows.iter().position(|r| r[0].text == name).unwrap();
+        assert_eq!(t.rows[row(olc)][1].verdict, Some(Verdict::AboveMean));
+        // The mean's theory cells carry the verdict of its comparison, nothing else.
+        let mean = &combined.mean;
+        for (k, r) in Reduction::ALL.into_iter().enumerate() {
+            let want = mean.rf.get(r).versus_theory.as_ref().map(|v| v.verdict);
+            let got = t.rows[row(&mean.analysis.name)][7 + 2 * k].verdict;
+            assert_eq!(got.is_some(), want.is_some(), "{r:?}");
+            assert_eq!(got == Some(Verdict::Agrees), want == Some(Theory::Agrees));
+        }
+        let text = t.text();
+        let csv = t.csv();
+        let mut judged = 0;
+        for (i, r) in t.rows.iter().enumerate() {
+            let line = text.lines().nth(2 + i).unwrap();
+            let fields = csv.lines().nth(1 + i).unwrap();
+            for c in r {
+                assert!(
+                    Verdict::ALL.iter().all(|v| !c.text.contains(v.words())),
+                    "{c:?}"
+                );
+                if let Some(v) = c.verdict {
+                    judged += 1;
+                    assert!(
+                        line.contains(&format!("{} ({})", c.text, v.words())),
+                        "{line}"
+                    );
+                    assert!(fields.contains(v.words()), "{fields}");
+                }
+            }
+        }
+        assert!(judged >= 3, "{judged} verdicts");
+        assert!(csv
+            .lines()
+            .next()
+            .unwrap()
+            .contains(&format!("{} verdict", t.head[1])));
+    }
 }
