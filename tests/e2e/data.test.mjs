@@ -86,6 +86,20 @@ test('the page shows the numbers `gyroarray analyse` prints for the same file', 
     assert.equal(cells[c.name][5], c.rf.drift.measured.value, key);
     assert.equal(cells[c.name][6], c.rf.drift.theory, key);
   }
+  // Every cell the page marks with a verdict (its span.verdict) reads as the CLI prints it
+  // on that row's line, and the CLI prints no verdict the page leaves out.
+  const judged = await page.$$eval('table[data-result="noise-terms"] tbody tr', (trs) => trs.map((tr) => [
+    tr.children[0].textContent, [...tr.querySelectorAll('td')].filter((td) => td.querySelector('span.verdict[data-verdict]')).map((td) => td.textContent)]));
+  const text = execFileSync('cargo', ['run', '-q', '-p', 'gyroarray-cli', '--', 'analyse', log], { cwd: ROOT, maxBuffer: 1 << 28, stdio: ['ignore', 'pipe', 'ignore'] }).toString();
+  let shown = 0;
+  for (const [label, tds] of judged) {
+    const line = text.split('\n').find((l) => l.startsWith(`${label}  `));
+    for (const td of tds) assert.ok(line.includes(td), `${td} in the CLI's ${line}`);
+    const cliVerdicts = line.split('  ').map((s) => s.trim()).filter((s) => / \((?!r\)|m\))[^)]*\)$/.test(s) && !s.startsWith(label));
+    assert.equal(cliVerdicts.length, tds.length, line);
+    shown += tds.length;
+  }
+  assert.ok(shown > 0, 'no verdict shown');
   assert.deepEqual(problems, []);
   await page.close();
 });
