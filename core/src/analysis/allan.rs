@@ -198,13 +198,8 @@ pub(crate) fn oadev_with(
     allan_curve(Estimator::Overlapping, y, grid, options)
 }
 
-/// [`oadev_with`] of a series the caller gives up: `y` becomes its own cumulative sum
-/// instead of one being allocated beside it, so the peak is one copy of the samples, not
-/// two (none extra when `y` has room for one more value). The same curve, bit for bit, and
-/// the same errors.
-///
-/// # Errors
-/// As [`oadev_with`].
+/// [`oadev_with`] of a series given up, summed in place ([`allan_curve_owned`]): the same
+/// curve and errors, bit for bit, with one copy of the samples at the peak, not two.
 #[cfg(test)]
 pub(crate) fn oadev_owned(
     y: OwnedSeries,
@@ -214,10 +209,7 @@ pub(crate) fn oadev_owned(
     allan_curve_owned(Estimator::Overlapping, y, grid, options)
 }
 
-/// [`adev_with`] of a record the caller gives up, as [`oadev_owned`].
-///
-/// # Errors
-/// As [`adev_with`].
+/// [`adev_with`] of a record given up, as [`oadev_owned`].
 #[cfg(test)]
 pub(crate) fn adev_owned(
     y: OwnedSeries,
@@ -288,7 +280,13 @@ pub fn confidence_interval(dev: f64, edf: f64, confidence: f64) -> (f64, f64) {
 /// # Panics
 /// If no gap-free stretch of `y` holds a window at `m` (2m samples).
 pub fn oadev_edf(y: Series<'_>, m: usize, noise: NoiseType) -> f64 {
-    Stretches::of(&y).edf(Estimator::Overlapping, noise, m)
+    oadev_edfs(y)(m, noise)
+}
+
+/// [`oadev_edf`] of `y` at any m and noise, kept without the samples (so `y` may be given up).
+pub(crate) fn oadev_edfs(y: Series<'_>) -> impl Fn(usize, NoiseType) -> f64 {
+    let stretches = Stretches::of(&y);
+    move |m, noise| stretches.edf(Estimator::Overlapping, noise, m)
 }
 
 /// The overlapping Allan curve a record of `len` samples at period `tau0_s` on `grid` has in

@@ -7,13 +7,14 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::AnalysisError;
-use crate::analysis::allan::{oadev_edf, AllanCurve, NoiseType, TauGrid};
+use crate::analysis::allan::{oadev_edfs, AllanCurve, NoiseType, TauGrid};
 use crate::analysis::identify::{Estimate, FitPlan, Method, TauRange, Term};
-use crate::analysis::psd::{self, Psd};
+use crate::analysis::psd::level::NoiseDensity;
+use crate::analysis::psd::{self, Psd, PsdError};
 use crate::analysis::run::{RowTerm, RowTerms};
-use crate::analysis::summary::{summarize_in, ChannelSummary};
+use crate::analysis::summary::{summarize_in, summarize_owned, ChannelSummary, SummaryError};
 use crate::model::ArrayModel;
-use crate::record::{Record, Series};
+use crate::record::{OwnedSeries, Record, Series};
 
 /// Which estimate a reported number is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -112,16 +113,21 @@ pub(crate) fn value(e: &Estimate) -> Value {
     }
 }
 
-/// Relative standard error 1/√(2ν) of the overlapping Allan deviation of `y` at cluster size
-/// `m` with `noise` dominant (first order from var(σ̂²)/σ⁴ = 2/ν).
-fn rel_se(y: Series<'_>, m: usize, noise: NoiseType) -> f64 {
-    1.0 / libm::sqrt(2.0 * oadev_edf(y, m, noise))
+/// Relative standard error 1/√(2ν) of the overlapping Allan deviation at cluster size `m`
+/// with `noise` dominant (first order from var(σ̂²)/σ⁴ = 2/ν), ν from [`oadev_edfs`].
+fn rel_se(edf: &impl Fn(usize, NoiseType) -> f64, m: usize, noise: NoiseType) -> f64 {
+    1.0 / libm::sqrt(2.0 * edf(m, noise))
 }
 
 /// An RRW read off the +½ line: its standard error is at least the one of the random-walk-FM
 /// EDF at the τ used (the curve's interval there assumes the noise identified at that τ,
 /// which need not be random-walk FM; the larger of the two is kept).
-fn rrw_readout_se(v: Value, e: &Estimate, curve: &AllanCurve, y: Series<'_>) -> Value {
+fn rrw_readout_se(
+    v: Value,
+    e: &Estimate,
+    curve: &AllanCurve,
+    edf: &impl Fn(usize, NoiseType) -> f64,
+) -> Value {
     let Method::SlopeReadout { tau_s, .. } = e.method else {
         return v;
     };
@@ -129,7 +135,7 @@ fn rrw_readout_se(v: Value, e: &Estimate, curve: &AllanCurve, y: Series<'_>) -> 
         Some(k) => Value {
             std_err: v
                 .std_err
-                .max(v.value * rel_se(y, curve.m[k], NoiseType::RandomWalkFm)),
+                .max(v.value * rel_se(edf, curve.m[k], NoiseType::RandomWalkFm)),
             ..v
         },
         None => v,
@@ -169,7 +175,34 @@ pub fn analyse_in(
     plan: &FitPlan,
     range: TauRange,
 ) -> Result<(Output, Psd), AnalysisError> {
-    let summary = summarize_in(y, &GRID, plan, range)?;
+    let (spectrum, edf) = (spectrum_of(y), oadev_edfs(y));
+    output_of(summarize_in(y, &GRID, plan, range), spectrum, &edf)
+}
+
+/// [`analyse_in`] of a series given up: its spectrum, then its Allan curve in place.
+pub(crate) fn analyse_owned(
+    y: OwnedSeries,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<(Output, Psd), AnalysisError> {
+    let (spectrum, edf) = (spectrum_of(y.as_series()), oadev_edfs(y.as_series()));
+    output_of(summarize_owned(y, &GRID, plan, range), spectrum, &edf)
+}
+
+/// The Welch PSD of `y` and its noise density.
+fn spectrum_of(y: Series<'_>) -> Result<(Psd, NoiseDensity), PsdError> {
+    let psd = psd::welch(y, None)?;
+    let nd = psd::level::noise_density_with_error(y, &psd, None)?;
+    Ok((psd, nd))
+}
+
+/// The output from a series' `summary`, [`spectrum_of`] and EDFs (errors in that order).
+fn output_of(
+    summary: Result<ChannelSummary, SummaryError>,
+    spectrum: Result<(Psd, NoiseDensity), PsdError>,
+    edf: &impl Fn(usize, NoiseType) -> f64,
+) -> Result<(Output, Psd), AnalysisError> {
+    let summary = summary?;
     let curve = &summary.allan;
     let k = curve
         .tau_s
@@ -177,14 +210,13 @@ pub fn analyse_in(
         .position(|&t| t == summary.bias_drift_tau_s)
         .unwrap_or(0);
     let m = curve.m[k];
-    let rel = rel_se(y, m, NoiseType::WhiteFm).max(rel_se(y, m, NoiseType::RandomWalkFm));
+    let rel = rel_se(edf, m, NoiseType::WhiteFm).max(rel_se(edf, m, NoiseType::RandomWalkFm));
     let drift = summary.bias_drift_deg_h;
-    let psd = psd::welch(y, None)?;
-    let nd = psd::level::noise_density_with_error(y, &psd, None)?;
+    let (psd, nd) = spectrum?;
     let best = |t: Term| summary.best.get(t);
     let terms = RowTerms(RowTerm::ALL.map(|t| match t {
         RowTerm::Arw | RowTerm::BiasInstability => best(t.term()?).map(value),
-        RowTerm::Rrw => best(Term::RateRandomWalk).map(|e| rrw_readout_se(value(e), e, curve, y)),
+        RowTerm::Rrw => best(Term::RateRandomWalk).map(|e| rrw_readout_se(value(e), e, curve, edf)),
         RowTerm::BiasDrift => Some(Value {
             value: drift,
             std_err: drift * rel,
@@ -274,5 +306,40 @@ impl SingleGyro {
             .collect::<Result<Vec<_>, _>>()?;
         let single = SingleGyro::of(gyros.iter(), Some(model));
         Ok((gyros, single))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::allan::testdata::white;
+    use crate::record::Gap;
+
+    // A series given up is analysed to the bit as the one borrowed, gaps included.
+    #[test]
+    fn owned_output_is_the_borrowed_one() {
+        let y: Vec<f64> = white(20_000, 0.3, 7)
+            .iter()
+            .scan(0.0, |w, v| {
+                *w += 1e-3 * v;
+                Some(v + *w + 2.0)
+            })
+            .collect();
+        let gaps = [Gap {
+            at: 7_001,
+            missing: 5,
+        }];
+        let borrowed = Series::at_rate("y", &y, 100.0)
+            .unwrap()
+            .with_gaps(&gaps)
+            .unwrap();
+        let plan = FitPlan::for_series(borrowed, &GRID);
+        let a = analyse_in(borrowed, &plan, TauRange::default()).unwrap();
+        let owned = OwnedSeries::new("y", y.clone(), 100.0)
+            .unwrap()
+            .with_gaps(&gaps)
+            .unwrap();
+        let b = analyse_owned(owned, &plan, TauRange::default()).unwrap();
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
     }
 }

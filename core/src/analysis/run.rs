@@ -69,11 +69,18 @@ fn analyse_channel(
     plan: &FitPlan,
     range: TauRange,
 ) -> Result<ChannelAnalysis, AnalysisError> {
-    let channel = |error: AnalysisError| AnalysisError::Channel {
+    channel_analysis(name, measure::analyse_in(y, plan, range))
+}
+
+/// The channel `name` from its output and PSD (or its error, named).
+fn channel_analysis(
+    name: &str,
+    analysed: Result<(Output, Psd), AnalysisError>,
+) -> Result<ChannelAnalysis, AnalysisError> {
+    let (output, psd) = analysed.map_err(|error| AnalysisError::Channel {
         name: name.to_string(),
         error: Box::new(error),
-    };
-    let (output, psd) = measure::analyse_in(y, plan, range).map_err(channel)?;
+    })?;
     Ok(ChannelAnalysis {
         name: name.to_string(),
         noise_density_check: checks::noise_density_check(name, &output.terms, &psd),

@@ -1,10 +1,12 @@
 //! One channel's analysis in the paper's terms: its Allan curve, its identified noise terms,
 //! and the "bias drift" the paper tabulates (the Allan minimum, °/h).
 
-use crate::record::Series;
+use crate::record::{OwnedSeries, Series};
 use serde::Serialize;
 
-use crate::analysis::allan::{oadev, AllanCurve, AllanError, TauGrid};
+use crate::analysis::allan::{
+    allan_curve_owned, oadev, AllanCurve, AllanError, AllanOptions, Estimator, TauGrid,
+};
 use crate::analysis::identify::{
     identify_in, FitPlan, Identification, IdentifyError, NoiseTerms, TauRange, Term,
 };
@@ -87,7 +89,29 @@ pub(crate) fn summarize_in(
     plan: &FitPlan,
     range: TauRange,
 ) -> Result<ChannelSummary, SummaryError> {
-    let allan = oadev(y, grid).map_err(SummaryError::Allan)?;
+    summary_of(oadev(y, grid)?, plan, range)
+}
+
+/// [`summarize_in`] of a series given up: its Allan curve is summed in place.
+pub(crate) fn summarize_owned(
+    y: OwnedSeries,
+    grid: &TauGrid,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<ChannelSummary, SummaryError> {
+    let options = AllanOptions::default();
+    summary_of(
+        allan_curve_owned(Estimator::Overlapping, y, grid, &options)?,
+        plan,
+        range,
+    )
+}
+
+fn summary_of(
+    allan: AllanCurve,
+    plan: &FitPlan,
+    range: TauRange,
+) -> Result<ChannelSummary, SummaryError> {
     let noise = identify_in(&allan, plan, range).map_err(SummaryError::Identify)?;
     // Each term the fit leaves out keeps the fit's reason, unless the read-out resolves it.
     let mut best = noise.fit.clone();

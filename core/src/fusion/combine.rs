@@ -94,7 +94,8 @@ pub(crate) fn weighted_sum(weights: &[f64], record: &Record) -> Result<Vec<f64>,
 
 /// Σ_i w_i y_i,k, one weight per channel of `record`.
 fn sum_of(weights: &[f64], record: &Record) -> Vec<f64> {
-    let mut out = vec![0.0; record.len()];
+    let mut out = Vec::with_capacity(crate::record::channel_capacity(record.len()));
+    out.resize(record.len(), 0.0);
     for (w, c) in weights.iter().zip(record.channels()) {
         for (o, y) in out.iter_mut().zip(c) {
             *o += w * y;

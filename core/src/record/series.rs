@@ -144,6 +144,15 @@ impl OwnedSeries {
         })
     }
 
+    /// [`Series::with_gaps`] of the series given up.
+    pub(crate) fn with_gaps(self, gaps: &[Gap]) -> Result<OwnedSeries, RecordError> {
+        check_gaps(gaps, self.y.len())?;
+        Ok(OwnedSeries {
+            gaps: gaps.to_vec(),
+            ..self
+        })
+    }
+
     /// The series borrowed.
     pub(crate) fn as_series(&self) -> Series<'_> {
         Series {

@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::analysis::measure::ratio_of;
+use crate::record::OwnedSeries;
 
 /// The white-noise (ARW) covariance R of the channels, (°/√s)², when there is no model: the
 /// Allan covariance's estimate where it succeeded and is positive definite, with its analytic
@@ -101,8 +102,9 @@ pub(super) fn combined(
                           series: Vec<f64>,
                           rrw: (Option<f64>, Spread),
                           arw: (Option<f64>, Spread)| {
-        let y = Series::at_rate(label, &series, rate)?.with_gaps(record.gaps())?;
-        let analysis = analyse_channel(label, y, plan, range)?;
+        let envelope = crate::record::envelope(&series, crate::record::ENVELOPE_BUCKETS);
+        let y = OwnedSeries::new(label, series, rate)?.with_gaps(record.gaps())?;
+        let analysis = channel_analysis(label, measure::analyse_owned(y, plan, range))?;
         let factor = |r: Reduction, (theory, spread): (Option<f64>, Spread)| {
             let t = r.term();
             let measured = ratio_of(single.terms.get(t), analysis.output.terms.get(t));
@@ -129,7 +131,7 @@ pub(super) fn combined(
             },
             analysis,
             worse_than_mean: Vec::new(),
-            envelope: crate::record::envelope(&series, crate::record::ENVELOPE_BUCKETS),
+            envelope,
         })
     };
     let mean_weights = DVector::from_element(n, 1.0 / n as f64);
