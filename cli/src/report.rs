@@ -21,7 +21,7 @@ pub(crate) struct Args {
     /// √q_ω of the identified model's filter, °/h/√s (without --config).
     #[arg(long, default_value_t = gyroarray::model::config::DEFAULT_SQRT_Q_OMEGA_DEG_H_RT_S, conflicts_with = "config")]
     sqrt_q_omega: f64,
-    /// RRW (°/h^1.5, e.g. a datasheet's) for the gyros whose RRW the record does not resolve,
+    /// RRW (°/h/√h, e.g. a datasheet's) for the gyros whose RRW the record does not resolve,
     /// so the identified model is complete and the Kalman filter runs (without --config).
     #[arg(long, value_parser = crate::choice::typed(ErrorKind::Rrw), conflicts_with = "config")]
     rrw: Option<f64>,

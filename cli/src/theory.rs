@@ -16,7 +16,7 @@ pub(crate) struct Args {
     /// Constant correlation of the RRW noises (with --gyros).
     #[arg(long, requires = "gyros", allow_hyphen_values = true)]
     rho: Option<f64>,
-    /// Single-gyro RRW (°/h^1.5) with --gyros/--rho; 1 gives the relative variance.
+    /// Single-gyro RRW (°/h/√h) with --gyros/--rho; 1 gives the relative variance.
     #[arg(long, default_value_t = 1.0)]
     rrw: f64,
     /// Config file: the full RRW covariance of its array.
@@ -35,7 +35,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
         (Some(n), Some(rho)) => {
             if !(args.rrw.is_finite() && args.rrw > 0.0) {
                 return Err(format!(
-                    "--rrw: {} is not allowed; it must be a positive RRW in °/h^1.5",
+                    "--rrw: {} is not allowed; it must be a positive RRW in °/h/√h",
                     args.rrw
                 ));
             }
@@ -56,7 +56,7 @@ pub(crate) fn run(args: &Args) -> Result<(), String> {
     } else {
         say!("gyros: {}", t.gyros);
         say!(
-            "D_vg: {:.6e} (°/h^1.5)², virtual gyro RRW {:.6} °/h^1.5",
+            "D_vg: {:.6e} (°/h/√h)², virtual gyro RRW {:.6} °/h/√h",
             t.d_vg_deg2_h3,
             t.rrw_vg_deg_h_rt_h
         );

@@ -18,7 +18,7 @@ crate::catalogue::catalogue! {
         NMax => "n_max", "largest N";
         /// Figure 4's correlations.
         Rhos => "rhos", "ρ";
-        /// The RRW typed, °/h^1.5, for the gyros whose RRW a record does not resolve.
+        /// The RRW typed, °/h/√h, for the gyros whose RRW a record does not resolve.
         Rrw => "rrw", "RRW";
         /// The Monte Carlo's number of runs.
         Runs => "runs", "runs";
@@ -64,7 +64,7 @@ impl ErrorKind {
             }
             ErrorKind::NMax => Takes::Number("a whole number of gyros"),
             ErrorKind::Rhos => Takes::Number("a number"),
-            ErrorKind::Rrw => Takes::Positive("a positive number of °/h^1.5, or nothing"),
+            ErrorKind::Rrw => Takes::Positive("a positive number of °/h/√h, or nothing"),
             ErrorKind::Runs => Takes::Whole(MIN_RUNS, MAX_RUNS),
             ErrorKind::Precision => Takes::Number("a number, e.g. 0.05 for 5 %"),
             ErrorKind::M => Takes::Number("a number of gyros"),
@@ -142,7 +142,7 @@ mod tests {
             (
                 Rrw,
                 "-3",
-                "RRW: '-3' is not allowed; give a positive number of °/h^1.5",
+                "RRW: '-3' is not allowed; give a positive number of °/h/√h",
             ),
             (
                 TauMax,

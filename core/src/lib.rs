@@ -7,7 +7,7 @@
 //!
 //! ## Conventions
 //! - **Units.** Internally time is in s and rate in °/s. Noise terms are given and reported
-//!   in the paper's units (ARW °/√h, RRW °/h^1.5, bias °/h, √q_ω °/h/√s); [`units`] is the
+//!   in the paper's units (ARW °/√h, RRW °/h/√h, bias °/h, √q_ω °/h/√s); [`units`] is the
 //!   only place that converts between them.
 //! - **Spectra** are one-sided; noise density is √PSD in °/s/√Hz.
 //! - **Allan deviation** uses the overlapping estimator (IEEE Std 952, NIST SP 1065) with

@@ -7,7 +7,7 @@
 //! | quantity | paper's unit | internal unit |
 //! |---|---|---|
 //! | angle random walk N | °/√h | °/√s |
-//! | rate random walk K | °/h^1.5 | °/s/√s |
+//! | rate random walk K | °/h/√h | °/s/√s |
 //! | bias (drift, instability B, Gauss–Markov σ, constant) | °/h | °/s |
 //! | Gauss–Markov correlation time τc | s | s |
 //! | rate ramp R | °/h² | °/s² |
@@ -25,7 +25,7 @@
 pub(crate) const SECONDS_PER_HOUR: f64 = 3600.0;
 /// √(seconds per hour): the factor between °/√h and °/√s.
 pub(crate) const SQRT_SECONDS_PER_HOUR: f64 = 60.0;
-/// (seconds per hour)^1.5: the factor between °/h^1.5 and °/s/√s.
+/// (seconds per hour)^1.5: the factor between °/h/√h and °/s/√s.
 pub(crate) const SECONDS_PER_HOUR_POW_1_5: f64 = 216_000.0;
 
 /// Angle random walk: °/√h → °/√s.
@@ -42,7 +42,7 @@ pub fn arw_from_internal(arw_deg_rt_s: f64) -> f64 {
     arw_deg_rt_s * SQRT_SECONDS_PER_HOUR
 }
 
-/// Rate random walk: °/h^1.5 (= °/h/√h) → °/s/√s.
+/// Rate random walk: °/h/√h (also written °/h^1.5) → °/s/√s.
 ///
 /// ```
 /// assert_eq!(gyroarray::units::rrw_to_internal(216000.0), 1.0);
@@ -51,7 +51,7 @@ pub fn rrw_to_internal(rrw_deg_h_rt_h: f64) -> f64 {
     rrw_deg_h_rt_h / SECONDS_PER_HOUR_POW_1_5
 }
 
-/// Rate random walk: °/s/√s → °/h^1.5.
+/// Rate random walk: °/s/√s → °/h/√h.
 pub(crate) fn rrw_from_internal(rrw_deg_s_rt_s: f64) -> f64 {
     rrw_deg_s_rt_s * SECONDS_PER_HOUR_POW_1_5
 }
@@ -152,7 +152,7 @@ mod tests {
     fn hand_computed_values() {
         // 0.0833 °/√h = 0.0833/60 °/√s (paper Table 1 ARW).
         assert!(close(arw_to_internal(0.0833), 0.001_388_333_333_333_333_3));
-        // 600 °/h^1.5 = 600/216000 °/s/√s = 1/360.
+        // 600 °/h/√h = 600/216000 °/s/√s = 1/360.
         assert!(close(rrw_to_internal(600.0), 1.0 / 360.0));
         // 224.2 °/h = 0.062277... °/s (Table 5 bias drift).
         assert!(close(bias_to_internal(224.2), 224.2 / 3600.0));

@@ -21,7 +21,7 @@ ACCEL_NOISE = 0.02
 
 def gyro_noise(rate):
     """Per sample at `rate` Hz: the white noise (rad/s, 0.2 °/√h), the random walk's step
-    (rad/s, 3 °/h^1.5) and gyro k's bias (k + 1) · 1e-4 rad/s."""
+    (rad/s, 3 °/h/√h) and gyro k's bias (k + 1) · 1e-4 rad/s."""
     return 0.2 * np.pi / 180 / 60 * np.sqrt(rate), 3.0 * np.pi / 180 / 3600 ** 1.5 / np.sqrt(rate), 1e-4
 
 

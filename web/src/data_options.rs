@@ -22,7 +22,7 @@ pub struct DataOptions {
     pub columns: String,
     /// Their unit (`deg/s`, `rad/s`, `mdps`); empty: as the file says.
     pub units: String,
-    /// RRW (°/h^1.5) for gyros whose RRW the log does not resolve.
+    /// RRW (°/h/√h) for gyros whose RRW the log does not resolve.
     pub typed_rrw: Option<f64>,
     /// ROS bags, MCAP and `.db3`: the IMU topics, comma-separated; ULog: the groups; empty (or
     /// absent): the file's default.

@@ -57,7 +57,7 @@ fn terms_of(name: &str, t: &NoiseTerms) -> Result<(f64, f64), FitError> {
 }
 
 /// [`config_from_terms`] where a channel whose RRW is not resolved takes `typed_rrw`
-/// (°/h^1.5, the user's or a datasheet's), and, when the correlation could then not be
+/// (°/h/√h, the user's or a datasheet's), and, when the correlation could then not be
 /// estimated, the RRW correlation is taken as 0. Returns the config and what was assumed, in
 /// words (always that the white noise is uncorrelated: the identified model has no ARW
 /// correlation).
@@ -92,7 +92,7 @@ pub(crate) fn completed_config(
         .unzip();
     if let (false, Some(k)) = (typed_for.is_empty(), typed_rrw) {
         assumed.push(format!(
-            "the RRW of {} is not resolved by the record: {k} °/h^1.5 as typed",
+            "the RRW of {} is not resolved by the record: {k} °/h/√h as typed",
             typed_for.join(", ")
         ));
     }

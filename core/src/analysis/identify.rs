@@ -13,7 +13,7 @@
 //!   Gauss–Markov term (σ, τc), as GMWM does.
 //!
 //! Values are reported in the paper's units (converted with [`crate::units`]):
-//! Q in ° (σ in °/s times τ in s), N in °/√h, B in °/h, K in °/h^1.5, R in °/h².
+//! Q in ° (σ in °/s times τ in s), N in °/√h, B in °/h, K in °/h/√h, R in °/h².
 //! The terms are keyed by [`Term`]; one that the data do not determine has no estimate, and
 //! [`NoiseTerms::unresolved`] says why; nothing is invented.
 

@@ -171,7 +171,7 @@ pub fn real_log(run: &RunAnalysis, file: &str) -> Result<Answer, ClassroomError>
         ),
         match rrw {
             Some(k) => format!(
-                "The curve turns up as τ^+½ within the log: RRW {} ± {} °/h^1.5.",
+                "The curve turns up as τ^+½ within the log: RRW {} ± {} °/h/√h.",
                 sig(k.value, 3),
                 sig(k.std_err, 2)
             ),

@@ -311,7 +311,7 @@ fn real_log_reads_the_arw_within_its_error_and_says_whether_rrw_shows() {
     let arw = number_of(&a, "arw");
     assert!((arw - 1.0).abs() < 0.1, "ARW {arw} against 1 °/√h");
     assert_eq!(choice_of(&a, "rrw_resolved"), "no");
-    // Table 1's hour at 10 Hz with RRW 600 °/h^1.5: the +½ slope shows.
+    // Table 1's hour at 10 Hz with RRW 600 °/h/√h: the +½ slope shows.
     let long = sim::simulate(&config(2, 0.0).validate().unwrap());
     let r = run::analyse(&long, choice).unwrap();
     let a = real_log(&r, "long.csv").unwrap();

@@ -126,7 +126,7 @@ pub struct GainReport {
     pub dc_gain: f64,
     /// Optimal linear combination weights c = Q_b⁻¹1/(1ᵀQ_b⁻¹1).
     pub weights: Vec<f64>,
-    /// Virtual gyro RRW predicted by theory, √D_vg, °/h^1.5.
+    /// Virtual gyro RRW predicted by theory, √D_vg, °/h/√h.
     pub rrw_vg_deg_h_rt_h: f64,
     /// Drift reduction factor against the mean single gyro, √(mean σ_b²/D_vg).
     pub rf: f64,
@@ -202,7 +202,7 @@ pub struct SteadySummary {
     pub bandwidth_hz: Option<f64>,
     /// DC gain q_ω/(q_ω + D_vg).
     pub dc_gain: f64,
-    /// Virtual gyro RRW predicted by theory, √D_vg, °/h^1.5.
+    /// Virtual gyro RRW predicted by theory, √D_vg, °/h/√h.
     pub rrw_vg_deg_h_rt_h: f64,
     /// Drift reduction factor against the mean single gyro.
     pub rf: f64,

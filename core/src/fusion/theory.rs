@@ -236,9 +236,9 @@ pub(crate) fn reduction_factors(qb: &DMatrix<f64>) -> Result<ReductionFactors, T
 pub struct ArrayTheory {
     /// Number of gyros N.
     pub gyros: usize,
-    /// D_vg = 1/(1ᵀQ_b⁻¹1), the combined gyro's RRW variance, (°/h^1.5)².
+    /// D_vg = 1/(1ᵀQ_b⁻¹1), the combined gyro's RRW variance, (°/h/√h)².
     pub d_vg_deg2_h3: f64,
-    /// √D_vg, the combined gyro's RRW, °/h^1.5.
+    /// √D_vg, the combined gyro's RRW, °/h/√h.
     pub rrw_vg_deg_h_rt_h: f64,
     /// RF against the mean single gyro ([`ReductionFactors::rf_vs_mean`]).
     pub rf: f64,

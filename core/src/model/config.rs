@@ -265,7 +265,7 @@ pub(crate) const RETIRED_KEYS: &[(&str, &str)] = &[(
 /// | `seed` | – | 0 |
 /// | `gyros` | count, 1 to 64 | required |
 /// | `arw_deg_rt_h` | °/√h | 0 (absent) |
-/// | `rrw_deg_h_rt_h` | °/h^1.5 | 0 (absent) |
+/// | `rrw_deg_h_rt_h` | °/h/√h | 0 (absent) |
 /// | `rrw_correlation`, `arw_correlation` | ρ or N×N | 0 (independent) |
 /// | `bias_instability_deg_h` | °/h, IEEE 952's flicker coefficient B | 0 (absent) |
 /// | `gauss_markov_sigma_deg_h` | °/h, stationary σ of a first-order Gauss–Markov bias | 0 (absent) |
@@ -293,7 +293,7 @@ pub struct ArrayConfig {
     /// Angle random walk (°/√h).
     #[serde(default)]
     pub arw_deg_rt_h: PerGyro,
-    /// Rate random walk (°/h^1.5).
+    /// Rate random walk (°/h/√h).
     #[serde(default)]
     pub rrw_deg_h_rt_h: PerGyro,
     /// Correlation of the RRW driving noises w_b (eq. 6).

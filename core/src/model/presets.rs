@@ -1,7 +1,7 @@
 //! Named configurations that set up the paper's runs (docs/model.md §7).
 //!
 //! The paper leaves some settings out; the choices made here are:
-//! - **Table 1** (`table1-rho…`): N = 8, T = 0.1 s, RRW 600 °/h^1.5, ARW 0.0833 °/√h,
+//! - **Table 1** (`table1-rho…`): N = 8, T = 0.1 s, RRW 600 °/h/√h, ARW 0.0833 °/√h,
 //!   constant ρ, as in Section 5.1. Not stated in the paper and chosen here: a record of
 //!   3600 s (36 000 samples per gyro, long enough for the +½ slope at τ = 3 s and beyond to be
 //!   well sampled) and √q_ω = 11 500 °/h/√s, the value the paper gives for its experiment.
@@ -123,7 +123,7 @@ pub(crate) const EXPERIMENT_ARW_DEG_RT_H: f64 = 1.57;
 /// Single-gyro bias drift (Allan minimum) of the experiment (Table 5), °/h.
 #[cfg(test)]
 pub(crate) const EXPERIMENT_BIAS_DRIFT_DEG_H: f64 = 224.2;
-/// Single-gyro RRW chosen for the experiment preset, °/h^1.5: √3·B²/(2N) with B and N of
+/// Single-gyro RRW chosen for the experiment preset, °/h/√h: √3·B²/(2N) with B and N of
 /// Table 5 in internal units, converted back (see the module docs).
 pub(crate) const EXPERIMENT_RRW_DEG_H_RT_H: f64 = 27_727.0;
 
@@ -166,7 +166,7 @@ pub fn experiment() -> ArrayConfig {
     }
 }
 
-/// Figure 2's filter (Section 2): ARW 0.1667 °/√h, RRW 600 °/h^1.5, T = 0.01 s, shown over 100
+/// Figure 2's filter (Section 2): ARW 0.1667 °/√h, RRW 600 °/h/√h, T = 0.01 s, shown over 100
 /// steps. The paper does not give N or q_ω; this uses N = 8 (its simulation's array, constant
 /// ρ = 0) and the default √q_ω, over a 10 s record.
 pub fn figure2() -> ArrayConfig {

@@ -126,7 +126,7 @@ impl Figure2 {
     pub fn table(&self) -> Table {
         let g = &self.gain;
         let mut table = Table::new(&["quantity", "value"]).captioned(
-            "Figure 2: ARW 0.1667 °/√h, RRW 600 °/h^1.5, T = 0.01 s (N = 8 and √q_ω are not given \
+            "Figure 2: ARW 0.1667 °/√h, RRW 600 °/h/√h, T = 0.01 s (N = 8 and √q_ω are not given \
              by the paper). P grows linearly along the unobservable common mode while K \
              converges, as the paper describes.",
         );

@@ -56,7 +56,7 @@ impl Setup {
     pub(crate) fn line(&self) -> String {
         let c = &self.config;
         format!(
-            "N = {} gyros, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h^1.5, √q_ω {} °/h/√s, seed {}",
+            "N = {} gyros, {} Hz, {} s record, ARW {} °/√h, RRW {} °/h/√h, √q_ω {} °/h/√s, seed {}",
             c.gyros,
             c.sample_rate_hz,
             c.duration_s,
@@ -76,7 +76,7 @@ pub(crate) struct TheoryTerms {
     pub(crate) arw_deg_rt_h: f64,
     /// Allan minimum √(2NK/√3), at τ = √3·N/K, °/h.
     pub(crate) bias_drift_deg_h: f64,
-    /// K, °/h^1.5.
+    /// K, °/h/√h.
     pub(crate) rrw_deg_h_rt_h: f64,
 }
 

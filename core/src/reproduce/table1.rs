@@ -24,7 +24,7 @@ pub struct PaperTable1Row {
     pub(crate) arw_deg_rt_h: f64,
     /// Bias drift (Allan minimum), °/h.
     pub(crate) bias_drift_deg_h: f64,
-    /// RRW, °/h^1.5.
+    /// RRW, °/h/√h.
     pub(crate) rrw_deg_h_rt_h: f64,
     /// RF = 600/RRW (eq 28).
     pub(crate) rf: f64,
@@ -207,7 +207,7 @@ impl Table1 {
             "ARW (°/√h)",
             "bias drift (°/h)",
             "τ of the drift (s)",
-            "RRW (°/h^1.5)",
+            "RRW (°/h/√h)",
             "RF (eq. 28)",
         ])
         .captioned(format!(
@@ -363,7 +363,7 @@ mod tests {
 
     #[test]
     fn single_gyro_recovers_the_simulated_terms() {
-        // The inputs: ARW 0.0833 °/√h, RRW 600 °/h^1.5, 3 standard errors of the mean.
+        // The inputs: ARW 0.0833 °/√h, RRW 600 °/h/√h, 3 standard errors of the mean.
         for r in &testutil::table1().rows {
             let s = &r.single;
             for (v, truth) in [

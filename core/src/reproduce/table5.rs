@@ -37,7 +37,7 @@ pub enum Table5Term {
     Arw,
     /// Bias drift = Allan minimum, °/h.
     BiasDrift,
-    /// Rate random walk, °/h^1.5 (not in the paper's Table 5; eq 28's RF).
+    /// Rate random walk, °/h/√h (not in the paper's Table 5; eq 28's RF).
     Rrw,
 }
 
@@ -67,7 +67,7 @@ impl Table5Term {
 
     /// Unit of the single- and virtual-gyro values.
     pub(crate) fn unit(self) -> &'static str {
-        self.pick("°/s/√Hz", "°/√h", "°/h", "°/h^1.5")
+        self.pick("°/s/√Hz", "°/√h", "°/h", "°/h/√h")
     }
 }
 

@@ -61,7 +61,7 @@ pub fn what_if_sliders(gyros: Option<usize>) -> Vec<Slider> {
             Some(0.001),
         ),
         slider("arw_deg_rt_h", "ARW (°/√h)", 0.01, 10.0, None),
-        slider("rrw_deg_h_rt_h", "RRW (°/h^1.5)", 1.0, 10_000.0, None),
+        slider("rrw_deg_h_rt_h", "RRW (°/h/√h)", 1.0, 10_000.0, None),
         slider(
             "filter.sqrt_q_omega_deg_h_rt_s",
             "√q_ω (°/h/√s)",
@@ -135,7 +135,7 @@ pub fn what_if(model: &ArrayModel) -> Result<WhatIfView, String> {
     let gyros = format::count(n, "gyro", "gyros");
     let text = format!(
         "{gyros}: drift reduction factor {} (theory), worth {} uncorrelated gyros; \
-         virtual gyro RRW {} °/h^1.5; −3 dB bandwidth {bandwidth}; DC gain {}.",
+         virtual gyro RRW {} °/h/√h; −3 dB bandwidth {bandwidth}; DC gain {}.",
         format::sig(rf, 4),
         format::sig(rf * rf, 3),
         format::sig(report.rrw_vg_deg_h_rt_h, 4),

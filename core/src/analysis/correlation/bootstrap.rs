@@ -28,7 +28,7 @@ pub fn bootstrap_runs_within_budget(values: usize) -> Option<usize> {
 /// Standard errors of the paper method's estimate `est` of `record` by a parametric
 /// bootstrap: `runs` records of the same length and rate simulated (seeds `seed`,
 /// `seed + 1`, …, on every core: [`crate::par`]) from the identified model — each channel's ARW and RRW (`terms`, °/√h and
-/// °/h^1.5) and `est`'s correlation (the nearest positive definite one if it is not) — and
+/// °/h/√h) and `est`'s correlation (the nearest positive definite one if it is not) — and
 /// estimated again; the standard error of ρ_ij is the spread of those estimates. Sets
 /// `est.std_err` and `est.std_err_basis`, and `est.resolved` false when `terms` has no RRW for
 /// a channel.

@@ -19,7 +19,7 @@ pub enum Term {
     AngleRandomWalk,
     /// Bias instability B, °/h.
     BiasInstability,
-    /// Rate random walk K, °/h^1.5.
+    /// Rate random walk K, °/h/√h.
     RateRandomWalk,
     /// Rate ramp R, °/h².
     RateRamp,
@@ -99,7 +99,7 @@ impl Term {
             Term::Quantization => "°",
             Term::AngleRandomWalk => "°/√h",
             Term::BiasInstability | Term::GaussMarkovSigma => "°/h",
-            Term::RateRandomWalk => "°/h^1.5",
+            Term::RateRandomWalk => "°/h/√h",
             Term::RateRamp => "°/h²",
             Term::GaussMarkovTime => "s",
         }

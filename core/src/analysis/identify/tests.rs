@@ -31,7 +31,7 @@ fn rrw() -> f64 {
     units::rrw_to_internal(36.0)
 }
 
-/// White rate noise of ARW 0.6 °/√h plus, if `with_rrw`, a random walk of 36 °/h^1.5.
+/// White rate noise of ARW 0.6 °/√h plus, if `with_rrw`, a random walk of 36 °/h/√h.
 fn record(len: usize, with_rrw: bool, seed: u64) -> Vec<f64> {
     let w = white(len, arw() / libm::sqrt(T), seed);
     if !with_rrw {

@@ -23,7 +23,7 @@ fn white_std(config: &ArrayConfig, arw_deg_rt_h: f64) -> f64 {
 
 #[test]
 fn the_paper_s_static_arrays_look_static() {
-    // Table 1 (an hour at 10 Hz, RRW 600 °/h^1.5) and the experiment (half an hour at
+    // Table 1 (an hour at 10 Hz, RRW 600 °/h/√h) and the experiment (half an hour at
     // 200 Hz with Table 5's large drift), the two static records the paper simulates.
     for config in [presets::table1(0.0), presets::experiment()] {
         for s in signs_of(&config) {

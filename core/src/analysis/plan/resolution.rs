@@ -166,7 +166,7 @@ mod tests {
 
     #[test]
     fn a_short_log_resolves_the_arw_but_not_the_rrw_and_says_how_long_would() {
-        // 20 min at 10 Hz of ARW 0.5 °/√h and RRW 3 °/h^1.5: white noise dominates the curve.
+        // 20 min at 10 Hz of ARW 0.5 °/√h and RRW 3 °/h/√h: white noise dominates the curve.
         let mut c = table1(0.0);
         c.gyros = 1;
         c.duration_s = 1200.0;
@@ -189,7 +189,7 @@ mod tests {
         assert!(rrw.relative_std_err.is_none(), "{}", rrw.text);
         assert!(rrw.text.starts_with("RRW: not resolved"), "{}", rrw.text);
         // The bound lies above the true RRW, so the length planned for it is an underestimate
-        // of what the true 3 °/h^1.5 needs, and far beyond this log.
+        // of what the true 3 °/h/√h needs, and far beyond this log.
         assert!(rrw.planned_value > 3.0, "{}", rrw.planned_value);
         let d = rrw.duration_s.unwrap();
         assert!(d > 1200.0, "{d}");

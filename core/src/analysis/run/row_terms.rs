@@ -16,7 +16,7 @@ pub enum RowTerm {
     Arw,
     /// The Allan minimum, °/h.
     BiasDrift,
-    /// RRW, °/h^1.5.
+    /// RRW, °/h/√h.
     Rrw,
     /// Bias instability, °/h.
     BiasInstability,
@@ -53,7 +53,7 @@ impl RowTerm {
         match self {
             RowTerm::Arw => "ARW (°/√h)",
             RowTerm::BiasDrift => "bias drift (°/h)",
-            RowTerm::Rrw => "RRW (°/h^1.5)",
+            RowTerm::Rrw => "RRW (°/h/√h)",
             RowTerm::BiasInstability => "bias instability (°/h)",
             RowTerm::NoiseDensity => "noise density (°/s/√Hz)",
         }

@@ -116,7 +116,7 @@ pub fn gain(gain: &GainReport) -> Table {
         ),
         ("DC gain q_ω/(q_ω + D_vg)", Cell::number(gain.dc_gain)),
         (
-            "virtual gyro RRW, theory (°/h^1.5)",
+            "virtual gyro RRW, theory (°/h/√h)",
             Cell::number(gain.rrw_vg_deg_h_rt_h),
         ),
         ("drift reduction factor, theory", Cell::number(gain.rf)),
@@ -217,7 +217,7 @@ pub fn data_summary(file: &str, loaded: &Loaded, run: &RunAnalysis) -> Table {
                 Cell::text(list(&m.config.arw_deg_rt_h)),
             ));
             rows.push((
-                "filter model (identified) RRW °/h^1.5",
+                "filter model (identified) RRW °/h/√h",
                 Cell::text(list(&m.config.rrw_deg_h_rt_h)),
             ));
             for a in &m.assumed {

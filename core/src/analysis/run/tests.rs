@@ -199,7 +199,7 @@ fn a_typed_rrw_completes_the_model_and_says_so() {
     assert!(
         used.assumed
             .iter()
-            .any(|a| a.contains("600 °/h^1.5 as typed")),
+            .any(|a| a.contains("600 °/h/√h as typed")),
         "{:?}",
         used.assumed
     );

@@ -19,7 +19,7 @@ pub enum ModelChoice<'a> {
     Identify {
         /// √q_ω of the filter, °/h/√s.
         sqrt_q_omega_deg_h_rt_s: f64,
-        /// The RRW (°/h^1.5) of a gyro whose RRW the record does not resolve (the user's or a
+        /// The RRW (°/h/√h) of a gyro whose RRW the record does not resolve (the user's or a
         /// datasheet's); without it such a record gets no Kalman filter.
         typed_rrw_deg_h_rt_h: Option<f64>,
     },

@@ -133,8 +133,8 @@ fn single_gyro_bandwidth_tends_to_kalman_bucy() {
 }
 
 /// Section 5.2.2 (Figure 11): N = 4, 200 Hz, ARW 1.57 °/√h, √q_ω = 11,500 °/h/√s, Table 2
-/// correlation. The paper does not state the RRW: 600 °/h^1.5 (its simulation value) is used,
-/// and the result moves by < 0.01 Hz for RRW from 6 to 6000 °/h^1.5 (asserted), because the
+/// correlation. The paper does not state the RRW: 600 °/h/√h (its simulation value) is used,
+/// and the result moves by < 0.01 Hz for RRW from 6 to 6000 °/h/√h (asserted), because the
 /// bandwidth is set by the common mode (q_ω against the averaged ARW), where Q_b is ~10⁻⁶ of
 /// q_ω. We get 41.8 Hz; the paper reads "40 Hz" off its plot. A scalar estimate on the common
 /// mode (q_ω observed with ARW²/4) gives the same 41.8 Hz. Possible reasons for the 4 %

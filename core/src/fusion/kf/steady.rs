@@ -22,7 +22,7 @@ pub struct SteadyStateOptions {
     /// This is a max-norm criterion: entries much smaller than the largest (the slow
     /// bias-difference gains, down to 1e-6 of max|K| for the paper's 200 Hz array with a
     /// small RRW) can still be far from converged when it stops (1e-2 relative for
-    /// RRW 6 °/h^1.5); prefer [`SteadyStateMethod::Doubling`] when they matter.
+    /// RRW 6 °/h/√h); prefer [`SteadyStateMethod::Doubling`] when they matter.
     pub(crate) tolerance: f64,
     /// Iteration cap; reaching it is an error [`KfError::NotConverged`] (default 10⁶).
     pub(crate) max_iterations: usize,

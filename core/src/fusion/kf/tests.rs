@@ -12,7 +12,7 @@ fn eye(n: usize) -> DMatrix<f64> {
     DMatrix::identity(n, n)
 }
 
-/// Figure 2's setting: ARW 0.1667 °/√h, RRW 600 °/h^1.5, T = 0.01 s; N and q_ω are not stated
+/// Figure 2's setting: ARW 0.1667 °/√h, RRW 600 °/h/√h, T = 0.01 s; N and q_ω are not stated
 /// in the paper: N = 4, ρ = 0, √q_ω = 11,500 °/h/√s (the value of Section 5.2.2).
 fn figure2_filter() -> FusionFilter {
     constant_rho_filter(

@@ -47,7 +47,7 @@ pub(crate) fn table2() -> DMatrix<f64> {
 }
 
 /// Section 5.2.2: N = 4, 200 Hz, ARW 1.57 °/√h each, √q_ω = 11,500 °/h/√s, RRW correlation
-/// of Table 2, RRW `rrw_deg_h_rt_h` (°/h^1.5; the paper does not state it).
+/// of Table 2, RRW `rrw_deg_h_rt_h` (°/h/√h; the paper does not state it).
 pub(crate) fn paper_522(rrw_deg_h_rt_h: f64) -> FusionFilter {
     let k = units::rrw_to_internal(rrw_deg_h_rt_h);
     let n = units::arw_to_internal(1.57);

@@ -68,7 +68,7 @@ fn a_filtered_sensor_s_noise_density_disagrees_with_its_allan_terms() {
 }
 
 /// Weights that minimise the drift need not minimise the white noise. Two gyros with RRW
-/// 600 and 1200 °/h^1.5 (independent) get c ∝ 1/K², c = (0.8, 0.2); with ARW 2.0 and 0.2 °/√h
+/// 600 and 1200 °/h/√h (independent) get c ∝ 1/K², c = (0.8, 0.2); with ARW 2.0 and 0.2 °/√h
 /// the combination's ARW is √(0.8²·2² + 0.2²·0.2²) = 1.6004 °/√h against the mean's
 /// √(2² + 0.2²)/2 = 1.0050: the optimal combination shows the larger ARW, with the reason.
 #[test]
