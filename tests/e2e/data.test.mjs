@@ -143,7 +143,7 @@ test('a two-minute array with no resolvable RRW gets the mean and the white-nois
   await page.waitForFunction(() => /Read \d/.test(document.querySelector('#data-status').textContent));
   rows = await labels();
   assert.ok(rows.includes('virtual gyro (Kalman)'), rows.join(' | '));
-  assert.match(await page.textContent('table[data-result="data-summary"]'), /600 °\/h\^1\.5 as typed/);
+  assert.match(await page.textContent('table[data-result="data-summary"]'), /600 °\/h\/√h as typed/);
   await screenshot(page, 'data-short-record');
   assert.deepEqual(problems, []);
   await page.close();
